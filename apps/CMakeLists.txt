@@ -1,0 +1,8 @@
+# The `ferry` program. Each subcommand is one apps/cmd_*.cc registering itself (command_registry.h).
+add_executable(ferry main.cc command_registry.cc)
+target_include_directories(ferry PRIVATE "${PROJECT_SOURCE_DIR}")
+target_link_libraries(ferry PRIVATE ferry::common CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(ferry PRIVATE FERRY_VERSION="${PROJECT_VERSION}")
+ferry_set_warnings(ferry)
+
+# Subcommands (one line each: sources, then the modules they use).

@@ -1,0 +1,15 @@
+#include "apps/command_registry.h"
+
+namespace ferry::app {
+
+std::vector<CommandInfo>& command_registry() {
+  static std::vector<CommandInfo> registry;
+  return registry;
+}
+
+CommandRegistration::CommandRegistration(std::string name, std::string description, int order,
+                                         CommandSetup setup) {
+  command_registry().push_back({std::move(name), std::move(description), order, std::move(setup)});
+}
+
+}  // namespace ferry::app

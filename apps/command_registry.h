@@ -1,0 +1,35 @@
+#pragma once
+// Each `ferry` subcommand lives in its own apps/cmd_*.cc and registers itself here with a static
+// CommandRegistration, so that adding a command touches only its own file and apps/CMakeLists.txt.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace ferry::app {
+
+/// Process exit codes shared by every subcommand.
+enum ExitCode : int { kSuccess = 0, kCheckFailed = 1, kBadInput = 2 };
+
+/// Declares the subcommand's options on `command` and returns the action to run after parsing.
+/// The action returns an ExitCode; it may throw ferry::InputError (reported as exit code 2).
+using CommandSetup = std::function<std::function<int()>(CLI::App& command)>;
+
+struct CommandInfo {
+  std::string name;
+  std::string description;
+  int order;  // position in `ferry --help`
+  CommandSetup setup;
+};
+
+/// All registered commands, in registration order.
+std::vector<CommandInfo>& command_registry();
+
+struct CommandRegistration {
+  CommandRegistration(std::string name, std::string description, int order, CommandSetup setup);
+};
+
+}  // namespace ferry::app

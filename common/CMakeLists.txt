@@ -1,0 +1,1 @@
+ferry_add_module(common SOURCES errors.cc atomic_file.cc)

@@ -1,0 +1,37 @@
+#pragma once
+// Outputs are never left half-written: content goes to a temporary file beside the target, which is
+// renamed over the target only once it is complete.
+#include <filesystem>
+#include <string>
+
+namespace ferry {
+
+/// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
+/// Throws InputError naming the path when the folder is missing or not writable.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+/// A temporary path beside `target` for writers that insist on a file name (OpenCV, Graphviz).
+/// commit() renames it over the target; if the object dies uncommitted, the temporary is removed.
+class AtomicOutputPath {
+ public:
+  explicit AtomicOutputPath(std::filesystem::path target);
+  ~AtomicOutputPath();
+  AtomicOutputPath(const AtomicOutputPath&) = delete;
+  AtomicOutputPath& operator=(const AtomicOutputPath&) = delete;
+
+  /// Where the writer should write. Keeps the target's extension, so format detection still works.
+  const std::filesystem::path& temporary() const { return temporary_; }
+  const std::filesystem::path& target() const { return target_; }
+  /// Renames the temporary over the target; throws InputError if the writer produced no file.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temporary_;
+  bool committed_ = false;
+};
+
+/// Reads a whole file; throws InputError naming the path when it is missing or unreadable.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace ferry

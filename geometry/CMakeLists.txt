@@ -1,0 +1,1 @@
+# Module geometry: library target ferry::geometry (see ferry_add_module in cmake/FerryModule.cmake).

@@ -1,0 +1,1 @@
+# Module ltl: library target ferry::ltl (see ferry_add_module in cmake/FerryModule.cmake).

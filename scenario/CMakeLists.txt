@@ -1,0 +1,1 @@
+# Module scenario: library target ferry::scenario (see ferry_add_module in cmake/FerryModule.cmake).

@@ -1,0 +1,1 @@
+# Tests of common/ (ferry_add_test).

@@ -1,0 +1,1 @@
+# Tests of dynamics/ (ferry_add_test).

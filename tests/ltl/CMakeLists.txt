@@ -1,0 +1,1 @@
+# Tests of ltl/ (ferry_add_test).

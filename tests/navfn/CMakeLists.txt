@@ -1,0 +1,1 @@
+# Tests of navfn/ (ferry_add_test).

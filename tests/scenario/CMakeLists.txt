@@ -1,0 +1,1 @@
+# Tests of scenario/ (ferry_add_test).

@@ -1,0 +1,1 @@
+# Tests of verify/ (ferry_add_test).

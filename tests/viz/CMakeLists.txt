@@ -1,0 +1,1 @@
+# Tests of viz/ (ferry_add_test).

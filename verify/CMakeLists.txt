@@ -1,0 +1,1 @@
+# Module verify: library target ferry::verify (see ferry_add_module in cmake/FerryModule.cmake).
