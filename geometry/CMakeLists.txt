@@ -1,1 +1,15 @@
-# Module geometry: library target ferry::geometry (see ferry_add_module in cmake/FerryModule.cmake).
+# ferry::geometry: ellipsoid-union bodies, kinematic chains, exact predicates, FCL cross-checks, fitting.
+# One source per line, so that parallel work on the module touches separate lines.
+ferry_add_module(geometry
+  SOURCES
+    ellipsoid.cc
+  PUBLIC_DEPS
+    ferry::common
+    Eigen3::Eigen
+  PRIVATE_DEPS
+    fcl
+    assimp::assimp
+    PkgConfig::QHULL
+    urdfdom::urdfdom_model
+    tinyxml2::tinyxml2
+)

@@ -1,1 +1,7 @@
-# Module ltl: library target ferry::ltl (see ferry_add_module in cmake/FerryModule.cmake).
+# ferry::ltl: LTL formulas, Büchi automata, HOA, the transition system of Def. 7, product and lasso search.
+# Depends on nothing physical. One source per line.
+ferry_add_module(ltl
+  SOURCES
+  PUBLIC_DEPS
+    ferry::common
+)
