@@ -2,6 +2,7 @@
 # Depends on nothing physical. One source per line.
 ferry_add_module(ltl
   SOURCES
+    automaton.cc
   PUBLIC_DEPS
     ferry::common
 )

@@ -67,3 +67,8 @@ struct Automaton {
 };
 
 }  // namespace ferry::ltl
+
+namespace ferry::ltl {
+/// A guard as Boolean text over the automaton's proposition names ("a & !b | c", "true", "false").
+std::string guard_text(const Guard& guard, const std::vector<std::string>& propositions);
+}  // namespace ferry::ltl
