@@ -1,0 +1,127 @@
+#pragma once
+// The scenario: everything a user states about one experiment (docs/scenario.md documents the YAML
+// field by field). Loading validates it completely: a Scenario that exists is consistent with the
+// paper's assumptions (Sec. 3 partition conditions, Problem 1, Defs. 1–2 at the start, Assumption 1
+// for the parking and carrying configurations).
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/ellipsoid.h"
+#include "geometry/kinematic_chain.h"
+
+namespace ferry::scenario {
+
+struct Region {
+  std::string name;
+  geometry::Ball ball;  ///< π_k = B(p_πk, r_k) (m)
+};
+
+/// Gains of the control law (6) and the navigation function (5).
+struct ControlParams {
+  double kappa = 7.0;  ///< κ of eq. (5)
+  double k = 30.0;     ///< gain on ∇φ: τ = ḡ − k ∇φ − d q̇
+  double d = 10.0;     ///< damping gain K_i = d·I (N·s/m or N·m·s/rad)
+};
+
+struct SimulationParams {
+  double dt = 0.001;             ///< fixed integration step (s)
+  double max_round_time = 60.0;  ///< a round not finished by then ends as `timeout` (s)
+  double sample_period = 0.01;   ///< trajectory output period (s); a multiple of dt
+  double epsilon = 0.01;         ///< the margin ε of Defs. 1–2 (m)
+  std::uint64_t seed = 1;        ///< seed of every random choice of a run
+};
+
+struct Agent {
+  std::string name;
+  std::filesystem::path model;  ///< absolute path of the URDF
+  std::shared_ptr<const geometry::KinematicChain> chain;
+  int start_region = -1;
+  std::vector<std::vector<std::string>> labels;  ///< L_i: services per region index
+  std::string task;                              ///< LTL over this agent's services ("" = no task)
+  int base_x = -1, base_y = -1;  ///< q indices of the prismatic base joints along world x and y
+  /// q relative to a region centre (base joints offset by the centre's x, y) in which the agent is
+  /// parked empty-handed, and in which it holds an object resting at that object's spot.
+  Eigen::VectorXd park_offset, carry_offset;
+
+  /// The parking configuration q_i^k of Assumption 1 in `region`.
+  Eigen::VectorXd parking_configuration(const Region& region) const;
+  /// The configuration holding an object at its rest spot in `region` (grasp/release pose).
+  Eigen::VectorXd carrying_configuration(const Region& region) const;
+};
+
+struct Object {
+  std::string name;
+  std::filesystem::path model;  ///< absolute path of the URDF (one link)
+  std::shared_ptr<const geometry::KinematicChain> chain;
+  int start_region = -1;
+  std::vector<std::vector<std::string>> labels;  ///< L_Oj: services per region index
+  std::string task;
+  /// Rest position of the object frame: (dx, dy) from the region centre, z absolute height (m).
+  geometry::Vec3 spot = geometry::Vec3::Zero();
+
+  /// The object's rest pose x_Oj^k of Assumption 1 in `region` (axis-aligned).
+  geometry::Pose rest_pose(const Region& region) const;
+};
+
+enum class ActionType { kGoto, kTransport, kGrasp, kRelease, kIdle };
+const char* action_name(ActionType type);
+
+/// One agent's action in a round. Regions and objects are indices into the scenario's lists.
+struct Action {
+  ActionType type = ActionType::kIdle;
+  int agent = -1;
+  int object = -1;  ///< transport, grasp, release
+  int from = -1;    ///< region at the round's start
+  int to = -1;      ///< region at the round's end (== from for grasp, release, idle)
+};
+
+/// One synchronized round: exactly one action per agent, in agent order (Def. 7 (iii)).
+using Round = std::vector<Action>;
+
+/// The discrete state of Def. 7: region of every agent and object, grasp of every agent (-1 free).
+struct DiscreteState {
+  std::vector<int> agent_region, object_region, grasp;
+  bool operator==(const DiscreteState& other) const {
+    return agent_region == other.agent_region && object_region == other.object_region && grasp == other.grasp;
+  }
+};
+
+struct Scenario {
+  std::string name;
+  std::filesystem::path source;  ///< absolute path of the YAML file
+  geometry::Ball workspace;      ///< W = B(p_0, r_0)
+  std::vector<Region> regions;
+  std::vector<Agent> agents;
+  std::vector<Object> objects;
+  std::vector<int> initial_grasp;  ///< per agent: object index or -1
+  std::vector<Round> rounds;       ///< explicit rounds; empty when the LTL tasks drive the run
+  ControlParams control;
+  SimulationParams simulation;
+  /// grasp_transform[i][j] = X_EO: object j's frame in agent i's end-effector frame while held.
+  std::vector<std::vector<geometry::Pose>> grasp_transform;
+
+  int region_index(const std::string& name) const;  ///< -1 if absent
+  int agent_index(const std::string& name) const;
+  int object_index(const std::string& name) const;
+
+  DiscreteState initial_state() const;
+  /// q_i(0): carrying configuration if agent i starts holding an object, else parking.
+  Eigen::VectorXd initial_configuration(int agent) const;
+  /// x_Oj(0): the rest pose in its start region.
+  geometry::Pose initial_object_pose(int object) const;
+  /// The discrete state after `round` from `state` (Def. 7 (iii) with the frame axioms).
+  DiscreteState apply(const DiscreteState& state, const Round& round) const;
+};
+
+/// Loads and validates a scenario; paths inside are relative to the file. Throws ferry::InputError
+/// naming the file, the field path (e.g. `regions[2].radius`) and the value on any problem.
+Scenario load_scenario(const std::filesystem::path& path);
+
+/// Checks a round against a discrete state (actions of every agent, co-location, one agent and one
+/// object per region after the round). Returns "" when valid, else the reason.
+std::string check_round(const Scenario& scenario, const DiscreteState& state, const Round& round);
+
+}  // namespace ferry::scenario

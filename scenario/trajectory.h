@@ -1,0 +1,57 @@
+#pragma once
+// The trajectory exchange format (docs/formats.md): a CSV with one row per sample, written by
+// `ferry simulate`, read by the verifier and the renderer, and writable by any other simulator.
+// A JSON sidecar (<file>.json) records how it was made and what each round was.
+#include <Eigen/Core>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "geometry/ellipsoid.h"
+#include "scenario/scenario.h"
+
+namespace ferry::scenario {
+
+struct TrajectorySample {
+  double t = 0;                            ///< s
+  int round = 0;                           ///< index of the round this sample belongs to
+  std::vector<Eigen::VectorXd> q, qd;      ///< per agent (m, rad; m/s, rad/s)
+  std::vector<int> grasp;                  ///< per agent: object index or -1
+  std::vector<geometry::Pose> object_pose; ///< per object: X_WO
+  /// φ and V of the navigation function governing this round; NaN when no motion round governs the
+  /// sample (grasp, release or idle rounds), written as an empty cell.
+  double phi = std::numeric_limits<double>::quiet_NaN();
+  double V = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Outcome of one round, in the sidecar.
+struct RoundRecord {
+  int index = 0;
+  Round actions;
+  std::string status;          ///< reached, stuck, collision, timeout, done (grasp/release/idle)
+  std::string detail;          ///< human-readable reason for a non-reached status ("" otherwise)
+  double t_start = 0, t_end = 0;  ///< simulated time (s)
+  double wall_time = 0;           ///< s of wall-clock time
+};
+
+struct Trajectory {
+  std::vector<TrajectorySample> samples;
+  std::vector<RoundRecord> rounds;  ///< from the sidecar; may be empty for foreign trajectories
+  double dt = 0;                    ///< integration step (s), from the sidecar; 0 if unknown
+  std::uint64_t seed = 0;
+};
+
+/// The CSV header row for a scenario, column by column.
+std::vector<std::string> trajectory_columns(const Scenario& scenario);
+/// Writes the CSV (atomically) and, when `with_sidecar`, `<path>.json` describing rounds and settings.
+void write_trajectory(const std::filesystem::path& path, const Scenario& scenario, const Trajectory& trajectory,
+                      bool with_sidecar = true);
+/// Reads a CSV (and its sidecar if present). Throws ferry::InputError naming the file, line and column
+/// on unknown or missing columns, non-numeric or non-finite cells, time running backwards, unknown
+/// object names in grasp cells, or rows of the wrong length.
+Trajectory read_trajectory(const std::filesystem::path& path, const Scenario& scenario);
+/// The same from text (for tests and fuzzing); `source_name` is used in messages.
+Trajectory parse_trajectory_csv(const std::string& text, const std::string& source_name, const Scenario& scenario);
+
+}  // namespace ferry::scenario
