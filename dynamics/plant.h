@@ -1,0 +1,120 @@
+#pragma once
+// The physical plant of the paper: N agents with the joint-space dynamics (1) and M free objects with
+// the dynamics (3), simulated by Bullet's Featherstone multibody solver in double precision. Agents
+// are fixed-base multibodies built from their URDF kinematic chains; objects are free rigid bodies
+// resting on a ground plane z = 0; a rigid grasp (Def. 4) is a fixed constraint between an agent's
+// end-effector and an object. Bullet stays behind this header (dynamics/internal/, plant.cc).
+//
+// The plant advances in exact steps of dt with the torques last set (Bullet clears applied torques
+// every step; the plant re-applies them). It is deterministic: the same scenario, options and call
+// sequence give bit-identical states.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dynamics/rigid_body_terms.h"
+#include "geometry/ellipsoid.h"
+#include "scenario/scenario.h"
+
+namespace ferry::dynamics {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+struct PlantOptions {
+  double dt = 0;                                   ///< integration step (s); 0 takes scenario.simulation.dt
+  geometry::Vec3 gravity = standard_gravity();     ///< m/s², world frame
+  double link_damping = 0;                         ///< Bullet's linear and angular body damping (1/s); 0 for eq. (1)
+  bool allow_sleeping = false;                     ///< Bullet skips gravity on sleeping bodies: keep off
+  int solver_iterations = 20;                      ///< constraint/contact solver iterations per step
+  double friction = 0.8;                           ///< Coulomb friction coefficient of objects and ground
+};
+
+/// A body of the plant, as named in contacts.
+struct BodyRef {
+  enum class Kind { kGround, kAgent, kObject };
+  Kind kind = Kind::kGround;
+  int index = -1;  ///< agent or object index in the scenario (-1 for the ground)
+  int link = -1;   ///< for agents: link index in the agent's KinematicChain
+  bool operator==(const BodyRef& o) const { return kind == o.kind && index == o.index && link == o.link; }
+};
+
+/// A penetrating contact point found by Bullet's narrow phase after the last step.
+struct Contact {
+  BodyRef a, b;
+  std::string name_a, name_b;   ///< "ground", "<agent>/<link>" or "<object>"
+  geometry::Vec3 p_W;           ///< midpoint of the two witness points (m)
+  geometry::Vec3 normal_W;      ///< contact normal, pointing from b to a
+  double penetration = 0;       ///< penetration depth, > 0 (m)
+};
+
+class Plant {
+ public:
+  /// Builds the world from the scenario: agents at initial_configuration(i) at rest, objects at
+  /// initial_object_pose(j) at rest, initial grasps attached. Throws ferry::InputError if a model
+  /// cannot be simulated (a moving joint carrying no mass, an object without a visual box, dt ≤ 0).
+  Plant(const scenario::Scenario& scenario, const PlantOptions& options = {});  // copies the scenario
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  const scenario::Scenario& scenario() const { return scenario_; }
+  int num_agents() const;
+  int num_objects() const;
+  double dt() const { return dt_; }
+  /// Simulated time since construction (s): step_count() · dt.
+  double time() const;
+  long step_count() const { return step_count_; }
+
+  /// Joint positions q_i (m, rad) and velocities q̇_i (m/s, rad/s) in the chain's q order.
+  Eigen::VectorXd q(int agent) const;
+  Eigen::VectorXd qd(int agent) const;
+  /// X_WO: pose of the object's frame (its URDF root link) in the world.
+  geometry::Pose object_pose(int object) const;
+  /// [v_WOo; ω_WO]: linear velocity of the object frame's origin and angular velocity, world frame
+  /// (m/s, rad/s).
+  Vector6d object_twist(int object) const;
+  /// Index of the object agent i holds, -1 when free.
+  int grasped_object(int agent) const;
+  /// X_EO of the current grasp of agent i (fixed at attach time). Requires grasped_object(i) ≥ 0.
+  const geometry::Pose& grasp_transform(int agent) const;
+  /// The held load of agent i (for rigid_body_terms.h), empty when free.
+  std::optional<HeldLoad> held_load(int agent) const;
+
+  /// Overwrites agent i's joint state. A held object is moved with the end-effector (keeping X_EO)
+  /// and given the end-effector's rigid velocity. For tests and replanning, not during control.
+  void set_agent_state(int agent, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  /// Places a free object at X_WO, at rest. Requires that nobody holds it.
+  void set_object_pose(int object, const geometry::Pose& X_WO);
+
+  /// g_i(q_i), or ḡ_{i,j} of eq. (6b) when holding object j, at the current state (N, N·m).
+  Eigen::VectorXd gravity_compensation(int agent) const;
+  /// B_i(q_i), or B̄_{i,j} of eq. (6b) when holding object j, at the current state.
+  Eigen::MatrixXd mass_matrix(int agent) const;
+
+  /// Joint torques τ_i (N, N·m) applied during every following step until set again.
+  void set_torques(int agent, const Eigen::VectorXd& tau);
+  const Eigen::VectorXd& torques(int agent) const;
+  /// Advances exactly one step of dt.
+  void step();
+
+  /// Rigid grasp (Def. 4): fixes object j to agent i's end-effector at their current relative pose,
+  /// and turns off collision between agent i and object j. Requires agent i free and object j not held.
+  void attach(int agent, int object);
+  /// Releases agent i's object (no-op when free); collisions between them resume.
+  void detach(int agent);
+
+  /// Penetrating contacts between distinct bodies after the last step, excluding object–ground and
+  /// holder–held-object pairs (agents never touch the ground: they do not collide with it). Sorted by
+  /// (a, b) body, deterministic.
+  std::vector<Contact> contacts() const;
+
+ private:
+  struct World;  // Bullet objects (plant.cc)
+  scenario::Scenario scenario_;  // a copy: the plant outlives no one's scenario
+  double dt_ = 0;
+  long step_count_ = 0;
+  std::unique_ptr<World> world_;
+};
+
+}  // namespace ferry::dynamics

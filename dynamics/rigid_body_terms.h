@@ -1,0 +1,36 @@
+#pragma once
+// Joint-space gravity vector g_i(q) and inertia matrix B_i(q) of eq. (1), and their coupled versions
+// ḡ_{i,j}, B̄_{i,j} of eq. (6b) for an agent rigidly holding an object (Def. 4), computed from the
+// kinematic chain's geometric Jacobians and URDF inertials. Pure functions of q: the controller can
+// evaluate them at any configuration, not only at the simulator's current state.
+#include <Eigen/Core>
+#include <optional>
+
+#include "geometry/kinematic_chain.h"
+
+namespace ferry::dynamics {
+
+/// An object rigidly held by an end-effector: its mass properties and where it sits in the
+/// end-effector frame E (the grasp transform X_EO of Def. 4).
+struct HeldLoad {
+  geometry::Inertial inertial;  ///< in the object frame O (kg, m, kg·m²)
+  geometry::Pose X_EO = geometry::Pose::Identity();
+};
+
+/// Standard gravity in the world frame (m/s²).
+inline geometry::Vec3 standard_gravity() { return geometry::Vec3(0, 0, -9.81); }
+
+/// The joint torques (N or N·m) that hold `chain` still at q against gravity `gravity_W` (m/s²):
+/// g_i(q) = −Σ_links J_v,Cmᵀ m g. With a load held by the chain's end-effector link it is the coupled
+/// ḡ_{i,j} = g_i + Ḡᵀ g_oj of eq. (6b), Ḡ = Gᵀ J_i the Jacobian of the object's centre of mass.
+Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                               const geometry::Vec3& gravity_W = standard_gravity(),
+                               const std::optional<HeldLoad>& load = std::nullopt);
+
+/// The joint-space inertia matrix B_i(q) = Σ_links (J_vᵀ m J_v + J_ωᵀ R I Rᵀ J_ω) (kg, kg·m, kg·m²),
+/// J_v the Jacobian of each link's centre of mass. With a load it is the coupled
+/// B̄_{i,j} = B_i + Ḡᵀ M_oj Ḡ of eq. (6b) (the kinetic-energy metric of V in Lemma 1).
+Eigen::MatrixXd mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                            const std::optional<HeldLoad>& load = std::nullopt);
+
+}  // namespace ferry::dynamics
