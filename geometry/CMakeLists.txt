@@ -3,6 +3,9 @@
 ferry_add_module(geometry
   SOURCES
     ellipsoid.cc
+    point_queries.cc
+    region_queries.cc
+    random_rotation.cc
   PUBLIC_DEPS
     ferry::common
     Eigen3::Eigen

@@ -1,1 +1,3 @@
 # Tests of geometry/ (ferry_add_test).
+ferry_add_test(point_queries_test SOURCES point_queries_test.cc LIBS ferry::geometry)
+ferry_add_test(region_queries_test SOURCES region_queries_test.cc LIBS ferry::geometry)
