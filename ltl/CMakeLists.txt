@@ -3,6 +3,12 @@
 ferry_add_module(ltl
   SOURCES
     automaton.cc
+    formula.cc
+    parser.cc
+    rewrite.cc
+    guard_algebra.cc
+    translate.cc
+    reduce.cc
   PUBLIC_DEPS
     ferry::common
 )

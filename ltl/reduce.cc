@@ -1,0 +1,255 @@
+#include "ltl/reduce.h"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+
+#include "common/errors.h"
+#include "ltl/guard_algebra.h"
+
+namespace ferry::ltl {
+namespace {
+
+std::uint32_t all_marks(const Automaton& a) {
+  if (a.state_based_acceptance || a.num_acceptance_sets == 0) return 0;
+  return static_cast<std::uint32_t>((std::uint64_t{1} << a.num_acceptance_sets) - 1);
+}
+
+// Copies `a` keeping the states with keep[s], renumbered breadth-first from the initial state.
+// The initial state must be kept.
+Automaton restrict_to(const Automaton& a, const std::vector<bool>& keep) {
+  Automaton result = a;
+  result.out.clear();
+  result.accepting.clear();
+  std::vector<int> renumbered(static_cast<size_t>(a.num_states()), -1);
+  std::vector<int> order;
+  std::deque<int> queue = {a.initial_state};
+  renumbered[a.initial_state] = 0;
+  order.push_back(a.initial_state);
+  while (!queue.empty()) {
+    const int s = queue.front();
+    queue.pop_front();
+    for (const Transition& e : a.out[s]) {
+      if (!keep[e.target] || renumbered[e.target] >= 0) continue;
+      renumbered[e.target] = static_cast<int>(order.size());
+      order.push_back(e.target);
+      queue.push_back(e.target);
+    }
+  }
+  for (int s : order) {
+    std::vector<Transition> edges;
+    for (const Transition& e : a.out[s])
+      if (keep[e.target]) edges.push_back(Transition{renumbered[e.target], e.guard, e.marks});
+    result.out.push_back(std::move(edges));
+    if (a.state_based_acceptance) result.accepting.push_back(a.accepting[s]);
+  }
+  result.initial_state = 0;
+  return result;
+}
+
+Automaton empty_language(const Automaton& a) {
+  Automaton result = a;
+  result.out.assign(1, {});
+  result.initial_state = 0;
+  result.accepting.assign(a.state_based_acceptance ? 1 : 0, false);
+  return result;
+}
+
+}  // namespace
+
+SccDecomposition strongly_connected_components(const Automaton& a) {
+  // Iterative Tarjan: an explicit stack of (state, next edge index) replaces recursion, so deep
+  // automata cannot overflow the call stack.
+  const int n = a.num_states();
+  SccDecomposition result;
+  result.component.assign(static_cast<size_t>(n), -1);
+  std::vector<int> index(static_cast<size_t>(n), -1), low(static_cast<size_t>(n), 0);
+  std::vector<bool> on_stack(static_cast<size_t>(n), false);
+  std::vector<int> stack;
+  std::vector<std::pair<int, size_t>> call;
+  int counter = 0;
+  if (n == 0) return result;
+  call.emplace_back(a.initial_state, 0);
+  index[a.initial_state] = low[a.initial_state] = counter++;
+  stack.push_back(a.initial_state);
+  on_stack[a.initial_state] = true;
+  while (!call.empty()) {
+    auto& [s, next_edge] = call.back();
+    if (next_edge < a.out[s].size()) {
+      const int t = a.out[s][next_edge++].target;
+      if (index[t] < 0) {
+        index[t] = low[t] = counter++;
+        stack.push_back(t);
+        on_stack[t] = true;
+        call.emplace_back(t, 0);
+      } else if (on_stack[t]) {
+        low[s] = std::min(low[s], index[t]);
+      }
+      continue;
+    }
+    const int finished = s;
+    call.pop_back();
+    if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[finished]);
+    if (low[finished] == index[finished]) {
+      int member;
+      do {
+        member = stack.back();
+        stack.pop_back();
+        on_stack[member] = false;
+        result.component[member] = result.count;
+      } while (member != finished);
+      ++result.count;
+    }
+  }
+  return result;
+}
+
+std::vector<bool> accepting_components(const Automaton& a, const SccDecomposition& scc) {
+  std::vector<std::uint32_t> seen_marks(static_cast<size_t>(scc.count), 0);
+  std::vector<bool> has_cycle(static_cast<size_t>(scc.count), false);
+  std::vector<bool> has_accepting_state(static_cast<size_t>(scc.count), false);
+  for (int s = 0; s < a.num_states(); ++s) {
+    const int c = scc.component[s];
+    if (c < 0) continue;
+    if (a.state_based_acceptance && a.accepting[s]) has_accepting_state[c] = true;
+    for (const Transition& e : a.out[s]) {
+      if (scc.component[e.target] != c || e.guard.cubes.empty()) continue;
+      has_cycle[c] = true;
+      seen_marks[c] |= e.marks;
+    }
+  }
+  std::vector<bool> accepting(static_cast<size_t>(scc.count), false);
+  for (int c = 0; c < scc.count; ++c) {
+    accepting[c] = has_cycle[c] && (a.state_based_acceptance
+                                        ? has_accepting_state[c]
+                                        : (seen_marks[c] & all_marks(a)) == all_marks(a));
+  }
+  return accepting;
+}
+
+Automaton remove_useless_states(const Automaton& a) {
+  const SccDecomposition scc = strongly_connected_components(a);
+  const std::vector<bool> accepting = accepting_components(a, scc);
+  // Tarjan closes successors first: component numbers decrease along edges, so one pass in
+  // increasing order sees every successor component before its predecessors.
+  std::vector<std::vector<int>> members(static_cast<size_t>(scc.count));
+  for (int s = 0; s < a.num_states(); ++s)
+    if (scc.component[s] >= 0) members[scc.component[s]].push_back(s);
+  std::vector<bool> useful_component(static_cast<size_t>(scc.count), false);
+  for (int c = 0; c < scc.count; ++c) {
+    bool useful = accepting[c];
+    for (int s : members[c])
+      for (const Transition& e : a.out[s])
+        if (!e.guard.cubes.empty() && useful_component[scc.component[e.target]]) useful = true;
+    useful_component[c] = useful;
+  }
+  std::vector<bool> keep(static_cast<size_t>(a.num_states()), false);
+  for (int s = 0; s < a.num_states(); ++s)
+    keep[s] = scc.component[s] >= 0 && useful_component[scc.component[s]];
+  if (a.num_states() == 0 || !keep[a.initial_state]) return empty_language(a);
+  return restrict_to(a, keep);
+}
+
+Automaton simplify_edges(const Automaton& a) {
+  const SccDecomposition scc = strongly_connected_components(a);
+  Automaton result = a;
+  for (int s = 0; s < a.num_states(); ++s) {
+    std::map<std::pair<int, std::uint32_t>, Guard> merged;
+    for (const Transition& e : a.out[s]) {
+      if (e.guard.cubes.empty()) continue;
+      const bool on_cycle = scc.component[s] >= 0 && scc.component[s] == scc.component[e.target];
+      const std::uint32_t marks = on_cycle ? e.marks : 0;
+      Guard& guard = merged[{e.target, marks}];
+      guard = disjoin(guard, e.guard);
+    }
+    std::vector<Transition> edges;
+    for (auto& [key, guard] : merged) edges.push_back(Transition{key.first, guard, key.second});
+    std::vector<Transition> kept;
+    for (size_t i = 0; i < edges.size(); ++i) {
+      bool dominated = false;
+      for (size_t j = 0; j < edges.size() && !dominated; ++j) {
+        if (i == j || edges[j].target != edges[i].target) continue;
+        // Distinct (target, marks) after merging, so no two edges dominate each other.
+        dominated = (edges[i].marks & ~edges[j].marks) == 0 && implies(edges[i].guard, edges[j].guard);
+      }
+      if (!dominated) kept.push_back(edges[i]);
+    }
+    result.out[s] = std::move(kept);
+  }
+  return result;
+}
+
+Automaton merge_bisimilar_states(const Automaton& a) {
+  const int n = a.num_states();
+  if (n == 0) return a;
+  std::vector<int> class_of(static_cast<size_t>(n), 0);
+  if (a.state_based_acceptance)
+    for (int s = 0; s < n; ++s) class_of[s] = a.accepting[s] ? 1 : 0;
+  // signature[s]: (marks, class of target) → guard, plus the current class of s.
+  using Signature = std::map<std::pair<std::uint32_t, int>, Guard>;
+  auto signature_of = [&](int s) {
+    Signature signature;
+    for (const Transition& e : a.out[s]) {
+      Guard& guard = signature[{e.marks, class_of[e.target]}];
+      guard = disjoin(guard, e.guard);
+    }
+    return signature;
+  };
+  auto same = [](const Signature& x, const Signature& y) {
+    if (x.size() != y.size()) return false;
+    for (auto ix = x.begin(), iy = y.begin(); ix != x.end(); ++ix, ++iy)
+      if (ix->first != iy->first || !equivalent(ix->second, iy->second)) return false;
+    return true;
+  };
+  int num_classes = 0;
+  std::vector<Signature> class_signature;
+  while (true) {
+    std::vector<Signature> signatures(static_cast<size_t>(n));
+    for (int s = 0; s < n; ++s) signatures[s] = signature_of(s);
+    std::vector<int> refined(static_cast<size_t>(n), -1);
+    std::vector<int> representative;
+    for (int s = 0; s < n; ++s) {
+      for (size_t c = 0; c < representative.size() && refined[s] < 0; ++c) {
+        const int r = representative[c];
+        if (class_of[r] == class_of[s] && same(signatures[r], signatures[s]))
+          refined[s] = static_cast<int>(c);
+      }
+      if (refined[s] < 0) {
+        refined[s] = static_cast<int>(representative.size());
+        representative.push_back(s);
+      }
+    }
+    const bool stable = static_cast<int>(representative.size()) == num_classes;
+    num_classes = static_cast<int>(representative.size());
+    class_of = std::move(refined);
+    if (stable) {
+      class_signature.clear();
+      for (int r : representative) class_signature.push_back(signature_of(r));
+      Automaton result = a;
+      result.out.assign(static_cast<size_t>(num_classes), {});
+      if (a.state_based_acceptance) {
+        result.accepting.assign(static_cast<size_t>(num_classes), false);
+        for (int c = 0; c < num_classes; ++c) result.accepting[c] = a.accepting[representative[c]];
+      }
+      for (int c = 0; c < num_classes; ++c)
+        for (auto& [key, guard] : class_signature[c])
+          result.out[c].push_back(Transition{key.second, guard, key.first});
+      result.initial_state = class_of[a.initial_state];
+      return result;
+    }
+  }
+}
+
+Automaton reduce(const Automaton& automaton) {
+  Automaton a = automaton;
+  for (int round = 0; round < 8; ++round) {
+    const int states = a.num_states(), edges = a.num_edges();
+    a = remove_useless_states(simplify_edges(a));
+    a = merge_bisimilar_states(a);
+    a = remove_useless_states(a);  // renumbers breadth-first
+    if (a.num_states() == states && a.num_edges() == edges) break;
+  }
+  return a;
+}
+
+}  // namespace ferry::ltl

@@ -1,0 +1,382 @@
+#include "ltl/rewrite.h"
+
+#include <unordered_map>
+
+#include "common/errors.h"
+
+namespace ferry::ltl {
+namespace {
+
+FormulaPtr nnf(const FormulaPtr& f, bool negated) {
+  auto sub = [negated](const FormulaPtr& g) { return nnf(g, negated); };
+  auto neg = [](const FormulaPtr& g) { return nnf(g, true); };
+  auto pos = [](const FormulaPtr& g) { return nnf(g, false); };
+  const auto& c = f->children();
+  switch (f->op()) {
+    case Op::kTrue:
+    case Op::kFalse: return make_constant((f->op() == Op::kTrue) != negated);
+    case Op::kAtom: return negated ? make_unary(Op::kNot, f) : f;
+    case Op::kNot: return nnf(c[0], !negated);
+    case Op::kNext: return make_unary(Op::kNext, sub(c[0]));
+    case Op::kFinally: return make_unary(negated ? Op::kGlobally : Op::kFinally, sub(c[0]));
+    case Op::kGlobally: return make_unary(negated ? Op::kFinally : Op::kGlobally, sub(c[0]));
+    case Op::kAnd:
+    case Op::kOr: {
+      std::vector<FormulaPtr> children;
+      for (const FormulaPtr& child : c) children.push_back(sub(child));
+      return (f->op() == Op::kAnd) != negated ? make_and(std::move(children))
+                                              : make_or(std::move(children));
+    }
+    case Op::kImplies:  // a -> b = !a | b
+      return negated ? make_and(pos(c[0]), neg(c[1])) : make_or(neg(c[0]), pos(c[1]));
+    case Op::kEquiv:
+    case Op::kXor: {
+      const bool equivalence = (f->op() == Op::kEquiv) != negated;
+      return equivalence ? make_or(make_and(pos(c[0]), pos(c[1])), make_and(neg(c[0]), neg(c[1])))
+                         : make_or(make_and(pos(c[0]), neg(c[1])), make_and(neg(c[0]), pos(c[1])));
+    }
+    case Op::kUntil:
+      return make_binary(negated ? Op::kRelease : Op::kUntil, sub(c[0]), sub(c[1]));
+    case Op::kRelease:
+      return make_binary(negated ? Op::kUntil : Op::kRelease, sub(c[0]), sub(c[1]));
+    case Op::kWeakUntil:  // a W b = b R (a | b);  !(a W b) = !b U (!a & !b)
+      return negated ? make_binary(Op::kUntil, neg(c[1]), make_and(neg(c[0]), neg(c[1])))
+                     : make_binary(Op::kRelease, pos(c[1]), make_or(pos(c[0]), pos(c[1])));
+    case Op::kStrongRelease:  // a M b = b U (a & b);  !(a M b) = !b R (!a | !b)
+      return negated ? make_binary(Op::kRelease, neg(c[1]), make_or(neg(c[0]), neg(c[1])))
+                     : make_binary(Op::kUntil, pos(c[1]), make_and(pos(c[0]), pos(c[1])));
+  }
+  FERRY_CHECK(false);
+  return f;
+}
+
+bool is_suspendable(const FormulaPtr& f) { return is_eventual(f) && is_universal(f); }
+
+bool complementary_literals(const FormulaPtr& a, const FormulaPtr& b) {
+  if (!a->is_literal() || !b->is_literal() || a->op() == b->op()) return false;
+  const FormulaPtr& atom_a = a->op() == Op::kAtom ? a : a->child(0);
+  const FormulaPtr& atom_b = b->op() == Op::kAtom ? b : b->child(0);
+  return equal(*atom_a, *atom_b);
+}
+
+// The rewriting rules, applied bottom-up by Simplifier::run to children already simplified.
+// Each make_* returns a simplified formula equivalent to the operator applied to its arguments.
+FormulaPtr make_next(const FormulaPtr& a);
+FormulaPtr make_finally(const FormulaPtr& a);
+FormulaPtr make_globally(const FormulaPtr& a);
+FormulaPtr make_conjunction(std::vector<FormulaPtr> children);
+FormulaPtr make_disjunction(std::vector<FormulaPtr> children);
+
+FormulaPtr make_next(const FormulaPtr& a) {
+  if (a->is_constant() || is_suspendable(a)) return a;  // X s = s when s = F s = G s
+  return make_unary(Op::kNext, a);
+}
+
+FormulaPtr make_finally(const FormulaPtr& a) {
+  if (is_eventual(a)) return a;  // includes constants, F F b = F b, F G F b = G F b
+  switch (a->op()) {
+    case Op::kNext: return make_next(make_finally(a->child(0)));  // F X b = X F b
+    case Op::kUntil: return make_finally(a->child(1));             // F(b U c) = F c
+    case Op::kOr: {                                                // F(b | c) = F b | F c
+      std::vector<FormulaPtr> children;
+      for (const FormulaPtr& child : a->children()) children.push_back(make_finally(child));
+      return make_disjunction(std::move(children));
+    }
+    case Op::kAnd: {
+      // F(b & s) = F b & s for suspendable s; F(u1 & u2) = F u1 & F u2 for universal u1, u2.
+      std::vector<FormulaPtr> kept, moved_out;
+      bool all_universal = true;
+      for (const FormulaPtr& child : a->children()) {
+        (is_suspendable(child) ? moved_out : kept).push_back(child);
+        all_universal = all_universal && is_universal(child);
+      }
+      if (all_universal) {
+        for (const FormulaPtr& child : kept) moved_out.push_back(make_finally(child));
+        return make_conjunction(std::move(moved_out));
+      }
+      if (moved_out.empty()) break;
+      moved_out.push_back(make_finally(make_and(std::move(kept))));
+      return make_conjunction(std::move(moved_out));
+    }
+    case Op::kGlobally: {
+      const FormulaPtr& b = a->child(0);
+      if (b->op() == Op::kNext) return make_finally(make_globally(b->child(0)));  // FGX c = FG c
+      if (b->op() == Op::kOr) {
+        // F G(c | u) = F G c | F u for universal u.
+        std::vector<FormulaPtr> kept, moved_out;
+        for (const FormulaPtr& child : b->children())
+          (is_universal(child) ? moved_out : kept).push_back(child);
+        if (moved_out.empty() || kept.empty()) break;
+        for (FormulaPtr& u : moved_out) u = make_finally(u);
+        moved_out.push_back(make_finally(make_globally(make_or(std::move(kept)))));
+        return make_disjunction(std::move(moved_out));
+      }
+      break;
+    }
+    default: break;
+  }
+  return make_unary(Op::kFinally, a);
+}
+
+FormulaPtr make_globally(const FormulaPtr& a) {
+  if (is_universal(a)) return a;  // includes constants, G G b = G b, G F G b = F G b
+  switch (a->op()) {
+    case Op::kNext: return make_next(make_globally(a->child(0)));  // G X b = X G b
+    case Op::kRelease: return make_globally(a->child(1));          // G(b R c) = G c
+    case Op::kAnd: {                                               // G(b & c) = G b & G c
+      std::vector<FormulaPtr> children;
+      for (const FormulaPtr& child : a->children()) children.push_back(make_globally(child));
+      return make_conjunction(std::move(children));
+    }
+    case Op::kOr: {
+      // G(b | s) = G b | s for suspendable s; G(e1 | e2) = G e1 | G e2 for eventual e1, e2.
+      std::vector<FormulaPtr> kept, moved_out;
+      bool all_eventual = true;
+      for (const FormulaPtr& child : a->children()) {
+        (is_suspendable(child) ? moved_out : kept).push_back(child);
+        all_eventual = all_eventual && is_eventual(child);
+      }
+      if (all_eventual) {
+        for (const FormulaPtr& child : kept) moved_out.push_back(make_globally(child));
+        return make_disjunction(std::move(moved_out));
+      }
+      if (moved_out.empty()) break;
+      moved_out.push_back(make_globally(make_or(std::move(kept))));
+      return make_disjunction(std::move(moved_out));
+    }
+    case Op::kFinally: {
+      const FormulaPtr& b = a->child(0);
+      if (b->op() == Op::kNext) return make_globally(make_finally(b->child(0)));  // GFX c = GF c
+      if (b->op() == Op::kAnd) {
+        // G F(c & e) = G F c & G e for eventual e (G e = G F e): the paper's
+        // G F(red & F blue) becomes G F red & G F blue.
+        std::vector<FormulaPtr> kept, moved_out;
+        for (const FormulaPtr& child : b->children())
+          (is_eventual(child) ? moved_out : kept).push_back(child);
+        if (moved_out.empty() || kept.empty()) break;
+        for (FormulaPtr& e : moved_out) e = make_globally(e);
+        moved_out.push_back(make_globally(make_finally(make_and(std::move(kept)))));
+        return make_conjunction(std::move(moved_out));
+      }
+      break;
+    }
+    default: break;
+  }
+  return make_unary(Op::kGlobally, a);
+}
+
+FormulaPtr make_until(const FormulaPtr& a, const FormulaPtr& b) {
+  if (b->is_constant() || is_eventual(b)) return b;  // a U e = e
+  if (a->op() == Op::kFalse) return b;
+  if (a->op() == Op::kTrue) return make_finally(b);
+  if (syntactically_implies(a, b)) return b;  // covers a U a = a
+  if (a->op() == Op::kNext && b->op() == Op::kNext)
+    return make_next(make_until(a->child(0), b->child(0)));
+  return make_binary(Op::kUntil, a, b);
+}
+
+FormulaPtr make_release(const FormulaPtr& a, const FormulaPtr& b) {
+  if (b->is_constant() || is_universal(b)) return b;  // a R u = u
+  if (a->op() == Op::kTrue) return b;
+  if (a->op() == Op::kFalse) return make_globally(b);
+  if (syntactically_implies(b, a)) return b;  // covers a R a = a
+  if (a->op() == Op::kNext && b->op() == Op::kNext)
+    return make_next(make_release(a->child(0), b->child(0)));
+  return make_binary(Op::kRelease, a, b);
+}
+
+// Shared by conjunction and disjunction. For a conjunction (is_and): complementary literals give
+// false, a child implied by another child is dropped, X b & X c = X(b & c). Dually for a
+// disjunction.
+FormulaPtr make_junction(bool is_and, std::vector<FormulaPtr> children) {
+  FormulaPtr joined = is_and ? make_and(std::move(children)) : make_or(std::move(children));
+  const Op op = is_and ? Op::kAnd : Op::kOr;
+  if (joined->op() != op) return joined;
+  const std::vector<FormulaPtr>& all = joined->children();
+  std::vector<FormulaPtr> kept;
+  std::vector<FormulaPtr> next_operands;
+  for (size_t i = 0; i < all.size(); ++i) {
+    bool redundant = false;
+    for (size_t j = 0; j < all.size() && !redundant; ++j) {
+      if (i == j) continue;
+      if (complementary_literals(all[i], all[j])) return make_constant(!is_and);
+      // all[j] makes all[i] redundant; on mutual implication keep the earlier one.
+      const bool dominates = is_and ? syntactically_implies(all[j], all[i])
+                                    : syntactically_implies(all[i], all[j]);
+      const bool mutual = is_and ? syntactically_implies(all[i], all[j])
+                                 : syntactically_implies(all[j], all[i]);
+      redundant = dominates && (!mutual || j < i);
+    }
+    if (redundant) continue;
+    if (all[i]->op() == Op::kNext) {
+      next_operands.push_back(all[i]->child(0));
+    } else {
+      kept.push_back(all[i]);
+    }
+  }
+  if (next_operands.size() == 1) {
+    kept.push_back(make_next(next_operands[0]));
+  } else if (next_operands.size() > 1) {
+    kept.push_back(make_next(make_junction(is_and, std::move(next_operands))));
+  }
+  FormulaPtr result = is_and ? make_and(std::move(kept)) : make_or(std::move(kept));
+  return result;
+}
+
+FormulaPtr make_conjunction(std::vector<FormulaPtr> children) {
+  return make_junction(true, std::move(children));
+}
+FormulaPtr make_disjunction(std::vector<FormulaPtr> children) {
+  return make_junction(false, std::move(children));
+}
+
+class Simplifier {
+ public:
+  FormulaPtr run(const FormulaPtr& f) {
+    auto found = memo_.find(f);
+    if (found != memo_.end()) return found->second;
+    FormulaPtr result = rewrite_once(f);
+    // The rules can enable each other (e.g. a merged X exposes a new F X); iterate to a fixpoint,
+    // which exists because no rule makes a formula larger except by bounded distribution.
+    for (int round = 0; round < 8; ++round) {
+      FormulaPtr again = rewrite_once(result);
+      if (equal(*again, *result)) break;
+      result = again;
+    }
+    memo_.emplace(f, result);
+    return result;
+  }
+
+ private:
+  FormulaPtr rewrite_once(const FormulaPtr& f) {
+    const auto& c = f->children();
+    switch (f->op()) {
+      case Op::kTrue:
+      case Op::kFalse:
+      case Op::kAtom:
+      case Op::kNot: return f;  // NNF: negation only on atoms
+      case Op::kNext: return make_next(run(c[0]));
+      case Op::kFinally: return make_finally(run(c[0]));
+      case Op::kGlobally: return make_globally(run(c[0]));
+      case Op::kUntil: return make_until(run(c[0]), run(c[1]));
+      case Op::kRelease: return make_release(run(c[0]), run(c[1]));
+      case Op::kAnd:
+      case Op::kOr: {
+        std::vector<FormulaPtr> children;
+        for (const FormulaPtr& child : c) children.push_back(run(child));
+        return make_junction(f->op() == Op::kAnd, std::move(children));
+      }
+      default: FERRY_CHECK(false && "simplify expects negation normal form"); return f;
+    }
+  }
+
+  std::unordered_map<FormulaPtr, FormulaPtr, FormulaHash, FormulaEqual> memo_;
+};
+
+}  // namespace
+
+FormulaPtr negation_normal_form(const FormulaPtr& f) { return nnf(f, false); }
+FormulaPtr negated_normal_form(const FormulaPtr& f) { return nnf(f, true); }
+
+FormulaPtr simplify(const FormulaPtr& f) {
+  Simplifier simplifier;
+  return simplifier.run(negation_normal_form(f));
+}
+
+bool is_eventual(const FormulaPtr& f) {
+  switch (f->op()) {
+    case Op::kTrue:
+    case Op::kFalse:
+    case Op::kFinally: return true;
+    case Op::kNext:
+    case Op::kGlobally: return is_eventual(f->child(0));
+    case Op::kUntil: return is_eventual(f->child(1));
+    case Op::kAnd:
+    case Op::kOr:
+      for (const FormulaPtr& child : f->children())
+        if (!is_eventual(child)) return false;
+      return true;
+    default: return false;
+  }
+}
+
+bool is_universal(const FormulaPtr& f) {
+  switch (f->op()) {
+    case Op::kTrue:
+    case Op::kFalse:
+    case Op::kGlobally: return true;
+    case Op::kNext:
+    case Op::kFinally: return is_universal(f->child(0));
+    case Op::kRelease: return is_universal(f->child(1));
+    case Op::kAnd:
+    case Op::kOr:
+      for (const FormulaPtr& child : f->children())
+        if (!is_universal(child)) return false;
+      return true;
+    default: return false;
+  }
+}
+
+bool syntactically_implies(const FormulaPtr& f, const FormulaPtr& g) {
+  if (equal(*f, *g) || g->op() == Op::kTrue || f->op() == Op::kFalse) return true;
+  if (f->op() == Op::kTrue || g->op() == Op::kFalse) return false;
+  // Exact decompositions first.
+  if (f->op() == Op::kOr) {
+    for (const FormulaPtr& child : f->children())
+      if (!syntactically_implies(child, g)) return false;
+    return true;
+  }
+  if (g->op() == Op::kAnd) {
+    for (const FormulaPtr& child : g->children())
+      if (!syntactically_implies(f, child)) return false;
+    return true;
+  }
+  if (f->op() == Op::kAnd)
+    for (const FormulaPtr& child : f->children())
+      if (syntactically_implies(child, g)) return true;
+  if (g->op() == Op::kOr)
+    for (const FormulaPtr& child : g->children())
+      if (syntactically_implies(f, child)) return true;
+
+  switch (g->op()) {
+    case Op::kFinally: {
+      const FormulaPtr& g1 = g->child(0);
+      if (syntactically_implies(f, g1)) return true;
+      if (f->op() == Op::kFinally && syntactically_implies(f->child(0), g1)) return true;
+      if (f->op() == Op::kNext && syntactically_implies(f->child(0), g)) return true;
+      if (f->op() == Op::kUntil && syntactically_implies(f->child(1), g)) return true;
+      break;
+    }
+    case Op::kGlobally:
+      if (f->op() == Op::kGlobally && syntactically_implies(f->child(0), g->child(0))) return true;
+      break;
+    case Op::kUntil:
+      if (syntactically_implies(f, g->child(1))) return true;
+      if (f->op() == Op::kUntil && syntactically_implies(f->child(0), g->child(0)) &&
+          syntactically_implies(f->child(1), g->child(1)))
+        return true;
+      break;
+    case Op::kRelease:
+      if (syntactically_implies(f, g->child(0)) && syntactically_implies(f, g->child(1)))
+        return true;
+      if (f->op() == Op::kRelease && syntactically_implies(f->child(0), g->child(0)) &&
+          syntactically_implies(f->child(1), g->child(1)))
+        return true;
+      if (f->op() == Op::kGlobally && syntactically_implies(f->child(0), g->child(1))) return true;
+      break;
+    case Op::kNext:
+      if (f->op() == Op::kNext && syntactically_implies(f->child(0), g->child(0))) return true;
+      if (f->op() == Op::kGlobally && syntactically_implies(f, g->child(0))) return true;
+      break;
+    default: break;
+  }
+  switch (f->op()) {
+    case Op::kGlobally: return syntactically_implies(f->child(0), g);
+    case Op::kRelease: return syntactically_implies(f->child(1), g);
+    case Op::kUntil:
+      return syntactically_implies(f->child(0), g) && syntactically_implies(f->child(1), g);
+    default: return false;
+  }
+}
+
+}  // namespace ferry::ltl

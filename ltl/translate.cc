@@ -1,0 +1,299 @@
+#include "ltl/translate.h"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <unordered_map>
+
+#include "common/errors.h"
+#include "ltl/guard_algebra.h"
+#include "ltl/reduce.h"
+#include "ltl/rewrite.h"
+
+namespace ferry::ltl {
+namespace {
+
+constexpr int kMaxAcceptanceSets = 32;
+
+/// One disjunct of a formula's expansion: letter ∧ X(∧ next), postponing the eventualities in
+/// `promises` (bit k: acceptance set k is missed by the edge).
+struct Term {
+  Cube letter;
+  std::vector<FormulaPtr> next;  ///< sorted by formula_less, distinct
+  std::uint32_t promises = 0;
+};
+
+std::vector<FormulaPtr> merge_next(const std::vector<FormulaPtr>& a,
+                                   const std::vector<FormulaPtr>& b) {
+  std::vector<FormulaPtr> merged;
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(merged), formula_less);
+  merged.erase(std::unique(merged.begin(), merged.end(),
+                           [](const FormulaPtr& x, const FormulaPtr& y) { return equal(*x, *y); }),
+               merged.end());
+  return merged;
+}
+
+bool next_subset(const std::vector<FormulaPtr>& small, const std::vector<FormulaPtr>& large) {
+  return std::includes(large.begin(), large.end(), small.begin(), small.end(), formula_less);
+}
+
+// Term b makes term a useless: b reads more letters, owes less and postpones less.
+bool dominates(const Term& b, const Term& a) {
+  return cube_implies(a.letter, b.letter) && (b.promises & ~a.promises) == 0 &&
+         next_subset(b.next, a.next);
+}
+
+std::vector<Term> prune(std::vector<Term> terms) {
+  std::vector<Term> kept;
+  for (size_t i = 0; i < terms.size(); ++i) {
+    bool dominated = false;
+    for (size_t j = 0; j < terms.size() && !dominated; ++j) {
+      if (i == j || !dominates(terms[j], terms[i])) continue;
+      // Mutually dominating terms are equal: keep the first.
+      dominated = !dominates(terms[i], terms[j]) || j < i;
+    }
+    if (!dominated) kept.push_back(std::move(terms[i]));
+  }
+  return kept;
+}
+
+std::vector<Term> product(const std::vector<Term>& a, const std::vector<Term>& b) {
+  std::vector<Term> result;
+  for (const Term& x : a) {
+    for (const Term& y : b) {
+      auto letter = conjoin(x.letter, y.letter);
+      if (!letter) continue;
+      result.push_back(Term{*letter, merge_next(x.next, y.next), x.promises | y.promises});
+    }
+  }
+  return prune(std::move(result));
+}
+
+std::vector<Term> sum(std::vector<Term> a, const std::vector<Term>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return prune(std::move(a));
+}
+
+class Translator {
+ public:
+  Translator(const FormulaPtr& formula, const TranslateOptions& options) : options_(options) {
+    root_ = options.simplify ? simplify(formula) : negation_normal_form(formula);
+    const std::vector<std::string> names = atomic_propositions(root_);
+    const std::vector<std::string> all_names = atomic_propositions(formula);
+    require_input(static_cast<int>(all_names.size()) <= kMaxPropositions,
+                  "formula '" + formula->to_string() + "' uses " +
+                      std::to_string(all_names.size()) +
+                      " atomic propositions; at most " + std::to_string(kMaxPropositions) +
+                      " are supported");
+    // Keep every proposition of the input, even those simplified away, so that the automaton's
+    // alphabet is the formula's.
+    propositions_ = all_names;
+    for (size_t i = 0; i < propositions_.size(); ++i) index_[propositions_[i]] = static_cast<int>(i);
+    collect_eventualities(root_);
+    require_input(static_cast<int>(eventualities_.size()) <= kMaxAcceptanceSets,
+                  "formula '" + formula->to_string() + "' has " +
+                      std::to_string(eventualities_.size()) + " distinct eventualities; at most " +
+                      std::to_string(kMaxAcceptanceSets) + " are supported");
+  }
+
+  Automaton run() {
+    Automaton tgba;
+    tgba.propositions = propositions_;
+    tgba.num_acceptance_sets = static_cast<int>(eventualities_.size());
+    tgba.name = root_->to_string();
+    const std::uint32_t all_marks =
+        tgba.num_acceptance_sets == 0 ? 0 : static_cast<std::uint32_t>((std::uint64_t{1} << tgba.num_acceptance_sets) - 1);
+
+    std::unordered_map<FormulaPtr, int, FormulaHash, FormulaEqual> state_of;
+    std::vector<FormulaPtr> formula_of;
+    std::deque<int> to_expand;
+    auto state_for = [&](const FormulaPtr& f) {
+      auto [it, inserted] = state_of.emplace(f, static_cast<int>(formula_of.size()));
+      if (inserted) {
+        formula_of.push_back(f);
+        tgba.out.emplace_back();
+        to_expand.push_back(it->second);
+      }
+      return it->second;
+    };
+    tgba.initial_state = state_for(root_);
+    while (!to_expand.empty()) {
+      const int state = to_expand.front();
+      to_expand.pop_front();
+      // Edges with equal target and marks share one guard.
+      std::map<std::pair<int, std::uint32_t>, Guard> edges;
+      for (const Term& term : expand(formula_of[state])) {
+        FormulaPtr successor = make_and(term.next);
+        if (options_.simplify) successor = simplify(successor);
+        if (successor->op() == Op::kFalse) continue;
+        const int target = state_for(successor);
+        edges[{target, all_marks & ~term.promises}].cubes.push_back(term.letter);
+      }
+      for (auto& [key, guard] : edges)
+        tgba.out[state].push_back(Transition{key.first, simplify_guard(std::move(guard)), key.second});
+    }
+    return tgba;
+  }
+
+ private:
+  void collect_eventualities(const FormulaPtr& f) {
+    if (f->op() == Op::kFinally) add_eventuality(f->child(0));
+    if (f->op() == Op::kUntil) add_eventuality(f->child(1));
+    for (const FormulaPtr& child : f->children()) collect_eventualities(child);
+  }
+  void add_eventuality(const FormulaPtr& goal) {
+    if (set_of_.count(goal)) return;
+    set_of_.emplace(goal, static_cast<int>(eventualities_.size()));
+    eventualities_.push_back(goal);
+  }
+  std::uint32_t promise(const FormulaPtr& goal) const {
+    return std::uint32_t{1} << set_of_.at(goal);
+  }
+
+  // The expansion f ≡ ∨ (letter ∧ X next), memoized per subformula.
+  const std::vector<Term>& expand(const FormulaPtr& f) {
+    auto found = expansion_.find(f);
+    if (found != expansion_.end()) return found->second;
+    std::vector<Term> terms = compute_expansion(f);
+    return expansion_.emplace(f, std::move(terms)).first->second;
+  }
+
+  std::vector<Term> compute_expansion(const FormulaPtr& f) {
+    const auto& c = f->children();
+    auto obligation = [](const FormulaPtr& g, std::uint32_t promises) {
+      return std::vector<Term>{Term{Cube{}, {g}, promises}};
+    };
+    switch (f->op()) {
+      case Op::kTrue: return {Term{}};
+      case Op::kFalse: return {};
+      case Op::kAtom: return {Term{Cube{PropSet{1} << index_.at(f->name()), 0}, {}, 0}};
+      case Op::kNot: return {Term{Cube{0, PropSet{1} << index_.at(c[0]->name())}, {}, 0}};
+      case Op::kAnd: {
+        std::vector<Term> terms = {Term{}};
+        for (const FormulaPtr& child : c) terms = product(terms, expand(child));
+        return terms;
+      }
+      case Op::kOr: {
+        std::vector<Term> terms;
+        for (const FormulaPtr& child : c) terms = sum(std::move(terms), expand(child));
+        return terms;
+      }
+      case Op::kNext: return obligation(c[0], 0);
+      case Op::kFinally:  // F b = b | X F b (postponing b)
+        return sum(expand(c[0]), obligation(f, promise(c[0])));
+      case Op::kGlobally:  // G b = b & X G b
+        return product(expand(c[0]), obligation(f, 0));
+      case Op::kUntil:  // a U b = b | (a & X(a U b)) (postponing b)
+        return sum(expand(c[1]), product(expand(c[0]), obligation(f, promise(c[1]))));
+      case Op::kRelease:  // a R b = b & (a | X(a R b))
+        return product(expand(c[1]), sum(expand(c[0]), obligation(f, 0)));
+      default: FERRY_CHECK(false && "translator expects negation normal form"); return {};
+    }
+  }
+
+  TranslateOptions options_;
+  FormulaPtr root_;
+  std::vector<std::string> propositions_;
+  std::map<std::string, int> index_;
+  std::vector<FormulaPtr> eventualities_;
+  std::unordered_map<FormulaPtr, int, FormulaHash, FormulaEqual> set_of_;
+  std::unordered_map<FormulaPtr, std::vector<Term>, FormulaHash, FormulaEqual> expansion_;
+};
+
+}  // namespace
+
+Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
+  Automaton tgba = Translator(f, options).run();
+  return options.reduce ? reduce(tgba) : tgba;
+}
+
+Automaton degeneralize(const Automaton& tgba) {
+  FERRY_CHECK(!tgba.state_based_acceptance);
+  const int n = tgba.num_acceptance_sets;
+  Automaton ba;
+  ba.propositions = tgba.propositions;
+  ba.name = tgba.name;
+  ba.state_based_acceptance = true;
+  ba.num_acceptance_sets = 1;
+  if (tgba.num_states() == 0) {
+    ba.out.emplace_back();
+    ba.accepting.push_back(false);
+    return ba;
+  }
+  const SccDecomposition scc = strongly_connected_components(tgba);
+  const std::vector<bool> accepting_scc = accepting_components(tgba, scc);
+  const std::uint32_t all_marks =
+      n == 0 ? 0 : static_cast<std::uint32_t>((std::uint64_t{1} << n) - 1);
+  // In a component whose internal edges all carry every mark, each state can start accepting.
+  std::vector<bool> fully_marked(static_cast<size_t>(scc.count), true);
+  for (int s = 0; s < tgba.num_states(); ++s) {
+    if (scc.component[s] < 0) continue;
+    for (const Transition& e : tgba.out[s])
+      if (scc.component[e.target] == scc.component[s] && (e.marks & all_marks) != all_marks)
+        fully_marked[scc.component[s]] = false;
+  }
+  // Level n means "all sets seen": the accepting copy. From level n counting restarts at 0.
+  auto advance = [&](int level, std::uint32_t marks) {
+    if (level == n) level = 0;
+    while (level < n && (marks >> level & 1U)) ++level;
+    return level;
+  };
+  // Any level is sound where a run starts or enters a component (the count only has to go
+  // around each cycle), so entries pick the accepting copy n when the construction needs that
+  // copy anyway: a first pass starting every entry at 0 finds which copies (q, n) exist.
+  std::vector<bool> enter_at_top(static_cast<size_t>(tgba.num_states()), false);
+  for (int s = 0; s < tgba.num_states(); ++s)
+    enter_at_top[s] = scc.component[s] >= 0 && fully_marked[scc.component[s]] &&
+                      accepting_scc[scc.component[s]];
+  auto build = [&]() {
+    Automaton result = ba;
+    std::map<std::pair<int, int>, int> state_of;
+    std::deque<std::pair<int, int>> to_expand;
+    auto state_for = [&](int q, int level) {
+      auto [it, inserted] = state_of.emplace(std::make_pair(q, level), result.num_states());
+      if (inserted) {
+        result.out.emplace_back();
+        result.accepting.push_back(level == n);
+        to_expand.emplace_back(q, level);
+      }
+      return it->second;
+    };
+    auto entry_level = [&](int q) { return enter_at_top[q] ? n : 0; };
+    result.initial_state = state_for(tgba.initial_state, entry_level(tgba.initial_state));
+    while (!to_expand.empty()) {
+      const auto [q, level] = to_expand.front();
+      to_expand.pop_front();
+      const int source = state_of.at({q, level});
+      for (const Transition& e : tgba.out[q]) {
+        int next_level;
+        if (scc.component[e.target] != scc.component[q]) {
+          next_level = entry_level(e.target);  // a new component: the count starts over
+        } else if (!accepting_scc[scc.component[q]]) {
+          next_level = 0;  // no accepting cycle here: counting is pointless
+        } else {
+          next_level = advance(level, e.marks);
+        }
+        const int target = state_for(e.target, next_level);
+        result.out[source].push_back(Transition{target, e.guard, 0});
+      }
+    }
+    return std::make_pair(result, state_of);
+  };
+  auto [first, first_states] = build();
+  bool changed = false;
+  for (int q = 0; q < tgba.num_states(); ++q) {
+    if (!enter_at_top[q] && first_states.count({q, n})) {
+      enter_at_top[q] = true;
+      changed = true;
+    }
+  }
+  if (!changed) return first;
+  return build().first;
+}
+
+Automaton translate_to_ba(const FormulaPtr& f, const TranslateOptions& options) {
+  Automaton ba = degeneralize(translate_to_tgba(f, options));
+  return options.reduce ? reduce(ba) : ba;
+}
+
+}  // namespace ferry::ltl
