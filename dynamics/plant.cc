@@ -1,0 +1,573 @@
+#include "dynamics/plant.h"
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "common/errors.h"
+#include "dynamics/internal/ellipsoid_shape.h"
+
+namespace ferry::dynamics {
+namespace {
+
+using geometry::Mat3;
+using geometry::Pose;
+using geometry::Vec3;
+
+btVector3 to_bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+btMatrix3x3 to_bt(const Mat3& R) {
+  return btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+}
+Mat3 from_bt(const btMatrix3x3& R) {
+  Mat3 M;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) M(r, c) = R[r][c];
+  return M;
+}
+btTransform to_bt(const Pose& X) { return btTransform(to_bt(Mat3(X.linear())), to_bt(Vec3(X.translation()))); }
+Pose from_bt(const btTransform& X) {
+  Pose P = Pose::Identity();
+  P.linear() = from_bt(X.getBasis());
+  P.translation() = from_bt(X.getOrigin());
+  return P;
+}
+btQuaternion quaternion_of(const Mat3& R) {
+  btQuaternion q;
+  to_bt(R).getRotation(q);
+  return q;
+}
+
+// Bullet simulates every body in a frame B at its centre of mass whose axes are the principal axes of
+// inertia (it takes only diagonal inertias). X_LB places that frame in the URDF link frame L.
+struct PrincipalFrame {
+  Pose X_LB = Pose::Identity();
+  Vec3 moments = Vec3::Zero();  ///< principal moments of inertia (kg·m²)
+};
+
+PrincipalFrame principal_frame(const geometry::Inertial& inertial) {
+  PrincipalFrame frame;
+  frame.X_LB.translation() = inertial.p_LCm;
+  if (inertial.I_Cm_L.isZero(0)) return frame;
+  Eigen::SelfAdjointEigenSolver<Mat3> eigen(inertial.I_Cm_L);
+  Mat3 R = eigen.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);  // a proper rotation
+  // A URDF inertia that is already diagonal keeps its axes, so that Bullet's frames stay readable.
+  const Mat3& I = inertial.I_Cm_L;
+  const bool diagonal = I(0, 1) == 0 && I(0, 2) == 0 && I(1, 2) == 0;
+  if (diagonal) {
+    frame.moments = I.diagonal();
+  } else {
+    frame.X_LB.linear() = R;
+    frame.moments = eigen.eigenvalues();
+  }
+  frame.moments = frame.moments.cwiseMax(0.0);  // eigen-solver round-off below zero
+  return frame;
+}
+
+// Every collision object carries the BodyRef it belongs to in its three user indices.
+void tag(btCollisionObject& object, const BodyRef& body) {
+  object.setUserIndex(static_cast<int>(body.kind));
+  object.setUserIndex2(body.index);
+  object.setUserIndex3(body.link);
+}
+BodyRef body_of(const btCollisionObject* object) {
+  return BodyRef{static_cast<BodyRef::Kind>(object->getUserIndex()), object->getUserIndex2(),
+                 object->getUserIndex3()};
+}
+bool body_less(const BodyRef& a, const BodyRef& b) {
+  return std::make_tuple(static_cast<int>(a.kind), a.index, a.link) <
+         std::make_tuple(static_cast<int>(b.kind), b.index, b.link);
+}
+
+// Which pairs of bodies collide physically: agents move on prismatic joints above the ground (their
+// bases never touch it in the model), an agent's links never collide with each other, and a holder
+// never collides with the object it holds (Def. 4: they are one rigid body).
+class PairFilter : public btOverlapFilterCallback {
+ public:
+  explicit PairFilter(const std::vector<int>& holder_of_object) : holder_of_object_(holder_of_object) {}
+
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask)) return false;
+    if (!(p1->m_collisionFilterGroup & p0->m_collisionFilterMask)) return false;
+    return may_collide(body_of(static_cast<const btCollisionObject*>(p0->m_clientObject)),
+                       body_of(static_cast<const btCollisionObject*>(p1->m_clientObject)));
+  }
+
+  bool may_collide(BodyRef a, BodyRef b) const {
+    using Kind = BodyRef::Kind;
+    if (static_cast<int>(a.kind) > static_cast<int>(b.kind)) std::swap(a, b);
+    if (a.kind == Kind::kGround && b.kind == Kind::kAgent) return false;
+    if (a.kind == Kind::kAgent && b.kind == Kind::kAgent && a.index == b.index) return false;
+    if (a.kind == Kind::kAgent && b.kind == Kind::kObject && holder_of_object_[b.index] == a.index) return false;
+    return true;
+  }
+
+ private:
+  const std::vector<int>& holder_of_object_;
+};
+
+struct AgentBody {
+  std::unique_ptr<btMultiBody> multibody;
+  std::vector<int> bullet_link_of_q;     // Bullet link moved by coordinate q[k]
+  std::vector<int> bullet_link_of_link;  // chain link → Bullet link (−1: Bullet's base)
+  std::vector<Pose> X_LB;                // chain link frame → Bullet's CoM frame
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  Eigen::VectorXd tau;
+  int held_object = -1;
+  Pose X_EO = Pose::Identity();
+  std::unique_ptr<btMultiBodyFixedConstraint> grasp;
+};
+
+struct ObjectBody {
+  std::unique_ptr<btRigidBody> body;
+  Pose X_OB = Pose::Identity();  // object frame → Bullet's CoM frame
+  geometry::Inertial inertial;
+};
+
+}  // namespace
+
+struct Plant::World {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<int> holder_of_object;
+  PairFilter filter{holder_of_object};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::unique_ptr<btRigidBody> ground;
+  std::vector<AgentBody> agents;
+  std::vector<ObjectBody> objects;
+  btAlignedObjectArray<btQuaternion> scratch_rotations;
+  btAlignedObjectArray<btVector3> scratch_positions;
+
+  ~World() {
+    // Bullet's world destructor walks its bodies: take them out while they still exist.
+    for (AgentBody& agent : agents) {
+      if (agent.grasp) world.removeMultiBodyConstraint(agent.grasp.get());
+      for (auto& collider : agent.colliders) world.removeCollisionObject(collider.get());
+      world.removeMultiBody(agent.multibody.get());
+    }
+    for (ObjectBody& object : objects) world.removeRigidBody(object.body.get());
+    if (ground) world.removeRigidBody(ground.get());
+  }
+
+  template <typename Shape, typename... Args>
+  Shape* make_shape(Args&&... args) {
+    shapes.push_back(std::make_unique<Shape>(std::forward<Args>(args)...));
+    return static_cast<Shape*>(shapes.back().get());
+  }
+
+  // Re-inserting a body makes the broadphase rebuild its pairs under the current filter (a pair
+  // already cached would otherwise survive an attach, and a filtered one stay missing after detach).
+  void refresh_pairs(ObjectBody& object) {
+    world.removeRigidBody(object.body.get());
+    world.addRigidBody(object.body.get());
+  }
+
+  void update_kinematics(AgentBody& agent) {
+    agent.multibody->forwardKinematics(scratch_rotations, scratch_positions);
+    agent.multibody->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_positions);
+  }
+
+  // X_WB of Bullet link `bullet_link` (−1: base), valid after forwardKinematics.
+  Pose bullet_frame(const AgentBody& agent, int bullet_link) const {
+    if (bullet_link < 0) return from_bt(agent.multibody->getBaseWorldTransform());
+    return from_bt(agent.multibody->getLink(bullet_link).m_cachedWorldTransform);
+  }
+};
+
+namespace {
+
+std::string source_name(const geometry::KinematicChain& chain) { return chain.source().string(); }
+
+// Bullet's articulated-body algorithm divides by the inertia a joint moves; a joint that moves no
+// mass has no dynamics (eq. 1 needs B_i positive definite).
+void require_moving_mass(const geometry::KinematicChain& chain) {
+  const auto& links = chain.links();
+  const auto& joints = chain.joints();
+  std::vector<double> mass_below(links.size());
+  for (size_t l = 0; l < links.size(); ++l) mass_below[l] = links[l].inertial.mass;
+  for (auto joint = joints.rbegin(); joint != joints.rend(); ++joint)
+    mass_below[joint->parent_link] += mass_below[joint->child_link];
+  for (const geometry::Joint& joint : joints) {
+    require_input(joint.type == geometry::JointType::kFixed || mass_below[joint.child_link] > 0,
+                  source_name(chain) + ": joint '" + joint.name + "' moves no mass (links below it have mass 0)");
+  }
+}
+
+// The link's ellipsoids as one compound in Bullet's CoM frame; the child shapes go to `shapes`.
+std::unique_ptr<btCompoundShape> ellipsoid_union(std::vector<std::unique_ptr<btCollisionShape>>& shapes,
+                                                 const geometry::Link& link, const Pose& X_LB) {
+  auto compound = std::make_unique<btCompoundShape>();
+  const Pose X_BL = X_LB.inverse();
+  for (const geometry::Ellipsoid& e : link.ellipsoids_L) {
+    Pose X_LE = Pose::Identity();
+    X_LE.linear() = e.rotation();
+    X_LE.translation() = e.center();
+    if (e.is_sphere()) {
+      shapes.push_back(std::make_unique<btSphereShape>(e.max_semi_axis()));
+    } else {
+      shapes.push_back(std::make_unique<internal::EllipsoidShape>(to_bt(e.semi_axes())));
+    }
+    compound->addChildShape(to_bt(X_BL * X_LE), shapes.back().get());
+  }
+  return compound;
+}
+
+}  // namespace
+
+Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
+    : scenario_(scenario), world_(std::make_unique<World>()) {
+  dt_ = options.dt > 0 ? options.dt : scenario_.simulation.dt;
+  require_input(std::isfinite(dt_) && dt_ > 0,
+                scenario_.source.string() + ": simulation.dt must be > 0 (got " + full_precision(dt_) + ")");
+  require_input(options.solver_iterations > 0, "PlantOptions.solver_iterations must be > 0 (got " +
+                                                   std::to_string(options.solver_iterations) + ")");
+  World& w = *world_;
+  w.world.setGravity(to_bt(options.gravity));
+  w.world.getSolverInfo().m_numIterations = options.solver_iterations;
+  w.world.getPairCache()->setOverlapFilterCallback(&w.filter);
+  w.holder_of_object.assign(scenario_.objects.size(), -1);
+
+  // Ground plane z = 0.
+  btCollisionShape* ground_shape = w.make_shape<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+  w.ground = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, ground_shape));
+  w.ground->setFriction(options.friction);
+  tag(*w.ground, BodyRef{BodyRef::Kind::kGround, -1, -1});
+  w.world.addRigidBody(w.ground.get());
+
+  for (size_t i = 0; i < scenario_.agents.size(); ++i) {
+    const geometry::KinematicChain& chain = *scenario_.agents[i].chain;
+    require_moving_mass(chain);
+    const auto& links = chain.links();
+    const auto& joints = chain.joints();
+    AgentBody agent;
+    agent.X_LB.resize(links.size());
+    std::vector<Vec3> moments(links.size());
+    for (size_t l = 0; l < links.size(); ++l) {
+      const PrincipalFrame frame = principal_frame(links[l].inertial);
+      agent.X_LB[l] = frame.X_LB;
+      moments[l] = frame.moments;
+    }
+    const int root = static_cast<int>(std::find_if(links.begin(), links.end(),
+                                                   [](const geometry::Link& l) { return l.parent_joint < 0; }) -
+                                      links.begin());
+    FERRY_CHECK(root < static_cast<int>(links.size()));
+    agent.multibody = std::make_unique<btMultiBody>(static_cast<int>(joints.size()), links[root].inertial.mass,
+                                                    to_bt(moments[root]), /*fixedBase=*/true, options.allow_sleeping);
+    btMultiBody& mb = *agent.multibody;
+    mb.setBaseWorldTransform(to_bt(agent.X_LB[root]));  // the root link is the world frame (identity)
+    agent.bullet_link_of_link.assign(links.size(), -1);
+    agent.bullet_link_of_q.assign(chain.num_positions(), -1);
+    // Bullet link k is the child of chain joint k: joints are topologically ordered, so parents come first.
+    for (size_t k = 0; k < joints.size(); ++k) {
+      const geometry::Joint& joint = joints[k];
+      const int link = static_cast<int>(k);
+      const Pose& X_PB = agent.X_LB[joint.parent_link];  // parent's CoM frame in the parent link frame
+      const Pose& X_CB = agent.X_LB[joint.child_link];   // child's CoM frame in the child link frame
+      const Mat3 R_BpBc = X_PB.linear().transpose() * joint.X_PJ.linear() * X_CB.linear();
+      const btQuaternion rotation_parent_to_this = quaternion_of(R_BpBc.transpose());
+      const Vec3 parent_com_to_pivot = X_PB.linear().transpose() * (joint.X_PJ.translation() - X_PB.translation());
+      const Vec3 pivot_to_com = X_CB.linear().transpose() * X_CB.translation();
+      const Vec3 axis = X_CB.linear().transpose() * joint.axis_J.normalized();
+      const double mass = links[joint.child_link].inertial.mass;
+      const btVector3 inertia = to_bt(moments[joint.child_link]);
+      const int parent = agent.bullet_link_of_link[joint.parent_link];
+      switch (joint.type) {
+        case geometry::JointType::kFixed:
+          mb.setupFixed(link, mass, inertia, parent, rotation_parent_to_this, to_bt(parent_com_to_pivot),
+                        to_bt(pivot_to_com));
+          break;
+        case geometry::JointType::kPrismatic:
+          mb.setupPrismatic(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
+                            to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
+          break;
+        case geometry::JointType::kRevolute:
+          mb.setupRevolute(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
+                           to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
+          break;
+      }
+      agent.bullet_link_of_link[joint.child_link] = link;
+      if (joint.q_index >= 0) agent.bullet_link_of_q[joint.q_index] = link;
+    }
+    mb.finalizeMultiDof();
+    mb.setLinearDamping(options.link_damping);
+    mb.setAngularDamping(options.link_damping);
+    mb.setHasSelfCollision(false);
+    w.world.addMultiBody(&mb);
+
+    for (size_t l = 0; l < links.size(); ++l) {
+      if (links[l].ellipsoids_L.empty()) continue;
+      const int bullet_link = agent.bullet_link_of_link[l];
+      auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, bullet_link);
+      std::unique_ptr<btCompoundShape> shape = ellipsoid_union(w.shapes, links[l], agent.X_LB[l]);
+      collider->setCollisionShape(shape.get());
+      w.shapes.push_back(std::move(shape));
+      collider->setFriction(options.friction);
+      tag(*collider, BodyRef{BodyRef::Kind::kAgent, static_cast<int>(i), static_cast<int>(l)});
+      w.world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      if (bullet_link < 0) {
+        mb.setBaseCollider(collider.get());
+      } else {
+        mb.getLink(bullet_link).m_collider = collider.get();
+      }
+      agent.colliders.push_back(std::move(collider));
+    }
+    agent.tau = Eigen::VectorXd::Zero(chain.num_positions());
+    w.agents.push_back(std::move(agent));
+  }
+
+  for (size_t j = 0; j < scenario_.objects.size(); ++j) {
+    const geometry::KinematicChain& chain = *scenario_.objects[j].chain;
+    require_input(chain.links().size() == 1, source_name(chain) + ": an object must have exactly one link (got " +
+                                                 std::to_string(chain.links().size()) + ")");
+    const geometry::Link& link = chain.links()[0];
+    require_input(link.inertial.mass > 0, source_name(chain) + ": link '" + link.name +
+                                              "' inertial mass must be > 0 (got " +
+                                              full_precision(link.inertial.mass) + ")");
+    ObjectBody object;
+    object.inertial = link.inertial;
+    const PrincipalFrame frame = principal_frame(link.inertial);
+    object.X_OB = frame.X_LB;
+    // Ground contact uses the visual box: the collision sphere of the paper's model would roll.
+    auto compound = std::make_unique<btCompoundShape>();
+    for (const geometry::Visual& visual : link.visuals) {
+      if (visual.shape != geometry::Visual::Shape::kBox) continue;
+      btBoxShape* box = w.make_shape<btBoxShape>(to_bt(Vec3(visual.size / 2)));
+      box->setMargin(std::min(0.001, visual.size.minCoeff() / 4));  // Bullet's 4 cm default rounds a 10 cm cube
+      compound->addChildShape(to_bt(object.X_OB.inverse() * visual.X_LV), box);
+    }
+    require_input(compound->getNumChildShapes() > 0,
+                  source_name(chain) + ": link '" + link.name + "' needs a <visual> <box> for ground contact");
+    btRigidBody::btRigidBodyConstructionInfo info(link.inertial.mass, nullptr, compound.get(), to_bt(frame.moments));
+    info.m_friction = options.friction;
+    info.m_linearDamping = options.link_damping;
+    info.m_angularDamping = options.link_damping;
+    w.shapes.push_back(std::move(compound));
+    object.body = std::make_unique<btRigidBody>(info);
+    if (!options.allow_sleeping) object.body->setActivationState(DISABLE_DEACTIVATION);
+    object.body->setCenterOfMassTransform(to_bt(Pose(scenario_.initial_object_pose(static_cast<int>(j)) * object.X_OB)));
+    tag(*object.body, BodyRef{BodyRef::Kind::kObject, static_cast<int>(j), -1});
+    w.world.addRigidBody(object.body.get());
+    w.objects.push_back(std::move(object));
+  }
+
+  for (size_t i = 0; i < w.agents.size(); ++i) {
+    const Eigen::VectorXd q0 = scenario_.initial_configuration(static_cast<int>(i));
+    set_agent_state(static_cast<int>(i), q0, Eigen::VectorXd::Zero(q0.size()));
+  }
+  for (size_t i = 0; i < scenario_.initial_grasp.size(); ++i) {
+    if (scenario_.initial_grasp[i] >= 0) attach(static_cast<int>(i), scenario_.initial_grasp[i]);
+  }
+}
+
+Plant::~Plant() = default;
+
+int Plant::num_agents() const { return static_cast<int>(world_->agents.size()); }
+int Plant::num_objects() const { return static_cast<int>(world_->objects.size()); }
+double Plant::time() const { return static_cast<double>(step_count_) * dt_; }
+
+Eigen::VectorXd Plant::q(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  const AgentBody& a = world_->agents[agent];
+  Eigen::VectorXd q(a.bullet_link_of_q.size());
+  for (int k = 0; k < q.size(); ++k) q[k] = a.multibody->getJointPos(a.bullet_link_of_q[k]);
+  return q;
+}
+
+Eigen::VectorXd Plant::qd(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  const AgentBody& a = world_->agents[agent];
+  Eigen::VectorXd qd(a.bullet_link_of_q.size());
+  for (int k = 0; k < qd.size(); ++k) qd[k] = a.multibody->getJointVel(a.bullet_link_of_q[k]);
+  return qd;
+}
+
+geometry::Pose Plant::object_pose(int object) const {
+  FERRY_CHECK(object >= 0 && object < num_objects());
+  const ObjectBody& o = world_->objects[object];
+  return from_bt(o.body->getCenterOfMassTransform()) * o.X_OB.inverse();
+}
+
+Vector6d Plant::object_twist(int object) const {
+  FERRY_CHECK(object >= 0 && object < num_objects());
+  const ObjectBody& o = world_->objects[object];
+  const Vec3 w_WO = from_bt(o.body->getAngularVelocity());
+  const Vec3 p_WCm = from_bt(o.body->getCenterOfMassPosition());
+  const Vec3 p_WOo = object_pose(object).translation();
+  Vector6d twist;
+  twist << from_bt(o.body->getLinearVelocity()) + w_WO.cross(p_WOo - p_WCm), w_WO;
+  return twist;
+}
+
+int Plant::grasped_object(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  return world_->agents[agent].held_object;
+}
+
+const geometry::Pose& Plant::grasp_transform(int agent) const {
+  FERRY_CHECK(grasped_object(agent) >= 0);
+  return world_->agents[agent].X_EO;
+}
+
+std::optional<HeldLoad> Plant::held_load(int agent) const {
+  const int object = grasped_object(agent);
+  if (object < 0) return std::nullopt;
+  return HeldLoad{world_->objects[object].inertial, world_->agents[agent].X_EO};
+}
+
+void Plant::set_agent_state(int agent, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  AgentBody& a = world_->agents[agent];
+  FERRY_CHECK(q.size() == static_cast<int>(a.bullet_link_of_q.size()) && qd.size() == q.size());
+  for (int k = 0; k < q.size(); ++k) {
+    a.multibody->setJointPos(a.bullet_link_of_q[k], q[k]);
+    a.multibody->setJointVel(a.bullet_link_of_q[k], qd[k]);
+  }
+  world_->update_kinematics(a);
+  if (a.held_object < 0) return;
+  // Carry the held object along rigidly: pose X_WE·X_EO, velocity of the attached CoM (J q̇).
+  const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
+  const std::vector<Pose> X_WL = chain.link_poses(q);
+  const int ee = chain.end_effector_link();
+  ObjectBody& o = world_->objects[a.held_object];
+  const Pose X_WB = X_WL[ee] * a.X_EO * o.X_OB;
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> J = chain.jacobian(q, X_WL, ee, X_WB.translation());
+  const Vector6d twist = J * qd;
+  o.body->setCenterOfMassTransform(to_bt(X_WB));
+  o.body->setLinearVelocity(to_bt(Vec3(twist.head<3>())));
+  o.body->setAngularVelocity(to_bt(Vec3(twist.tail<3>())));
+}
+
+void Plant::set_object_pose(int object, const geometry::Pose& X_WO) {
+  FERRY_CHECK(object >= 0 && object < num_objects());
+  FERRY_CHECK(world_->holder_of_object[object] < 0);
+  ObjectBody& o = world_->objects[object];
+  o.body->setCenterOfMassTransform(to_bt(Pose(X_WO * o.X_OB)));
+  o.body->setLinearVelocity(btVector3(0, 0, 0));
+  o.body->setAngularVelocity(btVector3(0, 0, 0));
+}
+
+Eigen::VectorXd Plant::gravity_compensation(int agent) const {
+  return gravity_vector(*scenario_.agents.at(agent).chain, q(agent), from_bt(world_->world.getGravity()),
+                        held_load(agent));
+}
+
+Eigen::MatrixXd Plant::mass_matrix(int agent) const {
+  return dynamics::mass_matrix(*scenario_.agents.at(agent).chain, q(agent), held_load(agent));
+}
+
+void Plant::set_torques(int agent, const Eigen::VectorXd& tau) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  AgentBody& a = world_->agents[agent];
+  FERRY_CHECK(tau.size() == a.tau.size());
+  FERRY_CHECK(tau.allFinite());
+  a.tau = tau;
+}
+
+const Eigen::VectorXd& Plant::torques(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  return world_->agents[agent].tau;
+}
+
+void Plant::step() {
+  for (AgentBody& a : world_->agents) {
+    for (int k = 0; k < a.tau.size(); ++k) a.multibody->addJointTorque(a.bullet_link_of_q[k], a.tau[k]);
+  }
+  // maxSubSteps = 0: exactly one step of dt (the default would use a fixed 1/60 s sub-step).
+  world_->world.stepSimulation(dt_, 0, dt_);
+  ++step_count_;
+}
+
+void Plant::attach(int agent, int object) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents() && object >= 0 && object < num_objects());
+  World& w = *world_;
+  AgentBody& a = w.agents[agent];
+  FERRY_CHECK(a.held_object < 0 && w.holder_of_object[object] < 0);
+  ObjectBody& o = w.objects[object];
+  const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
+  const int ee = chain.end_effector_link();
+  const int ee_bullet = a.bullet_link_of_link[ee];
+  const Pose X_WBe = w.bullet_frame(a, ee_bullet);
+  const Pose X_WBo = from_bt(o.body->getCenterOfMassTransform());
+  a.X_EO = a.X_LB[ee] * X_WBe.inverse() * X_WBo * o.X_OB.inverse();
+  // The constraint holds the object's CoM frame fixed in the end-effector's CoM frame.
+  const Pose X_BeBo = X_WBe.inverse() * X_WBo;
+  a.grasp = std::make_unique<btMultiBodyFixedConstraint>(
+      a.multibody.get(), ee_bullet, o.body.get(), to_bt(Vec3(X_BeBo.translation())), btVector3(0, 0, 0),
+      to_bt(Mat3(X_BeBo.linear())), btMatrix3x3::getIdentity());
+  w.world.addMultiBodyConstraint(a.grasp.get());
+  a.held_object = object;
+  w.holder_of_object[object] = agent;
+  w.refresh_pairs(o);
+}
+
+void Plant::detach(int agent) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  World& w = *world_;
+  AgentBody& a = w.agents[agent];
+  if (a.held_object < 0) return;
+  w.world.removeMultiBodyConstraint(a.grasp.get());
+  a.grasp.reset();
+  w.holder_of_object[a.held_object] = -1;
+  w.refresh_pairs(w.objects[a.held_object]);
+  a.held_object = -1;
+  a.X_EO = Pose::Identity();
+}
+
+std::vector<Contact> Plant::contacts() const {
+  const World& w = *world_;
+  auto name_of = [&](const BodyRef& body) -> std::string {
+    switch (body.kind) {
+      case BodyRef::Kind::kGround:
+        return "ground";
+      case BodyRef::Kind::kAgent:
+        return scenario_.agents[body.index].name + "/" + scenario_.agents[body.index].chain->links()[body.link].name;
+      case BodyRef::Kind::kObject:
+        return scenario_.objects[body.index].name;
+    }
+    return "";
+  };
+  std::vector<Contact> found;
+  btCollisionDispatcher& dispatcher = const_cast<btCollisionDispatcher&>(w.dispatcher);
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    BodyRef a = body_of(manifold->getBody0());
+    BodyRef b = body_of(manifold->getBody1());
+    const bool object_on_ground = (a.kind == BodyRef::Kind::kGround && b.kind == BodyRef::Kind::kObject) ||
+                                  (b.kind == BodyRef::Kind::kGround && a.kind == BodyRef::Kind::kObject);
+    if (object_on_ground || !w.filter.may_collide(a, b)) continue;
+    const bool swap = body_less(b, a);
+    if (swap) std::swap(a, b);
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& point = manifold->getContactPoint(p);
+      if (point.getDistance() >= 0) continue;
+      Contact contact;
+      contact.a = a;
+      contact.b = b;
+      contact.name_a = name_of(a);
+      contact.name_b = name_of(b);
+      contact.p_W = from_bt((point.getPositionWorldOnA() + point.getPositionWorldOnB()) / 2);
+      contact.normal_W = from_bt(point.m_normalWorldOnB) * (swap ? -1.0 : 1.0);
+      contact.penetration = -point.getDistance();
+      found.push_back(std::move(contact));
+    }
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Contact& x, const Contact& y) {
+    if (!(x.a == y.a)) return body_less(x.a, y.a);
+    return body_less(x.b, y.b);
+  });
+  return found;
+}
+
+}  // namespace ferry::dynamics
