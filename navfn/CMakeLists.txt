@@ -1,1 +1,12 @@
-# Module navfn: library target ferry::navfn (see ferry_add_module in cmake/FerryModule.cmake).
+# Module navfn: the navigation function (5), the point-world pair terms, the control law (6) and the
+# round simulation. One source per line.
+ferry_add_module(navfn
+  SOURCES
+    point_world.cc
+    navigation_function.cc
+  PUBLIC_DEPS
+    ferry::geometry
+    ferry::scenario
+    ferry::dynamics
+    Eigen3::Eigen
+)

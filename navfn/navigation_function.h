@@ -1,0 +1,127 @@
+#pragma once
+// The multi-agent navigation function (5) of the paper for one synchronized round:
+//
+//     φ(q̃) = γ / (γ^κ + β_obs · Π_i δ^i)^{1/κ},
+//
+// over the stacked coordinates q̃ of the moving agents (transitions Z and transports V). Every length
+// is divided by the workspace radius r_0 before γ and β are formed, and φ is evaluated in log space
+// with an analytic gradient (math.md §1.3–§1.4), because with the paper's numbers (r_0 = 10 m, κ = 7) a
+// naive evaluation rounds φ to exactly 1.0 and its gradient to ~1e-11 (math.md §8 R1). docs/control.md
+// lists the obstacle sets, goals, normalizations and deviations from the paper.
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geometry/ellipsoid.h"
+#include "geometry/kinematic_chain.h"
+#include "scenario/scenario.h"
+
+namespace ferry::navfn {
+
+/// Tuning of (5) beyond the scenario's κ. Defaults are documented in docs/control.md.
+struct NavigationOptions {
+  double kappa = 7.0;  ///< κ of eq. (5)
+  /// Normalized separation u_c = s/r_0 beyond which a pair or boundary factor saturates at exactly 1
+  /// (see `saturate` in point_world.h). 0.05 = 0.5 m in the paper's 10 m workspace.
+  double cutoff = 0.05;
+  /// Weight of the joint-space goal term w·|Λ⁻¹(q − q_goal)|², Λ = r_0 for prismatic and 1 rad for
+  /// revolute coordinates; it makes the goal a unique non-degenerate minimum (math.md §7).
+  double joint_goal_weight = 0.01;
+  /// γ is divided by this constant (dimensionless, > 0); the round executor sets it to γ(q̃(t_0)) so
+  /// that γ starts at 1 — equivalent to scaling β by gamma_scale^κ, which keeps the NF property.
+  double gamma_scale = 1.0;
+};
+
+/// One agent moving in the round (Z ∪ V of Sec. 4.1).
+struct MovingAgent {
+  int agent = -1;  ///< scenario index
+  std::string name;
+  const geometry::KinematicChain* chain = nullptr;  ///< not owned
+  /// The carried object (transport, V): its ellipsoids in the object frame, and the object frame in
+  /// the end-effector frame. Empty for a transition.
+  int carried_object = -1;
+  std::string carried_name;
+  std::vector<geometry::Ellipsoid> carried_ellipsoids_O;
+  geometry::Pose X_EO = geometry::Pose::Identity();
+  /// The goal of γ: the end-effector origin (transition) or the carried object's origin (transport)
+  /// must reach goal_point_W (in m); q_goal is the configuration where it does (Assumption 1:
+  /// parking or carrying configuration of the goal region).
+  geometry::Vec3 goal_point_W = geometry::Vec3::Zero();
+  Eigen::VectorXd q_goal;
+  int goal_region = -1;
+  int start_region = -1;
+  /// Regions that are solid obstacles for this agent: every region except its start and goal.
+  std::vector<int> avoided_regions;
+  /// Pairs (i, j) of this agent's own bodies (indices into its body list: the chain's ellipsoids in
+  /// `ellipsoid_ids()` order, then the carried object's) that must stay apart.
+  std::vector<std::pair<int, int>> self_pairs;
+};
+
+/// A body that does not move during the round: an idle agent's ellipsoid, a free object's.
+struct StaticBody {
+  std::string name;
+  geometry::Ellipsoid ellipsoid;  ///< world frame
+};
+
+/// Everything (5) needs for one round. Built by `build_navigation_scene`, or by hand in tests.
+struct NavigationScene {
+  geometry::Ball workspace;                 ///< W = B(p_0, r_0)
+  std::vector<scenario::Region> regions;    ///< all regions of the scenario
+  std::vector<MovingAgent> agents;
+  std::vector<StaticBody> obstacles;
+  NavigationOptions options;
+};
+
+/// Value of (5) and its gradient.
+struct NavigationValue {
+  bool contact = false;  ///< some factor of β_obs·Πδ is ≤ 0: a collision or a boundary violation
+  double phi = 1.0;            ///< φ ∈ [0, 1); 1 on contact
+  double one_minus_phi = 0.0;  ///< 1 − φ without cancellation
+  double log_phi = 0.0;        ///< log φ (−∞ at the goal)
+  double gamma = 0.0;          ///< normalized γ (after gamma_scale)
+  double log_beta = 0.0;       ///< Σ log of every factor of β_obs·Πδ
+  /// ∂φ/∂q_i per moving agent (in 1/m for prismatic, 1/rad for revolute coordinates); zero on contact.
+  std::vector<Eigen::VectorXd> gradient;
+  /// The ingredients of the direction d(q) of math.md §1.3, per agent: ∇γ and Σ_j ∇β_j/β_j.
+  std::vector<Eigen::VectorXd> gradient_gamma, gradient_log_beta;
+  /// The smallest factor (a saturated pair term or boundary term, dimensionless), which pair it is,
+  /// and that pair's signed separation s (in m; for the boundary, the conservative gap).
+  double min_factor = 1.0;
+  std::string min_factor_pair;
+  double min_factor_separation = 0.0;
+  int num_factors = 0;
+};
+
+/// Evaluates (5) at q (one vector per moving agent, in scene order). Never throws for a contact: it
+/// reports it (contact = true, min_factor ≤ 0 names the pair).
+NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
+
+/// Pairs of ellipsoids of a chain on links that are neither rigidly connected (fixed joints) nor
+/// adjacent across one movable joint: the non-adjacent self pairs of Sec. 4.1. With `carried_count`
+/// extra bodies attached to the end-effector (a held object), those are paired with every chain
+/// ellipsoid not rigidly attached to the end-effector.
+std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count);
+
+/// Builds the scene of one round (Sec. 4.1 obstacle lists with the fixes of math.md §7): moving agents
+/// are the round's goto and transport actions; idle agents (with what they hold) and free objects are
+/// static obstacles; agents grasping or releasing, and their objects, are left out because their
+/// regions are obstacles. `q` and `object_poses` are the current configurations of every agent and
+/// object of the scenario (for the static bodies). Throws ferry::InputError for a round whose moving
+/// agents' start or goal configurations are missing.
+NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const scenario::DiscreteState& state,
+                                       const scenario::Round& round, const std::vector<Eigen::VectorXd>& q,
+                                       const std::vector<geometry::Pose>& object_poses,
+                                       const NavigationOptions& options);
+
+/// The moving agents' part of the scenario-wide configuration list, in scene order.
+std::vector<Eigen::VectorXd> moving_configurations(const NavigationScene& scene,
+                                                   const std::vector<Eigen::VectorXd>& q_all);
+
+/// Where the goal term's point is at q (end-effector origin or carried object origin, in m).
+geometry::Vec3 tracked_point(const MovingAgent& agent, const Eigen::VectorXd& q);
+
+/// Posed bodies of a moving agent at q: the chain's ellipsoids, then the carried object's (world frame).
+std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const Eigen::VectorXd& q);
+
+}  // namespace ferry::navfn
