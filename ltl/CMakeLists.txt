@@ -9,6 +9,7 @@ ferry_add_module(ltl
     guard_algebra.cc
     translate.cc
     reduce.cc
+    hoa.cc
   PUBLIC_DEPS
     ferry::common
 )
