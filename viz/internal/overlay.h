@@ -1,0 +1,32 @@
+#pragma once
+// 2-D drawing over a rendered picture with OpenCV: markers, labels, legend, title, and text helpers
+// shared by the figures that are drawn entirely in 2-D (plots).
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <string>
+
+#include "viz/draw_scene.h"
+
+namespace ferry::viz::internal {
+
+/// Projects a world point to output pixels (x, y) and view depth (m); depth ≤ 0 is behind the camera.
+using Projector = std::function<Eigen::Vector3d(const geometry::Vec3&)>;
+
+/// Draws the scene's markers, labels, legend and title onto `bgr`.
+void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project);
+
+/// Draws a marker symbol centred at `centre` (pixels).
+void draw_marker(cv::Mat& bgr, const cv::Point2d& centre, MarkerShape shape, double size_px, const Color& color);
+
+/// Text with anti-aliasing, with its cap height `height_px`; `anchor` is the left end of the baseline
+/// unless `centered` (then the text's centre). Returns the drawn width in pixels.
+int draw_text(cv::Mat& bgr, const std::string& text, const cv::Point2d& anchor, double height_px,
+              const Color& color, bool centered = false, bool bold = false);
+/// Width and cap height in pixels of `text` drawn by draw_text.
+cv::Size text_size(const std::string& text, double height_px, bool bold = false);
+
+/// The legend box, its top-right corner at `top_right`.
+void draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px);
+
+}  // namespace ferry::viz::internal

@@ -1,0 +1,57 @@
+#pragma once
+// Headless OpenGL rendering of a DrawScene into an Image (EGL surfaceless context, Mesa llvmpipe on
+// CPU-only machines). Anti-aliasing by supersampling: the scene is drawn at `supersample` times the
+// output size and reduced by area averaging, which on llvmpipe is cheaper than MSAA.
+//
+// Shading: Lambert with ambient, the light coming from the camera (a headlight along the view
+// direction), two-sided: intensity = ambient + (1 − ambient)·|n·d|. Faces seen head-on therefore show
+// their exact colour; a top-down camera shows floors and the tops of spheres unshaded.
+#include <Eigen/Core>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "viz/camera.h"
+#include "viz/draw_scene.h"
+#include "viz/image.h"
+
+namespace ferry::viz {
+
+/// EGL or OpenGL cannot start on this machine (no Mesa EGL, no surfaceless platform, no GL 3.3 core).
+class RenderUnavailable : public std::runtime_error {
+ public:
+  explicit RenderUnavailable(const std::string& message) : std::runtime_error(message) {}
+};
+
+class Renderer {
+ public:
+  /// Ambient share of the light (dimensionless, in [0, 1]).
+  static constexpr double kAmbient = 0.35;
+
+  /// An offscreen renderer for images of `width` × `height` pixels. Throws RenderUnavailable when EGL
+  /// cannot start, ferry::InputError for sizes outside 16…8192 or supersampling outside 1…4.
+  Renderer(int width, int height, int supersample = 2);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  int width() const;
+  int height() const;
+  /// The GL_RENDERER string of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
+  std::string gl_renderer() const;
+
+  /// Draws the scene: opaque meshes, polylines, translucent meshes back to front, then (at the output
+  /// resolution) markers, labels, the legend and the title.
+  Image render(const DrawScene& scene, const Camera& camera);
+
+  /// Where a world point lands in the output image (pixels; x to the right, y down, (0, 0) the top-left
+  /// corner of the top-left pixel), and its depth in front of the camera (m along the view direction;
+  /// negative behind it).
+  Eigen::Vector3d project(const Camera& camera, const geometry::Vec3& p_W) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ferry::viz
