@@ -6,5 +6,7 @@ target_compile_definitions(ferry PRIVATE FERRY_VERSION="${PROJECT_VERSION}")
 ferry_set_warnings(ferry)
 
 # Subcommands (one line each: sources, then the modules they use).
+target_sources(ferry PRIVATE cmd_check.cc)
+target_link_libraries(ferry PRIVATE ferry::scenario ferry::ltl)
 target_sources(ferry PRIVATE cmd_ltl.cc)
 target_link_libraries(ferry PRIVATE ferry::ltl)

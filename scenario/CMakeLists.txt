@@ -1,1 +1,14 @@
-# Module scenario: library target ferry::scenario (see ferry_add_module in cmake/FerryModule.cmake).
+# ferry::scenario: the YAML scenario (docs/scenario.md), its validation, rounds, and the trajectory
+# exchange format (docs/formats.md). yaml-cpp and nlohmann_json stay private.
+ferry_add_module(scenario
+  SOURCES
+    scenario.cc
+    plan_actions.cc
+    trajectory.cc
+    internal/yaml_reader.cc
+  PUBLIC_DEPS
+    ferry::geometry
+  PRIVATE_DEPS
+    yaml-cpp
+    nlohmann_json::nlohmann_json
+)

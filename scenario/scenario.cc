@@ -1,0 +1,629 @@
+#include "scenario/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "geometry/point_queries.h"
+#include "geometry/region_queries.h"
+#include "scenario/internal/yaml_reader.h"
+
+namespace ferry::scenario {
+namespace fs = std::filesystem;
+using geometry::Pose;
+using geometry::Vec3;
+using internal::YamlReader;
+
+const char* action_name(ActionType type) {
+  switch (type) {
+    case ActionType::kGoto: return "goto";
+    case ActionType::kTransport: return "transport";
+    case ActionType::kGrasp: return "grasp";
+    case ActionType::kRelease: return "release";
+    case ActionType::kIdle: return "idle";
+  }
+  return "idle";
+}
+
+namespace {
+
+Eigen::VectorXd offset_by_region(const Agent& agent, const Eigen::VectorXd& offset, const Region& region) {
+  Eigen::VectorXd q = offset;
+  q[agent.base_x] += region.ball.center.x();
+  q[agent.base_y] += region.ball.center.y();
+  return q;
+}
+
+template <typename Named>
+int index_of(const std::vector<Named>& items, const std::string& name) {
+  for (std::size_t i = 0; i < items.size(); ++i)
+    if (items[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::string text(const Vec3& v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  return out.str();
+}
+
+// World-frame axis of a prismatic joint at q = 0 (the planar base drive is identified by it).
+Vec3 joint_axis_at_zero(const geometry::KinematicChain& chain, const geometry::Joint& joint) {
+  const std::vector<Pose> X_WL = chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()));
+  return (X_WL[joint.parent_link] * joint.X_PJ).linear() * joint.axis_J;
+}
+
+class Loader {
+ public:
+  Loader(const fs::path& path) : path_(fs::absolute(path).lexically_normal()), reader_(path.string()) {}
+
+  Scenario load();
+
+ private:
+  fs::path model_path(const YAML::Node& node, const std::string& field) const;
+  std::vector<std::vector<std::string>> labels(const YAML::Node& node, const std::string& field) const;
+  int region(const YAML::Node& node, const std::string& field) const;
+  void load_workspace_and_regions(const YAML::Node& root);
+  void load_agents(const YAML::Node& root);
+  void load_objects(const YAML::Node& root);
+  void check_services(const YAML::Node& root) const;
+  void load_grasps(const YAML::Node& root);
+  void compute_grasp_transforms();
+  void check_assumption_1(const YAML::Node& root) const;
+  void load_rounds(const YAML::Node& root);
+  void load_parameters(const YAML::Node& root);
+
+  fs::path path_;
+  YamlReader reader_;
+  Scenario s_;
+  bool check_region_workspace_clearance_ = true;
+  bool check_region_separation_ = true;
+};
+
+fs::path Loader::model_path(const YAML::Node& node, const std::string& field) const {
+  const std::string relative = reader_.string(node, field);
+  const fs::path model = (path_.parent_path() / relative).lexically_normal();
+  std::error_code error;
+  if (!fs::is_regular_file(model, error)) reader_.fail(node, field, "model file not found: " + model.string());
+  return model;
+}
+
+int Loader::region(const YAML::Node& node, const std::string& field) const {
+  const std::string name = reader_.string(node, field);
+  const int k = s_.region_index(name);
+  if (k < 0) reader_.fail(node, field, "unknown region '" + name + "'");
+  return k;
+}
+
+std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, const std::string& field) const {
+  std::vector<std::vector<std::string>> result(s_.regions.size());
+  if (!node.IsDefined() || node.IsNull()) return result;
+  reader_.require_map(node, field);
+  for (const auto& entry : node) {
+    const std::string region_name = reader_.string(entry.first, field);
+    const std::string entry_field = field + "." + region_name;
+    const int k = s_.region_index(region_name);
+    if (k < 0) reader_.fail(entry.first, entry_field, "unknown region '" + region_name + "'");
+    if (!result[k].empty()) reader_.fail(entry.first, entry_field, "region given twice");
+    reader_.require_sequence(entry.second, entry_field);
+    for (std::size_t i = 0; i < entry.second.size(); ++i) {
+      // Services are LTL atomic propositions: start with a lowercase letter (Spot's convention,
+      // where an uppercase initial would read as an operator).
+      const std::string service = reader_.name(entry.second[i], entry_field + "[" + std::to_string(i) + "]");
+      if (!std::islower(static_cast<unsigned char>(service[0])))
+        reader_.fail(entry.second[i], entry_field + "[" + std::to_string(i) + "]",
+                     "a service must start with a lowercase letter (got '" + service + "')");
+      result[k].push_back(service);
+    }
+  }
+  return result;
+}
+
+void Loader::load_workspace_and_regions(const YAML::Node& root) {
+  const YAML::Node workspace = root["workspace"];
+  reader_.require_keys(workspace, "workspace", {"center", "radius"}, {"center", "radius"});
+  s_.workspace = geometry::Ball(reader_.vec3(workspace["center"], "workspace.center"),
+                                reader_.positive(workspace["radius"], "workspace.radius"));
+
+  const YAML::Node regions = root["regions"];
+  reader_.require_sequence(regions, "regions");
+  if (regions.size() == 0) reader_.fail(regions, "regions", "at least one region is needed");
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const std::string field = "regions[" + std::to_string(k) + "]";
+    const YAML::Node node = regions[k];
+    reader_.require_keys(node, field, {"name", "center", "radius"}, {"name", "center", "radius"});
+    Region region;
+    region.name = reader_.name(node["name"], field + ".name");
+    if (s_.region_index(region.name) >= 0) reader_.fail(node["name"], field + ".name", "duplicate region name '" + region.name + "'");
+    region.ball = geometry::Ball(reader_.vec3(node["center"], field + ".center"), reader_.positive(node["radius"], field + ".radius"));
+    const double from_centre = (region.ball.center - s_.workspace.center).norm();
+    if (from_centre + region.ball.radius >= s_.workspace.radius)
+      reader_.fail(node, field, "region must lie inside the workspace: |p_k - p_0| + r_k = " +
+                                    full_precision(from_centre + region.ball.radius) + " >= r_0 = " +
+                                    full_precision(s_.workspace.radius));
+    s_.regions.push_back(region);
+  }
+
+  // Sec. 3's partition conditions: |p_k - p_k'| > 4 max r and |p_k - p_0| < r_0 - 3 r_k.
+  double max_radius = 0;
+  for (const Region& r : s_.regions) max_radius = std::max(max_radius, r.ball.radius);
+  for (std::size_t k = 0; k < s_.regions.size(); ++k) {
+    const std::string field = "regions[" + std::to_string(k) + "]";
+    const Region& r = s_.regions[k];
+    const double from_centre = (r.ball.center - s_.workspace.center).norm();
+    if (check_region_workspace_clearance_ && !(from_centre < s_.workspace.radius - 3 * r.ball.radius))
+      reader_.fail(regions[k], field, "breaks the partition condition |p_k - p_0| < r_0 - 3 r_k (Sec. 3): " +
+                                          full_precision(from_centre) + " >= " +
+                                          full_precision(s_.workspace.radius - 3 * r.ball.radius) +
+                                          " (relax it with checks: {region_workspace_clearance: false})");
+    for (std::size_t m = 0; m < k; ++m) {
+      const double apart = (r.ball.center - s_.regions[m].ball.center).norm();
+      if (check_region_separation_ && !(apart > 4 * max_radius))
+        reader_.fail(regions[k], field, "breaks the partition condition |p_k - p_k'| > 4 max r (Sec. 3) with " +
+                                            s_.regions[m].name + ": " + full_precision(apart) +
+                                            " <= " + full_precision(4 * max_radius));
+      if (apart <= r.ball.radius + s_.regions[m].ball.radius)
+        reader_.fail(regions[k], field, "overlaps region " + s_.regions[m].name);
+    }
+  }
+}
+
+void Loader::load_agents(const YAML::Node& root) {
+  const YAML::Node agents = root["agents"];
+  reader_.require_sequence(agents, "agents");
+  if (agents.size() == 0) reader_.fail(agents, "agents", "at least one agent is needed");
+  std::map<fs::path, std::shared_ptr<const geometry::KinematicChain>> chains;  // one load per file
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const std::string field = "agents[" + std::to_string(i) + "]";
+    const YAML::Node node = agents[i];
+    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "park", "carry"},
+                         {"name", "model", "start", "park"});
+    Agent agent;
+    agent.name = reader_.name(node["name"], field + ".name");
+    if (s_.agent_index(agent.name) >= 0) reader_.fail(node["name"], field + ".name", "duplicate agent name '" + agent.name + "'");
+    agent.model = model_path(node["model"], field + ".model");
+    auto& chain = chains[agent.model];
+    if (!chain) {
+      try {
+        chain = std::make_shared<const geometry::KinematicChain>(geometry::KinematicChain::load_urdf(agent.model));
+      } catch (const InputError& error) {
+        reader_.fail(node["model"], field + ".model", error.what());
+      }
+    }
+    agent.chain = chain;
+    if (agent.chain->num_positions() == 0) reader_.fail(node["model"], field + ".model", "an agent needs at least one joint");
+    for (int j = 0; j < agent.chain->num_positions(); ++j) {
+      const geometry::Joint& joint = agent.chain->joint_of_position(j);
+      if (joint.type != geometry::JointType::kPrismatic) continue;
+      const Vec3 axis = joint_axis_at_zero(*agent.chain, joint);
+      if (agent.base_x < 0 && std::abs(axis.x() - 1) < 1e-9) agent.base_x = j;
+      if (agent.base_y < 0 && std::abs(axis.y() - 1) < 1e-9) agent.base_y = j;
+    }
+    if (agent.base_x < 0 || agent.base_y < 0)
+      reader_.fail(node["model"], field + ".model",
+                   "the agent needs prismatic joints along world +x and +y (its mobile base in the plane)");
+    agent.start_region = region(node["start"], field + ".start");
+    agent.labels = labels(node["labels"], field + ".labels");
+    if (node["task"]) agent.task = reader_.string(node["task"], field + ".task");
+    const int n = agent.chain->num_positions();
+    agent.park_offset = reader_.vector(node["park"], field + ".park");
+    if (agent.park_offset.size() != n)
+      reader_.fail(node["park"], field + ".park", "must have " + std::to_string(n) + " entries, one per joint (got " +
+                                                      std::to_string(agent.park_offset.size()) + ")");
+    agent.carry_offset = agent.park_offset;
+    if (node["carry"]) {
+      agent.carry_offset = reader_.vector(node["carry"], field + ".carry");
+      if (agent.carry_offset.size() != n)
+        reader_.fail(node["carry"], field + ".carry", "must have " + std::to_string(n) + " entries, one per joint (got " +
+                                                          std::to_string(agent.carry_offset.size()) + ")");
+    }
+    for (const Eigen::VectorXd* offset : {&agent.park_offset, &agent.carry_offset}) {
+      for (int j = 0; j < n; ++j) {
+        const geometry::Joint& joint = agent.chain->joint_of_position(j);
+        if (j == agent.base_x || j == agent.base_y) continue;
+        if ((*offset)[j] < joint.lower || (*offset)[j] > joint.upper)
+          reader_.fail(node[offset == &agent.park_offset ? "park" : "carry"], field,
+                       "joint '" + joint.name + "' value " + full_precision((*offset)[j]) + " is outside its limits [" +
+                           full_precision(joint.lower) + ", " + full_precision(joint.upper) + "]");
+      }
+    }
+    s_.agents.push_back(std::move(agent));
+  }
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    for (std::size_t m = 0; m < i; ++m) {
+      if (s_.agents[i].start_region == s_.agents[m].start_region)
+        reader_.fail(agents[i]["start"], "agents[" + std::to_string(i) + "].start",
+                     "agents " + s_.agents[m].name + " and " + s_.agents[i].name + " both start in region " +
+                         s_.regions[s_.agents[i].start_region].name + " (at most one agent per region, Def. 7)");
+    }
+  }
+}
+
+void Loader::load_objects(const YAML::Node& root) {
+  const YAML::Node objects = root["objects"];
+  if (!objects.IsDefined() || objects.IsNull()) return;
+  reader_.require_sequence(objects, "objects");
+  for (std::size_t j = 0; j < objects.size(); ++j) {
+    const std::string field = "objects[" + std::to_string(j) + "]";
+    const YAML::Node node = objects[j];
+    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "spot"}, {"name", "model", "start", "spot"});
+    Object object;
+    object.name = reader_.name(node["name"], field + ".name");
+    if (s_.object_index(object.name) >= 0 || s_.agent_index(object.name) >= 0)
+      reader_.fail(node["name"], field + ".name", "duplicate name '" + object.name + "' (agents and objects share one namespace)");
+    object.model = model_path(node["model"], field + ".model");
+    try {
+      object.chain = std::make_shared<const geometry::KinematicChain>(geometry::KinematicChain::load_urdf(object.model));
+    } catch (const InputError& error) {
+      reader_.fail(node["model"], field + ".model", error.what());
+    }
+    if (object.chain->num_positions() != 0)
+      reader_.fail(node["model"], field + ".model", "an object is one rigid body: its URDF must have no movable joints");
+    if (object.chain->num_ellipsoids() == 0)
+      reader_.fail(node["model"], field + ".model", "the object has no collision volume");
+    object.start_region = region(node["start"], field + ".start");
+    object.labels = labels(node["labels"], field + ".labels");
+    if (node["task"]) object.task = reader_.string(node["task"], field + ".task");
+    object.spot = reader_.vec3(node["spot"], field + ".spot");
+    s_.objects.push_back(std::move(object));
+  }
+  for (std::size_t j = 0; j < s_.objects.size(); ++j) {
+    for (std::size_t m = 0; m < j; ++m) {
+      if (s_.objects[j].start_region == s_.objects[m].start_region)
+        reader_.fail(objects[j]["start"], "objects[" + std::to_string(j) + "].start",
+                     "objects " + s_.objects[m].name + " and " + s_.objects[j].name + " both start in region " +
+                         s_.regions[s_.objects[j].start_region].name + " (at most one object per region, Def. 7)");
+    }
+  }
+}
+
+// Sec. 3: the service sets Psi_i and Psi_Oj of different agents and objects are disjoint.
+void Loader::check_services(const YAML::Node& root) const {
+  std::map<std::string, std::string> owner;
+  auto claim = [&](const std::vector<std::vector<std::string>>& labels, const std::string& who, const YAML::Node& node,
+                   const std::string& field) {
+    for (const auto& services : labels) {
+      for (const std::string& service : services) {
+        auto [it, inserted] = owner.emplace(service, who);
+        if (!inserted && it->second != who)
+          reader_.fail(node, field, "service '" + service + "' belongs to both " + it->second + " and " + who +
+                                        " (the paper's service sets are disjoint, Sec. 3)");
+      }
+    }
+  };
+  for (std::size_t i = 0; i < s_.agents.size(); ++i)
+    claim(s_.agents[i].labels, s_.agents[i].name, root["agents"][i], "agents[" + std::to_string(i) + "].labels");
+  for (std::size_t j = 0; j < s_.objects.size(); ++j)
+    claim(s_.objects[j].labels, s_.objects[j].name, root["objects"][j], "objects[" + std::to_string(j) + "].labels");
+}
+
+void Loader::load_grasps(const YAML::Node& root) {
+  s_.initial_grasp.assign(s_.agents.size(), -1);
+  const YAML::Node grasped = root["grasped"];
+  if (!grasped.IsDefined() || grasped.IsNull()) return;
+  reader_.require_map(grasped, "grasped");
+  std::set<int> held;
+  for (const auto& entry : grasped) {
+    const std::string agent_name = reader_.string(entry.first, "grasped");
+    const std::string field = "grasped." + agent_name;
+    const int i = s_.agent_index(agent_name);
+    if (i < 0) reader_.fail(entry.first, field, "unknown agent '" + agent_name + "'");
+    if (s_.initial_grasp[i] >= 0) reader_.fail(entry.first, field, "agent given twice");
+    const std::string object_name = reader_.string(entry.second, field);
+    const int j = s_.object_index(object_name);
+    if (j < 0) reader_.fail(entry.second, field, "unknown object '" + object_name + "'");
+    if (!held.insert(j).second) reader_.fail(entry.second, field, "object " + object_name + " is held by two agents");
+    if (s_.objects[j].start_region != s_.agents[i].start_region)
+      reader_.fail(entry.second, field, "agent " + agent_name + " (in " + s_.regions[s_.agents[i].start_region].name +
+                                            ") cannot hold object " + object_name + " (in " +
+                                            s_.regions[s_.objects[j].start_region].name + "): a grasp needs co-location (Def. 4)");
+    s_.initial_grasp[i] = j;
+  }
+}
+
+// X_EO is the same in every region: the carrying configuration translates with the region centre
+// in x and y only, and the object's rest height is absolute.
+void Loader::compute_grasp_transforms() {
+  const Region& reference = s_.regions.front();
+  s_.grasp_transform.assign(s_.agents.size(), std::vector<Pose>(s_.objects.size(), Pose::Identity()));
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const Agent& agent = s_.agents[i];
+    const std::vector<Pose> X_WL = agent.chain->link_poses(agent.carrying_configuration(reference));
+    const Pose& X_WE = X_WL[agent.chain->end_effector_link()];
+    for (std::size_t j = 0; j < s_.objects.size(); ++j)
+      s_.grasp_transform[i][j] = X_WE.inverse() * s_.objects[j].rest_pose(reference);
+  }
+}
+
+// Assumption 1 and Problem 1: in every region, each agent parked, each agent carrying and each
+// object at rest lie inside the region with margin epsilon (Defs. 1-2); at the start nothing touches.
+void Loader::check_assumption_1(const YAML::Node& root) const {
+  const double epsilon = s_.simulation.epsilon;
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const Agent& agent = s_.agents[i];
+    const std::string field = "agents[" + std::to_string(i) + "]";
+    for (const Region& region : s_.regions) {
+      for (const bool carrying : {false, true}) {
+        const Eigen::VectorXd q = carrying ? agent.carrying_configuration(region) : agent.parking_configuration(region);
+        const double margin = geometry::containment_margin(agent.chain->posed_ellipsoids(agent.chain->link_poses(q)), region.ball);
+        if (margin < epsilon)
+          reader_.fail(root["agents"][i][carrying ? "carry" : "park"], field + (carrying ? ".carry" : ".park"),
+                       "in region " + region.name + " the agent's body is not inside the region with margin epsilon = " +
+                           full_precision(epsilon) + " m (Defs. 1-2, Assumption 1): margin " + full_precision(margin) + " m");
+      }
+    }
+  }
+  for (std::size_t j = 0; j < s_.objects.size(); ++j) {
+    const Object& object = s_.objects[j];
+    for (const Region& region : s_.regions) {
+      const double margin = geometry::containment_margin(object.chain->posed_ellipsoids(object.chain->link_poses(
+                                                         Eigen::VectorXd(0), object.rest_pose(region))),
+                                                     region.ball);
+      if (margin < epsilon)
+        reader_.fail(root["objects"][j]["spot"], "objects[" + std::to_string(j) + "].spot",
+                     "in region " + region.name + " the object at its spot is not inside the region with margin epsilon (Def. 2): margin " +
+                         full_precision(margin) + " m");
+    }
+    // A grasp needs the end-effector at the object: within 2 cm of its collision volume when the
+    // agent is in its carrying configuration (what a gripper can close on).
+    for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+      const Region& region = s_.regions.front();
+      const std::vector<Pose> X_WL = s_.agents[i].chain->link_poses(s_.agents[i].carrying_configuration(region));
+      const Vec3 p_WE = X_WL[s_.agents[i].chain->end_effector_link()].translation();
+      const double gap = geometry::distance_to_point(
+          object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), object.rest_pose(region))), p_WE);
+      constexpr double kGraspReach = 0.02;  // m
+      if (gap > kGraspReach)
+        reader_.fail(root["agents"][i]["carry"], "agents[" + std::to_string(i) + "].carry",
+                     "in the carrying configuration the end-effector is " + full_precision(gap) + " m from object " +
+                         object.name + " at " + text(object.rest_pose(region).translation()) + " (must be within 0.02 m to grasp it)");
+    }
+  }
+}
+
+Action parse_action(const YamlReader& reader, const Scenario& s, const YAML::Node& node, const std::string& field, int agent,
+                    const DiscreteState& state) {
+  Action action;
+  action.agent = agent;
+  action.from = state.agent_region[agent];
+  action.to = action.from;
+  if (node.IsScalar() && node.Scalar() == "idle") return action;
+  reader.require_map(node, field);
+  auto object_of = [&](const char* key) {
+    const std::string name = reader.string(node[key], field + "." + key);
+    const int j = s.object_index(name);
+    if (j < 0) reader.fail(node[key], field + "." + key, "unknown object '" + name + "'");
+    return j;
+  };
+  auto region_of = [&](const char* key) {
+    const std::string name = reader.string(node[key], field + "." + key);
+    const int k = s.region_index(name);
+    if (k < 0) reader.fail(node[key], field + "." + key, "unknown region '" + name + "'");
+    return k;
+  };
+  if (node["goto"]) {
+    reader.require_keys(node, field, {"goto"}, {"goto"});
+    action.type = ActionType::kGoto;
+    action.to = region_of("goto");
+  } else if (node["transport"]) {
+    reader.require_keys(node, field, {"transport", "to"}, {"transport", "to"});
+    action.type = ActionType::kTransport;
+    action.object = object_of("transport");
+    action.to = region_of("to");
+  } else if (node["grasp"]) {
+    reader.require_keys(node, field, {"grasp"}, {"grasp"});
+    action.type = ActionType::kGrasp;
+    action.object = object_of("grasp");
+  } else if (node["release"]) {
+    reader.require_keys(node, field, {"release"}, {"release"});
+    action.type = ActionType::kRelease;
+    action.object = object_of("release");
+  } else {
+    reader.fail(node, field, "must be idle, {goto: REGION}, {transport: OBJECT, to: REGION}, {grasp: OBJECT} or {release: OBJECT}");
+  }
+  return action;
+}
+
+void Loader::load_rounds(const YAML::Node& root) {
+  const YAML::Node rounds = root["rounds"];
+  if (!rounds.IsDefined() || rounds.IsNull()) return;
+  reader_.require_sequence(rounds, "rounds");
+  DiscreteState state = s_.initial_state();
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    const std::string field = "rounds[" + std::to_string(r) + "]";
+    const YAML::Node node = rounds[r];
+    reader_.require_map(node, field);
+    Round round(s_.agents.size());
+    for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+      round[i].agent = static_cast<int>(i);
+      round[i].from = round[i].to = state.agent_region[i];
+    }
+    std::set<int> given;
+    for (const auto& entry : node) {
+      const std::string agent_name = reader_.string(entry.first, field);
+      const int i = s_.agent_index(agent_name);
+      if (i < 0) reader_.fail(entry.first, field + "." + agent_name, "unknown agent '" + agent_name + "'");
+      if (!given.insert(i).second) reader_.fail(entry.first, field + "." + agent_name, "agent given twice");
+      round[i] = parse_action(reader_, s_, entry.second, field + "." + agent_name, i, state);
+    }
+    const std::string problem = check_round(s_, state, round);
+    if (!problem.empty()) reader_.fail(node, field, problem);
+    state = s_.apply(state, round);
+    s_.rounds.push_back(std::move(round));
+  }
+}
+
+void Loader::load_parameters(const YAML::Node& root) {
+  if (const YAML::Node control = root["control"]) {
+    reader_.require_keys(control, "control", {"kappa", "k", "d"}, {});
+    if (control["kappa"]) s_.control.kappa = reader_.positive(control["kappa"], "control.kappa");
+    if (control["k"]) s_.control.k = reader_.positive(control["k"], "control.k");
+    if (control["d"]) s_.control.d = reader_.positive(control["d"], "control.d");
+  }
+  if (const YAML::Node sim = root["simulation"]) {
+    reader_.require_keys(sim, "simulation", {"dt", "max_round_time", "sample_period", "epsilon"}, {});
+    if (sim["dt"]) s_.simulation.dt = reader_.positive(sim["dt"], "simulation.dt");
+    if (sim["max_round_time"]) s_.simulation.max_round_time = reader_.positive(sim["max_round_time"], "simulation.max_round_time");
+    if (sim["sample_period"]) s_.simulation.sample_period = reader_.positive(sim["sample_period"], "simulation.sample_period");
+    if (sim["epsilon"]) s_.simulation.epsilon = reader_.positive(sim["epsilon"], "simulation.epsilon");
+    if (s_.simulation.dt > 0.1) reader_.fail(sim["dt"], "simulation.dt", "must be at most 0.1 s (got " + full_precision(s_.simulation.dt) + ")");
+    const double steps = s_.simulation.sample_period / s_.simulation.dt;
+    if (steps < 1 - 1e-9 || std::abs(steps - std::round(steps)) > 1e-6 * steps)
+      reader_.fail(root["simulation"], "simulation.sample_period",
+                   "must be a whole multiple of dt (got " + full_precision(s_.simulation.sample_period) + " with dt " +
+                       full_precision(s_.simulation.dt) + ")");
+    if (s_.simulation.max_round_time / s_.simulation.dt > 1e8)
+      reader_.fail(root["simulation"], "simulation.max_round_time", "more than 10^8 steps per round");
+  }
+  if (root["seed"]) s_.simulation.seed = reader_.unsigned_integer(root["seed"], "seed");
+}
+
+Scenario Loader::load() {
+  const std::string content = read_file(path_);
+  YAML::Node root;
+  try {
+    root = YAML::Load(content);
+  } catch (const YAML::Exception& error) {
+    std::ostringstream out;
+    out << path_.string() << ":" << error.mark.line + 1 << ":" << error.mark.column + 1 << ": malformed YAML: " << error.msg;
+    throw InputError(out.str());
+  }
+  if (!root.IsMap()) reader_.fail_file("a scenario must be a YAML map (got " + YamlReader::show(root) + ")");
+  reader_.require_keys(root, "",
+                       {"name", "description", "workspace", "regions", "agents", "objects", "grasped", "rounds", "control",
+                        "simulation", "seed", "checks"},
+                       {"name", "workspace", "regions", "agents"});
+  s_.source = path_;
+  s_.name = reader_.name(root["name"], "name");
+  if (const YAML::Node checks = root["checks"]) {
+    reader_.require_keys(checks, "checks", {"region_workspace_clearance", "region_separation"}, {});
+    if (checks["region_workspace_clearance"])
+      check_region_workspace_clearance_ = reader_.boolean(checks["region_workspace_clearance"], "checks.region_workspace_clearance");
+    if (checks["region_separation"]) check_region_separation_ = reader_.boolean(checks["region_separation"], "checks.region_separation");
+  }
+  load_parameters(root);
+  load_workspace_and_regions(root);
+  load_agents(root);
+  load_objects(root);
+  check_services(root);
+  load_grasps(root);
+  compute_grasp_transforms();
+  check_assumption_1(root);
+  load_rounds(root);
+  return std::move(s_);
+}
+
+}  // namespace
+
+Eigen::VectorXd Agent::parking_configuration(const Region& region) const { return offset_by_region(*this, park_offset, region); }
+
+Eigen::VectorXd Agent::carrying_configuration(const Region& region) const { return offset_by_region(*this, carry_offset, region); }
+
+Pose Object::rest_pose(const Region& region) const {
+  Pose X_WO = Pose::Identity();
+  X_WO.translation() = Vec3(region.ball.center.x() + spot.x(), region.ball.center.y() + spot.y(), spot.z());
+  return X_WO;
+}
+
+int Scenario::region_index(const std::string& n) const { return index_of(regions, n); }
+int Scenario::agent_index(const std::string& n) const { return index_of(agents, n); }
+int Scenario::object_index(const std::string& n) const { return index_of(objects, n); }
+
+DiscreteState Scenario::initial_state() const {
+  DiscreteState state;
+  for (const Agent& a : agents) state.agent_region.push_back(a.start_region);
+  for (const Object& o : objects) state.object_region.push_back(o.start_region);
+  state.grasp = initial_grasp;
+  state.grasp.resize(agents.size(), -1);
+  return state;
+}
+
+Eigen::VectorXd Scenario::initial_configuration(int agent) const {
+  const Agent& a = agents.at(agent);
+  const Region& start = regions.at(a.start_region);
+  return initial_grasp.at(agent) >= 0 ? a.carrying_configuration(start) : a.parking_configuration(start);
+}
+
+Pose Scenario::initial_object_pose(int object) const {
+  const Object& o = objects.at(object);
+  return o.rest_pose(regions.at(o.start_region));
+}
+
+DiscreteState Scenario::apply(const DiscreteState& state, const Round& round) const {
+  DiscreteState next = state;
+  for (const Action& action : round) {
+    switch (action.type) {
+      case ActionType::kGoto: next.agent_region[action.agent] = action.to; break;
+      case ActionType::kTransport:
+        next.agent_region[action.agent] = action.to;
+        next.object_region[action.object] = action.to;
+        break;
+      case ActionType::kGrasp: next.grasp[action.agent] = action.object; break;
+      case ActionType::kRelease: next.grasp[action.agent] = -1; break;
+      case ActionType::kIdle: break;
+    }
+  }
+  return next;
+}
+
+std::string check_round(const Scenario& s, const DiscreteState& state, const Round& round) {
+  if (round.size() != s.agents.size())
+    return "a round needs one action per agent (" + std::to_string(s.agents.size()) + "), got " + std::to_string(round.size());
+  std::set<int> grasped_this_round;
+  for (std::size_t i = 0; i < round.size(); ++i) {
+    const Action& a = round[i];
+    const std::string who = s.agents[i].name;
+    if (a.agent != static_cast<int>(i)) return "actions must be in agent order";
+    if (a.from != state.agent_region[i])
+      return who + " is in " + s.regions[state.agent_region[i]].name + ", not in " + s.regions[a.from].name;
+    const bool moves = a.type == ActionType::kGoto || a.type == ActionType::kTransport;
+    if (moves && (a.to < 0 || a.to >= static_cast<int>(s.regions.size()))) return who + ": unknown goal region";
+    if (moves && a.to == a.from) return who + ": " + action_name(a.type) + " to the region it is already in";
+    if (!moves && a.to != a.from) return who + ": " + action_name(a.type) + " cannot change region";
+    const int held = state.grasp[i];
+    switch (a.type) {
+      case ActionType::kGoto:
+        if (held >= 0) return who + " holds " + s.objects[held].name + ": it must transport or release it, not goto (Def. 7 (1))";
+        break;
+      case ActionType::kTransport:
+        if (held != a.object)
+          return who + " does not hold " + s.objects.at(a.object).name + ": transport needs a grasp (Def. 5, Def. 7 (2))";
+        break;
+      case ActionType::kGrasp: {
+        if (held >= 0) return who + " already holds " + s.objects[held].name + " (one object per agent)";
+        if (state.object_region[a.object] != a.from)
+          return who + " (in " + s.regions[a.from].name + ") cannot grasp " + s.objects[a.object].name + " (in " +
+                 s.regions[state.object_region[a.object]].name + "): a grasp needs co-location (Def. 4)";
+        for (std::size_t m = 0; m < state.grasp.size(); ++m)
+          if (state.grasp[m] == a.object) return s.objects[a.object].name + " is already held by " + s.agents[m].name;
+        if (!grasped_this_round.insert(a.object).second) return s.objects[a.object].name + " grasped by two agents in one round";
+        break;
+      }
+      case ActionType::kRelease:
+        if (held != a.object) return who + " does not hold " + s.objects.at(a.object).name + ": nothing to release";
+        break;
+      case ActionType::kIdle: break;
+    }
+  }
+  const DiscreteState next = s.apply(state, round);
+  for (std::size_t i = 0; i < next.agent_region.size(); ++i)
+    for (std::size_t m = 0; m < i; ++m)
+      if (next.agent_region[i] == next.agent_region[m])
+        return s.agents[m].name + " and " + s.agents[i].name + " would both end in " + s.regions[next.agent_region[i]].name +
+               " (at most one agent per region, Def. 7 (i))";
+  for (std::size_t j = 0; j < next.object_region.size(); ++j)
+    for (std::size_t m = 0; m < j; ++m)
+      if (next.object_region[j] == next.object_region[m])
+        return s.objects[m].name + " and " + s.objects[j].name + " would both end in " + s.regions[next.object_region[j]].name +
+               " (at most one object per region, Def. 7 (i))";
+  return "";
+}
+
+Scenario load_scenario(const fs::path& path) { return Loader(path).load(); }
+
+}  // namespace ferry::scenario

@@ -1,0 +1,139 @@
+// The trajectory CSV: exact round trip, and located rejection of malformed files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "scenario/trajectory.h"
+
+namespace ferry::scenario {
+namespace {
+namespace fs = std::filesystem;
+
+const Scenario& scenario() {
+  static const Scenario s = load_scenario(fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_transitions.yaml");
+  return s;
+}
+
+Trajectory two_samples() {
+  const Scenario& s = scenario();
+  Trajectory trajectory;
+  trajectory.dt = s.simulation.dt;
+  trajectory.seed = 7;
+  for (int k = 0; k < 2; ++k) {
+    TrajectorySample sample;
+    sample.t = 0.1 * k + 1.0 / 3.0;  // not exactly representable in decimal: tests 17-digit output
+    sample.round = 0;
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      sample.q.push_back(s.initial_configuration(static_cast<int>(i)) + Eigen::Vector3d::Constant(1e-3 * k));
+      sample.qd.push_back(Eigen::Vector3d(0.1, -0.2, M_PI / 7));
+      sample.grasp.push_back(s.initial_grasp[i]);
+    }
+    geometry::Pose X_WO = s.initial_object_pose(0);
+    X_WO.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    sample.object_pose.push_back(X_WO);
+    sample.phi = k == 0 ? 0.25 : std::numeric_limits<double>::quiet_NaN();
+    sample.V = k == 0 ? 7.5 : std::numeric_limits<double>::quiet_NaN();
+    trajectory.samples.push_back(sample);
+  }
+  RoundRecord record;
+  record.actions = s.rounds[0];
+  record.status = "reached";
+  record.t_end = 0.1;
+  trajectory.rounds.push_back(record);
+  return trajectory;
+}
+
+class TrajectoryFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ferry_trajectory_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(TrajectoryFile, RoundTripIsExact) {
+  const Trajectory written = two_samples();
+  write_trajectory(dir_ / "t.csv", scenario(), written);
+  const Trajectory read = read_trajectory(dir_ / "t.csv", scenario());
+  ASSERT_EQ(read.samples.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(read.samples[k].t, written.samples[k].t);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(read.samples[k].q[i], written.samples[k].q[i]);
+      EXPECT_EQ(read.samples[k].qd[i], written.samples[k].qd[i]);
+      EXPECT_EQ(read.samples[k].grasp[i], written.samples[k].grasp[i]);
+    }
+    EXPECT_EQ(read.samples[k].object_pose[0].translation(), written.samples[k].object_pose[0].translation());
+    // The quaternion is printed with 17 digits; rebuilding the matrix costs a few ulps.
+    EXPECT_LT((read.samples[k].object_pose[0].linear() - written.samples[k].object_pose[0].linear()).norm(), 1e-15);
+  }
+  EXPECT_EQ(read.samples[0].phi, 0.25);
+  EXPECT_TRUE(std::isnan(read.samples[1].phi));
+  ASSERT_EQ(read.rounds.size(), 1u);
+  EXPECT_EQ(read.rounds[0].status, "reached");
+  EXPECT_EQ(read.rounds[0].actions[0].type, ActionType::kTransport);
+  EXPECT_EQ(read.seed, 7u);
+}
+
+// Edits the CSV text of two_samples() and expects a located rejection.
+void expect_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
+  const fs::path dir = fs::temp_directory_path() / "ferry_trajectory_reject";
+  fs::create_directories(dir);
+  write_trajectory(dir / "t.csv", scenario(), two_samples(), false);
+  std::string text = read_file(dir / "t.csv");
+  fs::remove_all(dir);
+  edit(text);
+  try {
+    parse_trajectory_csv(text, "t.csv", scenario());
+    ADD_FAILURE() << "accepted a bad trajectory";
+  } catch (const InputError& error) {
+    for (const std::string& f : fragments) EXPECT_NE(std::string(error.what()).find(f), std::string::npos) << f << " in " << error.what();
+  }
+}
+
+TEST(TrajectoryRejection, UnknownColumn) {
+  expect_rejected([](std::string& t) { t.replace(t.find("a1/q0"), 5, "a9/q0"); }, {"t.csv:1", "unknown column 'a9/q0'"});
+}
+TEST(TrajectoryRejection, MissingColumn) {
+  expect_rejected([](std::string& t) {
+    // Drop the last column (V) from every line.
+    std::string out;
+    std::istringstream in(t);
+    for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+    t = out;
+  }, {"t.csv:1", "missing column 'V'"});
+}
+TEST(TrajectoryRejection, TimeRunsBackwards) {
+  expect_rejected([](std::string& t) {
+    const std::size_t third = t.find('\n', t.find('\n') + 1) + 1;
+    t.replace(third, t.find(',', third) - third, "0.1");
+  }, {"t.csv:3", "time runs backwards"});
+}
+TEST(TrajectoryRejection, NotANumber) {
+  expect_rejected([](std::string& t) {
+    const std::size_t second = t.find('\n') + 1;
+    t.replace(second, t.find(',', second) - second, "nan");
+  }, {"t.csv:2", "column 't'", "not finite"});
+}
+TEST(TrajectoryRejection, ShortRow) {
+  expect_rejected([](std::string& t) { t += "1,0,2\n"; }, {"t.csv:4", "3 cells"});
+}
+TEST(TrajectoryRejection, UnknownGraspedObject) {
+  expect_rejected([](std::string& t) { t.replace(t.find(",o1,"), 4, ",o9,"); }, {"t.csv:2", "a1/grasp", "unknown object 'o9'"});
+}
+TEST(TrajectoryRejection, EmptyFile) {
+  try {
+    parse_trajectory_csv("", "t.csv", scenario());
+    ADD_FAILURE();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("empty file"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ferry::scenario
