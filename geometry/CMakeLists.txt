@@ -6,6 +6,8 @@ ferry_add_module(geometry
     point_queries.cc
     region_queries.cc
     random_rotation.cc
+    pair_queries.cc
+    internal/fcl_adapter.cc
   PUBLIC_DEPS
     ferry::common
     Eigen3::Eigen

@@ -1,3 +1,4 @@
 # Tests of geometry/ (ferry_add_test).
 ferry_add_test(point_queries_test SOURCES point_queries_test.cc LIBS ferry::geometry)
 ferry_add_test(region_queries_test SOURCES region_queries_test.cc LIBS ferry::geometry)
+ferry_add_test(pair_queries_test SOURCES pair_queries_test.cc LIBS ferry::geometry)
