@@ -1,0 +1,65 @@
+// Outputs appear whole or not at all.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+
+namespace ferry {
+namespace {
+namespace fs = std::filesystem;
+
+class AtomicFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ferry_atomic_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::size_t files_in_dir() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator())); }
+  fs::path dir_;
+};
+
+TEST_F(AtomicFile, WritesAndReplaces) {
+  write_file_atomically(dir_ / "a.txt", "first");
+  write_file_atomically(dir_ / "a.txt", "second");
+  EXPECT_EQ(read_file(dir_ / "a.txt"), "second");
+  EXPECT_EQ(files_in_dir(), 1u);  // no temporary left behind
+}
+
+TEST_F(AtomicFile, MissingFolderIsAnInputErrorAndWritesNothing) {
+  EXPECT_THROW(write_file_atomically(dir_ / "no" / "a.txt", "x"), InputError);
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
+TEST_F(AtomicFile, UncommittedTemporaryIsRemoved) {
+  fs::path temporary;
+  {
+    AtomicOutputPath output(dir_ / "b.png");
+    temporary = output.temporary();
+    EXPECT_EQ(temporary.extension(), ".png");  // writers that detect the format by extension still work
+    std::ofstream(temporary) << "half";
+  }
+  EXPECT_FALSE(fs::exists(temporary));
+  EXPECT_FALSE(fs::exists(dir_ / "b.png"));
+}
+
+TEST_F(AtomicFile, CommitWithoutOutputFails) {
+  AtomicOutputPath output(dir_ / "c.txt");
+  EXPECT_THROW(output.commit(), InputError);
+}
+
+TEST(ReadFile, MissingFileNamesThePath) {
+  try {
+    read_file("/nonexistent/ferry.yaml");
+    ADD_FAILURE();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/ferry.yaml: file not found"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ferry
