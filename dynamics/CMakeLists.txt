@@ -5,6 +5,7 @@ ferry_add_module(dynamics
     plant.cc
     rigid_body_terms.cc
     internal/ellipsoid_shape.cc
+    manipulation.cc
   PUBLIC_DEPS
     ferry::geometry
     ferry::scenario

@@ -10,7 +10,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <tuple>
+#include <utility>
 
 #include "common/errors.h"
 #include "dynamics/internal/ellipsoid_shape.h"
@@ -90,10 +92,12 @@ bool body_less(const BodyRef& a, const BodyRef& b) {
 
 // Which pairs of bodies collide physically: agents move on prismatic joints above the ground (their
 // bases never touch it in the model), an agent's links never collide with each other, and a holder
-// never collides with the object it holds (Def. 4: they are one rigid body).
+// never collides with the object it holds (Def. 4: they are one rigid body) nor with an object the
+// caller asked to ignore.
 class PairFilter : public btOverlapFilterCallback {
  public:
-  explicit PairFilter(const std::vector<int>& holder_of_object) : holder_of_object_(holder_of_object) {}
+  PairFilter(const std::vector<int>& holder_of_object, const std::set<std::pair<int, int>>& ignored)
+      : holder_of_object_(holder_of_object), ignored_(ignored) {}
 
   bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
     if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask)) return false;
@@ -107,12 +111,15 @@ class PairFilter : public btOverlapFilterCallback {
     if (static_cast<int>(a.kind) > static_cast<int>(b.kind)) std::swap(a, b);
     if (a.kind == Kind::kGround && b.kind == Kind::kAgent) return false;
     if (a.kind == Kind::kAgent && b.kind == Kind::kAgent && a.index == b.index) return false;
-    if (a.kind == Kind::kAgent && b.kind == Kind::kObject && holder_of_object_[b.index] == a.index) return false;
+    if (a.kind == Kind::kAgent && b.kind == Kind::kObject) {
+      if (holder_of_object_[b.index] == a.index || ignored_.count({a.index, b.index})) return false;
+    }
     return true;
   }
 
  private:
   const std::vector<int>& holder_of_object_;
+  const std::set<std::pair<int, int>>& ignored_;  // (agent, object)
 };
 
 struct AgentBody {
@@ -142,7 +149,8 @@ struct Plant::World {
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   std::vector<int> holder_of_object;
-  PairFilter filter{holder_of_object};
+  std::set<std::pair<int, int>> ignored_pairs;
+  PairFilter filter{holder_of_object, ignored_pairs};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::unique_ptr<btRigidBody> ground;
   std::vector<AgentBody> agents;
@@ -523,6 +531,17 @@ void Plant::detach(int agent) {
   w.refresh_pairs(w.objects[a.held_object]);
   a.held_object = -1;
   a.X_EO = Pose::Identity();
+}
+
+void Plant::ignore_collisions(int agent, int object, bool ignore) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents() && object >= 0 && object < num_objects());
+  World& w = *world_;
+  if (ignore) {
+    w.ignored_pairs.insert({agent, object});
+  } else {
+    w.ignored_pairs.erase({agent, object});
+  }
+  w.refresh_pairs(w.objects[object]);
 }
 
 std::vector<Contact> Plant::contacts() const {

@@ -104,8 +104,13 @@ class Plant {
   /// Releases agent i's object (no-op when free); collisions between them resume.
   void detach(int agent);
 
-  /// Penetrating contacts between distinct bodies after the last step, excluding object–ground and
-  /// holder–held-object pairs (agents never touch the ground: they do not collide with it). Sorted by
+  /// Turns collisions between agent i and object j off (ignore = true) or back on. A grasp
+  /// controller closing on an object needs it: the paper's collision volumes of the arm overlap the
+  /// object in the carrying configuration, where a real gripper would close around it.
+  void ignore_collisions(int agent, int object, bool ignore);
+
+  /// Penetrating contacts between distinct bodies after the last step, excluding object–ground,
+  /// holder–held-object and ignored pairs (agents never touch the ground: they do not collide with it). Sorted by
   /// (a, b) body, deterministic.
   std::vector<Contact> contacts() const;
 
