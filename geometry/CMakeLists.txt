@@ -6,6 +6,7 @@ ferry_add_module(geometry
     point_queries.cc
     region_queries.cc
     random_rotation.cc
+    kinematic_chain.cc
     pair_queries.cc
     internal/fcl_adapter.cc
   PUBLIC_DEPS
