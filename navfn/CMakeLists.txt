@@ -4,6 +4,8 @@ ferry_add_module(navfn
   SOURCES
     point_world.cc
     navigation_function.cc
+    controller.cc
+    round_executor.cc
   PUBLIC_DEPS
     ferry::geometry
     ferry::scenario

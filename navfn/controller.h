@@ -1,0 +1,40 @@
+#pragma once
+// The control law (6a)/(6b) of the paper, τ_i = ḡ_i(q_i) − k ∇_{q_i}φ(q̃) − d q̇_i, and the Lyapunov
+// function of Lemma 1 it certifies.
+//
+// Scaling (docs/control.md): φ is dimensionless and its gradient is taken with respect to the SI
+// joint coordinates (1/m, 1/rad), exactly the gradient of the function that V contains. The scenario's
+// gain k is applied per normalized length: the potential is Φ₀·φ with Φ₀ = k·r₀ (in J), so that a
+// prismatic joint feels k·∂φ/∂(x/r₀) — the gain acts on the normalized gradient the navigation function
+// is built in — and a revolute joint feels Φ₀·∂φ/∂θ. Because Φ₀ is one scalar for every coordinate, the
+// applied torque is the gradient of Φ₀·φ and Lemma 1 holds with V = Φ₀ φ + ½ q̇ᵀ B̄ q̇ and
+// dV/dt = −d |q̇|² (the damping K_i = d·I in SI units).
+#include <Eigen/Core>
+
+#include "geometry/ellipsoid.h"
+#include "scenario/scenario.h"
+
+namespace ferry::navfn {
+
+struct ControlGains {
+  double potential_scale = 300.0;  ///< Φ₀ = k·r₀ (J): torque per unit of ∂φ/∂q
+  double damping = 10.0;           ///< d (N·s/m on prismatic, N·m·s/rad on revolute coordinates)
+};
+
+/// Φ₀ = k·r₀ and d from the scenario's control parameters and workspace radius.
+ControlGains control_gains(const scenario::ControlParams& params, const geometry::Ball& workspace);
+
+/// Eq. (6): τ = ḡ − Φ₀ ∇φ − d q̇ (N, N·m). `gravity` is g_i or the coupled ḡ_{i,j} of (6b).
+Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
+                                  const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd);
+
+/// Holding still (idle agents, and agents between actions): τ = ḡ − d q̇.
+Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd);
+
+/// Kinetic energy ½ q̇ᵀ B q̇ (J) with B = B_i or B̄_{i,j}.
+double kinetic_energy(const Eigen::MatrixXd& mass_matrix, const Eigen::VectorXd& qd);
+
+/// V of Lemma 1: Φ₀ φ + Σ kinetic energies (J).
+double lyapunov_value(const ControlGains& gains, double phi, double kinetic_energy_sum);
+
+}  // namespace ferry::navfn

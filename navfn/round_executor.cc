@@ -1,0 +1,352 @@
+#include "navfn/round_executor.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "geometry/region_queries.h"
+
+namespace ferry::navfn {
+namespace {
+
+using scenario::ActionType;
+
+std::string format_point(const geometry::Vec3& p) {
+  std::ostringstream out;
+  out.precision(4);
+  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return out.str();
+}
+
+std::string format_time(double t) {
+  std::ostringstream out;
+  out.precision(6);
+  out << t;
+  return out.str();
+}
+
+// Stiffness of the joint-space approach to the grasp pose of a grasp or release action: the damping d
+// with a time constant of 0.5 s per coordinate (N/m or N·m/rad per unit of d).
+constexpr double kGraspStiffnessPerDamping = 2.0;
+// The grasp pose counts as reached within 1 mm / 1 mrad and nearly at rest.
+constexpr double kGraspPoseTolerance = 1e-3;
+
+bool is_motion(ActionType type) { return type == ActionType::kGoto || type == ActionType::kTransport; }
+bool is_manipulation(ActionType type) { return type == ActionType::kGrasp || type == ActionType::kRelease; }
+
+class RoundRunner {
+ public:
+  RoundRunner(dynamics::Plant& plant, const scenario::DiscreteState& state, const scenario::Round& round, int index,
+              const ExecutorOptions& options, std::vector<scenario::TrajectorySample>& samples)
+      : plant_(plant),
+        scenario_(plant.scenario()),
+        state_(state),
+        round_(round),
+        index_(index),
+        options_(options),
+        samples_(samples),
+        gains_(control_gains(scenario_.control, scenario_.workspace)) {
+    const std::string problem = scenario::check_round(scenario_, state, round);
+    require_input(problem.empty(), "round " + std::to_string(index) + ": " + problem);
+    const double sample_ratio = scenario_.simulation.sample_period / plant.dt();
+    sample_steps_ = std::max(1L, std::lround(sample_ratio));
+    max_steps_ = std::lround(scenario_.simulation.max_round_time / plant.dt());
+    settle_steps_ = std::lround(options.manipulation_settle_time / plant.dt());
+    for (const scenario::Action& action : round) has_motion_ = has_motion_ || is_motion(action.type);
+  }
+
+  RoundOutcome run() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    outcome_.t_start = plant_.time();
+    start_step_ = plant_.step_count();
+    if (has_motion_) prepare_navigation();
+    manipulation_done_.assign(round_.size(), false);
+    attached_step_.assign(round_.size(), -1);
+
+    bool finished = outcome_.status == RoundStatus::kCollision;  // contact at the start
+    double previous_V = 0;
+    bool have_previous_V = false;
+    while (!finished) {
+      const long step = plant_.step_count() - start_step_;
+      read_state();
+      NavigationValue value;
+      if (has_motion_) value = evaluate_navigation(scene_, moving_q());
+      const double V = has_motion_ ? lyapunov(value) : std::nan("");
+      if (step == 0) outcome_.V_start = V;
+      if (has_motion_ && have_previous_V) outcome_.max_V_increase = std::max(outcome_.max_V_increase, V - previous_V);
+      previous_V = V;
+      have_previous_V = has_motion_;
+      if (step % sample_steps_ == 0) record_sample(value, V);
+
+      finished = check_termination(value, step);
+      if (finished) {
+        if (step % sample_steps_ != 0) record_sample(value, V);
+        break;
+      }
+      apply_torques(value, step);
+      plant_.step();
+      const std::vector<dynamics::Contact> contacts = plant_.contacts();
+      if (!contacts.empty()) {
+        const dynamics::Contact& c = contacts.front();
+        std::ostringstream detail;
+        detail << "plant contact " << c.name_a << " – " << c.name_b << " at " << format_point(c.p_W) << ", depth "
+               << c.penetration << " m, t = " << format_time(plant_.time());
+        finish(RoundStatus::kCollision, detail.str());
+        read_state();
+        record_sample(has_motion_ ? evaluate_navigation(scene_, moving_q()) : NavigationValue(), std::nan(""));
+        finished = true;
+      }
+    }
+    outcome_.t_end = plant_.time();
+    outcome_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return outcome_;
+  }
+
+ private:
+  void prepare_navigation() {
+    read_state();
+    NavigationOptions nav = options_.navigation;
+    nav.kappa = scenario_.control.kappa;
+    nav.gamma_scale = 1.0;
+    scene_ = build_navigation_scene(scenario_, state_, round_, q_, object_poses_, nav);
+    const NavigationValue start = evaluate_navigation(scene_, moving_q());
+    if (start.contact) {
+      finish(RoundStatus::kCollision, "contact at the round start: " + start.min_factor_pair);
+      return;
+    }
+    if (start.gamma > 0) scene_.options.gamma_scale = start.gamma;
+    stuck_anchor_.assign(scene_.agents.size(), geometry::Vec3::Zero());
+    stuck_since_.assign(scene_.agents.size(), -1);  // no observation yet
+  }
+
+  void read_state() {
+    q_.clear();
+    qd_.clear();
+    object_poses_.clear();
+    for (int i = 0; i < plant_.num_agents(); ++i) {
+      q_.push_back(plant_.q(i));
+      qd_.push_back(plant_.qd(i));
+    }
+    for (int j = 0; j < plant_.num_objects(); ++j) object_poses_.push_back(plant_.object_pose(j));
+  }
+
+  std::vector<Eigen::VectorXd> moving_q() const { return moving_configurations(scene_, q_); }
+
+  double lyapunov(const NavigationValue& value) const {
+    double kinetic = 0;
+    for (const MovingAgent& agent : scene_.agents) {
+      kinetic += kinetic_energy(plant_.mass_matrix(agent.agent), qd_[agent.agent]);
+    }
+    return lyapunov_value(gains_, value.phi, kinetic);
+  }
+
+  void record_sample(const NavigationValue& value, double V) {
+    scenario::TrajectorySample sample;
+    sample.t = plant_.time();
+    sample.round = index_;
+    sample.q = q_;
+    sample.qd = qd_;
+    for (int i = 0; i < plant_.num_agents(); ++i) sample.grasp.push_back(plant_.grasped_object(i));
+    sample.object_pose = object_poses_;
+    if (has_motion_) {
+      sample.phi = value.phi;
+      sample.V = V;
+    }
+    samples_.push_back(std::move(sample));
+  }
+
+  void finish(RoundStatus status, std::string detail) {
+    outcome_.status = status;
+    outcome_.detail = std::move(detail);
+  }
+
+  // Defs. 1–2 with margin ε for the agent (and its carried object at its simulated pose), at rest.
+  bool arrived(const MovingAgent& agent) const {
+    const geometry::Ball& goal = scenario_.regions[agent.goal_region].ball;
+    const double epsilon = scenario_.simulation.epsilon;
+    const geometry::KinematicChain& chain = *agent.chain;
+    if (!geometry::inside_ball(chain.posed_ellipsoids(chain.link_poses(q_[agent.agent])), goal, epsilon)) return false;
+    if (agent.carried_object >= 0) {
+      std::vector<geometry::Ellipsoid> object;
+      for (const geometry::Ellipsoid& e : agent.carried_ellipsoids_O) {
+        object.push_back(e.transformed(object_poses_[agent.carried_object]));
+      }
+      if (!geometry::inside_ball(object, goal, epsilon)) return false;
+    }
+    return qd_[agent.agent].norm() < options_.rest_speed;
+  }
+
+  bool check_termination(const NavigationValue& value, long step) {
+    if (has_motion_ && value.contact) {
+      std::ostringstream detail;
+      detail << "non-positive factor " << value.min_factor_pair << " (separation " << value.min_factor_separation
+             << " m) at t = " << format_time(plant_.time());
+      finish(RoundStatus::kCollision, detail.str());
+      return true;
+    }
+    bool all_arrived = true;
+    for (const MovingAgent& agent : scene_.agents) all_arrived = all_arrived && arrived(agent);
+    bool manipulation_complete = true;
+    for (size_t i = 0; i < round_.size(); ++i) {
+      if (is_manipulation(round_[i].type)) manipulation_complete = manipulation_complete && manipulation_done_[i];
+    }
+    if (all_arrived && manipulation_complete && (has_motion_ || step >= settle_steps_)) {
+      finish(has_motion_ ? RoundStatus::kReached : RoundStatus::kDone, "");
+      return true;
+    }
+    if (has_motion_ && check_stuck(value)) return true;
+    if (step >= max_steps_) {
+      std::ostringstream detail;
+      detail << "not finished after " << scenario_.simulation.max_round_time << " s:";
+      for (const MovingAgent& agent : scene_.agents) {
+        if (arrived(agent)) continue;
+        const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
+        detail << " " << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm()
+               << " m from its goal;";
+      }
+      for (size_t i = 0; i < round_.size(); ++i) {
+        if (is_manipulation(round_[i].type) && !manipulation_done_[i]) {
+          detail << " " << scenario_.agents[i].name << " has not completed its " << action_name(round_[i].type) << ";";
+        }
+      }
+      finish(RoundStatus::kTimeout, detail.str());
+      return true;
+    }
+    return false;
+  }
+
+  // A local minimum or deadlock: every unfinished moving agent nearly at rest and not getting anywhere.
+  bool check_stuck(const NavigationValue& value) {
+    const long stuck_steps = std::lround(options_.stuck_time / plant_.dt());
+    bool all_stuck = true;
+    bool any_unfinished = false;
+    std::ostringstream detail;
+    detail << "local minimum or deadlock at t = " << format_time(plant_.time()) << ":";
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      const MovingAgent& agent = scene_.agents[a];
+      if (arrived(agent)) continue;
+      any_unfinished = true;
+      const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
+      const long now = plant_.step_count();
+      if (stuck_since_[a] < 0 || qd_[agent.agent].norm() >= options_.rest_speed ||
+          (p - stuck_anchor_[a]).norm() > options_.stuck_distance) {
+        stuck_anchor_[a] = p;
+        stuck_since_[a] = now;
+      }
+      all_stuck = all_stuck && now - stuck_since_[a] >= stuck_steps;
+      detail << " " << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm()
+             << " m from its goal, |grad phi| = " << value.gradient[a].norm() << ";";
+    }
+    if (any_unfinished && all_stuck) {
+      finish(RoundStatus::kStuck, detail.str());
+      return true;
+    }
+    return false;
+  }
+
+  void apply_torques(const NavigationValue& value, long step) {
+    std::vector<bool> commanded(round_.size(), false);
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      const int i = scene_.agents[a].agent;
+      plant_.set_torques(i, navigation_torque(gains_, plant_.gravity_compensation(i), value.gradient[a], qd_[i]));
+      commanded[i] = true;
+    }
+    for (size_t i = 0; i < round_.size(); ++i) {
+      if (commanded[i]) continue;
+      const int agent = static_cast<int>(i);
+      if (is_manipulation(round_[i].type)) {
+        plant_.set_torques(agent, manipulation_torque(agent, step));
+      } else {
+        plant_.set_torques(agent, holding_torque(gains_, plant_.gravity_compensation(agent), qd_[agent]));
+      }
+    }
+  }
+
+  // Grasp (Def. 4) and release: a joint-space PD approach to the agent's carrying configuration in its
+  // region, then attach/detach, then holding still for the settle time.
+  Eigen::VectorXd manipulation_torque(int agent, long step) {
+    const scenario::Action& action = round_[agent];
+    const scenario::Region& region = scenario_.regions[action.from];
+    const Eigen::VectorXd q_grasp = scenario_.agents[agent].carrying_configuration(region);
+    const Eigen::VectorXd error = q_[agent] - q_grasp;
+    const double stiffness = kGraspStiffnessPerDamping * gains_.damping;
+    if (!manipulation_done_[agent]) {
+      const bool at_pose = error.cwiseAbs().maxCoeff() < kGraspPoseTolerance && qd_[agent].norm() < options_.rest_speed;
+      if (attached_step_[agent] < 0 && at_pose && step >= settle_steps_) {
+        if (action.type == ActionType::kGrasp) {
+          plant_.attach(agent, action.object);
+        } else {
+          plant_.detach(agent);
+        }
+        attached_step_[agent] = step;
+      }
+      if (attached_step_[agent] >= 0 && step - attached_step_[agent] >= settle_steps_) manipulation_done_[agent] = true;
+    }
+    return plant_.gravity_compensation(agent) - stiffness * error - gains_.damping * qd_[agent];
+  }
+
+  dynamics::Plant& plant_;
+  const scenario::Scenario& scenario_;
+  const scenario::DiscreteState& state_;
+  const scenario::Round& round_;
+  int index_;
+  const ExecutorOptions& options_;
+  std::vector<scenario::TrajectorySample>& samples_;
+  ControlGains gains_;
+  long sample_steps_ = 1, max_steps_ = 0, settle_steps_ = 0, start_step_ = 0;
+  bool has_motion_ = false;
+  NavigationScene scene_;
+  std::vector<Eigen::VectorXd> q_, qd_;
+  std::vector<geometry::Pose> object_poses_;
+  std::vector<geometry::Vec3> stuck_anchor_;
+  std::vector<long> stuck_since_;
+  std::vector<bool> manipulation_done_;
+  std::vector<long> attached_step_;
+  RoundOutcome outcome_;
+};
+
+}  // namespace
+
+const char* status_name(RoundStatus status) {
+  switch (status) {
+    case RoundStatus::kReached: return "reached";
+    case RoundStatus::kStuck: return "stuck";
+    case RoundStatus::kCollision: return "collision";
+    case RoundStatus::kTimeout: return "timeout";
+    case RoundStatus::kDone: return "done";
+  }
+  return "unknown";
+}
+
+RoundOutcome execute_round(dynamics::Plant& plant, const scenario::DiscreteState& state, const scenario::Round& round,
+                           int round_index, const ExecutorOptions& options,
+                           std::vector<scenario::TrajectorySample>& samples) {
+  return RoundRunner(plant, state, round, round_index, options, samples).run();
+}
+
+scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::vector<scenario::Round>& rounds,
+                                const ExecutorOptions& options) {
+  dynamics::Plant plant(scenario);
+  scenario::Trajectory trajectory;
+  trajectory.dt = plant.dt();
+  trajectory.seed = scenario.simulation.seed;
+  scenario::DiscreteState state = scenario.initial_state();
+  for (size_t k = 0; k < rounds.size(); ++k) {
+    const RoundOutcome outcome = execute_round(plant, state, rounds[k], static_cast<int>(k), options, trajectory.samples);
+    scenario::RoundRecord record;
+    record.index = static_cast<int>(k);
+    record.actions = rounds[k];
+    record.status = status_name(outcome.status);
+    record.detail = outcome.detail;
+    record.t_start = outcome.t_start;
+    record.t_end = outcome.t_end;
+    record.wall_time = outcome.wall_time;
+    trajectory.rounds.push_back(std::move(record));
+    if (outcome.status != RoundStatus::kReached && outcome.status != RoundStatus::kDone) break;
+    state = scenario.apply(state, rounds[k]);
+  }
+  return trajectory;
+}
+
+}  // namespace ferry::navfn

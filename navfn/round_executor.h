@@ -1,0 +1,57 @@
+#pragma once
+// Runs synchronized rounds (Def. 7 (iii)) in the physical plant: the transitions and transports of a
+// round move under the control law (6) on the round's navigation function (5); grasps and releases
+// are executed at the grasp pose; idle agents are held still with gravity compensation and damping.
+// Every outcome is a status with a reason, never silence.
+#include <string>
+#include <vector>
+
+#include "dynamics/plant.h"
+#include "navfn/controller.h"
+#include "navfn/navigation_function.h"
+#include "scenario/scenario.h"
+#include "scenario/trajectory.h"
+
+namespace ferry::navfn {
+
+enum class RoundStatus { kReached, kStuck, kCollision, kTimeout, kDone };
+/// "reached", "stuck", "collision", "timeout", "done" (the sidecar's words).
+const char* status_name(RoundStatus status);
+
+struct ExecutorOptions {
+  NavigationOptions navigation;  ///< κ is taken from the scenario; the rest as documented
+  /// An agent is "nearly at rest" when |q̇| (mixed m/s and rad/s) is below this.
+  double rest_speed = 0.02;
+  /// Stuck: for this long (s), no unfinished moving agent's tracked point moved more than
+  /// `stuck_distance` (m) while every one of them was nearly at rest.
+  double stuck_time = 5.0;
+  double stuck_distance = 0.01;
+  /// Grasp and release rounds: hold still this long (s) before attaching/detaching, and as long after.
+  double manipulation_settle_time = 0.5;
+};
+
+struct RoundOutcome {
+  RoundStatus status = RoundStatus::kDone;
+  std::string detail;  ///< which agent, pair or bodies, and where; "" when reached/done
+  double t_start = 0, t_end = 0;  ///< simulated time (s)
+  double wall_time = 0;           ///< s
+  double V_start = 0;             ///< V of Lemma 1 at the round start (J)
+  /// Largest increase of V between consecutive steps over the round (J): zero in exact arithmetic
+  /// (dV/dt = −d|q̇|² ≤ 0), so it measures the integration error.
+  double max_V_increase = 0;
+};
+
+/// Runs one round from the plant's current state; `state` is the discrete state at the round start.
+/// Appends samples (every sample_period, the first at the round start) to `samples`. The round must
+/// be valid for `state` (scenario::check_round); throws ferry::InputError otherwise.
+RoundOutcome execute_round(dynamics::Plant& plant, const scenario::DiscreteState& state, const scenario::Round& round,
+                           int round_index, const ExecutorOptions& options,
+                           std::vector<scenario::TrajectorySample>& samples);
+
+/// Runs the rounds in order from the scenario's initial state (each round starts when every agent of
+/// the previous one has finished) and stops after the first round that is neither reached nor done.
+/// The result holds every sample and one RoundRecord per executed round.
+scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::vector<scenario::Round>& rounds,
+                                const ExecutorOptions& options = {});
+
+}  // namespace ferry::navfn
