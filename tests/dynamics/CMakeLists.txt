@@ -1,1 +1,2 @@
 # Tests of dynamics/ (ferry_add_test).
+ferry_add_test(rigid_body_terms_test SOURCES rigid_body_terms_test.cc LIBS ferry::dynamics)
