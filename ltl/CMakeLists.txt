@@ -10,6 +10,10 @@ ferry_add_module(ltl
     translate.cc
     reduce.cc
     hoa.cc
+    planning_problem.cc
+    transition_system.cc
+    product.cc
+    planner.cc
   PUBLIC_DEPS
     ferry::common
 )

@@ -1,0 +1,336 @@
+#include "ltl/planner.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <set>
+
+#include "common/errors.h"
+#include "ltl/formula.h"
+#include "ltl/translate.h"
+
+namespace ferry::ltl {
+namespace {
+
+// The search's mark word: bits 0 … 30 are acceptance sets seen on the cycle so far, bit 31 says the
+// cycle has taken at least one step (a cycle is never empty, even when there are no marks).
+constexpr std::uint32_t kMovedBit = 1u << 31;
+constexpr std::uint64_t kPrefixLayer = ~std::uint64_t{0};
+constexpr std::uint32_t kNoNode = ~std::uint32_t{0};
+
+// A node of the two-layer search graph. Prefix layer: key (at, kPrefixLayer). Cycle layer: key
+// (anchor, at << 32 | seen).
+struct Node {
+  std::uint64_t key_a, key_b;
+  double g;
+  std::uint32_t parent;
+  bool closed;
+};
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t x = a * 0x9e3779b97f4a7c15ULL ^ (b + 0x632be59bd9b4e019ULL + (a << 6) + (a >> 2));
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Node store with an open-addressing index (keys live in the nodes; the table holds node numbers).
+class NodeTable {
+ public:
+  NodeTable() : slots_(1 << 12, kNoNode) {}
+  // The node with this key, created with g = +inf if new. `created` reports which.
+  std::uint32_t find_or_add(std::uint64_t a, std::uint64_t b, bool& created) {
+    std::size_t mask = slots_.size() - 1;
+    std::size_t slot = mix(a, b) & mask;
+    for (; slots_[slot] != kNoNode; slot = (slot + 1) & mask) {
+      const Node& n = nodes_[slots_[slot]];
+      if (n.key_a == a && n.key_b == b) {
+        created = false;
+        return slots_[slot];
+      }
+    }
+    FERRY_CHECK(nodes_.size() < kNoNode);
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back({a, b, std::numeric_limits<double>::infinity(), kNoNode, false});
+    slots_[slot] = id;
+    created = true;
+    if (2 * nodes_.size() > slots_.size()) grow();
+    return id;
+  }
+  Node& operator[](std::uint32_t id) { return nodes_[id]; }
+  std::size_t size() const { return nodes_.size(); }
+
+ private:
+  void grow() {
+    std::vector<std::uint32_t> slots(slots_.size() * 2, kNoNode);
+    const std::size_t mask = slots.size() - 1;
+    for (std::uint32_t id = 0; id < nodes_.size(); ++id) {
+      std::size_t slot = mix(nodes_[id].key_a, nodes_[id].key_b) & mask;
+      while (slots[slot] != kNoNode) slot = (slot + 1) & mask;
+      slots[slot] = id;
+    }
+    slots_.swap(slots);
+  }
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> slots_;
+};
+
+struct QueueEntry {
+  double f;
+  std::uint32_t node;
+  // Smallest f first; ties by node number, which follows the deterministic discovery order.
+  bool operator<(const QueueEntry& o) const { return f != o.f ? f > o.f : node > o.node; }
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void canonicalize(std::vector<int>& prefix, std::vector<int>& cycle) {
+  FERRY_CHECK(!cycle.empty());
+  const std::size_t length = cycle.size();
+  for (std::size_t period = 1; period <= length; ++period) {
+    if (length % period != 0) continue;
+    bool repeats = true;
+    for (std::size_t i = period; i < length && repeats; ++i) repeats = cycle[i] == cycle[i - period];
+    if (repeats) {
+      cycle.resize(period);
+      break;
+    }
+  }
+  // prefix = u·p and cycle = v·p give the same run as prefix u and cycle p·v.
+  while (!prefix.empty() && prefix.back() == cycle.back()) {
+    cycle.insert(cycle.begin(), cycle.back());
+    cycle.pop_back();
+    prefix.pop_back();
+  }
+}
+
+double lasso_prefix_cost(const TransitionSystem& ts, const std::vector<int>& prefix, const std::vector<int>& cycle) {
+  double cost = 0;
+  for (std::size_t i = 0; i < prefix.size(); ++i)
+    cost += ts.cost(prefix[i], i + 1 < prefix.size() ? prefix[i + 1] : cycle.front());
+  return cost;
+}
+
+double lasso_cycle_cost(const TransitionSystem& ts, const std::vector<int>& cycle) {
+  double cost = 0;
+  for (std::size_t i = 0; i < cycle.size(); ++i) cost += ts.cost(cycle[i], cycle[(i + 1) % cycle.size()]);
+  return cost;
+}
+
+Lasso find_cheapest_lasso(Product& product, double beta) {
+  TransitionSystem& ts = product.ts();
+  Lasso result;
+  NodeTable nodes;
+  std::priority_queue<QueueEntry> queue;
+  const std::uint32_t goal_seen = product.all_marks() | kMovedBit;
+
+  auto relax = [&](std::uint64_t a, std::uint64_t b, double g, std::uint32_t parent) {
+    bool created;
+    const std::uint32_t id = nodes.find_or_add(a, b, created);
+    Node& n = nodes[id];
+    if (b == kPrefixLayer && created) ++result.product_states;
+    if (g < n.g) {
+      n.g = g;
+      n.parent = parent;
+      queue.push({g, id});
+    }
+  };
+
+  for (ProductState p : product.initial_states()) relax(p, kPrefixLayer, 0.0, kNoNode);
+
+  std::uint32_t goal = kNoNode;
+  while (!queue.empty()) {
+    const QueueEntry top = queue.top();
+    queue.pop();
+    Node& node = nodes[top.node];
+    if (node.closed || top.f > node.g) continue;
+    node.closed = true;
+    ++result.search_nodes;
+    const double g = node.g;
+    const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
+
+    if (key_b == kPrefixLayer) {
+      const ProductState at = key_a;
+      product.for_each_successor(at, [&](ProductState next, std::uint32_t, double cost) {
+        relax(next, kPrefixLayer, g + cost, top.node);
+      });
+      // Start a cycle here if one through this automaton state can be accepting.
+      if (product.may_accept(product.automaton_state(at))) relax(at, at << 32, g, top.node);
+      continue;
+    }
+
+    const ProductState anchor = key_a;
+    const ProductState at = key_b >> 32;
+    const auto seen = static_cast<std::uint32_t>(key_b & 0xffffffffu);
+    if (at == anchor && seen == goal_seen) {
+      goal = top.node;
+      break;
+    }
+    const int component = product.component(product.automaton_state(anchor));
+    product.for_each_successor(at, [&](ProductState next, std::uint32_t marks, double cost) {
+      // A closed walk through the anchor never leaves the anchor's automaton SCC.
+      if (product.component(product.automaton_state(next)) != component) return;
+      relax(anchor, (next << 32) | (seen | marks | kMovedBit), g + beta * cost, top.node);
+    });
+  }
+  if (goal == kNoNode) return result;
+
+  // Walk back: cycle-layer nodes down to the anchor's entry node, then the prefix layer.
+  std::vector<int> cycle_reversed, prefix_reversed;
+  std::uint32_t id = nodes[goal].parent;
+  for (; nodes[id].key_b != kPrefixLayer; id = nodes[id].parent)
+    cycle_reversed.push_back(product.ts_state(nodes[id].key_b >> 32));
+  // `id` is the prefix node of the anchor itself: the cycle starts there, the prefix ends before.
+  for (id = nodes[id].parent; id != kNoNode; id = nodes[id].parent)
+    prefix_reversed.push_back(product.ts_state(nodes[id].key_a));
+  result.cycle.assign(cycle_reversed.rbegin(), cycle_reversed.rend());
+  result.prefix.assign(prefix_reversed.rbegin(), prefix_reversed.rend());
+  const double searched_cost = nodes[goal].g;
+  canonicalize(result.prefix, result.cycle);
+  result.prefix_cost = lasso_prefix_cost(ts, result.prefix, result.cycle);
+  result.cycle_cost = lasso_cycle_cost(ts, result.cycle);
+  // Canonical form never costs more than the product lasso it came from (the same run).
+  FERRY_CHECK(result.prefix_cost + beta * result.cycle_cost <= searched_cost * (1 + 1e-12) + 1e-12);
+  return result;
+}
+
+const char* status_name(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSatisfied: return "satisfied";
+    case PlanStatus::kUnsatisfiable: return "unsatisfiable";
+    case PlanStatus::kUnknownProposition: return "unknown_proposition";
+  }
+  return "unsatisfiable";
+}
+
+namespace {
+
+struct Task {
+  std::string owner;  // "agent 'a1'" or "object 'o1'"
+  std::string text;
+  FormulaPtr formula;
+};
+
+std::vector<Task> parse_tasks(const PlanningProblem& problem) {
+  std::vector<Task> tasks;
+  auto add = [&](const std::string& owner, const std::string& field, const std::string& text) {
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) return;  // no task
+    ParseResult parsed = parse_formula(text);
+    if (!parsed.formula) {
+      std::string message = "planning problem: " + field + " '" + text + "' of " + owner + ":";
+      for (const Diagnostic& d : parsed.diagnostics) message += " " + d.to_string() + ";";
+      message.pop_back();
+      throw InputError(message);
+    }
+    tasks.push_back({owner, text, *parsed.formula});
+  };
+  for (size_t i = 0; i < problem.agents.size(); ++i)
+    add("agent '" + problem.agents[i].name + "'", "agents[" + std::to_string(i) + "].task", problem.agents[i].task);
+  for (size_t j = 0; j < problem.objects.size(); ++j)
+    add("object '" + problem.objects[j].name + "'", "objects[" + std::to_string(j) + "].task",
+        problem.objects[j].task);
+  return tasks;
+}
+
+FormulaPtr conjunction(const std::vector<Task>& tasks) {
+  std::vector<FormulaPtr> parts;
+  for (const Task& task : tasks) parts.push_back(task.formula);
+  return make_and(parts);
+}
+
+std::string describe(const Task& task) { return "the task of " + task.owner + " (" + task.text + ")"; }
+
+}  // namespace
+
+TransitionSystem transition_system_for(const PlanningProblem& problem) {
+  return TransitionSystem(problem, atomic_propositions(conjunction(parse_tasks(problem))));
+}
+
+Plan plan(const PlanningProblem& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(problem);
+  Plan result;
+  result.beta = problem.beta;
+  const std::vector<Task> tasks = parse_tasks(problem);
+  const FormulaPtr phi = conjunction(tasks);
+  result.formula = phi->to_string();
+
+  // Every proposition must be a service of some region for some agent or object (Def. 7 (iv)).
+  std::set<std::string> provided;
+  for (const AgentSpec& agent : problem.agents)
+    for (const auto& services : agent.services) provided.insert(services.begin(), services.end());
+  for (const ObjectSpec& object : problem.objects)
+    for (const auto& services : object.services) provided.insert(services.begin(), services.end());
+  for (const Task& task : tasks) {
+    std::string missing;
+    for (const std::string& p : atomic_propositions(task.formula))
+      if (!provided.count(p)) missing += (missing.empty() ? "'" : ", '") + p + "'";
+    if (!missing.empty()) {
+      result.status = PlanStatus::kUnknownProposition;
+      result.message += (result.message.empty() ? "" : "; ") + describe(task) + " uses " + missing +
+                        ", which no region's label set provides";
+    }
+  }
+  if (result.status == PlanStatus::kUnknownProposition) {
+    result.timing.total = seconds_since(start);
+    return result;
+  }
+
+  auto clock = std::chrono::steady_clock::now();
+  for (const Task& task : tasks) {
+    if (language_empty(translate_to_tgba(task.formula))) {
+      result.status = PlanStatus::kUnsatisfiable;
+      result.message += (result.message.empty() ? "" : "; ") + describe(task) + " is unsatisfiable by itself";
+    }
+  }
+  const Automaton automaton = translate_to_tgba(phi);
+  result.timing.translate = seconds_since(clock);
+  result.automaton_states = automaton.num_states();
+  result.automaton_edges = automaton.num_edges();
+  result.acceptance_sets = automaton.num_acceptance_sets;
+  if (result.status == PlanStatus::kUnsatisfiable) {
+    result.timing.total = seconds_since(start);
+    return result;
+  }
+  std::string all_tasks;
+  for (const Task& task : tasks) all_tasks += (all_tasks.empty() ? "" : ", ") + describe(task);
+  if (language_empty(automaton)) {
+    result.status = PlanStatus::kUnsatisfiable;
+    result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
+    result.timing.total = seconds_since(start);
+    return result;
+  }
+
+  clock = std::chrono::steady_clock::now();
+  TransitionSystem ts(problem, automaton.propositions);
+  result.ts = ts.counts();
+  result.timing.explore = seconds_since(clock);
+
+  clock = std::chrono::steady_clock::now();
+  Product product(ts, automaton);
+  const Lasso lasso = find_cheapest_lasso(product, problem.beta);
+  result.timing.search = seconds_since(clock);
+  result.product_states = lasso.product_states;
+  result.search_nodes = lasso.search_nodes;
+  if (lasso.cycle.empty()) {
+    result.status = PlanStatus::kUnsatisfiable;
+    result.message = "no run of the transition system satisfies the conjunction of " +
+                     (all_tasks.empty() ? std::string("no tasks") : all_tasks);
+  } else {
+    result.status = PlanStatus::kSatisfied;
+    for (int s : lasso.prefix) result.prefix.push_back(ts.state(s));
+    for (int s : lasso.cycle) result.suffix.push_back(ts.state(s));
+    result.prefix_cost = lasso.prefix_cost;
+    result.suffix_cost = lasso.cycle_cost;
+    result.total_cost = lasso.prefix_cost + problem.beta * lasso.cycle_cost;
+  }
+  result.timing.total = seconds_since(start);
+  return result;
+}
+
+}  // namespace ferry::ltl

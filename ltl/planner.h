@@ -1,0 +1,91 @@
+#pragma once
+// High-level planning of Sec. 4.2: φ = ∧ φ_i ∧ ∧ φ_Oj is translated into a generalized Büchi
+// automaton, the product with the TS of Def. 7 is searched on the fly, and the cheapest accepting
+// lasso prefix · suffix^ω is returned as TS states.
+//
+// Cost of a lasso (docs/planning.md): cost(prefix) + β · cost(one period of the suffix), both summed
+// over TS transitions (CostModel), where the prefix runs from the initial state to the first suffix
+// state and the suffix is the primitive period of the cycle. It depends only on the TS run, never on
+// the automaton.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ltl/automaton.h"
+#include "ltl/planning_problem.h"
+#include "ltl/product.h"
+#include "ltl/transition_system.h"
+
+namespace ferry::ltl {
+
+/// A TS lasso prefix · cycle^ω by state ids; `cycle` is empty when none was found.
+struct Lasso {
+  std::vector<int> prefix;  ///< s0 … up to (excluding) cycle[0]; empty when the cycle starts at s0
+  std::vector<int> cycle;   ///< the period; the run returns from cycle.back() to cycle[0]
+  double prefix_cost = 0;   ///< TS cost of the prefix rounds, including the one into cycle[0]
+  double cycle_cost = 0;    ///< TS cost of one period, including cycle.back() → cycle[0]
+  std::uint64_t product_states = 0;  ///< distinct product states (s, q) reached by the search
+  std::uint64_t search_nodes = 0;    ///< search nodes expanded (prefix and cycle layer)
+};
+
+/// The accepting lasso of the product minimizing prefix cost + β · cycle cost over all product
+/// lassos whose cycle collects every acceptance mark, returned canonically (shortest prefix,
+/// primitive period; see canonicalize). Exact: a best-first (Dijkstra) search over a two-layer graph
+/// — prefix layer (s, q) with TS costs, cycle layer (anchor, (s, q), marks seen) with β · TS costs,
+/// entered at any anchor at no cost and left when the walk is back at its anchor with all marks —
+/// so the first goal popped is optimal. Cycle searches are confined to the anchor's automaton SCC.
+/// With a TGBA from a tableau translation every accepted ultimately periodic TS run has such a lasso
+/// whose cycle is one period of the run (docs/planning.md), so the optimum is also the cheapest TS
+/// run satisfying φ. `cycle` is empty when no accepting lasso exists.
+Lasso find_cheapest_lasso(Product& product, double beta);
+
+/// Rewrites prefix · cycle^ω without changing the run: the cycle becomes its primitive period and the
+/// prefix is shortened while its last state equals the cycle's last state.
+void canonicalize(std::vector<int>& prefix, std::vector<int>& cycle);
+
+/// prefix · cycle^ω costs as defined above.
+double lasso_prefix_cost(const TransitionSystem& ts, const std::vector<int>& prefix, const std::vector<int>& cycle);
+double lasso_cycle_cost(const TransitionSystem& ts, const std::vector<int>& cycle);
+
+enum class PlanStatus {
+  kSatisfied,           ///< a plan was found
+  kUnsatisfiable,       ///< no run of the TS satisfies φ (or a task is unsatisfiable by itself)
+  kUnknownProposition,  ///< a task mentions a service that no region's label set provides
+};
+/// "satisfied", "unsatisfiable", "unknown_proposition".
+const char* status_name(PlanStatus status);
+
+struct PlanTiming {
+  double translate = 0;  ///< LTL → TGBA (s)
+  double explore = 0;    ///< TS generation and counts (s)
+  double search = 0;     ///< product search (s)
+  double total = 0;      ///< all of plan() (s)
+};
+
+struct Plan {
+  PlanStatus status = PlanStatus::kUnsatisfiable;
+  /// For a failed status: what went wrong, naming the formulas involved.
+  std::string message;
+  /// The conjunction φ that was planned for, in Spot syntax.
+  std::string formula;
+  std::vector<TsState> prefix;  ///< prefix[0] is the initial state (unless the prefix is empty)
+  std::vector<TsState> suffix;  ///< one period; after suffix.back() the run continues at suffix[0]
+  double prefix_cost = 0, suffix_cost = 0, total_cost = 0;  ///< total = prefix + beta · suffix
+  double beta = 10;
+  TsCounts ts;
+  int automaton_states = 0, automaton_edges = 0, acceptance_sets = 0;
+  std::uint64_t product_states = 0, search_nodes = 0;
+  PlanTiming timing;
+};
+
+/// Plans for the problem: parses every task (a syntax error throws ferry::InputError naming the
+/// agent or object and the location), checks that every proposition is provided by some label set,
+/// translates φ to a TGBA, explores the TS and searches the product. Expected failures come back
+/// as the status, never as an exception.
+Plan plan(const PlanningProblem& problem);
+
+/// The TS the plan refers to, built with the propositions of the problem's tasks (the same one
+/// plan() searches; for DOT output and for checking a plan read from a file).
+TransitionSystem transition_system_for(const PlanningProblem& problem);
+
+}  // namespace ferry::ltl

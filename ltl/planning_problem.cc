@@ -1,0 +1,135 @@
+#include "ltl/planning_problem.h"
+
+#include <cmath>
+#include <set>
+
+#include "common/errors.h"
+
+namespace ferry::ltl {
+namespace {
+
+const std::string kWhere = "planning problem: ";
+
+template <class Spec>
+void validate_entities(const std::vector<Spec>& entities, const char* field, int num_regions) {
+  std::set<std::string> names;
+  std::set<int> occupied;
+  for (size_t e = 0; e < entities.size(); ++e) {
+    const Spec& entity = entities[e];
+    const std::string where = kWhere + field + "[" + std::to_string(e) + "]";
+    require_input(!entity.name.empty(), where + ".name is empty");
+    require_input(names.insert(entity.name).second, where + ".name '" + entity.name + "' is used twice");
+    require_input(entity.start_region >= 0 && entity.start_region < num_regions,
+                  where + ".start_region " + std::to_string(entity.start_region) +
+                      " is out of range (K = " + std::to_string(num_regions) + ")");
+    // Def. 7 (i): at most one agent and at most one object per region.
+    require_input(occupied.insert(entity.start_region).second,
+                  where + ".start_region " + std::to_string(entity.start_region) +
+                      " is already taken by another entry of " + field);
+    require_input(static_cast<int>(entity.services.size()) == num_regions,
+                  where + ".services has " + std::to_string(entity.services.size()) +
+                      " entries, expected one per region (" + std::to_string(num_regions) + ")");
+  }
+}
+
+}  // namespace
+
+void validate(const PlanningProblem& problem) {
+  const int K = static_cast<int>(problem.regions.size());
+  require_input(K > 0, kWhere + "regions is empty");
+  std::set<std::string> region_names;
+  for (int k = 0; k < K; ++k) {
+    require_input(!problem.regions[k].empty(), kWhere + "regions[" + std::to_string(k) + "] is empty");
+    require_input(region_names.insert(problem.regions[k]).second,
+                  kWhere + "region name '" + problem.regions[k] + "' is used twice");
+  }
+  validate_entities(problem.agents, "agents", K);
+  validate_entities(problem.objects, "objects", K);
+  require_input(static_cast<int>(problem.agents.size()) <= K,
+                kWhere + "more agents than regions cannot satisfy one agent per region (Def. 7 (i))");
+
+  const int N = static_cast<int>(problem.agents.size());
+  const int M = static_cast<int>(problem.objects.size());
+  if (!problem.initial_grasp.empty()) {
+    require_input(static_cast<int>(problem.initial_grasp.size()) == N,
+                  kWhere + "initial_grasp has " + std::to_string(problem.initial_grasp.size()) +
+                      " entries, expected one per agent (" + std::to_string(N) + ")");
+    std::set<int> held;
+    for (int i = 0; i < N; ++i) {
+      const int j = problem.initial_grasp[i];
+      if (j < 0) continue;
+      const std::string where = kWhere + "initial_grasp[" + std::to_string(i) + "]";
+      require_input(j < M, where + " = " + std::to_string(j) + " is not an object index (M = " +
+                               std::to_string(M) + ")");
+      require_input(held.insert(j).second, where + ": object '" + problem.objects[j].name +
+                                               "' is held by two agents");
+      require_input(problem.agents[i].start_region == problem.objects[j].start_region,
+                    where + ": agent '" + problem.agents[i].name + "' and object '" +
+                        problem.objects[j].name + "' do not start in the same region");
+    }
+  }
+
+  require_input(problem.beta >= 0 && std::isfinite(problem.beta),
+                kWhere + "beta must be finite and >= 0 (got " + full_precision(problem.beta) + ")");
+  require_input(problem.cost.manipulation > 0 && std::isfinite(problem.cost.manipulation),
+                kWhere + "cost.manipulation must be > 0 (got " + full_precision(problem.cost.manipulation) + ")");
+  require_input(problem.cost.idle_round > 0 && std::isfinite(problem.cost.idle_round),
+                kWhere + "cost.idle_round must be > 0 (got " + full_precision(problem.cost.idle_round) + ")");
+  if (problem.cost.motion == MotionCost::kRegionDistance || !problem.region_distance.empty()) {
+    const auto& D = problem.region_distance;
+    require_input(static_cast<int>(D.size()) == K, kWhere + "region_distance must be " + std::to_string(K) +
+                                                       "x" + std::to_string(K) + " (got " +
+                                                       std::to_string(D.size()) + " rows)");
+    for (int a = 0; a < K; ++a) {
+      require_input(static_cast<int>(D[a].size()) == K,
+                    kWhere + "region_distance[" + std::to_string(a) + "] must have " + std::to_string(K) +
+                        " entries (got " + std::to_string(D[a].size()) + ")");
+    }
+    for (int a = 0; a < K; ++a) {
+      for (int b = 0; b < K; ++b) {
+        const std::string where = kWhere + "region_distance[" + std::to_string(a) + "][" + std::to_string(b) + "]";
+        require_input(std::isfinite(D[a][b]), where + " is not finite");
+        if (a == b) {
+          require_input(D[a][b] == 0, where + " must be 0 (got " + full_precision(D[a][b]) + ")");
+        } else {
+          require_input(D[a][b] > 0, where + " must be > 0 (got " + full_precision(D[a][b]) + ")");
+          // The search's lower bounds run on reversed rounds, which cost the same only if D is symmetric.
+          require_input(D[a][b] == D[b][a], where + " = " + full_precision(D[a][b]) + " differs from [" +
+                                                std::to_string(b) + "][" + std::to_string(a) + "] = " +
+                                                full_precision(D[b][a]) + " (must be symmetric)");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace ferry::ltl
+
+namespace ferry::ltl {
+
+PlanningProblem scaling_family_problem(int K, int N, int M) {
+  require_input(K >= 1 && N >= 0 && M >= 0 && N <= K && M <= K,
+                "scaling family: need 0 <= N, M <= K (got K = " + std::to_string(K) + ", N = " +
+                    std::to_string(N) + ", M = " + std::to_string(M) + ")");
+  PlanningProblem problem;
+  for (int k = 1; k <= K; ++k) problem.regions.push_back("r" + std::to_string(k));
+  auto services = [&](const std::string& name) {
+    std::vector<std::vector<std::string>> table(K);
+    for (int k = 1; k <= K; ++k) table[k - 1] = {name + "_at_r" + std::to_string(k)};
+    return table;
+  };
+  auto alternation = [&](const std::string& name, int first, int second) {
+    return "G F (" + name + "_at_r" + std::to_string(first) + " & F " + name + "_at_r" + std::to_string(second) + ")";
+  };
+  for (int i = 1; i <= N; ++i) {
+    const std::string name = "a" + std::to_string(i);
+    problem.agents.push_back({name, i - 1, services(name), alternation(name, (i - 1) % K + 1, i % K + 1)});
+  }
+  for (int j = 1; j <= M; ++j) {
+    const std::string name = "o" + std::to_string(j);
+    problem.objects.push_back({name, j - 1, services(name), alternation(name, (N + j - 1) % K + 1, (N + j) % K + 1)});
+  }
+  return problem;
+}
+
+}  // namespace ferry::ltl

@@ -1,0 +1,148 @@
+#pragma once
+// The coupled transition system TS of Def. 7, generated lazily: a state is packed into one 64-bit
+// word (region of every agent, region of every object, grasp of every agent) and receives a dense id
+// when first discovered; its successors are enumerated on the first request and then cached.
+//
+// Semantics (docs/planning.md, math.md §6.4): frame axioms (whoever does not act keeps its region
+// and grasp, objects nobody carries stay put); at most one agent and one object per region after
+// every round; grasp only with a co-located free object, release mirrors grasp; transport moves
+// agent and object together; one transition = one synchronized round of simultaneous compatible
+// actions, so swaps (an agent entering a region another agent leaves) are allowed; an agent may idle
+// while holding; the all-idle round is a self-loop with positive cost (CostModel::idle_round).
+// Grasp consistency (a held object shares its holder's region) is a state invariant.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ltl/automaton.h"
+#include "ltl/planning_problem.h"
+
+namespace ferry::ltl {
+
+/// A state of Def. 7 (i), unpacked: region index of every agent and object, and per agent the index
+/// of the object it holds (-1 = AG_{i,0}, free).
+struct TsState {
+  std::vector<int> agent_region, object_region, grasp;
+  bool operator==(const TsState& other) const {
+    return agent_region == other.agent_region && object_region == other.object_region && grasp == other.grasp;
+  }
+  bool operator!=(const TsState& other) const { return !(*this == other); }
+};
+
+enum class ActionType { kGoto, kTransport, kGrasp, kRelease, kIdle };
+/// "goto", "transport", "grasp", "release", "idle" (the names of plan.json).
+const char* action_name(ActionType type);
+
+/// One agent's part of a round, Def. 7 (iii) cases (1)–(4) or idle. Indices into the problem's lists.
+struct AgentAction {
+  ActionType type = ActionType::kIdle;
+  int object = -1;  ///< transport, grasp, release
+  int from = -1;    ///< region at the start of the round
+  int to = -1;      ///< region at the end (== from unless goto or transport)
+  bool operator==(const AgentAction& o) const {
+    return type == o.type && object == o.object && from == o.from && to == o.to;
+  }
+};
+
+/// The per-agent actions that take `from` to `to` (a state determines them uniquely). Does not check
+/// that the round is a transition of the TS; TransitionSystem::find and successors() do.
+std::vector<AgentAction> round_actions(const TsState& from, const TsState& to);
+
+/// The sizes of Remark 2 and Fig. 3.
+struct TsCounts {
+  std::uint64_t bound = 0;        ///< K^{N+M} (M+1)^N (saturates at UINT64_MAX)
+  std::uint64_t occupancy = 0;    ///< states with at most one agent and one object per region
+  std::uint64_t reachable = 0;    ///< states reachable from the initial state
+  std::uint64_t transitions = 0;  ///< transitions between reachable states, self-loops excluded
+  std::uint64_t self_loops = 0;   ///< all-idle rounds (one per reachable state)
+};
+
+/// K^{N+M}(M+1)^N, saturating at UINT64_MAX.
+std::uint64_t state_bound(int K, int N, int M);
+/// K!/(K−N)! · K!/(K−M)! · (M+1)^N: Def. 7 (i) without grasp consistency (saturating).
+std::uint64_t occupancy_state_count(int K, int N, int M);
+/// N! M! Σ_c C(K,c) C(K−c,N−c) C(K−N,M−c) 2^c (math.md §6.1): states that also satisfy grasp
+/// consistency (c = regions holding both an agent and an object; each such agent may hold its
+/// object or not), saturating. All of them are reachable when N ≥ 1 and K > M (tested up to K = 5).
+std::uint64_t grasp_consistent_state_count(int K, int N, int M);
+
+class TransitionSystem {
+ public:
+  /// `propositions` fixes the meaning of the PropSet labels (bit p = propositions[p]), normally the
+  /// automaton's; services not listed do not appear in labels. Validates the problem.
+  TransitionSystem(const PlanningProblem& problem, std::vector<std::string> propositions);
+
+  int num_regions() const { return num_regions_; }
+  int num_agents() const { return num_agents_; }
+  int num_objects() const { return num_objects_; }
+  const std::vector<std::string>& propositions() const { return propositions_; }
+
+  /// The id of the initial state of Def. 7 (ii) (always 0).
+  int initial_state() const { return 0; }
+  /// States discovered so far (ids are 0 … num_discovered()−1, in discovery order).
+  int num_discovered() const { return static_cast<int>(packed_.size()); }
+
+  struct Successors {
+    const std::uint32_t* first;
+    const std::uint32_t* last;
+    const std::uint32_t* begin() const { return first; }
+    const std::uint32_t* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+  };
+  /// The successor ids of `state`, including the all-idle self-loop, in a deterministic order.
+  /// Generated on the first call. The range stays valid until successors() expands another state.
+  Successors successors(int state);
+  /// Cost of the round from `from` to its successor `to` (CostModel, sum over agents).
+  double cost(int from, int to) const;
+  /// L(π_s) of Def. 7 (v): union of the agents' and objects' services at their regions.
+  PropSet label(int state) const { return labels_[state]; }
+
+  TsState state(int id) const;
+  /// The id of `state` if it has been discovered.
+  std::optional<int> find(const TsState& state) const;
+
+  /// Discovers every reachable state (breadth first) and expands it. Returns the reachable count.
+  int explore_all();
+  /// Explores everything and returns the counts of Remark 2.
+  TsCounts counts();
+  /// The smallest cost of any round that is not the all-idle self-loop (or idle_round if smaller):
+  /// a lower bound for every transition.
+  double min_transition_cost() const { return min_transition_cost_; }
+
+ private:
+  std::uint64_t pack(const TsState& state) const;
+  int intern(std::uint64_t packed);  // id of a packed state, discovering it if new
+  std::optional<int> lookup(std::uint64_t packed) const;
+  void expand(int state);
+  void enumerate_rounds(int agent, std::uint64_t next, std::uint32_t agent_used, std::uint32_t object_used,
+                        const int* agent_region, const int* grasp, std::vector<std::uint64_t>& out) const;
+  int agent_region(std::uint64_t packed, int i) const;
+  int object_region(std::uint64_t packed, int j) const;
+  int grasp_of(std::uint64_t packed, int i) const;  // -1 when free
+  std::uint64_t with_agent_region(std::uint64_t packed, int i, int region) const;
+  std::uint64_t with_object_region(std::uint64_t packed, int j, int region) const;
+  std::uint64_t with_grasp(std::uint64_t packed, int i, int object) const;
+  double motion_cost(int from, int to) const;
+
+  int num_regions_, num_agents_, num_objects_;
+  int region_bits_, grasp_bits_;
+  CostModel cost_model_;
+  std::vector<std::vector<double>> distance_;
+  std::vector<std::string> propositions_;
+  std::vector<std::vector<PropSet>> agent_labels_, object_labels_;  // [entity][region]
+  double min_transition_cost_;
+
+  std::vector<std::uint64_t> packed_;  // by id
+  std::vector<PropSet> labels_;        // by id
+  static constexpr std::uint64_t kNotExpanded = ~std::uint64_t{0};
+  std::vector<std::uint64_t> edges_begin_;  // by id: offset into edges_, or kNotExpanded
+  std::vector<std::uint32_t> edges_count_;
+  std::vector<std::uint32_t> edges_;
+  // Open-addressing hash table packed state → id (empty slots hold kNotExpanded as key).
+  std::vector<std::uint64_t> slot_key_;
+  std::vector<std::uint32_t> slot_id_;
+  void grow_table();
+};
+
+}  // namespace ferry::ltl

@@ -1,0 +1,152 @@
+// Transitions of the Def. 7 TS: the Fig. 3 edge table of math.md §6.2, an independent check of the
+// transition relation on every pair of states, labels, costs and reversibility.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <tuple>
+
+#include "common/errors.h"
+#include "ltl/transition_system.h"
+#include "planning_fixtures.h"
+
+namespace ferry::ltl {
+namespace {
+
+TsState make_state(std::vector<int> agents, std::vector<int> objects, std::vector<int> grasp) {
+  return {std::move(agents), std::move(objects), std::move(grasp)};
+}
+
+// Def. 7 (iii) read per agent, with the resolutions of math.md §6.4, written independently of the
+// backtracking enumerator: every agent does exactly one of idle / goto / transport / grasp / release,
+// objects follow their holders or stay, and the target is a state of Def. 7 (i).
+bool is_round(const TsState& s, const TsState& t, int K) {
+  const int N = static_cast<int>(s.agent_region.size());
+  const int M = static_cast<int>(s.object_region.size());
+  std::vector<int> expected_object = s.object_region;
+  for (int i = 0; i < N; ++i) {
+    const bool moved = s.agent_region[i] != t.agent_region[i];
+    if (s.grasp[i] >= 0) {
+      if (t.grasp[i] == s.grasp[i]) {
+        expected_object[s.grasp[i]] = t.agent_region[i];  // idle holding or transport (2)
+      } else if (t.grasp[i] == -1 && !moved) {
+        // release (4): stays in place
+      } else {
+        return false;
+      }
+    } else if (t.grasp[i] >= 0) {
+      // grasp (3): no motion, the object rests here and nobody held it before
+      if (moved || s.object_region[t.grasp[i]] != s.agent_region[i]) return false;
+      for (int other = 0; other < N; ++other)
+        if (s.grasp[other] == t.grasp[i]) return false;
+    }
+  }
+  if (expected_object != t.object_region) return false;
+  std::set<int> agents(t.agent_region.begin(), t.agent_region.end());
+  std::set<int> objects(t.object_region.begin(), t.object_region.end());
+  if (static_cast<int>(agents.size()) != N || static_cast<int>(objects.size()) != M) return false;
+  for (int r : t.agent_region)
+    if (r < 0 || r >= K) return false;
+  return true;
+}
+
+TEST(TsTransitions, Figure3MatchesTheTableOfMathNote) {
+  TransitionSystem ts(testing::fig3_problem(), {});
+  ts.explore_all();
+  // Numbering A of math.md §6.2: (agent regions, object region, grasps), 0 = π1.
+  const std::vector<TsState> A = {
+      make_state({0, 1}, {0}, {-1, -1}), make_state({0, 1}, {0}, {0, -1}), make_state({0, 1}, {1}, {-1, 0}),
+      make_state({0, 1}, {1}, {-1, -1}), make_state({1, 0}, {0}, {-1, -1}), make_state({1, 0}, {0}, {-1, 0}),
+      make_state({1, 0}, {1}, {0, -1}),  make_state({1, 0}, {1}, {-1, -1})};
+  const std::set<std::pair<int, int>> table = {{1, 2}, {1, 5}, {2, 1}, {2, 7}, {3, 4}, {3, 6}, {4, 3}, {4, 8},
+                                               {5, 1}, {5, 6}, {6, 3}, {6, 5}, {7, 2}, {7, 8}, {8, 4}, {8, 7}};
+  EXPECT_EQ(ts.state(ts.initial_state()), A[0]);
+  std::set<std::pair<int, int>> found;
+  for (int a = 0; a < 8; ++a) {
+    const std::optional<int> id = ts.find(A[a]);
+    ASSERT_TRUE(id.has_value()) << "state " << a + 1 << " not reachable";
+    for (std::uint32_t t : ts.successors(*id)) {
+      if (static_cast<int>(t) == *id) continue;
+      for (int b = 0; b < 8; ++b)
+        if (ts.state(t) == A[b]) found.insert({a + 1, b + 1});
+    }
+  }
+  EXPECT_EQ(found, table);
+  // 1 → 5 is a swap: both agents move in one round (no single agent can move when K = N = 2).
+  const auto actions = round_actions(A[0], A[4]);
+  EXPECT_EQ(actions[0].type, ActionType::kGoto);
+  EXPECT_EQ(actions[1].type, ActionType::kGoto);
+  const auto transport = round_actions(A[1], A[6]);
+  EXPECT_EQ(transport[0].type, ActionType::kTransport);
+  EXPECT_EQ(transport[0].object, 0);
+}
+
+TEST(TsTransitions, SuccessorsAreExactlyTheRoundsOfDefinition7) {
+  for (const auto& [K, N, M] : std::vector<std::tuple<int, int, int>>{{3, 2, 1}, {3, 2, 2}, {4, 3, 1}, {3, 3, 2}}) {
+    SCOPED_TRACE("K=" + std::to_string(K) + " N=" + std::to_string(N) + " M=" + std::to_string(M));
+    PlanningProblem problem = testing::bare_problem(K, N, M);
+    problem.initial_grasp.assign(N, -1);
+    problem.initial_grasp[0] = 0;  // agent 0 starts holding object 0 (both in region 0)
+    TransitionSystem ts(problem, {});
+    const int n = ts.explore_all();
+    for (int s = 0; s < n; ++s) {
+      std::set<std::uint32_t> successors;
+      for (std::uint32_t t : ts.successors(s)) EXPECT_TRUE(successors.insert(t).second) << "duplicate edge";
+      for (int t = 0; t < n; ++t)
+        ASSERT_EQ(successors.count(t) == 1, is_round(ts.state(s), ts.state(t), K))
+            << "state " << s << " → " << t;
+    }
+  }
+}
+
+TEST(TsTransitions, RoundsAreReversibleAtEqualCostAndNeverFree) {
+  PlanningProblem problem = testing::bare_problem(4, 2, 2);
+  problem.cost.motion = MotionCost::kRegionDistance;
+  problem.cost.manipulation = 0.25;
+  problem.cost.idle_round = 0.5;
+  problem.region_distance = {{0, 1, 2, 3}, {1, 0, 1.5, 2.5}, {2, 1.5, 0, 1}, {3, 2.5, 1, 0}};
+  TransitionSystem ts(problem, {});
+  const int n = ts.explore_all();
+  for (int s = 0; s < n; ++s) {
+    for (std::uint32_t t : ts.successors(s)) {
+      const auto back = ts.successors(static_cast<int>(t));
+      EXPECT_NE(std::find(back.begin(), back.end(), static_cast<std::uint32_t>(s)), back.end());
+      EXPECT_EQ(ts.cost(s, static_cast<int>(t)), ts.cost(static_cast<int>(t), s));
+      EXPECT_GE(ts.cost(s, static_cast<int>(t)), ts.min_transition_cost());
+      double expected = 0;  // sum over agents of their action costs
+      for (const AgentAction& a : round_actions(ts.state(s), ts.state(t))) {
+        if (a.type == ActionType::kGoto || a.type == ActionType::kTransport) expected += problem.region_distance[a.from][a.to];
+        if (a.type == ActionType::kGrasp || a.type == ActionType::kRelease) expected += 0.25;
+      }
+      EXPECT_EQ(ts.cost(s, static_cast<int>(t)), expected > 0 ? expected : 0.5);
+    }
+  }
+}
+
+TEST(TsTransitions, LabelIsTheUnionOfServicesAtTheRegions) {
+  // Def. 7 (v) resolved as a union (math.md §6.4 item 7); services not in the proposition list are
+  // ignored, propositions in the list keep their bit positions.
+  TransitionSystem ts(testing::fig3_problem(), {"blue", "goal1", "green", "red", "unused"});
+  // Initially a1 is in π1 (red), a2 in π2 (yellow, not listed), o1 in π1 (goal1).
+  EXPECT_EQ(ts.label(ts.initial_state()), PropSet{0b1010});
+}
+
+TEST(TsTransitions, InvalidProblemsAreRejectedWithTheField) {
+  PlanningProblem problem = testing::fig3_problem();
+  problem.agents[1].start_region = 0;
+  try {
+    TransitionSystem ts(problem, {});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("agents[1].start_region"), std::string::npos) << e.what();
+  }
+  problem = testing::fig3_problem();
+  problem.initial_grasp = {-1, 0};  // a2 is in π2, o1 in π1
+  EXPECT_THROW(TransitionSystem(problem, {}), InputError);
+  problem = testing::fig3_problem();
+  problem.cost.idle_round = 0;
+  EXPECT_THROW(TransitionSystem(problem, {}), InputError);
+}
+
+}  // namespace
+}  // namespace ferry::ltl
