@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "geometry/pair_queries.h"
 #include "geometry/point_queries.h"
 #include "geometry/region_queries.h"
 #include "scenario/internal/yaml_reader.h"
@@ -56,6 +57,14 @@ std::string text(const Vec3& v) {
 Vec3 joint_axis_at_zero(const geometry::KinematicChain& chain, const geometry::Joint& joint) {
   const std::vector<Pose> X_WL = chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()));
   return (X_WL[joint.parent_link] * joint.X_PJ).linear() * joint.axis_J;
+}
+
+// True iff two ellipsoid unions share no point.
+bool bodies_disjoint(const std::vector<geometry::Ellipsoid>& a, const std::vector<geometry::Ellipsoid>& b) {
+  for (const geometry::Ellipsoid& ea : a)
+    for (const geometry::Ellipsoid& eb : b)
+      if (!geometry::separated(ea, eb)) return false;
+  return true;
 }
 
 class Loader {
@@ -368,6 +377,18 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
         reader_.fail(root["objects"][j]["spot"], "objects[" + std::to_string(j) + "].spot",
                      "in region " + region.name + " the object at its spot is not inside the region with margin epsilon (Def. 2): margin " +
                          full_precision(margin) + " m");
+    }
+    // Assumption 1: a parked agent and an object at rest share a region without touching.
+    for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+      const Agent& agent = s_.agents[i];
+      for (const Region& region : s_.regions) {
+        const auto agent_body = agent.chain->posed_ellipsoids(agent.chain->link_poses(agent.parking_configuration(region)));
+        const auto object_body = object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), object.rest_pose(region)));
+        if (!bodies_disjoint(agent_body, object_body))
+          reader_.fail(root["agents"][i]["park"], "agents[" + std::to_string(i) + "].park",
+                       "in region " + region.name + " the parked agent touches object " + object.name +
+                           " at its spot (Assumption 1 needs them collision-free)");
+      }
     }
     // A grasp needs the end-effector at the object: within 2 cm of its collision volume when the
     // agent is in its carrying configuration (what a gripper can close on).

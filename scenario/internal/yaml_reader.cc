@@ -72,6 +72,10 @@ std::string YamlReader::name(const YAML::Node& node, const std::string& path) co
 double YamlReader::number(const YAML::Node& node, const std::string& path) const {
   if (!node.IsScalar()) fail(node, path, "must be a number (got " + show(node) + ")");
   const std::string& text = node.Scalar();
+  // YAML spells the IEEE specials .nan and .inf; they are numbers, just not acceptable ones.
+  static const std::set<std::string> kYamlSpecials = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
+                                                      "-.inf", "-.Inf", "-.INF", "+.inf", "+.Inf", "+.INF"};
+  if (kYamlSpecials.count(text)) fail(node, path, "must be finite (got " + show(node) + ")");
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size()) fail(node, path, "must be a number (got " + show(node) + ")");

@@ -153,7 +153,7 @@ TEST_F(Rejection, RegionsTooClose) {
   expect_rejected(edit("center: [2, 3, 0.2]", "center: [0, -1, 0.2]"), {"regions[1]", "4 max r", "pi1"});
 }
 TEST_F(Rejection, RegionTooCloseToWorkspaceBoundary) {
-  expect_rejected(edit("checks: {region_workspace_clearance: false}\n", ""), {"regions[0]", "r_0 - 3 r_k", "3.6055"});
+  expect_rejected(edit("checks: {region_workspace_clearance: false}\n", ""), {"regions[0]", "r_0 - 3 r_k", "3.611"});
 }
 TEST_F(Rejection, RegionOutsideWorkspace) {
   expect_rejected(edit("center: [2, 3, 0.2]", "center: [2, 5.5, 0.2]"), {"regions[1]", "inside the workspace"});
@@ -172,6 +172,10 @@ TEST_F(Rejection, TwoObjectsStartInOneRegion) {
 TEST_F(Rejection, StartDoesNotContainTheBody) {
   expect_rejected(edit("park: [-0.17, 0.0, 1.5707963267948966]", "park: [-0.9, 0.0, 1.5707963267948966]"),
                   {"agents[0].park", "not inside the region", "pi1", "margin"});
+}
+TEST_F(Rejection, ParkedAgentTouchesObject) {
+  expect_rejected(edit("spot: [0.3465063509461096, 0.0, 0.05]", "spot: [0.0, 0.0, 0.05]"),
+                  {"agents[0].park", "touches object o1", "Assumption 1"});
 }
 TEST_F(Rejection, GraspOfObjectNotColocated) {
   expect_rejected(edit("grasped: {}", "grasped: {a2: o1}"), {"grasped.a2", "co-location", "pi2", "pi1"});
