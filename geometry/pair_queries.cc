@@ -128,9 +128,12 @@ PencilVerdict classify_pencil(const Ellipsoid& A, const Ellipsoid& B) {
   const Eigen::Vector4cd roots = pencil_roots(A, B);
   if (!roots.allFinite()) return PencilVerdict::kIllConditioned;
 
-  // Near contact the two negative roots merge into a double root and leave the real axis; a double
-  // root moves by ~√(ε·κ) under rounding. Roots closer than this relative distance are not trusted.
-  constexpr double kMergeTolerance = 1e-5;
+  // Near contact the two negative roots merge into a double root and leave the real axis. Rounding
+  // moves a double root by ~√(ε·κ) relative, κ the conditioning of the pencil, for which the spread
+  // of the roots max|λ|/min|λ| stands in; roots closer than 100 times that are not trusted. (The
+  // factor covers the eigenvector conditioning, measured up to ~5 in the tiny-gap property test.)
+  const double spread_of_roots = roots.cwiseAbs().maxCoeff() / roots.cwiseAbs().minCoeff();
+  const double merge_tolerance = 100.0 * std::sqrt(kEpsilon * spread_of_roots);
   std::array<std::complex<double>, 4> negative{};
   int negative_count = 0;
   for (int i = 0; i < 4; ++i) {
@@ -138,9 +141,9 @@ PencilVerdict classify_pencil(const Ellipsoid& A, const Ellipsoid& B) {
   }
   if (negative_count == 0) return PencilVerdict::kNotSeparated;  // four positive roots: containment
   if (negative_count != 2) return PencilVerdict::kIllConditioned;  // impossible in exact arithmetic
-  const double spread = std::abs(negative[0] - negative[1]);
+  const double separation = std::abs(negative[0] - negative[1]);
   const double size = std::abs(negative[0]) + std::abs(negative[1]);
-  if (spread <= kMergeTolerance * size) return PencilVerdict::kIllConditioned;
+  if (separation <= merge_tolerance * size) return PencilVerdict::kIllConditioned;
   // Real Schur form gives real roots an imaginary part of exactly zero; a conjugate pair has none.
   const bool both_real = negative[0].imag() == 0.0 && negative[1].imag() == 0.0;
   return both_real ? PencilVerdict::kSeparated : PencilVerdict::kNotSeparated;

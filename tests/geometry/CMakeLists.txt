@@ -3,3 +3,4 @@ ferry_add_test(point_queries_test SOURCES point_queries_test.cc LIBS ferry::geom
 ferry_add_test(region_queries_test SOURCES region_queries_test.cc LIBS ferry::geometry)
 ferry_add_test(pair_queries_test SOURCES pair_queries_test.cc LIBS ferry::geometry)
 ferry_add_test(kinematic_chain_test SOURCES kinematic_chain_test.cc LIBS ferry::geometry)
+ferry_add_test(pair_property_test SOURCES pair_property_test.cc LIBS ferry::geometry)
