@@ -46,13 +46,6 @@ double distance_impl(const Posed<SA>& a, const Posed<SB>& b) {
   return std::max(fcl::distance(&a.shape, a.X_WS, &b.shape, b.X_WS, request, result), 0.0);
 }
 
-template <typename SA, typename SB>
-double signed_distance_impl(const Posed<SA>& a, const Posed<SB>& b) {
-  const fcl::DistanceRequestd request(false, true, 0.0, 0.0, kFclSignedDistanceTolerance, fcl::GST_LIBCCD);
-  fcl::DistanceResultd result;
-  return fcl::distance(&a.shape, a.X_WS, &b.shape, b.X_WS, request, result);
-}
-
 }  // namespace
 
 bool fcl_separated(const Ellipsoid& A, const Ellipsoid& B) { return separated_impl(to_fcl(A), to_fcl(B)); }
@@ -62,9 +55,5 @@ bool fcl_separated(const Ball& A, const Ball& B) { return separated_impl(to_fcl(
 double fcl_distance(const Ellipsoid& A, const Ellipsoid& B) { return distance_impl(to_fcl(A), to_fcl(B)); }
 double fcl_distance(const Ellipsoid& A, const Ball& B) { return distance_impl(to_fcl(A), to_fcl(B)); }
 double fcl_distance(const Ball& A, const Ball& B) { return distance_impl(to_fcl(A), to_fcl(B)); }
-
-double fcl_signed_distance(const Ellipsoid& A, const Ellipsoid& B) {
-  return signed_distance_impl(to_fcl(A), to_fcl(B));
-}
 
 }  // namespace ferry::geometry::internal

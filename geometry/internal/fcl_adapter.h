@@ -5,8 +5,10 @@
 //
 // Shapes: fcl::Ellipsoidd for ellipsoids, fcl::Sphered for balls. Solver choices (measured on FCL
 // 0.7.0, needle against disc of axis ratio 100, gaps 1e-6..1 m, see docs/accuracy.md):
-// - collision and signed distance use GST_LIBCCD, because the shapes may overlap: GST_INDEP with
-//   signed distance aborts inside libfcl and gives wrong penetration depths;
+// - collision uses GST_LIBCCD, because the shapes may overlap;
+// - no signed distance is offered: GST_INDEP with signed distance aborts inside libfcl, and GST_LIBCCD
+//   signed distance (EPA) also aborts on some overlapping ellipsoid pairs (assertion
+//   isOutsidePolytopeFace in gjk_libccd-inl.h, seen within 200 random overlapping pairs);
 // - unsigned distance uses GST_INDEP at tolerance 1e-12 m. GST_LIBCCD stalls at ~7e-6 m
 //   overestimation for such shapes whatever the tolerance, GST_INDEP at 1e-9 at ~2e-6 m, at 1e-12 at
 //   ~4e-9 m. Unsigned GST_INDEP on overlapping shapes is safe (it reports −1, mapped to 0 here).
@@ -16,7 +18,6 @@ namespace ferry::geometry::internal {
 
 inline constexpr double kFclCollisionTolerance = 1e-9;       ///< GJK tolerance of fcl::collide (in m)
 inline constexpr double kFclDistanceTolerance = 1e-12;       ///< GST_INDEP unsigned distance (in m)
-inline constexpr double kFclSignedDistanceTolerance = 1e-9;  ///< GST_LIBCCD signed distance (in m)
 
 /// True iff FCL finds the solids disjoint (fcl::collide reports no contact).
 bool fcl_separated(const Ellipsoid& A, const Ellipsoid& B);
@@ -28,9 +29,5 @@ bool fcl_separated(const Ball& A, const Ball& B);
 double fcl_distance(const Ellipsoid& A, const Ellipsoid& B);
 double fcl_distance(const Ellipsoid& A, const Ball& B);
 double fcl_distance(const Ball& A, const Ball& B);
-
-/// FCL's signed distance (in m): the gap when separated, minus the penetration depth when
-/// overlapping (libccd EPA, ~0.1 ms per penetrating query: not for bulk use).
-double fcl_signed_distance(const Ellipsoid& A, const Ellipsoid& B);
 
 }  // namespace ferry::geometry::internal
