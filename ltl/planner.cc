@@ -1,6 +1,9 @@
 #include "ltl/planner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
+#include <unordered_map>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -13,14 +16,11 @@
 namespace ferry::ltl {
 namespace {
 
-// The search's mark word: bits 0 … 30 are acceptance sets seen on the cycle so far, bit 31 says the
-// cycle has taken at least one step (a cycle is never empty, even when there are no marks).
-constexpr std::uint32_t kMovedBit = 1u << 31;
 constexpr std::uint64_t kPrefixLayer = ~std::uint64_t{0};
 constexpr std::uint32_t kNoNode = ~std::uint32_t{0};
 
-// A node of the two-layer search graph. Prefix layer: key (at, kPrefixLayer). Cycle layer: key
-// (anchor, at << 32 | seen).
+// A node of the two-layer search graph. Prefix layer: key (product state, kPrefixLayer). Cycle
+// layer: key (anchor product state, TS state << 32 | moved bit | lap relation id).
 struct Node {
   std::uint64_t key_a, key_b;
   double g;
@@ -122,12 +122,142 @@ double lasso_cycle_cost(const TransitionSystem& ts, const std::vector<int>& cycl
   return cost;
 }
 
+namespace {
+
+// Lap relations: what one traversal of a TS walk does to the automaton. Entry [i][j] of a relation
+// (|Q| × |Q| words) has kReachBit set if reading the walk's labels can lead from state i to state j,
+// and in bits 0 … 30 the union of the marks over all such automaton paths. Relations are interned
+// (equal relations share an id) and their compositions cached.
+class LapRelations {
+ public:
+  static constexpr std::uint32_t kReachBit = 1u << 31;
+
+  explicit LapRelations(const Product& product) : product_(product), n_(product.num_automaton_states()) {
+    std::vector<std::uint32_t> identity(static_cast<std::size_t>(n_) * n_, 0);
+    for (int i = 0; i < n_; ++i) identity[static_cast<std::size_t>(i) * n_ + i] = kReachBit;
+    identity_ = intern(identity);
+  }
+  int identity() const { return identity_; }
+
+  // The relation of the walk extended by one step into a TS state labelled `label`.
+  int step(int relation, PropSet label) {
+    const int letter = letter_id(label);
+    const std::uint64_t key = static_cast<std::uint64_t>(relation) << 32 | static_cast<std::uint32_t>(letter);
+    auto cached = steps_.find(key);
+    if (cached != steps_.end()) return cached->second;
+    const std::vector<std::uint32_t>& r = relations_[relation];
+    const std::vector<std::uint32_t>& e = letters_[letter];
+    std::vector<std::uint32_t> result(r.size(), 0);
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j) {
+        const std::uint32_t rij = r[static_cast<std::size_t>(i) * n_ + j];
+        if (!rij) continue;
+        for (int k = 0; k < n_; ++k) {
+          const std::uint32_t ejk = e[static_cast<std::size_t>(j) * n_ + k];
+          if (ejk) result[static_cast<std::size_t>(i) * n_ + k] |= rij | ejk;
+        }
+      }
+    const int id = intern(result);
+    steps_.emplace(key, id);
+    return id;
+  }
+
+  // Whether the word (walk)^ω is accepted from automaton state q: in the graph whose edges are the
+  // reachable pairs of the relation, q reaches a non-trivial SCC whose internal pairs carry every
+  // mark. (Each pair stands for automaton paths along one lap; inside an SCC a run can take every
+  // one of them infinitely often, so the union of their marks is what counts.)
+  bool accepts_from(int relation, int q) {
+    auto cached = accepting_.find(relation);
+    if (cached == accepting_.end()) cached = accepting_.emplace(relation, accepting_states(relation)).first;
+    return cached->second[q];
+  }
+
+ private:
+  struct VectorHash {
+    std::size_t operator()(const std::vector<std::uint32_t>& v) const {
+      std::uint64_t h = 0x84222325cbf29ce4ULL;
+      for (std::uint32_t x : v) h = (h ^ x) * 0x100000001b3ULL;
+      return static_cast<std::size_t>(h);
+    }
+  };
+
+  int intern(const std::vector<std::uint32_t>& relation) {
+    auto it = ids_.find(relation);
+    if (it != ids_.end()) return it->second;
+    const int id = static_cast<int>(relations_.size());
+    FERRY_CHECK(relations_.size() < (1u << 31) - 1);  // ids share a word with the search's moved bit
+    relations_.push_back(relation);
+    ids_.emplace(relation, id);
+    return id;
+  }
+
+  int letter_id(PropSet label) {
+    auto it = letter_of_label_.find(label);
+    if (it != letter_of_label_.end()) return it->second;
+    std::vector<std::uint32_t> matrix(static_cast<std::size_t>(n_) * n_, 0);
+    for (int j = 0; j < n_; ++j)
+      for (const Product::Edge& edge : product_.automaton_edges(j))
+        if (edge.guard->matches(label)) matrix[static_cast<std::size_t>(j) * n_ + edge.target] |= kReachBit | edge.marks;
+    const int id = static_cast<int>(letters_.size());
+    letters_.push_back(std::move(matrix));
+    letter_of_label_.emplace(label, id);
+    return id;
+  }
+
+  std::vector<bool> accepting_states(int relation) const {
+    const std::vector<std::uint32_t>& r = relations_[relation];
+    std::vector<std::vector<int>> graph(n_);
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j)
+        if (r[static_cast<std::size_t>(i) * n_ + j]) graph[i].push_back(j);
+    const std::vector<int> component = strongly_connected_components(graph);
+    const int count = n_ == 0 ? 0 : *std::max_element(component.begin(), component.end()) + 1;
+    std::vector<std::uint32_t> marks(count, 0);
+    std::vector<bool> nontrivial(count, false);
+    for (int i = 0; i < n_; ++i)
+      for (int j : graph[i])
+        if (component[i] == component[j]) {
+          nontrivial[component[i]] = true;
+          marks[component[i]] |= r[static_cast<std::size_t>(i) * n_ + j] & ~kReachBit;
+        }
+    std::vector<bool> accepts(n_, false);
+    for (int i = 0; i < n_; ++i) accepts[i] = nontrivial[component[i]] && marks[component[i]] == product_.all_marks();
+    for (bool changed = true; changed;) {  // backward closure: states that reach an accepting SCC
+      changed = false;
+      for (int i = 0; i < n_; ++i)
+        for (int j : graph[i])
+          if (!accepts[i] && accepts[j]) accepts[i] = changed = true;
+    }
+    return accepts;
+  }
+
+  const Product& product_;
+  int n_;
+  int identity_;
+  std::vector<std::vector<std::uint32_t>> relations_;
+  std::unordered_map<std::vector<std::uint32_t>, int, VectorHash> ids_;
+  std::vector<std::vector<std::uint32_t>> letters_;
+  std::unordered_map<PropSet, int> letter_of_label_;
+  std::unordered_map<std::uint64_t, int> steps_;
+  std::unordered_map<int, std::vector<bool>> accepting_;
+};
+
+}  // namespace
+
+// The search graph has two layers. Prefix layer: product states (s, q) with TS costs, so a node's
+// distance is the cheapest prefix reaching (s, q). From (x, q) the search may enter the cycle layer
+// at no cost, as (anchor (x, q), TS state x, identity relation); a cycle-layer node (anchor, y, R)
+// walks the TS with β · TS costs while R tracks the lap relation of the walk from x. It is a goal
+// when the walk is back at x, has moved, and walk^ω is accepted from q. A TS lasso u v^ω is accepted
+// iff such a pair exists (prefix reading u to (x, q), cycle v), so the first goal Dijkstra pops is
+// the cheapest c(u) + β c(v) over all accepted TS lassos, whatever automaton recognizes φ.
 Lasso find_cheapest_lasso(Product& product, double beta) {
   TransitionSystem& ts = product.ts();
   Lasso result;
   NodeTable nodes;
+  LapRelations laps(product);
   std::priority_queue<QueueEntry> queue;
-  const std::uint32_t goal_seen = product.all_marks() | kMovedBit;
+  constexpr std::uint32_t kMoved = 1u << 31;
 
   auto relax = [&](std::uint64_t a, std::uint64_t b, double g, std::uint32_t parent) {
     bool created;
@@ -159,24 +289,25 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
       product.for_each_successor(at, [&](ProductState next, std::uint32_t, double cost) {
         relax(next, kPrefixLayer, g + cost, top.node);
       });
-      // Start a cycle here if one through this automaton state can be accepting.
-      if (product.may_accept(product.automaton_state(at))) relax(at, at << 32, g, top.node);
+      if (product.may_reach_acceptance(product.automaton_state(at)))
+        relax(at, static_cast<std::uint64_t>(product.ts_state(at)) << 32 | laps.identity(), g, top.node);
       continue;
     }
 
     const ProductState anchor = key_a;
-    const ProductState at = key_b >> 32;
-    const auto seen = static_cast<std::uint32_t>(key_b & 0xffffffffu);
-    if (at == anchor && seen == goal_seen) {
+    const int at = static_cast<int>(key_b >> 32);
+    const auto word = static_cast<std::uint32_t>(key_b & 0xffffffffu);
+    const int relation = static_cast<int>(word & ~kMoved);
+    if ((word & kMoved) && at == product.ts_state(anchor) &&
+        laps.accepts_from(relation, product.automaton_state(anchor))) {
       goal = top.node;
       break;
     }
-    const int component = product.component(product.automaton_state(anchor));
-    product.for_each_successor(at, [&](ProductState next, std::uint32_t marks, double cost) {
-      // A closed walk through the anchor never leaves the anchor's automaton SCC.
-      if (product.component(product.automaton_state(next)) != component) return;
-      relax(anchor, (next << 32) | (seen | marks | kMovedBit), g + beta * cost, top.node);
-    });
+    for (std::uint32_t next : ts.successors(at)) {
+      const int next_relation = laps.step(relation, ts.label(static_cast<int>(next)));
+      relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
+            g + beta * ts.cost(at, static_cast<int>(next)), top.node);
+    }
   }
   if (goal == kNoNode) return result;
 
@@ -184,7 +315,7 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   std::vector<int> cycle_reversed, prefix_reversed;
   std::uint32_t id = nodes[goal].parent;
   for (; nodes[id].key_b != kPrefixLayer; id = nodes[id].parent)
-    cycle_reversed.push_back(product.ts_state(nodes[id].key_b >> 32));
+    cycle_reversed.push_back(static_cast<int>(nodes[id].key_b >> 32));
   // `id` is the prefix node of the anchor itself: the cycle starts there, the prefix ends before.
   for (id = nodes[id].parent; id != kNoNode; id = nodes[id].parent)
     prefix_reversed.push_back(product.ts_state(nodes[id].key_a));
@@ -194,8 +325,9 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   canonicalize(result.prefix, result.cycle);
   result.prefix_cost = lasso_prefix_cost(ts, result.prefix, result.cycle);
   result.cycle_cost = lasso_cycle_cost(ts, result.cycle);
-  // Canonical form never costs more than the product lasso it came from (the same run).
-  FERRY_CHECK(result.prefix_cost + beta * result.cycle_cost <= searched_cost * (1 + 1e-12) + 1e-12);
+  // The canonical form is the same run; it costs the same, since the search is exact over all
+  // representations (the 1e-9 relative slack absorbs summation order).
+  FERRY_CHECK(std::abs(result.prefix_cost + beta * result.cycle_cost - searched_cost) <= 1e-9 * (1 + searched_cost));
   return result;
 }
 
@@ -282,8 +414,10 @@ Plan plan(const PlanningProblem& problem) {
   }
 
   auto clock = std::chrono::steady_clock::now();
+  bool some_task_unsatisfiable = false;
   for (const Task& task : tasks) {
     if (language_empty(translate_to_tgba(task.formula))) {
+      some_task_unsatisfiable = true;
       result.status = PlanStatus::kUnsatisfiable;
       result.message += (result.message.empty() ? "" : "; ") + describe(task) + " is unsatisfiable by itself";
     }
@@ -293,7 +427,7 @@ Plan plan(const PlanningProblem& problem) {
   result.automaton_states = automaton.num_states();
   result.automaton_edges = automaton.num_edges();
   result.acceptance_sets = automaton.num_acceptance_sets;
-  if (result.status == PlanStatus::kUnsatisfiable) {
+  if (some_task_unsatisfiable) {
     result.timing.total = seconds_since(start);
     return result;
   }

@@ -14,8 +14,25 @@ bool satisfiable(const Guard& guard) {
   return false;
 }
 
-// Tarjan's algorithm on the automaton graph (small: recursion depth ≤ number of states).
-std::vector<int> components(const std::vector<std::vector<int>>& successors) {
+int mark_count(const Automaton& automaton) {
+  const int marks = automaton.state_based_acceptance ? 1 : automaton.num_acceptance_sets;
+  FERRY_CHECK(marks >= 0 && marks <= 31);  // one bit of the search's mark word stays free
+  if (automaton.state_based_acceptance)
+    FERRY_CHECK(static_cast<int>(automaton.accepting.size()) == automaton.num_states());
+  return marks;
+}
+
+// The marks of edge t leaving q, transition-based (state-based acceptance: edges leaving an
+// accepting state carry mark 0).
+std::uint32_t edge_marks(const Automaton& automaton, int q, const Transition& t) {
+  if (automaton.state_based_acceptance) return automaton.accepting[q] ? 1u : 0u;
+  const int marks = mark_count(automaton);
+  return t.marks & (marks == 0 ? 0u : (1u << marks) - 1);
+}
+
+}  // namespace
+
+std::vector<int> strongly_connected_components(const std::vector<std::vector<int>>& successors) {
   const int n = static_cast<int>(successors.size());
   std::vector<int> index(n, -1), low(n, 0), component(n, -1), stack;
   std::vector<bool> on_stack(n, false);
@@ -48,24 +65,6 @@ std::vector<int> components(const std::vector<std::vector<int>>& successors) {
   return component;
 }
 
-int mark_count(const Automaton& automaton) {
-  const int marks = automaton.state_based_acceptance ? 1 : automaton.num_acceptance_sets;
-  FERRY_CHECK(marks >= 0 && marks <= 31);  // one bit of the search's mark word stays free
-  if (automaton.state_based_acceptance)
-    FERRY_CHECK(static_cast<int>(automaton.accepting.size()) == automaton.num_states());
-  return marks;
-}
-
-// The marks of edge t leaving q, transition-based (state-based acceptance: edges leaving an
-// accepting state carry mark 0).
-std::uint32_t edge_marks(const Automaton& automaton, int q, const Transition& t) {
-  if (automaton.state_based_acceptance) return automaton.accepting[q] ? 1u : 0u;
-  const int marks = mark_count(automaton);
-  return t.marks & (marks == 0 ? 0u : (1u << marks) - 1);
-}
-
-}  // namespace
-
 AutomatonComponents automaton_components(const Automaton& automaton) {
   const int n = automaton.num_states();
   std::vector<std::vector<int>> graph(n);
@@ -73,7 +72,7 @@ AutomatonComponents automaton_components(const Automaton& automaton) {
     for (const Transition& t : automaton.out[q])
       if (satisfiable(t.guard)) graph[q].push_back(t.target);
   AutomatonComponents result;
-  result.component = components(graph);
+  result.component = strongly_connected_components(graph);
   const int num_components =
       n == 0 ? 0 : *std::max_element(result.component.begin(), result.component.end()) + 1;
   const int marks = mark_count(automaton);
@@ -124,6 +123,14 @@ Product::Product(TransitionSystem& ts, const Automaton& automaton)
   for (int q = 0; q < num_automaton_states_; ++q)
     for (const Transition& t : automaton.out[q])
       if (satisfiable(t.guard)) edges_[q].push_back({t.target, &t.guard, edge_marks(automaton, q, t)});
+  // Backward closure of may_accept (the automaton is small; iterate to the fixpoint).
+  reaches_acceptance_ = components_.may_accept;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int q = 0; q < num_automaton_states_; ++q)
+      for (const Edge& e : edges_[q])
+        if (!reaches_acceptance_[q] && reaches_acceptance_[e.target]) reaches_acceptance_[q] = changed = true;
+  }
 }
 
 std::vector<ProductState> Product::initial_states() const {

@@ -16,6 +16,10 @@
 
 namespace ferry::ltl {
 
+/// Tarjan's algorithm: component index per vertex of `successors` (adjacency lists). Recursive, for
+/// automaton-sized graphs (recursion depth ≤ number of vertices).
+std::vector<int> strongly_connected_components(const std::vector<std::vector<int>>& successors);
+
 /// The strongly connected components of an automaton's graph (edges with unsatisfiable guards
 /// ignored) and, per state, whether a cycle through it can be accepting: the state lies in a
 /// non-trivial component whose internal edges carry every acceptance mark.
@@ -74,18 +78,25 @@ class Product {
   /// A product cycle projects to a cycle of A, so other states never anchor an accepting cycle.
   bool may_accept(int automaton_state) const { return components_.may_accept[automaton_state]; }
 
- private:
+  /// An automaton edge with a satisfiable guard and its transition-based marks.
   struct Edge {
     int target;
     const Guard* guard;
     std::uint32_t marks;
   };
+  /// The edges leaving automaton state q (normalized as described at the top).
+  const std::vector<Edge>& automaton_edges(int q) const { return edges_[q]; }
+  /// True if q can reach (in A) a state that may_accept.
+  bool may_reach_acceptance(int automaton_state) const { return reaches_acceptance_[automaton_state]; }
+
+ private:
   TransitionSystem& ts_;
   const Automaton& automaton_;
   int num_automaton_states_;
   int num_marks_;
   std::vector<std::vector<Edge>> edges_;
   AutomatonComponents components_;
+  std::vector<bool> reaches_acceptance_;
 };
 
 }  // namespace ferry::ltl
