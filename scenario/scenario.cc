@@ -69,7 +69,8 @@ bool bodies_disjoint(const std::vector<geometry::Ellipsoid>& a, const std::vecto
 
 class Loader {
  public:
-  Loader(const fs::path& path) : path_(fs::absolute(path).lexically_normal()), reader_(path.string()) {}
+  Loader(const fs::path& path, std::string content)
+      : path_(fs::absolute(path).lexically_normal()), content_(std::move(content)), reader_(path.string()) {}
 
   Scenario load();
 
@@ -88,6 +89,7 @@ class Loader {
   void load_parameters(const YAML::Node& root);
 
   fs::path path_;
+  std::string content_;
   YamlReader reader_;
   Scenario s_;
   bool check_region_workspace_clearance_ = true;
@@ -505,10 +507,9 @@ void Loader::load_parameters(const YAML::Node& root) {
 }
 
 Scenario Loader::load() {
-  const std::string content = read_file(path_);
   YAML::Node root;
   try {
-    root = YAML::Load(content);
+    root = YAML::Load(content_);
   } catch (const YAML::Exception& error) {
     std::ostringstream out;
     out << path_.string() << ":" << error.mark.line + 1 << ":" << error.mark.column + 1 << ": malformed YAML: " << error.msg;
@@ -645,6 +646,8 @@ std::string check_round(const Scenario& s, const DiscreteState& state, const Rou
   return "";
 }
 
-Scenario load_scenario(const fs::path& path) { return Loader(path).load(); }
+Scenario load_scenario(const fs::path& path) { return Loader(path, read_file(path)).load(); }
+
+Scenario load_scenario_text(const std::string& yaml, const fs::path& as_path) { return Loader(as_path, yaml).load(); }
 
 }  // namespace ferry::scenario

@@ -119,6 +119,9 @@ struct Scenario {
 /// Loads and validates a scenario; paths inside are relative to the file. Throws ferry::InputError
 /// naming the file, the field path (e.g. `regions[2].radius`) and the value on any problem.
 Scenario load_scenario(const std::filesystem::path& path);
+/// The same for YAML text that is (or would be) the file `as_path`: relative model paths are resolved
+/// against its folder, and messages name it.
+Scenario load_scenario_text(const std::string& yaml, const std::filesystem::path& as_path);
 
 /// Checks a round against a discrete state (actions of every agent, co-location, one agent and one
 /// object per region after the round). Returns "" when valid, else the reason.
