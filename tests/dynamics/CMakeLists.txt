@@ -1,2 +1,3 @@
 # Tests of dynamics/ (ferry_add_test).
 ferry_add_test(rigid_body_terms_test SOURCES rigid_body_terms_test.cc LIBS ferry::dynamics)
+ferry_add_test(plant_test SOURCES plant_test.cc LIBS ferry::dynamics)

@@ -1,0 +1,242 @@
+#include "dynamics/plant.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "scenario/scenario.h"
+
+namespace ferry::dynamics {
+namespace {
+
+using geometry::Pose;
+using geometry::Vec3;
+
+// The Fig. 2 scene: a1 parked in pi1 holding o1 (carrying configuration), a2 in pi2, a3 in pi3.
+constexpr int kA1 = 0, kA2 = 1, kA3 = 2, kO1 = 0;
+
+scenario::Scenario sec5() { return scenario::load_scenario(FERRY_ASSETS_DIR "/scenarios/paper_sec5_transitions.yaml"); }
+
+Eigen::VectorXd with_theta(Eigen::VectorXd q, double theta) {
+  q[2] = theta;
+  return q;
+}
+
+void step_with_gravity_compensation(Plant& plant, double seconds) {
+  const long steps = std::lround(seconds / plant.dt());
+  for (long s = 0; s < steps; ++s) {
+    for (int i = 0; i < plant.num_agents(); ++i) plant.set_torques(i, plant.gravity_compensation(i));
+    plant.step();
+  }
+}
+
+Pose end_effector_pose(const Plant& plant, int agent) {
+  const geometry::KinematicChain& chain = *plant.scenario().agents[agent].chain;
+  return chain.link_poses(plant.q(agent))[chain.end_effector_link()];
+}
+
+// Where the grasp says the object is (X_WE·X_EO) vs where it is: position error (m), angle (rad).
+std::pair<double, double> grasp_error(const Plant& plant, int agent, int object) {
+  const Pose expected = end_effector_pose(plant, agent) * plant.grasp_transform(agent);
+  const Pose actual = plant.object_pose(object);
+  const double position = (expected.translation() - actual.translation()).norm();
+  const double angle = Eigen::AngleAxisd(geometry::Mat3(expected.linear().transpose() * actual.linear())).angle();
+  return {position, angle};
+}
+
+TEST(PlantTest, StartsFromTheScenarioInitialState) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  EXPECT_EQ(plant.num_agents(), 3);
+  EXPECT_EQ(plant.num_objects(), 1);
+  EXPECT_EQ(plant.dt(), scenario.simulation.dt);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(plant.q(i), scenario.initial_configuration(i));  // set exactly, read back exactly
+    EXPECT_TRUE(plant.qd(i).isZero(0));
+  }
+  EXPECT_EQ(plant.grasped_object(kA1), kO1);
+  EXPECT_EQ(plant.grasped_object(kA2), -1);
+  EXPECT_TRUE(plant.object_pose(kO1).isApprox(scenario.initial_object_pose(kO1), 1e-12));
+  // attach() measures X_EO in Bullet's frames; Ferry's forward kinematics must agree with them up to
+  // round-off of a few frame compositions (1e-12 m on lengths of 1–10 m).
+  const Pose X_EO_fk = end_effector_pose(plant, kA1).inverse() * scenario.initial_object_pose(kO1);
+  EXPECT_LT((X_EO_fk.translation() - plant.grasp_transform(kA1).translation()).norm(), 1e-12);
+  EXPECT_LT((X_EO_fk.linear() - plant.grasp_transform(kA1).linear()).norm(), 1e-12);
+  // The scenario's X_EO describes the same grasp (the carrying configuration holds o1 at its spot).
+  EXPECT_LT((scenario.grasp_transform[kA1][kO1].translation() - X_EO_fk.translation()).norm(), 1e-9);
+}
+
+TEST(PlantTest, GravityCompensationHoldsFreeArmsStill) {
+  const scenario::Scenario scenario = sec5();
+  for (double theta : {-0.6, 0.0, 0.7, 1.4}) {
+    Plant plant(scenario);
+    const Eigen::VectorXd q0 = with_theta(plant.q(kA2), theta);
+    plant.set_agent_state(kA2, q0, Eigen::VectorXd::Zero(3));
+    step_with_gravity_compensation(plant, 5.0);
+    const double drift = (plant.q(kA2) - q0).cwiseAbs().maxCoeff();
+    std::cout << "[ measured ] free arm theta0 = " << theta << ": max |q - q0| after 5 s = " << drift << "\n";
+    // g(q) is exact up to round-off and the arm starts at rest, so only integration round-off
+    // accumulates: 5000 steps × ~1e-16 relative. 1e-9 rad leaves room for the solver's tolerances.
+    EXPECT_LT(drift, 1e-9) << "theta0 = " << theta;
+  }
+}
+
+TEST(PlantTest, CoupledGravityCompensationHoldsAnArmWithItsObjectStill) {
+  const scenario::Scenario scenario = sec5();
+  for (double theta : {-0.3, 0.3, 1.0}) {  // object lifted off the ground
+    Plant plant(scenario);
+    const Eigen::VectorXd q0 = with_theta(plant.q(kA1), theta);
+    plant.set_agent_state(kA1, q0, Eigen::VectorXd::Zero(3));
+    step_with_gravity_compensation(plant, 5.0);
+    const double drift = (plant.q(kA1) - q0).cwiseAbs().maxCoeff();
+    const auto [position_error, angle_error] = grasp_error(plant, kA1, kO1);
+    std::cout << "[ measured ] held object theta0 = " << theta << ": max |q - q0| after 5 s = " << drift
+              << ", grasp error " << position_error << " m, " << angle_error << " rad\n";
+    // Bullet's velocity-level fixed constraint with Baumgarte factor ERP = 0.2 settles at a sag of
+    // g·dt²/ERP = 49 µm under the object's weight (measured 4.905e-5 m). While it settles the arm
+    // moves by ~7e-5 rad, then creeps by ~1.4e-7 rad/s (measured over 10 s): 2e-4 rad bounds 5 s.
+    EXPECT_LT(drift, 2e-4) << "theta0 = " << theta;
+    EXPECT_LT(position_error, 1e-4);
+  }
+}
+
+TEST(PlantTest, MassMatrixMatchesBulletsResponseToAUnitTorque) {
+  const scenario::Scenario scenario = sec5();
+  PlantOptions options;
+  options.gravity = Vec3::Zero();
+  for (double theta : {-0.9, 0.0, 0.5, 1.5}) {
+    for (int agent : {kA2, kA1}) {
+      Plant plant(scenario, options);
+      const Eigen::VectorXd q0 = with_theta(plant.q(agent), theta);
+      for (int k = 0; k < 3; ++k) {
+        plant.set_agent_state(agent, q0, Eigen::VectorXd::Zero(3));
+        const Eigen::MatrixXd B = plant.mass_matrix(agent);
+        const Eigen::VectorXd tau = Eigen::VectorXd::Unit(3, k);
+        plant.set_torques(agent, tau);
+        plant.step();
+        plant.set_torques(agent, Eigen::VectorXd::Zero(3));
+        // From rest the semi-implicit Euler step gives q̇(dt) = dt · B⁻¹ τ exactly (no Coriolis at q̇ = 0).
+        const Eigen::VectorXd qdd_bullet = plant.qd(agent) / plant.dt();
+        const Eigen::VectorXd qdd_ferry = B.ldlt().solve(tau);
+        const double relative = (qdd_bullet - qdd_ferry).norm() / qdd_ferry.norm();
+        if (agent == kA2) {
+          // Two independent O(n) algorithms (Featherstone's vs Jacobian sums): round-off only.
+          EXPECT_LT(relative, 1e-9) << "theta = " << theta << ", k = " << k;
+        } else {
+          // With the object held by Bullet's soft fixed constraint the response is B̄⁻¹τ only as far as
+          // the constraint solver converges in its 20 iterations.
+          std::cout << "[ measured ] coupled response theta = " << theta << " k = " << k << ": relative error "
+                    << relative << "\n";
+          EXPECT_LT(relative, 0.05) << "theta = " << theta << ", k = " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(PlantTest, AttachedObjectStaysAtTheGraspTransformWhileMoving) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  const Eigen::VectorXd q0 = plant.q(kA1);
+  double worst_position = 0, worst_angle = 0;
+  // Computed-torque tracking of a brisk path: 0.4 m along x and y and a 1.6 rad swing of the arm in 3 s.
+  const double T = 3.0, kp = 100, kd = 20;
+  for (long s = 0; s < std::lround(T / plant.dt()); ++s) {
+    const double t = plant.time(), w = 2 * M_PI / T;
+    const Eigen::Vector3d amplitude(0.4, 0.4, 1.6);  // θ from −0.90 up to 0.70 and back
+    const Eigen::VectorXd q_ref = q0 + amplitude * (1 - std::cos(w * t)) / 2;
+    const Eigen::VectorXd qd_ref = amplitude * w * std::sin(w * t) / 2;
+    const Eigen::VectorXd qdd_ref = amplitude * w * w * std::cos(w * t) / 2;
+    const Eigen::VectorXd accel = qdd_ref + kd * (qd_ref - plant.qd(kA1)) + kp * (q_ref - plant.q(kA1));
+    plant.set_torques(kA1, plant.gravity_compensation(kA1) + plant.mass_matrix(kA1) * accel);
+    for (int i : {kA2, kA3}) plant.set_torques(i, plant.gravity_compensation(i));
+    plant.step();
+    const auto [position, angle] = grasp_error(plant, kA1, kO1);
+    worst_position = std::max(worst_position, position);
+    worst_angle = std::max(worst_angle, angle);
+  }
+  std::cout << "[ measured ] grasp drift while moving: max " << worst_position << " m, " << worst_angle << " rad\n";
+  // The static sag g·dt²/ERP = 49 µm plus the same for the motion's accelerations (≤ ~2g here);
+  // dependencies.md measured up to 0.7 mm with Bullet's default 10 solver iterations.
+  EXPECT_LT(worst_position, 3e-4);
+  EXPECT_LT(worst_angle, 1e-3);
+  EXPECT_GT((plant.q(kA1) - q0).norm(), 0.0);  // it did move
+}
+
+TEST(PlantTest, DetachedObjectFallsAndRestsOnTheGround) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  plant.set_agent_state(kA1, with_theta(plant.q(kA1), 0.2), Eigen::VectorXd::Zero(3));
+  const double lifted_z = plant.object_pose(kO1).translation().z();
+  ASSERT_GT(lifted_z, 0.15);
+  plant.ignore_collisions(kA1, kO1, true);  // the arm's spheres overlap the cube where it is held
+  plant.detach(kA1);
+  EXPECT_EQ(plant.grasped_object(kA1), -1);
+  step_with_gravity_compensation(plant, 2.0);
+  const Pose X_WO = plant.object_pose(kO1);
+  std::cout << "[ measured ] after release: z = " << X_WO.translation().z() << " m, |v| = "
+            << plant.object_twist(kO1).norm() << "\n";
+  // A 0.1 m cube resting on z = 0 has its centre at 0.05 m; Bullet's contacts rest with a penetration
+  // of a fraction of a millimetre.
+  EXPECT_NEAR(X_WO.translation().z(), 0.05, 1e-3);
+  EXPECT_LT(plant.object_twist(kO1).norm(), 1e-2);
+  // It fell straight down: no agent touched it.
+  EXPECT_LT((X_WO.translation().head<2>() - scenario.initial_object_pose(kO1).translation().head<2>()).norm(), 0.12);
+}
+
+TEST(PlantTest, ContactsReportPenetratingAgentsByName) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  step_with_gravity_compensation(plant, 0.01);
+  // At rest nothing touches: the object lies on the ground (excluded) and is held by a1 (excluded).
+  EXPECT_TRUE(plant.contacts().empty());
+  // Park a2 with its base 0.3 m beside a3's: the two base spheres (r = 0.26 m) overlap by 0.22 m.
+  Eigen::VectorXd q2 = plant.q(kA3);
+  q2[1] += 0.3;
+  plant.set_agent_state(kA2, q2, Eigen::VectorXd::Zero(3));
+  plant.step();
+  const std::vector<Contact> contacts = plant.contacts();
+  ASSERT_FALSE(contacts.empty());
+  bool bases = false;
+  for (const Contact& c : contacts) {
+    EXPECT_GT(c.penetration, 0);
+    EXPECT_NE(c.name_a, "ground");
+    if (c.name_a == "a2/base" && c.name_b == "a3/base") {
+      bases = true;
+      EXPECT_NEAR(c.penetration, 2 * 0.2598076211353316 - 0.3, 0.01);  // less whatever they moved in 1 ms
+    }
+  }
+  EXPECT_TRUE(bases);
+}
+
+// Same inputs, same trajectories, bit for bit.
+TEST(PlantTest, IsDeterministic) {
+  const scenario::Scenario scenario = sec5();
+  auto run = [&] {
+    Plant plant(scenario);
+    for (long s = 0; s < 1500; ++s) {
+      for (int i = 0; i < plant.num_agents(); ++i) {
+        Eigen::VectorXd tau = plant.gravity_compensation(i);
+        tau += Eigen::Vector3d(std::sin(0.01 * s + i), std::cos(0.013 * s), 0.5 * std::sin(0.02 * s));
+        plant.set_torques(i, tau);
+      }
+      if (s == 700) plant.detach(kA1);
+      plant.step();
+    }
+    std::vector<double> state;
+    for (int i = 0; i < plant.num_agents(); ++i) {
+      for (double v : plant.q(i)) state.push_back(v);
+      for (double v : plant.qd(i)) state.push_back(v);
+    }
+    const Pose X_WO = plant.object_pose(kO1);
+    for (int k = 0; k < 16; ++k) state.push_back(X_WO.matrix()(k / 4, k % 4));
+    return state;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+}  // namespace
+}  // namespace ferry::dynamics
