@@ -80,12 +80,13 @@ void ManipulationController::start(Plant& plant, Kind kind, int agent, int objec
     q_goal_ = scenario.agents[agent].carrying_configuration(scenario.regions[region]);
   } else {
     if (object < 0) return fail("release: " + agent_name + " holds nothing");
-    plant.detach(agent);
     q_goal_ = scenario.agents[agent].parking_configuration(scenario.regions[region]);
   }
+  // Refuse before touching the plant: an action that fails at its start leaves no trace.
+  if (std::string problem = containment_problem(plant); !problem.empty()) return fail(problem);
+  if (kind == Kind::kRelease) plant.detach(agent);
   // The arm's collision volume overlaps the object near the grasp pose (see the header).
   plant.ignore_collisions(agent, object, true);
-  if (std::string problem = containment_problem(plant); !problem.empty()) return fail(problem);
 }
 
 void ManipulationController::fail(std::string reason) {

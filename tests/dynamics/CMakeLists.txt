@@ -1,3 +1,4 @@
 # Tests of dynamics/ (ferry_add_test).
 ferry_add_test(rigid_body_terms_test SOURCES rigid_body_terms_test.cc LIBS ferry::dynamics)
 ferry_add_test(plant_test SOURCES plant_test.cc LIBS ferry::dynamics)
+ferry_add_test(manipulation_test SOURCES manipulation_test.cc LIBS ferry::dynamics)
