@@ -7,6 +7,8 @@ ferry_add_module(geometry
     region_queries.cc
     random_rotation.cc
     kinematic_chain.cc
+    mesh.cc
+    fit.cc
     pair_queries.cc
     internal/fcl_adapter.cc
   PUBLIC_DEPS

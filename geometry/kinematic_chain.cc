@@ -13,6 +13,8 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "geometry/fit.h"
+#include "geometry/mesh.h"
 
 namespace ferry::geometry {
 namespace {
@@ -306,9 +308,12 @@ void add_collision_ellipsoids(const urdf::Collision& collision, const std::files
     case urdf::Geometry::MESH: {
       const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
       const std::filesystem::path path = resolve_mesh(mesh.filename, urdf_folder, where);
-      where.fail("collision mesh " + path.string() +
-                 ": mesh collision needs fitting, which is not available yet; give the link <ferry_ellipsoid> "
-                 "elements instead");
+      const Vec3 scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      // One MVEE per mesh (K = 1, exact union volume); <ferry_ellipsoid> elements give finer coverings,
+      // e.g. from `ferry fit MESH --ellipsoids K`.
+      const MeshFit fit = fit_mesh(load_mesh(path, scale), FitOptions{}, where.text() + ": collision mesh " + path.string());
+      for (const FittedEllipsoid& fitted : fit.ellipsoids) ellipsoids_L.push_back(fitted.ellipsoid.transformed(X_LC));
+      return;
     }
   }
   where.fail("unknown collision geometry type");

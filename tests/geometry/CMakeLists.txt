@@ -4,3 +4,4 @@ ferry_add_test(region_queries_test SOURCES region_queries_test.cc LIBS ferry::ge
 ferry_add_test(pair_queries_test SOURCES pair_queries_test.cc LIBS ferry::geometry)
 ferry_add_test(kinematic_chain_test SOURCES kinematic_chain_test.cc LIBS ferry::geometry)
 ferry_add_test(pair_property_test SOURCES pair_property_test.cc LIBS ferry::geometry)
+ferry_add_test(fit_test SOURCES fit_test.cc LIBS ferry::geometry)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -297,6 +298,30 @@ TEST(KinematicChain, ExtensionEndEffectorAndRelativeMeshPaths) {
   EXPECT_EQ(visual.mesh, test_folder() / "meshes/shell.obj");
   EXPECT_EQ(visual.scale, Vec3(2, 2, 2));
   EXPECT_EQ(chain.num_positions(), 0);
+}
+
+TEST(KinematicChain, CollisionMeshesBecomeTheirEnclosingEllipsoid) {
+  // A 0.3 m cube as OBJ, 12 outward triangles: its MVEE is the sphere of radius 0.15·√3 (math.md §4.5).
+  fs::create_directories(test_folder() / "meshes");
+  write_file("meshes/cube.obj",
+             "v -0.15 -0.15 -0.15\nv 0.15 -0.15 -0.15\nv -0.15 0.15 -0.15\nv 0.15 0.15 -0.15\n"
+             "v -0.15 -0.15 0.15\nv 0.15 -0.15 0.15\nv -0.15 0.15 0.15\nv 0.15 0.15 0.15\n"
+             "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\n"
+             "f 2 4 8\nf 2 8 6\n");
+  const KinematicChain chain = KinematicChain::load_urdf(write_file(
+      "mesh_collision.urdf",
+      robot("<link name=\"a\"><collision><origin xyz=\"1 2 3\"/><geometry><mesh filename=\"meshes/cube.obj\" "
+            "scale=\"1 1 2\"/></geometry></collision></link>")));
+  const std::vector<Ellipsoid>& ellipsoids = chain.links()[0].ellipsoids_L;
+  ASSERT_EQ(ellipsoids.size(), 1u);
+  // The scaled cube is a 0.3 × 0.3 × 0.6 box: semi-axes √3·(0.15, 0.15, 0.3), up to assimp's float
+  // coordinates (relative 6e-8).
+  std::vector<double> axes{ellipsoids[0].semi_axes().x(), ellipsoids[0].semi_axes().y(), ellipsoids[0].semi_axes().z()};
+  std::sort(axes.begin(), axes.end());
+  EXPECT_NEAR(axes[0], 0.15 * std::sqrt(3.0), 1e-7);
+  EXPECT_NEAR(axes[1], 0.15 * std::sqrt(3.0), 1e-7);
+  EXPECT_NEAR(axes[2], 0.30 * std::sqrt(3.0), 1e-7);
+  EXPECT_LT((ellipsoids[0].center() - Vec3(1, 2, 3)).norm(), 1e-7);
 }
 
 TEST(KinematicChain, PaperAgentLoadsWhenBundled) {

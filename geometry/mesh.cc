@@ -1,0 +1,142 @@
+#include "geometry/mesh.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <stdio.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cstdlib>
+#include <assimp/Importer.hpp>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "common/errors.h"
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+namespace ferry::geometry {
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const Vec3& scale) {
+  const std::string file = path.string();
+  require_input(std::filesystem::is_regular_file(path), file + ": mesh file does not exist");
+  require_input(scale.allFinite() && (scale.array() != 0).all(),
+                file + ": mesh scale must be finite and non-zero per axis");
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Normals are dropped so that vertices shared by faces of different orientation can be joined.
+  const aiScene* scene =
+      importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                                  aiProcess_PreTransformVertices | aiProcess_DropNormals);
+  if (scene == nullptr) throw InputError(file + ": cannot read mesh: " + importer.GetErrorString());
+  require_input((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) == 0, file + ": the mesh file is incomplete");
+
+  // Assimp joins identical vertices within each mesh of the scene; joining positions across meshes
+  // too gives one vertex per position, which the volume and the hull do not need but a reader expects.
+  TriangleMesh mesh;
+  std::map<std::tuple<double, double, double>, int> index_of_position;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& part = *scene->mMeshes[m];
+    std::vector<int> index(part.mNumVertices);
+    for (unsigned v = 0; v < part.mNumVertices; ++v) {
+      const aiVector3D& a = part.mVertices[v];
+      const Vec3 p = scale.cwiseProduct(Vec3(a.x, a.y, a.z));
+      require_input(p.allFinite(), file + ": mesh vertex " + std::to_string(v) + " is not finite");
+      const auto [it, inserted] =
+          index_of_position.emplace(std::make_tuple(p.x(), p.y(), p.z()), static_cast<int>(mesh.vertices.size()));
+      if (inserted) mesh.vertices.push_back(p);
+      index[v] = it->second;
+    }
+    for (unsigned f = 0; f < part.mNumFaces; ++f) {
+      const aiFace& face = part.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines, removed above; defensive
+      mesh.triangles.emplace_back(index[face.mIndices[0]], index[face.mIndices[1]], index[face.mIndices[2]]);
+    }
+  }
+  require_input(!mesh.triangles.empty(), file + ": the mesh has no triangles");
+  // A negative scale mirrors the mesh: flip the triangles so that they still face outwards.
+  if (scale.prod() < 0) {
+    for (Eigen::Vector3i& t : mesh.triangles) std::swap(t[1], t[2]);
+  }
+  return mesh;
+}
+
+double mesh_volume(const TriangleMesh& mesh) {
+  double six_volume = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    six_volume += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
+  }
+  return six_volume / 6.0;
+}
+
+namespace {
+
+// Qhull writes its diagnostics to a FILE*; an in-memory stream turns them into the InputError text.
+class MessageStream {
+ public:
+  MessageStream() : file_(open_memstream(&buffer_, &size_)) {}
+  ~MessageStream() {
+    if (file_) fclose(file_);
+    free(buffer_);
+  }
+  MessageStream(const MessageStream&) = delete;
+  MessageStream& operator=(const MessageStream&) = delete;
+  FILE* file() const { return file_; }
+  std::string text() {
+    if (file_) fflush(file_);
+    return buffer_ ? std::string(buffer_, size_) : std::string();
+  }
+
+ private:
+  char* buffer_ = nullptr;
+  size_t size_ = 0;
+  FILE* file_;
+};
+
+}  // namespace
+
+std::vector<Vec3> convex_hull_vertices(const std::vector<Vec3>& points, const std::string& what) {
+  require_input(points.size() >= 4, what + ": a convex hull of positive volume needs at least 4 points (got " +
+                                        std::to_string(points.size()) + ")");
+  // Coplanar (or collinear) points have no hull of positive volume; detect it before qhull does, with the
+  // singular values of the centred points relative to the largest (1e-9: far above rounding of ~1e-16,
+  // far below any real part's thickness ratio).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> centred(3, points.size());
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) centred.col(i) = points[i] - mean;
+  const Vec3 singular = Eigen::JacobiSVD<Eigen::Matrix<double, 3, Eigen::Dynamic>>(centred).singularValues();
+  require_input(singular[2] > 1e-9 * singular[0],
+                what + ": the points are flat (coplanar or collinear), so they enclose no volume");
+
+  std::vector<coordT> coordinates(3 * points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int k = 0; k < 3; ++k) coordinates[3 * i + k] = points[i][k];
+  }
+  MessageStream messages;
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, messages.file());
+  char options[] = "qhull";
+  const int exit_code = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(), False, options,
+                                     nullptr, messages.file());
+  std::vector<Vec3> hull;
+  if (exit_code == 0) {
+    std::vector<int> ids;
+    vertexT* vertex;
+    FORALLvertices { ids.push_back(qh_pointid(qh, vertex->point)); }
+    std::sort(ids.begin(), ids.end());
+    for (int id : ids) hull.push_back(points[id]);
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int long_blocks = 0, long_bytes = 0;
+  qh_memfreeshort(qh, &long_blocks, &long_bytes);
+  require_input(exit_code == 0, what + ": qhull failed to build the convex hull: " + messages.text());
+  return hull;
+}
+
+}  // namespace ferry::geometry
