@@ -1,0 +1,73 @@
+#pragma once
+// Every rigid body of a scenario as a flat list of ellipsoids ("elements"): the agents' links posed by
+// forward kinematics from a recorded q, the objects posed from their recorded X_WO. For strict mode,
+// each agent element also carries configuration-independent lever arms that bound how far it moves
+// when a joint moves (docs/verification.md §3).
+#include <Eigen/Core>
+#include <vector>
+
+#include "geometry/ellipsoid.h"
+#include "scenario/scenario.h"
+
+namespace ferry::verify::internal {
+
+/// How much one coordinate q_j moves an ellipsoid: for a prismatic joint the lever is 1; for a
+/// revolute joint it bounds the distance from the joint's axis to any point of the ellipsoid, for any
+/// configuration: `fixed` plus |q_p| of each prismatic joint p between the joint and the ellipsoid.
+struct LeverTerm {
+  int q_index = -1;
+  double fixed = 0;              ///< m (1, dimensionless, for a prismatic joint)
+  std::vector<int> prismatic_below;
+};
+
+struct Element {
+  int agent = -1;   ///< owning agent, or -1 for an object element
+  int object = -1;  ///< owning object, or -1 for an agent element
+  int link = -1;    ///< link of the chain
+  int index = -1;   ///< ellipsoid index within the link
+  double bound_radius = 0;  ///< largest semi-axis (m): the ellipsoid lies in B(centre, bound_radius)
+  /// Agent elements: lever arms of the joints above the ellipsoid's link.
+  std::vector<LeverTerm> levers;
+  /// Object elements: max distance from the object frame origin to a point of the ellipsoid (m).
+  double reach_from_origin = 0;
+};
+
+class BodyModel {
+ public:
+  explicit BodyModel(const scenario::Scenario& scenario);
+
+  const std::vector<Element>& elements() const { return elements_; }
+  int num_elements() const { return static_cast<int>(elements_.size()); }
+  /// Elements [first, last) of agent i / object j.
+  int agent_first(int i) const { return agent_first_[i]; }
+  int agent_last(int i) const { return agent_first_[i + 1]; }
+  int object_first(int j) const { return object_first_[j]; }
+  int object_last(int j) const { return object_first_[j + 1]; }
+  /// The ellipsoids in their own frames (semi-axes define the FCL shapes).
+  const std::vector<geometry::Ellipsoid>& reference_ellipsoids() const { return reference_; }
+
+  /// Writes agent i's posed ellipsoids at configuration q into out[agent_first(i) .. agent_last(i)).
+  void pose_agent(int i, const Eigen::VectorXd& q, std::vector<geometry::Ellipsoid>& out) const;
+  /// Writes object j's posed ellipsoids at X_WO.
+  void pose_object(int j, const geometry::Pose& X_WO, std::vector<geometry::Ellipsoid>& out) const;
+  /// X_WE of agent i's end-effector at q.
+  geometry::Pose end_effector_pose(int i, const Eigen::VectorXd& q) const;
+  /// Lever arms of object element e while rigidly held by agent i: the ellipsoid is `reach` (m) from
+  /// the end-effector frame origin at most.
+  std::vector<LeverTerm> carried_levers(int agent, double reach) const;
+
+ private:
+  std::vector<LeverTerm> levers_to_link(int agent, int link, double tail) const;
+
+  const scenario::Scenario& scenario_;
+  std::vector<Element> elements_;
+  std::vector<geometry::Ellipsoid> reference_;
+  std::vector<int> agent_first_, object_first_;
+};
+
+/// Upper bound (in m) of how far any point of an agent element moves away from where it is at the
+/// anchor configuration q_anchor, when every coordinate j stays within deviation[j] of q_anchor[j].
+double element_displacement_bound(const std::vector<LeverTerm>& levers, const Eigen::VectorXd& q_anchor,
+                                  const Eigen::VectorXd& deviation);
+
+}  // namespace ferry::verify::internal

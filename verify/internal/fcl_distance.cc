@@ -1,0 +1,56 @@
+#include "verify/internal/fcl_distance.h"
+
+#include <fcl/fcl.h>
+
+namespace ferry::verify::internal {
+
+struct FclElementShapes::Shapes {
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometry;
+};
+
+FclElementShapes::FclElementShapes(const std::vector<geometry::Ellipsoid>& ellipsoids)
+    : shapes_(std::make_unique<Shapes>()) {
+  for (const geometry::Ellipsoid& e : ellipsoids) {
+    const geometry::Vec3& a = e.semi_axes();
+    if (e.is_sphere())
+      shapes_->geometry.push_back(std::make_shared<fcl::Sphered>(a.x()));
+    else
+      shapes_->geometry.push_back(std::make_shared<fcl::Ellipsoidd>(a.x(), a.y(), a.z()));
+  }
+}
+
+FclElementShapes::~FclElementShapes() = default;
+
+namespace {
+fcl::Transform3d transform_of(const geometry::Ellipsoid& e) {
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.linear() = e.rotation();
+  X.translation() = e.center();
+  return X;
+}
+}  // namespace
+
+double FclElementShapes::signed_distance(int a, const geometry::Ellipsoid& E_a, int b,
+                                         const geometry::Ellipsoid& E_b) const {
+  const fcl::Transform3d X_a = transform_of(E_a), X_b = transform_of(E_b);
+  const fcl::CollisionGeometryd* shape_a = shapes_->geometry[a].get();
+  const fcl::CollisionGeometryd* shape_b = shapes_->geometry[b].get();
+  // Unsigned distance first: fast, and FCL 0.7's signed-distance path asserts on some separated
+  // configurations (collinear GJK simplex, measured). Overlap is reported as a negative value.
+  fcl::DistanceRequestd request(false, false, 1e-9, 1e-9, 1e-9, fcl::GST_INDEP);
+  fcl::DistanceResultd result;
+  fcl::distance(shape_a, X_a, shape_b, X_b, request, result);
+  if (result.min_distance > 0) return result.min_distance;
+  // Overlapping. Two spheres: FCL's closed-form sphere–sphere contact gives the depth. Other pairs:
+  // libccd's EPA aborts the process on some overlapping ellipsoid pairs (measured by geo-pair on FCL
+  // 0.7.0), so the depth is not computed and the overlap is reported as distance 0.
+  if (shape_a->getNodeType() != fcl::GEOM_SPHERE || shape_b->getNodeType() != fcl::GEOM_SPHERE) return 0.0;
+  fcl::CollisionRequestd collision_request(1, true);
+  collision_request.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::CollisionResultd collision_result;
+  fcl::collide(shape_a, X_a, shape_b, X_b, collision_request, collision_result);
+  if (collision_result.numContacts() == 0) return 0.0;
+  return -collision_result.getContact(0).penetration_depth;
+}
+
+}  // namespace ferry::verify::internal

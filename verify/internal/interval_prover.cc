@@ -1,0 +1,176 @@
+#include "verify/internal/interval_prover.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace ferry::verify::internal {
+
+using geometry::Ellipsoid;
+using geometry::Pose;
+
+IntervalProver::IntervalProver(const scenario::Scenario& scenario, const BodyModel& model,
+                               const ItemEvaluator& evaluator, double max_joint_acceleration,
+                               double min_subinterval, int max_depth)
+    : scenario_(scenario),
+      model_(model),
+      evaluator_(evaluator),
+      max_joint_acceleration_(max_joint_acceleration),
+      min_subinterval_(min_subinterval),
+      max_depth_(max_depth),
+      carrier_(scenario.objects.size(), -1),
+      X_EO_(scenario.objects.size(), Pose::Identity()),
+      carried_levers_(model.num_elements()),
+      free_speed_lin_(scenario.objects.size(), 0.0),
+      free_speed_ang_(scenario.objects.size(), 0.0),
+      scratch_(model.reference_ellipsoids()) {}
+
+bool IntervalProver::begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
+                                    const std::vector<Ellipsoid>& E0) {
+  s0_ = &s0;
+  s1_ = &s1;
+  h_ = s1.t - s0.t;
+  bool exceeded = false;
+  omega_.resize(scenario_.agents.size());
+  for (std::size_t i = 0; i < scenario_.agents.size(); ++i) {
+    const Eigen::Index n = s0.q[i].size();
+    omega_[i].resize(n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double v0 = std::abs(s0.qd[i][j]), v1 = std::abs(s1.qd[i][j]);
+      const double mean_acceleration = std::abs(s1.qd[i][j] - s0.qd[i][j]) / h_;
+      exceeded = exceeded || mean_acceleration > max_joint_acceleration_;
+      const double a = std::max(max_joint_acceleration_, mean_acceleration);
+      // |q̇(t)| ≤ min(v0 + a τ, v1 + a (h − τ)) ≤ (v0 + v1 + a h)/2; and the mean value theorem
+      // needs some |q̇| ≥ |Δq|/h.
+      omega_[i][j] = std::max(0.5 * (v0 + v1 + a * h_), std::abs(s1.q[i][j] - s0.q[i][j]) / h_);
+    }
+  }
+  for (std::size_t j = 0; j < scenario_.objects.size(); ++j) {
+    // Rigid with its carrier only when the same agent holds it at both samples; otherwise (a grasp or
+    // release happens in between) the object is taken to follow its pose interpolation.
+    int c0 = -1, c1 = -1;
+    for (std::size_t i = 0; i < s0.grasp.size(); ++i) {
+      if (s0.grasp[i] == static_cast<int>(j)) c0 = static_cast<int>(i);
+      if (s1.grasp[i] == static_cast<int>(j)) c1 = static_cast<int>(i);
+    }
+    carrier_[j] = c0 == c1 ? c0 : -1;
+    const Pose& X0 = s0.object_pose[j];
+    const Pose& X1 = s1.object_pose[j];
+    if (carrier_[j] >= 0) {
+      const Pose X_WE = model_.end_effector_pose(carrier_[j], s0.q[carrier_[j]]);
+      X_EO_[j] = X_WE.inverse() * X0;
+      for (int e = model_.object_first(static_cast<int>(j)); e < model_.object_last(static_cast<int>(j)); ++e) {
+        const double reach = (X_WE.inverse() * E0[e].center()).norm() + model_.elements()[e].bound_radius;
+        carried_levers_[e] = model_.carried_levers(carrier_[j], reach);
+      }
+    } else {
+      free_speed_lin_[j] = (X1.translation() - X0.translation()).norm() / h_;
+      const Eigen::Quaterniond q0(X0.linear()), q1(X1.linear());
+      free_speed_ang_[j] = q0.angularDistance(q1) / h_;
+    }
+  }
+  return exceeded;
+}
+
+double IntervalProver::deviation_from_interpolation(int agent, int j, double tau) const {
+  // The true q_j(τ) lies in [q0 − ωτ, q0 + ωτ] ∩ [q1 − ω(h−τ), q1 + ω(h−τ)]; its largest distance
+  // from the interpolation q0 + Δ τ/h, on either side s = ±1.
+  const double w = omega_[agent][j];
+  const double slope = (s1_->q[agent][j] - s0_->q[agent][j]) / h_;
+  double worst = 0;
+  for (double s : {1.0, -1.0}) worst = std::max(worst, std::min(tau * (w - s * slope), (h_ - tau) * (w + s * slope)));
+  return worst;
+}
+
+double IntervalProver::speed_bound(int e) const {
+  const Element& element = model_.elements()[e];
+  const int agent = element.agent >= 0 ? element.agent : carrier_[element.object];
+  if (agent < 0) return free_speed_lin_[element.object] + free_speed_ang_[element.object] * element.reach_from_origin;
+  const std::vector<LeverTerm>& levers = element.agent >= 0 ? element.levers : carried_levers_[e];
+  // Speed = displacement over unit time with every coordinate moving at its bound ω; prismatic joints
+  // below a revolute one may extend by ω h over the interval.
+  Eigen::VectorXd anchor = s0_->q[agent].cwiseAbs() + omega_[agent] * h_;
+  return element_displacement_bound(levers, anchor, omega_[agent]);
+}
+
+double IntervalProver::radius(int e, double a, double b) const {
+  const Element& element = model_.elements()[e];
+  const int agent = element.agent >= 0 ? element.agent : carrier_[element.object];
+  const double half = 0.5 * (b - a);
+  if (agent < 0)
+    return half * (free_speed_lin_[element.object] + free_speed_ang_[element.object] * element.reach_from_origin);
+  const double m = 0.5 * (a + b);
+  Eigen::VectorXd deviation(omega_[agent].size());
+  for (Eigen::Index j = 0; j < deviation.size(); ++j)
+    deviation[j] = omega_[agent][j] * half + deviation_from_interpolation(agent, static_cast<int>(j), m);
+  const std::vector<LeverTerm>& levers = element.agent >= 0 ? element.levers : carried_levers_[e];
+  return element_displacement_bound(levers, interpolated_q(agent, m), deviation);
+}
+
+Eigen::VectorXd IntervalProver::interpolated_q(int agent, double tau) const {
+  return s0_->q[agent] + (tau / h_) * (s1_->q[agent] - s0_->q[agent]);
+}
+
+Pose IntervalProver::interpolated_object_pose(int object, double tau) const {
+  if (carrier_[object] >= 0)
+    return model_.end_effector_pose(carrier_[object], interpolated_q(carrier_[object], tau)) * X_EO_[object];
+  const Pose& X0 = s0_->object_pose[object];
+  const Pose& X1 = s1_->object_pose[object];
+  const double s = tau / h_;
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond(X0.linear()).slerp(s, Eigen::Quaterniond(X1.linear())).toRotationMatrix();
+  X.translation() = (1 - s) * X0.translation() + s * X1.translation();
+  return X;
+}
+
+void IntervalProver::pose_at(const Item& item, double tau) {
+  for (int e : {item.a, item.b}) {
+    if (e < 0) continue;
+    const Element& element = model_.elements()[e];
+    if (element.agent >= 0)
+      model_.pose_agent(element.agent, interpolated_q(element.agent, tau), scratch_);
+    else
+      model_.pose_object(element.object, interpolated_object_pose(element.object, tau), scratch_);
+  }
+}
+
+bool IntervalProver::covered(const Item& item, double value0, double value1) const {
+  // Conservative advancement from both ends: the value is ≥ value0 − μ τ and ≥ value1 − μ (h − τ).
+  const double mu = speed_bound(item.a) + (item.b >= 0 ? speed_bound(item.b) : 0.0);
+  const double slack0 = value0 - item.threshold, slack1 = value1 - item.threshold;
+  if (slack0 < 0 || slack1 < 0) return false;
+  return mu * h_ <= slack0 + slack1;
+}
+
+IntervalOutcome IntervalProver::prove(const Item& item, double value0, double value1) {
+  IntervalOutcome outcome;
+  if (covered(item, value0, value1)) return outcome;
+  outcome = bisect(item, 0.0, h_, 0);
+  if (outcome.status == IntervalOutcome::Status::kProvenDirect) outcome.status = IntervalOutcome::Status::kProvenBisected;
+  return outcome;
+}
+
+IntervalOutcome IntervalProver::bisect(const Item& item, double a, double b, int depth) {
+  IntervalOutcome outcome;
+  const double m = 0.5 * (a + b);
+  pose_at(item, m);
+  const double value = evaluator_.value(item, scratch_);
+  const double allowance = radius(item.a, a, b) + (item.b >= 0 ? radius(item.b, a, b) : 0.0);
+  outcome.t = s0_->t + m;
+  outcome.value = value;
+  outcome.margin = value - allowance;
+  if (value < item.threshold) {
+    outcome.status = IntervalOutcome::Status::kContact;
+    return outcome;
+  }
+  if (value - allowance >= item.threshold) return outcome;
+  if (depth >= max_depth_ || b - a < min_subinterval_) {
+    outcome.status = IntervalOutcome::Status::kUnproven;
+    return outcome;
+  }
+  IntervalOutcome left = bisect(item, a, m, depth + 1);
+  if (left.status != IntervalOutcome::Status::kProvenDirect) return left;
+  return bisect(item, m, b, depth + 1);
+}
+
+}  // namespace ferry::verify::internal

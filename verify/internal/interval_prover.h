@@ -1,0 +1,74 @@
+#pragma once
+// Strict mode: proof that an item's clearance holds over a whole interval between two samples
+// (docs/verification.md §3). The motion between samples is not recorded, so it is bounded:
+//   - agents: |q̇_j(t)| ≤ ω_j = max((|q̇_j(t_k)| + |q̇_j(t_k+1)| + a_j h)/2, |Δq_j|/h), with a_j the
+//     joint acceleration bound (Options::max_joint_acceleration, raised to the recorded mean
+//     acceleration |Δq̇_j|/h where that is larger);
+//   - held objects move rigidly with their carrier's end-effector;
+//   - free objects follow the interpolation of their recorded poses (linear position, slerp).
+// A point of an agent element then moves at most Σ_j lever_j |Δq_j| (body_model.h). The prover first
+// tries conservative advancement from both samples; where that does not cover the interval it
+// bisects, posing the bodies at the interpolated configuration of each piece's midpoint and
+// widening by the deviation a true trajectory can have from the interpolation.
+#include <Eigen/Core>
+#include <vector>
+
+#include "geometry/ellipsoid.h"
+#include "scenario/trajectory.h"
+#include "verify/internal/body_model.h"
+#include "verify/internal/checks.h"
+
+namespace ferry::verify::internal {
+
+struct IntervalOutcome {
+  enum class Status { kProvenDirect, kProvenBisected, kContact, kUnproven } status = Status::kProvenDirect;
+  double t = 0;      ///< s: where the proof failed (the piece's midpoint)
+  double value = 0;  ///< item value at the interpolated configuration there (m)
+  double margin = 0; ///< value minus the motion allowance (m); < threshold when unproven
+};
+
+class IntervalProver {
+ public:
+  IntervalProver(const scenario::Scenario& scenario, const BodyModel& model, const ItemEvaluator& evaluator,
+                 double max_joint_acceleration, double min_subinterval, int max_depth);
+
+  /// Sets up the motion bounds between samples s0 and s1 (E0: the bodies posed at s0). Returns true
+  /// when a recorded mean acceleration exceeded the stated bound.
+  bool begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
+                      const std::vector<geometry::Ellipsoid>& E0);
+  /// Proves the item on the current interval, given its exact or lower-bound values at both samples.
+  IntervalOutcome prove(const Item& item, double value0, double value1);
+  /// True when the cheap values (lower bounds at both samples) already prove the item.
+  bool covered(const Item& item, double value0, double value1) const;
+
+  /// The bodies posed at the interpolated time of the last failure (for the report).
+  const std::vector<geometry::Ellipsoid>& failure_pose() const { return scratch_; }
+  Eigen::VectorXd interpolated_q(int agent, double tau) const;
+  geometry::Pose interpolated_object_pose(int object, double tau) const;
+
+ private:
+  double speed_bound(int element) const;  ///< m/s over the whole interval
+  double radius(int element, double a, double b) const;  ///< m, piece [a, b] anchored at its midpoint
+  double deviation_from_interpolation(int agent, int j, double tau) const;
+  void pose_at(const Item& item, double tau);
+  IntervalOutcome bisect(const Item& item, double a, double b, int depth);
+
+  const scenario::Scenario& scenario_;
+  const BodyModel& model_;
+  const ItemEvaluator& evaluator_;
+  double max_joint_acceleration_, min_subinterval_;
+  int max_depth_;
+
+  // Current interval.
+  const scenario::TrajectorySample* s0_ = nullptr;
+  const scenario::TrajectorySample* s1_ = nullptr;
+  double h_ = 0;
+  std::vector<Eigen::VectorXd> omega_;     ///< per agent, per coordinate: speed bound
+  std::vector<int> carrier_;               ///< per object: agent holding it at both samples, or -1
+  std::vector<geometry::Pose> X_EO_;       ///< per held object: pose in its carrier's end-effector
+  std::vector<std::vector<LeverTerm>> carried_levers_;  ///< per element (objects only)
+  std::vector<double> free_speed_lin_, free_speed_ang_;  ///< per object: m/s and rad/s
+  std::vector<geometry::Ellipsoid> scratch_;
+};
+
+}  // namespace ferry::verify::internal

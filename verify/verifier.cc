@@ -1,0 +1,599 @@
+#include "verify/verifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <tuple>
+
+#include "common/errors.h"
+#include "geometry/region_queries.h"
+#include "verify/internal/body_model.h"
+#include "verify/internal/checks.h"
+#include "verify/internal/interval_prover.h"
+
+namespace ferry::verify {
+
+using geometry::Ellipsoid;
+using geometry::Pose;
+using internal::Item;
+using internal::ItemKind;
+using scenario::ActionType;
+using scenario::Scenario;
+using scenario::Trajectory;
+using scenario::TrajectorySample;
+
+const char* mode_name(Mode mode) { return mode == Mode::kStrict ? "strict" : "sample"; }
+
+namespace {
+
+std::string action_text(const Scenario& s, const scenario::Action& action) {
+  std::string text = s.agents[action.agent].name + ": " + scenario::action_name(action.type);
+  if (action.object >= 0) text += " " + s.objects[action.object].name;
+  if (action.type == ActionType::kGoto || action.type == ActionType::kTransport)
+    text += " " + s.regions[action.from].name + "->" + s.regions[action.to].name;
+  else if (action.from >= 0)
+    text += " in " + s.regions[action.from].name;
+  return text;
+}
+
+std::string round_text(const Scenario& s, const scenario::Round& round) {
+  std::string text;
+  for (const scenario::Action& action : round) text += (text.empty() ? "" : "; ") + action_text(s, action);
+  return text;
+}
+
+bool same_actions(const scenario::Round& a, const scenario::Round& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].type != b[i].type || a[i].agent != b[i].agent || a[i].object != b[i].object || a[i].from != b[i].from ||
+        a[i].to != b[i].to)
+      return false;
+  return true;
+}
+
+// The checks of docs/verification.md that the CSV reader cannot make without the scenario's meaning.
+void validate_input(const Scenario& s, const Trajectory& trajectory) {
+  const std::vector<TrajectorySample>& samples = trajectory.samples;
+  require_input(!samples.empty(), "trajectory: no samples");
+  const int num_objects = static_cast<int>(s.objects.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const TrajectorySample& sample = samples[k];
+    const std::string where = "trajectory: sample " + std::to_string(k) + " (t = " + full_precision(sample.t) + ")";
+    require_input(std::isfinite(sample.t), where + ": time is not finite");
+    require_input(sample.q.size() == s.agents.size() && sample.qd.size() == s.agents.size() &&
+                      sample.grasp.size() == s.agents.size(),
+                  where + ": has " + std::to_string(sample.q.size()) + " agents, the scenario " +
+                      std::to_string(s.agents.size()));
+    require_input(static_cast<int>(sample.object_pose.size()) == num_objects,
+                  where + ": has " + std::to_string(sample.object_pose.size()) + " objects, the scenario " +
+                      std::to_string(num_objects));
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      const int n = s.agents[i].chain->num_positions();
+      require_input(sample.q[i].size() == n && sample.qd[i].size() == n,
+                    where + ": agent " + s.agents[i].name + " has " + std::to_string(sample.q[i].size()) +
+                        " coordinates, its model " + std::to_string(n));
+      require_input(sample.q[i].allFinite() && sample.qd[i].allFinite(),
+                    where + ": agent " + s.agents[i].name + " has a non-finite q or qd");
+      require_input(sample.grasp[i] >= -1 && sample.grasp[i] < num_objects,
+                    where + ": agent " + s.agents[i].name + " grasps object index " + std::to_string(sample.grasp[i]));
+    }
+    for (int j = 0; j < num_objects; ++j)
+      require_input(sample.object_pose[j].matrix().allFinite(), where + ": object " + s.objects[j].name + " pose is not finite");
+    if (k == 0) {
+      require_input(sample.round == 0, where + ": the first sample must belong to round 0 (got " + std::to_string(sample.round) + ")");
+    } else {
+      const TrajectorySample& previous = samples[k - 1];
+      require_input(sample.t >= previous.t, where + ": time runs backwards (previous t = " + full_precision(previous.t) + ")");
+      require_input(sample.round == previous.round || sample.round == previous.round + 1,
+                    where + ": round index jumps from " + std::to_string(previous.round) + " to " + std::to_string(sample.round));
+    }
+  }
+}
+
+class Checker {
+ public:
+  Checker(const Scenario& s, const Trajectory& trajectory, const std::vector<scenario::Round>& expected, const Options& options)
+      : s_(s),
+        samples_(trajectory.samples),
+        trajectory_(trajectory),
+        expected_(expected),
+        options_(options),
+        epsilon_(s.simulation.epsilon),
+        model_(s),
+        evaluator_(s, model_),
+        prover_(s, model_, evaluator_, options.max_joint_acceleration, options.min_subinterval, options.max_bisection_depth),
+        tolerances_{options.clearance_slack, options.containment_tolerance} {}
+
+  Report run();
+
+ private:
+  struct Key {
+    std::string clause;
+    int a, b, region;
+    bool between;
+    std::string detail;
+    bool operator<(const Key& o) const {
+      return std::tie(clause, a, b, region, between, detail) < std::tie(o.clause, o.a, o.b, o.region, o.between, o.detail);
+    }
+  };
+  struct Open {
+    std::size_t violation;
+    long last_step;
+  };
+  using PartsFn = std::function<std::vector<BodyPart>()>;
+
+  void record(const Key& key, long step, int round, double t, double value, double threshold, const std::string& quantity,
+              const PartsFn& parts, const std::string& detail);
+  void record_discrete(long step, int round, double t, const std::string& detail) {
+    record({"discrete", -1, -1, -1, false, detail}, step, round, t, 0, 0, "", nullptr, detail);
+  }
+  void record_item(const Item& item, long step, int round, double t, double value, bool between, const PartsFn& parts,
+                   const std::string& detail);
+  BodyPart part(int element, const Eigen::VectorXd* q, const Pose* X_WO, const Ellipsoid& E) const;
+  PartsFn sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<Ellipsoid>& E) const;
+  std::string quantity_of(const Item& item) const;
+
+  void prepare_rounds();
+  void pose_sample(std::size_t k);
+  void update_owner(std::size_t k);
+  void check_grasp_columns(std::size_t k, const internal::RoundRules& rules);
+  void evaluate_items(std::size_t k, RoundReport& round_report);
+  void check_interval(std::size_t k, RoundReport& round_report);
+  void check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start);
+  void check_exact(const std::vector<Item>& items, std::size_t k);
+  double body_margin(int first, int last, int region) const;
+
+  const Scenario& s_;
+  const std::vector<TrajectorySample>& samples_;
+  const Trajectory& trajectory_;
+  const std::vector<scenario::Round>& expected_;
+  const Options& options_;
+  double epsilon_;
+  internal::BodyModel model_;
+  internal::ItemEvaluator evaluator_;
+  internal::IntervalProver prover_;
+  internal::ItemTolerances tolerances_;
+
+  Report report_;
+  std::map<Key, Open> open_;
+  std::vector<internal::RoundRules> rules_;
+  std::vector<Ellipsoid> E_, E_prev_;
+  std::vector<int> owner_, owner_prev_;
+  std::vector<Item> items_;
+  bool items_stale_ = true;
+  // Per item: best known value at the current and previous sample, and whether it is exact.
+  std::vector<double> value_, value_prev_;
+  std::vector<char> exact_, exact_prev_;
+  bool values_prev_valid_ = false;
+};
+
+void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
+                     const std::string& quantity, const PartsFn& parts, const std::string& detail) {
+  auto it = open_.find(key);
+  if (it != open_.end() && it->second.last_step >= step - 1) {
+    Violation& v = report_.violations[it->second.violation];
+    it->second.last_step = step;
+    v.t_last = t;
+    ++v.occurrences;
+    if (value < v.value) {
+      v.value = value;
+      v.t_worst = t;
+      if (parts) v.bodies = parts();
+    }
+    return;
+  }
+  Violation v;
+  v.clause = key.clause;
+  v.round = round;
+  v.t_first = v.t_last = v.t_worst = t;
+  v.occurrences = 1;
+  v.value = value;
+  v.threshold = threshold;
+  v.quantity = quantity;
+  v.between_samples = key.between;
+  v.region = key.region >= 0 ? s_.regions[key.region].name : (key.region == -2 ? "workspace" : "");
+  v.detail = detail;
+  if (parts) v.bodies = parts();
+  report_.violations.push_back(std::move(v));
+  open_[key] = {report_.violations.size() - 1, step};
+}
+
+std::string Checker::quantity_of(const Item& item) const {
+  switch (item.kind) {
+    case ItemKind::kContact: return "distance";
+    case ItemKind::kBoundary: return "boundary clearance";
+    case ItemKind::kContainment:
+    case ItemKind::kWorkspace: return "containment margin";
+  }
+  return "";
+}
+
+void Checker::record_item(const Item& item, long step, int round, double t, double value, bool between,
+                          const PartsFn& parts, const std::string& detail) {
+  const int region = item.kind == ItemKind::kWorkspace ? -2 : item.region;
+  record({item.clause, item.a, item.b, region, between, ""}, step, round, t, value, item.threshold, quantity_of(item), parts,
+         detail);
+}
+
+BodyPart Checker::part(int e, const Eigen::VectorXd* q, const Pose* X_WO, const Ellipsoid& E) const {
+  const internal::Element& element = model_.elements()[e];
+  BodyPart p;
+  if (element.agent >= 0) {
+    p.kind = "agent";
+    p.name = s_.agents[element.agent].name;
+    p.link = s_.agents[element.agent].chain->links()[element.link].name;
+    if (q) p.q = *q;
+  } else {
+    p.kind = "object";
+    p.name = s_.objects[element.object].name;
+    p.link = s_.objects[element.object].chain->links()[element.link].name;
+    if (X_WO) p.X_WO = *X_WO;
+    if (owner_[element.object] >= 0) p.carried_by = s_.agents[owner_[element.object]].name;
+  }
+  p.ellipsoid = element.index;
+  p.ellipsoid_W = E;
+  return p;
+}
+
+Checker::PartsFn Checker::sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<Ellipsoid>& E) const {
+  return [this, &item, &sample, &E]() {
+    std::vector<BodyPart> parts;
+    for (int e : {item.a, item.b}) {
+      if (e < 0) continue;
+      const internal::Element& element = model_.elements()[e];
+      if (element.agent >= 0)
+        parts.push_back(part(e, &sample.q[element.agent], nullptr, E[e]));
+      else
+        parts.push_back(part(e, nullptr, &sample.object_pose[element.object], E[e]));
+    }
+    return parts;
+  };
+}
+
+void Checker::prepare_rounds() {
+  const int executed = samples_.back().round + 1;
+  const int planned = static_cast<int>(expected_.size());
+  scenario::DiscreteState state = s_.initial_state();
+  for (int r = 0; r < std::max(executed, planned); ++r) {
+    internal::RoundRules rules;
+    rules.before = state;
+    if (r < planned) {
+      rules.actions = expected_[r];
+      const std::string problem = scenario::check_round(s_, state, rules.actions);
+      if (!problem.empty()) record_discrete(-10 - r, r, 0, "round " + std::to_string(r) + " is not a valid Def. 7 transition: " + problem);
+    }
+    if (r >= planned || rules.actions.size() != s_.agents.size()) {
+      // No usable plan for this round: judge it as everybody idle (any motion then shows up).
+      if (r >= planned)
+        record_discrete(-10 - r, r, 0, "round " + std::to_string(r) + " was executed but is not in the expected rounds");
+      rules.actions.clear();
+      for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+        scenario::Action idle;
+        idle.agent = static_cast<int>(i);
+        idle.from = idle.to = state.agent_region[i];
+        rules.actions.push_back(idle);
+      }
+    }
+    rules.after = s_.apply(state, rules.actions);
+    if (r >= executed)
+      record_discrete(-10 - r, r, samples_.back().t,
+                      "expected round " + std::to_string(r) + " (" + round_text(s_, rules.actions) + ") was not executed");
+    for (const scenario::RoundRecord& record : trajectory_.rounds)
+      if (record.index == r && r < planned && !same_actions(record.actions, expected_[r]))
+        record_discrete(-10 - r, r, record.t_start,
+                        "round " + std::to_string(r) + ": the sidecar's actions (" + round_text(s_, record.actions) +
+                            ") differ from the expected ones");
+    state = rules.after;
+    rules_.push_back(rules);
+  }
+}
+
+void Checker::pose_sample(std::size_t k) {
+  const TrajectorySample& sample = samples_[k];
+  for (std::size_t i = 0; i < s_.agents.size(); ++i)
+    if (k == 0 || sample.q[i] != samples_[k - 1].q[i]) model_.pose_agent(static_cast<int>(i), sample.q[i], E_);
+  for (std::size_t j = 0; j < s_.objects.size(); ++j)
+    if (k == 0 || !sample.object_pose[j].isApprox(samples_[k - 1].object_pose[j], 0.0))
+      model_.pose_object(static_cast<int>(j), sample.object_pose[j], E_);
+}
+
+void Checker::update_owner(std::size_t k) {
+  const TrajectorySample& sample = samples_[k];
+  std::vector<int> owner(s_.objects.size(), -1);
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const int j = sample.grasp[i];
+    if (j < 0) continue;
+    if (owner[j] >= 0)
+      record_discrete(static_cast<long>(k), sample.round, sample.t,
+                      "object " + s_.objects[j].name + " is held by both " + s_.agents[owner[j]].name + " and " + s_.agents[i].name);
+    else
+      owner[j] = static_cast<int>(i);
+  }
+  if (owner != owner_) items_stale_ = true;
+  owner_ = owner;
+}
+
+double Checker::body_margin(int first, int last, int region) const {
+  double margin = std::numeric_limits<double>::infinity();
+  for (int e = first; e < last; ++e) margin = std::min(margin, geometry::containment_margin(E_[e], s_.regions[region].ball));
+  return margin;
+}
+
+void Checker::check_exact(const std::vector<Item>& items, std::size_t k) {
+  const TrajectorySample& sample = samples_[k];
+  for (const Item& item : items) {
+    const double value = evaluator_.value(item, E_);
+    if (value < item.threshold) record_item(item, static_cast<long>(k), sample.round, sample.t, value, false, sample_parts(item, sample, E_), "");
+  }
+}
+
+void Checker::check_grasp_columns(std::size_t k, const internal::RoundRules& rules) {
+  const TrajectorySample& sample = samples_[k];
+  const bool round_end = k + 1 == samples_.size() || samples_[k + 1].round != sample.round;
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const scenario::Action& action = rules.actions[i];
+    const int recorded = sample.grasp[i];
+    const int before = rules.before.grasp[i];
+    const int after = rules.after.grasp[i];
+    const std::string& name = s_.agents[i].name;
+    auto object_name = [&](int j) { return j >= 0 ? s_.objects[j].name : std::string("none"); };
+    if (recorded != before && recorded != after)
+      record_discrete(static_cast<long>(k), sample.round, sample.t,
+                      name + ": grasp column is " + object_name(recorded) + ", the round's action (" + action_text(s_, action) +
+                          ") allows " + object_name(before) + (before != after ? " or " + object_name(after) : ""));
+    if (round_end && recorded != after)
+      record_discrete(static_cast<long>(k), sample.round, sample.t,
+                      name + ": at the end of round " + std::to_string(sample.round) + " the grasp column is " +
+                          object_name(recorded) + ", expected " + object_name(after));
+    // Grasps only of co-located objects: at the instant a grasp appears, the object and the agent
+    // must both be in the agent's region (Def. 4, Defs. 1–2 with margin ε).
+    const int previous = k == 0 ? s_.initial_grasp[i] : samples_[k - 1].grasp[i];
+    if (recorded >= 0 && recorded != previous) {
+      std::vector<Item> items;
+      const int region = rules.before.agent_region[i];
+      internal::add_containment_items(items, model_.object_first(recorded), model_.object_last(recorded), region, epsilon_,
+                                      options_.containment_tolerance, "grasp");
+      internal::add_containment_items(items, model_.agent_first(static_cast<int>(i)), model_.agent_last(static_cast<int>(i)),
+                                      region, epsilon_, options_.containment_tolerance, "grasp");
+      check_exact(items, k);
+    }
+  }
+}
+
+void Checker::check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start) {
+  const TrajectorySample& sample = samples_[k];
+  std::vector<Item> items;
+  if (at_start) {
+    // Defs. 1–2 at t_0: every agent and object in its region of the discrete state.
+    for (std::size_t i = 0; i < s_.agents.size(); ++i)
+      internal::add_containment_items(items, model_.agent_first(static_cast<int>(i)), model_.agent_last(static_cast<int>(i)),
+                                      rules.before.agent_region[i], epsilon_, options_.containment_tolerance, "start");
+    for (std::size_t j = 0; j < s_.objects.size(); ++j)
+      internal::add_containment_items(items, model_.object_first(static_cast<int>(j)), model_.object_last(static_cast<int>(j)),
+                                      rules.before.object_region[j], epsilon_, options_.containment_tolerance, "start");
+  } else {
+    // At t_f every moving agent and carried object is in its goal region (Def. 3, Def. 5).
+    for (const scenario::Action& action : rules.actions) {
+      if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
+      internal::add_containment_items(items, model_.agent_first(action.agent), model_.agent_last(action.agent), action.to,
+                                      epsilon_, options_.containment_tolerance, "end");
+      if (action.type == ActionType::kTransport)
+        internal::add_containment_items(items, model_.object_first(action.object), model_.object_last(action.object),
+                                        action.to, epsilon_, options_.containment_tolerance, "end");
+    }
+  }
+  check_exact(items, k);
+  // At most one agent and one object per region at round boundaries (Def. 7), from the geometry.
+  const double needed = epsilon_ - options_.containment_tolerance;
+  for (std::size_t m = 0; m < s_.regions.size(); ++m) {
+    std::vector<std::string> agents, objects;
+    for (std::size_t i = 0; i < s_.agents.size(); ++i)
+      if (body_margin(model_.agent_first(static_cast<int>(i)), model_.agent_last(static_cast<int>(i)), static_cast<int>(m)) >= needed)
+        agents.push_back(s_.agents[i].name);
+    for (std::size_t j = 0; j < s_.objects.size(); ++j)
+      if (body_margin(model_.object_first(static_cast<int>(j)), model_.object_last(static_cast<int>(j)), static_cast<int>(m)) >= needed)
+        objects.push_back(s_.objects[j].name);
+    for (const auto* names : {&agents, &objects}) {
+      if (names->size() < 2) continue;
+      std::string list;
+      for (const std::string& n : *names) list += (list.empty() ? "" : ", ") + n;
+      record_discrete(static_cast<long>(k), sample.round, sample.t,
+                      "region " + s_.regions[m].name + " holds " + list + " at the round's " + (at_start ? "start" : "end"));
+    }
+  }
+}
+
+void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
+  const TrajectorySample& sample = samples_[k];
+  const std::size_t n = items_.size();
+  value_.resize(n);
+  exact_.assign(n, 0);
+  double class_lower[internal::kNumClearanceClasses];
+  std::fill(std::begin(class_lower), std::end(class_lower), std::numeric_limits<double>::infinity());
+  for (std::size_t m = 0; m < n; ++m) {
+    const Item& item = items_[m];
+    value_[m] = evaluator_.lower_bound(item, E_);
+    class_lower[item.clearance_class] = std::min(class_lower[item.clearance_class], value_[m] - item.reference);
+  }
+  auto exact = [&](std::size_t m) {
+    if (!exact_[m]) value_[m] = evaluator_.value(items_[m], E_), exact_[m] = 1;
+    return value_[m];
+  };
+  // Violations: only items whose lower bound is below the threshold can be violated.
+  for (std::size_t m = 0; m < n; ++m) {
+    const Item& item = items_[m];
+    if (value_[m] < item.threshold && exact(m) < item.threshold)
+      record_item(item, static_cast<long>(k), sample.round, sample.t, value_[m], false, sample_parts(item, sample, E_), "");
+  }
+  // Minimum per class: exact values only where the lower bound could beat the best exact value so far.
+  double class_min[internal::kNumClearanceClasses];
+  std::fill(std::begin(class_min), std::end(class_min), std::numeric_limits<double>::infinity());
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t m = 0; m < n; ++m) {
+      const Item& item = items_[m];
+      double& best = class_min[item.clearance_class];
+      const double lower = value_[m] - item.reference;
+      // First pass: the items attaining the class's smallest lower bound; second pass: the rest that can still win.
+      if ((pass == 0 && lower == class_lower[item.clearance_class]) || (pass == 1 && lower < best))
+        best = std::min(best, exact(m) - item.reference);
+    }
+  }
+  double* round_min[internal::kNumClearanceClasses] = {
+      &round_report.min_clearance.agent_agent,     &round_report.min_clearance.agent_object,
+      &round_report.min_clearance.object_object,   &round_report.min_clearance.region_boundary,
+      &round_report.min_clearance.region_containment, &round_report.min_clearance.workspace};
+  for (int c = 0; c < internal::kNumClearanceClasses; ++c) *round_min[c] = std::min(*round_min[c], class_min[c]);
+}
+
+void Checker::check_interval(std::size_t k, RoundReport& round_report) {
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  if (!(s1.t > s0.t)) return;  // two samples at one instant: both were checked, nothing lies between
+  if (prover_.begin_interval(s0, s1, E_prev_)) ++report_.acceleration_bound_exceeded;
+  const std::size_t n = items_.size();
+  if (!values_prev_valid_) {
+    // The items changed at this sample (round or grasp change): evaluate them at the previous sample.
+    value_prev_.resize(n);
+    exact_prev_.assign(n, 0);
+    for (std::size_t m = 0; m < n; ++m) value_prev_[m] = evaluator_.lower_bound(items_[m], E_prev_);
+  }
+  bool bisected = false, failed = false;
+  for (std::size_t m = 0; m < n; ++m) {
+    const Item& item = items_[m];
+    if (prover_.covered(item, value_prev_[m], value_[m])) continue;
+    if (!exact_prev_[m]) value_prev_[m] = evaluator_.value(item, E_prev_), exact_prev_[m] = 1;
+    if (!exact_[m]) value_[m] = evaluator_.value(item, E_), exact_[m] = 1;
+    const internal::IntervalOutcome outcome = prover_.prove(item, value_prev_[m], value_[m]);
+    using Status = internal::IntervalOutcome::Status;
+    if (outcome.status == Status::kProvenDirect) continue;
+    if (outcome.status == Status::kProvenBisected) {
+      bisected = true;
+      continue;
+    }
+    failed = true;
+    const double tau = outcome.t - s0.t;
+    const std::vector<Ellipsoid>& E = prover_.failure_pose();
+    PartsFn parts = [this, &item, &E, tau]() {
+      std::vector<BodyPart> list;
+      for (int e : {item.a, item.b}) {
+        if (e < 0) continue;
+        const internal::Element& element = model_.elements()[e];
+        if (element.agent >= 0) {
+          const Eigen::VectorXd q = prover_.interpolated_q(element.agent, tau);
+          list.push_back(part(e, &q, nullptr, E[e]));
+        } else {
+          const Pose X_WO = prover_.interpolated_object_pose(element.object, tau);
+          list.push_back(part(e, nullptr, &X_WO, E[e]));
+        }
+      }
+      return list;
+    };
+    const std::string detail =
+        outcome.status == Status::kContact
+            ? "the interpolated configuration violates the clause between two samples"
+            : "clearance not provable between samples: " + quantity_of(item) + " " + full_precision(outcome.value) +
+                  " at the interpolated configuration, minus the motion allowance, leaves " + full_precision(outcome.margin);
+    record_item(item, static_cast<long>(k), s1.round, outcome.t,
+                outcome.status == Status::kContact ? outcome.value : outcome.margin, true, parts, detail);
+  }
+  if (failed)
+    ++round_report.intervals_failed;
+  else if (bisected)
+    ++round_report.intervals_bisected;
+  else
+    ++round_report.intervals_direct;
+}
+
+Report Checker::run() {
+  report_.mode = options_.strict ? Mode::kStrict : Mode::kSample;
+  report_.scenario = s_.name;
+  report_.epsilon = epsilon_;
+  report_.samples = static_cast<int>(samples_.size());
+  report_.options = options_;
+  prepare_rounds();
+  E_ = model_.reference_ellipsoids();
+  owner_.assign(s_.objects.size(), -1);
+
+  report_.rounds.resize(rules_.size());
+  for (std::size_t r = 0; r < rules_.size(); ++r) {
+    report_.rounds[r].index = static_cast<int>(r);
+    report_.rounds[r].actions = round_text(s_, rules_[r].actions);
+    report_.rounds[r].lyapunov = "skipped: the round was not executed";
+  }
+  int lyapunov_samples = 0;
+  double V_min = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < samples_.size(); ++k) {
+    const TrajectorySample& sample = samples_[k];
+    const int r = sample.round;
+    const bool round_start = k == 0 || samples_[k - 1].round != r;
+    const bool round_end = k + 1 == samples_.size() || samples_[k + 1].round != r;
+    RoundReport& round_report = report_.rounds[r];
+    const internal::RoundRules& rules = rules_[r];
+    E_prev_ = E_;
+    pose_sample(k);
+    update_owner(k);
+    if (round_start) {
+      round_report.t_start = sample.t;
+      items_stale_ = true;
+      lyapunov_samples = 0;
+      V_min = std::numeric_limits<double>::infinity();
+    }
+    round_report.t_end = sample.t;
+    ++round_report.samples;
+    if (items_stale_) {
+      items_ = internal::round_items(s_, model_, rules, owner_, epsilon_, tolerances_);
+      items_stale_ = false;
+      values_prev_valid_ = false;
+    }
+    if (round_start) check_boundary(k, rules, true);
+    check_grasp_columns(k, rules);
+    evaluate_items(k, round_report);
+    if (options_.strict && k > 0) check_interval(k, round_report);
+    if (round_end) check_boundary(k, rules, false);
+
+    // Lemma 1: φ < 1 throughout, and V non-increasing within the round.
+    if (std::isfinite(sample.phi) || std::isfinite(sample.V)) {
+      ++lyapunov_samples;
+      if (std::isfinite(sample.phi) && !(sample.phi < 1.0))
+        record({"lyapunov", -1, -1, -1, false, "phi"}, static_cast<long>(k), r, sample.t, 1.0 - sample.phi, 0.0,
+               "phi margin", nullptr, "phi >= 1: the safety certificate of Lemma 1 is lost");
+      if (std::isfinite(sample.V)) {
+        const double allowed = V_min + options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V_min);
+        if (std::isfinite(V_min) && sample.V > allowed)
+          record({"lyapunov", -1, -1, -1, false, "V"}, static_cast<long>(k), r, sample.t, V_min - sample.V,
+                 -(allowed - V_min), "V decrease", nullptr, "V rose above its running minimum in the round (Lemma 1: dV/dt <= 0)");
+        V_min = std::min(V_min, sample.V);
+      }
+    }
+    round_report.lyapunov = lyapunov_samples > 0 ? "checked (" + std::to_string(lyapunov_samples) + " samples)"
+                                                 : "skipped: the phi and V columns are empty in this round";
+    value_prev_.swap(value_);
+    exact_prev_.swap(exact_);
+    values_prev_valid_ = true;
+  }
+  for (const Violation& v : report_.violations) {
+    if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
+      report_.rounds[v.round].pass = false;
+      ++report_.rounds[v.round].violations;
+    }
+  }
+  report_.pass = report_.violations.empty();
+  std::stable_sort(report_.violations.begin(), report_.violations.end(),
+                   [](const Violation& a, const Violation& b) { return a.t_first < b.t_first; });
+  return report_;
+}
+
+}  // namespace
+
+Report verify(const Scenario& scenario, const Trajectory& trajectory, const std::vector<scenario::Round>& expected_rounds,
+              const Options& options) {
+  validate_input(scenario, trajectory);
+  require_input(options.clearance_slack >= 0 && options.containment_tolerance >= 0 && options.max_joint_acceleration >= 0 &&
+                    options.min_subinterval > 0 && options.max_bisection_depth >= 0,
+                "verify options: tolerances must be >= 0 and min_subinterval > 0");
+  Checker checker(scenario, trajectory, expected_rounds, options);
+  return checker.run();
+}
+
+}  // namespace ferry::verify
