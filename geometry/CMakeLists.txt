@@ -11,6 +11,7 @@ ferry_add_module(geometry
     fit.cc
     pair_queries.cc
     internal/fcl_adapter.cc
+    query_io.cc
   PUBLIC_DEPS
     ferry::common
     Eigen3::Eigen
@@ -20,4 +21,5 @@ ferry_add_module(geometry
     PkgConfig::QHULL
     urdfdom::urdfdom_model
     tinyxml2::tinyxml2
+    nlohmann_json::nlohmann_json
 )
