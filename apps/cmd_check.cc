@@ -54,12 +54,13 @@ void print_summary(const scenario::Scenario& s) {
     for (int j = 0; j < a.chain->num_positions(); ++j) joints.push_back(a.chain->joint_of_position(j).name);
     std::cout << "    " << a.name << "  " << a.model.filename().string() << "  " << a.chain->num_positions() << " joints ("
               << joined(joints) << "), " << a.chain->links().size() << " links, " << a.chain->num_ellipsoids()
-              << " ellipsoids, " << a.chain->total_mass() << " kg, start " << s.regions[a.start_region].name
+              << (a.chain->num_ellipsoids() == 1 ? " ellipsoid, " : " ellipsoids, ") << a.chain->total_mass() << " kg, start " << s.regions[a.start_region].name
               << ", task " << (a.task.empty() ? "(none)" : a.task) << "\n";
   }
   std::cout << "  objects    " << s.objects.size() << "\n";
   for (const scenario::Object& o : s.objects) {
-    std::cout << "    " << o.name << "  " << o.model.filename().string() << "  " << o.chain->num_ellipsoids() << " ellipsoids, "
+    std::cout << "    " << o.name << "  " << o.model.filename().string() << "  " << o.chain->num_ellipsoids()
+              << (o.chain->num_ellipsoids() == 1 ? " ellipsoid, " : " ellipsoids, ")
               << o.chain->total_mass() << " kg, start " << s.regions[o.start_region].name << ", task "
               << (o.task.empty() ? "(none)" : o.task) << "\n";
   }

@@ -100,6 +100,7 @@ fs::path Loader::model_path(const YAML::Node& node, const std::string& field) co
   const std::string relative = reader_.string(node, field);
   const fs::path model = (path_.parent_path() / relative).lexically_normal();
   std::error_code error;
+  if (fs::is_directory(model, error)) reader_.fail(node, field, "model is a folder, expected a URDF file: " + model.string());
   if (!fs::is_regular_file(model, error)) reader_.fail(node, field, "model file not found: " + model.string());
   return model;
 }

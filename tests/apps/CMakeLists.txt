@@ -1,1 +1,1 @@
-# Tests of apps/ (ferry_add_test).
+# End-to-end tests of the `ferry` program.

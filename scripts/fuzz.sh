@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target for a bounded, seeded time on its seed corpus (asan preset build).
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60)
+# Fails on any crash, sanitizer report, or input that takes more than 1 s; a crashing input is left
+# in build/asan/fuzz-artifacts/ to be added to tests/fuzz/regressions/.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+seconds="${1:-60}"
+build=build/asan/tests/fuzz
+artifacts=build/asan/fuzz-artifacts
+mkdir -p "$artifacts"
+export ASAN_OPTIONS="detect_leaks=1:suppressions=$PWD/tests/sanitizers/lsan.supp"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+for corpus in tests/fuzz/corpus/*/; do
+  target=$(basename "$corpus")
+  work=$(mktemp -d)
+  cp "$corpus"/* "$work"/
+  [ -d "tests/fuzz/regressions/$target" ] && cp "tests/fuzz/regressions/$target"/* "$work"/ 2>/dev/null || true
+  echo "fuzz: $target for ${seconds}s"
+  "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
+    -max_len=65536 -artifact_prefix="$artifacts/$target-" -print_final_stats=1 2>&1 | tail -n 4
+  rm -rf "$work"
+done
+echo "fuzz: all targets ran without a crash"
