@@ -16,106 +16,151 @@ using geometry::Pose;
 using geometry::Vec3;
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
-// A body at the current configuration, with the geometric Jacobian of its centre (6 × n_agent).
+// A body at the current configuration. Kept as plain data (not geometry::Ellipsoid, whose validating
+// constructor is too slow for a per-step loop): an Ellipsoid is made only for a non-sphere pair that
+// survives the bounding-sphere test. The geometric Jacobian of its centre is computed on first use.
 struct PosedBody {
-  Ellipsoid ellipsoid;
-  Jacobian J;
-  std::string label;
+  Vec3 center;
+  geometry::Mat3 rotation;
+  Vec3 semi_axes;
+  bool sphere = true;
+  int link = -1;  // chain link carrying the body (-1 for static bodies)
+  int label = -1;  // index into the owner's label list
+  double radius() const { return semi_axes.maxCoeff(); }
+  Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation, semi_axes); }
 };
+
+PosedBody posed_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label) {
+  return {X_WF * e_F.center(), X_WF.linear() * e_F.rotation(), e_F.semi_axes(), e_F.is_sphere(), link, label};
+}
 
 struct PosedAgent {
+  const MovingAgent* agent = nullptr;
+  const Eigen::VectorXd* q = nullptr;
+  std::vector<Pose> X_WL;
   std::vector<PosedBody> bodies;
+  std::vector<Jacobian> jacobians;  // per body; empty matrix until first needed
   Vec3 tracked = Vec3::Zero();
-  Eigen::Matrix<double, 3, Eigen::Dynamic> J_tracked;
+
+  const Jacobian& jacobian(int body) {
+    if (jacobians[body].size() == 0) {
+      jacobians[body] = agent->chain->jacobian(*q, X_WL, bodies[body].link, bodies[body].center);
+    }
+    return jacobians[body];
+  }
 };
 
-std::string chain_body_label(const MovingAgent& agent, const geometry::EllipsoidId& id) {
-  return agent.name + "/" + agent.chain->links()[id.link].name + "#" + std::to_string(id.index);
-}
-
-Pose end_effector_pose(const MovingAgent& agent, const std::vector<Pose>& X_WL) {
-  return X_WL[agent.chain->end_effector_link()];
-}
-
-PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, bool with_jacobians) {
-  const geometry::KinematicChain& chain = *agent.chain;
-  const std::vector<Pose> X_WL = chain.link_poses(q);
-  const std::vector<Ellipsoid> ellipsoids = chain.posed_ellipsoids(X_WL);
-  const std::vector<geometry::EllipsoidId> ids = chain.ellipsoid_ids();
-  const int ee = chain.end_effector_link();
-  const Pose X_WE = end_effector_pose(agent, X_WL);
-
-  PosedAgent posed;
-  for (size_t k = 0; k < ellipsoids.size(); ++k) {
-    Jacobian J = with_jacobians ? chain.jacobian(q, X_WL, ids[k].link, ellipsoids[k].center()) : Jacobian();
-    posed.bodies.push_back({ellipsoids[k], std::move(J), chain_body_label(agent, ids[k])});
+std::vector<std::string> body_labels(const MovingAgent& agent) {
+  std::vector<std::string> labels;
+  for (const geometry::EllipsoidId& id : agent.chain->ellipsoid_ids()) {
+    labels.push_back(agent.name + "/" + agent.chain->links()[id.link].name + "#" + std::to_string(id.index));
   }
-  const Pose X_WO = X_WE * agent.X_EO;
   for (size_t k = 0; k < agent.carried_ellipsoids_O.size(); ++k) {
-    Ellipsoid e = agent.carried_ellipsoids_O[k].transformed(X_WO);
-    Jacobian J = with_jacobians ? chain.jacobian(q, X_WL, ee, e.center()) : Jacobian();
-    posed.bodies.push_back({std::move(e), std::move(J), agent.carried_name + "#" + std::to_string(k)});
+    labels.push_back(agent.carried_name + "#" + std::to_string(k));
   }
-  posed.tracked = agent.carried_object >= 0 ? X_WO.translation() : X_WE.translation();
-  if (with_jacobians) posed.J_tracked = chain.jacobian(q, X_WL, ee, posed.tracked).topRows<3>();
+  return labels;
+}
+
+PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
+  const geometry::KinematicChain& chain = *agent.chain;
+  PosedAgent posed;
+  posed.agent = &agent;
+  posed.q = &q;
+  posed.X_WL = chain.link_poses(q);
+  int label = 0;
+  for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
+    for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) posed.bodies.push_back(posed_body(e_L, posed.X_WL[l], l, label++));
+  }
+  const int ee = chain.end_effector_link();
+  const Pose X_WO = posed.X_WL[ee] * agent.X_EO;
+  for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) posed.bodies.push_back(posed_body(e_O, X_WO, ee, label++));
+  posed.jacobians.resize(posed.bodies.size());
+  posed.tracked = agent.carried_object >= 0 ? Vec3(X_WO.translation()) : Vec3(posed.X_WL[ee].translation());
   return posed;
 }
+
+// Which factor is the smallest, kept as indices; its text is made once, at the end.
+struct FactorId {
+  enum class Kind { kMovingPair, kSelfPair, kStatic, kRegion, kBoundary } kind = Kind::kBoundary;
+  int agent = -1, body = -1;  // the protected body
+  int other = -1, other_body = -1;  // other agent and its body, or the static body / region index
+};
 
 // Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
 class FactorSum {
  public:
-  FactorSum(const NavigationScene& scene, NavigationValue& value) : scene_(scene), value_(value) {
+  FactorSum(const NavigationScene& scene, std::vector<PosedAgent>& posed, NavigationValue& value)
+      : scene_(scene), posed_(posed), value_(value), r0_(scene.workspace.radius), cutoff_(scene.options.cutoff) {
     value_.gradient_log_beta.clear();
     for (const MovingAgent& agent : scene.agents) {
       value_.gradient_log_beta.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
     }
-    r0_ = scene.workspace.radius;
-    cutoff_ = scene.options.cutoff;
   }
 
-  // Pair term of moving body A (agent a) and body B (agent b, or −1 for a static body).
-  void add_pair(int a, const PosedBody& A, int b, const PosedBody& B) {
-    // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
-    // bounding spheres are farther apart than the cutoff has a factor of exactly 1: skip it.
-    const double bound = (B.ellipsoid.center() - A.ellipsoid.center()).norm() - A.ellipsoid.max_semi_axis() -
-                         B.ellipsoid.max_semi_axis();
-    if (bound >= cutoff_ * r0_) return;
-    const PointWorldPair pair = point_world_pair(A.ellipsoid, B.ellipsoid);
+  // Pair term of body i of moving agent a and body j of moving agent b (b may equal a for a self pair).
+  void add_moving_pair(int a, int i, int b, int j, FactorId::Kind kind) {
+    const PosedBody& A = posed_[a].bodies[i];
+    const PosedBody& B = posed_[b].bodies[j];
+    PointWorldPair pair;
+    if (!evaluate_pair(A, B, pair)) return;
     const Saturated psi = saturate(pair.separation / r0_, cutoff_);
-    if (!record(psi.value, pair.separation, A.label, B.label)) return;
-    if (psi.derivative == 0.0) return;
+    if (!record(psi.value, pair.separation, {kind, a, i, b, j}) || psi.derivative == 0.0) return;
     const double weight = psi.derivative / (psi.value * r0_);
-    value_.gradient_log_beta[a] +=
-        weight * (A.J.topRows<3>().transpose() * pair.ds_dcenter_A + A.J.bottomRows<3>().transpose() * pair.ds_drotation_A);
-    if (b >= 0) {
-      value_.gradient_log_beta[b] += weight * (B.J.topRows<3>().transpose() * pair.ds_dcenter_B +
-                                               B.J.bottomRows<3>().transpose() * pair.ds_drotation_B);
-    }
+    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A);
+    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B);
+  }
+
+  // Pair term of body i of moving agent a and a fixed body (a static obstacle or a region ball).
+  void add_fixed_pair(int a, int i, const PosedBody& B, FactorId::Kind kind, int index) {
+    const PosedBody& A = posed_[a].bodies[i];
+    PointWorldPair pair;
+    if (!evaluate_pair(A, B, pair)) return;
+    const Saturated psi = saturate(pair.separation / r0_, cutoff_);
+    if (!record(psi.value, pair.separation, {kind, a, i, index, -1}) || psi.derivative == 0.0) return;
+    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A);
   }
 
   // The paper's workspace term δ = (r_0 − a_max)² − |c − p_0|², normalized and divided by 2(1 − â) so
   // that it approximates the gap to the boundary near it, then saturated like a pair term.
-  void add_boundary(int a, const PosedBody& A) {
-    const double a_hat = A.ellipsoid.max_semi_axis() / r0_;
-    const Vec3 c_hat = (A.ellipsoid.center() - scene_.workspace.center) / r0_;
+  void add_boundary(int a, int i) {
+    const PosedBody& A = posed_[a].bodies[i];
+    const double a_hat = A.radius() / r0_;
+    const Vec3 c_hat = (A.center - scene_.workspace.center) / r0_;
     const double scale = 2.0 * (1.0 - a_hat);
     const double delta = ((1.0 - a_hat) * (1.0 - a_hat) - c_hat.squaredNorm()) / scale;
     const Saturated psi = saturate(delta, cutoff_);
-    if (!record(psi.value, delta * r0_, A.label, "workspace boundary")) return;
-    if (psi.derivative == 0.0) return;
+    if (!record(psi.value, delta * r0_, {FactorId::Kind::kBoundary, a, i, -1, -1}) || psi.derivative == 0.0) return;
     const Vec3 ddelta_dc = -2.0 * c_hat / (scale * r0_);  // ∂δ/∂c in 1/m
-    value_.gradient_log_beta[a] += (psi.derivative / psi.value) * (A.J.topRows<3>().transpose() * ddelta_dc);
+    value_.gradient_log_beta[a] +=
+        (psi.derivative / psi.value) * (posed_[a].jacobian(i).topRows<3>().transpose() * ddelta_dc);
   }
 
+  const FactorId& min_factor() const { return min_id_; }
+
  private:
+  // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
+  // bounding spheres are farther apart than the cutoff has a factor of exactly 1: returns false.
+  bool evaluate_pair(const PosedBody& A, const PosedBody& B, PointWorldPair& pair) const {
+    const double bound = (B.center - A.center).norm() - A.radius() - B.radius();
+    if (bound >= cutoff_ * r0_) return false;
+    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius(), B.center, B.radius())
+                                  : point_world_pair(A.ellipsoid(), B.ellipsoid());
+    return true;
+  }
+
+  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw) {
+    const Jacobian& J = posed_[a].jacobian(i);
+    value_.gradient_log_beta[a] += weight * (J.topRows<3>().transpose() * ds_dc + J.bottomRows<3>().transpose() * ds_dw);
+  }
+
   // Adds log(factor); returns false when the factor means contact.
-  bool record(double factor, double separation, const std::string& label_A, const std::string& label_B) {
+  bool record(double factor, double separation, const FactorId& id) {
     ++value_.num_factors;
     if (factor < value_.min_factor) {
       value_.min_factor = factor;
-      value_.min_factor_pair = label_A + " – " + label_B;
       value_.min_factor_separation = separation;
+      min_id_ = id;
     }
     if (!(factor > 0.0)) {
       value_.contact = true;
@@ -126,10 +171,25 @@ class FactorSum {
   }
 
   const NavigationScene& scene_;
+  std::vector<PosedAgent>& posed_;
   NavigationValue& value_;
-  double r0_ = 1.0;
-  double cutoff_ = 0.05;
+  double r0_;
+  double cutoff_;
+  FactorId min_id_;
 };
+
+std::string describe(const NavigationScene& scene, const FactorId& id) {
+  const auto body = [&](int agent, int index) { return body_labels(scene.agents[agent])[index]; };
+  const std::string protected_body = body(id.agent, id.body);
+  switch (id.kind) {
+    case FactorId::Kind::kMovingPair:
+    case FactorId::Kind::kSelfPair: return protected_body + " – " + body(id.other, id.other_body);
+    case FactorId::Kind::kStatic: return protected_body + " – " + scene.obstacles[id.other].name;
+    case FactorId::Kind::kRegion: return protected_body + " – region " + scene.regions[id.other].name;
+    case FactorId::Kind::kBoundary: return protected_body + " – workspace boundary";
+  }
+  return protected_body;
+}
 
 double coordinate_scale(const geometry::KinematicChain& chain, int index, double r0) {
   return chain.joint_of_position(index).type == geometry::JointType::kPrismatic ? r0 : 1.0;
@@ -138,12 +198,12 @@ double coordinate_scale(const geometry::KinematicChain& chain, int index, double
 }  // namespace
 
 geometry::Vec3 tracked_point(const MovingAgent& agent, const Eigen::VectorXd& q) {
-  return pose_agent(agent, q, false).tracked;
+  return pose_agent(agent, q).tracked;
 }
 
 std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const Eigen::VectorXd& q) {
   std::vector<Ellipsoid> bodies;
-  for (PosedBody& body : pose_agent(agent, q, false).bodies) bodies.push_back(std::move(body.ellipsoid));
+  for (const PosedBody& body : pose_agent(agent, q).bodies) bodies.push_back(body.ellipsoid());
   return bodies;
 }
 
@@ -154,33 +214,37 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   NavigationValue value;
 
   std::vector<PosedAgent> posed;
-  for (size_t a = 0; a < scene.agents.size(); ++a) posed.push_back(pose_agent(scene.agents[a], q[a], true));
+  posed.reserve(scene.agents.size());
+  for (size_t a = 0; a < scene.agents.size(); ++a) posed.push_back(pose_agent(scene.agents[a], q[a]));
+  std::vector<PosedBody> region_bodies, static_bodies;
+  for (const scenario::Region& region : scene.regions) {
+    region_bodies.push_back({region.ball.center, geometry::Mat3::Identity(), Vec3::Constant(region.ball.radius)});
+  }
+  for (const StaticBody& body : scene.obstacles) {
+    static_bodies.push_back(posed_body(body.ellipsoid, Pose::Identity(), -1, -1));
+  }
 
   // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1).
-  FactorSum factors(scene, value);
-  std::vector<PosedBody> region_bodies;
-  for (const scenario::Region& region : scene.regions) {
-    region_bodies.push_back({Ellipsoid::sphere(region.ball.center, region.ball.radius), Jacobian(), "region " + region.name});
-  }
-  std::vector<PosedBody> static_bodies;
-  for (const StaticBody& body : scene.obstacles) static_bodies.push_back({body.ellipsoid, Jacobian(), body.name});
-
-  for (size_t a = 0; a < scene.agents.size(); ++a) {
+  FactorSum factors(scene, posed, value);
+  for (int a = 0; a < static_cast<int>(scene.agents.size()); ++a) {
     const MovingAgent& agent = scene.agents[a];
-    const std::vector<PosedBody>& bodies = posed[a].bodies;
-    for (const PosedBody& body : bodies) {
-      for (size_t b = a + 1; b < scene.agents.size(); ++b) {  // other moving agents, each pair once
-        for (const PosedBody& other : posed[b].bodies) factors.add_pair(a, body, static_cast<int>(b), other);
+    for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
+      for (int b = a + 1; b < static_cast<int>(scene.agents.size()); ++b) {  // other movers, each pair once
+        for (int j = 0; j < static_cast<int>(posed[b].bodies.size()); ++j) {
+          factors.add_moving_pair(a, i, b, j, FactorId::Kind::kMovingPair);
+        }
       }
-      for (const PosedBody& obstacle : static_bodies) factors.add_pair(a, body, -1, obstacle);
-      for (int region : agent.avoided_regions) factors.add_pair(a, body, -1, region_bodies[region]);
-      factors.add_boundary(a, body);
+      for (int k = 0; k < static_cast<int>(static_bodies.size()); ++k) {
+        factors.add_fixed_pair(a, i, static_bodies[k], FactorId::Kind::kStatic, k);
+      }
+      for (int region : agent.avoided_regions) {
+        factors.add_fixed_pair(a, i, region_bodies[region], FactorId::Kind::kRegion, region);
+      }
+      factors.add_boundary(a, i);
     }
-    for (const auto& [i, j] : agent.self_pairs) {
-      // Both bodies belong to agent a: add_pair's "B" gradient goes to the same agent.
-      factors.add_pair(a, bodies[i], static_cast<int>(a), bodies[j]);
-    }
+    for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
   }
+  if (value.num_factors > 0 && value.min_factor < 1.0) value.min_factor_pair = describe(scene, factors.min_factor());
 
   // γ: Σ over moving agents of |p − p_goal|²/r_0² plus the joint-space term, divided by gamma_scale.
   double gamma = 0.0;
@@ -188,7 +252,9 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   for (size_t a = 0; a < scene.agents.size(); ++a) {
     const MovingAgent& agent = scene.agents[a];
     const Vec3 error = posed[a].tracked - agent.goal_point_W;
-    Eigen::VectorXd grad = 2.0 * posed[a].J_tracked.transpose() * error / (r0 * r0);
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> J_tracked =
+        agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked).topRows<3>();
+    Eigen::VectorXd grad = 2.0 * J_tracked.transpose() * error / (r0 * r0);
     gamma += error.squaredNorm() / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const double scale = coordinate_scale(*agent.chain, j, r0);

@@ -8,53 +8,62 @@
 
 namespace ferry::navfn {
 
-PointWorldPair point_world_pair(const Ellipsoid& A, const Ellipsoid& B) {
+namespace {
+
+// s = |r|(1 − 1/√F) and its derivatives from F, λ* and the derivatives of F (math.md §2.3b).
+PointWorldPair from_contact_function(const Vec3& c_A, const geometry::Mat3& P_A, const Vec3& c_B,
+                                     const geometry::Mat3& P_B, double F, double lambda, const Vec3& dF_dcB,
+                                     const Vec3& dF_dwA, const Vec3& dF_dwB) {
   PointWorldPair pair;
-  const Vec3 r = B.center() - A.center();
+  const Vec3 r = c_B - c_A;
   const double distance = r.norm();
-  if (distance == 0.0) {
-    pair.separation = -std::numeric_limits<double>::infinity();
-    pair.h_A = A.center();
-    pair.h_B = B.center();
-    return pair;
-  }
-  const Vec3 r_hat = r / distance;
-
-  double lambda = 0.0;
-  Vec3 dF_dcB, dF_dwA = Vec3::Zero(), dF_dwB = Vec3::Zero();
-  if (A.is_sphere() && B.is_sphere()) {
-    // Closed form (math.md §2.3c): G = ((1−λ)ρ_A² + λρ_B²) I is maximised at λ* = ρ_A/(ρ_A+ρ_B).
-    const double rho_A = A.max_semi_axis();
-    const double rho_B = B.max_semi_axis();
-    const double rho = rho_A + rho_B;
-    lambda = rho_A / rho;
-    pair.F = (distance * distance) / (rho * rho);
-    dF_dcB = 2.0 * r / (rho * rho);
-  } else {
-    const geometry::PerramWertheim pw = geometry::perram_wertheim_contact(A, B);
-    lambda = pw.lambda;
-    pair.F = pw.F;
-    dF_dcB = pw.dF_dcenter_B;
-    dF_dwA = pw.dF_drotation_A;
-    dF_dwB = pw.dF_drotation_B;
-  }
-
-  const double sqrt_F = std::sqrt(pair.F);
+  pair.F = F;
+  const double sqrt_F = std::sqrt(F);
   pair.separation = distance * (1.0 - 1.0 / sqrt_F);
   // The touching points of the bodies scaled by √F are c_A + (1−λ)P_A w = c_B − λ P_B w, w = G⁻¹r
   // (their difference is G w = r); scaling back by 1/√F about each centre gives h_A and h_B.
-  const geometry::Mat3 G = (1.0 - lambda) * A.shape_matrix() + lambda * B.shape_matrix();
+  const geometry::Mat3 G = (1.0 - lambda) * P_A + lambda * P_B;
   const Vec3 w = G.llt().solve(r);
-  pair.h_A = A.center() + (1.0 - lambda) * (A.shape_matrix() * w) / sqrt_F;
-  pair.h_B = B.center() - lambda * (B.shape_matrix() * w) / sqrt_F;
-
-  // s = |r| − |r| F^{-1/2}: ∂s = (1 − F^{-1/2}) ∂|r| + |r| F^{-3/2}/2 ∂F.
-  const double dF_weight = 0.5 * distance / (pair.F * sqrt_F);
-  pair.ds_dcenter_B = (1.0 - 1.0 / sqrt_F) * r_hat + dF_weight * dF_dcB;
+  pair.h_A = c_A + (1.0 - lambda) * (P_A * w) / sqrt_F;
+  pair.h_B = c_B - lambda * (P_B * w) / sqrt_F;
+  // ∂s = (1 − F^{-1/2}) ∂|r| + |r| F^{-3/2}/2 ∂F.
+  const double dF_weight = 0.5 * distance / (F * sqrt_F);
+  pair.ds_dcenter_B = (1.0 - 1.0 / sqrt_F) * r / distance + dF_weight * dF_dcB;
   pair.ds_dcenter_A = -pair.ds_dcenter_B;
   pair.ds_drotation_A = dF_weight * dF_dwA;
   pair.ds_drotation_B = dF_weight * dF_dwB;
   return pair;
+}
+
+PointWorldPair coincident(const Vec3& c_A, const Vec3& c_B) {
+  PointWorldPair pair;
+  pair.separation = -std::numeric_limits<double>::infinity();
+  pair.h_A = c_A;
+  pair.h_B = c_B;
+  return pair;
+}
+
+}  // namespace
+
+PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B) {
+  const Vec3 r = c_B - c_A;
+  if (r.isZero(0.0)) return coincident(c_A, c_B);
+  // Closed form (math.md §2.3c): G = ((1−λ)ρ_A² + λρ_B²) I, maximised at λ* = ρ_A/(ρ_A+ρ_B), where
+  // F = |r|²/(ρ_A+ρ_B)²; a sphere's rotation changes nothing.
+  const double rho = rho_A + rho_B;
+  const geometry::Mat3 I = geometry::Mat3::Identity();
+  return from_contact_function(c_A, rho_A * rho_A * I, c_B, rho_B * rho_B * I, r.squaredNorm() / (rho * rho),
+                               rho_A / rho, 2.0 * r / (rho * rho), Vec3::Zero(), Vec3::Zero());
+}
+
+PointWorldPair point_world_pair(const Ellipsoid& A, const Ellipsoid& B) {
+  if (A.is_sphere() && B.is_sphere()) {
+    return point_world_spheres(A.center(), A.max_semi_axis(), B.center(), B.max_semi_axis());
+  }
+  if ((B.center() - A.center()).isZero(0.0)) return coincident(A.center(), B.center());
+  const geometry::PerramWertheim pw = geometry::perram_wertheim_contact(A, B);
+  return from_contact_function(A.center(), A.shape_matrix(), B.center(), B.shape_matrix(), pw.F, pw.lambda,
+                               pw.dF_dcenter_B, pw.dF_drotation_A, pw.dF_drotation_B);
 }
 
 Saturated saturate(double u, double cutoff) {

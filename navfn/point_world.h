@@ -35,6 +35,9 @@ struct PointWorldPair {
 /// The point-world pair of two ellipsoids (spheres in closed form: λ* = ρ_A/(ρ_A+ρ_B), F = |r|²/(ρ_A+ρ_B)²,
 /// no rotation dependence). Never throws.
 PointWorldPair point_world_pair(const Ellipsoid& A, const Ellipsoid& B);
+/// The same for two balls B(c_A, ρ_A), B(c_B, ρ_B) given by centre and radius (m), without building
+/// Ellipsoid objects.
+PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B);
 
 /// The smooth saturation ψ that turns a normalized separation u = s / r_0 into an obstacle factor of
 /// eq. (5): ψ(u) = 1 − (1 − u/u_c)³ for 0 ≤ u < u_c, 1 for u ≥ u_c, and the same cubic (negative) below 0.

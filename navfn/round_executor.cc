@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "dynamics/manipulation.h"
 #include "geometry/region_queries.h"
 
 namespace ferry::navfn {
@@ -26,12 +27,6 @@ std::string format_time(double t) {
   return out.str();
 }
 
-// Stiffness of the joint-space approach to the grasp pose of a grasp or release action: the damping d
-// with a time constant of 0.5 s per coordinate (N/m or N·m/rad per unit of d).
-constexpr double kGraspStiffnessPerDamping = 2.0;
-// The grasp pose counts as reached within 1 mm / 1 mrad and nearly at rest.
-constexpr double kGraspPoseTolerance = 1e-3;
-
 bool is_motion(ActionType type) { return type == ActionType::kGoto || type == ActionType::kTransport; }
 bool is_manipulation(ActionType type) { return type == ActionType::kGrasp || type == ActionType::kRelease; }
 
@@ -52,7 +47,6 @@ class RoundRunner {
     const double sample_ratio = scenario_.simulation.sample_period / plant.dt();
     sample_steps_ = std::max(1L, std::lround(sample_ratio));
     max_steps_ = std::lround(scenario_.simulation.max_round_time / plant.dt());
-    settle_steps_ = std::lround(options.manipulation_settle_time / plant.dt());
     for (const scenario::Action& action : round) has_motion_ = has_motion_ || is_motion(action.type);
   }
 
@@ -61,8 +55,7 @@ class RoundRunner {
     outcome_.t_start = plant_.time();
     start_step_ = plant_.step_count();
     if (has_motion_) prepare_navigation();
-    manipulation_done_.assign(round_.size(), false);
-    attached_step_.assign(round_.size(), -1);
+    start_manipulation();
 
     bool finished = outcome_.status == RoundStatus::kCollision;  // contact at the start
     double previous_V = 0;
@@ -72,19 +65,24 @@ class RoundRunner {
       read_state();
       NavigationValue value;
       if (has_motion_) value = evaluate_navigation(scene_, moving_q());
-      const double V = has_motion_ ? lyapunov(value) : std::nan("");
+      // V of Lemma 1 at every sample (the mass matrices are not needed for control).
+      const bool sample_now = step % sample_steps_ == 0;
+      const double V = has_motion_ && sample_now ? lyapunov(value) : std::nan("");
       if (step == 0) outcome_.V_start = V;
-      if (has_motion_ && have_previous_V) outcome_.max_V_increase = std::max(outcome_.max_V_increase, V - previous_V);
-      previous_V = V;
-      have_previous_V = has_motion_;
-      if (step % sample_steps_ == 0) record_sample(value, V);
+      if (has_motion_ && sample_now) {
+        if (have_previous_V) outcome_.max_V_increase = std::max(outcome_.max_V_increase, V - previous_V);
+        previous_V = V;
+        have_previous_V = true;
+      }
+      if (sample_now) record_sample(value, V);
 
-      finished = check_termination(value, step);
+      // Contacts are checked every step; arrival, stuck and timeout at the sample period.
+      finished = check_contact(value) || (sample_now && check_termination(value, step));
       if (finished) {
-        if (step % sample_steps_ != 0) record_sample(value, V);
+        if (!sample_now) record_sample(value, has_motion_ ? lyapunov(value) : std::nan(""));
         break;
       }
-      apply_torques(value, step);
+      apply_torques(value);
       plant_.step();
       const std::vector<dynamics::Contact> contacts = plant_.contacts();
       if (!contacts.empty()) {
@@ -118,6 +116,16 @@ class RoundRunner {
     if (start.gamma > 0) scene_.options.gamma_scale = start.gamma;
     stuck_anchor_.assign(scene_.agents.size(), geometry::Vec3::Zero());
     stuck_since_.assign(scene_.agents.size(), -1);  // no observation yet
+  }
+
+  // Grasps and releases run the dynamics module's controllers (Def. 4 and its mirror) alongside the motion.
+  void start_manipulation() {
+    manipulation_.resize(round_.size());
+    for (size_t i = 0; i < round_.size(); ++i) {
+      const scenario::Action& action = round_[i];
+      if (action.type == ActionType::kGrasp) manipulation_[i].start_grasp(plant_, action.agent, action.object, action.from);
+      if (action.type == ActionType::kRelease) manipulation_[i].start_release(plant_, action.agent, action.from);
+    }
   }
 
   void read_state() {
@@ -163,6 +171,7 @@ class RoundRunner {
 
   // Defs. 1–2 with margin ε for the agent (and its carried object at its simulated pose), at rest.
   bool arrived(const MovingAgent& agent) const {
+    if (qd_[agent.agent].norm() >= options_.rest_speed) return false;  // cheap test first
     const geometry::Ball& goal = scenario_.regions[agent.goal_region].ball;
     const double epsilon = scenario_.simulation.epsilon;
     const geometry::KinematicChain& chain = *agent.chain;
@@ -174,24 +183,33 @@ class RoundRunner {
       }
       if (!geometry::inside_ball(object, goal, epsilon)) return false;
     }
-    return qd_[agent.agent].norm() < options_.rest_speed;
+    return true;
+  }
+
+  bool check_contact(const NavigationValue& value) {
+    if (!has_motion_ || !value.contact) return false;
+    std::ostringstream detail;
+    detail << "non-positive factor " << value.min_factor_pair << " (separation " << value.min_factor_separation
+           << " m) at t = " << format_time(plant_.time());
+    finish(RoundStatus::kCollision, detail.str());
+    return true;
   }
 
   bool check_termination(const NavigationValue& value, long step) {
-    if (has_motion_ && value.contact) {
-      std::ostringstream detail;
-      detail << "non-positive factor " << value.min_factor_pair << " (separation " << value.min_factor_separation
-             << " m) at t = " << format_time(plant_.time());
-      finish(RoundStatus::kCollision, detail.str());
-      return true;
-    }
     bool all_arrived = true;
     for (const MovingAgent& agent : scene_.agents) all_arrived = all_arrived && arrived(agent);
     bool manipulation_complete = true;
     for (size_t i = 0; i < round_.size(); ++i) {
-      if (is_manipulation(round_[i].type)) manipulation_complete = manipulation_complete && manipulation_done_[i];
+      if (!is_manipulation(round_[i].type)) continue;
+      const dynamics::ManipulationStatus status = manipulation_[i].status();
+      if (status == dynamics::ManipulationStatus::kFailed) {
+        finish(RoundStatus::kStuck, scenario_.agents[i].name + " could not " + action_name(round_[i].type) + ": " +
+                                        manipulation_[i].failure());
+        return true;
+      }
+      manipulation_complete = manipulation_complete && status == dynamics::ManipulationStatus::kSucceeded;
     }
-    if (all_arrived && manipulation_complete && (has_motion_ || step >= settle_steps_)) {
+    if (all_arrived && manipulation_complete) {
       finish(has_motion_ ? RoundStatus::kReached : RoundStatus::kDone, "");
       return true;
     }
@@ -206,7 +224,8 @@ class RoundRunner {
                << " m from its goal;";
       }
       for (size_t i = 0; i < round_.size(); ++i) {
-        if (is_manipulation(round_[i].type) && !manipulation_done_[i]) {
+        if (is_manipulation(round_[i].type) &&
+            manipulation_[i].status() != dynamics::ManipulationStatus::kSucceeded) {
           detail << " " << scenario_.agents[i].name << " has not completed its " << action_name(round_[i].type) << ";";
         }
       }
@@ -245,7 +264,7 @@ class RoundRunner {
     return false;
   }
 
-  void apply_torques(const NavigationValue& value, long step) {
+  void apply_torques(const NavigationValue& value) {
     std::vector<bool> commanded(round_.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const int i = scene_.agents[a].agent;
@@ -256,34 +275,11 @@ class RoundRunner {
       if (commanded[i]) continue;
       const int agent = static_cast<int>(i);
       if (is_manipulation(round_[i].type)) {
-        plant_.set_torques(agent, manipulation_torque(agent, step));
+        plant_.set_torques(agent, manipulation_[i].update(plant_));
       } else {
         plant_.set_torques(agent, holding_torque(gains_, plant_.gravity_compensation(agent), qd_[agent]));
       }
     }
-  }
-
-  // Grasp (Def. 4) and release: a joint-space PD approach to the agent's carrying configuration in its
-  // region, then attach/detach, then holding still for the settle time.
-  Eigen::VectorXd manipulation_torque(int agent, long step) {
-    const scenario::Action& action = round_[agent];
-    const scenario::Region& region = scenario_.regions[action.from];
-    const Eigen::VectorXd q_grasp = scenario_.agents[agent].carrying_configuration(region);
-    const Eigen::VectorXd error = q_[agent] - q_grasp;
-    const double stiffness = kGraspStiffnessPerDamping * gains_.damping;
-    if (!manipulation_done_[agent]) {
-      const bool at_pose = error.cwiseAbs().maxCoeff() < kGraspPoseTolerance && qd_[agent].norm() < options_.rest_speed;
-      if (attached_step_[agent] < 0 && at_pose && step >= settle_steps_) {
-        if (action.type == ActionType::kGrasp) {
-          plant_.attach(agent, action.object);
-        } else {
-          plant_.detach(agent);
-        }
-        attached_step_[agent] = step;
-      }
-      if (attached_step_[agent] >= 0 && step - attached_step_[agent] >= settle_steps_) manipulation_done_[agent] = true;
-    }
-    return plant_.gravity_compensation(agent) - stiffness * error - gains_.damping * qd_[agent];
   }
 
   dynamics::Plant& plant_;
@@ -294,15 +290,14 @@ class RoundRunner {
   const ExecutorOptions& options_;
   std::vector<scenario::TrajectorySample>& samples_;
   ControlGains gains_;
-  long sample_steps_ = 1, max_steps_ = 0, settle_steps_ = 0, start_step_ = 0;
+  long sample_steps_ = 1, max_steps_ = 0, start_step_ = 0;
   bool has_motion_ = false;
   NavigationScene scene_;
   std::vector<Eigen::VectorXd> q_, qd_;
   std::vector<geometry::Pose> object_poses_;
   std::vector<geometry::Vec3> stuck_anchor_;
   std::vector<long> stuck_since_;
-  std::vector<bool> manipulation_done_;
-  std::vector<long> attached_step_;
+  std::vector<dynamics::ManipulationController> manipulation_;
   RoundOutcome outcome_;
 };
 

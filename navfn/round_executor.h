@@ -1,7 +1,7 @@
 #pragma once
 // Runs synchronized rounds (Def. 7 (iii)) in the physical plant: the transitions and transports of a
 // round move under the control law (6) on the round's navigation function (5); grasps and releases
-// are executed at the grasp pose; idle agents are held still with gravity compensation and damping.
+// run the dynamics module's manipulation controllers (a failed one ends the round as `stuck`); idle agents are held still with gravity compensation and damping.
 // Every outcome is a status with a reason, never silence.
 #include <string>
 #include <vector>
@@ -26,8 +26,6 @@ struct ExecutorOptions {
   /// `stuck_distance` (m) while every one of them was nearly at rest.
   double stuck_time = 5.0;
   double stuck_distance = 0.01;
-  /// Grasp and release rounds: hold still this long (s) before attaching/detaching, and as long after.
-  double manipulation_settle_time = 0.5;
 };
 
 struct RoundOutcome {
@@ -36,7 +34,7 @@ struct RoundOutcome {
   double t_start = 0, t_end = 0;  ///< simulated time (s)
   double wall_time = 0;           ///< s
   double V_start = 0;             ///< V of Lemma 1 at the round start (J)
-  /// Largest increase of V between consecutive steps over the round (J): zero in exact arithmetic
+  /// Largest increase of V between consecutive samples over the round (J): zero in exact arithmetic
   /// (dV/dt = −d|q̇|² ≤ 0), so it measures the integration error.
   double max_V_increase = 0;
 };
