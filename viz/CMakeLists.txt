@@ -3,15 +3,21 @@
 ferry_add_module(viz
   SOURCES
     camera.cc
+    clearance.cc
+    figures.cc
     image.cc
     meshes.cc
     renderer.cc
+    scenario_scene.cc
+    timeseries.cc
+    video.cc
     internal/cv_image.cc
     internal/egl_context.cc
     internal/overlay.cc
   PUBLIC_DEPS
     ferry::common
     ferry::geometry
+    ferry::scenario
     Eigen3::Eigen
   PRIVATE_DEPS
     OpenGL::OpenGL

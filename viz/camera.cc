@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/errors.h"
 
@@ -43,6 +44,15 @@ Eigen::Matrix4d Camera::projection_matrix(double aspect) const {
   return p;
 }
 
+Eigen::Vector3d Camera::project(const Vec3& p_W, int width, int height) const {
+  const Eigen::Vector4d p_C = view_matrix() * p_W.homogeneous();
+  const Eigen::Vector4d clip = projection_matrix(static_cast<double>(width) / height) * p_C;
+  const double depth = -p_C.z();
+  if (clip.w() <= 0) return {0, 0, depth};
+  const double x_ndc = clip.x() / clip.w(), y_ndc = clip.y() / clip.w();
+  return {(x_ndc + 1) / 2 * width, (1 - y_ndc) / 2 * height, depth};
+}
+
 Camera Camera::top_down(const geometry::Ball& region, double aspect, double margin) {
   FERRY_CHECK(aspect > 0 && margin >= 0);
   const double r = region.radius * (1 + margin);
@@ -76,6 +86,53 @@ Camera Camera::perspective(const geometry::Ball& region, double aspect, double a
   camera.up = Vec3::UnitZ();
   camera.near_plane = std::max(distance - 2 * r, 0.01 * distance);
   camera.far_plane = distance + 2 * r;
+  return camera;
+}
+
+}  // namespace ferry::viz
+
+namespace ferry::viz {
+
+Camera Camera::fit_points(const std::vector<Vec3>& points_W, double aspect, double azimuth, double elevation,
+                          double margin) {
+  FERRY_CHECK(!points_W.empty() && aspect > 0 && margin >= 0 && margin < 1);
+  Vec3 lo = points_W.front(), hi = points_W.front();
+  for (const Vec3& p : points_W) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 centre = (lo + hi) / 2;
+  const double radius = std::max(0.5 * (hi - lo).norm(), 1e-3);
+  Camera camera = perspective(geometry::Ball(centre, radius), aspect, azimuth, elevation, 0);
+  // Dolly along the view axis: camera-frame x and y of every point stay fixed and its depth z grows by
+  // the move Δ, so a normalized image coordinate u becomes u·z/(z + Δ). The largest of them falls
+  // monotonically with Δ: bisect for the Δ that puts it at 1 − margin.
+  const Eigen::Matrix4d to_clip = camera.projection_matrix(aspect) * camera.view_matrix();
+  std::vector<std::pair<double, double>> extent_depth;  // (max(|u|, |v|), depth z) per point
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : points_W) {
+    const Eigen::Vector4d clip = to_clip * p.homogeneous();
+    extent_depth.emplace_back(std::max(std::abs(clip.x()), std::abs(clip.y())) / clip.w(), clip.w());
+    nearest = std::min(nearest, clip.w());
+  }
+  auto widest = [&](double move) {
+    double w = 0;
+    for (const auto& [extent, depth] : extent_depth) w = std::max(w, extent * depth / (depth + move));
+    return w;
+  };
+  double closer = -0.9 * nearest, farther = 10 * (camera.eye - centre).norm();
+  for (int step = 0; step < 60; ++step) {
+    const double move = (closer + farther) / 2;
+    (widest(move) > 1 - margin ? closer : farther) = move;
+  }
+  camera.eye -= farther * camera.forward();
+  double near_depth = std::numeric_limits<double>::infinity(), far_depth = 0;
+  for (const auto& [extent, depth] : extent_depth) {
+    near_depth = std::min(near_depth, depth + farther);
+    far_depth = std::max(far_depth, depth + farther);
+  }
+  camera.near_plane = std::max(0.5 * near_depth, 1e-3);
+  camera.far_plane = 2 * far_depth + 1;
   return camera;
 }
 

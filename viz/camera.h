@@ -2,6 +2,7 @@
 // Cameras for the renderer: a pinhole (perspective) or an orthographic view, with presets that fit
 // a ball (the workspace) into the picture.
 #include <Eigen/Core>
+#include <vector>
 
 #include "geometry/ellipsoid.h"
 
@@ -22,8 +23,15 @@ struct Camera {
   Eigen::Matrix4d view_matrix() const;
   /// Camera → clip coordinates for an image of the given width/height ratio.
   Eigen::Matrix4d projection_matrix(double aspect) const;
+  /// Where a world point lands in a width × height image (pixels; x to the right, y down, (0, 0) the
+  /// top-left corner of the top-left pixel), and its depth in front of the camera (m along the view
+  /// direction; negative behind it, and then x, y are 0).
+  Eigen::Vector3d project(const geometry::Vec3& p_W, int width, int height) const;
   /// Unit vector from the eye towards the target.
   geometry::Vec3 forward() const { return (target - eye).normalized(); }
+  /// Unit vector towards the light used for shading: from the camera, tilted halfway towards +z so
+  /// that the ground of an oblique view stays bright; exactly +z for a camera looking straight down.
+  geometry::Vec3 light_direction() const { return (geometry::Vec3::UnitZ() - forward()).normalized(); }
 
   /// Orthographic view straight down the −z axis onto `region` (x to the right, y up), with the whole
   /// ball plus `margin` (a fraction of its radius) visible at the given aspect ratio.
@@ -32,6 +40,11 @@ struct Camera {
   /// `elevation` (rad above the x–y plane), at the distance where the ball just fits, plus `margin`.
   static Camera perspective(const geometry::Ball& region, double aspect, double azimuth = -1.9,
                             double elevation = 0.75, double margin = 0.05);
+  /// Perspective view from the same direction, aimed at the centre of `points_W` and moved as close
+  /// as possible with every point inside the picture and `margin` (a fraction of the half-size) free
+  /// at the tightest side. Needs at least one point.
+  static Camera fit_points(const std::vector<geometry::Vec3>& points_W, double aspect, double azimuth = -1.9,
+                           double elevation = 0.75, double margin = 0.06);
 };
 
 }  // namespace ferry::viz

@@ -252,6 +252,9 @@ struct Renderer::Impl {
                  GL_STREAM_DRAW);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    // Lines are tested against the meshes' depth but write none, so that a later polyline always
+    // shows over an earlier one at the same place (an agent's path over the object it carries).
+    glDepthMask(GL_FALSE);
     GLint first = 0;
     for (const Polyline& line : polylines) {
       const auto count = static_cast<GLsizei>(line.points_W.size());
@@ -262,6 +265,7 @@ struct Renderer::Impl {
       if (count >= 2) glDrawArrays(GL_LINE_STRIP, first, count);
       first += count;
     }
+    glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     glBindVertexArray(0);
   }
@@ -286,13 +290,7 @@ std::string Renderer::gl_renderer() const {
 }
 
 Eigen::Vector3d Renderer::project(const Camera& camera, const geometry::Vec3& p_W) const {
-  const double aspect = static_cast<double>(impl_->width) / impl_->height;
-  const Eigen::Vector4d p_C = camera.view_matrix() * p_W.homogeneous();
-  const Eigen::Vector4d clip = camera.projection_matrix(aspect) * p_C;
-  const double depth = -p_C.z();
-  if (clip.w() <= 0) return {0, 0, depth};
-  const double x_ndc = clip.x() / clip.w(), y_ndc = clip.y() / clip.w();
-  return {(x_ndc + 1) / 2 * impl_->width, (1 - y_ndc) / 2 * impl_->height, depth};
+  return camera.project(p_W, impl_->width, impl_->height);
 }
 
 Image Renderer::render(const DrawScene& scene, const Camera& camera) {
@@ -308,7 +306,7 @@ Image Renderer::render(const DrawScene& scene, const Camera& camera) {
 
   const double aspect = static_cast<double>(gl.width) / gl.height;
   const Eigen::Matrix4f view_projection = to_float(camera.projection_matrix(aspect) * camera.view_matrix());
-  const Eigen::Vector3f to_light_W = (-camera.forward()).cast<float>();
+  const Eigen::Vector3f to_light_W = camera.light_direction().cast<float>();
 
   glUseProgram(gl.mesh_program);
   glUniformMatrix4fv(glGetUniformLocation(gl.mesh_program, "view_projection"), 1, GL_FALSE, view_projection.data());

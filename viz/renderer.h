@@ -3,9 +3,9 @@
 // CPU-only machines). Anti-aliasing by supersampling: the scene is drawn at `supersample` times the
 // output size and reduced by area averaging, which on llvmpipe is cheaper than MSAA.
 //
-// Shading: Lambert with ambient, the light coming from the camera (a headlight along the view
-// direction), two-sided: intensity = ambient + (1 − ambient)·|n·d|. Faces seen head-on therefore show
-// their exact colour; a top-down camera shows floors and the tops of spheres unshaded.
+// Shading: Lambert with ambient, a directional light d = Camera::light_direction() (from the camera,
+// tilted towards the sky), two-sided: intensity = ambient + (1 − ambient)·|n·d|. A top-down camera's
+// light points straight down, so floors and the tops of spheres show their exact colour.
 #include <Eigen/Core>
 #include <memory>
 #include <stdexcept>
@@ -44,9 +44,7 @@ class Renderer {
   /// resolution) markers, labels, the legend and the title.
   Image render(const DrawScene& scene, const Camera& camera);
 
-  /// Where a world point lands in the output image (pixels; x to the right, y down, (0, 0) the top-left
-  /// corner of the top-left pixel), and its depth in front of the camera (m along the view direction;
-  /// negative behind it).
+  /// camera.project(p_W, width(), height()).
   Eigen::Vector3d project(const Camera& camera, const geometry::Vec3& p_W) const;
 
  private:

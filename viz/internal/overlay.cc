@@ -80,8 +80,8 @@ void draw_marker(cv::Mat& bgr, const cv::Point2d& centre, MarkerShape shape, dou
   cv::polylines(bgr, std::vector<std::vector<cv::Point>>{polygon}, true, edge, 1, cv::LINE_AA, kShift);
 }
 
-void draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px) {
-  if (entries.empty()) return;
+int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px) {
+  if (entries.empty()) return 0;
   const int row = static_cast<int>(std::lround(height_px * 1.8));
   const int sample = static_cast<int>(std::lround(height_px * 2.2));
   const int pad = static_cast<int>(std::lround(height_px * 0.7));
@@ -115,6 +115,7 @@ void draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv
     }
     draw_text(bgr, entry.text, {x1 + pad, y + height_px / 2}, height_px, Color{0.1, 0.1, 0.1});
   }
+  return box_width;
 }
 
 void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project) {
@@ -128,13 +129,17 @@ void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project
     draw_text(bgr, label.text, {p.x() + label.offset_px.x(), p.y() + label.offset_px.y()}, label.height_px,
               label.color, label.centered);
   }
-  const double text_height = std::max(12.0, bgr.rows / 45.0);
+  const double text_height = std::max(11.0, bgr.rows / 52.0);
   const int margin = static_cast<int>(std::lround(text_height));
+  const int legend_width = draw_legend(bgr, scene.legend, {bgr.cols - margin, margin}, text_height);
   if (!scene.title.empty()) {
-    draw_text(bgr, scene.title, {bgr.cols / 2.0, margin + text_height * 0.6}, text_height * 1.25,
-              Color{0.05, 0.05, 0.05}, true, true);
+    // Left-aligned beside the legend, shrunk until it fits the width left to it.
+    const double room = bgr.cols - legend_width - 3.0 * margin;
+    double height = text_height * 1.2;
+    const double width = text_size(scene.title, height, true).width;
+    if (width > room) height = std::max(8.0, height * room / width);
+    draw_text(bgr, scene.title, {double(margin), margin + height}, height, Color{0.05, 0.05, 0.05}, false, true);
   }
-  draw_legend(bgr, scene.legend, {bgr.cols - margin, margin}, text_height);
 }
 
 }  // namespace ferry::viz::internal

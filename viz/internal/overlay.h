@@ -26,7 +26,7 @@ int draw_text(cv::Mat& bgr, const std::string& text, const cv::Point2d& anchor, 
 /// Width and cap height in pixels of `text` drawn by draw_text.
 cv::Size text_size(const std::string& text, double height_px, bool bold = false);
 
-/// The legend box, its top-right corner at `top_right`.
-void draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px);
+/// The legend box, its top-right corner at `top_right`. Returns its width in pixels (0 when empty).
+int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px);
 
 }  // namespace ferry::viz::internal

@@ -1,0 +1,151 @@
+// Figures 2 and 4, the time series and the video, made from a bundled scenario and a synthetic
+// trajectory (tests/viz/synthetic_trajectory.h): sizes, non-blank content and chosen pixels.
+#include "viz/figures.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/videoio.hpp>
+
+#include <filesystem>
+
+#include "common/errors.h"
+#include "scenario/scenario.h"
+#include "synthetic_trajectory.h"
+#include "viz/camera.h"
+#include "viz/renderer.h"
+#include "viz/scenario_scene.h"
+#include "viz_test_support.h"
+
+namespace ferry::viz {
+namespace {
+using geometry::Vec3;
+using testing::colour_distance;
+using testing::describe;
+
+// As in renderer_test.cc: 8-bit rounding on both sides plus area averaging of the 2× supersamples.
+constexpr int kColourTolerance = 3;
+
+class Figures : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new scenario::Scenario(
+        scenario::load_scenario(std::filesystem::path(FERRY_ASSETS_DIR) / "scenarios/paper_sec5_transitions.yaml"));
+    trajectory_ = new scenario::Trajectory(testing::synthetic_trajectory(*scenario_));
+  }
+  static void TearDownTestSuite() {
+    delete trajectory_;
+    delete scenario_;
+  }
+  void SetUp() override {
+    // Figures create their own renderers; probe once so that a machine without EGL skips.
+    FERRY_MAKE_RENDERER_OR_SKIP(probe, 16, 16, 1);
+  }
+  static scenario::Scenario* scenario_;
+  static scenario::Trajectory* trajectory_;
+};
+scenario::Scenario* Figures::scenario_ = nullptr;
+scenario::Trajectory* Figures::trajectory_ = nullptr;
+
+TEST_F(Figures, RoundPathsShowRegionsPathsAndBackground) {
+  FigureOptions options;  // 1280 × 720, 2× supersampling
+  const Image image = render_round_paths(*scenario_, *trajectory_, 0, options);
+  testing::save_for_inspection(image, "fig2");
+  ASSERT_EQ(image.width, 1280);
+  ASSERT_EQ(image.height, 720);
+  EXPECT_GT(testing::distinct_colours(image), 200);
+
+  const Camera camera = Camera::top_down(scenario_->workspace, 1280.0 / 720.0);
+  auto pixel = [&](const Vec3& p_W) {
+    const Eigen::Vector3d p = camera.project(p_W, image.width, image.height);
+    return image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  };
+  // Bottom-left corner: 19 m × 11 m from the centre of a 10 m workspace, nothing but background.
+  EXPECT_LE(colour_distance(image.pixel(2, 717), Color{1, 1, 1}), kColourTolerance) << describe(image.pixel(2, 717));
+
+  // Region pi3 (a3 leaves it) 0.6 m north of its centre: one front layer of the sphere over the floor.
+  // The sphere's normal there has n_z = √(1 − 0.6²) = 0.8, so the headlight gives ambient + (1 − ambient)·0.8.
+  const scenario::Region& pi3 = scenario_->regions[2];
+  const SceneOptions look;
+  const Color floor{0.93, 0.93, 0.91};  // ScenarioScene's floor colour
+  const double lambert = Renderer::kAmbient + (1 - Renderer::kAmbient) * 0.8;
+  const Color region = region_color(2);
+  const double a = look.region_opacity;
+  const Color expected{a * region.r * lambert + (1 - a) * floor.r, a * region.g * lambert + (1 - a) * floor.g,
+                       a * region.b * lambert + (1 - a) * floor.b};
+  const Vec3 p_north = pi3.ball.center + Vec3(0, 0.6, 0);
+  const auto region_pixel = pixel(Vec3(p_north.x(), p_north.y(), pi3.ball.center.z() + 0.8));
+  EXPECT_LE(colour_distance(region_pixel, expected), kColourTolerance) << describe(region_pixel);
+
+  // a3's end-effector path (unlit, opaque, 3 px wide) at a quarter of the round, far from any region.
+  const auto [begin, end] = round_samples(*trajectory_, 0);
+  const ScenarioScene scene(*scenario_);
+  const std::size_t quarter = begin + (end - begin) / 4;
+  const Vec3 on_path = scene.end_effector_position(2, trajectory_->samples[quarter].q[2]);
+  const auto path_pixel = pixel(on_path);
+  EXPECT_LE(colour_distance(path_pixel, agent_color(2)), kColourTolerance) << describe(path_pixel);
+}
+
+TEST_F(Figures, EllipsoidSwitchChangesTheBodiesOnly) {
+  FigureOptions options;
+  options.width = 640;
+  options.height = 360;
+  const Image meshes = render_round_paths(*scenario_, *trajectory_, 0, options);
+  options.ellipsoids = true;
+  const Image ellipsoids = render_round_paths(*scenario_, *trajectory_, 0, options);
+  testing::save_for_inspection(ellipsoids, "fig2_ellipsoids");
+  int changed = 0;
+  for (std::size_t i = 0; i < meshes.rgb.size(); ++i) changed += meshes.rgb[i] != ellipsoids.rgb[i];
+  // The bodies differ (spheres are larger than the boxes they enclose) but are a small part of the picture.
+  EXPECT_GT(changed, 100);
+  EXPECT_LT(changed, static_cast<int>(meshes.rgb.size() / 10));
+}
+
+TEST_F(Figures, SnapshotsHavePanelsOfTheRound) {
+  FigureOptions options;
+  options.width = 1200;
+  options.height = 500;
+  const Image image = render_round_snapshots(*scenario_, *trajectory_, {0}, options);
+  testing::save_for_inspection(image, "fig4");
+  ASSERT_EQ(image.width, 1200);
+  ASSERT_EQ(image.height, 500);
+  EXPECT_GT(testing::distinct_colours(image), 200);
+  EXPECT_THROW(render_round_snapshots(*scenario_, *trajectory_, {7}, options), InputError);
+}
+
+TEST_F(Figures, TimeseriesIsAPlotOfTheRightSize) {
+  FigureOptions options;
+  options.width = 900;
+  options.height = 700;
+  const Image image = render_timeseries(*scenario_, *trajectory_, options);
+  testing::save_for_inspection(image, "timeseries");
+  ASSERT_EQ(image.width, 900);
+  ASSERT_EQ(image.height, 700);
+  EXPECT_GT(testing::distinct_colours(image), 20);
+}
+
+TEST_F(Figures, VideoHasTheFramesAndSizeAsked) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "ferry_viz_test_video.mp4";
+  std::filesystem::remove(path);
+  FigureOptions options;
+  options.width = 320;
+  options.height = 240;
+  VideoOptions video;
+  video.fps = 10;
+  video.speed = 2.5;  // the 10 s round in 4 s: 41 frames at 10 fps (both ends included)
+  video.codec = "mp4v";
+  const VideoReport report = write_trajectory_video(path, *scenario_, *trajectory_, options, video);
+  EXPECT_EQ(report.frames, 41);
+  EXPECT_EQ(report.codec, "mp4v");
+  cv::VideoCapture capture(path.string());
+  ASSERT_TRUE(capture.isOpened());
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT)), 240);
+  int frames = 0;
+  cv::Mat frame;
+  while (capture.read(frame)) ++frames;
+  EXPECT_EQ(frames, 41);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace ferry::viz

@@ -1,0 +1,49 @@
+#include "viz/clearance.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "geometry/pair_queries.h"
+
+namespace ferry::viz {
+namespace {
+
+double union_distance(const std::vector<geometry::Ellipsoid>& a, const std::vector<geometry::Ellipsoid>& b) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const geometry::Ellipsoid& ea : a) {
+    for (const geometry::Ellipsoid& eb : b) best = std::min(best, geometry::distance(ea, eb));
+  }
+  return best;
+}
+
+}  // namespace
+
+double min_body_clearance(const scenario::Scenario& scenario, const scenario::TrajectorySample& sample) {
+  const std::size_t n = scenario.agents.size(), m = scenario.objects.size();
+  std::vector<std::vector<geometry::Ellipsoid>> bodies;
+  for (std::size_t i = 0; i < n; ++i) {
+    const geometry::KinematicChain& chain = *scenario.agents[i].chain;
+    bodies.push_back(chain.posed_ellipsoids(chain.link_poses(sample.q[i])));
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    const geometry::KinematicChain& chain = *scenario.objects[j].chain;
+    bodies.push_back(chain.posed_ellipsoids(
+        chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()), sample.object_pose[j])));
+  }
+  // holder[b]: the agent a body moves with (an object held by agent i counts as part of i).
+  std::vector<int> holder(n + m);
+  for (std::size_t b = 0; b < n + m; ++b) holder[b] = static_cast<int>(b);
+  for (std::size_t i = 0; i < n && i < sample.grasp.size(); ++i) {
+    if (sample.grasp[i] >= 0) holder[n + sample.grasp[i]] = static_cast<int>(i);
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < bodies.size(); ++a) {
+    for (std::size_t b = a + 1; b < bodies.size(); ++b) {
+      if (holder[a] == holder[b]) continue;
+      best = std::min(best, union_distance(bodies[a], bodies[b]));
+    }
+  }
+  return best;
+}
+
+}  // namespace ferry::viz

@@ -1,0 +1,282 @@
+// Figures 2 and 4 and the animation: a ScenarioScene posed by trajectory samples, drawn by the Renderer.
+#include "viz/figures.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "common/errors.h"
+#include "viz/camera.h"
+#include "viz/internal/cv_image.h"
+#include "viz/internal/overlay.h"
+#include "viz/renderer.h"
+#include "viz/scenario_scene.h"
+#include "viz/video.h"
+
+namespace ferry::viz {
+using geometry::Vec3;
+using scenario::Trajectory;
+using scenario::TrajectorySample;
+
+namespace {
+
+const Color kText{0.1, 0.1, 0.1};
+const Color kMarkerGrey{0.55, 0.55, 0.55};
+
+std::string format(const char* pattern, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), pattern, value);
+  return buffer;
+}
+
+std::string action_text(const scenario::Scenario& s, const scenario::Action& a) {
+  const std::string agent = s.agents[a.agent].name;
+  const std::string from = a.from >= 0 ? s.regions[a.from].name : "?";
+  const std::string to = a.to >= 0 ? s.regions[a.to].name : "?";
+  const std::string object = a.object >= 0 ? s.objects[a.object].name : "?";
+  switch (a.type) {
+    case scenario::ActionType::kGoto: return agent + " goto " + from + "->" + to;
+    case scenario::ActionType::kTransport: return agent + " transport " + object + " " + from + "->" + to;
+    case scenario::ActionType::kGrasp: return agent + " grasp " + object;
+    case scenario::ActionType::kRelease: return agent + " release " + object;
+    case scenario::ActionType::kIdle: return "";
+  }
+  return "";
+}
+
+/// What a path follows: the end-effector (or base) of every agent, then every object.
+struct PathPoints {
+  std::vector<std::vector<Vec3>> agents, objects;
+};
+
+PathPoints trace(const ScenarioScene& scene, const Trajectory& trajectory, std::size_t begin, std::size_t end,
+                 bool base_paths) {
+  const scenario::Scenario& s = scene.scenario();
+  PathPoints paths;
+  paths.agents.resize(s.agents.size());
+  paths.objects.resize(s.objects.size());
+  for (std::size_t k = begin; k < end; ++k) {
+    const TrajectorySample& sample = trajectory.samples[k];
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      const int a = static_cast<int>(i);
+      paths.agents[i].push_back(base_paths ? scene.base_position(a, sample.q[i]) : scene.end_effector_position(a, sample.q[i]));
+    }
+    for (std::size_t j = 0; j < s.objects.size(); ++j) paths.objects[j].push_back(sample.object_pose[j].translation());
+  }
+  return paths;
+}
+
+// True when the points span more than `tolerance` m: a body that stayed put gets no path line.
+bool moves(const std::vector<Vec3>& points, double tolerance = 1e-3) {
+  for (const Vec3& p : points) {
+    if ((p - points.front()).norm() > tolerance) return true;
+  }
+  return false;
+}
+
+/// Paths as polylines (objects wide underneath, agents on top) with start and end markers.
+void add_paths(DrawScene& scene, const PathPoints& paths, bool markers) {
+  for (std::size_t j = 0; j < paths.objects.size(); ++j) {
+    if (paths.objects[j].empty() || !moves(paths.objects[j])) continue;
+    scene.polylines.push_back({paths.objects[j], object_color(static_cast<int>(j)), 8});
+  }
+  for (std::size_t i = 0; i < paths.agents.size(); ++i) {
+    if (paths.agents[i].empty() || !moves(paths.agents[i])) continue;
+    scene.polylines.push_back({paths.agents[i], agent_color(static_cast<int>(i)), 3});
+  }
+  if (!markers) return;
+  auto mark = [&](const std::vector<Vec3>& points, const Color& color) {
+    if (points.empty() || !moves(points)) return;
+    scene.markers.push_back({points.front(), color, MarkerShape::kCircle, 9});
+    scene.markers.push_back({points.back(), color, MarkerShape::kSquare, 9});
+  };
+  for (std::size_t j = 0; j < paths.objects.size(); ++j) mark(paths.objects[j], object_color(static_cast<int>(j)));
+  for (std::size_t i = 0; i < paths.agents.size(); ++i) mark(paths.agents[i], agent_color(static_cast<int>(i)));
+}
+
+std::vector<LegendEntry> path_legend(const scenario::Scenario& s, bool base_paths) {
+  std::vector<LegendEntry> legend;
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    legend.push_back({s.agents[i].name + (base_paths ? " base" : " end-effector"), agent_color(static_cast<int>(i)),
+                      LegendEntry::Kind::kLine, MarkerShape::kCircle});
+  }
+  for (std::size_t j = 0; j < s.objects.size(); ++j) {
+    legend.push_back({s.objects[j].name, object_color(static_cast<int>(j)), LegendEntry::Kind::kLine, MarkerShape::kCircle});
+  }
+  legend.push_back({"start", kMarkerGrey, LegendEntry::Kind::kMarker, MarkerShape::kCircle});
+  legend.push_back({"end", kMarkerGrey, LegendEntry::Kind::kMarker, MarkerShape::kSquare});
+  return legend;
+}
+
+/// What Fig. 4 frames: every region (its ball's rim and top) and everything that moves in the rounds.
+std::vector<Vec3> snapshot_points(const scenario::Scenario& s, const PathPoints& paths) {
+  std::vector<Vec3> points;
+  for (const scenario::Region& region : s.regions) {
+    const geometry::Ball& ball = region.ball;
+    for (int k = 0; k < 16; ++k) {
+      const double angle = 2 * M_PI * k / 16;
+      points.push_back(ball.center + ball.radius * Vec3(std::cos(angle), std::sin(angle), 0));
+    }
+    points.push_back(ball.center + Vec3(0, 0, ball.radius));
+  }
+  for (const auto& path : paths.agents) points.insert(points.end(), path.begin(), path.end());
+  for (const auto& path : paths.objects) points.insert(points.end(), path.begin(), path.end());
+  return points;
+}
+
+std::string round_title(const scenario::Scenario& s, const Trajectory& trajectory, int round) {
+  const std::string what = describe_round(s, trajectory, round);
+  return "Round " + std::to_string(round) + (what.empty() ? "" : ": " + what);
+}
+
+}  // namespace
+
+std::pair<std::size_t, std::size_t> round_samples(const Trajectory& trajectory, int round) {
+  const auto& samples = trajectory.samples;
+  const auto begin = std::find_if(samples.begin(), samples.end(), [&](const TrajectorySample& s) { return s.round == round; });
+  require_input(begin != samples.end(), "the trajectory has no sample of round " + std::to_string(round) +
+                                            " (rounds present: " + std::to_string(rounds_in(trajectory).size()) + ")");
+  const auto end = std::find_if(begin, samples.end(), [&](const TrajectorySample& s) { return s.round != round; });
+  return {static_cast<std::size_t>(begin - samples.begin()), static_cast<std::size_t>(end - samples.begin())};
+}
+
+std::vector<int> rounds_in(const Trajectory& trajectory) {
+  std::vector<int> rounds;
+  for (const TrajectorySample& sample : trajectory.samples) {
+    if (rounds.empty() || rounds.back() != sample.round) rounds.push_back(sample.round);
+  }
+  return rounds;
+}
+
+std::string describe_round(const scenario::Scenario& s, const Trajectory& trajectory, int round) {
+  const scenario::Round* actions = nullptr;
+  for (const scenario::RoundRecord& record : trajectory.rounds) {
+    if (record.index == round) actions = &record.actions;
+  }
+  if (actions == nullptr && round >= 0 && round < static_cast<int>(s.rounds.size())) actions = &s.rounds[round];
+  if (actions == nullptr) return "";
+  std::string text;
+  for (const scenario::Action& action : *actions) {
+    const std::string part = action_text(s, action);
+    if (!part.empty()) text += (text.empty() ? "" : ", ") + part;
+  }
+  return text.empty() ? "all idle" : text;
+}
+
+Image render_round_paths(const scenario::Scenario& s, const Trajectory& trajectory, int round,
+                         const FigureOptions& options) {
+  const auto [begin, end] = round_samples(trajectory, round);
+  const ScenarioScene world(s);
+  DrawScene scene;
+  SceneOptions look;
+  look.ellipsoids = options.ellipsoids;
+  world.add_environment(scene, look);
+  look.body_opacity = 0.35;  // where the round started, faintly
+  world.add_bodies(scene, trajectory.samples[begin], look);
+  look.body_opacity = 1.0;
+  world.add_bodies(scene, trajectory.samples[end - 1], look);
+  add_paths(scene, trace(world, trajectory, begin, end, options.base_paths), true);
+  scene.title = round_title(s, trajectory, round) + "   (t = " + format("%.2f", trajectory.samples[begin].t) +
+                " to " + format("%.2f s)", trajectory.samples[end - 1].t);
+  scene.legend = path_legend(s, options.base_paths);
+  Renderer renderer(options.width, options.height, options.supersample);
+  return renderer.render(scene, Camera::top_down(s.workspace, double(options.width) / options.height));
+}
+
+Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& trajectory, const std::vector<int>& rounds,
+                             const FigureOptions& options) {
+  require_input(!rounds.empty(), "fig4 needs at least one round");
+  const int rows = static_cast<int>(rounds.size()), columns = 3;
+  const int caption = std::max(24, options.height / (rows * 14));
+  const int panel_width = options.width / columns;
+  const int panel_height = options.height / rows - caption;
+  require_input(panel_width >= 64 && panel_height >= 64,
+                "fig4: " + std::to_string(rows) + " rounds do not fit in " + std::to_string(options.width) + "x" +
+                    std::to_string(options.height) + " pixels (use a larger --size)");
+  const ScenarioScene world(s);
+  Renderer renderer(panel_width, panel_height, options.supersample);
+  std::vector<Vec3> framed;
+  for (int round : rounds) {
+    const auto [begin, end] = round_samples(trajectory, round);
+    const std::vector<Vec3> points = snapshot_points(s, trace(world, trajectory, begin, end, true));
+    framed.insert(framed.end(), points.begin(), points.end());
+  }
+  const Camera camera = Camera::fit_points(framed, double(panel_width) / panel_height);
+  cv::Mat canvas(options.height, options.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const char* moments[] = {"start", "middle", "end"};
+  for (int r = 0; r < rows; ++r) {
+    const auto [begin, end] = round_samples(trajectory, rounds[r]);
+    const int y0 = r * (panel_height + caption);
+    const std::string row_title = "(" + std::string(1, char('a' + r)) + ") " + round_title(s, trajectory, rounds[r]);
+    internal::draw_text(canvas, row_title, {8.0, y0 + caption * 0.72}, caption * 0.5, kText, false, true);
+    for (int c = 0; c < columns; ++c) {
+      const std::size_t k = begin + (end - 1 - begin) * c / 2;
+      DrawScene scene;
+      SceneOptions look;
+      look.ellipsoids = options.ellipsoids;
+      look.label_height_px = std::max(10.0, panel_height / 28.0);
+      world.add_environment(scene, look);
+      world.add_bodies(scene, trajectory.samples[k], look);
+      add_paths(scene, trace(world, trajectory, begin, k + 1, options.base_paths), false);
+      scene.title = std::string(moments[c]) + ", t = " + format("%.2f s", trajectory.samples[k].t);
+      const Image panel = renderer.render(scene, camera);
+      internal::to_bgr(panel).copyTo(canvas(cv::Rect(c * panel_width, y0 + caption, panel_width, panel_height)));
+      cv::rectangle(canvas, cv::Rect(c * panel_width, y0 + caption, panel_width, panel_height),
+                    cv::Scalar(160, 160, 160), 1);
+    }
+  }
+  return internal::from_bgr(canvas);
+}
+
+VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& s,
+                                   const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video) {
+  require_input(!trajectory.samples.empty(), path.string() + ": the trajectory has no samples");
+  require_input(video.speed > 0 && std::isfinite(video.speed),
+                path.string() + ": playback speed must be > 0 (got " + full_precision(video.speed) + ")");
+  std::size_t begin = 0, end = trajectory.samples.size();
+  if (video.round >= 0) std::tie(begin, end) = round_samples(trajectory, video.round);
+  const double t0 = trajectory.samples[begin].t, t1 = trajectory.samples[end - 1].t;
+
+  const ScenarioScene world(s);
+  Renderer renderer(options.width, options.height, options.supersample);
+  const double aspect = double(options.width) / options.height;
+  const Camera camera = video.top_down ? Camera::top_down(s.workspace, aspect) : Camera::perspective(s.workspace, aspect);
+  VideoFile file(path, options.width, options.height, video.fps, video.codec);
+  SceneOptions look;
+  look.ellipsoids = options.ellipsoids;
+  DrawScene environment;
+  world.add_environment(environment, look);
+  // The paths grow sample by sample and restart with every round, as in Fig. 2. They are traced once;
+  // each frame shows a slice of them.
+  const PathPoints all_paths = trace(world, trajectory, begin, end, options.base_paths);
+  auto slice = [&](std::size_t first, std::size_t last) {
+    PathPoints part;
+    auto cut = [&](const std::vector<Vec3>& points) {
+      return std::vector<Vec3>(points.begin() + (first - begin), points.begin() + (last - begin));
+    };
+    for (const auto& points : all_paths.agents) part.agents.push_back(cut(points));
+    for (const auto& points : all_paths.objects) part.objects.push_back(cut(points));
+    return part;
+  };
+  const int frames = 1 + static_cast<int>(std::floor((t1 - t0) / video.speed * video.fps + 1e-9));
+  std::size_t k = begin, round_begin = begin;
+  for (int f = 0; f < frames; ++f) {
+    const double t = t0 + f * video.speed / video.fps;
+    while (k + 1 < end && trajectory.samples[k + 1].t <= t) {
+      ++k;
+      if (trajectory.samples[k].round != trajectory.samples[k - 1].round) round_begin = k;
+    }
+    const TrajectorySample& sample = trajectory.samples[k];
+    DrawScene scene = environment;
+    world.add_bodies(scene, sample, look);
+    add_paths(scene, slice(round_begin, k + 1), false);
+    scene.title = "t = " + format("%6.2f s", sample.t) + "   " + round_title(s, trajectory, sample.round);
+    file.add(renderer.render(scene, camera));
+  }
+  file.finish();
+  return {file.frames(), file.codec(), file.frames() / video.fps};
+}
+
+}  // namespace ferry::viz

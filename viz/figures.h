@@ -1,0 +1,68 @@
+#pragma once
+// The paper's figures made from a scenario and a trajectory (Sec. 5): the paths of one round over the
+// workspace (Fig. 2), snapshots of chosen rounds (Fig. 4), time series of φ, V and the clearance,
+// and an animation of the whole run. Figure 3 (the transition system) is in viz/ts_graph.h.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scenario/scenario.h"
+#include "scenario/trajectory.h"
+#include "viz/image.h"
+
+namespace ferry::viz {
+
+struct FigureOptions {
+  int width = 1280, height = 720;  ///< pixels of the whole figure
+  int supersample = 2;             ///< anti-aliasing factor (1 = none)
+  bool ellipsoids = false;         ///< bodies as their ellipsoid unions instead of their meshes
+  bool base_paths = false;         ///< trace the agents' bases instead of their end-effectors
+};
+
+/// The samples [begin, end) of round `round`; throws ferry::InputError naming the round when the
+/// trajectory has no sample of it.
+std::pair<std::size_t, std::size_t> round_samples(const scenario::Trajectory& trajectory, int round);
+/// Distinct round indices present in the trajectory, in order.
+std::vector<int> rounds_in(const scenario::Trajectory& trajectory);
+/// "a1 transport o1 pi1->pi2, a2 goto pi2->pi1" (idle agents left out; "all idle" when nobody acts),
+/// from the sidecar's round record, else from the scenario's explicit rounds; "" when unknown.
+std::string describe_round(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory, int round);
+
+/// Fig. 2: top-down view of the workspace and regions with the path of every agent (end-effector or
+/// base) and object during `round`, start and end markers, the bodies at the end of the round (and
+/// faintly at its start), a legend and a title.
+Image render_round_paths(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory, int round,
+                         const FigureOptions& options);
+
+/// Fig. 4: one row per round, three perspective panels each (start, middle and end of the round),
+/// with the paths travelled so far.
+Image render_round_snapshots(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
+                             const std::vector<int>& rounds, const FigureOptions& options);
+
+/// φ(t), V(t) and the minimum clearance between bodies (viz/clearance.h) over the whole trajectory,
+/// three stacked plots with axes, ticks and labels; rounds are marked by alternating bands.
+/// Drawn in 2-D only (no OpenGL needed).
+Image render_timeseries(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
+                        const FigureOptions& options);
+
+struct VideoOptions {
+  double fps = 30;          ///< frames per second of the video
+  double speed = 1;         ///< trajectory seconds per video second
+  int round = -1;           ///< only this round, or every round when -1
+  std::string codec = "avc1";  ///< FourCC; "avc1" (H.264) falls back to "mp4v" when unavailable
+  bool top_down = true;     ///< top-down camera (else the perspective preset)
+};
+
+struct VideoReport {
+  int frames = 0;
+  std::string codec;        ///< the FourCC actually used
+  double duration = 0;      ///< s of video
+};
+
+/// An animation of the trajectory with the paths so far and a time and round overlay. Written
+/// atomically; throws ferry::InputError when the path's folder is missing or no encoder opens.
+VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& scenario,
+                                   const scenario::Trajectory& trajectory, const FigureOptions& options,
+                                   const VideoOptions& video);
+
+}  // namespace ferry::viz

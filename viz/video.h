@@ -1,0 +1,34 @@
+#pragma once
+// An MP4 (or AVI) file written frame by frame, atomically: the video appears under its name only
+// when finish() succeeds.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "viz/image.h"
+
+namespace ferry::viz {
+
+class VideoFile {
+ public:
+  /// Opens an encoder for `codec` (a FourCC such as "avc1", "mp4v", "MJPG"); "avc1" falls back to
+  /// "mp4v" when OpenCV's backend has no H.264 encoder. Throws ferry::InputError naming the path when
+  /// the folder is missing, fps is not in (0, 240] or no encoder opens.
+  VideoFile(const std::filesystem::path& path, int width, int height, double fps, const std::string& codec);
+  ~VideoFile();
+  VideoFile(const VideoFile&) = delete;
+  VideoFile& operator=(const VideoFile&) = delete;
+
+  /// Appends a frame; it must have the size given at construction.
+  void add(const Image& frame);
+  /// Closes the encoder and renames the file into place.
+  void finish();
+  const std::string& codec() const;
+  int frames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ferry::viz
