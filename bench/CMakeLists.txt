@@ -1,2 +1,3 @@
 # Google Benchmark programs, one per module: speed and memory targets live here, never in tests.
 ferry_add_bench(dynamics_bench SOURCES dynamics_bench.cc LIBS ferry::dynamics)
+ferry_add_bench(geometry_bench SOURCES geometry_bench.cc LIBS ferry::geometry)
