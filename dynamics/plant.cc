@@ -187,10 +187,12 @@ struct Plant::World {
     agent.multibody->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_positions);
   }
 
-  // X_WB of Bullet link `bullet_link` (−1: base), valid after forwardKinematics.
+  // X_WB of Bullet link `bullet_link` (−1: base), from the current joint positions (Bullet's cached
+  // link transforms are refreshed only by forwardKinematics, not by every step).
   Pose bullet_frame(const AgentBody& agent, int bullet_link) const {
-    if (bullet_link < 0) return from_bt(agent.multibody->getBaseWorldTransform());
-    return from_bt(agent.multibody->getLink(bullet_link).m_cachedWorldTransform);
+    const btMultiBody& mb = *agent.multibody;
+    return from_bt(btTransform(mb.localFrameToWorld(bullet_link, btMatrix3x3::getIdentity()),
+                               mb.localPosToWorld(bullet_link, btVector3(0, 0, 0))));
   }
 };
 

@@ -164,6 +164,13 @@ TEST(PlantTest, AttachedObjectStaysAtTheGraspTransformWhileMoving) {
   EXPECT_LT(worst_position, 3e-4);
   EXPECT_LT(worst_angle, 1e-3);
   EXPECT_GT((plant.q(kA1) - q0).norm(), 0.0);  // it did move
+  // Re-attaching after the motion measures X_EO in Bullet's frames of the moved arm: they must agree
+  // with Ferry's forward kinematics to round-off (1e-12 m).
+  plant.detach(kA1);
+  plant.attach(kA1, kO1);
+  const Pose X_EO_fk = end_effector_pose(plant, kA1).inverse() * plant.object_pose(kO1);
+  EXPECT_LT((X_EO_fk.translation() - plant.grasp_transform(kA1).translation()).norm(), 1e-12);
+  EXPECT_LT((X_EO_fk.linear() - plant.grasp_transform(kA1).linear()).norm(), 1e-12);
 }
 
 TEST(PlantTest, DetachedObjectFallsAndRestsOnTheGround) {
