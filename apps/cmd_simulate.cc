@@ -1,0 +1,78 @@
+// `ferry simulate SCENARIO [-o trajectory.csv]`: runs the scenario's rounds in the physical plant
+// under the navigation-function controller (6) and writes the trajectory (docs/formats.md).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "apps/command_registry.h"
+#include "common/errors.h"
+#include "navfn/round_executor.h"
+#include "scenario/scenario.h"
+#include "scenario/trajectory.h"
+
+namespace ferry::app {
+namespace {
+
+std::string describe_round(const scenario::Scenario& s, const scenario::Round& round) {
+  std::string text;
+  for (const scenario::Action& action : round) {
+    if (action.type == scenario::ActionType::kIdle) continue;
+    std::string item = s.agents[action.agent].name + " " + scenario::action_name(action.type);
+    if (action.object >= 0) item += " " + s.objects[action.object].name;
+    if (action.type == scenario::ActionType::kGoto || action.type == scenario::ActionType::kTransport) {
+      item += " " + s.regions[action.from].name + "->" + s.regions[action.to].name;
+    } else {
+      item += " in " + s.regions[action.from].name;
+    }
+    text += (text.empty() ? "" : ", ") + item;
+  }
+  return text.empty() ? "(all idle)" : text;
+}
+
+int run_simulate(const std::string& scenario_path, const std::string& output_path) {
+  const scenario::Scenario s = scenario::load_scenario(scenario_path);
+  require_input(!s.rounds.empty(), scenario_path + ": rounds: the scenario lists no rounds to simulate");
+  const scenario::Trajectory trajectory = navfn::run_rounds(s, s.rounds);
+  scenario::write_trajectory(output_path, s, trajectory);
+
+  bool all_finished = trajectory.rounds.size() == s.rounds.size();
+  std::printf("%-5s %-9s %10s %10s %9s  %s\n", "round", "status", "t_start/s", "t_end/s", "wall/s", "actions");
+  for (const scenario::RoundRecord& record : trajectory.rounds) {
+    std::printf("%-5d %-9s %10.3f %10.3f %9.3f  %s\n", record.index, record.status.c_str(), record.t_start,
+                record.t_end, record.wall_time, describe_round(s, record.actions).c_str());
+    if (!record.detail.empty()) std::printf("      %s\n", record.detail.c_str());
+    all_finished = all_finished && (record.status == "reached" || record.status == "done");
+  }
+  if (trajectory.rounds.size() < s.rounds.size()) {
+    std::printf("stopped after round %zu of %zu\n", trajectory.rounds.size(), s.rounds.size());
+  }
+  std::printf("wrote %s (%zu samples) and %s.json\n", output_path.c_str(), trajectory.samples.size(),
+              output_path.c_str());
+  return all_finished ? kSuccess : kCheckFailed;
+}
+
+const CommandRegistration registration(
+    "simulate", "Run a scenario's rounds in the physics plant under the navigation-function controller", 40,
+    [](CLI::App& command) {
+      auto scenario_path = std::make_shared<std::string>();
+      auto output_path = std::make_shared<std::string>("trajectory.csv");
+      command.add_option("SCENARIO", *scenario_path, "scenario YAML file (its `rounds` are run in order)")
+          ->required();
+      command.add_option("-o,--output", *output_path,
+                         "trajectory CSV to write (default trajectory.csv); the sidecar goes to <file>.json");
+      command.footer(
+          "Runs the scenario's explicit `rounds` one after the other in the Bullet plant: transitions and\n"
+          "transports follow the control law (6) on the round's navigation function (5), grasps and\n"
+          "releases use the manipulation controllers, idle agents hold still. A round ends `reached` when\n"
+          "every moving agent (and carried object) lies in its goal region with margin epsilon and is at\n"
+          "rest; otherwise `stuck`, `collision` or `timeout` (after simulation.max_round_time), with the\n"
+          "reason. The run stops at the first round that is not reached (or done, for rounds without\n"
+          "motion). Prints one line per round. The output is deterministic except the wall times.\n"
+          "Exit status: 0 every round reached/done, 1 a round was not, 2 bad input.");
+      return [scenario_path, output_path]() { return run_simulate(*scenario_path, *output_path); };
+    });
+
+}  // namespace
+}  // namespace ferry::app
