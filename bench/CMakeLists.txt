@@ -1,3 +1,5 @@
 # Google Benchmark programs, one per module: speed and memory targets live here, never in tests.
+ferry_add_bench(ltl_plan_bench SOURCES ltl_plan_bench.cc LIBS ferry::ltl)
 ferry_add_bench(dynamics_bench SOURCES dynamics_bench.cc LIBS ferry::dynamics)
+ferry_add_bench(verify_bench SOURCES verify_bench.cc LIBS ferry::verify ferry::scenario)
 ferry_add_bench(geometry_bench SOURCES geometry_bench.cc LIBS ferry::geometry)

@@ -1,13 +1,13 @@
 #include "verify/verifier.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <tuple>
 
 #include "common/errors.h"
-#include "geometry/region_queries.h"
 #include "verify/internal/body_model.h"
 #include "verify/internal/checks.h"
 #include "verify/internal/interval_prover.h"
@@ -53,40 +53,39 @@ bool same_actions(const scenario::Round& a, const scenario::Round& b) {
 }
 
 // The checks of docs/verification.md that the CSV reader cannot make without the scenario's meaning.
+// Messages are built only on failure: formatting them per sample would dominate the run time.
 void validate_input(const Scenario& s, const Trajectory& trajectory) {
   const std::vector<TrajectorySample>& samples = trajectory.samples;
   require_input(!samples.empty(), "trajectory: no samples");
   const int num_objects = static_cast<int>(s.objects.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const TrajectorySample& sample = samples[k];
-    const std::string where = "trajectory: sample " + std::to_string(k) + " (t = " + full_precision(sample.t) + ")";
-    require_input(std::isfinite(sample.t), where + ": time is not finite");
-    require_input(sample.q.size() == s.agents.size() && sample.qd.size() == s.agents.size() &&
-                      sample.grasp.size() == s.agents.size(),
-                  where + ": has " + std::to_string(sample.q.size()) + " agents, the scenario " +
-                      std::to_string(s.agents.size()));
-    require_input(static_cast<int>(sample.object_pose.size()) == num_objects,
-                  where + ": has " + std::to_string(sample.object_pose.size()) + " objects, the scenario " +
-                      std::to_string(num_objects));
+    auto fail = [&](const std::string& problem) {
+      throw InputError("trajectory: sample " + std::to_string(k) + " (t = " + full_precision(sample.t) + "): " + problem);
+    };
+    if (!std::isfinite(sample.t)) fail("time is not finite");
+    if (sample.q.size() != s.agents.size() || sample.qd.size() != s.agents.size() || sample.grasp.size() != s.agents.size())
+      fail("has " + std::to_string(sample.q.size()) + " agents, the scenario " + std::to_string(s.agents.size()));
+    if (static_cast<int>(sample.object_pose.size()) != num_objects)
+      fail("has " + std::to_string(sample.object_pose.size()) + " objects, the scenario " + std::to_string(num_objects));
     for (std::size_t i = 0; i < s.agents.size(); ++i) {
       const int n = s.agents[i].chain->num_positions();
-      require_input(sample.q[i].size() == n && sample.qd[i].size() == n,
-                    where + ": agent " + s.agents[i].name + " has " + std::to_string(sample.q[i].size()) +
-                        " coordinates, its model " + std::to_string(n));
-      require_input(sample.q[i].allFinite() && sample.qd[i].allFinite(),
-                    where + ": agent " + s.agents[i].name + " has a non-finite q or qd");
-      require_input(sample.grasp[i] >= -1 && sample.grasp[i] < num_objects,
-                    where + ": agent " + s.agents[i].name + " grasps object index " + std::to_string(sample.grasp[i]));
+      if (sample.q[i].size() != n || sample.qd[i].size() != n)
+        fail("agent " + s.agents[i].name + " has " + std::to_string(sample.q[i].size()) + " coordinates, its model " +
+             std::to_string(n));
+      if (!sample.q[i].allFinite() || !sample.qd[i].allFinite()) fail("agent " + s.agents[i].name + " has a non-finite q or qd");
+      if (sample.grasp[i] < -1 || sample.grasp[i] >= num_objects)
+        fail("agent " + s.agents[i].name + " grasps object index " + std::to_string(sample.grasp[i]));
     }
     for (int j = 0; j < num_objects; ++j)
-      require_input(sample.object_pose[j].matrix().allFinite(), where + ": object " + s.objects[j].name + " pose is not finite");
+      if (!sample.object_pose[j].matrix().allFinite()) fail("object " + s.objects[j].name + " pose is not finite");
     if (k == 0) {
-      require_input(sample.round == 0, where + ": the first sample must belong to round 0 (got " + std::to_string(sample.round) + ")");
+      if (sample.round != 0) fail("the first sample must belong to round 0 (got " + std::to_string(sample.round) + ")");
     } else {
       const TrajectorySample& previous = samples[k - 1];
-      require_input(sample.t >= previous.t, where + ": time runs backwards (previous t = " + full_precision(previous.t) + ")");
-      require_input(sample.round == previous.round || sample.round == previous.round + 1,
-                    where + ": round index jumps from " + std::to_string(previous.round) + " to " + std::to_string(sample.round));
+      if (!(sample.t >= previous.t)) fail("time runs backwards (previous t = " + full_precision(previous.t) + ")");
+      if (sample.round != previous.round && sample.round != previous.round + 1)
+        fail("round index jumps from " + std::to_string(previous.round) + " to " + std::to_string(sample.round));
     }
   }
 }
@@ -130,8 +129,8 @@ class Checker {
   }
   void record_item(const Item& item, long step, int round, double t, double value, bool between, const PartsFn& parts,
                    const std::string& detail);
-  BodyPart part(int element, const Eigen::VectorXd* q, const Pose* X_WO, const Ellipsoid& E) const;
-  PartsFn sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<Ellipsoid>& E) const;
+  BodyPart part(int element, const Eigen::VectorXd* q, const Pose* X_WO, const internal::PosedEllipsoid& E) const;
+  PartsFn sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<internal::PosedEllipsoid>& E) const;
   std::string quantity_of(const Item& item) const;
 
   void prepare_rounds();
@@ -158,12 +157,17 @@ class Checker {
   Report report_;
   std::map<Key, Open> open_;
   std::vector<internal::RoundRules> rules_;
-  std::vector<Ellipsoid> E_, E_prev_;
+  std::vector<internal::PosedEllipsoid> E_, E_prev_;
   std::vector<int> owner_, owner_prev_;
   std::vector<Item> items_;
   bool items_stale_ = true;
   // Per item: best known value at the current and previous sample, and whether it is exact.
   std::vector<double> value_, value_prev_;
+  // Temporal coherence of the bounds: each element's centre path length so far (m), and per item the
+  // last bounding-sphere bound with the path lengths of its elements when it was computed.
+  std::vector<double> path_length_;
+  std::vector<double> reference_bound_;
+  std::vector<std::array<double, 2>> reference_path_;
   std::vector<char> exact_, exact_prev_;
   bool values_prev_valid_ = false;
 };
@@ -216,7 +220,7 @@ void Checker::record_item(const Item& item, long step, int round, double t, doub
          detail);
 }
 
-BodyPart Checker::part(int e, const Eigen::VectorXd* q, const Pose* X_WO, const Ellipsoid& E) const {
+BodyPart Checker::part(int e, const Eigen::VectorXd* q, const Pose* X_WO, const internal::PosedEllipsoid& E) const {
   const internal::Element& element = model_.elements()[e];
   BodyPart p;
   if (element.agent >= 0) {
@@ -232,11 +236,12 @@ BodyPart Checker::part(int e, const Eigen::VectorXd* q, const Pose* X_WO, const 
     if (owner_[element.object] >= 0) p.carried_by = s_.agents[owner_[element.object]].name;
   }
   p.ellipsoid = element.index;
-  p.ellipsoid_W = E;
+  p.ellipsoid_W = model_.ellipsoid(e, E);
   return p;
 }
 
-Checker::PartsFn Checker::sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<Ellipsoid>& E) const {
+Checker::PartsFn Checker::sample_parts(const Item& item, const TrajectorySample& sample,
+                                       const std::vector<internal::PosedEllipsoid>& E) const {
   return [this, &item, &sample, &E]() {
     std::vector<BodyPart> parts;
     for (int e : {item.a, item.b}) {
@@ -291,11 +296,14 @@ void Checker::prepare_rounds() {
 
 void Checker::pose_sample(std::size_t k) {
   const TrajectorySample& sample = samples_[k];
+  // Bodies that did not move keep their poses (idle agents, resting objects).
   for (std::size_t i = 0; i < s_.agents.size(); ++i)
     if (k == 0 || sample.q[i] != samples_[k - 1].q[i]) model_.pose_agent(static_cast<int>(i), sample.q[i], E_);
   for (std::size_t j = 0; j < s_.objects.size(); ++j)
-    if (k == 0 || !sample.object_pose[j].isApprox(samples_[k - 1].object_pose[j], 0.0))
+    if (k == 0 || sample.object_pose[j].matrix() != samples_[k - 1].object_pose[j].matrix())
       model_.pose_object(static_cast<int>(j), sample.object_pose[j], E_);
+  if (k == 0) path_length_.assign(E_.size(), 0.0);
+  for (std::size_t e = 0; e < E_.size() && k > 0; ++e) path_length_[e] += (E_[e].center - E_prev_[e].center).norm();
 }
 
 void Checker::update_owner(std::size_t k) {
@@ -316,7 +324,13 @@ void Checker::update_owner(std::size_t k) {
 
 double Checker::body_margin(int first, int last, int region) const {
   double margin = std::numeric_limits<double>::infinity();
-  for (int e = first; e < last; ++e) margin = std::min(margin, geometry::containment_margin(E_[e], s_.regions[region].ball));
+  for (int e = first; e < last; ++e) {
+    Item item;
+    item.kind = ItemKind::kContainment;
+    item.a = e;
+    item.region = region;
+    margin = std::min(margin, evaluator_.value(item, E_));
+  }
   return margin;
 }
 
@@ -407,43 +421,37 @@ void Checker::check_boundary(std::size_t k, const internal::RoundRules& rules, b
 void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
   const TrajectorySample& sample = samples_[k];
   const std::size_t n = items_.size();
-  value_.resize(n);
-  exact_.assign(n, 0);
-  double class_lower[internal::kNumClearanceClasses];
-  std::fill(std::begin(class_lower), std::end(class_lower), std::numeric_limits<double>::infinity());
-  for (std::size_t m = 0; m < n; ++m) {
-    const Item& item = items_[m];
-    value_[m] = evaluator_.lower_bound(item, E_);
-    class_lower[item.clearance_class] = std::min(class_lower[item.clearance_class], value_[m] - item.reference);
-  }
-  auto exact = [&](std::size_t m) {
-    if (!exact_[m]) value_[m] = evaluator_.value(items_[m], E_), exact_[m] = 1;
-    return value_[m];
-  };
-  // Violations: only items whose lower bound is below the threshold can be violated.
-  for (std::size_t m = 0; m < n; ++m) {
-    const Item& item = items_[m];
-    if (value_[m] < item.threshold && exact(m) < item.threshold)
-      record_item(item, static_cast<long>(k), sample.round, sample.t, value_[m], false, sample_parts(item, sample, E_), "");
-  }
-  // Minimum per class: exact values only where the lower bound could beat the best exact value so far.
-  double class_min[internal::kNumClearanceClasses];
-  std::fill(std::begin(class_min), std::end(class_min), std::numeric_limits<double>::infinity());
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t m = 0; m < n; ++m) {
-      const Item& item = items_[m];
-      double& best = class_min[item.clearance_class];
-      const double lower = value_[m] - item.reference;
-      // First pass: the items attaining the class's smallest lower bound; second pass: the rest that can still win.
-      if ((pass == 0 && lower == class_lower[item.clearance_class]) || (pass == 1 && lower < best))
-        best = std::min(best, exact(m) - item.reference);
-    }
-  }
   double* round_min[internal::kNumClearanceClasses] = {
       &round_report.min_clearance.agent_agent,     &round_report.min_clearance.agent_object,
       &round_report.min_clearance.object_object,   &round_report.min_clearance.region_boundary,
       &round_report.min_clearance.region_containment, &round_report.min_clearance.workspace};
-  for (int c = 0; c < internal::kNumClearanceClasses; ++c) *round_min[c] = std::min(*round_min[c], class_min[c]);
+  if (reference_bound_.size() != n) {
+    // New items: no reference yet (−inf forces a fresh bound below).
+    reference_bound_.assign(n, -std::numeric_limits<double>::infinity());
+    reference_path_.assign(n, {0.0, 0.0});
+  }
+  value_.resize(n);
+  exact_.assign(n, 0);
+  for (std::size_t m = 0; m < n; ++m) {
+    const Item& item = items_[m];
+    // Temporal coherence: a bounding-sphere bound falls by at most the path length its centres travelled
+    // since it was computed. Only when that cannot rule the item out is anything recomputed.
+    const double travelled = path_length_[item.a] - reference_path_[m][0] +
+                             (item.b >= 0 ? path_length_[item.b] - reference_path_[m][1] : 0.0);
+    double& best = *round_min[item.clearance_class];
+    value_[m] = reference_bound_[m] - travelled;
+    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) continue;
+    value_[m] = evaluator_.lower_bound(item, E_);
+    reference_bound_[m] = value_[m];
+    reference_path_[m] = {path_length_[item.a], item.b >= 0 ? path_length_[item.b] : 0.0};
+    // Exact values only where the bound could be a violation or a new minimum of the round.
+    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) continue;
+    value_[m] = evaluator_.value(item, E_);
+    exact_[m] = 1;
+    best = std::min(best, value_[m] - item.reference);
+    if (value_[m] < item.threshold)
+      record_item(item, static_cast<long>(k), sample.round, sample.t, value_[m], false, sample_parts(item, sample, E_), "");
+  }
 }
 
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
@@ -473,7 +481,7 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     }
     failed = true;
     const double tau = outcome.t - s0.t;
-    const std::vector<Ellipsoid>& E = prover_.failure_pose();
+    const std::vector<internal::PosedEllipsoid>& E = prover_.failure_pose();
     PartsFn parts = [this, &item, &E, tau]() {
       std::vector<BodyPart> list;
       for (int e : {item.a, item.b}) {
@@ -512,7 +520,7 @@ Report Checker::run() {
   report_.samples = static_cast<int>(samples_.size());
   report_.options = options_;
   prepare_rounds();
-  E_ = model_.reference_ellipsoids();
+  E_.resize(model_.num_elements());
   owner_.assign(s_.objects.size(), -1);
 
   report_.rounds.resize(rules_.size());
@@ -543,6 +551,7 @@ Report Checker::run() {
     ++round_report.samples;
     if (items_stale_) {
       items_ = internal::round_items(s_, model_, rules, owner_, epsilon_, tolerances_);
+      reference_bound_.clear();
       items_stale_ = false;
       values_prev_valid_ = false;
     }

@@ -19,6 +19,7 @@ BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
       element.link = id.link;
       element.index = id.index;
       element.bound_radius = E_L.max_semi_axis();
+      element.sphere = E_L.is_sphere();
       element.levers = levers_to_link(static_cast<int>(i), id.link, E_L.center().norm() + E_L.max_semi_axis());
       elements_.push_back(element);
       reference_.push_back(E_L);
@@ -38,6 +39,7 @@ BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
       element.link = id.link;
       element.index = id.index;
       element.bound_radius = E_L.max_semi_axis();
+      element.sphere = E_L.is_sphere();
       element.reach_from_origin = E_O.center().norm() + E_O.max_semi_axis();
       elements_.push_back(element);
       reference_.push_back(E_L);
@@ -76,17 +78,31 @@ std::vector<LeverTerm> BodyModel::levers_to_link(int agent, int link, double tai
   return levers;
 }
 
-void BodyModel::pose_agent(int i, const Eigen::VectorXd& q, std::vector<Ellipsoid>& out) const {
-  const KinematicChain& chain = *scenario_.agents[i].chain;
-  const std::vector<Ellipsoid> posed = chain.posed_ellipsoids(chain.link_poses(q));
-  for (std::size_t k = 0; k < posed.size(); ++k) out[agent_first_[i] + k] = posed[k];
+void BodyModel::pose_links(int first, const KinematicChain& chain, const std::vector<Pose>& X_WL,
+                           std::vector<PosedEllipsoid>& out) const {
+  // Elements of a body follow the chain's ellipsoid_ids() order (links in order, ellipsoids in link order).
+  int e = first;
+  for (std::size_t l = 0; l < chain.links().size(); ++l) {
+    for (const Ellipsoid& E_L : chain.links()[l].ellipsoids_L) {
+      out[e].center = X_WL[l] * E_L.center();
+      out[e].rotation = X_WL[l].linear() * E_L.rotation();
+      ++e;
+    }
+  }
 }
 
-void BodyModel::pose_object(int j, const Pose& X_WO, std::vector<Ellipsoid>& out) const {
+void BodyModel::pose_agent(int i, const Eigen::VectorXd& q, std::vector<PosedEllipsoid>& out) const {
+  const KinematicChain& chain = *scenario_.agents[i].chain;
+  pose_links(agent_first_[i], chain, chain.link_poses(q), out);
+}
+
+void BodyModel::pose_object(int j, const Pose& X_WO, std::vector<PosedEllipsoid>& out) const {
   const KinematicChain& chain = *scenario_.objects[j].chain;
-  const std::vector<Ellipsoid> posed =
-      chain.posed_ellipsoids(chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()), X_WO));
-  for (std::size_t k = 0; k < posed.size(); ++k) out[object_first_[j] + k] = posed[k];
+  pose_links(object_first_[j], chain, chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()), X_WO), out);
+}
+
+Ellipsoid BodyModel::ellipsoid(int e, const PosedEllipsoid& pose) const {
+  return Ellipsoid(pose.center, pose.rotation, reference_[e].semi_axes());
 }
 
 Pose BodyModel::end_effector_pose(int i, const Eigen::VectorXd& q) const {

@@ -20,12 +20,21 @@ struct LeverTerm {
   std::vector<int> prismatic_below;
 };
 
+/// Where an element is: the pose of its ellipsoid in the world (its semi-axes are the element's).
+/// Kept apart from geometry::Ellipsoid, whose validating constructor is too slow to run for every
+/// ellipsoid of every sample.
+struct PosedEllipsoid {
+  geometry::Vec3 center = geometry::Vec3::Zero();     ///< m
+  geometry::Mat3 rotation = geometry::Mat3::Identity();  ///< principal axes as columns
+};
+
 struct Element {
   int agent = -1;   ///< owning agent, or -1 for an object element
   int object = -1;  ///< owning object, or -1 for an agent element
   int link = -1;    ///< link of the chain
   int index = -1;   ///< ellipsoid index within the link
   double bound_radius = 0;  ///< largest semi-axis (m): the ellipsoid lies in B(centre, bound_radius)
+  bool sphere = false;      ///< all semi-axes equal: closed-form region queries are exact
   /// Agent elements: lever arms of the joints above the ellipsoid's link.
   std::vector<LeverTerm> levers;
   /// Object elements: max distance from the object frame origin to a point of the ellipsoid (m).
@@ -43,13 +52,15 @@ class BodyModel {
   int agent_last(int i) const { return agent_first_[i + 1]; }
   int object_first(int j) const { return object_first_[j]; }
   int object_last(int j) const { return object_first_[j + 1]; }
-  /// The ellipsoids in their own frames (semi-axes define the FCL shapes).
+  /// The ellipsoids in their link frames (semi-axes define the FCL shapes).
   const std::vector<geometry::Ellipsoid>& reference_ellipsoids() const { return reference_; }
+  /// Element e posed as a geometry::Ellipsoid (for exact queries and reports).
+  geometry::Ellipsoid ellipsoid(int e, const PosedEllipsoid& pose) const;
 
   /// Writes agent i's posed ellipsoids at configuration q into out[agent_first(i) .. agent_last(i)).
-  void pose_agent(int i, const Eigen::VectorXd& q, std::vector<geometry::Ellipsoid>& out) const;
+  void pose_agent(int i, const Eigen::VectorXd& q, std::vector<PosedEllipsoid>& out) const;
   /// Writes object j's posed ellipsoids at X_WO.
-  void pose_object(int j, const geometry::Pose& X_WO, std::vector<geometry::Ellipsoid>& out) const;
+  void pose_object(int j, const geometry::Pose& X_WO, std::vector<PosedEllipsoid>& out) const;
   /// X_WE of agent i's end-effector at q.
   geometry::Pose end_effector_pose(int i, const Eigen::VectorXd& q) const;
   /// Lever arms of object element e while rigidly held by agent i: the ellipsoid is `reach` (m) from
@@ -58,6 +69,9 @@ class BodyModel {
 
  private:
   std::vector<LeverTerm> levers_to_link(int agent, int link, double tail) const;
+
+  void pose_links(int first, const geometry::KinematicChain& chain, const std::vector<geometry::Pose>& X_WL,
+                  std::vector<PosedEllipsoid>& out) const;
 
   const scenario::Scenario& scenario_;
   std::vector<Element> elements_;

@@ -17,26 +17,27 @@ const geometry::Ball& ItemEvaluator::ball(const Item& item) const {
   return item.region >= 0 ? scenario_.regions[item.region].ball : scenario_.workspace;
 }
 
-double ItemEvaluator::value(const Item& item, const std::vector<Ellipsoid>& E) const {
-  switch (item.kind) {
-    case ItemKind::kContact:
-      return shapes_.signed_distance(item.a, E[item.a], item.b, E[item.b]);
-    case ItemKind::kBoundary:
-      return geometry::sphere_clearance(E[item.a], ball(item));
-    case ItemKind::kContainment:
-    case ItemKind::kWorkspace:
-      return geometry::containment_margin(E[item.a], ball(item));
+double ItemEvaluator::value(const Item& item, const std::vector<PosedEllipsoid>& P) const {
+  const PosedEllipsoid& A = P[item.a];
+  if (item.kind == ItemKind::kContact) {
+    const PosedEllipsoid& B = P[item.b];
+    return shapes_.signed_distance(item.a, A.center, A.rotation, item.b, B.center, B.rotation);
   }
-  return 0;
+  // A sphere's farthest and closest distances from the ball centre are d ± radius: the bounding-sphere
+  // bound is the exact value.
+  if (model_.elements()[item.a].sphere) return lower_bound(item, P);
+  const Ellipsoid E = model_.ellipsoid(item.a, A);
+  if (item.kind == ItemKind::kBoundary) return geometry::sphere_clearance(E, ball(item));
+  return geometry::containment_margin(E, ball(item));
 }
 
-double ItemEvaluator::lower_bound(const Item& item, const std::vector<Ellipsoid>& E) const {
+double ItemEvaluator::lower_bound(const Item& item, const std::vector<PosedEllipsoid>& P) const {
   const std::vector<Element>& elements = model_.elements();
   const double R_a = elements[item.a].bound_radius;
   if (item.kind == ItemKind::kContact)
-    return (E[item.a].center() - E[item.b].center()).norm() - R_a - elements[item.b].bound_radius;
+    return (P[item.a].center - P[item.b].center).norm() - R_a - elements[item.b].bound_radius;
   const geometry::Ball& B = ball(item);
-  const double d = (E[item.a].center() - B.center).norm();
+  const double d = (P[item.a].center - B.center).norm();
   // The ellipsoid lies in B(c, R_a): farthest ≤ d + R_a and closest ≥ d − R_a from the ball centre.
   if (item.kind == ItemKind::kBoundary) return std::max(B.radius - d - R_a, d - R_a - B.radius);
   return B.radius - d - R_a;

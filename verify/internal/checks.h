@@ -46,10 +46,11 @@ struct RoundRules {
 class ItemEvaluator {
  public:
   ItemEvaluator(const scenario::Scenario& scenario, const BodyModel& model);
-  /// Exact value (in m): signed distance, clearance to ∂π, or containment margin.
-  double value(const Item& item, const std::vector<geometry::Ellipsoid>& E) const;
+  /// Exact value (in m): signed distance (FCL), clearance to ∂π, or containment margin (the closed
+  /// form for spheres, geometry/region_queries.h for other ellipsoids).
+  double value(const Item& item, const std::vector<PosedEllipsoid>& P) const;
   /// A lower bound of value() from the bounding spheres (in m); equal to it for spheres.
-  double lower_bound(const Item& item, const std::vector<geometry::Ellipsoid>& E) const;
+  double lower_bound(const Item& item, const std::vector<PosedEllipsoid>& P) const;
   const geometry::Ball& ball(const Item& item) const;
 
  private:

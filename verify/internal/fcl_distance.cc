@@ -22,17 +22,17 @@ FclElementShapes::FclElementShapes(const std::vector<geometry::Ellipsoid>& ellip
 FclElementShapes::~FclElementShapes() = default;
 
 namespace {
-fcl::Transform3d transform_of(const geometry::Ellipsoid& e) {
+fcl::Transform3d transform_of(const geometry::Vec3& center, const geometry::Mat3& rotation) {
   fcl::Transform3d X = fcl::Transform3d::Identity();
-  X.linear() = e.rotation();
-  X.translation() = e.center();
+  X.linear() = rotation;
+  X.translation() = center;
   return X;
 }
 }  // namespace
 
-double FclElementShapes::signed_distance(int a, const geometry::Ellipsoid& E_a, int b,
-                                         const geometry::Ellipsoid& E_b) const {
-  const fcl::Transform3d X_a = transform_of(E_a), X_b = transform_of(E_b);
+double FclElementShapes::signed_distance(int a, const geometry::Vec3& center_a, const geometry::Mat3& rotation_a, int b,
+                                         const geometry::Vec3& center_b, const geometry::Mat3& rotation_b) const {
+  const fcl::Transform3d X_a = transform_of(center_a, rotation_a), X_b = transform_of(center_b, rotation_b);
   const fcl::CollisionGeometryd* shape_a = shapes_->geometry[a].get();
   const fcl::CollisionGeometryd* shape_b = shapes_->geometry[b].get();
   // Unsigned distance first: fast, and FCL 0.7's signed-distance path asserts on some separated

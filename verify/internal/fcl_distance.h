@@ -18,10 +18,12 @@ class FclElementShapes {
   FclElementShapes(const FclElementShapes&) = delete;
   FclElementShapes& operator=(const FclElementShapes&) = delete;
 
-  /// Signed distance (in m) between shape a posed as E_a and shape b posed as E_b: the Euclidean gap
+  /// Signed distance (in m) between shape a and shape b, each posed by its centre and principal axes
+  /// (the ellipsoid's rotation; columns = axes of its semi-axes): the Euclidean gap
   /// when separated (GJK, tolerance 1e-9 m); when overlapping, minus the penetration depth for two
-  /// spheres and 0 otherwise (see the .cc). E_a, E_b must have the shapes' semi-axes.
-  double signed_distance(int a, const geometry::Ellipsoid& E_a, int b, const geometry::Ellipsoid& E_b) const;
+  /// spheres and 0 otherwise (see the .cc).
+  double signed_distance(int a, const geometry::Vec3& center_a, const geometry::Mat3& rotation_a, int b,
+                         const geometry::Vec3& center_b, const geometry::Mat3& rotation_b) const;
 
  private:
   struct Shapes;

@@ -6,7 +6,6 @@
 
 namespace ferry::verify::internal {
 
-using geometry::Ellipsoid;
 using geometry::Pose;
 
 IntervalProver::IntervalProver(const scenario::Scenario& scenario, const BodyModel& model,
@@ -23,10 +22,10 @@ IntervalProver::IntervalProver(const scenario::Scenario& scenario, const BodyMod
       carried_levers_(model.num_elements()),
       free_speed_lin_(scenario.objects.size(), 0.0),
       free_speed_ang_(scenario.objects.size(), 0.0),
-      scratch_(model.reference_ellipsoids()) {}
+      scratch_(model.num_elements()) {}
 
 bool IntervalProver::begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
-                                    const std::vector<Ellipsoid>& E0) {
+                                    const std::vector<PosedEllipsoid>& E0) {
   s0_ = &s0;
   s1_ = &s1;
   h_ = s1.t - s0.t;
@@ -60,7 +59,7 @@ bool IntervalProver::begin_interval(const scenario::TrajectorySample& s0, const 
       const Pose X_WE = model_.end_effector_pose(carrier_[j], s0.q[carrier_[j]]);
       X_EO_[j] = X_WE.inverse() * X0;
       for (int e = model_.object_first(static_cast<int>(j)); e < model_.object_last(static_cast<int>(j)); ++e) {
-        const double reach = (X_WE.inverse() * E0[e].center()).norm() + model_.elements()[e].bound_radius;
+        const double reach = (X_WE.inverse() * E0[e].center).norm() + model_.elements()[e].bound_radius;
         carried_levers_[e] = model_.carried_levers(carrier_[j], reach);
       }
     } else {

@@ -35,14 +35,14 @@ class IntervalProver {
   /// Sets up the motion bounds between samples s0 and s1 (E0: the bodies posed at s0). Returns true
   /// when a recorded mean acceleration exceeded the stated bound.
   bool begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
-                      const std::vector<geometry::Ellipsoid>& E0);
+                      const std::vector<PosedEllipsoid>& E0);
   /// Proves the item on the current interval, given its exact or lower-bound values at both samples.
   IntervalOutcome prove(const Item& item, double value0, double value1);
   /// True when the cheap values (lower bounds at both samples) already prove the item.
   bool covered(const Item& item, double value0, double value1) const;
 
   /// The bodies posed at the interpolated time of the last failure (for the report).
-  const std::vector<geometry::Ellipsoid>& failure_pose() const { return scratch_; }
+  const std::vector<PosedEllipsoid>& failure_pose() const { return scratch_; }
   Eigen::VectorXd interpolated_q(int agent, double tau) const;
   geometry::Pose interpolated_object_pose(int object, double tau) const;
 
@@ -68,7 +68,7 @@ class IntervalProver {
   std::vector<geometry::Pose> X_EO_;       ///< per held object: pose in its carrier's end-effector
   std::vector<std::vector<LeverTerm>> carried_levers_;  ///< per element (objects only)
   std::vector<double> free_speed_lin_, free_speed_ang_;  ///< per object: m/s and rad/s
-  std::vector<geometry::Ellipsoid> scratch_;
+  std::vector<PosedEllipsoid> scratch_;
 };
 
 }  // namespace ferry::verify::internal

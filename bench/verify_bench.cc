@@ -1,0 +1,56 @@
+// Verifier throughput (brief of verify/): the Fig. 2 round of paper_sec5_transitions (a1 transports
+// o1 pi1 -> pi2, a2 goes pi2 -> pi1, a3 pi3 -> pi4) as a synthetic 1 kHz trajectory of 20 s, built
+// from the minimum-jerk Bezier paths of tests/verify/synthetic_trajectory.h (clean: no violation).
+// Counters: samples per second and the real-time factor (simulated seconds verified per wall
+// second, measured on CPU time so that other load on the machine does not count), in sample and
+// strict mode. Deterministic input: no randomness.
+#include <benchmark/benchmark.h>
+
+#include "tests/verify/synthetic_trajectory.h"
+#include "verify/verifier.h"
+
+namespace {
+
+using namespace ferry;
+
+const scenario::Scenario& transitions() {
+  static const scenario::Scenario s =
+      scenario::load_scenario(std::string(FERRY_ASSETS_DIR) + "/scenarios/paper_sec5_transitions.yaml");
+  return s;
+}
+
+const scenario::Trajectory& fig2_trajectory() {
+  static const scenario::Trajectory trajectory = [] {
+    const scenario::Scenario& s = transitions();
+    verify::testing::SyntheticRound round;
+    round.motions = {
+        {s.initial_configuration(0), s.agents[0].carrying_configuration(s.regions[s.region_index("pi2")]), 0, 20, 1.0},
+        {s.initial_configuration(1), s.agents[1].parking_configuration(s.regions[s.region_index("pi1")]), 0, 20, 1.0},
+        {s.initial_configuration(2), s.agents[2].parking_configuration(s.regions[s.region_index("pi4")]), 0, 10, 0.0},
+    };
+    return verify::testing::make_trajectory(s, round, verify::testing::uniform_times(0, 20, 0.001));
+  }();
+  return trajectory;
+}
+
+void verify_fig2(benchmark::State& state) {
+  const scenario::Scenario& s = transitions();
+  const scenario::Trajectory& trajectory = fig2_trajectory();
+  verify::Options options;
+  options.strict = state.range(0) != 0;
+  options.max_joint_acceleration = 2.0;  // the paths' accelerations stay below 1 m/s²
+  verify::Report report;
+  for (auto _ : state) {
+    report = verify::verify(s, trajectory, s.rounds, options);
+    benchmark::DoNotOptimize(report.pass);
+  }
+  if (!report.pass) state.SkipWithError("the clean Fig. 2 trajectory did not pass");
+  const double samples = static_cast<double>(trajectory.samples.size());
+  const double simulated = trajectory.samples.back().t - trajectory.samples.front().t;
+  state.counters["samples"] = samples;
+  state.counters["samples_per_s"] = benchmark::Counter(samples, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(verify_fig2)->ArgName("strict")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
