@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <tuple>
@@ -187,29 +188,54 @@ void clip_triangle(const Triangle& t, const Vec3& n, double offset, int side, st
   for (std::size_t k = 2; k < polygon.size(); ++k) out.push_back({polygon[0], polygon[k - 1], polygon[k]});
 }
 
-// The three candidate cuts of a part: through its area-weighted centroid, across each principal axis of
-// the area-weighted spread of its triangle centroids. A cut that leaves a side empty or flat is skipped.
+double triangle_area(const Triangle& t) { return 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm(); }
+
+// Candidate cut normals of a part: the principal axes of the area-weighted spread of its triangle
+// centroids (the cut across the longest extent), and the three face orientations covering the most area.
+// The latter matter for box-like parts, whose spread is isotropic and whose faces give the natural cuts.
+std::vector<Vec3> cut_normals(const Part& part, const Vec3& centroid) {
+  Mat3 spread = Mat3::Zero();
+  std::map<std::tuple<long long, long long, long long>, std::pair<double, Vec3>> area_of_orientation;
+  for (const Triangle& t : part.triangles) {
+    const double a = triangle_area(t);
+    const Vec3 d = (t[0] + t[1] + t[2]) / 3.0 - centroid;
+    spread += a * d * d.transpose();
+    if (a <= 0) continue;
+    Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
+    // n and −n give the same cut; orientations equal to 1e-6 are grouped.
+    const int sign_axis = n.cwiseAbs().maxCoeff() == std::abs(n.x()) ? 0 : (n.cwiseAbs().maxCoeff() == std::abs(n.y()) ? 1 : 2);
+    if (n[sign_axis] < 0) n = -n;
+    const auto key = std::make_tuple(std::llround(n.x() * 1e6), std::llround(n.y() * 1e6), std::llround(n.z() * 1e6));
+    auto& entry = area_of_orientation[key];
+    entry.first += a;
+    entry.second = n;
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> axes(spread);
+  std::vector<Vec3> normals{axes.eigenvectors().col(2), axes.eigenvectors().col(1), axes.eigenvectors().col(0)};
+  std::vector<std::pair<double, Vec3>> orientations;
+  for (const auto& entry : area_of_orientation) orientations.push_back(entry.second);
+  const std::size_t count = std::min<std::size_t>(3, orientations.size());
+  std::partial_sort(orientations.begin(), orientations.begin() + static_cast<std::ptrdiff_t>(count),
+                    orientations.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < count; ++i) normals.push_back(orientations[i].second);
+  return normals;
+}
+
+// The candidate cuts of a part, each through its area-weighted centroid. A cut that leaves a side empty
+// or flat is skipped.
 std::vector<std::pair<Part, Part>> candidate_splits(const Part& part, const FitOptions& options,
                                                     const std::string& what) {
   double area = 0;
   Vec3 centroid = Vec3::Zero();
   for (const Triangle& t : part.triangles) {
-    const double a = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
+    const double a = triangle_area(t);
     area += a;
     centroid += a * (t[0] + t[1] + t[2]) / 3.0;
   }
   if (area <= 0) return {};
   centroid /= area;
-  Mat3 spread = Mat3::Zero();
-  for (const Triangle& t : part.triangles) {
-    const double a = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
-    const Vec3 d = (t[0] + t[1] + t[2]) / 3.0 - centroid;
-    spread += a * d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Mat3> axes(spread);
   std::vector<std::pair<Part, Part>> splits;
-  for (int k = 2; k >= 0; --k) {  // largest spread first
-    const Vec3 n = axes.eigenvectors().col(k);
+  for (const Vec3& n : cut_normals(part, centroid)) {
     const double offset = n.dot(centroid);
     std::vector<Triangle> positive, negative;
     for (const Triangle& t : part.triangles) {
@@ -221,7 +247,7 @@ std::vector<std::pair<Part, Part>> candidate_splits(const Part& part, const FitO
       splits.emplace_back(make_part(std::move(positive), options, what),
                           make_part(std::move(negative), options, what));
     } catch (const InputError&) {
-      // One side is flat (e.g. a single face): this cut cannot be fitted; the other axes may be.
+      // One side is flat (e.g. a single face): this cut cannot be fitted; the others may be.
     }
   }
   return splits;

@@ -70,8 +70,8 @@ struct MeshFit {
 };
 
 /// Covers the mesh by up to K ellipsoids. K = 1: the MVEE of all vertices. K > 1: greedy refinement;
-/// each step tries, for every part, a cut through its area-weighted centroid across each of its three
-/// principal axes (triangles are clipped, cut points go to both sides, so every part's hull contains the
+/// each step tries, for every part, cuts through its area-weighted centroid across each of its three
+/// principal axes and along its three dominant face orientations (triangles are clipped, cut points go to both sides, so every part's hull contains the
 /// part of the solid on its side and the union contains the whole solid of a closed mesh), fits each new
 /// part, and keeps the cut with the smallest union volume. When no cut reduces the union volume the
 /// refinement stops with fewer ellipsoids, so more ellipsoids never give a worse factor. `what` names the

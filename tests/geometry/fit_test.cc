@@ -246,6 +246,7 @@ TEST(Fit, MoreEllipsoidsNeverGiveAWorseFactor) {
   for (int k = 1; k <= 6; ++k) {
     FitOptions options;
     options.ellipsoids = k;
+    options.volume_samples = 4000;  // standard error ~1% of the union: enough to rank cuts, and fast
     const MeshFit fit = fit_mesh(bar, options, "bar");
     SCOPED_TRACE(::testing::Message() << "K = " << k);
     EXPECT_LE(static_cast<int>(fit.ellipsoids.size()), k);
