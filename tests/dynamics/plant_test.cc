@@ -219,6 +219,48 @@ TEST(PlantTest, ContactsReportPenetratingAgentsByName) {
   EXPECT_TRUE(bases);
 }
 
+// A general serial chain (tests/dynamics/data/skew_arm.urdf: rotated joint and inertial frames,
+// off-axis joints, full inertia tensors) replaces a2: Bullet's model of it must have Ferry's B and g.
+TEST(PlantTest, GeneralChainHasFerrysMassMatrixAndGravityVector) {
+  scenario::Scenario scenario = sec5();
+  scenario::Agent& agent = scenario.agents[kA2];
+  agent.chain = std::make_shared<geometry::KinematicChain>(
+      geometry::KinematicChain::load_urdf(FERRY_SOURCE_DIR "/tests/dynamics/data/skew_arm.urdf"));
+  ASSERT_EQ(agent.chain->num_positions(), 4);
+  agent.base_x = 0;
+  agent.base_y = 1;
+  agent.park_offset = Eigen::Vector4d(0, 0, 0.3, -0.5);
+  agent.carry_offset = agent.park_offset;
+  PlantOptions no_gravity;
+  no_gravity.gravity = Vec3::Zero();
+  // Bullet's step feeds the velocity it has just produced into velocity-dependent (Coriolis) terms,
+  // which adds an O(dt²) relative term to the one-step response: measured 5e-6 at dt = 1 ms and 5e-8 at
+  // 0.1 ms for this chain (the paper agent's is far smaller). At 10 µs it is below round-off level.
+  no_gravity.dt = 1e-5;
+  for (const Eigen::Vector4d& joints : {Eigen::Vector4d(0.1, -0.2, 0.3, -0.5), Eigen::Vector4d(-0.3, 0.4, 1.2, 0.9)}) {
+    Plant plant(scenario, no_gravity);
+    const Eigen::VectorXd q0 = plant.q(kA2) + joints;
+    for (int k = 0; k < 4; ++k) {
+      plant.set_agent_state(kA2, q0, Eigen::VectorXd::Zero(4));
+      const Eigen::VectorXd tau = Eigen::VectorXd::Unit(4, k);
+      plant.set_torques(kA2, tau);
+      plant.step();
+      const Eigen::VectorXd qdd_bullet = plant.qd(kA2) / plant.dt();
+      const Eigen::VectorXd qdd_ferry = plant.mass_matrix(kA2).ldlt().solve(tau);
+      // As for the paper agent: two exact algorithms, round-off only.
+      EXPECT_LT((qdd_bullet - qdd_ferry).norm() / qdd_ferry.norm(), 1e-9) << "k = " << k;
+    }
+  }
+  Plant plant(scenario);
+  const Eigen::VectorXd q0 = plant.q(kA2) + Eigen::Vector4d(0, 0, 0.4, 0.7);
+  plant.set_agent_state(kA2, q0, Eigen::VectorXd::Zero(4));
+  step_with_gravity_compensation(plant, 2.0);
+  const double drift = (plant.q(kA2) - q0).cwiseAbs().maxCoeff();
+  std::cout << "[ measured ] general chain: max |q - q0| after 2 s of gravity compensation = " << drift << "\n";
+  // Exact g and a start at rest: only integration round-off (cf. the paper agent's ≤ 2e-12).
+  EXPECT_LT(drift, 1e-9);
+}
+
 // Same inputs, same trajectories, bit for bit.
 TEST(PlantTest, IsDeterministic) {
   const scenario::Scenario scenario = sec5();
