@@ -10,6 +10,7 @@ ferry_add_module(viz
     renderer.cc
     scenario_scene.cc
     timeseries.cc
+    ts_graph.cc
     video.cc
     internal/cv_image.cc
     internal/egl_context.cc

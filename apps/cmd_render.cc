@@ -1,0 +1,146 @@
+// `ferry render`: the paper's figures (Figs. 2–4), time series and videos from a scenario, a
+// trajectory and a plan (docs/figures.md).
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+#include <regex>
+
+#include "apps/command_registry.h"
+#include "common/errors.h"
+#include "scenario/scenario.h"
+#include "scenario/trajectory.h"
+#include "viz/figures.h"
+#include "viz/image.h"
+#include "viz/renderer.h"
+#include "viz/ts_graph.h"
+
+namespace ferry::app {
+namespace {
+
+struct RenderArguments {
+  std::string scenario_file, trajectory_file, dot_file, figure, output, video, size = "1280x720",
+      codec = "avc1";
+  std::vector<int> rounds;
+  double fps = 30, speed = 1;
+  int supersample = 2;
+  bool ellipsoids = false, base_paths = false, perspective_video = false;
+};
+
+void parse_size(const std::string& text, viz::FigureOptions& options) {
+  std::smatch match;
+  require_input(std::regex_match(text, match, std::regex(R"((\d{2,5})x(\d{2,5}))")),
+                "--size must be WIDTHxHEIGHT in pixels, e.g. 1280x720 (got '" + text + "')");
+  options.width = std::stoi(match[1]);
+  options.height = std::stoi(match[2]);
+  require_input(options.width >= 64 && options.width <= 8192 && options.height >= 64 && options.height <= 8192,
+                "--size must be within 64…8192 pixels per side (got '" + text + "')");
+}
+
+// Fig. 4's default: the first two rounds in which somebody moves (goto or transport).
+std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scenario::Trajectory& trajectory) {
+  std::vector<int> chosen;
+  for (int round : viz::rounds_in(trajectory)) {
+    const std::string what = viz::describe_round(s, trajectory, round);
+    if (what.find("goto") != std::string::npos || what.find("transport") != std::string::npos) chosen.push_back(round);
+    if (chosen.size() == 2) break;
+  }
+  if (chosen.empty()) chosen.push_back(viz::rounds_in(trajectory).front());
+  return chosen;
+}
+
+int run_render(const RenderArguments& args) {
+  require_input(!args.figure.empty() || !args.video.empty(), "render: give --figure, --video or both");
+  viz::FigureOptions options;
+  parse_size(args.size, options);
+  options.supersample = args.supersample;
+  options.ellipsoids = args.ellipsoids;
+  options.base_paths = args.base_paths;
+
+  if (args.figure == "fig3") {
+    require_input(!args.dot_file.empty(), "fig3 needs --dot TS.dot (written by `ferry plan --dot`)");
+    const std::string output = args.output.empty() ? "fig3.png" : args.output;
+    const viz::TsGraphSummary summary = viz::render_transition_system(args.dot_file, output);
+    std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
+              << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
+              << " and cycle " << summary.cycle_states << " states marked\n";
+    if (args.video.empty()) return kSuccess;
+  }
+
+  const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
+  require_input(!args.trajectory_file.empty(), "render: --figure " + (args.figure.empty() ? "--video" : args.figure) +
+                                                   " needs a TRAJECTORY.csv (written by `ferry simulate`)");
+  const scenario::Trajectory trajectory = scenario::read_trajectory(args.trajectory_file, s);
+  require_input(!trajectory.samples.empty(), args.trajectory_file + ": the trajectory has no samples");
+
+  if (!args.figure.empty() && args.figure != "fig3") {
+    const std::string output = args.output.empty() ? args.figure + ".png" : args.output;
+    viz::Image image;
+    if (args.figure == "fig2") {
+      image = viz::render_round_paths(s, trajectory, args.rounds.empty() ? 0 : args.rounds.front(), options);
+    } else if (args.figure == "fig4") {
+      image = viz::render_round_snapshots(s, trajectory, args.rounds.empty() ? default_snapshot_rounds(s, trajectory) : args.rounds,
+                                          options);
+    } else {
+      image = viz::render_timeseries(s, trajectory, options);
+    }
+    viz::write_image(output, image);
+    std::cout << "wrote " << output << " (" << image.width << "x" << image.height << ")\n";
+  }
+  if (!args.video.empty()) {
+    viz::VideoOptions video;
+    video.fps = args.fps;
+    video.speed = args.speed;
+    video.codec = args.codec;
+    video.top_down = !args.perspective_video;
+    if (args.rounds.size() == 1) video.round = args.rounds.front();
+    const viz::VideoReport report = viz::write_trajectory_video(args.video, s, trajectory, options, video);
+    std::cout << "wrote " << args.video << ": " << report.frames << " frames, " << report.duration << " s, codec "
+              << report.codec << "\n";
+  }
+  return kSuccess;
+}
+
+const CommandRegistration registration{
+    "render", "Draw the paper's figures (Figs. 2-4), time series and videos, headless", 80,
+    [](CLI::App& command) -> std::function<int()> {
+      auto args = std::make_shared<RenderArguments>();
+      command.add_option("SCENARIO", args->scenario_file, "Scenario YAML (docs/scenario.md)")->required();
+      command.add_option("TRAJECTORY", args->trajectory_file, "Trajectory CSV from `ferry simulate` (docs/formats.md)");
+      command.add_option("--figure", args->figure,
+                         "fig2: paths of one round, top-down (Fig. 2); fig3: the transition system (Fig. 3);\n"
+                         "fig4: start/middle/end snapshots of rounds (Fig. 4); timeseries: phi, V, clearance")
+          ->check(CLI::IsMember({"fig2", "fig3", "fig4", "timeseries"}));
+      command.add_option("-o,--output", args->output, "Image file (.png; fig3 also .svg). Default: <figure>.png");
+      command.add_option("--round", args->rounds,
+                         "Round index (fig2: the round, default 0; fig4: repeat for several rows, default the first\n"
+                         "two rounds with motion; --video: only this round)");
+      command.add_option("--dot", args->dot_file, "fig3: the reachable transition system as DOT (`ferry plan --dot`)");
+      command.add_option("--video", args->video, "Also write an animation of the trajectory (.mp4)");
+      command.add_option("--fps", args->fps, "Video frames per second")->capture_default_str();
+      command.add_option("--speed", args->speed, "Video playback speed (trajectory seconds per second)")->capture_default_str();
+      command.add_option("--codec", args->codec, "Video FourCC: avc1 (H.264, falls back to mp4v), mp4v, MJPG")
+          ->capture_default_str();
+      command.add_flag("--perspective-video", args->perspective_video, "Video from the perspective preset, not top-down");
+      command.add_flag("--ellipsoids", args->ellipsoids, "Draw bodies as their ellipsoid unions instead of their meshes");
+      command.add_flag("--base-paths", args->base_paths, "Trace the agents' bases instead of their end-effectors");
+      command.add_option("--size", args->size, "Image and video size WIDTHxHEIGHT")->capture_default_str();
+      command.add_option("--supersample", args->supersample, "Anti-aliasing factor 1-4")->capture_default_str();
+      command.footer("Rendering is headless (EGL surfaceless, Mesa llvmpipe): no display or GPU is needed.\n"
+                     "Examples (docs/figures.md):\n"
+                     "  ferry render assets/scenarios/paper_sec5_transitions.yaml run.csv --figure fig2 -o fig2.png\n"
+                     "  ferry render assets/scenarios/paper_sec5_ltl.yaml --figure fig3 --dot ts.dot -o fig3.svg\n"
+                     "  ferry render S.yaml run.csv --figure timeseries --video run.mp4 --fps 30\n"
+                     "Exit code 0 on success, 1 when headless rendering cannot start, 2 on bad input.");
+      return [args]() {
+        try {
+          return run_render(*args);
+        } catch (const viz::RenderUnavailable& error) {
+          std::cerr << "ferry render: " << error.what() << "\n";
+          return static_cast<int>(kCheckFailed);
+        }
+      };
+    }};
+
+}  // namespace
+}  // namespace ferry::app

@@ -1,0 +1,94 @@
+// Figure 3 from a hand-written DOT of the paper's transition system (math.md §6.2, numbering A): 8
+// reachable states, 16 transitions, the plan π1 π2 (π7 π8 π4 π3 π6 π5 π1 π2)^ω marked, and two
+// unreachable states added to check the red colouring.
+#include "viz/ts_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "viz/image.h"
+#include "viz_test_support.h"
+
+namespace ferry::viz {
+namespace {
+namespace fs = std::filesystem;
+
+const char* kPaperTs = R"dot(digraph TS {
+  s1 [label="(pi1, pi2, pi1, AG1,0, AG2,0)", initial="true", plan="prefix,cycle"];
+  s2 [label="(pi1, pi2, pi1, AG1,1, AG2,0)", plan="prefix,cycle"];
+  s3 [label="(pi1, pi2, pi2, AG1,0, AG2,1)", plan="cycle"];
+  s4 [label="(pi1, pi2, pi2, AG1,0, AG2,0)", plan="cycle"];
+  s5 [label="(pi2, pi1, pi1, AG1,0, AG2,0)", plan="cycle"];
+  s6 [label="(pi2, pi1, pi1, AG1,0, AG2,1)", plan="cycle"];
+  s7 [label="(pi2, pi1, pi2, AG1,1, AG2,0)", plan="cycle"];
+  s8 [label="(pi2, pi1, pi2, AG1,0, AG2,0)", plan="cycle"];
+  u1 [label="(pi1, pi2, pi2, AG1,1, AG2,0)", reachable="false"];
+  u2 [label="(pi2, pi1, pi1, AG1,1, AG2,0)", reachable="false"];
+  s1 -> s2 [plan="prefix"]; s1 -> s5; s2 -> s1; s2 -> s7 [plan="cycle"]; s3 -> s4; s3 -> s6 [plan="cycle"];
+  s4 -> s3 [plan="cycle"]; s4 -> s8; s5 -> s1 [plan="cycle"]; s5 -> s6; s6 -> s5 [plan="cycle"]; s6 -> s3;
+  s7 -> s8 [plan="cycle"]; s7 -> s2; s8 -> s4 [plan="cycle"]; s8 -> s7;
+  s1 -> s1; s2 -> s2; s3 -> s3; s4 -> s4; s5 -> s5; s6 -> s6; s7 -> s7; s8 -> s8;
+}
+)dot";
+
+class TsGraph : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("ferry_ts_graph_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+    fs::create_directories(folder_);
+    dot_ = folder_ / "ts.dot";
+    write_file_atomically(dot_, kPaperTs);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+  fs::path folder_, dot_;
+};
+
+TEST_F(TsGraph, CountsMatchTheDotFile) {
+  const TsGraphSummary summary = render_transition_system(dot_, folder_ / "fig3.svg");
+  EXPECT_EQ(summary.states, 10);
+  EXPECT_EQ(summary.unreachable_states, 2);
+  EXPECT_EQ(summary.transitions, 16);
+  EXPECT_EQ(summary.self_loops, 8);
+  EXPECT_EQ(summary.prefix_states, 2);
+  EXPECT_EQ(summary.cycle_states, 8);
+}
+
+TEST_F(TsGraph, SvgHasOneNodePerStateAndNoSelfLoops) {
+  render_transition_system(dot_, folder_ / "fig3.svg");
+  const std::string svg = read_file(folder_ / "fig3.svg");
+  auto count = [&](const std::string& pattern) {
+    const std::regex re(pattern);
+    return std::distance(std::sregex_iterator(svg.begin(), svg.end(), re), std::sregex_iterator());
+  };
+  EXPECT_EQ(count(R"(class="node")"), 10);
+  EXPECT_EQ(count(R"(class="edge")"), 16);  // the 8 all-idle self-loops are not drawn
+  // Labels in the paper's notation: π and subscripted grasp variables.
+  EXPECT_NE(svg.find("(\xCF\x80" "1, \xCF\x80" "2, \xCF\x80" "1, AG\xE2\x82\x81,\xE2\x82\x80"), std::string::npos);
+  // The initial state is green and the unreachable ones red.
+  EXPECT_EQ(count("fill=\"#9fdf9f\""), 1);
+  EXPECT_EQ(count("fill=\"#f4a6a6\""), 2);
+}
+
+TEST_F(TsGraph, PngIsAPictureOfTheGraph) {
+  render_transition_system(dot_, folder_ / "fig3.png");
+  const Image image = read_image(folder_ / "fig3.png");
+  testing::save_for_inspection(image, "fig3");
+  EXPECT_GT(image.width, 300);
+  EXPECT_GT(image.height, 100);
+  EXPECT_GT(testing::distinct_colours(image), 20);
+}
+
+TEST_F(TsGraph, RejectsBadInput) {
+  EXPECT_THROW(render_transition_system(folder_ / "missing.dot", folder_ / "fig3.png"), InputError);
+  write_file_atomically(folder_ / "bad.dot", "this is not { DOT");
+  EXPECT_THROW(render_transition_system(folder_ / "bad.dot", folder_ / "fig3.png"), InputError);
+  EXPECT_THROW(render_transition_system(dot_, folder_ / "fig3.bmp"), InputError);
+}
+
+}  // namespace
+}  // namespace ferry::viz

@@ -1,0 +1,144 @@
+#include "viz/ts_graph.h"
+
+#include <graphviz/cgraph.h>
+#include <graphviz/gvc.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+
+namespace ferry::viz {
+namespace {
+
+// cgraph's API takes mutable C strings; these hold copies alive for the call.
+struct CString {
+  std::vector<char> chars;
+  explicit CString(const std::string& s) : chars(s.begin(), s.end()) { chars.push_back('\0'); }
+  char* get() { return chars.data(); }
+};
+
+void set(void* object, const std::string& name, const std::string& value) {
+  CString n(name), v(value), empty("");
+  agsafeset(object, n.get(), v.get(), empty.get());
+}
+
+std::string get(void* object, const std::string& name) {
+  CString n(name);
+  const char* value = agget(object, n.get());
+  return value == nullptr ? std::string() : std::string(value);
+}
+
+bool has_flag(const std::string& value, const std::string& word) {
+  return std::regex_search(value, std::regex("(^|[ ,;])" + word + "($|[ ,;])"));
+}
+
+// "(pi1, pi2, pi1, AG1,0, AG2,0)" → "(π1, π2, π1, AG₁,₀, AG₂,₀)": the paper's notation, when the
+// label uses the plain spelling. Other labels pass unchanged.
+std::string paper_notation(std::string label) {
+  label = std::regex_replace(label, std::regex(R"(\bpi(\d+))"), "\xCF\x80$1");
+  static const char* subscripts[] = {"\xE2\x82\x80", "\xE2\x82\x81", "\xE2\x82\x82", "\xE2\x82\x83", "\xE2\x82\x84",
+                                     "\xE2\x82\x85", "\xE2\x82\x86", "\xE2\x82\x87", "\xE2\x82\x88", "\xE2\x82\x89"};
+  std::smatch match;
+  std::string out;
+  const std::regex grasp(R"(\bAG_?(\d+),(\d+))");
+  while (std::regex_search(label, match, grasp)) {
+    out += match.prefix().str() + "AG";
+    for (char c : match[1].str()) out += subscripts[c - '0'];
+    out += ",";
+    for (char c : match[2].str()) out += subscripts[c - '0'];
+    label = match.suffix().str();
+  }
+  return out + label;
+}
+
+const char* kPrefixColor = "#1f5fbf";
+const char* kCycleColor = "#e07b00";
+
+}  // namespace
+
+TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& output) {
+  std::string format = output.extension().string();
+  if (!format.empty()) format.erase(0, 1);
+  std::transform(format.begin(), format.end(), format.begin(), ::tolower);
+  require_input(format == "png" || format == "svg" || format == "pdf",
+                output.string() + ": fig3 output must end in .png, .svg or .pdf");
+  const std::string text = read_file(dot_path);  // names the file when missing
+
+  std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(agmemread(text.c_str()), agclose);
+  require_input(graph != nullptr, dot_path.string() + ": not a DOT graph (Graphviz could not parse it)");
+  Agraph_t* g = graph.get();
+
+  TsGraphSummary summary;
+  set(g, "rankdir", "LR");
+  set(g, "nodesep", "0.35");
+  set(g, "ranksep", "0.6");
+  set(g, "fontname", "DejaVu Sans");
+  set(g, "labelloc", "t");
+  set(g, "label",
+      "Transition system: green = initial state, red = unreachable, blue = plan prefix, orange = plan cycle");
+  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
+    ++summary.states;
+    const std::string label = get(node, "label");
+    set(node, "label", paper_notation(label.empty() || label == "\\N" ? std::string(agnameof(node)) : label));
+    set(node, "shape", "box");
+    set(node, "style", "rounded,filled");
+    set(node, "fontname", "DejaVu Sans");
+    set(node, "fillcolor", "white");
+    set(node, "color", "#555555");
+    set(node, "penwidth", "1");
+    const std::string plan = get(node, "plan");
+    const bool in_prefix = has_flag(plan, "prefix"), in_cycle = has_flag(plan, "cycle");
+    summary.prefix_states += in_prefix;
+    summary.cycle_states += in_cycle;
+    if (in_prefix || in_cycle) {
+      set(node, "color", in_cycle ? kCycleColor : kPrefixColor);
+      set(node, "penwidth", "3");
+    }
+    if (get(node, "reachable") == "false") {
+      ++summary.unreachable_states;
+      set(node, "fillcolor", "#f4a6a6");
+    }
+    if (get(node, "initial") == "true") set(node, "fillcolor", "#9fdf9f");
+  }
+  std::vector<Agedge_t*> loops;
+  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
+    for (Agedge_t* edge = agfstout(g, node); edge != nullptr; edge = agnxtout(g, edge)) {
+      if (aghead(edge) == agtail(edge)) {
+        ++summary.self_loops;
+        loops.push_back(edge);
+        continue;
+      }
+      ++summary.transitions;
+      set(edge, "color", "#888888");
+      set(edge, "penwidth", "1");
+      set(edge, "arrowsize", "0.7");
+      const std::string plan = get(edge, "plan");
+      if (has_flag(plan, "cycle") || has_flag(plan, "prefix")) {
+        set(edge, "color", has_flag(plan, "cycle") ? kCycleColor : kPrefixColor);
+        set(edge, "penwidth", "3");
+      }
+    }
+  }
+  // Every state has its all-idle self-loop; drawing them would only clutter the figure.
+  for (Agedge_t* loop : loops) agdelete(g, loop);
+
+  std::unique_ptr<GVC_t, int (*)(GVC_t*)> context(gvContext(), gvFreeContext);
+  // A small TS is a few cycles of rounds: a circular layout shows them as rings, like the paper's
+  // figure. Large ones are unreadable in a circle and get the layered layout.
+  const char* engine = summary.states <= 40 ? "circo" : "dot";
+  require_input(gvLayout(context.get(), g, engine) == 0, dot_path.string() + ": Graphviz layout failed");
+  AtomicOutputPath file(output);
+  const int rendered = gvRenderFilename(context.get(), g, format.c_str(), file.temporary().string().c_str());
+  gvFreeLayout(context.get(), g);
+  require_input(rendered == 0, output.string() + ": Graphviz could not render " + format);
+  file.commit();
+  return summary;
+}
+
+}  // namespace ferry::viz
