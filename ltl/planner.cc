@@ -77,7 +77,8 @@ class NodeTable {
 };
 
 struct QueueEntry {
-  double f;
+  double f;  // g + h
+  double g;
   std::uint32_t node;
   // Smallest f first; ties by node number, which follows the deterministic discovery order.
   bool operator<(const QueueEntry& o) const { return f != o.f ? f > o.f : node > o.node; }
@@ -139,12 +140,25 @@ class LapRelations {
   }
   int identity() const { return identity_; }
 
-  // The relation of the walk extended by one step into a TS state labelled `label`.
-  int step(int relation, PropSet label) {
-    const int letter = letter_id(label);
-    const std::uint64_t key = static_cast<std::uint64_t>(relation) << 32 | static_cast<std::uint32_t>(letter);
-    auto cached = steps_.find(key);
-    if (cached != steps_.end()) return cached->second;
+  // The letter (automaton step matrix) of a label; labels with equal letters share an id.
+  int letter_id(PropSet label) {
+    auto it = letter_of_label_.find(label);
+    if (it != letter_of_label_.end()) return it->second;
+    std::vector<std::uint32_t> matrix(static_cast<std::size_t>(n_) * n_, 0);
+    for (int j = 0; j < n_; ++j)
+      for (const Product::Edge& edge : product_.automaton_edges(j))
+        if (edge.guard->matches(label)) matrix[static_cast<std::size_t>(j) * n_ + edge.target] |= kReachBit | edge.marks;
+    const int id = static_cast<int>(letters_.size());
+    letters_.push_back(std::move(matrix));
+    letter_of_label_.emplace(label, id);
+    return id;
+  }
+
+  // The relation of the walk extended by one step that reads `letter`.
+  int step(int relation, int letter) {
+    std::vector<int>& row = step_cache_[relation];
+    if (static_cast<int>(row.size()) <= letter) row.resize(letters_.size(), -1);
+    if (row[letter] >= 0) return row[letter];
     const std::vector<std::uint32_t>& r = relations_[relation];
     const std::vector<std::uint32_t>& e = letters_[letter];
     std::vector<std::uint32_t> result(r.size(), 0);
@@ -158,9 +172,18 @@ class LapRelations {
         }
       }
     const int id = intern(result);
-    steps_.emplace(key, id);
+    step_cache_[relation][letter] = id;  // `row` may have moved: intern() grows step_cache_
     return id;
   }
+
+  /// Entry [from][to] of a letter's step matrix (kReachBit | marks, or 0 without an edge).
+  std::uint32_t letter_entry(int letter, int from, int to) const {
+    return letters_[letter][static_cast<std::size_t>(from) * n_ + to];
+  }
+  int num_automaton_states() const { return n_; }
+
+  /// Marks carried by some entry of the relation (the walk has collected them somewhere).
+  std::uint32_t marks_seen(int relation) const { return marks_seen_[relation]; }
 
   // Whether the word (walk)^ω is accepted from automaton state q: in the graph whose edges are the
   // reachable pairs of the relation, q reaches a non-trivial SCC whose internal pairs carry every
@@ -188,19 +211,10 @@ class LapRelations {
     FERRY_CHECK(relations_.size() < (1u << 31) - 1);  // ids share a word with the search's moved bit
     relations_.push_back(relation);
     ids_.emplace(relation, id);
-    return id;
-  }
-
-  int letter_id(PropSet label) {
-    auto it = letter_of_label_.find(label);
-    if (it != letter_of_label_.end()) return it->second;
-    std::vector<std::uint32_t> matrix(static_cast<std::size_t>(n_) * n_, 0);
-    for (int j = 0; j < n_; ++j)
-      for (const Product::Edge& edge : product_.automaton_edges(j))
-        if (edge.guard->matches(label)) matrix[static_cast<std::size_t>(j) * n_ + edge.target] |= kReachBit | edge.marks;
-    const int id = static_cast<int>(letters_.size());
-    letters_.push_back(std::move(matrix));
-    letter_of_label_.emplace(label, id);
+    std::uint32_t marks = 0;
+    for (std::uint32_t entry : relation) marks |= entry & ~kReachBit;
+    marks_seen_.push_back(marks);
+    step_cache_.emplace_back();
     return id;
   }
 
@@ -238,9 +252,35 @@ class LapRelations {
   std::unordered_map<std::vector<std::uint32_t>, int, VectorHash> ids_;
   std::vector<std::vector<std::uint32_t>> letters_;
   std::unordered_map<PropSet, int> letter_of_label_;
-  std::unordered_map<std::uint64_t, int> steps_;
+  std::vector<std::uint32_t> marks_seen_;      // by relation id
+  std::vector<std::vector<int>> step_cache_;  // [relation][letter] → relation, −1 if not computed
   std::unordered_map<int, std::vector<bool>> accepting_;
 };
+
+// D_T(s): cheapest TS cost from s to any state of `targets` (+inf if none is reachable). Rounds
+// are reversible at equal cost (transition_system.h), so this is also the cost from T to s.
+std::vector<double> distances_to(TransitionSystem& ts, const std::vector<int>& targets) {
+  std::vector<double> distance(ts.num_discovered(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  for (int t : targets) {
+    distance[t] = 0;
+    queue.push({0.0, t});
+  }
+  while (!queue.empty()) {
+    const auto [d, s] = queue.top();
+    queue.pop();
+    if (d > distance[s]) continue;
+    for (std::uint32_t t : ts.successors(s)) {
+      const double candidate = d + ts.cost(s, static_cast<int>(t));
+      if (candidate < distance[t]) {
+        distance[t] = candidate;
+        queue.push({candidate, static_cast<int>(t)});
+      }
+    }
+  }
+  return distance;
+}
 
 }  // namespace
 
@@ -249,17 +289,64 @@ class LapRelations {
 // at no cost, as (anchor (x, q), TS state x, identity relation); a cycle-layer node (anchor, y, R)
 // walks the TS with β · TS costs while R tracks the lap relation of the walk from x. It is a goal
 // when the walk is back at x, has moved, and walk^ω is accepted from q. A TS lasso u v^ω is accepted
-// iff such a pair exists (prefix reading u to (x, q), cycle v), so the first goal Dijkstra pops is
-// the cheapest c(u) + β c(v) over all accepted TS lassos, whatever automaton recognizes φ.
+// iff such a pair exists (prefix reading u to (x, q), cycle v), so the first goal popped is the
+// cheapest c(u) + β c(v) over all accepted TS lassos, whatever automaton recognizes φ.
+//
+// The search is A* with a consistent lower bound built from D_k, the TS distance to the states
+// whose label lets the automaton collect mark k. A cycle at anchor x that still misses mark k must
+// reach such a state and come back: ≥ D_k(y) + D_k(x); it must also get back to x: ≥ |D_k(y) − D_k(x)|
+// for every k (triangle inequality on the reversible TS); and it needs one more round unless it is
+// at x already. (A subset-DP tour bound over set-to-set distances was tried: the sets are large and
+// adjacent, so it pruned 4 % more nodes at a higher cost per node.) A prefix node must still pay for a cycle (≥ one round at β) and to get near every
+// mark (≥ min(1, 2β) · max_k D_k). Each term changes by at most the cost of a round, so A* needs
+// no reopening.
 Lasso find_cheapest_lasso(Product& product, double beta) {
   TransitionSystem& ts = product.ts();
+  ts.explore_all();
   Lasso result;
   NodeTable nodes;
   LapRelations laps(product);
   std::priority_queue<QueueEntry> queue;
   constexpr std::uint32_t kMoved = 1u << 31;
+  const int num_states = ts.num_discovered();
+  const double min_round = ts.min_transition_cost();
 
-  auto relax = [&](std::uint64_t a, std::uint64_t b, double g, std::uint32_t parent) {
+  std::vector<int> letter(num_states);
+  for (int s = 0; s < num_states; ++s) letter[s] = laps.letter_id(ts.label(s));
+  std::vector<std::vector<double>> mark_distance(product.num_marks());  // [k][s] = D_k(s)
+  for (int k = 0; k < product.num_marks(); ++k) {
+    std::vector<int> collecting;
+    for (int s = 0; s < num_states; ++s) {
+      bool collects = false;
+      for (int q = 0; q < product.num_automaton_states() && !collects; ++q)
+        for (const Product::Edge& e : product.automaton_edges(q))
+          if ((e.marks >> k & 1) && e.guard->matches(ts.label(s))) {
+            collects = true;
+            break;
+          }
+      if (collects) collecting.push_back(s);
+    }
+    mark_distance[k] = distances_to(ts, collecting);
+  }
+  const int m = product.num_marks();
+  auto prefix_bound = [&](int s) {
+    double farthest = 0;
+    for (const auto& d : mark_distance) farthest = std::max(farthest, d[s]);
+    return std::max(std::min(1.0, 2 * beta) * farthest, beta * min_round);
+  };
+  auto cycle_bound = [&](int x, int y, std::uint32_t unseen, bool moved) {
+    double bound = (moved && y == x) ? 0.0 : min_round;
+    for (int k = 0; k < m; ++k) {
+      const double dy = mark_distance[k][y], dx = mark_distance[k][x];
+      if (unseen >> k & 1) bound = std::max(bound, dy + dx);  // reach T_k, then back to x
+      // landmarks: the walk must get back to x
+      if (std::isfinite(dy) && std::isfinite(dx)) bound = std::max(bound, std::abs(dy - dx));
+    }
+    return beta * bound;
+  };
+
+  auto relax = [&](std::uint64_t a, std::uint64_t b, double g, double h, std::uint32_t parent) {
+    if (!std::isfinite(h)) return;  // some mark is out of reach: no accepting cycle this way
     bool created;
     const std::uint32_t id = nodes.find_or_add(a, b, created);
     Node& n = nodes[id];
@@ -267,46 +354,59 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
     if (g < n.g) {
       n.g = g;
       n.parent = parent;
-      queue.push({g, id});
+      queue.push({g + h, g, id});
     }
   };
 
-  for (ProductState p : product.initial_states()) relax(p, kPrefixLayer, 0.0, kNoNode);
+  for (ProductState p : product.initial_states())
+    relax(p, kPrefixLayer, 0.0, prefix_bound(product.ts_state(p)), kNoNode);
 
   std::uint32_t goal = kNoNode;
   while (!queue.empty()) {
     const QueueEntry top = queue.top();
     queue.pop();
     Node& node = nodes[top.node];
-    if (node.closed || top.f > node.g) continue;
+    if (node.closed || top.g > node.g) continue;
     node.closed = true;
     ++result.search_nodes;
     const double g = node.g;
     const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
 
     if (key_b == kPrefixLayer) {
+      // Product successors (label of the entered state), one per distinct (s', q') whatever the
+      // number of parallel automaton edges.
       const ProductState at = key_a;
-      product.for_each_successor(at, [&](ProductState next, std::uint32_t, double cost) {
-        relax(next, kPrefixLayer, g + cost, top.node);
-      });
-      if (product.may_reach_acceptance(product.automaton_state(at)))
-        relax(at, static_cast<std::uint64_t>(product.ts_state(at)) << 32 | laps.identity(), g, top.node);
+      const int s = product.ts_state(at), q = product.automaton_state(at);
+      for (std::uint32_t next : ts.successors(s)) {
+        const double cost = ts.cost(s, static_cast<int>(next));
+        const double h = prefix_bound(static_cast<int>(next));
+        for (int q_next = 0; q_next < laps.num_automaton_states(); ++q_next)
+          if (laps.letter_entry(letter[next], q, q_next))
+            relax(product.make(static_cast<int>(next), q_next), kPrefixLayer, g + cost, h, top.node);
+      }
+      if (product.may_reach_acceptance(product.automaton_state(at))) {
+        const int x = product.ts_state(at);
+        relax(at, static_cast<std::uint64_t>(x) << 32 | laps.identity(), g,
+              cycle_bound(x, x, product.all_marks() & ~laps.marks_seen(laps.identity()), false), top.node);
+      }
       continue;
     }
 
     const ProductState anchor = key_a;
+    const int x = product.ts_state(anchor);
     const int at = static_cast<int>(key_b >> 32);
     const auto word = static_cast<std::uint32_t>(key_b & 0xffffffffu);
     const int relation = static_cast<int>(word & ~kMoved);
-    if ((word & kMoved) && at == product.ts_state(anchor) &&
-        laps.accepts_from(relation, product.automaton_state(anchor))) {
+    if ((word & kMoved) && at == x && laps.accepts_from(relation, product.automaton_state(anchor))) {
       goal = top.node;
       break;
     }
     for (std::uint32_t next : ts.successors(at)) {
-      const int next_relation = laps.step(relation, ts.label(static_cast<int>(next)));
+      const int next_relation = laps.step(relation, letter[next]);
+      const std::uint32_t unseen = product.all_marks() & ~laps.marks_seen(next_relation);
       relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
-            g + beta * ts.cost(at, static_cast<int>(next)), top.node);
+            g + beta * ts.cost(at, static_cast<int>(next)), cycle_bound(x, static_cast<int>(next), unseen, true),
+            top.node);
     }
   }
   if (goal == kNoNode) return result;
