@@ -1,0 +1,74 @@
+// `ferry verify SCENARIO TRAJECTORY.csv [--strict] [-o report.json]`: the independent referee of a
+// recorded run (docs/verification.md).
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+
+#include "apps/command_registry.h"
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "scenario/scenario.h"
+#include "scenario/trajectory.h"
+#include "verify/verifier.h"
+
+namespace ferry::app {
+namespace {
+
+struct VerifyArguments {
+  std::string scenario, trajectory, report;
+  bool strict = false;
+  verify::Options options;
+};
+
+int run_verify(const VerifyArguments& args) {
+  const scenario::Scenario s = scenario::load_scenario(args.scenario);
+  const scenario::Trajectory trajectory = scenario::read_trajectory(args.trajectory, s);
+  // The rounds to judge against: the scenario's explicit rounds, else those the sidecar recorded.
+  std::vector<scenario::Round> expected = s.rounds;
+  std::string source = "the scenario's rounds";
+  if (expected.empty()) {
+    for (const scenario::RoundRecord& record : trajectory.rounds) expected.push_back(record.actions);
+    source = "the trajectory sidecar's rounds";
+  }
+  require_input(!expected.empty(), args.trajectory + ": no rounds to check against: the scenario " + args.scenario +
+                                       " has no `rounds` and the trajectory has no sidecar (" + args.trajectory + ".json)");
+  verify::Options options = args.options;
+  options.strict = args.strict;
+  const verify::Report report = verify::verify(s, trajectory, expected, options);
+  std::cout << "expected rounds from " << source << "\n" << verify::report_summary(report);
+  if (!args.report.empty()) write_file_atomically(args.report, verify::report_json(report));
+  return report.pass ? kSuccess : kCheckFailed;
+}
+
+const CommandRegistration registration(
+    "verify", "Check a recorded trajectory against Defs. 1-5, the rounds and Lemma 1 (independent referee)", 50,
+    [](CLI::App& command) {
+      auto args = std::make_shared<VerifyArguments>();
+      command.add_option("SCENARIO", args->scenario, "scenario YAML file the trajectory was recorded in")->required();
+      command.add_option("TRAJECTORY", args->trajectory, "trajectory CSV (docs/formats.md); its sidecar <file>.json is read if present")
+          ->required();
+      command.add_flag("--strict", args->strict,
+                       "also prove every clearance between samples (conservative advancement; slower)");
+      command.add_option("-o,--output", args->report, "write the JSON report here (atomically)");
+      command.add_option("--max-acceleration", args->options.max_joint_acceleration,
+                         "strict mode: bound on every joint acceleration between samples, m/s^2 or rad/s^2 (default 50)");
+      command.add_option("--clearance-slack", args->options.clearance_slack,
+                         "a clearance below this counts as contact, m (default 1e-8)");
+      command.footer(
+          "Poses every body from the recorded q and object poses (a held object is part of its carrier) and\n"
+          "checks, at every sample and for every round: no contact between bodies of different owners\n"
+          "(Defs. 3-5), no moving body meeting the boundary of a region other than its start and goal\n"
+          "(Def. 3, Def. 5 (i)), grasping/releasing/idle bodies inside their region (Def. 4), every\n"
+          "ellipsoid inside the workspace, every body in its region at each round's start and every mover in\n"
+          "its goal at the end (Defs. 1-2 with margin epsilon), the grasp columns and rounds against the\n"
+          "expected rounds (the scenario's `rounds`, else the sidecar's), and phi < 1 with V non-increasing\n"
+          "(Lemma 1) where those columns are filled. --strict also proves each clearance over every interval\n"
+          "between samples, from the recorded velocities and the acceleration bound.\n"
+          "Prints a summary; -o writes the report (clauses and fields: docs/verification.md).\n"
+          "Exit status: 0 pass, 1 a violation was found, 2 bad input.");
+      return [args]() { return run_verify(*args); };
+    });
+
+}  // namespace
+}  // namespace ferry::app
