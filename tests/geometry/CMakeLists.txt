@@ -6,3 +6,4 @@ ferry_add_test(kinematic_chain_test SOURCES kinematic_chain_test.cc LIBS ferry::
 ferry_add_test(pair_property_test SOURCES pair_property_test.cc LIBS ferry::geometry)
 ferry_add_test(fit_test SOURCES fit_test.cc LIBS ferry::geometry)
 ferry_add_test(pair_query_io_test SOURCES pair_query_io_test.cc LIBS ferry::geometry)
+ferry_add_test(core_accuracy_test SOURCES core_accuracy_test.cc LIBS ferry::geometry)
