@@ -14,6 +14,9 @@ ferry_add_module(ltl
     transition_system.cc
     product.cc
     planner.cc
+    plan_io.cc
   PUBLIC_DEPS
     ferry::common
+  PRIVATE_DEPS
+    nlohmann_json::nlohmann_json
 )

@@ -1,0 +1,50 @@
+#pragma once
+// plan.json (written by `ferry plan`, read by the simulator, the verifier and the renderer) and the
+// DOT picture of the transition system. The JSON layout is documented in docs/planning.md.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ltl/planner.h"
+#include "ltl/planning_problem.h"
+#include "ltl/transition_system.h"
+
+namespace ferry::ltl {
+
+/// One synchronized round: one action per agent, in agent order.
+using PlanRound = std::vector<AgentAction>;
+
+/// The content of a plan.json. States and actions index into `regions`, `agents`, `objects`.
+struct PlanDocument {
+  std::vector<std::string> regions, agents, objects;
+  Plan plan;
+  /// Rounds of the prefix: prefix[i] → prefix[i+1], the last one into suffix[0].
+  std::vector<PlanRound> prefix_rounds;
+  /// Rounds of one period of the suffix: suffix[i] → suffix[i+1], the last one back to suffix[0].
+  std::vector<PlanRound> suffix_rounds;
+  bool has_timing = false;
+};
+
+/// The rounds of a plan (see PlanDocument), derived from its states.
+void plan_rounds(const Plan& plan, std::vector<PlanRound>& prefix_rounds, std::vector<PlanRound>& suffix_rounds);
+
+/// plan.json text. Without `include_timing` the file is a function of the problem only (byte-identical
+/// run to run); with it, a top-level "timing" object holds the measured seconds.
+std::string plan_to_json(const PlanningProblem& problem, const Plan& plan, bool include_timing);
+/// Writes plan_to_json atomically.
+void write_plan_json(const std::filesystem::path& path, const PlanningProblem& problem, const Plan& plan,
+                     bool include_timing);
+
+/// Parses plan.json text; throws ferry::InputError "source_name: field: problem" on malformed
+/// content, unknown names, or rounds that do not match the states.
+PlanDocument parse_plan_json(const std::string& text, const std::string& source_name);
+PlanDocument read_plan_json(const std::filesystem::path& path);
+
+/// The reachable TS in Graphviz DOT: nodes "s<id>" in breadth-first order from the initial state
+/// (stable run to run), labelled "(pi1, pi2, pi1, AG1,0, AG2,0)" as in Fig. 3 (agent regions, object
+/// regions, grasp AG_{i,j} with j the 1-based object index, 0 = free). The initial state is filled
+/// green, the plan's states and rounds are drawn thick blue with their round numbers; the all-idle
+/// self-loops are left out (as in Fig. 3). `plan` may be null (TS only) or unsatisfied.
+std::string transition_system_dot(const PlanningProblem& problem, const Plan* plan);
+
+}  // namespace ferry::ltl
