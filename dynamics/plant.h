@@ -109,14 +109,15 @@ class Plant {
   /// object in the carrying configuration, where a real gripper would close around it.
   void ignore_collisions(int agent, int object, bool ignore);
 
-  /// Penetrating contacts between distinct bodies after the last step, excluding object–ground,
-  /// holder–held-object and ignored pairs (agents never touch the ground: they do not collide with it). Sorted by
-  /// (a, b) body, deterministic.
+  /// Penetrating contacts between distinct bodies, excluding object–ground, holder–held-object and
+  /// ignored pairs (agents never touch the ground: they do not collide with it). Sorted by (a, b)
+  /// body, deterministic. Bullet finds contacts at the start of a step, before integrating: they
+  /// describe the state one dt before the current one (none before the first step).
   std::vector<Contact> contacts() const;
 
  private:
   struct World;  // Bullet objects (plant.cc)
-  scenario::Scenario scenario_;  // a copy: the plant outlives no one's scenario
+  scenario::Scenario scenario_;  // an owned copy: no lifetime tie to the caller's
   double dt_ = 0;
   long step_count_ = 0;
   std::unique_ptr<World> world_;
