@@ -422,6 +422,12 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
   return scene;
 }
 
+void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q) {
+  scene.options.gamma_scale = 1.0;
+  const double gamma = evaluate_navigation(scene, q).gamma;
+  if (gamma > 0) scene.options.gamma_scale = gamma;
+}
+
 std::vector<Eigen::VectorXd> moving_configurations(const NavigationScene& scene,
                                                    const std::vector<Eigen::VectorXd>& q_all) {
   std::vector<Eigen::VectorXd> q;

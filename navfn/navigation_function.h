@@ -114,6 +114,10 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
                                        const std::vector<geometry::Pose>& object_poses,
                                        const NavigationOptions& options);
 
+/// Sets options.gamma_scale so that γ(q) = 1 at the given configuration (the round's start): the
+/// normalization the round executor uses (docs/control.md). Leaves the scale alone if γ(q) = 0.
+void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
+
 /// The moving agents' part of the scenario-wide configuration list, in scene order.
 std::vector<Eigen::VectorXd> moving_configurations(const NavigationScene& scene,
                                                    const std::vector<Eigen::VectorXd>& q_all);

@@ -113,7 +113,7 @@ class RoundRunner {
       finish(RoundStatus::kCollision, "contact at the round start: " + start.min_factor_pair);
       return;
     }
-    if (start.gamma > 0) scene_.options.gamma_scale = start.gamma;
+    normalize_gamma_at(scene_, moving_q());
     stuck_anchor_.assign(scene_.agents.size(), geometry::Vec3::Zero());
     stuck_since_.assign(scene_.agents.size(), -1);  // no observation yet
   }

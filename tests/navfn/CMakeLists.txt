@@ -1,2 +1,3 @@
 # Tests of navfn/ (ferry_add_test).
 ferry_add_test(point_world_test SOURCES point_world_test.cc LIBS ferry::navfn ferry::geometry)
+ferry_add_test(navigation_function_test SOURCES navigation_function_test.cc LIBS ferry::navfn ferry::scenario)
