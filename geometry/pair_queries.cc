@@ -108,7 +108,7 @@ enum class PencilVerdict { kSeparated, kNotSeparated, kIllConditioned };
 // Roots of det(λ Q_A − Q_B), computed in the frame where A is the unit ball at the origin (a
 // congruence, so the roots are unchanged): there Q_A = diag(1,1,1,−1) = Q_A⁻¹ and the roots are the
 // eigenvalues of diag(1,1,1,−1)·Q_B.
-Eigen::Vector4cd pencil_roots(const Ellipsoid& A, const Ellipsoid& B) {
+Eigen::Matrix4d pencil_matrix(const Ellipsoid& A, const Ellipsoid& B) {
   // y = D_A⁻¹ R_Aᵀ (x − c_A) maps A onto the unit ball; B becomes {y : (y − c)ᵀ M (y − c) ≤ 1}.
   const Mat3 L_A = A.rotation() * A.semi_axes().asDiagonal();
   const Mat3 M = L_A.transpose() * B.inverse_shape_matrix() * L_A;
@@ -118,22 +118,26 @@ Eigen::Vector4cd pencil_roots(const Ellipsoid& A, const Ellipsoid& B) {
   pencil.topRightCorner<3, 1>() = -M * c;
   pencil.bottomLeftCorner<1, 3>() = c.transpose() * M;  // row negated by Q_A⁻¹ = diag(1,1,1,−1)
   pencil(3, 3) = -(c.dot(M * c) - 1.0);
-  const Eigen::EigenSolver<Eigen::Matrix4d> solver(pencil, /*computeEigenvectors=*/false);
+  return pencil;
+}
+
+Eigen::Vector4cd eigenvalues(const Eigen::Matrix4d& matrix) {
+  const Eigen::EigenSolver<Eigen::Matrix4d> solver(matrix, /*computeEigenvectors=*/false);
   // A failed QR iteration leaves NaN roots, which classify_pencil treats as ill-conditioned.
   if (solver.info() != Eigen::Success) return Eigen::Vector4cd::Constant(std::numeric_limits<double>::quiet_NaN());
   return solver.eigenvalues();
 }
 
 PencilVerdict classify_pencil(const Ellipsoid& A, const Ellipsoid& B) {
-  const Eigen::Vector4cd roots = pencil_roots(A, B);
+  // Swapping A and B maps each root λ to 1/λ and keeps the signs, so either order classifies the
+  // pair; the one with the smaller matrix norm loses less to rounding (normalizing a large body to
+  // the unit ball against a thin one inflates the other's quadric by (a_max/b_min)²).
+  const Eigen::Matrix4d pencil_AB = pencil_matrix(A, B);
+  const Eigen::Matrix4d pencil_BA = pencil_matrix(B, A);
+  const Eigen::Matrix4d& pencil = pencil_BA.norm() < pencil_AB.norm() ? pencil_BA : pencil_AB;
+  const Eigen::Vector4cd roots = eigenvalues(pencil);
   if (!roots.allFinite()) return PencilVerdict::kIllConditioned;
 
-  // Near contact the two negative roots merge into a double root and leave the real axis. Rounding
-  // moves a double root by ~√(ε·κ) relative, κ the conditioning of the pencil, for which the spread
-  // of the roots max|λ|/min|λ| stands in; roots closer than 100 times that are not trusted. (The
-  // factor covers the eigenvector conditioning, measured up to ~5 in the tiny-gap property test.)
-  const double spread_of_roots = roots.cwiseAbs().maxCoeff() / roots.cwiseAbs().minCoeff();
-  const double merge_tolerance = 100.0 * std::sqrt(kEpsilon * spread_of_roots);
   std::array<std::complex<double>, 4> negative{};
   int negative_count = 0;
   for (int i = 0; i < 4; ++i) {
@@ -141,9 +145,15 @@ PencilVerdict classify_pencil(const Ellipsoid& A, const Ellipsoid& B) {
   }
   if (negative_count == 0) return PencilVerdict::kNotSeparated;  // four positive roots: containment
   if (negative_count != 2) return PencilVerdict::kIllConditioned;  // impossible in exact arithmetic
+  // Near contact the two negative roots merge into a double root and leave the real axis. Rounding
+  // (ε‖N‖ on the matrix N) moves a double root λ by ~√(ε‖N‖|λ|), the perturbation of a 2×2 Jordan
+  // block. Roots closer than 1000 times that are not trusted: the factor covers the eigenvector
+  // conditioning; with 100, WWK still misclassified ~2% of pairs at gaps of 1e-14..1e-12 m where PW
+  // was right on all of them; with 1000 none in 30 000 (docs/accuracy.md).
   const double separation = std::abs(negative[0] - negative[1]);
-  const double size = std::abs(negative[0]) + std::abs(negative[1]);
-  if (separation <= merge_tolerance * size) return PencilVerdict::kIllConditioned;
+  const double mean_size = 0.5 * (std::abs(negative[0]) + std::abs(negative[1]));
+  const double merge_distance = 1000.0 * std::sqrt(kEpsilon * pencil.norm() * mean_size);
+  if (separation <= merge_distance) return PencilVerdict::kIllConditioned;
   // Real Schur form gives real roots an imaginary part of exactly zero; a conjugate pair has none.
   const bool both_real = negative[0].imag() == 0.0 && negative[1].imag() == 0.0;
   return both_real ? PencilVerdict::kSeparated : PencilVerdict::kNotSeparated;
@@ -275,7 +285,9 @@ PerramWertheim perram_wertheim_contact(const Ellipsoid& A, const Ellipsoid& B) {
 
 double perram_wertheim(const Ellipsoid& A, const Ellipsoid& B) { return perram_wertheim_contact(A, B).F; }
 
-Eigen::Vector4cd separation_pencil_roots(const Ellipsoid& A, const Ellipsoid& B) { return pencil_roots(A, B); }
+Eigen::Vector4cd separation_pencil_roots(const Ellipsoid& A, const Ellipsoid& B) {
+  return eigenvalues(pencil_matrix(A, B));
+}
 
 SeparationResult separation_test(const Ellipsoid& A, const Ellipsoid& B) {
   return canonically_before(B, A) ? separation_ordered(B, A) : separation_ordered(A, B);

@@ -7,3 +7,4 @@ ferry_add_test(pair_property_test SOURCES pair_property_test.cc LIBS ferry::geom
 ferry_add_test(fit_test SOURCES fit_test.cc LIBS ferry::geometry)
 ferry_add_test(pair_query_io_test SOURCES pair_query_io_test.cc LIBS ferry::geometry)
 ferry_add_test(core_accuracy_test SOURCES core_accuracy_test.cc LIBS ferry::geometry)
+ferry_add_test(pair_accuracy_test SOURCES pair_accuracy_test.cc LIBS ferry::geometry)

@@ -156,10 +156,10 @@ TEST(EllipsoidBallPairsTest, DistanceMatchesTheConstructionAndFcl) {
 }
 
 TEST(TinyGapTest, SeparationStaysExactBelowFclResolution) {
-  // Gaps of 1e-10..1e-7 m, far below FCL's resolution: only the construction is a reference. Its
-  // rounding is a few ulps of the pair scale (< 1e-14 m here), well below the smallest gap.
+  // Gaps of 1e-13..1e-7 m, far below FCL's resolution: only the construction is a reference. Its
+  // rounding is a few ulps of the pair scale (~1e-15 m here), below the smallest gap.
   std::mt19937_64 rng(606);
-  std::uniform_real_distribution<double> exponent(-10.0, -7.0);
+  std::uniform_real_distribution<double> exponent(-13.0, -7.0);
   int fallbacks = 0;
   const PairFamily families[] = {PairFamily::kGeneric, PairFamily::kNeedle, PairFamily::kFlat};
   for (int i = 0; i < kPairsPerFamily; ++i) {
