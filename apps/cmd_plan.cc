@@ -1,0 +1,128 @@
+// `ferry plan SCENARIO [-o plan.json] [--dot ts.dot]`: the high-level plan of Sec. 4.2 — the
+// cheapest run of the Def. 7 transition system that satisfies the conjunction of the scenario's
+// LTL tasks — printed as a table of rounds and written as plan.json (docs/planning.md).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/command_registry.h"
+#include "apps/plan_problem.h"
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "ltl/plan_io.h"
+#include "ltl/planner.h"
+#include "scenario/scenario.h"
+
+namespace ferry::app {
+namespace {
+
+struct PlanCommandOptions {
+  std::string scenario_path;
+  std::string output_path = "plan.json";
+  std::string dot_path;
+  std::string cost = "unit";
+  double beta = 10.0;
+  double manipulation = 1.0;
+  double idle_round = 1.0;
+  bool no_timing = false;
+};
+
+std::string describe_action(const ltl::PlanningProblem& p, const ltl::AgentAction& a) {
+  switch (a.type) {
+    case ltl::ActionType::kGoto: return "goto " + p.regions[a.from] + "->" + p.regions[a.to];
+    case ltl::ActionType::kTransport:
+      return "transport " + p.objects[a.object].name + " " + p.regions[a.from] + "->" + p.regions[a.to];
+    case ltl::ActionType::kGrasp: return "grasp " + p.objects[a.object].name + " in " + p.regions[a.from];
+    case ltl::ActionType::kRelease: return "release " + p.objects[a.object].name + " in " + p.regions[a.from];
+    case ltl::ActionType::kIdle: break;
+  }
+  return "idle in " + p.regions[a.from];
+}
+
+void print_rounds(const ltl::PlanningProblem& problem, const std::vector<ltl::PlanRound>& rounds, const char* part,
+                  int first_index) {
+  for (size_t r = 0; r < rounds.size(); ++r) {
+    std::printf("%-5d %-7s", first_index + static_cast<int>(r), part);
+    for (size_t i = 0; i < rounds[r].size(); ++i)
+      std::printf("  %s: %-26s", problem.agents[i].name.c_str(), describe_action(problem, rounds[r][i]).c_str());
+    std::printf("\n");
+  }
+}
+
+int run_plan(const PlanCommandOptions& options) {
+  const scenario::Scenario scenario = scenario::load_scenario(options.scenario_path);
+  PlanCostOptions costs;
+  require_input(options.cost == "unit" || options.cost == "distance",
+                "--cost must be 'unit' or 'distance' (got '" + options.cost + "')");
+  costs.motion = options.cost == "unit" ? ltl::MotionCost::kUnit : ltl::MotionCost::kRegionDistance;
+  costs.beta = options.beta;
+  costs.manipulation = options.manipulation;
+  costs.idle_round = options.idle_round;
+  const ltl::PlanningProblem problem = planning_problem_from(scenario, costs);
+  const ltl::Plan plan = ltl::plan(problem);
+
+  write_plan_json(options.output_path, problem, plan, !options.no_timing);
+  if (!options.dot_path.empty()) write_file_atomically(options.dot_path, ltl::transition_system_dot(problem, &plan));
+
+  std::printf("scenario %s: phi = %s\n", scenario.name.c_str(), plan.formula.c_str());
+  std::printf("status: %s\n", ltl::status_name(plan.status));
+  if (plan.status == ltl::PlanStatus::kSatisfied || plan.ts.reachable > 0) {
+    std::printf("TS: %llu states by Remark 2's bound, %llu with one agent and one object per region, %llu reachable; "
+                "%llu transitions (+%llu idle self-loops)\n",
+                static_cast<unsigned long long>(plan.ts.bound), static_cast<unsigned long long>(plan.ts.occupancy),
+                static_cast<unsigned long long>(plan.ts.reachable), static_cast<unsigned long long>(plan.ts.transitions),
+                static_cast<unsigned long long>(plan.ts.self_loops));
+    std::printf("automaton: %d states, %d edges, %d acceptance sets; product: %llu states reached, %llu search nodes\n",
+                plan.automaton_states, plan.automaton_edges, plan.acceptance_sets,
+                static_cast<unsigned long long>(plan.product_states), static_cast<unsigned long long>(plan.search_nodes));
+  }
+  if (plan.status != ltl::PlanStatus::kSatisfied) {
+    std::printf("%s\n", plan.message.c_str());
+    std::printf("wrote %s\n", options.output_path.c_str());
+    return plan.status == ltl::PlanStatus::kUnknownProposition ? kBadInput : kCheckFailed;
+  }
+  std::printf("cost: prefix %.6g + beta %.6g x suffix %.6g = %.6g\n", plan.prefix_cost, plan.beta, plan.suffix_cost,
+              plan.total_cost);
+  std::vector<ltl::PlanRound> prefix_rounds, suffix_rounds;
+  ltl::plan_rounds(plan, prefix_rounds, suffix_rounds);
+  std::printf("%-5s %-7s  actions (the suffix repeats forever)\n", "round", "part");
+  print_rounds(problem, prefix_rounds, "prefix", 0);
+  print_rounds(problem, suffix_rounds, "suffix", static_cast<int>(prefix_rounds.size()));
+  std::printf("wrote %s%s%s\n", options.output_path.c_str(), options.dot_path.empty() ? "" : " and ",
+              options.dot_path.c_str());
+  return kSuccess;
+}
+
+const CommandRegistration registration(
+    "plan", "Plan the cheapest TS run satisfying the scenario's LTL tasks (Sec. 4.2); writes plan.json", 30,
+    [](CLI::App& command) {
+      auto options = std::make_shared<PlanCommandOptions>();
+      command.add_option("SCENARIO", options->scenario_path, "scenario YAML file (its agents' and objects' tasks)")
+          ->required();
+      command.add_option("-o,--output", options->output_path, "plan JSON to write (default plan.json)");
+      command.add_option("--dot", options->dot_path, "also write the reachable transition system as Graphviz DOT");
+      command.add_option("--cost", options->cost,
+                         "motion cost: 'unit' (every goto/transport costs 1, default) or 'distance' (distance "
+                         "between region centres, m)");
+      command.add_option("--beta", options->beta, "weight of one period of the suffix (default 10)");
+      command.add_option("--manipulation-cost", options->manipulation, "cost of a grasp or release (default 1)");
+      command.add_option("--idle-cost", options->idle_round,
+                         "cost of a round in which nobody acts (default 1, must be > 0)");
+      command.add_flag("--no-timing", options->no_timing,
+                       "leave the measured times out of plan.json, making it byte-identical run to run");
+      command.footer(
+          "Builds the transition system of Def. 7 from the scenario (regions, per-region labels, start\n"
+          "regions, initial grasps), translates the conjunction of all tasks into a generalized Buchi\n"
+          "automaton and searches the product for the accepting lasso prefix . suffix^w of least\n"
+          "cost(prefix) + beta * cost(one period of the suffix). A round's cost is the sum of its agents'\n"
+          "action costs. Prints the TS sizes (32/16/8 for paper_sec5_ltl.yaml), the cost and one line per\n"
+          "round; plan.json holds the states, the rounds (part prefix/suffix) and the statistics.\n"
+          "Exit status: 0 a plan was found, 1 the tasks are unsatisfiable (the message names them),\n"
+          "2 bad input (scenario, formula syntax, or a proposition no region provides).");
+      return [options]() { return run_plan(*options); };
+    });
+
+}  // namespace
+}  // namespace ferry::app

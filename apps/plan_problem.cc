@@ -1,0 +1,72 @@
+#include "apps/plan_problem.h"
+
+#include "common/errors.h"
+
+namespace ferry::app {
+
+ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, const PlanCostOptions& costs) {
+  ltl::PlanningProblem problem;
+  for (const scenario::Region& region : scenario.regions) problem.regions.push_back(region.name);
+  const size_t K = scenario.regions.size();
+  problem.region_distance.assign(K, std::vector<double>(K, 0.0));
+  for (size_t a = 0; a < K; ++a)
+    for (size_t b = 0; b < K; ++b)
+      problem.region_distance[a][b] = (scenario.regions[a].ball.center - scenario.regions[b].ball.center).norm();
+  for (const scenario::Agent& agent : scenario.agents)
+    problem.agents.push_back({agent.name, agent.start_region, agent.labels, agent.task});
+  for (const scenario::Object& object : scenario.objects)
+    problem.objects.push_back({object.name, object.start_region, object.labels, object.task});
+  problem.initial_grasp = scenario.initial_grasp;
+  problem.cost.motion = costs.motion;
+  problem.cost.manipulation = costs.manipulation;
+  problem.cost.idle_round = costs.idle_round;
+  problem.beta = costs.beta;
+  return problem;
+}
+
+scenario::Round to_scenario_round(const ltl::PlanRound& round) {
+  scenario::Round result;
+  for (size_t i = 0; i < round.size(); ++i) {
+    const ltl::AgentAction& a = round[i];
+    scenario::Action action;
+    switch (a.type) {
+      case ltl::ActionType::kGoto: action.type = scenario::ActionType::kGoto; break;
+      case ltl::ActionType::kTransport: action.type = scenario::ActionType::kTransport; break;
+      case ltl::ActionType::kGrasp: action.type = scenario::ActionType::kGrasp; break;
+      case ltl::ActionType::kRelease: action.type = scenario::ActionType::kRelease; break;
+      case ltl::ActionType::kIdle: action.type = scenario::ActionType::kIdle; break;
+    }
+    action.agent = static_cast<int>(i);
+    action.object = a.object;
+    action.from = a.from;
+    action.to = a.to;
+    result.push_back(action);
+  }
+  return result;
+}
+
+void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,
+                          const std::string& plan_path) {
+  auto check_names = [&](const std::vector<std::string>& in_plan, std::vector<std::string> in_scenario,
+                         const char* field) {
+    require_input(in_plan == in_scenario, plan_path + ": " + field + " do not match the scenario " +
+                                              scenario.source.string() + " (same names, same order)");
+  };
+  std::vector<std::string> names;
+  for (const auto& r : scenario.regions) names.push_back(r.name);
+  check_names(plan.regions, names, "regions");
+  names.clear();
+  for (const auto& a : scenario.agents) names.push_back(a.name);
+  check_names(plan.agents, names, "agents");
+  names.clear();
+  for (const auto& o : scenario.objects) names.push_back(o.name);
+  check_names(plan.objects, names, "objects");
+  if (plan.plan.suffix.empty()) return;
+  const ltl::TsState& first = plan.plan.prefix.empty() ? plan.plan.suffix.front() : plan.plan.prefix.front();
+  const scenario::DiscreteState initial = scenario.initial_state();
+  require_input(first.agent_region == initial.agent_region && first.object_region == initial.object_region &&
+                    first.grasp == initial.grasp,
+                plan_path + ": the plan does not start in the scenario's initial state");
+}
+
+}  // namespace ferry::app

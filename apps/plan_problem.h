@@ -1,0 +1,33 @@
+#pragma once
+// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so the app
+// turns the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem, and the
+// planner's rounds back into scenario rounds (used by `ferry plan`, `ferry run`, `ferry demo`).
+#include <string>
+#include <vector>
+
+#include "ltl/plan_io.h"
+#include "ltl/planning_problem.h"
+#include "scenario/scenario.h"
+
+namespace ferry::app {
+
+struct PlanCostOptions {
+  ltl::MotionCost motion = ltl::MotionCost::kUnit;  ///< kRegionDistance: centre-to-centre distances (m)
+  double manipulation = 1.0;                          ///< one grasp or release, in the motion unit
+  double idle_round = 1.0;                            ///< a round in which nobody acts (> 0)
+  double beta = 10.0;                                 ///< weight of the suffix
+};
+
+/// The planning problem of `scenario`: its regions (with the distances between their centres, m),
+/// agents and objects with their per-region labels, tasks and start regions, and its initial grasps.
+ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, const PlanCostOptions& costs = {});
+
+/// The scenario round that performs a planned round (same agent order and indices).
+scenario::Round to_scenario_round(const ltl::PlanRound& round);
+
+/// Checks that a plan read from `plan_path` was made for `scenario` (same region, agent and object
+/// names in the same order) and that it starts in the scenario's initial state; throws InputError.
+void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,
+                          const std::string& plan_path);
+
+}  // namespace ferry::app
