@@ -52,6 +52,13 @@ FormulaPtr nnf(const FormulaPtr& f, bool negated) {
 
 bool is_suspendable(const FormulaPtr& f) { return is_eventual(f) && is_universal(f); }
 
+bool has_eventuality(const FormulaPtr& f) {
+  if (f->op() == Op::kFinally || f->op() == Op::kUntil) return true;
+  for (const FormulaPtr& child : f->children())
+    if (has_eventuality(child)) return true;
+  return false;
+}
+
 bool complementary_literals(const FormulaPtr& a, const FormulaPtr& b) {
   if (!a->is_literal() || !b->is_literal() || a->op() == b->op()) return false;
   const FormulaPtr& atom_a = a->op() == Op::kAtom ? a : a->child(0);
@@ -62,25 +69,25 @@ bool complementary_literals(const FormulaPtr& a, const FormulaPtr& b) {
 // The rewriting rules, applied bottom-up by Simplifier::run to children already simplified.
 // Each make_* returns a simplified formula equivalent to the operator applied to its arguments.
 FormulaPtr make_next(const FormulaPtr& a);
-FormulaPtr make_finally(const FormulaPtr& a);
-FormulaPtr make_globally(const FormulaPtr& a);
-FormulaPtr make_conjunction(std::vector<FormulaPtr> children);
-FormulaPtr make_disjunction(std::vector<FormulaPtr> children);
+FormulaPtr make_finally(bool conservative, const FormulaPtr& a);
+FormulaPtr make_globally(bool conservative, const FormulaPtr& a);
+FormulaPtr make_conjunction(bool conservative, std::vector<FormulaPtr> children);
+FormulaPtr make_disjunction(bool conservative, std::vector<FormulaPtr> children);
 
 FormulaPtr make_next(const FormulaPtr& a) {
   if (a->is_constant() || is_suspendable(a)) return a;  // X s = s when s = F s = G s
   return make_unary(Op::kNext, a);
 }
 
-FormulaPtr make_finally(const FormulaPtr& a) {
+FormulaPtr make_finally(bool conservative, const FormulaPtr& a) {
   if (is_eventual(a)) return a;  // includes constants, F F b = F b, F G F b = G F b
   switch (a->op()) {
-    case Op::kNext: return make_next(make_finally(a->child(0)));  // F X b = X F b
-    case Op::kUntil: return make_finally(a->child(1));             // F(b U c) = F c
+    case Op::kNext: return make_next(make_finally(conservative, a->child(0)));  // F X b = X F b
+    case Op::kUntil: return make_finally(conservative, a->child(1));             // F(b U c) = F c
     case Op::kOr: {                                                // F(b | c) = F b | F c
       std::vector<FormulaPtr> children;
-      for (const FormulaPtr& child : a->children()) children.push_back(make_finally(child));
-      return make_disjunction(std::move(children));
+      for (const FormulaPtr& child : a->children()) children.push_back(make_finally(conservative, child));
+      return make_disjunction(conservative, std::move(children));
     }
     case Op::kAnd: {
       // F(b & s) = F b & s for suspendable s; F(u1 & u2) = F u1 & F u2 for universal u1, u2.
@@ -91,25 +98,25 @@ FormulaPtr make_finally(const FormulaPtr& a) {
         all_universal = all_universal && is_universal(child);
       }
       if (all_universal) {
-        for (const FormulaPtr& child : kept) moved_out.push_back(make_finally(child));
-        return make_conjunction(std::move(moved_out));
+        for (const FormulaPtr& child : kept) moved_out.push_back(make_finally(conservative, child));
+        return make_conjunction(conservative, std::move(moved_out));
       }
       if (moved_out.empty()) break;
-      moved_out.push_back(make_finally(make_and(std::move(kept))));
-      return make_conjunction(std::move(moved_out));
+      moved_out.push_back(make_finally(conservative, make_and(std::move(kept))));
+      return make_conjunction(conservative, std::move(moved_out));
     }
     case Op::kGlobally: {
       const FormulaPtr& b = a->child(0);
-      if (b->op() == Op::kNext) return make_finally(make_globally(b->child(0)));  // FGX c = FG c
+      if (b->op() == Op::kNext) return make_finally(conservative, make_globally(conservative, b->child(0)));  // FGX c = FG c
       if (b->op() == Op::kOr) {
         // F G(c | u) = F G c | F u for universal u.
         std::vector<FormulaPtr> kept, moved_out;
         for (const FormulaPtr& child : b->children())
           (is_universal(child) ? moved_out : kept).push_back(child);
         if (moved_out.empty() || kept.empty()) break;
-        for (FormulaPtr& u : moved_out) u = make_finally(u);
-        moved_out.push_back(make_finally(make_globally(make_or(std::move(kept)))));
-        return make_disjunction(std::move(moved_out));
+        for (FormulaPtr& u : moved_out) u = make_finally(conservative, u);
+        moved_out.push_back(make_finally(conservative, make_globally(conservative, make_or(std::move(kept)))));
+        return make_disjunction(conservative, std::move(moved_out));
       }
       break;
     }
@@ -118,15 +125,15 @@ FormulaPtr make_finally(const FormulaPtr& a) {
   return make_unary(Op::kFinally, a);
 }
 
-FormulaPtr make_globally(const FormulaPtr& a) {
+FormulaPtr make_globally(bool conservative, const FormulaPtr& a) {
   if (is_universal(a)) return a;  // includes constants, G G b = G b, G F G b = F G b
   switch (a->op()) {
-    case Op::kNext: return make_next(make_globally(a->child(0)));  // G X b = X G b
-    case Op::kRelease: return make_globally(a->child(1));          // G(b R c) = G c
+    case Op::kNext: return make_next(make_globally(conservative, a->child(0)));  // G X b = X G b
+    case Op::kRelease: return make_globally(conservative, a->child(1));          // G(b R c) = G c
     case Op::kAnd: {                                               // G(b & c) = G b & G c
       std::vector<FormulaPtr> children;
-      for (const FormulaPtr& child : a->children()) children.push_back(make_globally(child));
-      return make_conjunction(std::move(children));
+      for (const FormulaPtr& child : a->children()) children.push_back(make_globally(conservative, child));
+      return make_conjunction(conservative, std::move(children));
     }
     case Op::kOr: {
       // G(b | s) = G b | s for suspendable s; G(e1 | e2) = G e1 | G e2 for eventual e1, e2.
@@ -137,16 +144,16 @@ FormulaPtr make_globally(const FormulaPtr& a) {
         all_eventual = all_eventual && is_eventual(child);
       }
       if (all_eventual) {
-        for (const FormulaPtr& child : kept) moved_out.push_back(make_globally(child));
-        return make_disjunction(std::move(moved_out));
+        for (const FormulaPtr& child : kept) moved_out.push_back(make_globally(conservative, child));
+        return make_disjunction(conservative, std::move(moved_out));
       }
       if (moved_out.empty()) break;
-      moved_out.push_back(make_globally(make_or(std::move(kept))));
-      return make_disjunction(std::move(moved_out));
+      moved_out.push_back(make_globally(conservative, make_or(std::move(kept))));
+      return make_disjunction(conservative, std::move(moved_out));
     }
     case Op::kFinally: {
       const FormulaPtr& b = a->child(0);
-      if (b->op() == Op::kNext) return make_globally(make_finally(b->child(0)));  // GFX c = GF c
+      if (b->op() == Op::kNext) return make_globally(conservative, make_finally(conservative, b->child(0)));  // GFX c = GF c
       if (b->op() == Op::kAnd) {
         // G F(c & e) = G F c & G e for eventual e (G e = G F e): the paper's
         // G F(red & F blue) becomes G F red & G F blue.
@@ -154,9 +161,9 @@ FormulaPtr make_globally(const FormulaPtr& a) {
         for (const FormulaPtr& child : b->children())
           (is_eventual(child) ? moved_out : kept).push_back(child);
         if (moved_out.empty() || kept.empty()) break;
-        for (FormulaPtr& e : moved_out) e = make_globally(e);
-        moved_out.push_back(make_globally(make_finally(make_and(std::move(kept)))));
-        return make_conjunction(std::move(moved_out));
+        for (FormulaPtr& e : moved_out) e = make_globally(conservative, e);
+        moved_out.push_back(make_globally(conservative, make_finally(conservative, make_and(std::move(kept)))));
+        return make_conjunction(conservative, std::move(moved_out));
       }
       break;
     }
@@ -165,30 +172,39 @@ FormulaPtr make_globally(const FormulaPtr& a) {
   return make_unary(Op::kGlobally, a);
 }
 
-FormulaPtr make_until(const FormulaPtr& a, const FormulaPtr& b) {
+FormulaPtr make_until(bool conservative, const FormulaPtr& a, const FormulaPtr& b) {
   if (b->is_constant() || is_eventual(b)) return b;  // a U e = e
   if (a->op() == Op::kFalse) return b;
-  if (a->op() == Op::kTrue) return make_finally(b);
+  if (a->op() == Op::kTrue) return make_finally(conservative, b);
   if (syntactically_implies(a, b)) return b;  // covers a U a = a
   if (a->op() == Op::kNext && b->op() == Op::kNext)
-    return make_next(make_until(a->child(0), b->child(0)));
+    return make_next(make_until(conservative, a->child(0), b->child(0)));
   return make_binary(Op::kUntil, a, b);
 }
 
-FormulaPtr make_release(const FormulaPtr& a, const FormulaPtr& b) {
+FormulaPtr make_release(bool conservative, const FormulaPtr& a, const FormulaPtr& b) {
   if (b->is_constant() || is_universal(b)) return b;  // a R u = u
   if (a->op() == Op::kTrue) return b;
-  if (a->op() == Op::kFalse) return make_globally(b);
+  if (a->op() == Op::kFalse) return make_globally(conservative, b);
   if (syntactically_implies(b, a)) return b;  // covers a R a = a
   if (a->op() == Op::kNext && b->op() == Op::kNext)
-    return make_next(make_release(a->child(0), b->child(0)));
+    return make_next(make_release(conservative, a->child(0), b->child(0)));
   return make_binary(Op::kRelease, a, b);
+}
+
+// In a tableau state, dropping a conjunct `implied` because `keeper` implies it is safe for the
+// acceptance condition only if no eventuality of `implied` can end up postponed forever: either
+// `implied` has no eventuality, or `keeper` is suspendable (it re-expands its eventualities at
+// every step, e.g. G F b absorbing F b). Counter-example otherwise: X F a & (b R X X F a) would
+// become b R X X F a, whose F a stays behind an X at every step and is never promised.
+bool may_absorb_obligation(const FormulaPtr& keeper, const FormulaPtr& implied) {
+  return !has_eventuality(implied) || is_suspendable(keeper);
 }
 
 // Shared by conjunction and disjunction. For a conjunction (is_and): complementary literals give
 // false, a child implied by another child is dropped, X b & X c = X(b & c). Dually for a
 // disjunction.
-FormulaPtr make_junction(bool is_and, std::vector<FormulaPtr> children) {
+FormulaPtr make_junction(bool conservative, bool is_and, std::vector<FormulaPtr> children) {
   FormulaPtr joined = is_and ? make_and(std::move(children)) : make_or(std::move(children));
   const Op op = is_and ? Op::kAnd : Op::kOr;
   if (joined->op() != op) return joined;
@@ -201,7 +217,8 @@ FormulaPtr make_junction(bool is_and, std::vector<FormulaPtr> children) {
       if (i == j) continue;
       if (complementary_literals(all[i], all[j])) return make_constant(!is_and);
       // all[j] makes all[i] redundant; on mutual implication keep the earlier one.
-      const bool dominates = is_and ? syntactically_implies(all[j], all[i])
+      const bool dominates = is_and ? syntactically_implies(all[j], all[i]) &&
+                                          (!conservative || may_absorb_obligation(all[j], all[i]))
                                     : syntactically_implies(all[i], all[j]);
       const bool mutual = is_and ? syntactically_implies(all[i], all[j])
                                  : syntactically_implies(all[j], all[i]);
@@ -217,21 +234,23 @@ FormulaPtr make_junction(bool is_and, std::vector<FormulaPtr> children) {
   if (next_operands.size() == 1) {
     kept.push_back(make_next(next_operands[0]));
   } else if (next_operands.size() > 1) {
-    kept.push_back(make_next(make_junction(is_and, std::move(next_operands))));
+    kept.push_back(make_next(make_junction(conservative, is_and, std::move(next_operands))));
   }
   FormulaPtr result = is_and ? make_and(std::move(kept)) : make_or(std::move(kept));
   return result;
 }
 
-FormulaPtr make_conjunction(std::vector<FormulaPtr> children) {
-  return make_junction(true, std::move(children));
+FormulaPtr make_conjunction(bool conservative, std::vector<FormulaPtr> children) {
+  return make_junction(conservative, true, std::move(children));
 }
-FormulaPtr make_disjunction(std::vector<FormulaPtr> children) {
-  return make_junction(false, std::move(children));
+FormulaPtr make_disjunction(bool conservative, std::vector<FormulaPtr> children) {
+  return make_junction(conservative, false, std::move(children));
 }
 
 class Simplifier {
  public:
+  explicit Simplifier(bool conservative) : conservative_(conservative) {}
+
   FormulaPtr run(const FormulaPtr& f) {
     auto found = memo_.find(f);
     if (found != memo_.end()) return found->second;
@@ -256,20 +275,21 @@ class Simplifier {
       case Op::kAtom:
       case Op::kNot: return f;  // NNF: negation only on atoms
       case Op::kNext: return make_next(run(c[0]));
-      case Op::kFinally: return make_finally(run(c[0]));
-      case Op::kGlobally: return make_globally(run(c[0]));
-      case Op::kUntil: return make_until(run(c[0]), run(c[1]));
-      case Op::kRelease: return make_release(run(c[0]), run(c[1]));
+      case Op::kFinally: return make_finally(conservative_, run(c[0]));
+      case Op::kGlobally: return make_globally(conservative_, run(c[0]));
+      case Op::kUntil: return make_until(conservative_, run(c[0]), run(c[1]));
+      case Op::kRelease: return make_release(conservative_, run(c[0]), run(c[1]));
       case Op::kAnd:
       case Op::kOr: {
         std::vector<FormulaPtr> children;
         for (const FormulaPtr& child : c) children.push_back(run(child));
-        return make_junction(f->op() == Op::kAnd, std::move(children));
+        return make_junction(conservative_, f->op() == Op::kAnd, std::move(children));
       }
       default: FERRY_CHECK(false && "simplify expects negation normal form"); return f;
     }
   }
 
+  const bool conservative_;
   std::unordered_map<FormulaPtr, FormulaPtr, FormulaHash, FormulaEqual> memo_;
 };
 
@@ -279,7 +299,12 @@ FormulaPtr negation_normal_form(const FormulaPtr& f) { return nnf(f, false); }
 FormulaPtr negated_normal_form(const FormulaPtr& f) { return nnf(f, true); }
 
 FormulaPtr simplify(const FormulaPtr& f) {
-  Simplifier simplifier;
+  Simplifier simplifier(false);
+  return simplifier.run(negation_normal_form(f));
+}
+
+FormulaPtr simplify_state(const FormulaPtr& f) {
+  Simplifier simplifier(true);
   return simplifier.run(negation_normal_form(f));
 }
 

@@ -19,6 +19,11 @@ FormulaPtr negated_normal_form(const FormulaPtr& f);
 /// implication, complementary literals, …  The result is equivalent to f and in NNF.
 FormulaPtr simplify(const FormulaPtr& f);
 
+/// simplify() for the formulas that label tableau states: it never drops a conjunct whose
+/// eventualities the remaining conjuncts would keep postponing (see may_absorb_obligation in
+/// rewrite.cc), so the translator's acceptance marks stay correct.
+FormulaPtr simplify_state(const FormulaPtr& f);
+
 /// Sound but incomplete: true only if every word satisfying `a` satisfies `b`. Both in NNF.
 bool syntactically_implies(const FormulaPtr& a, const FormulaPtr& b);
 

@@ -44,16 +44,17 @@ bool dominates(const Term& b, const Term& a) {
 }
 
 std::vector<Term> prune(std::vector<Term> terms) {
-  std::vector<Term> kept;
+  std::vector<bool> dominated(terms.size(), false);
   for (size_t i = 0; i < terms.size(); ++i) {
-    bool dominated = false;
-    for (size_t j = 0; j < terms.size() && !dominated; ++j) {
+    for (size_t j = 0; j < terms.size() && !dominated[i]; ++j) {
       if (i == j || !dominates(terms[j], terms[i])) continue;
       // Mutually dominating terms are equal: keep the first.
-      dominated = !dominates(terms[i], terms[j]) || j < i;
+      dominated[i] = !dominates(terms[i], terms[j]) || j < i;
     }
-    if (!dominated) kept.push_back(std::move(terms[i]));
   }
+  std::vector<Term> kept;
+  for (size_t i = 0; i < terms.size(); ++i)
+    if (!dominated[i]) kept.push_back(std::move(terms[i]));
   return kept;
 }
 
@@ -124,7 +125,7 @@ class Translator {
       std::map<std::pair<int, std::uint32_t>, Guard> edges;
       for (const Term& term : expand(formula_of[state])) {
         FormulaPtr successor = make_and(term.next);
-        if (options_.simplify) successor = simplify(successor);
+        if (options_.simplify) successor = simplify_state(successor);
         if (successor->op() == Op::kFalse) continue;
         const int target = state_for(successor);
         edges[{target, all_marks & ~term.promises}].cubes.push_back(term.letter);
