@@ -1,10 +1,15 @@
 // Verifier throughput (brief of verify/): the Fig. 2 round of paper_sec5_transitions (a1 transports
 // o1 pi1 -> pi2, a2 goes pi2 -> pi1, a3 pi3 -> pi4) as a synthetic 1 kHz trajectory of 20 s, built
 // from the minimum-jerk Bezier paths of tests/verify/synthetic_trajectory.h (clean: no violation).
-// Counters: samples per second and the real-time factor (simulated seconds verified per wall
-// second, measured on CPU time so that other load on the machine does not count), in sample and
-// strict mode. Deterministic input: no randomness.
+// With FERRY_VERIFY_SCENARIO and FERRY_VERIFY_TRAJECTORY set, the trajectory is read from that file
+// instead (e.g. `ferry simulate` output at sample_period 0.001), and `speedup_vs_simulation` compares
+// with the simulation's wall time recorded in its sidecar.
+// Counters: samples per second and the real-time factor (simulated seconds verified per second of
+// CPU time, so that other load on the machine does not count), in sample and strict mode.
+// Deterministic input: no randomness.
 #include <benchmark/benchmark.h>
+
+#include <cstdlib>
 
 #include "tests/verify/synthetic_trajectory.h"
 #include "verify/verifier.h"
@@ -13,15 +18,20 @@ namespace {
 
 using namespace ferry;
 
+const char* recorded_scenario() { return std::getenv("FERRY_VERIFY_SCENARIO"); }
+const char* recorded_trajectory() { return std::getenv("FERRY_VERIFY_TRAJECTORY"); }
+
 const scenario::Scenario& transitions() {
-  static const scenario::Scenario s =
-      scenario::load_scenario(std::string(FERRY_ASSETS_DIR) + "/scenarios/paper_sec5_transitions.yaml");
+  static const scenario::Scenario s = scenario::load_scenario(
+      recorded_scenario() ? std::string(recorded_scenario())
+                          : std::string(FERRY_ASSETS_DIR) + "/scenarios/paper_sec5_transitions.yaml");
   return s;
 }
 
 const scenario::Trajectory& fig2_trajectory() {
   static const scenario::Trajectory trajectory = [] {
     const scenario::Scenario& s = transitions();
+    if (recorded_trajectory()) return scenario::read_trajectory(recorded_trajectory(), s);
     verify::testing::SyntheticRound round;
     round.motions = {
         {s.initial_configuration(0), s.agents[0].carrying_configuration(s.regions[s.region_index("pi2")]), 0, 20, 1.0},
@@ -50,6 +60,10 @@ void verify_fig2(benchmark::State& state) {
   state.counters["samples"] = samples;
   state.counters["samples_per_s"] = benchmark::Counter(samples, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsIterationInvariantRate);
+  double simulation_wall = 0;
+  for (const scenario::RoundRecord& record : trajectory.rounds) simulation_wall += record.wall_time;
+  if (simulation_wall > 0)
+    state.counters["speedup_vs_simulation"] = benchmark::Counter(simulation_wall, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(verify_fig2)->ArgName("strict")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

@@ -68,6 +68,8 @@ bool IntervalProver::begin_interval(const scenario::TrajectorySample& s0, const 
       free_speed_ang_[j] = q0.angularDistance(q1) / h_;
     }
   }
+  speed_.resize(model_.num_elements());
+  for (int e = 0; e < model_.num_elements(); ++e) speed_[e] = speed_bound(e);
   return exceeded;
 }
 
@@ -135,7 +137,7 @@ void IntervalProver::pose_at(const Item& item, double tau) {
 
 bool IntervalProver::covered(const Item& item, double value0, double value1) const {
   // Conservative advancement from both ends: the value is ≥ value0 − μ τ and ≥ value1 − μ (h − τ).
-  const double mu = speed_bound(item.a) + (item.b >= 0 ? speed_bound(item.b) : 0.0);
+  const double mu = speed_[item.a] + (item.b >= 0 ? speed_[item.b] : 0.0);
   const double slack0 = value0 - item.threshold, slack1 = value1 - item.threshold;
   if (slack0 < 0 || slack1 < 0) return false;
   return mu * h_ <= slack0 + slack1;

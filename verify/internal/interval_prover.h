@@ -66,6 +66,7 @@ class IntervalProver {
   std::vector<Eigen::VectorXd> omega_;     ///< per agent, per coordinate: speed bound
   std::vector<int> carrier_;               ///< per object: agent holding it at both samples, or -1
   std::vector<geometry::Pose> X_EO_;       ///< per held object: pose in its carrier's end-effector
+  std::vector<double> speed_;              ///< per element: speed_bound() of the current interval
   std::vector<std::vector<LeverTerm>> carried_levers_;  ///< per element (objects only)
   std::vector<double> free_speed_lin_, free_speed_ang_;  ///< per object: m/s and rad/s
   std::vector<PosedEllipsoid> scratch_;
