@@ -35,25 +35,25 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   return x ^ (x >> 31);
 }
 
-// Node store with an open-addressing index (keys live in the nodes; the table holds node numbers).
+// Node store with an open-addressing index. Slots keep the keys inline, so that a probe touches one
+// cache line instead of following the node number into the node array.
 class NodeTable {
  public:
-  NodeTable() : slots_(1 << 12, kNoNode) {}
+  NodeTable() : slots_(1 << 12) {}
   // The node with this key, created with g = +inf if new. `created` reports which.
   std::uint32_t find_or_add(std::uint64_t a, std::uint64_t b, bool& created) {
-    std::size_t mask = slots_.size() - 1;
+    const std::size_t mask = slots_.size() - 1;
     std::size_t slot = mix(a, b) & mask;
-    for (; slots_[slot] != kNoNode; slot = (slot + 1) & mask) {
-      const Node& n = nodes_[slots_[slot]];
-      if (n.key_a == a && n.key_b == b) {
+    for (; slots_[slot].id != kNoNode; slot = (slot + 1) & mask) {
+      if (slots_[slot].key_a == a && slots_[slot].key_b == b) {
         created = false;
-        return slots_[slot];
+        return slots_[slot].id;
       }
     }
     FERRY_CHECK(nodes_.size() < kNoNode);
     const auto id = static_cast<std::uint32_t>(nodes_.size());
     nodes_.push_back({a, b, std::numeric_limits<double>::infinity(), kNoNode, false});
-    slots_[slot] = id;
+    slots_[slot] = {a, b, id};
     created = true;
     if (2 * nodes_.size() > slots_.size()) grow();
     return id;
@@ -62,18 +62,23 @@ class NodeTable {
   std::size_t size() const { return nodes_.size(); }
 
  private:
+  struct Slot {
+    std::uint64_t key_a = 0, key_b = 0;
+    std::uint32_t id = kNoNode;
+  };
   void grow() {
-    std::vector<std::uint32_t> slots(slots_.size() * 2, kNoNode);
+    std::vector<Slot> slots(slots_.size() * 2);
     const std::size_t mask = slots.size() - 1;
-    for (std::uint32_t id = 0; id < nodes_.size(); ++id) {
-      std::size_t slot = mix(nodes_[id].key_a, nodes_[id].key_b) & mask;
-      while (slots[slot] != kNoNode) slot = (slot + 1) & mask;
-      slots[slot] = id;
+    for (const Slot& old : slots_) {
+      if (old.id == kNoNode) continue;
+      std::size_t slot = mix(old.key_a, old.key_b) & mask;
+      while (slots[slot].id != kNoNode) slot = (slot + 1) & mask;
+      slots[slot] = old;
     }
     slots_.swap(slots);
   }
   std::vector<Node> nodes_;
-  std::vector<std::uint32_t> slots_;
+  std::vector<Slot> slots_;
 };
 
 struct QueueEntry {
@@ -304,9 +309,7 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   TransitionSystem& ts = product.ts();
   ts.explore_all();
   Lasso result;
-  NodeTable nodes;
   LapRelations laps(product);
-  std::priority_queue<QueueEntry> queue;
   constexpr std::uint32_t kMoved = 1u << 31;
   const int num_states = ts.num_discovered();
   const double min_round = ts.min_transition_cost();
@@ -345,89 +348,110 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
     return beta * bound;
   };
 
-  auto relax = [&](std::uint64_t a, std::uint64_t b, double g, double h, std::uint32_t parent) {
-    if (!std::isfinite(h)) return;  // some mark is out of reach: no accepting cycle this way
-    bool created;
-    const std::uint32_t id = nodes.find_or_add(a, b, created);
-    Node& n = nodes[id];
-    if (b == kPrefixLayer && created) ++result.product_states;
-    if (g < n.g) {
-      n.g = g;
-      n.parent = parent;
-      queue.push({g + h, g, id});
+  // One best-first search. f = g + weight · h: weight 1 is exact A*, a larger weight finds a good
+  // lasso fast. Nodes whose admissible estimate g + h reaches `bound` are never created, since they
+  // cannot beat a lasso already known to cost `bound`. Returns the lasso (canonical) and its cost.
+  struct Found {
+    std::vector<int> prefix, cycle;
+    double cost = std::numeric_limits<double>::infinity();
+  };
+  auto search = [&](double weight, double bound) {
+    NodeTable nodes;
+    std::priority_queue<QueueEntry> queue;
+    auto relax = [&](std::uint64_t a, std::uint64_t b, double g, double h, std::uint32_t parent) {
+      if (!(g + h < bound)) return;  // also drops h = inf: some mark is out of reach this way
+      bool created;
+      const std::uint32_t id = nodes.find_or_add(a, b, created);
+      Node& n = nodes[id];
+      if (b == kPrefixLayer && created) ++result.product_states;
+      if (g < n.g) {
+        n.g = g;
+        n.parent = parent;
+        queue.push({g + weight * h, g, id});
+      }
+    };
+    for (ProductState p : product.initial_states())
+      relax(p, kPrefixLayer, 0.0, prefix_bound(product.ts_state(p)), kNoNode);
+
+    std::uint32_t goal = kNoNode;
+    while (!queue.empty()) {
+      const QueueEntry top = queue.top();
+      queue.pop();
+      Node& node = nodes[top.node];
+      if (node.closed || top.g > node.g) continue;
+      node.closed = true;
+      ++result.search_nodes;
+      const double g = node.g;
+      const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
+
+      if (key_b == kPrefixLayer) {
+        // Product successors (label of the entered state), one per distinct (s', q') whatever the
+        // number of parallel automaton edges.
+        const ProductState at = key_a;
+        const int s = product.ts_state(at), q = product.automaton_state(at);
+        for (std::uint32_t next : ts.successors(s)) {
+          const double cost = ts.cost(s, static_cast<int>(next));
+          const double h = prefix_bound(static_cast<int>(next));
+          for (int q_next = 0; q_next < laps.num_automaton_states(); ++q_next)
+            if (laps.letter_entry(letter[next], q, q_next))
+              relax(product.make(static_cast<int>(next), q_next), kPrefixLayer, g + cost, h, top.node);
+        }
+        if (product.may_reach_acceptance(q))
+          relax(at, static_cast<std::uint64_t>(s) << 32 | laps.identity(), g,
+                cycle_bound(s, s, product.all_marks() & ~laps.marks_seen(laps.identity()), false), top.node);
+        continue;
+      }
+
+      const ProductState anchor = key_a;
+      const int x = product.ts_state(anchor);
+      const int at = static_cast<int>(key_b >> 32);
+      const auto word = static_cast<std::uint32_t>(key_b & 0xffffffffu);
+      const int relation = static_cast<int>(word & ~kMoved);
+      if ((word & kMoved) && at == x && laps.accepts_from(relation, product.automaton_state(anchor))) {
+        goal = top.node;
+        break;
+      }
+      for (std::uint32_t next : ts.successors(at)) {
+        const int next_relation = laps.step(relation, letter[next]);
+        const std::uint32_t unseen = product.all_marks() & ~laps.marks_seen(next_relation);
+        relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
+              g + beta * ts.cost(at, static_cast<int>(next)), cycle_bound(x, static_cast<int>(next), unseen, true),
+              top.node);
+      }
     }
+    Found found;
+    if (goal == kNoNode) return found;
+    // Walk back: cycle-layer nodes down to the anchor's entry node, then the prefix layer.
+    std::vector<int> cycle_reversed, prefix_reversed;
+    std::uint32_t id = nodes[goal].parent;
+    for (; nodes[id].key_b != kPrefixLayer; id = nodes[id].parent)
+      cycle_reversed.push_back(static_cast<int>(nodes[id].key_b >> 32));
+    // `id` is the prefix node of the anchor itself: the cycle starts there, the prefix ends before.
+    for (id = nodes[id].parent; id != kNoNode; id = nodes[id].parent)
+      prefix_reversed.push_back(product.ts_state(nodes[id].key_a));
+    found.cycle.assign(cycle_reversed.rbegin(), cycle_reversed.rend());
+    found.prefix.assign(prefix_reversed.rbegin(), prefix_reversed.rend());
+    canonicalize(found.prefix, found.cycle);
+    found.cost = lasso_prefix_cost(ts, found.prefix, found.cycle) + beta * lasso_cycle_cost(ts, found.cycle);
+    // The canonical form is the same run, never dearer than the product lasso it came from.
+    FERRY_CHECK(found.cost <= nodes[goal].g + 1e-9 * (1 + nodes[goal].g));
+    return found;
   };
 
-  for (ProductState p : product.initial_states())
-    relax(p, kPrefixLayer, 0.0, prefix_bound(product.ts_state(p)), kNoNode);
-
-  std::uint32_t goal = kNoNode;
-  while (!queue.empty()) {
-    const QueueEntry top = queue.top();
-    queue.pop();
-    Node& node = nodes[top.node];
-    if (node.closed || top.g > node.g) continue;
-    node.closed = true;
-    ++result.search_nodes;
-    const double g = node.g;
-    const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
-
-    if (key_b == kPrefixLayer) {
-      // Product successors (label of the entered state), one per distinct (s', q') whatever the
-      // number of parallel automaton edges.
-      const ProductState at = key_a;
-      const int s = product.ts_state(at), q = product.automaton_state(at);
-      for (std::uint32_t next : ts.successors(s)) {
-        const double cost = ts.cost(s, static_cast<int>(next));
-        const double h = prefix_bound(static_cast<int>(next));
-        for (int q_next = 0; q_next < laps.num_automaton_states(); ++q_next)
-          if (laps.letter_entry(letter[next], q, q_next))
-            relax(product.make(static_cast<int>(next), q_next), kPrefixLayer, g + cost, h, top.node);
-      }
-      if (product.may_reach_acceptance(product.automaton_state(at))) {
-        const int x = product.ts_state(at);
-        relax(at, static_cast<std::uint64_t>(x) << 32 | laps.identity(), g,
-              cycle_bound(x, x, product.all_marks() & ~laps.marks_seen(laps.identity()), false), top.node);
-      }
-      continue;
-    }
-
-    const ProductState anchor = key_a;
-    const int x = product.ts_state(anchor);
-    const int at = static_cast<int>(key_b >> 32);
-    const auto word = static_cast<std::uint32_t>(key_b & 0xffffffffu);
-    const int relation = static_cast<int>(word & ~kMoved);
-    if ((word & kMoved) && at == x && laps.accepts_from(relation, product.automaton_state(anchor))) {
-      goal = top.node;
-      break;
-    }
-    for (std::uint32_t next : ts.successors(at)) {
-      const int next_relation = laps.step(relation, letter[next]);
-      const std::uint32_t unseen = product.all_marks() & ~laps.marks_seen(next_relation);
-      relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
-            g + beta * ts.cost(at, static_cast<int>(next)), cycle_bound(x, static_cast<int>(next), unseen, true),
-            top.node);
-    }
+  // A quick weighted search gives an upper bound; the exact search then only creates nodes that
+  // could beat it. If it finds nothing cheaper, the first lasso was optimal.
+  constexpr double kQuickWeight = 3.0;
+  Found best = search(kQuickWeight, std::numeric_limits<double>::infinity());
+  if (!best.cycle.empty()) {
+    // Strictly cheaper by more than summation noise (1e-9 relative).
+    Found better = search(1.0, best.cost - 1e-9 * (1 + best.cost));
+    if (!better.cycle.empty()) best = std::move(better);
   }
-  if (goal == kNoNode) return result;
-
-  // Walk back: cycle-layer nodes down to the anchor's entry node, then the prefix layer.
-  std::vector<int> cycle_reversed, prefix_reversed;
-  std::uint32_t id = nodes[goal].parent;
-  for (; nodes[id].key_b != kPrefixLayer; id = nodes[id].parent)
-    cycle_reversed.push_back(static_cast<int>(nodes[id].key_b >> 32));
-  // `id` is the prefix node of the anchor itself: the cycle starts there, the prefix ends before.
-  for (id = nodes[id].parent; id != kNoNode; id = nodes[id].parent)
-    prefix_reversed.push_back(product.ts_state(nodes[id].key_a));
-  result.cycle.assign(cycle_reversed.rbegin(), cycle_reversed.rend());
-  result.prefix.assign(prefix_reversed.rbegin(), prefix_reversed.rend());
-  const double searched_cost = nodes[goal].g;
-  canonicalize(result.prefix, result.cycle);
+  if (best.cycle.empty()) return result;
+  result.prefix = std::move(best.prefix);
+  result.cycle = std::move(best.cycle);
   result.prefix_cost = lasso_prefix_cost(ts, result.prefix, result.cycle);
   result.cycle_cost = lasso_cycle_cost(ts, result.cycle);
-  // The canonical form is the same run; it costs the same, since the search is exact over all
-  // representations (the 1e-9 relative slack absorbs summation order).
-  FERRY_CHECK(std::abs(result.prefix_cost + beta * result.cycle_cost - searched_cost) <= 1e-9 * (1 + searched_cost));
   return result;
 }
 
