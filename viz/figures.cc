@@ -230,51 +230,89 @@ Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& traj
   return internal::from_bgr(canvas);
 }
 
-VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& s,
-                                   const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video) {
-  require_input(!trajectory.samples.empty(), path.string() + ": the trajectory has no samples");
-  require_input(video.speed > 0 && std::isfinite(video.speed),
-                path.string() + ": playback speed must be > 0 (got " + full_precision(video.speed) + ")");
-  std::size_t begin = 0, end = trajectory.samples.size();
-  if (video.round >= 0) std::tie(begin, end) = round_samples(trajectory, video.round);
-  const double t0 = trajectory.samples[begin].t, t1 = trajectory.samples[end - 1].t;
-
-  const ScenarioScene world(s);
-  Renderer renderer(options.width, options.height, options.supersample);
-  const double aspect = double(options.width) / options.height;
-  const Camera camera = video.top_down ? Camera::top_down(s.workspace, aspect) : Camera::perspective(s.workspace, aspect);
-  VideoFile file(path, options.width, options.height, video.fps, video.codec);
-  SceneOptions look;
-  look.ellipsoids = options.ellipsoids;
+struct TrajectoryAnimation::Impl {
+  const scenario::Scenario& s;
+  const Trajectory& trajectory;
+  VideoOptions video;
+  FigureOptions options;
+  std::size_t begin = 0, end = 0;
+  ScenarioScene world;
+  Renderer renderer;
+  Camera camera;
   DrawScene environment;
-  world.add_environment(environment, look);
-  // The paths grow sample by sample and restart with every round, as in Fig. 2. They are traced once;
-  // each frame shows a slice of them.
-  const PathPoints all_paths = trace(world, trajectory, begin, end, options.base_paths);
-  auto slice = [&](std::size_t first, std::size_t last) {
+  PathPoints paths;                     // traced once for [begin, end); frames show slices of them
+  std::vector<std::size_t> round_begin;  // per sample in [begin, end): first sample of its round
+  int frames = 0;
+
+  Impl(const scenario::Scenario& scenario, const Trajectory& t, const FigureOptions& o, const VideoOptions& v)
+      : s(scenario), trajectory(t), video(v), options(o), world(scenario), renderer(o.width, o.height, o.supersample) {
+    const double aspect = double(o.width) / o.height;
+    camera = v.top_down ? Camera::top_down(s.workspace, aspect) : Camera::perspective(s.workspace, aspect);
+    SceneOptions look;
+    look.ellipsoids = o.ellipsoids;
+    world.add_environment(environment, look);
+  }
+
+  // The paths restart with every round, as in Fig. 2.
+  PathPoints slice(std::size_t first, std::size_t last) const {
     PathPoints part;
     auto cut = [&](const std::vector<Vec3>& points) {
       return std::vector<Vec3>(points.begin() + (first - begin), points.begin() + (last - begin));
     };
-    for (const auto& points : all_paths.agents) part.agents.push_back(cut(points));
-    for (const auto& points : all_paths.objects) part.objects.push_back(cut(points));
+    for (const auto& points : paths.agents) part.agents.push_back(cut(points));
+    for (const auto& points : paths.objects) part.objects.push_back(cut(points));
     return part;
-  };
-  const int frames = 1 + static_cast<int>(std::floor((t1 - t0) / video.speed * video.fps + 1e-9));
-  std::size_t k = begin, round_begin = begin;
-  for (int f = 0; f < frames; ++f) {
-    const double t = t0 + f * video.speed / video.fps;
-    while (k + 1 < end && trajectory.samples[k + 1].t <= t) {
-      ++k;
-      if (trajectory.samples[k].round != trajectory.samples[k - 1].round) round_begin = k;
-    }
-    const TrajectorySample& sample = trajectory.samples[k];
-    DrawScene scene = environment;
-    world.add_bodies(scene, sample, look);
-    add_paths(scene, slice(round_begin, k + 1), false);
-    scene.title = "t = " + format("%6.2f s", sample.t) + "   " + round_title(s, trajectory, sample.round);
-    file.add(renderer.render(scene, camera));
   }
+};
+
+TrajectoryAnimation::TrajectoryAnimation(const scenario::Scenario& s, const Trajectory& trajectory,
+                                         const FigureOptions& options, const VideoOptions& video) {
+  require_input(!trajectory.samples.empty(), "animation: the trajectory has no samples");
+  require_input(video.speed > 0 && std::isfinite(video.speed),
+                "animation: playback speed must be > 0 (got " + full_precision(video.speed) + ")");
+  require_input(video.fps > 0 && video.fps <= 240, "animation: fps must be in (0, 240] (got " + full_precision(video.fps) + ")");
+  impl_ = std::make_unique<Impl>(s, trajectory, options, video);
+  Impl& a = *impl_;
+  a.begin = 0;
+  a.end = trajectory.samples.size();
+  if (video.round >= 0) std::tie(a.begin, a.end) = round_samples(trajectory, video.round);
+  a.paths = trace(a.world, trajectory, a.begin, a.end, options.base_paths);
+  for (std::size_t k = a.begin; k < a.end; ++k) {
+    const bool new_round = k == a.begin || trajectory.samples[k].round != trajectory.samples[k - 1].round;
+    a.round_begin.push_back(new_round ? k : a.round_begin.back());
+  }
+  const double duration = trajectory.samples[a.end - 1].t - trajectory.samples[a.begin].t;
+  a.frames = 1 + static_cast<int>(std::floor(duration / video.speed * video.fps + 1e-9));
+}
+
+TrajectoryAnimation::~TrajectoryAnimation() = default;
+
+int TrajectoryAnimation::frames() const { return impl_->frames; }
+
+Image TrajectoryAnimation::frame(int index) {
+  Impl& a = *impl_;
+  FERRY_CHECK(index >= 0 && index < a.frames);
+  const auto& samples = a.trajectory.samples;
+  const double t = samples[a.begin].t + index * a.video.speed / a.video.fps;
+  // The last sample at or before t (the first one of the range at least).
+  const auto after = std::upper_bound(samples.begin() + a.begin + 1, samples.begin() + a.end, t,
+                                      [](double time, const TrajectorySample& sample) { return time < sample.t; });
+  const std::size_t k = static_cast<std::size_t>(after - samples.begin()) - 1;
+  const TrajectorySample& sample = samples[k];
+  SceneOptions look;
+  look.ellipsoids = a.options.ellipsoids;
+  DrawScene scene = a.environment;
+  a.world.add_bodies(scene, sample, look);
+  add_paths(scene, a.slice(a.round_begin[k - a.begin], k + 1), false);
+  scene.title = "t = " + format("%6.2f s", sample.t) + "   " + round_title(a.s, a.trajectory, sample.round);
+  return a.renderer.render(scene, a.camera);
+}
+
+VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& s,
+                                   const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video) {
+  TrajectoryAnimation animation(s, trajectory, options, video);
+  VideoFile file(path, options.width, options.height, video.fps, video.codec);
+  for (int f = 0; f < animation.frames(); ++f) file.add(animation.frame(f));
   file.finish();
   return {file.frames(), file.codec(), file.frames() / video.fps};
 }

@@ -3,6 +3,7 @@
 // workspace (Fig. 2), snapshots of chosen rounds (Fig. 4), time series of φ, V and the clearance,
 // and an animation of the whole run. Figure 3 (the transition system) is in viz/ts_graph.h.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,29 @@ struct VideoReport {
   double duration = 0;      ///< s of video
 };
 
-/// An animation of the trajectory with the paths so far and a time and round overlay. Written
-/// atomically; throws ferry::InputError when the path's folder is missing or no encoder opens.
+/// The frames of an animation of the trajectory: bodies, the paths travelled so far in the current
+/// round, and a time and round overlay. Frame f shows the last sample at or before
+/// t_first + f · speed / fps.
+class TrajectoryAnimation {
+ public:
+  /// Throws ferry::InputError on an empty trajectory, a missing round or a non-positive speed or fps;
+  /// viz::RenderUnavailable when EGL cannot start. Keeps references to `scenario` and `trajectory`.
+  TrajectoryAnimation(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
+                      const FigureOptions& options, const VideoOptions& video);
+  ~TrajectoryAnimation();
+  TrajectoryAnimation(const TrajectoryAnimation&) = delete;
+  TrajectoryAnimation& operator=(const TrajectoryAnimation&) = delete;
+
+  int frames() const;
+  Image frame(int index);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Encodes every frame of a TrajectoryAnimation. Written atomically; throws ferry::InputError when
+/// the path's folder is missing or no encoder opens.
 VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& scenario,
                                    const scenario::Trajectory& trajectory, const FigureOptions& options,
                                    const VideoOptions& video);
