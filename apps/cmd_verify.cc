@@ -1,5 +1,5 @@
-// `ferry verify SCENARIO TRAJECTORY.csv [--strict] [-o report.json]`: the independent referee of a
-// recorded run (docs/verification.md).
+// `ferry verify SCENARIO TRAJECTORY.csv [--plan plan.json] [--strict] [-o report.json]`: the
+// independent referee of a recorded run (docs/verification.md).
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -8,6 +8,7 @@
 #include "apps/command_registry.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "ltl/plan_io.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
 #include "verify/verifier.h"
@@ -16,18 +17,54 @@ namespace ferry::app {
 namespace {
 
 struct VerifyArguments {
-  std::string scenario, trajectory, report;
+  std::string scenario, trajectory, report, plan;
   bool strict = false;
   verify::Options options;
 };
 
+// A plan.json's rounds in the scenario's indices: the prefix, then the suffix repeated up to the number
+// of rounds the trajectory executed, and at least one full lap of it.
+std::vector<scenario::Round> plan_rounds(const std::string& path, const scenario::Scenario& s, int executed) {
+  const ltl::PlanDocument plan = ltl::read_plan_json(path);
+  auto index = [&](const std::vector<std::string>& names, int k, int found, const char* kind) {
+    if (k < 0) return -1;
+    require_input(found >= 0, path + ": " + kind + " '" + names[k] + "' is not in the scenario " + s.source.string());
+    return found;
+  };
+  auto convert = [&](const ltl::PlanRound& round) {
+    require_input(round.size() == s.agents.size(), path + ": a round has " + std::to_string(round.size()) +
+                                                       " actions, the scenario " + std::to_string(s.agents.size()) + " agents");
+    scenario::Round out;
+    for (std::size_t i = 0; i < round.size(); ++i) {
+      scenario::Action action;
+      action.agent = index(plan.agents, static_cast<int>(i), s.agent_index(plan.agents[i]), "agent");
+      require_input(action.agent == static_cast<int>(i), path + ": agents are not in the scenario's order");
+      action.type = static_cast<scenario::ActionType>(static_cast<int>(round[i].type));  // same enumerators, same order
+      action.object = index(plan.objects, round[i].object, round[i].object >= 0 ? s.object_index(plan.objects[round[i].object]) : -1, "object");
+      action.from = index(plan.regions, round[i].from, round[i].from >= 0 ? s.region_index(plan.regions[round[i].from]) : -1, "region");
+      action.to = index(plan.regions, round[i].to, round[i].to >= 0 ? s.region_index(plan.regions[round[i].to]) : -1, "region");
+      out.push_back(action);
+    }
+    return out;
+  };
+  std::vector<scenario::Round> rounds;
+  for (const ltl::PlanRound& round : plan.prefix_rounds) rounds.push_back(convert(round));
+  const std::size_t wanted = std::max<std::size_t>(executed, plan.prefix_rounds.size() + plan.suffix_rounds.size());
+  for (std::size_t k = 0; rounds.size() < wanted && !plan.suffix_rounds.empty(); ++k)
+    rounds.push_back(convert(plan.suffix_rounds[k % plan.suffix_rounds.size()]));
+  return rounds;
+}
+
 int run_verify(const VerifyArguments& args) {
   const scenario::Scenario s = scenario::load_scenario(args.scenario);
   const scenario::Trajectory trajectory = scenario::read_trajectory(args.trajectory, s);
-  // The rounds to judge against: the scenario's explicit rounds, else those the sidecar recorded.
+  // The rounds to judge against: the plan, else the scenario's explicit rounds, else the sidecar's.
   std::vector<scenario::Round> expected = s.rounds;
   std::string source = "the scenario's rounds";
-  if (expected.empty()) {
+  if (!args.plan.empty()) {
+    expected = plan_rounds(args.plan, s, trajectory.samples.empty() ? 0 : trajectory.samples.back().round + 1);
+    source = args.plan;
+  } else if (expected.empty()) {
     for (const scenario::RoundRecord& record : trajectory.rounds) expected.push_back(record.actions);
     source = "the trajectory sidecar's rounds";
   }
@@ -48,6 +85,8 @@ const CommandRegistration registration(
       command.add_option("SCENARIO", args->scenario, "scenario YAML file the trajectory was recorded in")->required();
       command.add_option("TRAJECTORY", args->trajectory, "trajectory CSV (docs/formats.md); its sidecar <file>.json is read if present")
           ->required();
+      command.add_option("--plan", args->plan,
+                         "plan.json of `ferry plan`: its prefix rounds, then its suffix repeated (at least one lap)");
       command.add_flag("--strict", args->strict,
                        "also prove every clearance between samples (conservative advancement; slower)");
       command.add_option("-o,--output", args->report, "write the JSON report here (atomically)");
@@ -62,7 +101,7 @@ const CommandRegistration registration(
           "(Def. 3, Def. 5 (i)), grasping/releasing/idle bodies inside their region (Def. 4), every\n"
           "ellipsoid inside the workspace, every body in its region at each round's start and every mover in\n"
           "its goal at the end (Defs. 1-2 with margin epsilon), the grasp columns and rounds against the\n"
-          "expected rounds (the scenario's `rounds`, else the sidecar's), and phi < 1 with V non-increasing\n"
+          "expected rounds (--plan, else the scenario's `rounds`, else the sidecar's), and phi < 1 with V non-increasing\n"
           "(Lemma 1) where those columns are filled. --strict also proves each clearance over every interval\n"
           "between samples, from the recorded velocities and the acceleration bound.\n"
           "Prints a summary; -o writes the report (clauses and fields: docs/verification.md).\n"
