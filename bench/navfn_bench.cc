@@ -1,0 +1,72 @@
+// Speed of the navigation function (5) with its gradient on the paper's Fig. 2 scene, and the
+// real-time factor (simulated seconds per wall second) of the whole Fig. 2 round at dt = 1 ms.
+// Deterministic scene, no randomness (seed: the scenario's, 1).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <string>
+
+#include "navfn/navigation_function.h"
+#include "navfn/round_executor.h"
+#include "scenario/scenario.h"
+
+namespace {
+
+using namespace ferry;
+
+const scenario::Scenario& fig2() {
+  static const scenario::Scenario s =
+      scenario::load_scenario(std::string(FERRY_ASSETS_DIR) + "/scenarios/paper_sec5_transitions.yaml");
+  return s;
+}
+
+// The Fig. 2 scene, with the moving agents either at their start or near the crossing at the origin
+// (pair terms active: the expensive case).
+void BM_NavigationFunctionAndGradient(benchmark::State& state) {
+  const scenario::Scenario& s = fig2();
+  std::vector<Eigen::VectorXd> q_all;
+  std::vector<geometry::Pose> poses;
+  for (size_t i = 0; i < s.agents.size(); ++i) q_all.push_back(s.initial_configuration(static_cast<int>(i)));
+  for (size_t j = 0; j < s.objects.size(); ++j) poses.push_back(s.initial_object_pose(static_cast<int>(j)));
+  navfn::NavigationOptions options;
+  options.kappa = s.control.kappa;
+  navfn::NavigationScene scene = navfn::build_navigation_scene(s, s.initial_state(), s.rounds[0], q_all, poses, options);
+  std::vector<Eigen::VectorXd> q = navfn::moving_configurations(scene, q_all);
+  navfn::normalize_gamma_at(scene, q);
+  if (state.range(0) == 1) {  // near the crossing: a1, a2 and a3 within ~0.6 m of each other
+    q[0] << -0.4, -0.3, 0.0;
+    q[1] << 0.5, 0.2, 1.5;
+    q[2] << 0.1, 0.6, 1.5;
+  }
+  double phi = 0;
+  int factors = 0;
+  for (auto _ : state) {
+    const navfn::NavigationValue value = navfn::evaluate_navigation(scene, q);
+    phi = value.phi;
+    factors = value.num_factors;
+    benchmark::DoNotOptimize(phi);
+  }
+  state.counters["phi"] = phi;
+  state.counters["active_factors"] = factors;
+  state.SetLabel(state.range(0) == 1 ? "near the crossing" : "at the start");
+}
+BENCHMARK(BM_NavigationFunctionAndGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// One whole Fig. 2 round per iteration; rtf = simulated time / wall time.
+void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
+  const scenario::Scenario& s = fig2();
+  double simulated = 0, wall = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const scenario::Trajectory trajectory = navfn::run_rounds(s, s.rounds);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    simulated += trajectory.rounds.back().t_end - trajectory.rounds.front().t_start;
+    if (trajectory.rounds.back().status != "reached") state.SkipWithError("the Fig. 2 round did not end reached");
+  }
+  state.counters["simulated_s"] = simulated / state.iterations();
+  state.counters["rtf"] = simulated / wall;
+  state.counters["dt_ms"] = s.simulation.dt * 1e3;
+}
+BENCHMARK(BM_Fig2RoundRealTimeFactor)->Iterations(2)->Unit(benchmark::kSecond);
+
+}  // namespace
