@@ -182,6 +182,9 @@ struct Plant::World {
     world.addRigidBody(object.body.get());
   }
 
+  void add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options);
+  void add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO, const PlantOptions& options);
+
   void update_kinematics(AgentBody& agent) {
     agent.multibody->forwardKinematics(scratch_rotations, scratch_positions);
     agent.multibody->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_positions);
@@ -236,6 +239,123 @@ std::unique_ptr<btCompoundShape> ellipsoid_union(std::vector<std::unique_ptr<btC
 
 }  // namespace
 
+// One fixed-base multibody per agent; Bullet link k is the child of chain joint k.
+void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options) {
+  require_moving_mass(chain);
+  const auto& links = chain.links();
+  const auto& joints = chain.joints();
+  AgentBody agent;
+  agent.X_LB.resize(links.size());
+  std::vector<Vec3> moments(links.size());
+  for (size_t l = 0; l < links.size(); ++l) {
+    const PrincipalFrame frame = principal_frame(links[l].inertial);
+    agent.X_LB[l] = frame.X_LB;
+    moments[l] = frame.moments;
+  }
+  const int root = static_cast<int>(std::find_if(links.begin(), links.end(),
+                                                 [](const geometry::Link& l) { return l.parent_joint < 0; }) -
+                                    links.begin());
+  FERRY_CHECK(root < static_cast<int>(links.size()));
+  agent.multibody = std::make_unique<btMultiBody>(static_cast<int>(joints.size()), links[root].inertial.mass,
+                                                  to_bt(moments[root]), /*fixedBase=*/true, options.allow_sleeping);
+  btMultiBody& mb = *agent.multibody;
+  mb.setBaseWorldTransform(to_bt(agent.X_LB[root]));  // the root link is the world frame (identity)
+  agent.bullet_link_of_link.assign(links.size(), -1);
+  agent.bullet_link_of_q.assign(chain.num_positions(), -1);
+  // Bullet link k is the child of chain joint k: joints are topologically ordered, so parents come first.
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const geometry::Joint& joint = joints[k];
+    const int link = static_cast<int>(k);
+    const Pose& X_PB = agent.X_LB[joint.parent_link];  // parent's CoM frame in the parent link frame
+    const Pose& X_CB = agent.X_LB[joint.child_link];   // child's CoM frame in the child link frame
+    const Mat3 R_BpBc = X_PB.linear().transpose() * joint.X_PJ.linear() * X_CB.linear();
+    const btQuaternion rotation_parent_to_this = quaternion_of(R_BpBc.transpose());
+    const Vec3 parent_com_to_pivot = X_PB.linear().transpose() * (joint.X_PJ.translation() - X_PB.translation());
+    const Vec3 pivot_to_com = X_CB.linear().transpose() * X_CB.translation();
+    const Vec3 axis = X_CB.linear().transpose() * joint.axis_J.normalized();
+    const double mass = links[joint.child_link].inertial.mass;
+    const btVector3 inertia = to_bt(moments[joint.child_link]);
+    const int parent = agent.bullet_link_of_link[joint.parent_link];
+    switch (joint.type) {
+      case geometry::JointType::kFixed:
+        mb.setupFixed(link, mass, inertia, parent, rotation_parent_to_this, to_bt(parent_com_to_pivot),
+                      to_bt(pivot_to_com));
+        break;
+      case geometry::JointType::kPrismatic:
+        mb.setupPrismatic(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
+                          to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
+        break;
+      case geometry::JointType::kRevolute:
+        mb.setupRevolute(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
+                         to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
+        break;
+    }
+    agent.bullet_link_of_link[joint.child_link] = link;
+    if (joint.q_index >= 0) agent.bullet_link_of_q[joint.q_index] = link;
+  }
+  mb.finalizeMultiDof();
+  mb.setLinearDamping(options.link_damping);
+  mb.setAngularDamping(options.link_damping);
+  mb.setHasSelfCollision(false);
+  world.addMultiBody(&mb);
+
+  for (size_t l = 0; l < links.size(); ++l) {
+    if (links[l].ellipsoids_L.empty()) continue;
+    const int bullet_link = agent.bullet_link_of_link[l];
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, bullet_link);
+    std::unique_ptr<btCompoundShape> shape = ellipsoid_union(shapes, links[l], agent.X_LB[l]);
+    collider->setCollisionShape(shape.get());
+    shapes.push_back(std::move(shape));
+    collider->setFriction(options.friction);
+    tag(*collider, BodyRef{BodyRef::Kind::kAgent, index, static_cast<int>(l)});
+    world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    if (bullet_link < 0) {
+      mb.setBaseCollider(collider.get());
+    } else {
+      mb.getLink(bullet_link).m_collider = collider.get();
+    }
+    agent.colliders.push_back(std::move(collider));
+  }
+  agent.tau = Eigen::VectorXd::Zero(chain.num_positions());
+  agents.push_back(std::move(agent));
+}
+
+// One free rigid body per object, at X_WO and at rest.
+void Plant::World::add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO,
+                              const PlantOptions& options) {
+  require_input(chain.links().size() == 1, source_name(chain) + ": an object must have exactly one link (got " +
+                                               std::to_string(chain.links().size()) + ")");
+  const geometry::Link& link = chain.links()[0];
+  require_input(link.inertial.mass > 0, source_name(chain) + ": link '" + link.name +
+                                            "' inertial mass must be > 0 (got " +
+                                            full_precision(link.inertial.mass) + ")");
+  ObjectBody object;
+  object.inertial = link.inertial;
+  const PrincipalFrame frame = principal_frame(link.inertial);
+  object.X_OB = frame.X_LB;
+  // Ground contact uses the visual box: the collision sphere of the paper's model would roll.
+  auto compound = std::make_unique<btCompoundShape>();
+  for (const geometry::Visual& visual : link.visuals) {
+    if (visual.shape != geometry::Visual::Shape::kBox) continue;
+    btBoxShape* box = make_shape<btBoxShape>(to_bt(Vec3(visual.size / 2)));
+    box->setMargin(std::min(0.001, visual.size.minCoeff() / 4));  // Bullet's 4 cm default rounds a 10 cm cube
+    compound->addChildShape(to_bt(object.X_OB.inverse() * visual.X_LV), box);
+  }
+  require_input(compound->getNumChildShapes() > 0,
+                source_name(chain) + ": link '" + link.name + "' needs a <visual> <box> for ground contact");
+  btRigidBody::btRigidBodyConstructionInfo info(link.inertial.mass, nullptr, compound.get(), to_bt(frame.moments));
+  info.m_friction = options.friction;
+  info.m_linearDamping = options.link_damping;
+  info.m_angularDamping = options.link_damping;
+  shapes.push_back(std::move(compound));
+  object.body = std::make_unique<btRigidBody>(info);
+  if (!options.allow_sleeping) object.body->setActivationState(DISABLE_DEACTIVATION);
+  object.body->setCenterOfMassTransform(to_bt(Pose(X_WO * object.X_OB)));
+  tag(*object.body, BodyRef{BodyRef::Kind::kObject, index, -1});
+  world.addRigidBody(object.body.get());
+  objects.push_back(std::move(object));
+}
+
 Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
     : scenario_(scenario), world_(std::make_unique<World>()) {
   dt_ = options.dt > 0 ? options.dt : scenario_.simulation.dt;
@@ -257,119 +377,11 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   w.world.addRigidBody(w.ground.get());
 
   for (size_t i = 0; i < scenario_.agents.size(); ++i) {
-    const geometry::KinematicChain& chain = *scenario_.agents[i].chain;
-    require_moving_mass(chain);
-    const auto& links = chain.links();
-    const auto& joints = chain.joints();
-    AgentBody agent;
-    agent.X_LB.resize(links.size());
-    std::vector<Vec3> moments(links.size());
-    for (size_t l = 0; l < links.size(); ++l) {
-      const PrincipalFrame frame = principal_frame(links[l].inertial);
-      agent.X_LB[l] = frame.X_LB;
-      moments[l] = frame.moments;
-    }
-    const int root = static_cast<int>(std::find_if(links.begin(), links.end(),
-                                                   [](const geometry::Link& l) { return l.parent_joint < 0; }) -
-                                      links.begin());
-    FERRY_CHECK(root < static_cast<int>(links.size()));
-    agent.multibody = std::make_unique<btMultiBody>(static_cast<int>(joints.size()), links[root].inertial.mass,
-                                                    to_bt(moments[root]), /*fixedBase=*/true, options.allow_sleeping);
-    btMultiBody& mb = *agent.multibody;
-    mb.setBaseWorldTransform(to_bt(agent.X_LB[root]));  // the root link is the world frame (identity)
-    agent.bullet_link_of_link.assign(links.size(), -1);
-    agent.bullet_link_of_q.assign(chain.num_positions(), -1);
-    // Bullet link k is the child of chain joint k: joints are topologically ordered, so parents come first.
-    for (size_t k = 0; k < joints.size(); ++k) {
-      const geometry::Joint& joint = joints[k];
-      const int link = static_cast<int>(k);
-      const Pose& X_PB = agent.X_LB[joint.parent_link];  // parent's CoM frame in the parent link frame
-      const Pose& X_CB = agent.X_LB[joint.child_link];   // child's CoM frame in the child link frame
-      const Mat3 R_BpBc = X_PB.linear().transpose() * joint.X_PJ.linear() * X_CB.linear();
-      const btQuaternion rotation_parent_to_this = quaternion_of(R_BpBc.transpose());
-      const Vec3 parent_com_to_pivot = X_PB.linear().transpose() * (joint.X_PJ.translation() - X_PB.translation());
-      const Vec3 pivot_to_com = X_CB.linear().transpose() * X_CB.translation();
-      const Vec3 axis = X_CB.linear().transpose() * joint.axis_J.normalized();
-      const double mass = links[joint.child_link].inertial.mass;
-      const btVector3 inertia = to_bt(moments[joint.child_link]);
-      const int parent = agent.bullet_link_of_link[joint.parent_link];
-      switch (joint.type) {
-        case geometry::JointType::kFixed:
-          mb.setupFixed(link, mass, inertia, parent, rotation_parent_to_this, to_bt(parent_com_to_pivot),
-                        to_bt(pivot_to_com));
-          break;
-        case geometry::JointType::kPrismatic:
-          mb.setupPrismatic(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
-                            to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
-          break;
-        case geometry::JointType::kRevolute:
-          mb.setupRevolute(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
-                           to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
-          break;
-      }
-      agent.bullet_link_of_link[joint.child_link] = link;
-      if (joint.q_index >= 0) agent.bullet_link_of_q[joint.q_index] = link;
-    }
-    mb.finalizeMultiDof();
-    mb.setLinearDamping(options.link_damping);
-    mb.setAngularDamping(options.link_damping);
-    mb.setHasSelfCollision(false);
-    w.world.addMultiBody(&mb);
-
-    for (size_t l = 0; l < links.size(); ++l) {
-      if (links[l].ellipsoids_L.empty()) continue;
-      const int bullet_link = agent.bullet_link_of_link[l];
-      auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, bullet_link);
-      std::unique_ptr<btCompoundShape> shape = ellipsoid_union(w.shapes, links[l], agent.X_LB[l]);
-      collider->setCollisionShape(shape.get());
-      w.shapes.push_back(std::move(shape));
-      collider->setFriction(options.friction);
-      tag(*collider, BodyRef{BodyRef::Kind::kAgent, static_cast<int>(i), static_cast<int>(l)});
-      w.world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
-      if (bullet_link < 0) {
-        mb.setBaseCollider(collider.get());
-      } else {
-        mb.getLink(bullet_link).m_collider = collider.get();
-      }
-      agent.colliders.push_back(std::move(collider));
-    }
-    agent.tau = Eigen::VectorXd::Zero(chain.num_positions());
-    w.agents.push_back(std::move(agent));
+    w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain, options);
   }
-
   for (size_t j = 0; j < scenario_.objects.size(); ++j) {
-    const geometry::KinematicChain& chain = *scenario_.objects[j].chain;
-    require_input(chain.links().size() == 1, source_name(chain) + ": an object must have exactly one link (got " +
-                                                 std::to_string(chain.links().size()) + ")");
-    const geometry::Link& link = chain.links()[0];
-    require_input(link.inertial.mass > 0, source_name(chain) + ": link '" + link.name +
-                                              "' inertial mass must be > 0 (got " +
-                                              full_precision(link.inertial.mass) + ")");
-    ObjectBody object;
-    object.inertial = link.inertial;
-    const PrincipalFrame frame = principal_frame(link.inertial);
-    object.X_OB = frame.X_LB;
-    // Ground contact uses the visual box: the collision sphere of the paper's model would roll.
-    auto compound = std::make_unique<btCompoundShape>();
-    for (const geometry::Visual& visual : link.visuals) {
-      if (visual.shape != geometry::Visual::Shape::kBox) continue;
-      btBoxShape* box = w.make_shape<btBoxShape>(to_bt(Vec3(visual.size / 2)));
-      box->setMargin(std::min(0.001, visual.size.minCoeff() / 4));  // Bullet's 4 cm default rounds a 10 cm cube
-      compound->addChildShape(to_bt(object.X_OB.inverse() * visual.X_LV), box);
-    }
-    require_input(compound->getNumChildShapes() > 0,
-                  source_name(chain) + ": link '" + link.name + "' needs a <visual> <box> for ground contact");
-    btRigidBody::btRigidBodyConstructionInfo info(link.inertial.mass, nullptr, compound.get(), to_bt(frame.moments));
-    info.m_friction = options.friction;
-    info.m_linearDamping = options.link_damping;
-    info.m_angularDamping = options.link_damping;
-    w.shapes.push_back(std::move(compound));
-    object.body = std::make_unique<btRigidBody>(info);
-    if (!options.allow_sleeping) object.body->setActivationState(DISABLE_DEACTIVATION);
-    object.body->setCenterOfMassTransform(to_bt(Pose(scenario_.initial_object_pose(static_cast<int>(j)) * object.X_OB)));
-    tag(*object.body, BodyRef{BodyRef::Kind::kObject, static_cast<int>(j), -1});
-    w.world.addRigidBody(object.body.get());
-    w.objects.push_back(std::move(object));
+    const int object = static_cast<int>(j);
+    w.add_object(object, *scenario_.objects[j].chain, scenario_.initial_object_pose(object), options);
   }
 
   for (size_t i = 0; i < w.agents.size(); ++i) {
