@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <limits>
-#include <tuple>
 #include <utility>
 
 #include "geometry/point_queries.h"
@@ -196,7 +196,7 @@ Eigen::Matrix<double, 3, 2> tangent_basis(const Vec3& n) {
 
 EllipsoidGap gap_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   EllipsoidGap gap;
-  if (separation_ordered(A, B).separated == false) return gap;
+  if (!separation_ordered(A, B).separated) return gap;  // overlapping or touching: distance 0
 
   const Vec3 r = B.center() - A.center();
   const Mat3 P_A = A.shape_matrix();
@@ -212,8 +212,7 @@ EllipsoidGap gap_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   const double rounding_noise = 8.0 * kEpsilon * length_scale;
 
   // Start from the Perram–Wertheim normal: the common normal of the two homothetically scaled
-  // ellipsoids that just touch, exact when the bodies touch.
-  // (Separated implies r ≠ 0, so this direction exists.)
+  // ellipsoids that just touch, exact when the bodies touch (separated implies r ≠ 0, so it exists).
   Vec3 n = perram_wertheim_ordered(A, B).dF_dcenter_B.normalized();
 
   gap.lower_bound = -std::numeric_limits<double>::infinity();

@@ -64,6 +64,26 @@ TEST(PerramWertheimTest, ConcentricGivesZeroAndZeroGradients) {
   EXPECT_FALSE(separated(A, B));
 }
 
+TEST(PerramWertheimTest, ExtremeAxisRatiosAndTinyOffsets) {
+  // A 1e4:1 needle along x against a unit sphere, on and across its axis: F = (d / (a + 1))².
+  const Ellipsoid needle(Vec3::Zero(), Mat3::Identity(), Vec3(1.0, 1e-4, 1e-4));
+  const Ellipsoid on_axis = Ellipsoid::sphere(Vec3(3, 0, 0), 1.0);
+  const Ellipsoid across = Ellipsoid::sphere(Vec3(0, 3, 0), 1.0);
+  EXPECT_NEAR(perram_wertheim(needle, on_axis), 2.25, 1e-14);
+  EXPECT_NEAR(perram_wertheim(needle, across), std::pow(3.0 / (1.0 + 1e-4), 2), 1e-14);
+  EXPECT_NEAR(distance(needle, across), 3.0 - 1e-4 - 1.0, 1e-15);
+  EXPECT_TRUE(separated(needle, across));
+  // Centres 1e-150 m apart: F underflows gracefully towards 0, λ* stays inside (0, 1).
+  const Ellipsoid nearly_concentric = Ellipsoid::sphere(Vec3(0, 1e-150, 0), 1.0);
+  const PerramWertheim tiny = perram_wertheim_contact(needle, nearly_concentric);
+  EXPECT_GE(tiny.F, 0.0);
+  EXPECT_LT(tiny.F, 1e-290);
+  EXPECT_GT(tiny.lambda, 0.0);
+  EXPECT_LT(tiny.lambda, 1.0);
+  EXPECT_TRUE(tiny.dF_dcenter_B.allFinite());
+  EXPECT_FALSE(separated(needle, nearly_concentric));
+}
+
 TEST(PerramWertheimTest, ScaledEllipsoidsTouchAtTheContactPoint) {
   // At λ*, x = c_A + (1−λ) P_A w lies on both ellipsoids scaled by √F (math.md §2.3b): an independent
   // check of F and λ*, including extreme axis ratios (up to 1e3 between and within the bodies).
