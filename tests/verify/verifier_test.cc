@@ -270,6 +270,28 @@ TEST(VerifierLtl, ContactOnlyBetweenSamplesIsCaughtByStrictModeOnly) {
   EXPECT_GT(strict.rounds[0].intervals_failed, 0);
 }
 
+TEST(VerifierLtl, StrictModeIsSoundWhenTheInterpolationMissesTheFault) {
+  const Scenario& s = ltl();
+  // a1 swings out to 6.04 m from p_0: its base (r = 0.26 m) leaves the workspace (r_0 = 6 m) on the
+  // true, curved path. Dropping every sample of that stretch leaves a chord between two samples that
+  // lies inside the (convex) workspace: sample mode and the interpolation alone see nothing.
+  const SyntheticRound round = swap_round(20, 5.9, -1.0);
+  const Report dense = run(s, testing::make_trajectory(s, round, testing::uniform_times(0, 20, 0.01)), swap_rounds(), false);
+  double t_first = 1e9, t_last = -1e9;
+  for (const Violation& v : dense.violations)
+    if (v.clause == "workspace") t_first = std::min(t_first, v.t_first), t_last = std::max(t_last, v.t_last);
+  ASSERT_LT(t_first, t_last) << why(dense);
+  std::vector<double> times;
+  for (double t : testing::uniform_times(0, 20, 0.01))
+    if (t < t_first - 0.01 || t > t_last + 0.01) times.push_back(t);
+  const Trajectory sparse = testing::make_trajectory(s, round, times);
+  EXPECT_TRUE(run(s, sparse, swap_rounds(), false).pass);
+  const Report strict = run(s, sparse, swap_rounds(), true);
+  const Violation* v = find(strict, "workspace", {"a1"}, 0.5 * (t_first + t_last), 0.5 * (t_last - t_first));
+  ASSERT_NE(v, nullptr) << why(strict);
+  EXPECT_TRUE(v->between_samples);
+}
+
 TEST(VerifierReport, JsonReproducesTheViolation) {
   const Scenario& s = transitions();
   const Trajectory trajectory = testing::make_trajectory(s, transitions_round(1.0, -6.3), testing::uniform_times(0, 20, 0.01));
