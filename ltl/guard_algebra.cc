@@ -51,6 +51,20 @@ Guard disjoin(const Guard& a, const Guard& b) {
   return simplify_guard(std::move(result));
 }
 
+Guard negate(const Guard& guard) {
+  Guard result = Guard::always();
+  for (const Cube& cube : guard.cubes) {
+    Guard not_cube;  // !(l1 & l2 & …) = !l1 | !l2 | …
+    for (int p = 0; p < kMaxPropositions; ++p) {
+      const PropSet bit = PropSet{1} << p;
+      if (cube.positive & bit) not_cube.cubes.push_back(Cube{0, bit});
+      if (cube.negative & bit) not_cube.cubes.push_back(Cube{bit, 0});
+    }
+    result = conjoin(result, not_cube);
+  }
+  return result;
+}
+
 bool implies(const Guard& a, const Guard& b) {
   for (const Cube& cube : a.cubes)
     if (!cube_implies_guard(cube, b.cubes)) return false;

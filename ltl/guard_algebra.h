@@ -16,6 +16,8 @@ inline bool cube_implies(const Cube& a, const Cube& b) {
 }
 Guard conjoin(const Guard& a, const Guard& b);
 Guard disjoin(const Guard& a, const Guard& b);
+/// The complement (De Morgan on the DNF, simplified).
+Guard negate(const Guard& guard);
 /// Exact: every valuation matching `a` matches `b`.
 bool implies(const Guard& a, const Guard& b);
 bool equivalent(const Guard& a, const Guard& b);

@@ -276,10 +276,15 @@ class HoaReader {
         // Uppercase headers carry semantics (HOA spec); an unknown one cannot be ignored safely.
         lexer_.fail(header, "unsupported header '" + header.text + ":'");
       } else {
-        // Informative headers (acc-name, tool, properties, …): skip their values.
+        // Informative headers (acc-name, tool, properties, …): skip their values, noting
+        // "state-acc", which makes a Büchi automaton without accepting states state-based.
         while (current_.kind != Kind::kHeader && current_.kind != Kind::kEnd &&
-               !(current_.kind == Kind::kPunctuation && current_.text == "--BODY--"))
+               !(current_.kind == Kind::kPunctuation && current_.text == "--BODY--")) {
+          if (header.text == "properties" && current_.kind == Kind::kIdentifier &&
+              current_.text == "state-acc")
+            declared_state_acceptance_ = true;
           advance();
+        }
       }
     }
     if (!seen_acceptance) lexer_.fail(current_, "missing 'Acceptance:' header");
@@ -374,27 +379,13 @@ class HoaReader {
       auto found = aliases_.find(token.text);
       if (found == aliases_.end()) lexer_.fail(token, "undefined alias '" + token.text + "'");
       advance();
-      result = negated ? complement(found->second) : found->second;
+      result = negated ? negate(found->second) : found->second;
     } else {
       lexer_.fail(token, "expected a label expression");
     }
     --label_depth_;
     return result;
   }
-  static Guard complement(const Guard& guard) {
-    Guard result = Guard::always();
-    for (const Cube& cube : guard.cubes) {
-      Guard not_cube;
-      for (int p = 0; p < kMaxPropositions; ++p) {
-        const PropSet bit = PropSet{1} << p;
-        if (cube.positive & bit) not_cube.cubes.push_back(Cube{0, bit});
-        if (cube.negative & bit) not_cube.cubes.push_back(Cube{bit, 0});
-      }
-      result = conjoin(result, not_cube);
-    }
-    return result;
-  }
-
   int state_number(const HoaToken& token, int value) {
     if (declared_states_ >= 0 && value >= declared_states_)
       lexer_.fail(token, "state " + std::to_string(value) + " is out of range (States: " +
@@ -434,6 +425,7 @@ class HoaReader {
       while (!(current_.kind == Kind::kHeader && current_.text == "State") &&
              !(current_.kind == Kind::kPunctuation &&
                (current_.text == "--END--" || current_.text == "--ABORT--"))) {
+        if (current_.kind == Kind::kEnd) lexer_.fail(current_, "missing --END--");
         Guard guard;
         if (at("[")) {
           if (state_label) lexer_.fail(current_, "an edge label in a state that has a label");
@@ -466,7 +458,8 @@ class HoaReader {
     a.propositions = propositions_;
     a.name = name_;
     const int num_sets = static_cast<int>(set_index_.size());
-    a.state_based_acceptance = num_sets == 1 && !any_edge_marks_ && any_state_marks_;
+    a.state_based_acceptance =
+        num_sets == 1 && !any_edge_marks_ && (any_state_marks_ || declared_state_acceptance_);
     a.num_acceptance_sets = a.state_based_acceptance ? 1 : num_sets;
     a.out = edges_;
     if (a.state_based_acceptance) {
@@ -504,6 +497,7 @@ class HoaReader {
   std::set<int> defined_;
   bool any_state_marks_ = false;
   bool any_edge_marks_ = false;
+  bool declared_state_acceptance_ = false;
   int label_depth_ = 0;
 };
 

@@ -164,15 +164,22 @@ Automaton simplify_edges(const Automaton& a) {
     }
     std::vector<Transition> edges;
     for (auto& [key, guard] : merged) edges.push_back(Transition{key.first, guard, key.second});
+    // Where an edge with a superset of the marks goes to the same target, a run never needs the
+    // poorer edge: remove those letters from it (this also makes G F a deterministic).
     std::vector<Transition> kept;
     for (size_t i = 0; i < edges.size(); ++i) {
-      bool dominated = false;
-      for (size_t j = 0; j < edges.size() && !dominated; ++j) {
+      Guard guard = edges[i].guard;
+      for (size_t j = 0; j < edges.size() && !guard.cubes.empty(); ++j) {
+        // Distinct (target, marks) after merging, so j ≠ i has different marks.
         if (i == j || edges[j].target != edges[i].target) continue;
-        // Distinct (target, marks) after merging, so no two edges dominate each other.
-        dominated = (edges[i].marks & ~edges[j].marks) == 0 && implies(edges[i].guard, edges[j].guard);
+        if ((edges[i].marks & ~edges[j].marks) != 0) continue;
+        if (implies(guard, edges[j].guard)) {
+          guard = Guard::never();
+        } else if (intersects(guard, edges[j].guard)) {
+          guard = conjoin(guard, negate(edges[j].guard));
+        }
       }
-      if (!dominated) kept.push_back(edges[i]);
+      if (!guard.cubes.empty()) kept.push_back(Transition{edges[i].target, guard, edges[i].marks});
     }
     result.out[s] = std::move(kept);
   }

@@ -84,11 +84,6 @@ FormulaPtr make_finally(bool conservative, const FormulaPtr& a) {
   switch (a->op()) {
     case Op::kNext: return make_next(make_finally(conservative, a->child(0)));  // F X b = X F b
     case Op::kUntil: return make_finally(conservative, a->child(1));             // F(b U c) = F c
-    case Op::kOr: {                                                // F(b | c) = F b | F c
-      std::vector<FormulaPtr> children;
-      for (const FormulaPtr& child : a->children()) children.push_back(make_finally(conservative, child));
-      return make_disjunction(conservative, std::move(children));
-    }
     case Op::kAnd: {
       // F(b & s) = F b & s for suspendable s; F(u1 & u2) = F u1 & F u2 for universal u1, u2.
       std::vector<FormulaPtr> kept, moved_out;
@@ -230,6 +225,43 @@ FormulaPtr make_junction(bool conservative, bool is_and, std::vector<FormulaPtr>
     } else {
       kept.push_back(all[i]);
     }
+  }
+  // F G b & F G c = F G(b & c) and G F b | G F c = G F(b | c): one component instead of a
+  // product of them. Built directly; the G/F rules would distribute them apart again.
+  const Op outer = is_and ? Op::kFinally : Op::kGlobally;
+  const Op inner = is_and ? Op::kGlobally : Op::kFinally;
+  std::vector<FormulaPtr> merged_operands;
+  for (auto it = kept.begin(); it != kept.end();) {
+    if ((*it)->op() == outer && (*it)->child(0)->op() == inner) {
+      merged_operands.push_back((*it)->child(0)->child(0));
+      it = kept.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // F b | F c = F(b | c) (one eventuality instead of two), F G excepted: it merged above.
+  if (!is_and) {
+    std::vector<FormulaPtr> eventually_operands;
+    for (auto it = kept.begin(); it != kept.end();) {
+      if ((*it)->op() == Op::kFinally && !is_universal(*it)) {
+        eventually_operands.push_back((*it)->child(0));
+        it = kept.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (eventually_operands.size() == 1) {
+      kept.push_back(make_unary(Op::kFinally, eventually_operands[0]));
+    } else if (eventually_operands.size() > 1) {
+      kept.push_back(make_unary(Op::kFinally, make_or(std::move(eventually_operands))));
+    }
+  }
+  if (merged_operands.size() == 1) {
+    kept.push_back(make_unary(outer, make_unary(inner, merged_operands[0])));
+  } else if (merged_operands.size() > 1) {
+    FormulaPtr joined_operands = is_and ? make_and(std::move(merged_operands))
+                                        : make_or(std::move(merged_operands));
+    kept.push_back(make_unary(outer, make_unary(inner, joined_operands)));
   }
   if (next_operands.size() == 1) {
     kept.push_back(make_next(next_operands[0]));

@@ -14,7 +14,8 @@ FormulaPtr negation_normal_form(const FormulaPtr& f);
 FormulaPtr negated_normal_form(const FormulaPtr& f);
 
 /// NNF plus rewriting to a fixpoint: F F a = F a, G G a = G a, F G F a = G F a, X G F a = G F a,
-/// F(a | b) = F a | F b, G(a & b) = G a & G b, G F(a & F b) = G F a & G F b, a U e = e for
+/// F a | F b = F(a | b), F G a & F G b = F G(a & b), G F a | G F b = G F(a | b),
+/// G(a & b) = G a & G b, G F(a & F b) = G F a & G F b, a U e = e for
 /// eventual e, a R u = u for universal u, redundant conjuncts/disjuncts removed by syntactic
 /// implication, complementary literals, …  The result is equivalent to f and in NNF.
 FormulaPtr simplify(const FormulaPtr& f);

@@ -90,20 +90,13 @@ class Translator {
     // alphabet is the formula's.
     propositions_ = all_names;
     for (size_t i = 0; i < propositions_.size(); ++i) index_[propositions_[i]] = static_cast<int>(i);
-    collect_eventualities(root_);
-    require_input(static_cast<int>(eventualities_.size()) <= kMaxAcceptanceSets,
-                  "formula '" + formula->to_string() + "' has " +
-                      std::to_string(eventualities_.size()) + " distinct eventualities; at most " +
-                      std::to_string(kMaxAcceptanceSets) + " are supported");
+    source_text_ = formula->to_string();
   }
 
   Automaton run() {
     Automaton tgba;
     tgba.propositions = propositions_;
-    tgba.num_acceptance_sets = static_cast<int>(eventualities_.size());
     tgba.name = root_->to_string();
-    const std::uint32_t all_marks =
-        tgba.num_acceptance_sets == 0 ? 0 : static_cast<std::uint32_t>((std::uint64_t{1} << tgba.num_acceptance_sets) - 1);
 
     std::unordered_map<FormulaPtr, int, FormulaHash, FormulaEqual> state_of;
     std::vector<FormulaPtr> formula_of;
@@ -121,34 +114,40 @@ class Translator {
     while (!to_expand.empty()) {
       const int state = to_expand.front();
       to_expand.pop_front();
-      // Edges with equal target and marks share one guard.
+      // Edges with equal target and promises share one guard.
       std::map<std::pair<int, std::uint32_t>, Guard> edges;
       for (const Term& term : expand(formula_of[state])) {
         FormulaPtr successor = make_and(term.next);
         if (options_.simplify) successor = simplify_state(successor);
         if (successor->op() == Op::kFalse) continue;
         const int target = state_for(successor);
-        edges[{target, all_marks & ~term.promises}].cubes.push_back(term.letter);
+        edges[{target, term.promises}].cubes.push_back(term.letter);
       }
       for (auto& [key, guard] : edges)
+        // The promises sit in `marks` until the number of sets is known (below).
         tgba.out[state].push_back(Transition{key.first, simplify_guard(std::move(guard)), key.second});
     }
+    // Eventualities get their sets as the expansion meets them (rewritten states can bring new
+    // ones), so promises turn into marks only now: an edge is in set k unless it postpones k.
+    tgba.num_acceptance_sets = static_cast<int>(eventualities_.size());
+    const std::uint32_t all_marks = static_cast<std::uint32_t>((std::uint64_t{1} << tgba.num_acceptance_sets) - 1);
+    for (auto& edges : tgba.out)
+      for (Transition& e : edges) e.marks = all_marks & ~e.marks;
     return tgba;
   }
 
  private:
-  void collect_eventualities(const FormulaPtr& f) {
-    if (f->op() == Op::kFinally) add_eventuality(f->child(0));
-    if (f->op() == Op::kUntil) add_eventuality(f->child(1));
-    for (const FormulaPtr& child : f->children()) collect_eventualities(child);
-  }
-  void add_eventuality(const FormulaPtr& goal) {
-    if (set_of_.count(goal)) return;
-    set_of_.emplace(goal, static_cast<int>(eventualities_.size()));
-    eventualities_.push_back(goal);
-  }
-  std::uint32_t promise(const FormulaPtr& goal) const {
-    return std::uint32_t{1} << set_of_.at(goal);
+  // The acceptance set of eventuality `goal` (b of a U b, F b), created on first use.
+  std::uint32_t promise(const FormulaPtr& goal) {
+    auto [it, inserted] = set_of_.emplace(goal, static_cast<int>(eventualities_.size()));
+    if (inserted) {
+      eventualities_.push_back(goal);
+      require_input(static_cast<int>(eventualities_.size()) <= kMaxAcceptanceSets,
+                    "formula '" + source_text_ + "' needs more than " +
+                        std::to_string(kMaxAcceptanceSets) +
+                        " acceptance sets (distinct eventualities); simplify it or split it");
+    }
+    return std::uint32_t{1} << it->second;
   }
 
   // The expansion f ≡ ∨ (letter ∧ X next), memoized per subformula.
@@ -193,6 +192,7 @@ class Translator {
   }
 
   TranslateOptions options_;
+  std::string source_text_;
   FormulaPtr root_;
   std::vector<std::string> propositions_;
   std::map<std::string, int> index_;

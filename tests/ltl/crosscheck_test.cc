@@ -91,9 +91,12 @@ Lasso random_lasso(std::mt19937_64& rng, const std::vector<std::string>& proposi
   return word;
 }
 
-// spin -f needs minutes and gigabytes on the paper's six-proposition φ (measured: > 3 min,
-// > 800 MB); lbt and the lasso check cover it.
-bool spin_is_fast_on(const FormulaPtr& phi) { return atomic_propositions(phi).size() <= 4; }
+// spin -f is exponential where LTL2BA-style translation is (nested <-> and xor, conjunctions of
+// G F): on the paper's six-proposition φ it needs minutes and gigabytes (measured: > 3 min,
+// > 800 MB), on G F p1 & … & G F p4 over a minute. lbt and the lasso check cover those.
+bool spin_is_fast_on(const FormulaPtr& phi) {
+  return atomic_propositions(phi).size() <= 3 && phi->size() <= 12;
+}
 
 struct Tally {
   int formulas = 0;
@@ -108,7 +111,7 @@ struct Reference {
   Automaton not_phi;
 };
 
-constexpr int kSpinTimeout = 10;  // seconds per call; spin is exponential on nested <-> and xor
+constexpr int kSpinTimeout = 5;  // seconds per call; spin is exponential on nested <-> and xor
 
 Reference lbt_reference(const FormulaPtr& phi) {
   return {true, translate_with_lbt(phi), translate_with_lbt(make_unary(Op::kNot, phi))};
@@ -186,7 +189,7 @@ TEST(CrossCheckTest, AgreesWithSpinOnXFreeFormulas) {
     if (spin_is_fast_on(phi)) candidates.push_back(phi);
   std::vector<FormulaPtr> formulas;
   for (const FormulaPtr& phi : candidates) {
-    if (to_spin_syntax(phi)) {
+    if (to_spin_syntax(phi) && spin_is_fast_on(phi)) {
       formulas.push_back(phi);
     } else {
       ++skipped_next;
@@ -202,10 +205,10 @@ TEST(CrossCheckTest, AgreesWithSpinOnXFreeFormulas) {
     }
   }
   std::cout << "spin cross-check: " << tally.formulas << " X-free formulas (" << skipped_next
-            << " with X left to lbt, " << timeouts << " where spin needed more than "
+            << " with X or too large for spin left to lbt, " << timeouts << " where spin needed more than "
             << kSpinTimeout << " s), " << tally.products << " products, " << tally.disagreements
             << " disagreements\n";
-  EXPECT_GE(tally.formulas, 150);  // the seeded set has this many X-free formulas
+  EXPECT_GE(tally.formulas, 100);  // the seeded set has this many small X-free formulas
   EXPECT_EQ(tally.disagreements, 0);
 }
 

@@ -1,0 +1,111 @@
+// Translator sizes and input checks (ltl/translate.h). Language correctness is the business of
+// crosscheck_test.cc; here: the size targets of the brief and the error paths.
+#include "ltl/translate.h"
+
+#include <gtest/gtest.h>
+
+#include "common/errors.h"
+#include "lasso_evaluator.h"
+#include "ltl/reduce.h"
+#include "omega_oracle.h"
+
+namespace ferry::ltl {
+namespace {
+
+FormulaPtr parse(const std::string& text) { return *parse_formula(text).formula; }
+
+std::string gf_conjunction(int n) {
+  std::string text;
+  for (int i = 1; i <= n; ++i) text += (i > 1 ? " & G F p" : "G F p") + std::to_string(i);
+  return text;
+}
+
+TEST(TranslateTest, PaperFormulaIsSmall) {
+  const FormulaPtr phi = parse("G F (red & F blue) & G F (green & F yellow) & G F (goal1 & F goal2)");
+  const Automaton tgba = translate_to_tgba(phi);
+  const Automaton ba = translate_to_ba(phi);
+  EXPECT_EQ(tgba.num_states(), 1);
+  EXPECT_EQ(tgba.num_acceptance_sets, 6);
+  EXPECT_LE(ba.num_states(), 7);
+  EXPECT_TRUE(ba.state_based_acceptance);
+  EXPECT_EQ(tgba.propositions, (std::vector<std::string>{"blue", "goal1", "goal2", "green", "red", "yellow"}));
+  // A word visiting every region in turn is accepted; one that stops at goal1 is not.
+  testing::Lasso tour{{}, {{"red"}, {"blue"}, {"green"}, {"yellow"}, {"goal1"}, {"goal2"}}};
+  testing::Lasso stuck{{{"red"}, {"blue"}}, {{"goal1"}}};
+  EXPECT_TRUE(testing::accepts(ba, tour));
+  EXPECT_FALSE(testing::accepts(ba, stuck));
+}
+
+TEST(TranslateTest, GeneralizedBuchiConjunctionsNeedNPlusOneStates) {
+  for (int n = 1; n <= 10; ++n) {
+    const FormulaPtr f = parse(gf_conjunction(n));
+    EXPECT_EQ(translate_to_tgba(f).num_states(), 1) << n;
+    EXPECT_EQ(translate_to_ba(f).num_states(), n + 1) << n;
+  }
+}
+
+TEST(TranslateTest, ClassicFamiliesHaveTheirKnownSizes) {
+  // (formula, BA states): response 2, U-chain n, F-conjunction 2^n (LTL2BA's sizes or better).
+  const std::pair<const char*, int> expected[] = {
+      {"G(p -> F q)", 2},        {"p1 U (p2 U (p3 U p4))", 4}, {"F p & F q & F r", 8},
+      {"F G p", 2},              {"G p", 1},                   {"F p", 2},
+      {"true", 1},               {"p U q", 2},                 {"G(p -> X q)", 2},
+      {"F G p & F G q & F G r", 2}};
+  for (const auto& [text, states] : expected)
+    EXPECT_EQ(translate_to_ba(parse(text)).num_states(), states) << text;
+}
+
+TEST(TranslateTest, UnsatisfiableFormulasGiveTheEmptyAutomaton) {
+  for (const char* text : {"false", "a & !a", "F a & G !a", "G F a & F G !a", "X(a & !a)"}) {
+    const Automaton ba = translate_to_ba(parse(text));
+    EXPECT_EQ(ba.num_states(), 1) << text;
+    EXPECT_EQ(ba.num_edges(), 0) << text;
+  }
+}
+
+TEST(TranslateTest, OptionsChangeSizeNotLanguage) {
+  const FormulaPtr f = parse("G F (a & F b) & G(c -> F a)");
+  TranslateOptions plain;
+  plain.simplify = false;
+  plain.reduce = false;
+  const Automaton small = translate_to_ba(f), large = translate_to_ba(f, plain);
+  EXPECT_LT(small.num_states(), large.num_states());
+  const Automaton not_small = translate_to_ba(make_unary(Op::kNot, f));
+  EXPECT_TRUE(testing::intersection_is_empty(large, not_small));
+  EXPECT_FALSE(testing::intersection_is_empty(large, small));
+}
+
+TEST(TranslateTest, DegeneralizationOfNoAcceptanceSetsMakesEveryStateAccepting) {
+  const Automaton ba = translate_to_ba(parse("G(a -> X !a)"));
+  for (int s = 0; s < ba.num_states(); ++s) EXPECT_TRUE(ba.accepting[s]);
+}
+
+TEST(TranslateTest, RejectsMoreThan64Propositions) {
+  std::string text = "p0";
+  for (int i = 1; i < 65; ++i) text += " & F p" + std::to_string(i);
+  try {
+    translate_to_tgba(parse(text));
+    FAIL() << "65 propositions accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("65 atomic propositions; at most 64"), std::string::npos) << e.what();
+  }
+  std::string sixty_four = "p0";
+  for (int i = 1; i < 64; ++i) sixty_four += " & p" + std::to_string(i);
+  EXPECT_EQ(translate_to_ba(parse(sixty_four)).propositions.size(), 64u);
+}
+
+TEST(TranslateTest, RejectsMoreThan32Eventualities) {
+  std::string text = "G F p0";
+  for (int i = 1; i < 33; ++i) text += " & G F p" + std::to_string(i);
+  EXPECT_THROW(translate_to_tgba(parse(text)), InputError);
+}
+
+TEST(ReduceTest, SccsFollowEdges) {
+  const Automaton a = translate_to_tgba(parse("a U (G b)"));
+  const SccDecomposition scc = strongly_connected_components(a);
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s]) EXPECT_LE(scc.component[e.target], scc.component[s]);
+}
+
+}  // namespace
+}  // namespace ferry::ltl
