@@ -262,9 +262,10 @@ class LapRelations {
   std::unordered_map<int, std::vector<bool>> accepting_;
 };
 
-// D_T(s): cheapest TS cost from s to any state of `targets` (+inf if none is reachable). Rounds
-// are reversible at equal cost (transition_system.h), so this is also the cost from T to s.
-std::vector<double> distances_to(TransitionSystem& ts, const std::vector<int>& targets) {
+// D_T(s): the least cost, counting only agent `agent`'s share of each round, from s to any state
+// of `targets` (+inf if none is reachable). Rounds are reversible at equal cost
+// (transition_system.h), so this is also the least such cost from T to s.
+std::vector<double> agent_distances_to(TransitionSystem& ts, const std::vector<int>& targets, int agent) {
   std::vector<double> distance(ts.num_discovered(), std::numeric_limits<double>::infinity());
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
@@ -277,7 +278,7 @@ std::vector<double> distances_to(TransitionSystem& ts, const std::vector<int>& t
     queue.pop();
     if (d > distance[s]) continue;
     for (std::uint32_t t : ts.successors(s)) {
-      const double candidate = d + ts.cost(s, static_cast<int>(t));
+      const double candidate = d + ts.agent_cost(s, static_cast<int>(t), agent);
       if (candidate < distance[t]) {
         distance[t] = candidate;
         queue.push({candidate, static_cast<int>(t)});
@@ -297,14 +298,15 @@ std::vector<double> distances_to(TransitionSystem& ts, const std::vector<int>& t
 // iff such a pair exists (prefix reading u to (x, q), cycle v), so the first goal popped is the
 // cheapest c(u) + β c(v) over all accepted TS lassos, whatever automaton recognizes φ.
 //
-// The search is A* with a consistent lower bound built from D_k, the TS distance to the states
-// whose label lets the automaton collect mark k. A cycle at anchor x that still misses mark k must
-// reach such a state and come back: ≥ D_k(y) + D_k(x); it must also get back to x: ≥ |D_k(y) − D_k(x)|
-// for every k (triangle inequality on the reversible TS); and it needs one more round unless it is
-// at x already. (A subset-DP tour bound over set-to-set distances was tried: the sets are large and
-// adjacent, so it pruned 4 % more nodes at a higher cost per node.) A prefix node must still pay for a cycle (≥ one round at β) and to get near every
-// mark (≥ min(1, 2β) · max_k D_k). Each term changes by at most the cost of a round, so A* needs
-// no reopening.
+// The search is A* with a consistent lower bound. D_ik is agent i's share of the cost to reach a
+// state whose label lets the automaton collect mark k. On a cycle at anchor x that still misses k,
+// agent i pays ≥ D_ik(y) + D_ik(x) (reach T_k and come back); to get back to x it pays
+// ≥ |D_ik(y) − D_ik(x)| for every k (triangle inequality on the reversible TS); the cycle needs one
+// more round unless it is at x already; and the shares of the agents add up. (A subset-DP tour
+// bound over set-to-set distances was tried: the sets are large and adjacent, so it pruned 4 % more
+// nodes at a higher cost per node.) A prefix node must still pay for a cycle (≥ one round at β)
+// and to get near every mark (≥ min(1, 2β) · Σ_i max_k D_ik). Each term changes by at most the cost of a round, so A*
+// needs no reopening.
 Lasso find_cheapest_lasso(Product& product, double beta) {
   TransitionSystem& ts = product.ts();
   ts.explore_all();
@@ -316,8 +318,14 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
 
   std::vector<int> letter(num_states);
   for (int s = 0; s < num_states; ++s) letter[s] = laps.letter_id(ts.label(s));
-  std::vector<std::vector<double>> mark_distance(product.num_marks());  // [k][s] = D_k(s)
-  for (int k = 0; k < product.num_marks(); ++k) {
+  // D[i][k][s]: agent i's share of the least cost from s to a state whose label lets the automaton
+  // collect mark k. A round's cost is the sum of the agents' shares, so lower bounds of the agents
+  // add up: agent i must itself pay D[i][k] to help reach T_k, whoever else moves.
+  const int m = product.num_marks();
+  const int num_agents = ts.num_agents();
+  std::vector<std::vector<std::vector<double>>> D(num_agents, std::vector<std::vector<double>>(m));
+  std::vector<bool> reachable_mark(m, false);
+  for (int k = 0; k < m; ++k) {
     std::vector<int> collecting;
     for (int s = 0; s < num_states; ++s) {
       bool collects = false;
@@ -329,23 +337,33 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
           }
       if (collects) collecting.push_back(s);
     }
-    mark_distance[k] = distances_to(ts, collecting);
+    reachable_mark[k] = !collecting.empty();
+    for (int i = 0; i < num_agents; ++i) D[i][k] = agent_distances_to(ts, collecting, i);
   }
-  const int m = product.num_marks();
   auto prefix_bound = [&](int s) {
-    double farthest = 0;
-    for (const auto& d : mark_distance) farthest = std::max(farthest, d[s]);
-    return std::max(std::min(1.0, 2 * beta) * farthest, beta * min_round);
+    for (int k = 0; k < m; ++k)
+      if (!reachable_mark[k]) return std::numeric_limits<double>::infinity();
+    double agents = 0;
+    for (int i = 0; i < num_agents; ++i) {
+      double farthest = 0;
+      for (int k = 0; k < m; ++k) farthest = std::max(farthest, D[i][k][s]);
+      agents += farthest;
+    }
+    return std::max(std::min(1.0, 2 * beta) * agents, beta * min_round);
   };
   auto cycle_bound = [&](int x, int y, std::uint32_t unseen, bool moved) {
-    double bound = (moved && y == x) ? 0.0 : min_round;
-    for (int k = 0; k < m; ++k) {
-      const double dy = mark_distance[k][y], dx = mark_distance[k][x];
-      if (unseen >> k & 1) bound = std::max(bound, dy + dx);  // reach T_k, then back to x
-      // landmarks: the walk must get back to x
-      if (std::isfinite(dy) && std::isfinite(dx)) bound = std::max(bound, std::abs(dy - dx));
+    double agents = 0;
+    for (int i = 0; i < num_agents; ++i) {
+      double share = 0;
+      for (int k = 0; k < m; ++k) {
+        const double dy = D[i][k][y], dx = D[i][k][x];
+        if (unseen >> k & 1) share = std::max(share, dy + dx);  // reach T_k, then back to x
+        // landmarks: the walk must get back to x
+        if (std::isfinite(dy) && std::isfinite(dx)) share = std::max(share, std::abs(dy - dx));
+      }
+      agents += share;
     }
-    return beta * bound;
+    return beta * std::max(agents, (moved && y == x) ? 0.0 : min_round);
   };
 
   // One best-first search. f = g + weight · h: weight 1 is exact A*, a larger weight finds a good

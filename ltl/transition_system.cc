@@ -327,16 +327,16 @@ TransitionSystem::Successors TransitionSystem::successors(int state) {
   return {first, first + edges_count_[state]};
 }
 
-double TransitionSystem::cost(int from, int to) const {
+double TransitionSystem::agent_cost(int from, int to, int agent) const {
   const std::uint64_t a = packed_[from], b = packed_[to];
+  const int ra = agent_region(a, agent), rb = agent_region(b, agent);
+  if (ra != rb) return motion_cost(ra, rb);
+  return grasp_of(a, agent) != grasp_of(b, agent) ? cost_model_.manipulation : 0.0;
+}
+
+double TransitionSystem::cost(int from, int to) const {
   double total = 0;
-  for (int i = 0; i < num_agents_; ++i) {
-    const int ra = agent_region(a, i), rb = agent_region(b, i);
-    if (ra != rb)
-      total += motion_cost(ra, rb);
-    else if (grasp_of(a, i) != grasp_of(b, i))
-      total += cost_model_.manipulation;
-  }
+  for (int i = 0; i < num_agents_; ++i) total += agent_cost(from, to, i);
   return total > 0 ? total : cost_model_.idle_round;
 }
 

@@ -95,6 +95,9 @@ class TransitionSystem {
   Successors successors(int state);
   /// Cost of the round from `from` to its successor `to` (CostModel, sum over agents).
   double cost(int from, int to) const;
+  /// Agent i's share of that cost (its own action's cost; 0 when it idles). cost() is the sum of the
+  /// shares, or CostModel::idle_round when every share is 0.
+  double agent_cost(int from, int to, int agent) const;
   /// L(π_s) of Def. 7 (v): union of the agents' and objects' services at their regions.
   PropSet label(int state) const { return labels_[state]; }
 

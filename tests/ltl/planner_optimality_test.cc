@@ -149,7 +149,7 @@ TEST(PlannerOptimality, RandomSmallProblemsAgreeWithBruteForce) {
       "G (x -> X !x)",  "G !x & G F y", "G (x -> F y)",     "x R y",        "G F x & G F y",
       "F x & G !y",     "X (x | y)",    "(G F x) -> (G F y)", "F G (x | y)", "G (x -> X y) & G F x"};
   int satisfied = 0, unsatisfiable = 0;
-  for (int trial = 0; trial < 24; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
     const int K = 3, N = 1 + static_cast<int>(rng() % 2), M = 1;
     PlanningProblem problem = testing::bare_problem(K, N, M);
     std::vector<std::string> alphabet;
@@ -183,11 +183,20 @@ TEST(PlannerOptimality, RandomSmallProblemsAgreeWithBruteForce) {
     problem.agents[0].task = instantiate(templates[rng() % templates.size()]);
     problem.objects[0].task = instantiate(templates[rng() % templates.size()]);
     problem.beta = 1 + static_cast<double>(rng() % 10);
+    if (trial % 2 == 1) {  // region distances and uneven costs exercise the per-agent lower bounds
+      problem.cost.motion = MotionCost::kRegionDistance;
+      problem.cost.manipulation = 0.3;
+      problem.cost.idle_round = 0.7;
+      problem.region_distance.assign(K, std::vector<double>(K, 0.0));
+      for (int a = 0; a < K; ++a)
+        for (int b = a + 1; b < K; ++b)
+          problem.region_distance[a][b] = problem.region_distance[b][a] = 0.5 + static_cast<double>(rng() % 25) / 10;
+    }
     SCOPED_TRACE("trial " + std::to_string(trial) + ": " + problem.agents[0].task + " ∧ " + problem.objects[0].task);
     const double cost = check_against_brute_force(problem, 6);
     (std::isinf(cost) ? unsatisfiable : satisfied) += 1;
   }
-  EXPECT_GT(satisfied, 10);  // the sample must exercise the search, not only unsatisfiable cases
+  EXPECT_GE(satisfied, 12);  // the sample must exercise the search, not only unsatisfiable cases
 }
 
 }  // namespace

@@ -119,6 +119,9 @@ TEST(TsTransitions, RoundsAreReversibleAtEqualCostAndNeverFree) {
         if (a.type == ActionType::kGrasp || a.type == ActionType::kRelease) expected += 0.25;
       }
       EXPECT_EQ(ts.cost(s, static_cast<int>(t)), expected > 0 ? expected : 0.5);
+      double shares = 0;  // the agents' shares add up to the round's cost (except the idle round)
+      for (int i = 0; i < ts.num_agents(); ++i) shares += ts.agent_cost(s, static_cast<int>(t), i);
+      EXPECT_EQ(shares, expected);
     }
   }
 }
