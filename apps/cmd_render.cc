@@ -19,7 +19,7 @@ namespace ferry::app {
 namespace {
 
 struct RenderArguments {
-  std::string scenario_file, trajectory_file, dot_file, figure, output, video, size = "1280x720",
+  std::string scenario_file, trajectory_file, plan_file, dot_file, figure, output, video, size = "1280x720",
       codec = "avc1";
   std::vector<int> rounds;
   double fps = 30, speed = 1;
@@ -60,7 +60,7 @@ int run_render(const RenderArguments& args) {
   if (args.figure == "fig3") {
     require_input(!args.dot_file.empty(), "fig3 needs --dot TS.dot (written by `ferry plan --dot`)");
     const std::string output = args.output.empty() ? "fig3.png" : args.output;
-    const viz::TsGraphSummary summary = viz::render_transition_system(args.dot_file, output);
+    const viz::TsGraphSummary summary = viz::render_transition_system(args.dot_file, args.plan_file, output);
     std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
               << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
               << " and cycle " << summary.cycle_states << " states marked\n";
@@ -115,6 +115,8 @@ const CommandRegistration registration{
       command.add_option("--round", args->rounds,
                          "Round index (fig2: the round, default 0; fig4: repeat for several rows, default the first\n"
                          "two rounds with motion; --video: only this round)");
+      command.add_option("--plan", args->plan_file,
+                         "fig3: plan.json of the same `ferry plan` run; the graph must agree with its TS counts");
       command.add_option("--dot", args->dot_file, "fig3: the reachable transition system as DOT (`ferry plan --dot`)");
       command.add_option("--video", args->video, "Also write an animation of the trajectory (.mp4)");
       command.add_option("--fps", args->fps, "Video frames per second")->capture_default_str();
@@ -129,7 +131,7 @@ const CommandRegistration registration{
       command.footer("Rendering is headless (EGL surfaceless, Mesa llvmpipe): no display or GPU is needed.\n"
                      "Examples (docs/figures.md):\n"
                      "  ferry render assets/scenarios/paper_sec5_transitions.yaml run.csv --figure fig2 -o fig2.png\n"
-                     "  ferry render assets/scenarios/paper_sec5_ltl.yaml --figure fig3 --dot ts.dot -o fig3.svg\n"
+                     "  ferry render assets/scenarios/paper_sec5_ltl.yaml --figure fig3 --dot ts.dot --plan plan.json -o fig3.svg\n"
                      "  ferry render S.yaml run.csv --figure timeseries --video run.mp4 --fps 30\n"
                      "Exit code 0 on success, 1 when headless rendering cannot start, 2 on bad input.");
       return [args]() {

@@ -21,6 +21,7 @@ ferry_add_module(viz
     ferry::scenario
     Eigen3::Eigen
   PRIVATE_DEPS
+    ferry::ltl
     OpenGL::OpenGL
     OpenGL::EGL
     opencv_core

@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <memory>
 #include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "ltl/plan_io.h"
 
 namespace ferry::viz {
 namespace {
@@ -38,6 +40,22 @@ bool has_flag(const std::string& value, const std::string& word) {
   return std::regex_search(value, std::regex("(^|[ ,;])" + word + "($|[ ,;])"));
 }
 
+// Which part of the plan an edge is a round of: planner round names p<i> / s<i> in its label, or
+// an explicit plan attribute.
+struct PlanRole {
+  bool prefix = false, cycle = false;
+};
+PlanRole plan_role(Agedge_t* edge) {
+  const std::string plan = get(edge, "plan");
+  const std::string label = get(edge, "label");
+  PlanRole role{has_flag(plan, "prefix"), has_flag(plan, "cycle")};
+  if (std::regex_match(label, std::regex(R"([ps]\d+(,[ps]\d+)*)"))) {
+    role.prefix = role.prefix || std::regex_search(label, std::regex(R"((^|,)p\d)"));
+    role.cycle = role.cycle || std::regex_search(label, std::regex(R"((^|,)s\d)"));
+  }
+  return role;
+}
+
 // "(pi1, pi2, pi1, AG1,0, AG2,0)" → "(π1, π2, π1, AG₁,₀, AG₂,₀)": the paper's notation, when the
 // label uses the plain spelling. Other labels pass unchanged.
 std::string paper_notation(std::string label) {
@@ -62,7 +80,8 @@ const char* kCycleColor = "#e07b00";
 
 }  // namespace
 
-TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& output) {
+TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
+                                        const std::filesystem::path& output) {
   std::string format = output.extension().string();
   if (!format.empty()) format.erase(0, 1);
   std::transform(format.begin(), format.end(), format.begin(), ::tolower);
@@ -82,6 +101,35 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
   set(g, "labelloc", "t");
   set(g, "label",
       "Transition system: green = initial state, red = unreachable, blue = plan prefix, orange = plan cycle");
+  // Plan membership of the states comes from the plan rounds leaving them.
+  std::set<Agnode_t*> prefix_nodes, cycle_nodes;
+  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
+    const std::string plan = get(node, "plan");
+    if (has_flag(plan, "prefix")) prefix_nodes.insert(node);
+    if (has_flag(plan, "cycle")) cycle_nodes.insert(node);
+  }
+  std::vector<Agedge_t*> idle_loops;
+  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
+    for (Agedge_t* edge = agfstout(g, node); edge != nullptr; edge = agnxtout(g, edge)) {
+      const PlanRole role = plan_role(edge);
+      if (role.prefix) prefix_nodes.insert(agtail(edge));
+      if (role.cycle) cycle_nodes.insert(agtail(edge));
+      const bool loop = aghead(edge) == agtail(edge);
+      loop ? ++summary.self_loops : ++summary.transitions;
+      set(edge, "color", "#888888");
+      set(edge, "penwidth", "1");
+      set(edge, "arrowsize", "0.7");
+      set(edge, "fontname", "DejaVu Sans");
+      set(edge, "fontsize", "10");
+      if (role.prefix || role.cycle) {
+        set(edge, "color", role.cycle ? kCycleColor : kPrefixColor);
+        set(edge, "fontcolor", role.cycle ? kCycleColor : kPrefixColor);
+        set(edge, "penwidth", "3");
+      } else if (loop) {
+        idle_loops.push_back(edge);
+      }
+    }
+  }
   for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
     ++summary.states;
     const std::string label = get(node, "label");
@@ -92,8 +140,7 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
     set(node, "fillcolor", "white");
     set(node, "color", "#555555");
     set(node, "penwidth", "1");
-    const std::string plan = get(node, "plan");
-    const bool in_prefix = has_flag(plan, "prefix"), in_cycle = has_flag(plan, "cycle");
+    const bool in_prefix = prefix_nodes.count(node) > 0, in_cycle = cycle_nodes.count(node) > 0;
     summary.prefix_states += in_prefix;
     summary.cycle_states += in_cycle;
     if (in_prefix || in_cycle) {
@@ -104,29 +151,31 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
       ++summary.unreachable_states;
       set(node, "fillcolor", "#f4a6a6");
     }
-    if (get(node, "initial") == "true") set(node, "fillcolor", "#9fdf9f");
+    if (get(node, "initial") == "true" || std::string(agnameof(node)) == "s0") set(node, "fillcolor", "#9fdf9f");
   }
-  std::vector<Agedge_t*> loops;
-  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
-    for (Agedge_t* edge = agfstout(g, node); edge != nullptr; edge = agnxtout(g, edge)) {
-      if (aghead(edge) == agtail(edge)) {
-        ++summary.self_loops;
-        loops.push_back(edge);
-        continue;
+  if (!plan_path.empty()) {
+    const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
+    auto agree = [&](const char* what, long long in_dot, long long in_plan) {
+      require_input(in_dot == in_plan, dot_path.string() + " and " + plan_path.string() + " disagree: the DOT has " +
+                                           std::to_string(in_dot) + " " + what + ", the plan " + std::to_string(in_plan));
+    };
+    agree("reachable states", summary.states - summary.unreachable_states, static_cast<long long>(plan.plan.ts.reachable));
+    agree("transitions between distinct states", summary.transitions, static_cast<long long>(plan.plan.ts.transitions));
+    auto distinct = [](const std::vector<ltl::TsState>& states) {
+      std::set<std::vector<int>> keys;
+      for (const ltl::TsState& s : states) {
+        std::vector<int> key = s.agent_region;
+        key.insert(key.end(), s.object_region.begin(), s.object_region.end());
+        key.insert(key.end(), s.grasp.begin(), s.grasp.end());
+        keys.insert(key);
       }
-      ++summary.transitions;
-      set(edge, "color", "#888888");
-      set(edge, "penwidth", "1");
-      set(edge, "arrowsize", "0.7");
-      const std::string plan = get(edge, "plan");
-      if (has_flag(plan, "cycle") || has_flag(plan, "prefix")) {
-        set(edge, "color", has_flag(plan, "cycle") ? kCycleColor : kPrefixColor);
-        set(edge, "penwidth", "3");
-      }
-    }
+      return static_cast<long long>(keys.size());
+    };
+    agree("prefix states", summary.prefix_states, distinct(plan.plan.prefix));
+    agree("cycle states", summary.cycle_states, distinct(plan.plan.suffix));
   }
   // Every state has its all-idle self-loop; drawing them would only clutter the figure.
-  for (Agedge_t* loop : loops) agdelete(g, loop);
+  for (Agedge_t* loop : idle_loops) agdelete(g, loop);
 
   std::unique_ptr<GVC_t, int (*)(GVC_t*)> context(gvContext(), gvFreeContext);
   // A small TS is a few cycles of rounds: a circular layout shows them as rings, like the paper's

@@ -1,8 +1,12 @@
 #pragma once
 // Figure 3: the transition system of Def. 7 as a graph laid out by Graphviz, read from the DOT file
-// the planner writes (`ferry plan --dot`), restyled like the paper's figure: states labelled
-// (π_k1, π_k2, π_ko1, AG_1, AG_2), the initial state green, unreachable states red, the plan's prefix
-// and cycle highlighted. docs/figures.md lists the DOT attributes read.
+// the planner writes (`ferry plan --dot`, ltl/plan_io.h), restyled like the paper's figure: states
+// labelled (π_k1, π_k2, π_ko1, AG_1, AG_2), the initial state green, unreachable states red, the
+// plan's prefix and cycle highlighted. docs/figures.md lists what is read from the DOT:
+//   - node `s0`, or a node with initial="true": the initial state;
+//   - a node with reachable="false": an unreachable state;
+//   - an edge labelled with planner round names "p<i>" (prefix) and/or "s<i>" (suffix), or with an
+//     attribute plan="prefix" / "cycle": a plan round; its tail state is on the prefix / cycle.
 #include <filesystem>
 
 namespace ferry::viz {
@@ -17,8 +21,12 @@ struct TsGraphSummary {
 };
 
 /// Reads `dot_path`, styles it and writes `output` (.png, .svg or .pdf by the extension) atomically.
-/// Self-loops (the all-idle rounds) are counted but not drawn, as in the paper. Throws
-/// ferry::InputError naming the file when it is missing, not DOT, or the output extension is unknown.
-TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& output);
+/// Self-loops that are not plan rounds (the all-idle rounds) are counted but not drawn, as in the
+/// paper. When `plan_path` is not empty, the plan.json of the same planner run is read and the graph
+/// must agree with it: as many states as its TS has reachable states, as many transitions, and as
+/// many prefix and cycle states as the plan has. Throws ferry::InputError naming the file when one is
+/// missing or malformed, when they disagree, or when the output extension is unknown.
+TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
+                                        const std::filesystem::path& output);
 
 }  // namespace ferry::viz

@@ -11,6 +11,8 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "ltl/plan_io.h"
+#include "ltl/planner.h"
 #include "viz/image.h"
 #include "viz_test_support.h"
 
@@ -49,7 +51,7 @@ class TsGraph : public ::testing::Test {
 };
 
 TEST_F(TsGraph, CountsMatchTheDotFile) {
-  const TsGraphSummary summary = render_transition_system(dot_, folder_ / "fig3.svg");
+  const TsGraphSummary summary = render_transition_system(dot_, "", folder_ / "fig3.svg");
   EXPECT_EQ(summary.states, 10);
   EXPECT_EQ(summary.unreachable_states, 2);
   EXPECT_EQ(summary.transitions, 16);
@@ -59,7 +61,7 @@ TEST_F(TsGraph, CountsMatchTheDotFile) {
 }
 
 TEST_F(TsGraph, SvgHasOneNodePerStateAndNoSelfLoops) {
-  render_transition_system(dot_, folder_ / "fig3.svg");
+  render_transition_system(dot_, "", folder_ / "fig3.svg");
   const std::string svg = read_file(folder_ / "fig3.svg");
   auto count = [&](const std::string& pattern) {
     const std::regex re(pattern);
@@ -75,7 +77,7 @@ TEST_F(TsGraph, SvgHasOneNodePerStateAndNoSelfLoops) {
 }
 
 TEST_F(TsGraph, PngIsAPictureOfTheGraph) {
-  render_transition_system(dot_, folder_ / "fig3.png");
+  render_transition_system(dot_, "", folder_ / "fig3.png");
   const Image image = read_image(folder_ / "fig3.png");
   testing::save_for_inspection(image, "fig3");
   EXPECT_GT(image.width, 300);
@@ -83,11 +85,48 @@ TEST_F(TsGraph, PngIsAPictureOfTheGraph) {
   EXPECT_GT(testing::distinct_colours(image), 20);
 }
 
+// The paper's Sec. 5 problem planned by ltl/, its DOT and plan.json written by ltl/plan_io.h: the
+// figure must have the 8 reachable states and 16 transitions of Fig. 3 (math.md §6.2) and agree with
+// the plan file.
+ltl::PlanningProblem paper_fig3_problem() {
+  ltl::PlanningProblem problem;
+  problem.regions = {"pi1", "pi2"};
+  problem.agents = {{"a1", 0, {{"red"}, {"blue"}}, "G F (red & F blue)"},
+                    {"a2", 1, {{"green"}, {"yellow"}}, "G F (green & F yellow)"}};
+  problem.objects = {{"o1", 0, {{"goal1"}, {"goal2"}}, "G F (goal1 & F goal2)"}};
+  return problem;
+}
+
+TEST_F(TsGraph, PlannerOutputGivesThePapersEightStates) {
+  const ltl::PlanningProblem problem = paper_fig3_problem();
+  const ltl::Plan plan = ltl::plan(problem);
+  ASSERT_EQ(plan.status, ltl::PlanStatus::kSatisfied) << plan.message;
+  write_file_atomically(folder_ / "planned.dot", ltl::transition_system_dot(problem, &plan));
+  ltl::write_plan_json(folder_ / "plan.json", problem, plan, false);
+  const TsGraphSummary summary = render_transition_system(folder_ / "planned.dot", folder_ / "plan.json", folder_ / "fig3.svg");
+  EXPECT_EQ(summary.states, 8);
+  EXPECT_EQ(summary.transitions, 16);
+  EXPECT_EQ(summary.unreachable_states, 0);
+  EXPECT_GE(summary.cycle_states, 2);
+  const std::string svg = read_file(folder_ / "fig3.svg");
+  const std::regex node(R"(class="node")");
+  EXPECT_EQ(std::distance(std::sregex_iterator(svg.begin(), svg.end(), node), std::sregex_iterator()), 8);
+  render_transition_system(folder_ / "planned.dot", folder_ / "plan.json", folder_ / "fig3_planned.png");
+  testing::save_for_inspection(read_image(folder_ / "fig3_planned.png"), "fig3_planned");
+
+  // A DOT that lost a state no longer agrees with the plan.
+  std::string dot = read_file(folder_ / "planned.dot");
+  dot = std::regex_replace(dot, std::regex(R"(\n  s7 \[[^\n]*)"), "");
+  dot = std::regex_replace(dot, std::regex(R"(\n  s\d+ -> s7[^\n]*|\n  s7 -> s\d+[^\n]*)"), "");
+  write_file_atomically(folder_ / "damaged.dot", dot);
+  EXPECT_THROW(render_transition_system(folder_ / "damaged.dot", folder_ / "plan.json", folder_ / "x.svg"), InputError);
+}
+
 TEST_F(TsGraph, RejectsBadInput) {
-  EXPECT_THROW(render_transition_system(folder_ / "missing.dot", folder_ / "fig3.png"), InputError);
+  EXPECT_THROW(render_transition_system(folder_ / "missing.dot", "", folder_ / "fig3.png"), InputError);
   write_file_atomically(folder_ / "bad.dot", "this is not { DOT");
-  EXPECT_THROW(render_transition_system(folder_ / "bad.dot", folder_ / "fig3.png"), InputError);
-  EXPECT_THROW(render_transition_system(dot_, folder_ / "fig3.bmp"), InputError);
+  EXPECT_THROW(render_transition_system(folder_ / "bad.dot", "", folder_ / "fig3.png"), InputError);
+  EXPECT_THROW(render_transition_system(dot_, "", folder_ / "fig3.bmp"), InputError);
 }
 
 }  // namespace
