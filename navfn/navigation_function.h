@@ -23,8 +23,10 @@ namespace ferry::navfn {
 struct NavigationOptions {
   double kappa = 7.0;  ///< κ of eq. (5)
   /// Normalized separation u_c = s/r_0 beyond which a pair or boundary factor saturates at exactly 1
-  /// (see `saturate` in point_world.h). 0.05 = 0.5 m in the paper's 10 m workspace.
-  double cutoff = 0.05;
+  /// (see `saturate` in point_world.h). 0.1 = 1 m in the paper's 10 m workspace: with 0.05 the head-on
+  /// swap of the Sec. 5 LTL scenario brakes so hard near contact (4 mm) that the 1 ms integration step
+  /// adds measurable energy (V rose by 0.08 J); with 0.1 the closest approach is 5 cm and V decreases.
+  double cutoff = 0.1;
   /// Weight of the joint-space goal term w·|Λ⁻¹(q − q_goal)|², Λ = r_0 for prismatic and 1 rad for
   /// revolute coordinates; it makes the goal a unique non-degenerate minimum (math.md §7).
   double joint_goal_weight = 0.01;

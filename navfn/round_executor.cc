@@ -338,6 +338,7 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
     record.t_end = outcome.t_end;
     record.wall_time = outcome.wall_time;
     trajectory.rounds.push_back(std::move(record));
+    if (options.on_round_end) options.on_round_end(trajectory.rounds.back());
     if (outcome.status != RoundStatus::kReached && outcome.status != RoundStatus::kDone) break;
     state = scenario.apply(state, rounds[k]);
   }

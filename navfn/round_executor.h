@@ -3,6 +3,7 @@
 // round move under the control law (6) on the round's navigation function (5); grasps and releases
 // run the dynamics module's manipulation controllers (a failed one ends the round as `stuck`); idle agents are held still with gravity compensation and damping.
 // Every outcome is a status with a reason, never silence.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct ExecutorOptions {
   /// `stuck_distance` (m) while every one of them was nearly at rest.
   double stuck_time = 5.0;
   double stuck_distance = 0.01;
+  /// Called by run_rounds after each round with its record (progress displays); may be empty.
+  std::function<void(const scenario::RoundRecord&)> on_round_end;
 };
 
 struct RoundOutcome {

@@ -100,8 +100,9 @@ TEST_F(Fig2Scene, AnalyticGradientMatchesCentralDifferences) {
     if (value.contact || value.min_factor < 0.05) continue;
     ++checked;
     active += value.min_factor < 1.0;
-    // h = 1e-6 (m or rad). Truncation h²/6·|φ'''|: φ''' ≲ (ψ'/ψ)³ ~ (3/(u_c·0.05))³/r_0³ ≈ 2e3 m⁻³,
-    // giving ≲ 4e-10; rounding ε·φ/h ≈ 2e-10. Tolerance 5e-9 + 1e-6 relative keeps a factor ≥ 5.
+    // h = 1e-6 (m or rad). Truncation h²/6·|φ'''|: with every factor ψ ≥ 0.05, φ''' ≲ (ψ'/ψ)³/r_0³ ≤
+    // (3/(u_c·0.05))³/r_0³ ≈ 2e2 m⁻³ for u_c = 0.1, giving ≲ 4e-11; rounding ε·φ/h ≈ 2e-10.
+    // Tolerance 5e-9 + 1e-6 relative keeps a factor ≥ 10.
     const double h = 1e-6;
     for (size_t a = 0; a < q.size(); ++a) {
       for (int j = 0; j < q[a].size(); ++j) {
