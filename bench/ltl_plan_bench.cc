@@ -1,15 +1,23 @@
 // Planning benchmark (brief of ltl/): the scaling family of ltl::scaling_family_problem — agent i
 // alternates between two regions, object j is carried between two others — planned end to end
 // (translation, TS exploration, product search). Counters: TS states, product states reached,
-// search nodes, automaton size, peak resident memory of the process (getrusage; run one case per
-// process, --benchmark_filter, for a per-case figure) and the speed-up over the measured times of
-// the Python P_MAS_TG planner where the brief gives one.
+// search nodes (both passes), automaton size, plan cost, CPU time of plan() (getrusage), peak
+// resident memory of the process (run one case per process, --benchmark_filter, for a per-case
+// figure) and the speed-up, by wall and by CPU time, over the measured times of the Python P_MAS_TG
+// planner where the brief gives one.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include "ltl/planner.h"
 
 namespace {
+
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 double peak_resident_mib() {
   rusage usage{};
@@ -23,10 +31,13 @@ void plan_scaling_family(benchmark::State& state) {
   const double python_seconds = static_cast<double>(state.range(3)) / 10.0;  // 0 = not measured
   const ferry::ltl::PlanningProblem problem = ferry::ltl::scaling_family_problem(K, N, M);
   ferry::ltl::Plan result;
+  double cpu_seconds = 0;  // the machine is shared: CPU time is the fairer comparison
   for (auto _ : state) {
+    const double cpu_start = process_cpu_seconds();
     result = ferry::ltl::plan(problem);
-    benchmark::DoNotOptimize(result.total_cost);
+    cpu_seconds += process_cpu_seconds() - cpu_start;
   }
+  cpu_seconds /= static_cast<double>(state.iterations());
   if (result.status != ferry::ltl::PlanStatus::kSatisfied) state.SkipWithError(result.message.c_str());
   state.counters["ts_states"] = static_cast<double>(result.ts.reachable);
   state.counters["ts_transitions"] = static_cast<double>(result.ts.transitions);
@@ -34,12 +45,16 @@ void plan_scaling_family(benchmark::State& state) {
   state.counters["search_nodes"] = static_cast<double>(result.search_nodes);
   state.counters["automaton_states"] = result.automaton_states;
   state.counters["acceptance_sets"] = result.acceptance_sets;
-  state.counters["cost"] = result.total_cost;
+  state.counters["plan_cost"] = result.total_cost;
+  state.counters["cpu_s"] = cpu_seconds;
   state.counters["explore_s"] = result.timing.explore;
   state.counters["search_s"] = result.timing.search;
   state.counters["total_s"] = result.timing.total;
   state.counters["peak_rss_MiB"] = peak_resident_mib();
-  if (python_seconds > 0) state.counters["speedup_vs_python"] = python_seconds / result.timing.total;
+  if (python_seconds > 0) {
+    state.counters["speedup_wall"] = python_seconds / result.timing.total;
+    state.counters["speedup_cpu"] = python_seconds / cpu_seconds;
+  }
 }
 
 // Arguments: K, N, M, Python time in tenths of a second (0 = none given).
