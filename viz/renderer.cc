@@ -305,7 +305,11 @@ Image Renderer::render(const DrawScene& scene, const Camera& camera) {
   glDepthFunc(GL_LEQUAL);
 
   const double aspect = static_cast<double>(gl.width) / gl.height;
-  const Eigen::Matrix4f view_projection = to_float(camera.projection_matrix(aspect) * camera.view_matrix());
+  // Drawn upside down (clip y negated, so the winding flips too): GL's first row read back is then
+  // the image's top row, and no flip of the read-back pixels is needed.
+  const Eigen::Matrix4d flip_y = Eigen::Vector4d(1, -1, 1, 1).asDiagonal();
+  const Eigen::Matrix4f view_projection = to_float(flip_y * camera.projection_matrix(aspect) * camera.view_matrix());
+  glFrontFace(GL_CW);
   const Eigen::Vector3f to_light_W = camera.light_direction().cast<float>();
 
   glUseProgram(gl.mesh_program);
@@ -342,11 +346,9 @@ Image Renderer::render(const DrawScene& scene, const Camera& camera) {
 
   glReadPixels(0, 0, gl.render_width, gl.render_height, GL_BGR, GL_UNSIGNED_BYTE, gl.readback.data());
   const cv::Mat rendered(gl.render_height, gl.render_width, CV_8UC3, gl.readback.data());
-  cv::Mat upright;
-  cv::flip(rendered, upright, 0);  // GL's rows run bottom to top
   cv::Mat bgr;
-  if (gl.supersample > 1) cv::resize(upright, bgr, cv::Size(gl.width, gl.height), 0, 0, cv::INTER_AREA);
-  else bgr = upright;
+  if (gl.supersample > 1) cv::resize(rendered, bgr, cv::Size(gl.width, gl.height), 0, 0, cv::INTER_AREA);
+  else bgr = rendered.clone();
 
   // OpenCV puts pixel centres at integer coordinates, project() at half-integers.
   internal::draw_overlay(bgr, scene, [&](const geometry::Vec3& p_W) {
