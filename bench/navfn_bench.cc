@@ -1,9 +1,11 @@
 // Speed of the navigation function (5) with its gradient on the paper's Fig. 2 scene, and the
-// real-time factor (simulated seconds per wall second) of the whole Fig. 2 round at dt = 1 ms.
+// real-time factor (simulated seconds per wall second, and per CPU second) of the whole Fig. 2 round
+// at dt = 1 ms.
 // Deterministic scene, no randomness (seed: the scenario's, 1).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <string>
 
 #include "navfn/navigation_function.h"
@@ -38,16 +40,13 @@ void BM_NavigationFunctionAndGradient(benchmark::State& state) {
     q[1] << 0.5, 0.2, 1.5;
     q[2] << 0.1, 0.6, 1.5;
   }
-  double phi = 0;
   int factors = 0;
   for (auto _ : state) {
     const navfn::NavigationValue value = navfn::evaluate_navigation(scene, q);
-    phi = value.phi;
     factors = value.num_factors;
-    benchmark::DoNotOptimize(phi);
+    benchmark::DoNotOptimize(value.phi);
   }
-  state.counters["phi"] = phi;
-  state.counters["active_factors"] = factors;
+  state.counters["evaluated_factors"] = factors;
   state.SetLabel(state.range(0) == 1 ? "near the crossing" : "at the start");
 }
 BENCHMARK(BM_NavigationFunctionAndGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
@@ -55,16 +54,19 @@ BENCHMARK(BM_NavigationFunctionAndGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMi
 // One whole Fig. 2 round per iteration; rtf = simulated time / wall time.
 void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
   const scenario::Scenario& s = fig2();
-  double simulated = 0, wall = 0;
+  double simulated = 0, wall = 0, cpu = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     const scenario::Trajectory trajectory = navfn::run_rounds(s, s.rounds);
+    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     simulated += trajectory.rounds.back().t_end - trajectory.rounds.front().t_start;
     if (trajectory.rounds.back().status != "reached") state.SkipWithError("the Fig. 2 round did not end reached");
   }
   state.counters["simulated_s"] = simulated / state.iterations();
   state.counters["rtf"] = simulated / wall;
+  state.counters["rtf_cpu"] = simulated / cpu;  // per CPU second: meaningful on a shared, loaded machine
   state.counters["dt_ms"] = s.simulation.dt * 1e3;
 }
 BENCHMARK(BM_Fig2RoundRealTimeFactor)->Iterations(2)->Unit(benchmark::kSecond);

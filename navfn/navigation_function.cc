@@ -244,7 +244,8 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
     }
     for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
   }
-  if (value.num_factors > 0 && value.min_factor < 1.0) value.min_factor_pair = describe(scene, factors.min_factor());
+  // Naming the pair costs string work: done for contacts, or on request.
+  if (value.contact || scene.options.name_smallest_factor) value.min_factor_pair = describe(scene, factors.min_factor());
 
   // γ: Σ over moving agents of |p − p_goal|²/r_0² plus the joint-space term, divided by gamma_scale.
   double gamma = 0.0;

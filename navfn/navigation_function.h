@@ -33,6 +33,8 @@ struct NavigationOptions {
   /// γ is divided by this constant (dimensionless, > 0); the round executor sets it to γ(q̃(t_0)) so
   /// that γ starts at 1 — equivalent to scaling β by gamma_scale^κ, which keeps the NF property.
   double gamma_scale = 1.0;
+  /// Name the smallest factor's pair in every evaluation (always named on contact).
+  bool name_smallest_factor = false;
 };
 
 /// One agent moving in the round (Z ∪ V of Sec. 4.1).
@@ -87,8 +89,9 @@ struct NavigationValue {
   std::vector<Eigen::VectorXd> gradient;
   /// The ingredients of the direction d(q) of math.md §1.3, per agent: ∇γ and Σ_j ∇β_j/β_j.
   std::vector<Eigen::VectorXd> gradient_gamma, gradient_log_beta;
-  /// The smallest factor (a saturated pair term or boundary term, dimensionless), which pair it is,
-  /// and that pair's signed separation s (in m; for the boundary, the conservative gap).
+  /// The smallest factor (a saturated pair term or boundary term, dimensionless), which pair it is
+  /// (named on contact or with options.name_smallest_factor; "" otherwise), and that pair's signed
+  /// separation s (in m; for the boundary, the conservative gap).
   double min_factor = 1.0;
   std::string min_factor_pair;
   double min_factor_separation = 0.0;
