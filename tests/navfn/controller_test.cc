@@ -1,0 +1,61 @@
+// The control law (6) and the Lyapunov function of Lemma 1 (navfn/controller.h).
+#include "navfn/controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ferry::navfn {
+namespace {
+
+TEST(Controller, GainsScaleThePotentialByTheWorkspaceRadius) {
+  scenario::ControlParams params;
+  params.k = 30;
+  params.d = 10;
+  const ControlGains gains = control_gains(params, geometry::Ball(geometry::Vec3::Zero(), 10.0));
+  EXPECT_DOUBLE_EQ(gains.potential_scale, 300.0);  // Φ₀ = k·r₀ (J)
+  EXPECT_DOUBLE_EQ(gains.damping, 10.0);
+}
+
+TEST(Controller, TorqueIsGravityMinusGradientMinusDamping) {
+  const ControlGains gains{300.0, 10.0};
+  const Eigen::Vector3d g(1.0, -2.0, 0.5), grad(0.01, 0.0, -0.002), qd(0.1, 0.2, -0.3);
+  const Eigen::VectorXd tau = navigation_torque(gains, g, grad, qd);
+  EXPECT_TRUE(tau.isApprox(g - 300.0 * grad - 10.0 * qd, 1e-15));
+  EXPECT_TRUE(holding_torque(gains, g, qd).isApprox(g - 10.0 * qd, 1e-15));
+}
+
+// Lemma 1 for a unit mass driven by (6) in the potential φ(q) = 1 − exp(−|q|²) (values in [0, 1)),
+// with gravity exactly compensated: V = Φ₀φ + ½|q̇|² must fall exactly by ∫ d|q̇|² dt.
+TEST(Controller, EnergyBalanceOfLemmaOne) {
+  const ControlGains gains{3.0, 0.5};
+  const auto phi = [](const Eigen::Vector2d& q) { return 1.0 - std::exp(-q.squaredNorm()); };
+  const auto grad = [](const Eigen::Vector2d& q) -> Eigen::Vector2d { return 2.0 * q * std::exp(-q.squaredNorm()); };
+  const auto acceleration = [&](const Eigen::Vector2d& q, const Eigen::Vector2d& qd) -> Eigen::Vector2d {
+    return navigation_torque(gains, Eigen::Vector2d::Zero(), grad(q), qd);  // B = I
+  };
+  Eigen::Vector2d q(1.2, -0.4), qd = Eigen::Vector2d::Zero();
+  const double V0 = lyapunov_value(gains, phi(q), kinetic_energy(Eigen::Matrix2d::Identity(), qd));
+  double dissipated = 0;
+  const double h = 1e-3;
+  for (int step = 0; step < 5000; ++step) {  // classical RK4 on (q, q̇, dissipated energy)
+    const auto rate = [&](const Eigen::Vector2d& x, const Eigen::Vector2d& v) { return acceleration(x, v); };
+    const Eigen::Vector2d k1q = qd, k1v = rate(q, qd);
+    const Eigen::Vector2d k2q = qd + 0.5 * h * k1v, k2v = rate(q + 0.5 * h * k1q, k2q);
+    const Eigen::Vector2d k3q = qd + 0.5 * h * k2v, k3v = rate(q + 0.5 * h * k2q, k3q);
+    const Eigen::Vector2d k4q = qd + h * k3v, k4v = rate(q + h * k3q, k4q);
+    const double p1 = gains.damping * k1q.squaredNorm(), p2 = gains.damping * k2q.squaredNorm();
+    const double p3 = gains.damping * k3q.squaredNorm(), p4 = gains.damping * k4q.squaredNorm();
+    dissipated += h / 6 * (p1 + 2 * p2 + 2 * p3 + p4);
+    q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
+    qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+  }
+  const double V = lyapunov_value(gains, phi(q), kinetic_energy(Eigen::Matrix2d::Identity(), qd));
+  EXPECT_LT(V, V0);
+  EXPECT_GT(dissipated, 0.1);
+  // RK4 with h = 1e-3 on this smooth system: global error O(h⁴) ≈ 1e-12 per unit time; 1e-9 is ample.
+  EXPECT_NEAR(V0 - V, dissipated, 1e-9);
+}
+
+}  // namespace
+}  // namespace ferry::navfn
