@@ -90,6 +90,23 @@ TEST(RoundExecutor, TimeoutNamesTheUnfinishedAgents) {
   EXPECT_NEAR(trajectory.rounds[0].t_end, 1.0, 1e-9);
 }
 
+TEST(RoundExecutor, StuckDetectorNamesEveryUnfinishedAgent) {
+  // Thresholds that call any motion "not getting anywhere": the detector must fire after stuck_time
+  // and report each unfinished agent with its position and distance to the goal.
+  const scenario::Scenario s = fig2();
+  ExecutorOptions options;
+  options.rest_speed = 1e3;       // everybody counts as nearly at rest
+  options.stuck_distance = 1e3;   // and as not having moved
+  options.stuck_time = 0.5;
+  const scenario::Trajectory trajectory = run_rounds(s, s.rounds, options);
+  ASSERT_EQ(trajectory.rounds.size(), 1u);
+  EXPECT_EQ(trajectory.rounds[0].status, "stuck");
+  for (const char* agent : {"a1 at", "a2 at", "a3 at"}) {
+    EXPECT_NE(trajectory.rounds[0].detail.find(agent), std::string::npos) << trajectory.rounds[0].detail;
+  }
+  EXPECT_NEAR(trajectory.rounds[0].t_end, 0.5, 0.02);  // detected at the first sample past stuck_time
+}
+
 TEST(RoundExecutor, ContactIsACollisionStatusNamingThePair) {
   const scenario::Scenario s = fig2();
   dynamics::Plant plant(s);
