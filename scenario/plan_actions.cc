@@ -7,6 +7,19 @@
 namespace ferry::scenario {
 using nlohmann::json;
 
+std::string describe_round(const Scenario& s, const Round& round) {
+  std::string text;
+  for (const Action& a : round) {
+    if (a.type == ActionType::kIdle) continue;
+    std::string item = s.agents.at(a.agent).name + " " + action_name(a.type);
+    if (a.object >= 0) item += " " + s.objects.at(a.object).name;
+    const bool moves = a.type == ActionType::kGoto || a.type == ActionType::kTransport;
+    item += moves ? " " + s.regions.at(a.from).name + "->" + s.regions.at(a.to).name : " in " + s.regions.at(a.from).name;
+    text += (text.empty() ? "" : ", ") + item;
+  }
+  return text.empty() ? "(all idle)" : text;
+}
+
 std::string round_to_json_text(const Scenario& s, const Round& round) {
   json out = json::object();
   for (const Action& a : round) {

@@ -7,6 +7,10 @@
 
 namespace ferry::scenario {
 
+/// "a1 transport o1 pi1->pi2, a2 goto pi2->pi1, a3 grasp o1 in pi3" (idle agents left out;
+/// "(all idle)" when nobody acts).
+std::string describe_round(const Scenario& scenario, const Round& round);
+
 /// The round as a JSON object text, one entry per agent (idle agents included).
 std::string round_to_json_text(const Scenario& scenario, const Round& round);
 /// Parses a round object (agents not named are idle) and checks it against `state` with

@@ -1,0 +1,53 @@
+// `ferry demo`: both of the paper's Sec. 5 experiments, end to end, with a summary table.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "apps/command_registry.h"
+#include "apps/run_pipeline.h"
+
+namespace ferry::app {
+namespace {
+namespace fs = std::filesystem;
+
+const CommandRegistration registration{
+    "demo", "Run both of the paper's Sec. 5 experiments (Fig. 2 and Figs. 3-4) into out/ and summarize", 90,
+    [](CLI::App& command) -> std::function<int()> {
+      auto output = std::make_shared<std::string>("out");
+      auto quiet = std::make_shared<bool>(false);
+      command.add_option("-o,--output", *output, "folder for the two runs (default out/)");
+      command.add_flag("--quiet", *quiet, "no progress display");
+      command.footer(
+          "Runs assets/scenarios/paper_sec5_transitions.yaml (a1 transports o1 pi1->pi2 while a2 goes pi2->pi1\n"
+          "and a3 pi3->pi4: Fig. 2) and assets/scenarios/paper_sec5_ltl.yaml (the LTL tasks of Figs. 3-4,\n"
+          "two cycles of the plan's suffix) with `ferry run`, each into <output>/<scenario name>/, then prints\n"
+          "a table: plan size, rounds, all verified?, minimum clearance, wall time.\n"
+          "Exit status 0 only if every round of both reached its goals and passed strict verification.");
+      return [=]() {
+        const fs::path scenarios = fs::path(FERRY_ASSETS_DIR) / "scenarios";
+        std::vector<RunSummary> summaries;
+        for (const char* file : {"paper_sec5_transitions.yaml", "paper_sec5_ltl.yaml"}) {
+          RunOptions options;
+          options.cycles = 2;
+          const std::string name = fs::path(file).stem().string();
+          if (!*quiet) options.progress = [name](const std::string& line) { std::cout << "[" << name << "] " << line << std::endl; };
+          options.output_dir = fs::path(*output) / fs::path(file).stem();
+          summaries.push_back(run_scenario(scenarios / file, options));
+        }
+        bool all_pass = true;
+        std::printf("\n%-24s %10s %8s %10s %16s %10s  %s\n", "scenario", "plan size", "rounds", "verified", "min clearance/m", "wall/s", "status");
+        for (const RunSummary& r : summaries) {
+          std::printf("%-24s %10d %4d/%-3d %10s %16.4f %10.1f  %s\n", r.scenario.c_str(), r.plan_states, r.rounds_reached,
+                      r.rounds_planned, r.verified ? "yes" : "no", r.min_clearance, r.wall_time, r.status.c_str());
+          if (!r.failure.empty()) std::printf("    %s\n", r.failure.c_str());
+          all_pass = all_pass && r.status == "pass";
+        }
+        std::printf("\nreports: %s/*/report.md\n", output->c_str());
+        return all_pass ? kSuccess : kCheckFailed;
+      };
+    }};
+
+}  // namespace
+}  // namespace ferry::app

@@ -1,0 +1,64 @@
+// `ferry run SCENARIO [--cycles C] [-o OUTDIR]`: the whole loop, plan → simulate → verify → figures.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "apps/command_registry.h"
+#include "apps/run_pipeline.h"
+
+#include <nlohmann/json.hpp>
+
+namespace ferry::app {
+namespace {
+
+const CommandRegistration registration{
+    "run", "The whole loop: plan from the LTL tasks, simulate every round, verify it, write figures and a report", 80,
+    [](CLI::App& command) -> std::function<int()> {
+      auto scenario = std::make_shared<std::string>();
+      auto options = std::make_shared<RunOptions>();
+      auto output = std::make_shared<std::string>();
+      auto quiet = std::make_shared<bool>(false);
+      auto as_json = std::make_shared<bool>(false);
+      auto no_figures = std::make_shared<bool>(false);
+      auto no_video = std::make_shared<bool>(false);
+      command.add_option("SCENARIO", *scenario, "scenario YAML file (docs/scenario.md)")->required();
+      command.add_option("--cycles", options->cycles, "executions of the plan's suffix after its prefix (default 2)");
+      command.add_option("-o,--output", *output, "output folder (default out/<scenario name>); replaced when it exists");
+      command.add_flag("--quiet", *quiet, "no progress display");
+      command.add_flag("--json", *as_json, "machine-readable output: one JSON object per progress line and a summary");
+      command.add_flag("--no-figures", *no_figures, "skip figures and video");
+      command.add_flag("--no-video", *no_video, "skip the video");
+      command.footer(
+          "Plans from the agents' and objects' LTL tasks (or takes the scenario's explicit rounds), runs the\n"
+          "plan's prefix and then its suffix C times as synchronized rounds in the Bullet simulation under the\n"
+          "navigation-function controller (grasps and releases included), verifies every round in strict\n"
+          "mode, and writes into OUTDIR: plan.json, ts.dot, trajectory.csv (+ .json sidecar), verify.json,\n"
+          "figures (fig2_round<k>.png, fig3.png, fig4.png, timeseries.png), video.mp4, timing.json and\n"
+          "report.md. A round that ends stuck, in collision or by timeout stops the run; what was produced\n"
+          "so far is written and the report says failed. The folder appears only when complete.\n"
+          "Exit status: 0 every round reached and verified, 1 a round failed, verification failed or the\n"
+          "tasks are unsatisfiable, 2 bad input (nothing is written).");
+      return [=]() {
+        options->output_dir = *output;
+        options->figures = !*no_figures;
+        options->video = !*no_video;
+        if (*as_json) {
+          options->progress = [](const std::string& line) { std::cout << nlohmann::json{{"progress", line}}.dump() << std::endl; };
+        } else if (!*quiet) {
+          options->progress = [](const std::string& line) { std::cout << line << std::endl; };
+        }
+        const RunSummary summary = run_scenario(*scenario, *options);
+        if (*as_json) {
+          std::cout << summary_json(summary) << std::endl;
+        } else {
+          std::cout << summary.scenario << ": " << summary.status << (summary.failure.empty() ? "" : " — " + summary.failure) << "\n"
+                    << "  " << summary.rounds_reached << " of " << summary.rounds_planned << " rounds reached, verification "
+                    << (summary.verified ? "passed" : "failed") << ", wall " << summary.wall_time << " s\n"
+                    << "  report: " << (summary.output_dir / "report.md").string() << "\n";
+        }
+        return summary.status == "pass" ? kSuccess : kCheckFailed;
+      };
+    }};
+
+}  // namespace
+}  // namespace ferry::app
