@@ -458,7 +458,7 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
 
   // A quick weighted search gives an upper bound; the exact search then only creates nodes that
   // could beat it. If it finds nothing cheaper, the first lasso was optimal.
-  constexpr double kQuickWeight = 3.0;
+  constexpr double kQuickWeight = 1.5;
   Found best = search(kQuickWeight, std::numeric_limits<double>::infinity());
   if (!best.cycle.empty()) {
     // Strictly cheaper by more than summation noise (1e-9 relative).
