@@ -70,11 +70,14 @@ const CommandRegistration registration{
       command.add_flag("--no-reduce", *no_reduce, "Skip the automaton state reductions");
       command.footer(
           "Exit codes: 0 translated, 2 syntax error (reported as line:column) or unsupported input.\n"
-          "Example: ferry ltl 'G F (red & F blue) & G F (green & F yellow)' --hoa");
+          "Example: ferry ltl 'G F (red & F blue) & G F (green & F yellow)' --hoa\n");
       return [=]() {
         const ltl::ParseResult parsed = ltl::parse_formula(*formula_text);
-        if (!parsed.formula)
-          throw InputError("\"" + *formula_text + "\" : " + parsed.diagnostics.front().to_string());
+        if (!parsed.formula) {
+          const std::string& text = *formula_text;
+          const std::string quoted = text.size() <= 80 ? text : text.substr(0, 80) + "…";
+          throw InputError("\"" + quoted + "\" : " + parsed.diagnostics.front().to_string());
+        }
         ltl::TranslateOptions options;
         options.simplify = !*no_simplify;
         options.reduce = !*no_reduce;

@@ -4,6 +4,7 @@
 #include <deque>
 #include <map>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "common/errors.h"
 #include "ltl/guard_algebra.h"
@@ -75,14 +76,21 @@ std::vector<Term> sum(std::vector<Term> a, const std::vector<Term>& b) {
   return prune(std::move(a));
 }
 
+// Formulas quoted in error messages are cut to a readable length.
+std::string shortened(const std::string& text) {
+  constexpr size_t kMaxQuoted = 80;
+  return text.size() <= kMaxQuoted ? text : text.substr(0, kMaxQuoted) + "…";
+}
+
 class Translator {
  public:
-  Translator(const FormulaPtr& formula, const TranslateOptions& options) : options_(options) {
+  Translator(const FormulaPtr& formula, const TranslateOptions& options)
+      : options_(options), source_text_(shortened(formula->to_string())) {
     root_ = options.simplify ? simplify(formula) : negation_normal_form(formula);
     const std::vector<std::string> names = atomic_propositions(root_);
     const std::vector<std::string> all_names = atomic_propositions(formula);
     require_input(static_cast<int>(all_names.size()) <= kMaxPropositions,
-                  "formula '" + formula->to_string() + "' uses " +
+                  "formula '" + source_text_ + "' uses " +
                       std::to_string(all_names.size()) +
                       " atomic propositions; at most " + std::to_string(kMaxPropositions) +
                       " are supported");
@@ -90,7 +98,14 @@ class Translator {
     // alphabet is the formula's.
     propositions_ = all_names;
     for (size_t i = 0; i < propositions_.size(); ++i) index_[propositions_[i]] = static_cast<int>(i);
-    source_text_ = formula->to_string();
+    // The root's eventualities all need sets: refuse early rather than after an exponential
+    // expansion (promise() checks again for eventualities that only rewritten states bring).
+    std::unordered_set<FormulaPtr, FormulaHash, FormulaEqual> goals;
+    collect_eventualities(root_, goals);
+    require_input(static_cast<int>(goals.size()) <= kMaxAcceptanceSets,
+                  "formula '" + source_text_ + "' has " + std::to_string(goals.size()) +
+                      " distinct eventualities; at most " + std::to_string(kMaxAcceptanceSets) +
+                      " acceptance sets are supported");
   }
 
   Automaton run() {
@@ -137,6 +152,13 @@ class Translator {
   }
 
  private:
+  static void collect_eventualities(const FormulaPtr& f,
+                                    std::unordered_set<FormulaPtr, FormulaHash, FormulaEqual>& goals) {
+    if (f->op() == Op::kFinally) goals.insert(f->child(0));
+    if (f->op() == Op::kUntil) goals.insert(f->child(1));
+    for (const FormulaPtr& child : f->children()) collect_eventualities(child, goals);
+  }
+
   // The acceptance set of eventuality `goal` (b of a U b, F b), created on first use.
   std::uint32_t promise(const FormulaPtr& goal) {
     auto [it, inserted] = set_of_.emplace(goal, static_cast<int>(eventualities_.size()));
