@@ -69,14 +69,16 @@ void BM_Fig2FramesRenderOnly(benchmark::State& state) {
 }
 
 // The whole `ferry render --video` path: render and encode with the codec given as argument.
-void render_and_encode(benchmark::State& state, const std::string& codec) {
+void render_and_encode(benchmark::State& state, const std::string& codec, int supersample = 2) {
   const Fig2Round& r = fig2_round();
+  viz::FigureOptions options = r.options;
+  options.supersample = supersample;
   const auto path = std::filesystem::temp_directory_path() / ("ferry_viz_bench_" + codec + ".mp4");
   viz::VideoOptions video = r.video;
   video.codec = codec;
   int frames = 0;
   for (auto _ : state) {
-    const viz::VideoReport written = viz::write_trajectory_video(path, r.scenario, r.trajectory, r.options, video);
+    const viz::VideoReport written = viz::write_trajectory_video(path, r.scenario, r.trajectory, options, video);
     frames += written.frames;
     state.SetLabel("codec " + written.codec + ", " + std::to_string(std::filesystem::file_size(path) / 1024) + " KiB");
   }
@@ -86,9 +88,12 @@ void render_and_encode(benchmark::State& state, const std::string& codec) {
 
 void BM_Fig2VideoMp4v(benchmark::State& state) { render_and_encode(state, "mp4v"); }
 void BM_Fig2VideoAvc1(benchmark::State& state) { render_and_encode(state, "avc1"); }
+// Without supersampling: a quarter of the pixels to rasterize and read back, no anti-aliasing.
+void BM_Fig2VideoMp4vNoSupersampling(benchmark::State& state) { render_and_encode(state, "mp4v", 1); }
 
 BENCHMARK(BM_Fig2FramesRenderOnly)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Fig2VideoMp4v)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Fig2VideoAvc1)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Fig2VideoMp4vNoSupersampling)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace

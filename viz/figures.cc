@@ -76,15 +76,27 @@ bool moves(const std::vector<Vec3>& points, double tolerance = 1e-3) {
   return false;
 }
 
+// Consecutive samples are millimetres apart, far below a pixel: keep a point only when it is at least
+// `spacing` m from the last one kept (and always the last), which draws the same line with far fewer
+// segments.
+std::vector<Vec3> thinned(const std::vector<Vec3>& points, double spacing) {
+  std::vector<Vec3> kept;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (kept.empty() || k + 1 == points.size() || (points[k] - kept.back()).norm() >= spacing) kept.push_back(points[k]);
+  }
+  return kept;
+}
+
 /// Paths as polylines (objects wide underneath, agents on top) with start and end markers.
-void add_paths(DrawScene& scene, const PathPoints& paths, bool markers) {
+/// `spacing` (m) is the thinning distance, a fraction of a pixel at the figure's scale.
+void add_paths(DrawScene& scene, const PathPoints& paths, bool markers, double spacing) {
   for (std::size_t j = 0; j < paths.objects.size(); ++j) {
     if (paths.objects[j].empty() || !moves(paths.objects[j])) continue;
-    scene.polylines.push_back({paths.objects[j], object_color(static_cast<int>(j)), 8});
+    scene.polylines.push_back({thinned(paths.objects[j], spacing), object_color(static_cast<int>(j)), 8});
   }
   for (std::size_t i = 0; i < paths.agents.size(); ++i) {
     if (paths.agents[i].empty() || !moves(paths.agents[i])) continue;
-    scene.polylines.push_back({paths.agents[i], agent_color(static_cast<int>(i)), 3});
+    scene.polylines.push_back({thinned(paths.agents[i], spacing), agent_color(static_cast<int>(i)), 3});
   }
   if (!markers) return;
   auto mark = [&](const std::vector<Vec3>& points, const Color& color) {
@@ -94,6 +106,11 @@ void add_paths(DrawScene& scene, const PathPoints& paths, bool markers) {
   };
   for (std::size_t j = 0; j < paths.objects.size(); ++j) mark(paths.objects[j], object_color(static_cast<int>(j)));
   for (std::size_t i = 0; i < paths.agents.size(); ++i) mark(paths.agents[i], agent_color(static_cast<int>(i)));
+}
+
+// A quarter of a pixel of a view that shows the whole workspace across the figure's height.
+double path_spacing(const scenario::Scenario& s, const FigureOptions& options) {
+  return 0.25 * 2 * s.workspace.radius / options.height;
 }
 
 std::vector<LegendEntry> path_legend(const scenario::Scenario& s, bool base_paths) {
@@ -177,7 +194,7 @@ Image render_round_paths(const scenario::Scenario& s, const Trajectory& trajecto
   world.add_bodies(scene, trajectory.samples[begin], look);
   look.body_opacity = 1.0;
   world.add_bodies(scene, trajectory.samples[end - 1], look);
-  add_paths(scene, trace(world, trajectory, begin, end, options.base_paths), true);
+  add_paths(scene, trace(world, trajectory, begin, end, options.base_paths), true, path_spacing(s, options));
   scene.title = round_title(s, trajectory, round) + "   (t = " + format("%.2f", trajectory.samples[begin].t) +
                 " to " + format("%.2f s)", trajectory.samples[end - 1].t);
   scene.legend = path_legend(s, options.base_paths);
@@ -219,7 +236,7 @@ Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& traj
       look.label_height_px = std::max(10.0, panel_height / 28.0);
       world.add_environment(scene, look);
       world.add_bodies(scene, trajectory.samples[k], look);
-      add_paths(scene, trace(world, trajectory, begin, k + 1, options.base_paths), false);
+      add_paths(scene, trace(world, trajectory, begin, k + 1, options.base_paths), false, path_spacing(s, options));
       scene.title = std::string(moments[c]) + ", t = " + format("%.2f s", trajectory.samples[k].t);
       const Image panel = renderer.render(scene, camera);
       internal::to_bgr(panel).copyTo(canvas(cv::Rect(c * panel_width, y0 + caption, panel_width, panel_height)));
@@ -303,7 +320,7 @@ Image TrajectoryAnimation::frame(int index) {
   look.ellipsoids = a.options.ellipsoids;
   DrawScene scene = a.environment;
   a.world.add_bodies(scene, sample, look);
-  add_paths(scene, a.slice(a.round_begin[k - a.begin], k + 1), false);
+  add_paths(scene, a.slice(a.round_begin[k - a.begin], k + 1), false, path_spacing(a.s, a.options));
   scene.title = "t = " + format("%6.2f s", sample.t) + "   " + round_title(a.s, a.trajectory, sample.round);
   return a.renderer.render(scene, a.camera);
 }

@@ -169,8 +169,7 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    readback.resize(static_cast<std::size_t>(render_width) * render_height * 3);
+    readback.resize(static_cast<std::size_t>(render_width) * render_height * 4);
   }
 
   ~Impl() {
@@ -344,11 +343,15 @@ Image Renderer::render(const DrawScene& scene, const Camera& camera) {
     glDisable(GL_BLEND);
   }
 
-  glReadPixels(0, 0, gl.render_width, gl.render_height, GL_BGR, GL_UNSIGNED_BYTE, gl.readback.data());
-  const cv::Mat rendered(gl.render_height, gl.render_width, CV_8UC3, gl.readback.data());
+  // BGRA is llvmpipe's own pixel layout, so the read-back is a plain copy; the alpha channel is
+  // dropped after the reduction, on 1/supersample² of the pixels.
+  glReadPixels(0, 0, gl.render_width, gl.render_height, GL_BGRA, GL_UNSIGNED_BYTE, gl.readback.data());
+  const cv::Mat rendered(gl.render_height, gl.render_width, CV_8UC4, gl.readback.data());
+  cv::Mat reduced;
+  if (gl.supersample > 1) cv::resize(rendered, reduced, cv::Size(gl.width, gl.height), 0, 0, cv::INTER_AREA);
+  else reduced = rendered;
   cv::Mat bgr;
-  if (gl.supersample > 1) cv::resize(rendered, bgr, cv::Size(gl.width, gl.height), 0, 0, cv::INTER_AREA);
-  else bgr = rendered.clone();
+  cv::cvtColor(reduced, bgr, cv::COLOR_BGRA2BGR);
 
   // OpenCV puts pixel centres at integer coordinates, project() at half-integers.
   internal::draw_overlay(bgr, scene, [&](const geometry::Vec3& p_W) {
