@@ -556,28 +556,21 @@ Plan plan(const PlanningProblem& problem) {
   }
 
   auto clock = std::chrono::steady_clock::now();
-  bool some_task_unsatisfiable = false;
-  for (const Task& task : tasks) {
-    if (language_empty(translate_to_tgba(task.formula))) {
-      some_task_unsatisfiable = true;
-      result.status = PlanStatus::kUnsatisfiable;
-      result.message += (result.message.empty() ? "" : "; ") + describe(task) + " is unsatisfiable by itself";
-    }
-  }
   const Automaton automaton = translate_to_tgba(phi);
   result.timing.translate = seconds_since(clock);
   result.automaton_states = automaton.num_states();
   result.automaton_edges = automaton.num_edges();
   result.acceptance_sets = automaton.num_acceptance_sets;
-  if (some_task_unsatisfiable) {
-    result.timing.total = seconds_since(start);
-    return result;
-  }
   std::string all_tasks;
   for (const Task& task : tasks) all_tasks += (all_tasks.empty() ? "" : ", ") + describe(task);
   if (language_empty(automaton)) {
+    // Name the culprits: tasks unsatisfiable by themselves, else the contradiction between them.
     result.status = PlanStatus::kUnsatisfiable;
-    result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
+    for (const Task& task : tasks)
+      if (language_empty(translate_to_tgba(task.formula)))
+        result.message += (result.message.empty() ? "" : "; ") + describe(task) + " is unsatisfiable by itself";
+    if (result.message.empty())
+      result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
     result.timing.total = seconds_since(start);
     return result;
   }
