@@ -24,19 +24,18 @@ struct Lasso {
   std::vector<int> cycle;   ///< the period; the run returns from cycle.back() to cycle[0]
   double prefix_cost = 0;   ///< TS cost of the prefix rounds, including the one into cycle[0]
   double cycle_cost = 0;    ///< TS cost of one period, including cycle.back() → cycle[0]
-  std::uint64_t product_states = 0;  ///< distinct product states (s, q) reached by the search
-  std::uint64_t search_nodes = 0;    ///< search nodes expanded (prefix and cycle layer)
+  std::uint64_t product_states = 0;  ///< product states (s, q) reached, summed over both passes
+  std::uint64_t search_nodes = 0;    ///< search nodes expanded (both layers, both passes)
 };
 
-/// The accepting lasso of the product minimizing prefix cost + β · cycle cost over all product
-/// lassos whose cycle collects every acceptance mark, returned canonically (shortest prefix,
-/// primitive period; see canonicalize). Exact: a best-first (Dijkstra) search over a two-layer graph
-/// — prefix layer (s, q) with TS costs, cycle layer (anchor, (s, q), marks seen) with β · TS costs,
-/// entered at any anchor at no cost and left when the walk is back at its anchor with all marks —
-/// so the first goal popped is optimal. Cycle searches are confined to the anchor's automaton SCC.
-/// With a TGBA from a tableau translation every accepted ultimately periodic TS run has such a lasso
-/// whose cycle is one period of the run (docs/planning.md), so the optimum is also the cheapest TS
-/// run satisfying φ. `cycle` is empty when no accepting lasso exists.
+/// The cheapest accepting TS lasso: minimizes cost(prefix) + β · cost(cycle) over all TS runs
+/// prefix · cycle^ω whose word the automaton accepts, returned canonically (shortest prefix,
+/// primitive period; see canonicalize). Exact, whatever automaton recognizes φ: A* over a two-layer
+/// graph — the product (s, q) with TS costs for the prefix, then, from any (x, q), a TS walk with
+/// β · TS costs that tracks its lap relation over the automaton and ends when it is back at x with
+/// walk^ω accepted from q (planner.cc explains the relation and the lower bounds). A quick weighted
+/// pass supplies an upper bound for the exact pass. Explores the whole TS first (the bounds need
+/// TS distances). `cycle` is empty when no accepting lasso exists.
 Lasso find_cheapest_lasso(Product& product, double beta);
 
 /// Rewrites prefix · cycle^ω without changing the run: the cycle becomes its primitive period and the
