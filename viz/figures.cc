@@ -153,8 +153,12 @@ std::string round_title(const scenario::Scenario& s, const Trajectory& trajector
 std::pair<std::size_t, std::size_t> round_samples(const Trajectory& trajectory, int round) {
   const auto& samples = trajectory.samples;
   const auto begin = std::find_if(samples.begin(), samples.end(), [&](const TrajectorySample& s) { return s.round == round; });
-  require_input(begin != samples.end(), "the trajectory has no sample of round " + std::to_string(round) +
-                                            " (rounds present: " + std::to_string(rounds_in(trajectory).size()) + ")");
+  if (begin == samples.end()) {
+    std::string present;
+    for (int r : rounds_in(trajectory)) present += (present.empty() ? "" : ", ") + std::to_string(r);
+    throw InputError("the trajectory has no sample of round " + std::to_string(round) + " (rounds present: " +
+                     (present.empty() ? "none" : present) + ")");
+  }
   const auto end = std::find_if(begin, samples.end(), [&](const TrajectorySample& s) { return s.round != round; });
   return {static_cast<std::size_t>(begin - samples.begin()), static_cast<std::size_t>(end - samples.begin())};
 }
