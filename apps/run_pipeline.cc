@@ -52,7 +52,7 @@ class StagedFolder {
     staging_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
     fs::remove_all(staging_, error);
     fs::create_directory(staging_, error);
-    require_input(!error, target_.string() + ": cannot create '" + staging_.string() + "' (" + error.message() + ")");
+    require_input(!error, target_.string() + ": cannot create the output folder in '" + parent.string() + "' (" + error.message() + ")");
   }
   ~StagedFolder() {
     std::error_code ignored;

@@ -17,17 +17,15 @@ std::string vec_text(const Vec3& v) {
 
 Ellipsoid::Ellipsoid(const Vec3& center, const Mat3& rotation, const Vec3& semi_axes)
     : center_(center), rotation_(rotation), semi_axes_(semi_axes) {
-  require_input(center.allFinite(), "ellipsoid centre must be finite (got " + vec_text(center) + ")");
-  for (int i = 0; i < 3; ++i) {
-    require_input(std::isfinite(semi_axes[i]) && semi_axes[i] > 0,
-                  "ellipsoid semi-axes must be finite and > 0 (got " + vec_text(semi_axes) + ")");
-  }
+  // Messages are built only on failure: ellipsoids are constructed on hot paths (posing bodies).
+  if (!center.allFinite()) throw InputError("ellipsoid centre must be finite (got " + vec_text(center) + ")");
+  if (!(semi_axes.array() > 0).all() || !semi_axes.allFinite())
+    throw InputError("ellipsoid semi-axes must be finite and > 0 (got " + vec_text(semi_axes) + ")");
   // Orthonormality to 1e-9 allows rotations that went through a few float conversions.
   const double orthonormality_error = (rotation.transpose() * rotation - Mat3::Identity()).cwiseAbs().maxCoeff();
-  require_input(rotation.allFinite() && orthonormality_error < 1e-9 && rotation.determinant() > 0,
-                "ellipsoid rotation must be a proper rotation matrix (orthonormality error " +
-                    full_precision(orthonormality_error) + ", determinant " +
-                    full_precision(rotation.determinant()) + ")");
+  if (!(rotation.allFinite() && orthonormality_error < 1e-9 && rotation.determinant() > 0))
+    throw InputError("ellipsoid rotation must be a proper rotation matrix (orthonormality error " +
+                     full_precision(orthonormality_error) + ", determinant " + full_precision(rotation.determinant()) + ")");
 }
 
 Ellipsoid Ellipsoid::sphere(const Vec3& center, double radius) {
@@ -58,8 +56,8 @@ Ellipsoid Ellipsoid::transformed(const Pose& X_WF) const {
 }
 
 Ball::Ball(const Vec3& c, double r) : center(c), radius(r) {
-  require_input(c.allFinite(), "ball centre must be finite (got " + vec_text(c) + ")");
-  require_input(std::isfinite(r) && r > 0, "ball radius must be finite and > 0 (got " + full_precision(r) + ")");
+  if (!c.allFinite()) throw InputError("ball centre must be finite (got " + vec_text(c) + ")");
+  if (!(std::isfinite(r) && r > 0)) throw InputError("ball radius must be finite and > 0 (got " + full_precision(r) + ")");
 }
 
 }  // namespace ferry::geometry

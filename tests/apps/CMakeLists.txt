@@ -1,1 +1,9 @@
-# End-to-end tests of the `ferry` program.
+# End-to-end tests of the `ferry` program (run as a subprocess).
+foreach(test bad_inputs_test run_test)
+  ferry_add_test(${test} SOURCES ${test}.cc support.cc LIBS TIMEOUT 900)
+  target_compile_definitions(${test} PRIVATE FERRY_BINARY="$<TARGET_FILE:ferry>")
+  add_dependencies(${test} ferry)
+  if(FERRY_WITH_RENDERING)
+    target_compile_definitions(${test} PRIVATE FERRY_WITH_RENDERING)
+  endif()
+endforeach()

@@ -2,10 +2,7 @@
 // with code 2 and the exact error line the catalogue states, and leaves no file behind.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,7 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "support.h"
+
 namespace {
+using ferry::test::run_ferry;
+using ferry::test::slurp;
 namespace fs = std::filesystem;
 
 const fs::path kCatalogueDir = fs::path(FERRY_SOURCE_DIR) / "tests" / "bad_inputs";
@@ -27,15 +28,10 @@ struct Case {
   int line = 0;
 };
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
 std::string substitute(std::string text, const fs::path& out_dir) {
-  for (const auto& [key, value] : {std::pair<std::string, std::string>{"{in}", kCatalogueDir.string()}, {"{out}", out_dir.string()}}) {
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"{in}", kCatalogueDir.string()},
+                                   {"{out}", out_dir.string()},
+                                   {"{src}", std::string(FERRY_SOURCE_DIR)}}) {
     for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) text.replace(at, key.size(), value);
   }
   return text;
@@ -68,30 +64,6 @@ std::vector<Case> read_catalogue(const fs::path& out_dir) {
   return cases;
 }
 
-// Runs ferry with `args` in `cwd`; returns the exit code and stderr.
-std::pair<int, std::string> run_ferry(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& stderr_file) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(127);
-    const int err = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(err, 2);
-    dup2(null, 1);
-    std::vector<char*> argv;
-    std::string program = FERRY_BINARY;
-    argv.push_back(program.data());
-    std::vector<std::string> copies = args;
-    for (std::string& a : copies) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return {code, slurp(stderr_file)};
-}
-
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> names;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) names.insert(entry.path().string());
@@ -111,14 +83,15 @@ TEST(BadInputs, CatalogueHasAtLeastFortyCases) {
 
 TEST(BadInputs, EveryCaseFailsCleanlyWithItsExactError) {
   const fs::path work = fs::temp_directory_path() / ("ferry_bad_inputs_" + std::to_string(::getpid()));
-  const fs::path cwd = work / "cwd", out = work / "out", capture = work / "capture";
+  const fs::path cwd = work / "cwd", out = work / "out";
   const std::set<std::string> catalogue_before = listing(kCatalogueDir);
   for (const Case& c : read_catalogue(out)) {
     fs::remove_all(work);
     fs::create_directories(cwd);
     fs::create_directories(out);
-    fs::create_directories(capture);
-    const auto [code, err] = run_ferry(c.args, cwd, capture / "stderr");
+    const ferry::test::ProcessResult result = run_ferry(c.args, cwd);
+    const int code = result.exit_code;
+    const std::string& err = result.err;
     const std::string first_line = err.substr(0, err.find('\n'));
     EXPECT_EQ(code, c.exit_code) << "[" << c.name << "] (catalogue.txt:" << c.line << ") stderr: " << err;
     EXPECT_EQ(first_line, c.error) << "[" << c.name << "] (catalogue.txt:" << c.line << ")";

@@ -1,0 +1,101 @@
+// `ferry run` end to end on the paper's LTL scenario (one cycle of the suffix): every output exists,
+// the report says pass, the verifier run on its own agrees, a second run is byte-identical, and bad
+// input or an unsatisfiable task fail cleanly.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "support.h"
+
+namespace ferry::test {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kLtlScenario = (fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_ltl.yaml").string();
+
+class RunTwice : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch_ = new ScratchFolder();
+    for (const char* name : {"first", "second"}) {
+      results_[name] = run_ferry({"run", kLtlScenario, "--cycles", "1", "--no-video", "--quiet", "-o", (scratch_->path() / name).string()},
+                                 scratch_->path());
+    }
+  }
+  static void TearDownTestSuite() { delete scratch_; }
+  static fs::path dir(const char* name) { return scratch_->path() / name; }
+  static inline ScratchFolder* scratch_ = nullptr;
+  static inline std::map<std::string, ProcessResult> results_;
+};
+
+TEST_F(RunTwice, SucceedsAndWritesEveryOutput) {
+  ASSERT_EQ(results_["first"].exit_code, 0) << results_["first"].out << results_["first"].err;
+  std::vector<std::string> files = {"plan.json", "ts.dot", "trajectory.csv", "trajectory.csv.json", "verify.json", "report.md", "timing.json"};
+#ifdef FERRY_WITH_RENDERING
+  for (const char* figure : {"fig3.png", "fig4.png", "timeseries.png", "fig2_round1.png"}) files.push_back(figure);
+#endif
+  for (const std::string& file : files) {
+    EXPECT_TRUE(fs::is_regular_file(dir("first") / file)) << file;
+    EXPECT_GT(fs::file_size(dir("first") / file), 0u) << file;
+  }
+  const std::string report = slurp(dir("first") / "report.md");
+  EXPECT_NE(report.find("**Verdict: PASS**"), std::string::npos) << report;
+  EXPECT_NE(report.find("reachable 8"), std::string::npos);  // Fig. 3: 32 -> 16 -> 8 states
+  EXPECT_NE(slurp(dir("first") / "verify.json").find("\"verdict\": \"pass\""), std::string::npos);
+  // No staging folder is left beside the output.
+  for (const auto& entry : fs::directory_iterator(scratch_->path()))
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
+TEST_F(RunTwice, IndependentVerifierAgrees) {
+  ASSERT_EQ(results_["first"].exit_code, 0);
+  const ProcessResult verdict = run_ferry({"verify", kLtlScenario, (dir("first") / "trajectory.csv").string(), "--plan",
+                                           (dir("first") / "plan.json").string(), "--strict", "-o",
+                                           (scratch_->path() / "verify_again.json").string()},
+                                          scratch_->path());
+  EXPECT_EQ(verdict.exit_code, 0) << verdict.out << verdict.err;
+}
+
+TEST_F(RunTwice, SecondRunIsByteIdentical) {
+  ASSERT_EQ(results_["second"].exit_code, 0);
+  for (const char* file : {"plan.json", "report.md", "trajectory.csv", "verify.json", "ts.dot"})
+    EXPECT_EQ(slurp(dir("first") / file), slurp(dir("second") / file)) << file << " differs between two runs";
+}
+
+TEST(RunBadInput, MissingScenarioWritesNothing) {
+  ScratchFolder scratch;
+  const ProcessResult r = run_ferry({"run", (scratch.path() / "missing.yaml").string(), "-o", (scratch.path() / "out").string()}, scratch.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing.yaml: file not found"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(scratch.path()));
+}
+
+TEST(RunBadInput, UnwritableOutputFolderWritesNothing) {
+  ScratchFolder scratch;
+  std::ofstream(scratch.path() / "a_file") << "not a folder";
+  const ProcessResult r = run_ferry({"run", kLtlScenario, "-o", (scratch.path() / "a_file" / "out").string()}, scratch.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("a_file/out"), std::string::npos) << r.err;
+  EXPECT_EQ(std::distance(fs::directory_iterator(scratch.path()), fs::directory_iterator()), 1);  // only a_file
+}
+
+TEST(RunUnsatisfiable, ReportsTheFormulasAndExitsOne) {
+  ScratchFolder scratch;
+  std::string yaml = slurp(kLtlScenario);
+  const std::string task = "task: \"G F (red & F blue)\"";
+  yaml.replace(yaml.find(task), task.size(), "task: \"G red & F blue\"");  // a1 must stay in pi1 yet reach pi2
+  const std::string models = "../models/";
+  for (std::size_t at = yaml.find(models); at != std::string::npos; at = yaml.find(models, at))
+    yaml.replace(at, models.size(), (fs::path(FERRY_ASSETS_DIR) / "models").string() + "/");
+  std::ofstream(scratch.path() / "unsat.yaml") << yaml;
+  const ProcessResult r = run_ferry({"run", (scratch.path() / "unsat.yaml").string(), "--quiet", "-o", (scratch.path() / "out").string()},
+                                    scratch.path());
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("unsatisfiable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("G red & F blue"), std::string::npos) << "the message must name the formula: " << r.out;
+}
+
+}  // namespace
+}  // namespace ferry::test
