@@ -503,6 +503,12 @@ int KinematicChain::num_ellipsoids() const {
   return count;
 }
 
+// Kept out of line: link_poses and jacobian run on hot paths, and the message is built only on failure.
+void KinematicChain::throw_position_count_mismatch(Eigen::Index given) const {
+  throw InputError(name_ + ": q has " + std::to_string(given) + " entries, the chain has " + std::to_string(num_positions_) +
+                   " positions");
+}
+
 double KinematicChain::total_mass() const {
   double mass = 0;
   for (const Link& link : links_) mass += link.inertial.mass;
@@ -510,9 +516,7 @@ double KinematicChain::total_mass() const {
 }
 
 std::vector<Pose> KinematicChain::link_poses(const Eigen::VectorXd& q, const Pose& X_WR) const {
-  require_input(q.size() == num_positions_, name_ + ": q has " + std::to_string(q.size()) +
-                                                " entries, the chain has " + std::to_string(num_positions_) +
-                                                " positions");
+  if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
   std::vector<Pose> X_WL(links_.size(), X_WR);
   for (const Joint& joint : joints_) {
     Pose X_JC = Pose::Identity();  // the joint's motion: child frame in the joint frame
@@ -547,9 +551,7 @@ std::vector<EllipsoidId> KinematicChain::ellipsoid_ids() const {
 Eigen::Matrix<double, 6, Eigen::Dynamic> KinematicChain::jacobian(const Eigen::VectorXd& q,
                                                                   const std::vector<Pose>& X_WL, int link,
                                                                   const Vec3& p_W) const {
-  require_input(q.size() == num_positions_, name_ + ": q has " + std::to_string(q.size()) +
-                                                " entries, the chain has " + std::to_string(num_positions_) +
-                                                " positions");
+  if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
   FERRY_CHECK(X_WL.size() == links_.size());
   FERRY_CHECK(link >= 0 && link < static_cast<int>(links_.size()));
   Eigen::Matrix<double, 6, Eigen::Dynamic> J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, num_positions_);

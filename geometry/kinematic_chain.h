@@ -95,6 +95,8 @@ class KinematicChain {
                                                     int link, const Vec3& p_W) const;
 
  private:
+  [[noreturn]] void throw_position_count_mismatch(Eigen::Index given) const;
+
   std::string name_;
   std::filesystem::path source_;
   std::vector<Link> links_;

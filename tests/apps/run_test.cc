@@ -18,7 +18,7 @@ const std::string kLtlScenario = (fs::path(FERRY_ASSETS_DIR) / "scenarios" / "pa
 class RunTwice : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scratch_ = new ScratchFolder();
+    scratch_ = new ScratchFolder("run_twice");
     for (const char* name : {"first", "second"}) {
       results_[name] = run_ferry({"run", kLtlScenario, "--cycles", "1", "--no-video", "--quiet", "-o", (scratch_->path() / name).string()},
                                  scratch_->path());

@@ -49,10 +49,13 @@ ProcessResult run_ferry(const std::vector<std::string>& args, const fs::path& cw
   return result;
 }
 
-ScratchFolder::ScratchFolder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  path_ = fs::temp_directory_path() /
-          ("ferry_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid()));
+ScratchFolder::ScratchFolder(const std::string& name) {
+  std::string label = name;
+  if (label.empty()) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    label = std::string(info->test_suite_name()) + "_" + info->name();
+  }
+  path_ = fs::temp_directory_path() / ("ferry_" + label + "_" + std::to_string(::getpid()));
   fs::remove_all(path_);
   fs::create_directories(path_);
 }

@@ -17,10 +17,11 @@ ProcessResult run_ferry(const std::vector<std::string>& args, const std::filesys
 
 std::string slurp(const std::filesystem::path& path);
 
-/// A fresh, empty scratch folder for the current test, removed by the destructor.
+/// A fresh, empty scratch folder, removed by the destructor; named after the running test unless a
+/// name is given (suite set-up runs outside any test).
 class ScratchFolder {
  public:
-  ScratchFolder();
+  explicit ScratchFolder(const std::string& name = "");
   ~ScratchFolder();
   const std::filesystem::path& path() const { return path_; }
 
