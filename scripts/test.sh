@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The whole test suite on a fresh Debian 12 machine (as root): install, build, run ctest.
+# The whole test suite on a fresh Debian 12 machine (as root): install, build, run ctest (Release),
+# then the sanitizer and fuzzing job (scripts/sanitize.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/build.sh default
 ctest --preset default
+bash scripts/sanitize.sh 20

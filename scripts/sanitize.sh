@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The sanitizer job: the asan preset (clang, AddressSanitizer + UndefinedBehaviorSanitizer,
+# LeakSanitizer on) builds a representative subset of the test suite and every libFuzzer target,
+# runs those tests, then fuzzes each input format for a bounded, seeded time (scripts/fuzz.sh).
+# Usage: scripts/sanitize.sh [FUZZ_SECONDS_PER_TARGET]   (default 20)
+#
+# The subset, chosen to keep CI well under 30 minutes on 2 cores: every test of common/, geometry/,
+# scenario/, ltl/ (except the cross-check against spin and lbt, which spends its time in those
+# external programs), dynamics/ and verify/. Left out here (they run in the Release suite): navfn/
+# (whole simulated rounds, minutes under ASan), viz/ (Mesa's llvmpipe under ASan) and apps/ (the
+# end-to-end runs of the whole program).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+fuzz_seconds="${1:-20}"
+tests=(common/atomic_file_test
+       geometry/point_queries_test geometry/region_queries_test geometry/pair_queries_test
+       geometry/pair_property_test geometry/pair_accuracy_test geometry/pair_query_io_test
+       geometry/kinematic_chain_test geometry/fit_test geometry/core_accuracy_test
+       scenario/scenario_test scenario/trajectory_test
+       ltl/ltl_formula_test ltl/ltl_rewrite_test ltl/ltl_translate_test ltl/ltl_hoa_test
+       ltl/ltl_ts_counts_test ltl/ltl_ts_transitions_test ltl/ltl_planner_optimality_test
+       ltl/ltl_planner_automata_test ltl/ltl_plan_io_test
+       dynamics/plant_test dynamics/rigid_body_terms_test dynamics/manipulation_test dynamics/ellipsoid_shape_test
+       verify/verifier_test verify/body_model_test)
+fuzzers=(fuzz_scenario_yaml fuzz_ltl_parser fuzz_hoa_reader fuzz_trajectory_csv fuzz_query_json fuzz_model_files)
+targets=()
+for t in "${tests[@]}"; do targets+=("$(basename "$t")"); done
+cmake --preset asan > /dev/null
+cmake --build build/asan -j2 --target "${targets[@]}" "${fuzzers[@]}"
+export ASAN_OPTIONS="detect_leaks=1:suppressions=$PWD/tests/sanitizers/lsan.supp"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+passed=0
+for t in "${tests[@]}"; do
+  echo "sanitize: $t"
+  build/asan/tests/"$t" --gtest_brief=1
+  passed=$((passed + 1))
+done
+echo "sanitize: ${passed} test programs passed under ASan+UBSan"
+bash scripts/fuzz.sh "$fuzz_seconds"
