@@ -151,7 +151,7 @@ Image render_timeseries(const scenario::Scenario& s, const scenario::Trajectory&
 
   std::vector<Axes> axes;
   const std::vector<const std::vector<double>*> series = {&phi, &V, &clearance};
-  const char* names[] = {"phi(t)  (navigation function, eq. 5)", "V(t)  (Lyapunov function, k*phi + kinetic energy)",
+  const char* names[] = {"phi(t)  (navigation function, eq. 5)", "V(t)  (Lyapunov function of Lemma 1, J: k r0 phi + kinetic energy)",
                          "minimum clearance between bodies (m)"};
   const Color colors[] = {{0.12, 0.39, 0.80}, {0.58, 0.30, 0.74}, {0.17, 0.55, 0.17}};
   for (int p = 0; p < 3; ++p) {
