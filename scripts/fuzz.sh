@@ -9,7 +9,8 @@ seconds="${1:-60}"
 build=build/asan/tests/fuzz
 artifacts=build/asan/fuzz-artifacts
 mkdir -p "$artifacts"
-export ASAN_OPTIONS="detect_leaks=1:suppressions=$PWD/tests/sanitizers/lsan.supp"
+export ASAN_OPTIONS="detect_leaks=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 for corpus in tests/fuzz/corpus/*/; do
   target=$(basename "$corpus")

@@ -27,7 +27,7 @@ targets=()
 for t in "${tests[@]}"; do targets+=("$(basename "$t")"); done
 cmake --preset asan > /dev/null
 cmake --build build/asan -j2 --target "${targets[@]}" "${fuzzers[@]}"
-export ASAN_OPTIONS="detect_leaks=1:suppressions=$PWD/tests/sanitizers/lsan.supp"
+export ASAN_OPTIONS="detect_leaks=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 passed=0
