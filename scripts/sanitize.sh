@@ -5,8 +5,10 @@
 # Usage: scripts/sanitize.sh [FUZZ_SECONDS_PER_TARGET]   (default 20)
 #
 # The subset, chosen to keep CI well under 30 minutes on 2 cores: every test of common/, geometry/,
-# scenario/, ltl/ (except the cross-check against spin and lbt, which spends its time in those
-# external programs), dynamics/ and verify/. Left out here (they run in the Release suite): navfn/
+# scenario/, ltl/, dynamics/ and verify/ except three: the cross-check against spin and lbt (it spends
+# its time in those external programs) and the two accuracy characterization tests, whose tables
+# (docs/accuracy.md) are measured on the Release build with GCC and are meant to move with the code,
+# not with the compiler: clang's code generation shifts the last bits. Left out here (they run in the Release suite): navfn/
 # (whole simulated rounds, minutes under ASan), viz/ (Mesa's llvmpipe under ASan) and apps/ (the
 # end-to-end runs of the whole program).
 set -euo pipefail
@@ -14,8 +16,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 fuzz_seconds="${1:-20}"
 tests=(common/atomic_file_test
        geometry/point_queries_test geometry/region_queries_test geometry/pair_queries_test
-       geometry/pair_property_test geometry/pair_accuracy_test geometry/pair_query_io_test
-       geometry/kinematic_chain_test geometry/fit_test geometry/core_accuracy_test
+       geometry/pair_property_test geometry/pair_query_io_test
+       geometry/kinematic_chain_test geometry/fit_test
        scenario/scenario_test scenario/trajectory_test
        ltl/ltl_formula_test ltl/ltl_rewrite_test ltl/ltl_translate_test ltl/ltl_hoa_test
        ltl/ltl_ts_counts_test ltl/ltl_ts_transitions_test ltl/ltl_planner_optimality_test
