@@ -442,7 +442,9 @@ class HoaReader {
         if (at("&")) lexer_.fail(current_, "alternating automata (targets joined by '&') are not supported");
         const std::uint32_t edge_marks = read_marks();
         if (edge_marks != 0) any_edge_marks_ = true;
-        edges_[state].push_back(Transition{target, simplify_guard(std::move(guard)), edge_marks});
+        Guard simplified = simplify_guard(std::move(guard));
+        // An edge labelled false (e.g. [0 & !0]) can never be taken: drop it, as the writer does.
+        if (!simplified.cubes.empty()) edges_[state].push_back(Transition{target, std::move(simplified), edge_marks});
       }
     }
     if (current_.kind != Kind::kEnd) lexer_.fail(current_, "unexpected text after --END--");

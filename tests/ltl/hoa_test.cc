@@ -1,4 +1,6 @@
 // HOA v1 writer and reader (ltl/hoa.h).
+#include <fstream>
+#include <iterator>
 #include "ltl/hoa.h"
 
 #include <gtest/gtest.h>
@@ -133,5 +135,24 @@ TEST(HoaTest, RejectsWhatItCannotRepresent) {
   EXPECT_EQ(read_error(many), "in.hoa:4:5: automaton has 65 atomic propositions; at most 64 are supported");
 }
 
+}  // namespace
+}  // namespace ferry::ltl
+
+namespace ferry::ltl {
+namespace {
+// Regression from fuzz_hoa_reader (tests/fuzz/regressions/fuzz_hoa_reader/false_guard_edge.hoa): an
+// edge labelled [0 & !0] was kept by the reader but dropped by the writer, so a round trip changed
+// the automaton's edge count.
+TEST(HoaRegression, EdgesLabelledFalseAreDroppedOnReading) {
+  const std::string path = std::string(FERRY_SOURCE_DIR) + "/tests/fuzz/regressions/fuzz_hoa_reader/false_guard_edge.hoa";
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty()) << path;
+  const Automaton a = read_hoa(text, path);
+  EXPECT_EQ(a.out[0].size(), 1u);  // only [1] 1 remains in state 0
+  const Automaton again = read_hoa(write_hoa(a), "again.hoa");
+  EXPECT_EQ(again.num_states(), a.num_states());
+  EXPECT_EQ(again.num_edges(), a.num_edges());
+}
 }  // namespace
 }  // namespace ferry::ltl
