@@ -37,9 +37,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       ferry::geometry::KinematicChain::load_urdf(file);
     } else {
       const ferry::geometry::TriangleMesh mesh = ferry::geometry::load_mesh(file);
+      // One enclosing ellipsoid: the K-part covering multiplies the work by the number of cuts tried,
+      // which under ASan and coverage instrumentation exceeds the 1 s budget per input on meshes of a
+      // few dozen vertices; the single fit exercises hull, Khachiyan and the exact rescaling.
       ferry::geometry::FitOptions options;
-      options.ellipsoids = 2;
-      options.volume_samples = 500;  // the fit, not the volume estimate, is under test
       ferry::geometry::fit_mesh(mesh, options, file.string());
     }
   } catch (const ferry::InputError&) {
