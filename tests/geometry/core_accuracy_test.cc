@@ -17,6 +17,7 @@
 #include "geometry/point_queries.h"
 #include "geometry/random_rotation.h"
 #include "geometry/region_queries.h"
+#include "accuracy_table.h"
 #include "random_ellipsoids.h"
 
 namespace ferry::geometry {
@@ -25,25 +26,6 @@ namespace {
 using Real = long double;  // the reference's precision: 64-bit mantissa against the tested 53-bit
 using RealVec = Eigen::Matrix<Real, 3, 1>;
 
-std::map<std::string, double> documented_rows() {
-  std::ifstream file(std::string(FERRY_SOURCE_DIR) + "/docs/accuracy.md");
-  EXPECT_TRUE(file.good()) << "docs/accuracy.md is missing";
-  std::map<std::string, double> rows;
-  std::string line;
-  while (std::getline(file, line)) {
-    const bool ours = line.rfind("| `point.", 0) == 0 || line.rfind("| `region.", 0) == 0 || line.rfind("| `fit.", 0) == 0;
-    if (!ours) continue;
-    const std::size_t key_end = line.find('`', 3);
-    const std::string key = line.substr(3, key_end - 3);
-    const std::size_t last_cell = line.rfind('|', line.size() - 2);
-    std::istringstream cell(line.substr(last_cell + 1));
-    double value = std::nan("");
-    cell >> value;
-    EXPECT_TRUE(std::isfinite(value)) << "unreadable error bound in: " << line;
-    rows[key] = value;
-  }
-  return rows;
-}
 
 // Local coordinates u = Rᵀ(p − c) in extended precision.
 RealVec local_point(const Ellipsoid& e, const Vec3& p) {
@@ -186,25 +168,7 @@ std::map<std::string, double> measured_rows() {
 }
 
 TEST(CoreAccuracy, MatchesTheDocumentedTable) {
-  const std::map<std::string, double> documented = documented_rows();
-  const std::map<std::string, double> measured = measured_rows();
-  for (const auto& [key, value] : measured) {
-    RecordProperty(key, full_precision(value));
-    const auto row = documented.find(key);
-    if (row == documented.end()) {
-      ADD_FAILURE() << "docs/accuracy.md has no row `" << key << "` (measured " << value << ")";
-      continue;
-    }
-    if (row->second == 0) {
-      EXPECT_EQ(value, 0.0) << key << ": documented as exactly 0";
-      continue;
-    }
-    EXPECT_LE(value, row->second) << key << ": the error grew past the table";
-    EXPECT_GE(value, row->second / 10) << key << ": the error shrank below a tenth of the table (tighten it)";
-  }
-  for (const auto& [key, value] : documented) {
-    EXPECT_TRUE(measured.count(key)) << "docs/accuracy.md row `" << key << "` is not measured here";
-  }
+  testing::expect_matches_accuracy_table(testing::documented_accuracy_rows({"point.", "region.", "fit."}), measured_rows());
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "geometry/internal/fcl_adapter.h"
 #include "geometry/pair_queries.h"
+#include "accuracy_table.h"
 #include "pair_test_support.h"
 
 namespace ferry::geometry {
@@ -24,25 +25,6 @@ using testing::PairFamily;
 
 constexpr int kSamples = 10000;
 
-// The table rows: key → documented worst error (number in the last column).
-std::map<std::string, double> documented_rows() {
-  std::ifstream file(std::string(FERRY_SOURCE_DIR) + "/docs/accuracy.md");
-  EXPECT_TRUE(file.good()) << "docs/accuracy.md is missing";
-  std::map<std::string, double> rows;
-  std::string line;
-  while (std::getline(file, line)) {
-    if (line.rfind("| `pair.", 0) != 0) continue;
-    const std::size_t key_end = line.find('`', 3);
-    const std::string key = line.substr(3, key_end - 3);
-    const std::size_t last_cell = line.rfind('|', line.size() - 2);
-    std::istringstream cell(line.substr(last_cell + 1));
-    double value = std::nan("");
-    cell >> value;
-    EXPECT_TRUE(std::isfinite(value)) << "unreadable error bound in: " << line;
-    rows[key] = value;
-  }
-  return rows;
-}
 
 // Worst |distance − gap| (m) and sign mismatches over near-contact pairs of a family.
 struct NearContactStats {
@@ -137,28 +119,7 @@ std::map<std::string, double> measured_rows() {
 }
 
 TEST(PairAccuracyTest, TableInDocsMatchesMeasurement) {
-  const std::map<std::string, double> documented = documented_rows();
-  const std::map<std::string, double> measured = measured_rows();
-  for (const auto& [key, value] : measured) {
-    std::cout << key << " = " << value << "\n";
-    const auto it = documented.find(key);
-    if (it == documented.end()) {
-      ADD_FAILURE() << key << " is measured but missing from docs/accuracy.md";
-      continue;
-    }
-    const double bound = it->second;
-    if (key.size() > 11 && key.compare(key.size() - 11, 11, ".mismatches") == 0) {
-      EXPECT_EQ(value, bound) << key << ": count changed";
-      continue;
-    }
-    EXPECT_LE(value, bound) << key << ": error grew past docs/accuracy.md";
-    // Rounding-level rows can differ between compilers by small factors; a tenfold drop means the
-    // table no longer describes the code.
-    EXPECT_GE(value, bound / 10.0) << key << ": error fell far below docs/accuracy.md; tighten the table";
-  }
-  for (const auto& [key, bound] : documented) {
-    EXPECT_TRUE(measured.count(key)) << key << " is documented but not measured";
-  }
+  testing::expect_matches_accuracy_table(testing::documented_accuracy_rows({"pair."}), measured_rows());
 }
 
 }  // namespace
