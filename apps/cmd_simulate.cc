@@ -11,27 +11,12 @@
 #include "apps/plan_problem.h"
 #include "common/errors.h"
 #include "navfn/round_executor.h"
+#include "scenario/plan_actions.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
 
 namespace ferry::app {
 namespace {
-
-std::string describe_round(const scenario::Scenario& s, const scenario::Round& round) {
-  std::string text;
-  for (const scenario::Action& action : round) {
-    if (action.type == scenario::ActionType::kIdle) continue;
-    std::string item = s.agents[action.agent].name + " " + scenario::action_name(action.type);
-    if (action.object >= 0) item += " " + s.objects[action.object].name;
-    if (action.type == scenario::ActionType::kGoto || action.type == scenario::ActionType::kTransport) {
-      item += " " + s.regions[action.from].name + "->" + s.regions[action.to].name;
-    } else {
-      item += " in " + s.regions[action.from].name;
-    }
-    text += (text.empty() ? "" : ", ") + item;
-  }
-  return text.empty() ? "(all idle)" : text;
-}
 
 // The rounds to run: the plan's prefix, then one period of its suffix; else the scenario's `rounds`.
 std::vector<scenario::Round> rounds_to_run(const scenario::Scenario& s, const std::string& scenario_path,
@@ -65,7 +50,7 @@ int run_simulate(const std::string& scenario_path, const std::string& plan_path,
   std::printf("%-5s %-9s %10s %10s %9s  %s\n", "round", "status", "t_start/s", "t_end/s", "wall/s", "actions");
   for (const scenario::RoundRecord& record : trajectory.rounds) {
     std::printf("%-5d %-9s %10.3f %10.3f %9.3f  %s\n", record.index, record.status.c_str(), record.t_start,
-                record.t_end, record.wall_time, describe_round(s, record.actions).c_str());
+                record.t_end, record.wall_time, scenario::describe_round(s, record.actions).c_str());
     if (!record.detail.empty()) std::printf("      %s\n", record.detail.c_str());
     all_finished = all_finished && (record.status == "reached" || record.status == "done");
   }
