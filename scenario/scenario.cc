@@ -87,6 +87,19 @@ class Loader {
   void check_assumption_1(const YAML::Node& root) const;
   void load_rounds(const YAML::Node& root);
   void load_parameters(const YAML::Node& root);
+  // Def. 7 (i): at most one agent and one object per region, here at the start.
+  template <typename Body>
+  void require_distinct_starts(const std::vector<Body>& bodies, const YAML::Node& list, const std::string& field,
+                               const std::string& kind) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      for (std::size_t m = 0; m < i; ++m) {
+        if (bodies[i].start_region != bodies[m].start_region) continue;
+        reader_.fail(list[i]["start"], field + "[" + std::to_string(i) + "].start",
+                     field + " " + bodies[m].name + " and " + bodies[i].name + " both start in region " +
+                         s_.regions[bodies[i].start_region].name + " (at most one " + kind + " per region, Def. 7)");
+      }
+    }
+  }
 
   fs::path path_;
   std::string content_;
@@ -246,14 +259,7 @@ void Loader::load_agents(const YAML::Node& root) {
     }
     s_.agents.push_back(std::move(agent));
   }
-  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
-    for (std::size_t m = 0; m < i; ++m) {
-      if (s_.agents[i].start_region == s_.agents[m].start_region)
-        reader_.fail(agents[i]["start"], "agents[" + std::to_string(i) + "].start",
-                     "agents " + s_.agents[m].name + " and " + s_.agents[i].name + " both start in region " +
-                         s_.regions[s_.agents[i].start_region].name + " (at most one agent per region, Def. 7)");
-    }
-  }
+  require_distinct_starts(s_.agents, agents, "agents", "agent");
 }
 
 void Loader::load_objects(const YAML::Node& root) {
@@ -284,14 +290,7 @@ void Loader::load_objects(const YAML::Node& root) {
     object.spot = reader_.vec3(node["spot"], field + ".spot");
     s_.objects.push_back(std::move(object));
   }
-  for (std::size_t j = 0; j < s_.objects.size(); ++j) {
-    for (std::size_t m = 0; m < j; ++m) {
-      if (s_.objects[j].start_region == s_.objects[m].start_region)
-        reader_.fail(objects[j]["start"], "objects[" + std::to_string(j) + "].start",
-                     "objects " + s_.objects[m].name + " and " + s_.objects[j].name + " both start in region " +
-                         s_.regions[s_.objects[j].start_region].name + " (at most one object per region, Def. 7)");
-    }
-  }
+  require_distinct_starts(s_.objects, objects, "objects", "object");
 }
 
 // Sec. 3: the service sets Psi_i and Psi_Oj of different agents and objects are disjoint.
