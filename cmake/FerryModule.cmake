@@ -23,7 +23,7 @@ endfunction()
 function(ferry_add_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} ferry_test_support GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE FERRY_ASSETS_DIR="${FERRY_ASSETS_DIR}"
                                              FERRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              FERRY_BINARY_DIR="${PROJECT_BINARY_DIR}")

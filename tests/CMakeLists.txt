@@ -1,5 +1,6 @@
 # One folder per module; each holds gtest files named <unit>_test.cc and a CMakeLists.txt that calls
 # ferry_add_test(). The end-to-end tests of the `ferry` program live in tests/apps.
+add_subdirectory(support)
 add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(scenario)

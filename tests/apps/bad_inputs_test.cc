@@ -2,7 +2,6 @@
 // with code 2 and the exact error line the catalogue states, and leaves no file behind.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -82,7 +81,8 @@ TEST(BadInputs, CatalogueHasAtLeastFortyCases) {
 }
 
 TEST(BadInputs, EveryCaseFailsCleanlyWithItsExactError) {
-  const fs::path work = fs::temp_directory_path() / ("ferry_bad_inputs_" + std::to_string(::getpid()));
+  const ferry::test::ScratchFolder scratch;
+  const fs::path& work = scratch.path();
   const fs::path cwd = work / "cwd", out = work / "out";
   const std::set<std::string> catalogue_before = listing(kCatalogueDir);
   for (const Case& c : read_catalogue(out)) {
@@ -98,7 +98,6 @@ TEST(BadInputs, EveryCaseFailsCleanlyWithItsExactError) {
     EXPECT_TRUE(fs::is_empty(cwd)) << "[" << c.name << "] left files in the working folder";
     EXPECT_TRUE(fs::is_empty(out)) << "[" << c.name << "] left files in the output folder";
   }
-  fs::remove_all(work);
   EXPECT_EQ(listing(kCatalogueDir), catalogue_before) << "a case wrote into tests/bad_inputs";
 }
 

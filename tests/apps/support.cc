@@ -21,8 +21,7 @@ std::string slurp(const fs::path& path) {
 
 ProcessResult run_ferry(const std::vector<std::string>& args, const fs::path& cwd) {
   fs::create_directories(cwd);
-  const fs::path capture = fs::temp_directory_path() / ("ferry_capture_" + std::to_string(::getpid()));
-  fs::create_directories(capture);
+  const ScratchFolder capture("capture");
   const fs::path out_file = capture / "stdout", err_file = capture / "stderr";
   const pid_t pid = fork();
   if (pid == 0) {
@@ -45,24 +44,7 @@ ProcessResult run_ferry(const std::vector<std::string>& args, const fs::path& cw
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   result.out = slurp(out_file);
   result.err = slurp(err_file);
-  fs::remove_all(capture);
   return result;
-}
-
-ScratchFolder::ScratchFolder(const std::string& name) {
-  std::string label = name;
-  if (label.empty()) {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    label = std::string(info->test_suite_name()) + "_" + info->name();
-  }
-  path_ = fs::temp_directory_path() / ("ferry_" + label + "_" + std::to_string(::getpid()));
-  fs::remove_all(path_);
-  fs::create_directories(path_);
-}
-
-ScratchFolder::~ScratchFolder() {
-  std::error_code ignored;
-  fs::remove_all(path_, ignored);
 }
 
 }  // namespace ferry::test

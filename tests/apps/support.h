@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "support/scratch_folder.h"
+
 namespace ferry::test {
 
 struct ProcessResult {
@@ -16,17 +18,5 @@ struct ProcessResult {
 ProcessResult run_ferry(const std::vector<std::string>& args, const std::filesystem::path& cwd);
 
 std::string slurp(const std::filesystem::path& path);
-
-/// A fresh, empty scratch folder, removed by the destructor; named after the running test unless a
-/// name is given (suite set-up runs outside any test).
-class ScratchFolder {
- public:
-  explicit ScratchFolder(const std::string& name = "");
-  ~ScratchFolder();
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 }  // namespace ferry::test

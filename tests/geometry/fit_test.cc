@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,6 +14,8 @@
 #include "geometry/random_rotation.h"
 #include "random_ellipsoids.h"
 
+#include "support/scratch_folder.h"
+
 namespace ferry::geometry {
 namespace {
 
@@ -22,12 +23,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path test_folder() {
-  static const fs::path folder = [] {
-    fs::path path = fs::temp_directory_path() / ("ferry_fit_test_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-    return path;
-  }();
-  return folder;
+  static const test::ScratchFolder folder("fit_test");
+  return folder.path();
 }
 
 // A closed box mesh with outward-facing triangles, posed by X.

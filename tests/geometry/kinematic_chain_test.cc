@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,8 @@
 
 #include "common/errors.h"
 
+#include "support/scratch_folder.h"
+
 namespace ferry::geometry {
 namespace {
 
@@ -19,14 +20,9 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-// A folder of its own per test program run, so that parallel ctest runs do not share files.
 fs::path test_folder() {
-  static const fs::path folder = [] {
-    fs::path path = fs::temp_directory_path() / ("ferry_kinematic_chain_test_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-    return path;
-  }();
-  return folder;
+  static const test::ScratchFolder folder("kinematic_chain_test");
+  return folder.path();
 }
 
 fs::path write_file(const std::string& name, const std::string& text) {

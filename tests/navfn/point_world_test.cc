@@ -108,7 +108,9 @@ TEST(PointWorld, MonotoneInFclDistanceAlongRays) {
       // Moving B away from A's centre along r: the gap is convex and zero at coincident centres, so
       // non-decreasing; s = |r| − |r|/√F is affine and increasing in |r|. Where FCL sees the gap grow
       // beyond its tolerance, s must grow too.
-      if (gap > previous_gap + 1e-8) EXPECT_GT(s, previous_s) << "ray " << ray << " step " << k;
+      if (gap > previous_gap + 1e-8) {
+        EXPECT_GT(s, previous_s) << "ray " << ray << " step " << k;
+      }
       EXPECT_GE(s, previous_s) << "ray " << ray << " step " << k;
       previous_s = s;
       previous_gap = gap;

@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "geometry/region_queries.h"
 #include "scenario/scenario.h"
+#include "support/scratch_folder.h"
 
 namespace ferry::scenario {
 namespace {
@@ -99,12 +100,8 @@ std::string base_yaml() {
 
 class Rejection : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ferry_scenario_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  test::ScratchFolder scratch_;
+  const fs::path& dir_ = scratch_.path();
 
   fs::path write(const std::string& text) const {
     const fs::path path = dir_ / "scenario.yaml";
@@ -129,7 +126,6 @@ class Rejection : public ::testing::Test {
       for (const std::string& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
     }
   }
-  fs::path dir_;
 };
 
 TEST_F(Rejection, BaseScenarioIsValid) { EXPECT_NO_THROW(load_scenario(write(base_yaml()))); }

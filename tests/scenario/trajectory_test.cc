@@ -7,6 +7,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "scenario/trajectory.h"
+#include "support/scratch_folder.h"
 
 namespace ferry::scenario {
 namespace {
@@ -48,12 +49,8 @@ Trajectory two_samples() {
 
 class TrajectoryFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ferry_trajectory_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  test::ScratchFolder scratch_;
+  const fs::path& dir_ = scratch_.path();
 };
 
 TEST_F(TrajectoryFile, RoundTripIsExact) {
@@ -82,11 +79,9 @@ TEST_F(TrajectoryFile, RoundTripIsExact) {
 
 // Edits the CSV text of two_samples() and expects a located rejection.
 void expect_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
-  const fs::path dir = fs::temp_directory_path() / "ferry_trajectory_reject";
-  fs::create_directories(dir);
+  const test::ScratchFolder dir;
   write_trajectory(dir / "t.csv", scenario(), two_samples(), false);
   std::string text = read_file(dir / "t.csv");
-  fs::remove_all(dir);
   edit(text);
   try {
     parse_trajectory_csv(text, "t.csv", scenario());

@@ -10,6 +10,7 @@
 
 #include "common/errors.h"
 #include "scenario/scenario.h"
+#include "support/scratch_folder.h"
 #include "synthetic_trajectory.h"
 #include "viz/camera.h"
 #include "viz/renderer.h"
@@ -124,8 +125,8 @@ TEST_F(Figures, TimeseriesIsAPlotOfTheRightSize) {
 }
 
 TEST_F(Figures, VideoHasTheFramesAndSizeAsked) {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "ferry_viz_test_video.mp4";
-  std::filesystem::remove(path);
+  const ferry::test::ScratchFolder scratch;
+  const std::filesystem::path path = scratch / "video.mp4";
   FigureOptions options;
   options.width = 320;
   options.height = 240;
@@ -144,7 +145,6 @@ TEST_F(Figures, VideoHasTheFramesAndSizeAsked) {
   cv::Mat frame;
   while (capture.read(frame)) ++frames;
   EXPECT_EQ(frames, 41);
-  std::filesystem::remove(path);
 }
 
 }  // namespace

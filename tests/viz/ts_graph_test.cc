@@ -13,6 +13,7 @@
 #include "common/errors.h"
 #include "ltl/plan_io.h"
 #include "ltl/planner.h"
+#include "support/scratch_folder.h"
 #include "viz/image.h"
 #include "viz_test_support.h"
 
@@ -40,14 +41,10 @@ const char* kPaperTs = R"dot(digraph TS {
 
 class TsGraph : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("ferry_ts_graph_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-    fs::create_directories(folder_);
-    dot_ = folder_ / "ts.dot";
-    write_file_atomically(dot_, kPaperTs);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  fs::path folder_, dot_;
+  void SetUp() override { write_file_atomically(dot_, kPaperTs); }
+  test::ScratchFolder scratch_;
+  const fs::path& folder_ = scratch_.path();
+  const fs::path dot_ = folder_ / "ts.dot";
 };
 
 TEST_F(TsGraph, CountsMatchTheDotFile) {
