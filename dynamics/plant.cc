@@ -3,7 +3,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -129,14 +128,18 @@ struct AgentBody {
   std::vector<Pose> X_LB;                // chain link frame → Bullet's CoM frame
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   Eigen::VectorXd tau;
+  // The held object is a link of the agent's multibody (see attach): `load_link`, the last Bullet
+  // link, fixed to the end-effector's; massless and without a collider while the agent is free.
+  int load_link = -1;
   int held_object = -1;
   Pose X_EO = Pose::Identity();
-  std::unique_ptr<btMultiBodyFixedConstraint> grasp;
+  std::unique_ptr<btMultiBodyLinkCollider> load_collider;  // the held object's box, on load_link
 };
 
 struct ObjectBody {
-  std::unique_ptr<btRigidBody> body;
-  Pose X_OB = Pose::Identity();  // object frame → Bullet's CoM frame
+  std::unique_ptr<btRigidBody> body;  // in the world only while free
+  Pose X_OB = Pose::Identity();       // object frame → Bullet's CoM frame
+  Vec3 moments = Vec3::Zero();        // principal moments of inertia (kg·m²) in that frame
   geometry::Inertial inertial;
 };
 
@@ -161,11 +164,13 @@ struct Plant::World {
   ~World() {
     // Bullet's world destructor walks its bodies: take them out while they still exist.
     for (AgentBody& agent : agents) {
-      if (agent.grasp) world.removeMultiBodyConstraint(agent.grasp.get());
+      if (agent.load_collider) world.removeCollisionObject(agent.load_collider.get());
       for (auto& collider : agent.colliders) world.removeCollisionObject(collider.get());
       world.removeMultiBody(agent.multibody.get());
     }
-    for (ObjectBody& object : objects) world.removeRigidBody(object.body.get());
+    for (size_t j = 0; j < objects.size(); ++j) {
+      if (holder_of_object[j] < 0) world.removeRigidBody(objects[j].body.get());
+    }
     if (ground) world.removeRigidBody(ground.get());
   }
 
@@ -176,10 +181,27 @@ struct Plant::World {
   }
 
   // Re-inserting a body makes the broadphase rebuild its pairs under the current filter (a pair
-  // already cached would otherwise survive an attach, and a filtered one stay missing after detach).
-  void refresh_pairs(ObjectBody& object) {
-    world.removeRigidBody(object.body.get());
-    world.addRigidBody(object.body.get());
+  // cached before ignore_collisions would otherwise survive it). A held object is its holder's collider.
+  void refresh_pairs(int object) {
+    if (holder_of_object[object] >= 0) {
+      btMultiBodyLinkCollider* collider = agents[holder_of_object[object]].load_collider.get();
+      world.removeCollisionObject(collider);
+      world.addCollisionObject(collider, btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    } else {
+      world.removeRigidBody(objects[object].body.get());
+      world.addRigidBody(objects[object].body.get());
+    }
+  }
+
+  // Gives the load link of `agent` the object's mass and inertia at X_BeBo in the end-effector's
+  // Bullet frame, or (object = nullptr) makes it massless again. A fixed link is Bullet's exact
+  // rigid connection: no constraint rows, no sag.
+  void set_load(AgentBody& agent, int ee_bullet, const ObjectBody* object, const Pose& X_BeBo) {
+    const double mass = object ? object->inertial.mass : 0.0;
+    const Vec3 moments = object ? object->moments : Vec3::Zero();
+    agent.multibody->setupFixed(agent.load_link, mass, to_bt(moments), ee_bullet,
+                                quaternion_of(Mat3(X_BeBo.linear().transpose())), to_bt(Vec3(X_BeBo.translation())),
+                                btVector3(0, 0, 0));
   }
 
   void add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options);
@@ -256,7 +278,7 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
                                                  [](const geometry::Link& l) { return l.parent_joint < 0; }) -
                                     links.begin());
   FERRY_CHECK(root < static_cast<int>(links.size()));
-  agent.multibody = std::make_unique<btMultiBody>(static_cast<int>(joints.size()), links[root].inertial.mass,
+  agent.multibody = std::make_unique<btMultiBody>(static_cast<int>(joints.size()) + 1, links[root].inertial.mass,
                                                   to_bt(moments[root]), /*fixedBase=*/true, options.allow_sleeping);
   btMultiBody& mb = *agent.multibody;
   mb.setBaseWorldTransform(to_bt(agent.X_LB[root]));  // the root link is the world frame (identity)
@@ -293,6 +315,8 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
     agent.bullet_link_of_link[joint.child_link] = link;
     if (joint.q_index >= 0) agent.bullet_link_of_q[joint.q_index] = link;
   }
+  agent.load_link = static_cast<int>(joints.size());
+  set_load(agent, agent.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
   mb.finalizeMultiDof();
   mb.setLinearDamping(options.link_damping);
   mb.setAngularDamping(options.link_damping);
@@ -333,6 +357,7 @@ void Plant::World::add_object(int index, const geometry::KinematicChain& chain, 
   object.inertial = link.inertial;
   const PrincipalFrame frame = principal_frame(link.inertial);
   object.X_OB = frame.X_LB;
+  object.moments = frame.moments;
   // Ground contact uses the visual box: the collision sphere of the paper's model would roll.
   auto compound = std::make_unique<btCompoundShape>();
   for (const geometry::Visual& visual : link.visuals) {
@@ -417,12 +442,25 @@ Eigen::VectorXd Plant::qd(int agent) const {
 
 geometry::Pose Plant::object_pose(int object) const {
   FERRY_CHECK(object >= 0 && object < num_objects());
-  const ObjectBody& o = world_->objects[object];
-  return from_bt(o.body->getCenterOfMassTransform()) * o.X_OB.inverse();
+  const World& w = *world_;
+  const ObjectBody& o = w.objects[object];
+  const int holder = w.holder_of_object[object];
+  const Pose X_WB = holder >= 0 ? w.bullet_frame(w.agents[holder], w.agents[holder].load_link)
+                                : from_bt(o.body->getCenterOfMassTransform());
+  return X_WB * o.X_OB.inverse();
 }
 
 Vector6d Plant::object_twist(int object) const {
   FERRY_CHECK(object >= 0 && object < num_objects());
+  const int holder = world_->holder_of_object[object];
+  if (holder >= 0) {
+    // A held object moves with the end-effector: J(q) q̇ at the object frame's origin.
+    const geometry::KinematicChain& chain = *scenario_.agents[holder].chain;
+    const Eigen::VectorXd q_h = q(holder);
+    const std::vector<Pose> X_WL = chain.link_poses(q_h);
+    const Vec3 p_WOo = object_pose(object).translation();
+    return chain.jacobian(q_h, X_WL, chain.end_effector_link(), p_WOo) * qd(holder);
+  }
   const ObjectBody& o = world_->objects[object];
   const Vec3 w_WO = from_bt(o.body->getAngularVelocity());
   const Vec3 p_WCm = from_bt(o.body->getCenterOfMassPosition());
@@ -456,19 +494,7 @@ void Plant::set_agent_state(int agent, const Eigen::VectorXd& q, const Eigen::Ve
     a.multibody->setJointPos(a.bullet_link_of_q[k], q[k]);
     a.multibody->setJointVel(a.bullet_link_of_q[k], qd[k]);
   }
-  world_->update_kinematics(a);
-  if (a.held_object < 0) return;
-  // Carry the held object along rigidly: pose X_WE·X_EO, velocity of the attached CoM (J q̇).
-  const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
-  const std::vector<Pose> X_WL = chain.link_poses(q);
-  const int ee = chain.end_effector_link();
-  ObjectBody& o = world_->objects[a.held_object];
-  const Pose X_WB = X_WL[ee] * a.X_EO * o.X_OB;
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> J = chain.jacobian(q, X_WL, ee, X_WB.translation());
-  const Vector6d twist = J * qd;
-  o.body->setCenterOfMassTransform(to_bt(X_WB));
-  o.body->setLinearVelocity(to_bt(Vec3(twist.head<3>())));
-  o.body->setAngularVelocity(to_bt(Vec3(twist.tail<3>())));
+  world_->update_kinematics(a);  // a held object is a link of the agent: it moves along
 }
 
 void Plant::set_object_pose(int object, const geometry::Pose& X_WO) {
@@ -523,15 +549,20 @@ void Plant::attach(int agent, int object) {
   const Pose X_WBe = w.bullet_frame(a, ee_bullet);
   const Pose X_WBo = from_bt(o.body->getCenterOfMassTransform());
   a.X_EO = a.X_LB[ee] * X_WBe.inverse() * X_WBo * o.X_OB.inverse();
-  // The constraint holds the object's CoM frame fixed in the end-effector's CoM frame.
-  const Pose X_BeBo = X_WBe.inverse() * X_WBo;
-  a.grasp = std::make_unique<btMultiBodyFixedConstraint>(
-      a.multibody.get(), ee_bullet, o.body.get(), to_bt(Vec3(X_BeBo.translation())), btVector3(0, 0, 0),
-      to_bt(Mat3(X_BeBo.linear())), btMatrix3x3::getIdentity());
-  w.world.addMultiBodyConstraint(a.grasp.get());
+  // Def. 4's rigid grasp, exactly: the object becomes the agent's load link at its current pose
+  // relative to the end-effector, and leaves the world as a free body. The grasp is instantaneous:
+  // the object takes the end-effector's velocity (the grasp controller attaches at rest).
+  w.world.removeRigidBody(o.body.get());
+  w.set_load(a, ee_bullet, &o, X_WBe.inverse() * X_WBo);
+  a.load_collider = std::make_unique<btMultiBodyLinkCollider>(a.multibody.get(), a.load_link);
+  a.load_collider->setCollisionShape(o.body->getCollisionShape());
+  a.load_collider->setFriction(o.body->getFriction());
+  tag(*a.load_collider, BodyRef{BodyRef::Kind::kObject, object, -1});
+  a.multibody->getLink(a.load_link).m_collider = a.load_collider.get();
   a.held_object = object;
   w.holder_of_object[object] = agent;
-  w.refresh_pairs(o);
+  w.world.addCollisionObject(a.load_collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+  w.update_kinematics(a);
 }
 
 void Plant::detach(int agent) {
@@ -539,12 +570,25 @@ void Plant::detach(int agent) {
   World& w = *world_;
   AgentBody& a = w.agents[agent];
   if (a.held_object < 0) return;
-  w.world.removeMultiBodyConstraint(a.grasp.get());
-  a.grasp.reset();
-  w.holder_of_object[a.held_object] = -1;
-  w.refresh_pairs(w.objects[a.held_object]);
+  const int object = a.held_object;
+  ObjectBody& o = w.objects[object];
+  // The free body starts where the load link is, with its rigid velocity (J q̇ at the CoM).
+  const Pose X_WB = w.bullet_frame(a, a.load_link);
+  const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
+  const Eigen::VectorXd q_a = q(agent);
+  const Vector6d twist =
+      chain.jacobian(q_a, chain.link_poses(q_a), chain.end_effector_link(), X_WB.translation()) * qd(agent);
+  w.world.removeCollisionObject(a.load_collider.get());
+  a.multibody->getLink(a.load_link).m_collider = nullptr;
+  a.load_collider.reset();
+  w.set_load(a, a.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
+  o.body->setCenterOfMassTransform(to_bt(X_WB));
+  o.body->setLinearVelocity(to_bt(Vec3(twist.head<3>())));
+  o.body->setAngularVelocity(to_bt(Vec3(twist.tail<3>())));
+  w.holder_of_object[object] = -1;
   a.held_object = -1;
   a.X_EO = Pose::Identity();
+  w.world.addRigidBody(o.body.get());
 }
 
 void Plant::ignore_collisions(int agent, int object, bool ignore) {
@@ -555,7 +599,7 @@ void Plant::ignore_collisions(int agent, int object, bool ignore) {
   } else {
     w.ignored_pairs.erase({agent, object});
   }
-  w.refresh_pairs(w.objects[object]);
+  w.refresh_pairs(object);
 }
 
 std::vector<Contact> Plant::contacts() const {

@@ -2,8 +2,9 @@
 // The physical plant of the paper: N agents with the joint-space dynamics (1) and M free objects with
 // the dynamics (3), simulated by Bullet's Featherstone multibody solver in double precision. Agents
 // are fixed-base multibodies built from their URDF kinematic chains; objects are free rigid bodies
-// resting on a ground plane z = 0; a rigid grasp (Def. 4) is a fixed constraint between an agent's
-// end-effector and an object. Bullet stays behind this header (dynamics/internal/, plant.cc).
+// resting on a ground plane z = 0; a rigid grasp (Def. 4) makes the object a link of the agent's
+// multibody, fixed to the end-effector (exact: no constraint, no sag), and a free body again on
+// release. Bullet stays behind this header (dynamics/internal/, plant.cc).
 //
 // The plant advances in exact steps of dt with the torques last set (Bullet clears applied torques
 // every step; the plant re-applies them). It is deterministic: the same scenario, options and call
@@ -98,10 +99,12 @@ class Plant {
   /// Advances exactly one step of dt.
   void step();
 
-  /// Rigid grasp (Def. 4): fixes object j to agent i's end-effector at their current relative pose,
-  /// and turns off collision between agent i and object j. Requires agent i free and object j not held.
+  /// Rigid grasp (Def. 4): fixes object j to agent i's end-effector at their current relative pose
+  /// (the object takes the end-effector's velocity: attach at rest), and turns off collision between
+  /// agent i and object j. Requires agent i free and object j not held.
   void attach(int agent, int object);
-  /// Releases agent i's object (no-op when free); collisions between them resume.
+  /// Releases agent i's object (no-op when free) with the end-effector's rigid velocity; collisions
+  /// between them resume.
   void detach(int agent);
 
   /// Turns collisions between agent i and object j off (ignore = true) or back on. A grasp

@@ -95,11 +95,13 @@ TEST(PlantTest, CoupledGravityCompensationHoldsAnArmWithItsObjectStill) {
     const auto [position_error, angle_error] = grasp_error(plant, kA1, kO1);
     std::cout << "[ measured ] held object theta0 = " << theta << ": max |q - q0| after 5 s = " << drift
               << ", grasp error " << position_error << " m, " << angle_error << " rad\n";
-    // Bullet's velocity-level fixed constraint with Baumgarte factor ERP = 0.2 settles at a sag of
-    // g·dt²/ERP = 49 µm under the object's weight (measured 4.905e-5 m). While it settles the arm
-    // moves by ~7e-5 rad, then creeps by ~1.4e-7 rad/s (measured over 10 s): 2e-4 rad bounds 5 s.
-    EXPECT_LT(drift, 2e-4) << "theta0 = " << theta;
-    EXPECT_LT(position_error, 1e-4);
+    // The held object is a fixed link of the agent's multibody (no constraint, no sag), so ḡ is exact
+    // and, as for the free arm, only integration round-off accumulates (measured 0): 1e-9 rad. The
+    // grasp error compares Ferry's forward kinematics with Bullet's: round-off of a few frame
+    // compositions (1e-12 m, 1e-12 rad on lengths of 1–10 m).
+    EXPECT_LT(drift, 1e-9) << "theta0 = " << theta;
+    EXPECT_LT(position_error, 1e-12);
+    EXPECT_LT(angle_error, 1e-12);
   }
 }
 
@@ -122,16 +124,13 @@ TEST(PlantTest, MassMatrixMatchesBulletsResponseToAUnitTorque) {
         const Eigen::VectorXd qdd_bullet = plant.qd(agent) / plant.dt();
         const Eigen::VectorXd qdd_ferry = B.ldlt().solve(tau);
         const double relative = (qdd_bullet - qdd_ferry).norm() / qdd_ferry.norm();
-        if (agent == kA2) {
-          // Two independent O(n) algorithms (Featherstone's vs Jacobian sums): round-off only.
-          EXPECT_LT(relative, 1e-9) << "theta = " << theta << ", k = " << k;
-        } else {
-          // With the object held by Bullet's soft fixed constraint the response is B̄⁻¹τ only as far as
-          // the constraint solver converges in its 20 iterations.
+        // Two independent O(n) algorithms (Featherstone's vs Jacobian sums): round-off only. a1 holds
+        // o1 as a fixed link of its multibody, so its response is B̄⁻¹τ of eq. (6b) just as exactly.
+        if (agent == kA1) {
           std::cout << "[ measured ] coupled response theta = " << theta << " k = " << k << ": relative error "
                     << relative << "\n";
-          EXPECT_LT(relative, 0.05) << "theta = " << theta << ", k = " << k;
         }
+        EXPECT_LT(relative, 1e-9) << "agent " << agent << ", theta = " << theta << ", k = " << k;
       }
     }
   }
@@ -159,10 +158,10 @@ TEST(PlantTest, AttachedObjectStaysAtTheGraspTransformWhileMoving) {
     worst_angle = std::max(worst_angle, angle);
   }
   std::cout << "[ measured ] grasp drift while moving: max " << worst_position << " m, " << worst_angle << " rad\n";
-  // The static sag g·dt²/ERP = 49 µm plus the same for the motion's accelerations (≤ ~2g here);
-  // dependencies.md measured up to 0.7 mm with Bullet's default 10 solver iterations.
-  EXPECT_LT(worst_position, 3e-4);
-  EXPECT_LT(worst_angle, 1e-3);
+  // A fixed link does not sag (a soft btMultiBodyFixedConstraint did, by 0.05–0.7 mm): what is left is
+  // the round-off of Ferry's vs Bullet's forward kinematics (measured 9e-16 m): 1e-12 m and rad.
+  EXPECT_LT(worst_position, 1e-12);
+  EXPECT_LT(worst_angle, 1e-12);
   EXPECT_GT((plant.q(kA1) - q0).norm(), 0.0);  // it did move
   // Re-attaching after the motion measures X_EO in Bullet's frames of the moved arm: they must agree
   // with Ferry's forward kinematics to round-off (1e-12 m).
