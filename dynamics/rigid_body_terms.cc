@@ -40,12 +40,40 @@ void for_each_massive_body(const geometry::KinematicChain& chain, const Eigen::V
 
 Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                                const Vec3& gravity_W, const std::optional<HeldLoad>& load) {
+  FERRY_CHECK(q.size() == chain.num_positions());
+  // g_k = −Σ_b m_b J_v,b,kᵀ g over the bodies b moved by joint k, summed per subtree in O(n) instead of
+  // one Jacobian per body: with the subtree's mass M and first mass moment h = Σ m_b p_b, a prismatic
+  // column contributes −a·(M g) and a revolute one −a·((h − M o) × g) (axis a through o).
+  const std::vector<Pose> X_WL = chain.link_poses(q);
+  const auto& links = chain.links();
+  std::vector<double> mass(links.size());
+  std::vector<Vec3> moment(links.size());
+  for (size_t l = 0; l < links.size(); ++l) {
+    mass[l] = links[l].inertial.mass;
+    moment[l] = mass[l] * (X_WL[l] * links[l].inertial.p_LCm);
+  }
+  if (load && load->inertial.mass > 0) {
+    const int ee = chain.end_effector_link();
+    mass[ee] += load->inertial.mass;
+    moment[ee] += load->inertial.mass * (X_WL[ee] * load->X_EO * load->inertial.p_LCm);
+  }
+  const auto& joints = chain.joints();
+  for (auto joint = joints.rbegin(); joint != joints.rend(); ++joint) {  // children after parents
+    mass[joint->parent_link] += mass[joint->child_link];
+    moment[joint->parent_link] += moment[joint->child_link];
+  }
   Eigen::VectorXd g = Eigen::VectorXd::Zero(chain.num_positions());
-  // Gravity pulls each CoM with force m·g; the torque that balances it is −J_vᵀ m g.
-  for_each_massive_body(chain, q, load,
-                        [&](const Eigen::Matrix<double, 6, Eigen::Dynamic>& J, double mass, const geometry::Mat3&) {
-                          g.noalias() -= J.topRows<3>().transpose() * (mass * gravity_W);
-                        });
+  for (const geometry::Joint& joint : joints) {
+    if (joint.type == geometry::JointType::kFixed) continue;
+    const Pose& X_WC = X_WL[joint.child_link];  // the joint's origin and axis (see KinematicChain::jacobian)
+    const Vec3 axis_W = X_WC.linear() * joint.axis_J;
+    const double M = mass[joint.child_link];
+    if (joint.type == geometry::JointType::kPrismatic) {
+      g[joint.q_index] = -axis_W.dot(M * gravity_W);
+    } else {
+      g[joint.q_index] = -axis_W.dot((moment[joint.child_link] - M * X_WC.translation()).cross(gravity_W));
+    }
+  }
   return g;
 }
 

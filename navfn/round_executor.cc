@@ -238,30 +238,35 @@ class RoundRunner {
   // A local minimum or deadlock: every unfinished moving agent nearly at rest and not getting anywhere.
   bool check_stuck(const NavigationValue& value) {
     const long stuck_steps = std::lround(options_.stuck_time / plant_.dt());
+    const long now = plant_.step_count();
     bool all_stuck = true;
     bool any_unfinished = false;
-    std::ostringstream detail;
-    detail << "local minimum or deadlock at t = " << format_time(plant_.time()) << ":";
+    std::vector<bool> unfinished(scene_.agents.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const MovingAgent& agent = scene_.agents[a];
       if (arrived(agent)) continue;
-      any_unfinished = true;
+      unfinished[a] = any_unfinished = true;
       const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
-      const long now = plant_.step_count();
       if (stuck_since_[a] < 0 || qd_[agent.agent].norm() >= options_.rest_speed ||
           (p - stuck_anchor_[a]).norm() > options_.stuck_distance) {
         stuck_anchor_[a] = p;
         stuck_since_[a] = now;
       }
       all_stuck = all_stuck && now - stuck_since_[a] >= stuck_steps;
+    }
+    if (!any_unfinished || !all_stuck) return false;
+    // The report is written only when it is needed: formatting it at every sample cost ~5 % of a round.
+    std::ostringstream detail;
+    detail << "local minimum or deadlock at t = " << format_time(plant_.time()) << ":";
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      if (!unfinished[a]) continue;
+      const MovingAgent& agent = scene_.agents[a];
+      const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
       detail << " " << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm()
              << " m from its goal, |grad phi| = " << value.gradient[a].norm() << ";";
     }
-    if (any_unfinished && all_stuck) {
-      finish(RoundStatus::kStuck, detail.str());
-      return true;
-    }
-    return false;
+    finish(RoundStatus::kStuck, detail.str());
+    return true;
   }
 
   void apply_torques(const NavigationValue& value) {
