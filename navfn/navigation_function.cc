@@ -67,6 +67,7 @@ PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
   posed.agent = &agent;
   posed.q = &q;
   posed.X_WL = chain.link_poses(q);
+  posed.bodies.reserve(chain.num_ellipsoids() + agent.carried_ellipsoids_O.size());
   int label = 0;
   for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
     for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) posed.bodies.push_back(posed_body(e_L, posed.X_WL[l], l, label++));
@@ -93,6 +94,7 @@ class FactorSum {
   FactorSum(const NavigationScene& scene, std::vector<PosedAgent>& posed, NavigationValue& value)
       : scene_(scene), posed_(posed), value_(value), r0_(scene.workspace.radius), cutoff_(scene.options.cutoff) {
     value_.gradient_log_beta.clear();
+    value_.gradient_log_beta.reserve(scene.agents.size());
     for (const MovingAgent& agent : scene.agents) {
       value_.gradient_log_beta.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
     }
@@ -217,6 +219,8 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   posed.reserve(scene.agents.size());
   for (size_t a = 0; a < scene.agents.size(); ++a) posed.push_back(pose_agent(scene.agents[a], q[a]));
   std::vector<PosedBody> region_bodies, static_bodies;
+  region_bodies.reserve(scene.regions.size());
+  static_bodies.reserve(scene.obstacles.size());
   for (const scenario::Region& region : scene.regions) {
     region_bodies.push_back({region.ball.center, geometry::Mat3::Identity(), Vec3::Constant(region.ball.radius)});
   }
@@ -250,12 +254,13 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   // γ: Σ over moving agents of |p − p_goal|²/r_0² plus the joint-space term, divided by gamma_scale.
   double gamma = 0.0;
   value.gradient_gamma.clear();
+  value.gradient_gamma.reserve(scene.agents.size());
   for (size_t a = 0; a < scene.agents.size(); ++a) {
     const MovingAgent& agent = scene.agents[a];
     const Vec3 error = posed[a].tracked - agent.goal_point_W;
-    const Eigen::Matrix<double, 3, Eigen::Dynamic> J_tracked =
-        agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked).topRows<3>();
-    Eigen::VectorXd grad = 2.0 * J_tracked.transpose() * error / (r0 * r0);
+    const Jacobian J_tracked =
+        agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked);
+    Eigen::VectorXd grad = 2.0 * J_tracked.topRows<3>().transpose() * error / (r0 * r0);
     gamma += error.squaredNorm() / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const double scale = coordinate_scale(*agent.chain, j, r0);
@@ -263,11 +268,13 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
       gamma += scene.options.joint_goal_weight * dq * dq;
       grad[j] += 2.0 * scene.options.joint_goal_weight * dq / scale;
     }
-    value.gradient_gamma.push_back(grad / scene.options.gamma_scale);
+    grad /= scene.options.gamma_scale;
+    value.gradient_gamma.push_back(std::move(grad));
   }
   gamma /= scene.options.gamma_scale;
   value.gamma = gamma;
 
+  value.gradient.reserve(scene.agents.size());
   for (const MovingAgent& agent : scene.agents) {
     value.gradient.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
   }
