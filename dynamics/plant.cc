@@ -84,6 +84,17 @@ BodyRef body_of(const btCollisionObject* object) {
   return BodyRef{static_cast<BodyRef::Kind>(object->getUserIndex()), object->getUserIndex2(),
                  object->getUserIndex3()};
 }
+// The body of a contact point on `object`: for an agent's collider (one per rigid group, see add_agent)
+// the chain link whose ellipsoid is compound child `child` (Bullet's btManifoldPoint::m_index0/1).
+BodyRef body_of(const btCollisionObject* object, int child) {
+  BodyRef body = body_of(object);
+  const auto* link_of_child = static_cast<const std::vector<int>*>(object->getUserPointer());
+  if (body.kind == BodyRef::Kind::kAgent && link_of_child && child >= 0 &&
+      child < static_cast<int>(link_of_child->size())) {
+    body.link = (*link_of_child)[child];
+  }
+  return body;
+}
 bool body_less(const BodyRef& a, const BodyRef& b) {
   return std::make_tuple(static_cast<int>(a.kind), a.index, a.link) <
          std::make_tuple(static_cast<int>(b.kind), b.index, b.link);
@@ -134,6 +145,7 @@ struct AgentBody {
   int held_object = -1;
   Pose X_EO = Pose::Identity();
   std::unique_ptr<btMultiBodyLinkCollider> load_collider;  // the held object's box, on load_link
+  std::vector<std::vector<int>> link_of_child_shape;  // per group head: chain link of each collider child
 };
 
 struct ObjectBody {
@@ -205,6 +217,7 @@ struct Plant::World {
   }
 
   void add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options);
+  void add_ellipsoids(btCompoundShape& compound, const geometry::Link& link, const Pose& X_LB);
   void add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO, const PlantOptions& options);
 
   void update_kinematics(AgentBody& agent) {
@@ -240,10 +253,10 @@ void require_moving_mass(const geometry::KinematicChain& chain) {
   }
 }
 
-// The link's ellipsoids as one compound in Bullet's CoM frame; the child shapes go to `shapes`.
-std::unique_ptr<btCompoundShape> ellipsoid_union(std::vector<std::unique_ptr<btCollisionShape>>& shapes,
-                                                 const geometry::Link& link, const Pose& X_LB) {
-  auto compound = std::make_unique<btCompoundShape>();
+}  // namespace
+
+// Adds the link's ellipsoids to a compound in Bullet's CoM frame B (X_LB: B in the link frame).
+void Plant::World::add_ellipsoids(btCompoundShape& compound, const geometry::Link& link, const Pose& X_LB) {
   const Pose X_BL = X_LB.inverse();
   for (const geometry::Ellipsoid& e : link.ellipsoids_L) {
     Pose X_LE = Pose::Identity();
@@ -254,40 +267,89 @@ std::unique_ptr<btCompoundShape> ellipsoid_union(std::vector<std::unique_ptr<btC
     } else {
       shapes.push_back(std::make_unique<internal::EllipsoidShape>(to_bt(e.semi_axes())));
     }
-    compound->addChildShape(to_bt(X_BL * X_LE), shapes.back().get());
+    compound.addChildShape(to_bt(X_BL * X_LE), shapes.back().get());
   }
-  return compound;
+}
+
+namespace {
+
+// The rigid groups of a chain: links joined by fixed joints are one rigid body, which Bullet simulates
+// as one link (fewer links make every step cheaper: its articulated-body algorithm, integration and
+// collider updates are O(links)). Each group is headed by the root or by the child of a moving joint.
+struct RigidGroups {
+  std::vector<int> head;  // chain link → head link of its group
+  std::vector<Pose> X_HL; // chain link frame in its head's frame
+  std::vector<geometry::Inertial> inertial;  // per head: the group's mass properties in the head frame
+};
+
+RigidGroups rigid_groups(const geometry::KinematicChain& chain) {
+  const auto& links = chain.links();
+  RigidGroups groups;
+  groups.head.resize(links.size());
+  groups.X_HL.assign(links.size(), Pose::Identity());
+  for (size_t l = 0; l < links.size(); ++l) groups.head[l] = static_cast<int>(l);
+  for (const geometry::Joint& joint : chain.joints()) {  // parents first
+    if (joint.type != geometry::JointType::kFixed) continue;
+    groups.head[joint.child_link] = groups.head[joint.parent_link];
+    groups.X_HL[joint.child_link] = groups.X_HL[joint.parent_link] * joint.X_PJ;
+  }
+  // Mass, centre of mass and rotational inertia about it (parallel-axis theorem), in the head frame.
+  std::vector<double> mass(links.size(), 0.0);
+  std::vector<Vec3> moment(links.size(), Vec3::Zero());
+  for (size_t l = 0; l < links.size(); ++l) {
+    const geometry::Inertial& in = links[l].inertial;
+    mass[groups.head[l]] += in.mass;
+    moment[groups.head[l]] += in.mass * (groups.X_HL[l] * in.p_LCm);
+  }
+  groups.inertial.resize(links.size());
+  for (size_t h = 0; h < links.size(); ++h) {
+    if (groups.head[h] != static_cast<int>(h)) continue;
+    groups.inertial[h].mass = mass[h];
+    groups.inertial[h].p_LCm = mass[h] > 0 ? Vec3(moment[h] / mass[h]) : Vec3::Zero();
+  }
+  for (size_t l = 0; l < links.size(); ++l) {
+    const geometry::Inertial& in = links[l].inertial;
+    geometry::Inertial& group = groups.inertial[groups.head[l]];
+    const Mat3 R_HL = groups.X_HL[l].linear();
+    const Vec3 d = groups.X_HL[l] * in.p_LCm - group.p_LCm;
+    group.I_Cm_L += R_HL * in.I_Cm_L * R_HL.transpose() + in.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  }
+  return groups;
 }
 
 }  // namespace
 
-// One fixed-base multibody per agent; Bullet link k is the child of chain joint k.
+// One fixed-base multibody per agent: Bullet's base is the root's rigid group, Bullet link k the group
+// moved by the k-th moving joint, and one more link, last, for a held object (see attach).
 void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options) {
   require_moving_mass(chain);
   const auto& links = chain.links();
   const auto& joints = chain.joints();
+  const RigidGroups groups = rigid_groups(chain);
   AgentBody agent;
   agent.X_LB.resize(links.size());
   std::vector<Vec3> moments(links.size());
   for (size_t l = 0; l < links.size(); ++l) {
-    const PrincipalFrame frame = principal_frame(links[l].inertial);
-    agent.X_LB[l] = frame.X_LB;
-    moments[l] = frame.moments;
+    const int head = groups.head[l];
+    const PrincipalFrame frame = principal_frame(groups.inertial[head]);  // the group's CoM frame, in the head frame
+    agent.X_LB[l] = groups.X_HL[l].inverse() * frame.X_LB;
+    moments[head] = frame.moments;
   }
   const int root = static_cast<int>(std::find_if(links.begin(), links.end(),
                                                  [](const geometry::Link& l) { return l.parent_joint < 0; }) -
                                     links.begin());
   FERRY_CHECK(root < static_cast<int>(links.size()));
-  agent.multibody = std::make_unique<btMultiBody>(static_cast<int>(joints.size()) + 1, links[root].inertial.mass,
-                                                  to_bt(moments[root]), /*fixedBase=*/true, options.allow_sleeping);
+  int num_moving = 0;
+  for (const geometry::Joint& joint : joints) num_moving += joint.type != geometry::JointType::kFixed;
+  agent.multibody = std::make_unique<btMultiBody>(num_moving + 1, groups.inertial[root].mass, to_bt(moments[root]),
+                                                  /*fixedBase=*/true, options.allow_sleeping);
   btMultiBody& mb = *agent.multibody;
   mb.setBaseWorldTransform(to_bt(agent.X_LB[root]));  // the root link is the world frame (identity)
   agent.bullet_link_of_link.assign(links.size(), -1);
   agent.bullet_link_of_q.assign(chain.num_positions(), -1);
-  // Bullet link k is the child of chain joint k: joints are topologically ordered, so parents come first.
-  for (size_t k = 0; k < joints.size(); ++k) {
-    const geometry::Joint& joint = joints[k];
-    const int link = static_cast<int>(k);
+  int link = 0;
+  for (const geometry::Joint& joint : joints) {  // topologically ordered: parents come first
+    if (joint.type == geometry::JointType::kFixed) continue;
     const Pose& X_PB = agent.X_LB[joint.parent_link];  // parent's CoM frame in the parent link frame
     const Pose& X_CB = agent.X_LB[joint.child_link];   // child's CoM frame in the child link frame
     const Mat3 R_BpBc = X_PB.linear().transpose() * joint.X_PJ.linear() * X_CB.linear();
@@ -295,27 +357,22 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
     const Vec3 parent_com_to_pivot = X_PB.linear().transpose() * (joint.X_PJ.translation() - X_PB.translation());
     const Vec3 pivot_to_com = X_CB.linear().transpose() * X_CB.translation();
     const Vec3 axis = X_CB.linear().transpose() * joint.axis_J.normalized();
-    const double mass = links[joint.child_link].inertial.mass;
+    const double mass = groups.inertial[joint.child_link].mass;
     const btVector3 inertia = to_bt(moments[joint.child_link]);
-    const int parent = agent.bullet_link_of_link[joint.parent_link];
-    switch (joint.type) {
-      case geometry::JointType::kFixed:
-        mb.setupFixed(link, mass, inertia, parent, rotation_parent_to_this, to_bt(parent_com_to_pivot),
-                      to_bt(pivot_to_com));
-        break;
-      case geometry::JointType::kPrismatic:
-        mb.setupPrismatic(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
-                          to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
-        break;
-      case geometry::JointType::kRevolute:
-        mb.setupRevolute(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis),
-                         to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
-        break;
+    const int parent = agent.bullet_link_of_link[groups.head[joint.parent_link]];
+    if (joint.type == geometry::JointType::kPrismatic) {
+      mb.setupPrismatic(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis), to_bt(parent_com_to_pivot),
+                        to_bt(pivot_to_com), true);
+    } else {
+      mb.setupRevolute(link, mass, inertia, parent, rotation_parent_to_this, to_bt(axis), to_bt(parent_com_to_pivot),
+                       to_bt(pivot_to_com), true);
     }
     agent.bullet_link_of_link[joint.child_link] = link;
-    if (joint.q_index >= 0) agent.bullet_link_of_q[joint.q_index] = link;
+    agent.bullet_link_of_q[joint.q_index] = link;
+    ++link;
   }
-  agent.load_link = static_cast<int>(joints.size());
+  for (size_t l = 0; l < links.size(); ++l) agent.bullet_link_of_link[l] = agent.bullet_link_of_link[groups.head[l]];
+  agent.load_link = num_moving;
   set_load(agent, agent.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
   mb.finalizeMultiDof();
   mb.setLinearDamping(options.link_damping);
@@ -323,15 +380,26 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
   mb.setHasSelfCollision(false);
   world.addMultiBody(&mb);
 
-  for (size_t l = 0; l < links.size(); ++l) {
-    if (links[l].ellipsoids_L.empty()) continue;
-    const int bullet_link = agent.bullet_link_of_link[l];
+  // One collider per Bullet link: the ellipsoids of every chain link of the group. Its user pointer is
+  // the chain link of each child shape, so that contacts name the link (Contact::a.link).
+  agent.link_of_child_shape.resize(links.size());
+  for (size_t head = 0; head < links.size(); ++head) {
+    if (groups.head[head] != static_cast<int>(head)) continue;
+    auto shape = std::make_unique<btCompoundShape>();
+    std::vector<int>& link_of_child = agent.link_of_child_shape[head];
+    for (size_t l = 0; l < links.size(); ++l) {
+      if (groups.head[l] != static_cast<int>(head)) continue;
+      add_ellipsoids(*shape, links[l], agent.X_LB[l]);
+      link_of_child.resize(shape->getNumChildShapes(), static_cast<int>(l));
+    }
+    if (shape->getNumChildShapes() == 0) continue;
+    const int bullet_link = agent.bullet_link_of_link[head];
     auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, bullet_link);
-    std::unique_ptr<btCompoundShape> shape = ellipsoid_union(shapes, links[l], agent.X_LB[l]);
     collider->setCollisionShape(shape.get());
     shapes.push_back(std::move(shape));
     collider->setFriction(options.friction);
-    tag(*collider, BodyRef{BodyRef::Kind::kAgent, index, static_cast<int>(l)});
+    tag(*collider, BodyRef{BodyRef::Kind::kAgent, index, static_cast<int>(head)});
+    collider->setUserPointer(&link_of_child);
     world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     if (bullet_link < 0) {
       mb.setBaseCollider(collider.get());
@@ -619,16 +687,19 @@ std::vector<Contact> Plant::contacts() const {
   btCollisionDispatcher& dispatcher = const_cast<btCollisionDispatcher&>(w.dispatcher);
   for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
-    BodyRef a = body_of(manifold->getBody0());
-    BodyRef b = body_of(manifold->getBody1());
-    const bool object_on_ground = (a.kind == BodyRef::Kind::kGround && b.kind == BodyRef::Kind::kObject) ||
-                                  (b.kind == BodyRef::Kind::kGround && a.kind == BodyRef::Kind::kObject);
-    if (object_on_ground || !w.filter.may_collide(a, b)) continue;
-    const bool swap = body_less(b, a);
-    if (swap) std::swap(a, b);
+    const BodyRef body0 = body_of(manifold->getBody0());
+    const BodyRef body1 = body_of(manifold->getBody1());
+    const bool object_on_ground =
+        (body0.kind == BodyRef::Kind::kGround && body1.kind == BodyRef::Kind::kObject) ||
+        (body1.kind == BodyRef::Kind::kGround && body0.kind == BodyRef::Kind::kObject);
+    if (object_on_ground || !w.filter.may_collide(body0, body1)) continue;
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       const btManifoldPoint& point = manifold->getContactPoint(p);
       if (point.getDistance() >= 0) continue;
+      BodyRef a = body_of(manifold->getBody0(), point.m_index0);
+      BodyRef b = body_of(manifold->getBody1(), point.m_index1);
+      const bool swap = body_less(b, a);
+      if (swap) std::swap(a, b);
       Contact contact;
       contact.a = a;
       contact.b = b;

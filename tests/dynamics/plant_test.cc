@@ -218,6 +218,28 @@ TEST(PlantTest, ContactsReportPenetratingAgentsByName) {
   EXPECT_TRUE(bases);
 }
 
+// Bullet simulates each rigid group (links joined by fixed joints) as one link with one collider;
+// contacts must still name the chain link whose ellipsoid touches. a2's boom is fixed to its base.
+TEST(PlantTest, ContactsNameTheLinkInsideARigidGroup) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  plant.detach(kA1);
+  // o1's 0.1 m box just beyond the outer boom sphere of a2 (centre 0.225 m ahead of the base's and
+  // 0.325 m up, r = 0.083 m), overlapping it by 7 cm; its nearest point is 0.287 m from the base
+  // sphere's centre (r = 0.26 m).
+  Pose X_WO = Pose::Identity();
+  X_WO.translation() << plant.q(kA2)[0] + 0.285, plant.q(kA2)[1], 0.365;
+  plant.set_object_pose(kO1, X_WO);
+  const int boom_link = scenario.agents[kA2].chain->link_index("boom");
+  plant.step();
+  bool boom = false;
+  for (const Contact& c : plant.contacts()) {
+    EXPECT_NE(c.name_a, "a2/base");  // the base sphere is not touched
+    boom = boom || (c.name_a == "a2/boom" && c.name_b == "o1" && c.a.link == boom_link);
+  }
+  EXPECT_TRUE(boom);
+}
+
 // A general serial chain (tests/dynamics/data/skew_arm.urdf: rotated joint and inertial frames,
 // off-axis joints, full inertia tensors) replaces a2: Bullet's model of it must have Ferry's B and g.
 TEST(PlantTest, GeneralChainHasFerrysMassMatrixAndGravityVector) {
