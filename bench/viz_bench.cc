@@ -80,7 +80,7 @@ void render_and_encode(benchmark::State& state, const std::string& codec, int su
   for (auto _ : state) {
     const viz::VideoReport written = viz::write_trajectory_video(path, r.scenario, r.trajectory, options, video);
     frames += written.frames;
-    state.SetLabel("codec " + written.codec + ", " + std::to_string(std::filesystem::file_size(path) / 1024) + " KiB");
+    state.SetLabel("codec " + written.codec + " (" + written.encoder + "), " + std::to_string(std::filesystem::file_size(path) / 1024) + " KiB");
   }
   std::filesystem::remove(path);
   report(state, frames);

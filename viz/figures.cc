@@ -335,7 +335,7 @@ VideoReport write_trajectory_video(const std::filesystem::path& path, const scen
   VideoFile file(path, options.width, options.height, video.fps, video.codec);
   for (int f = 0; f < animation.frames(); ++f) file.add(animation.frame(f));
   file.finish();
-  return {file.frames(), file.codec(), file.frames() / video.fps};
+  return {file.frames(), file.codec(), file.frames() / video.fps, file.encoder()};
 }
 
 }  // namespace ferry::viz

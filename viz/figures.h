@@ -58,6 +58,7 @@ struct VideoReport {
   int frames = 0;
   std::string codec;        ///< the FourCC actually used
   double duration = 0;      ///< s of video
+  std::string encoder;      ///< FFmpeg's encoder that wrote it ("libx264", "mpeg4", …)
 };
 
 /// The frames of an animation of the trajectory: bodies, the paths travelled so far in the current

@@ -1,7 +1,13 @@
 #pragma once
 // Headless OpenGL rendering of a DrawScene into an Image (EGL surfaceless context, Mesa llvmpipe on
 // CPU-only machines). Anti-aliasing by supersampling: the scene is drawn at `supersample` times the
-// output size and reduced by area averaging, which on llvmpipe is cheaper than MSAA.
+// output size and reduced by area averaging (on llvmpipe 4× MSAA at the output size plus its resolve
+// blit cost as much as drawing at 2× and reducing on the CPU: docs/figures.md).
+//
+// Consecutive pictures of the same view redraw only what changed: render() compares the scene with
+// the previous one (meshes by index: mesh, pose, colour; polylines by their common leading points)
+// and draws everything again inside the rectangles where a changed primitive was or is, keeping the
+// other pixels. The result is bit for bit that of drawing the whole scene (tests/viz/renderer_test.cc).
 //
 // Shading: Lambert with ambient, a directional light d = Camera::light_direction() (from the camera,
 // tilted towards the sky), two-sided: intensity = ambient + (1 − ambient)·|n·d|. A top-down camera's
@@ -41,7 +47,8 @@ class Renderer {
   std::string gl_renderer() const;
 
   /// Draws the scene: opaque meshes, polylines, translucent meshes back to front, then (at the output
-  /// resolution) markers, labels, the legend and the title.
+  /// resolution) markers, labels, the legend and the title. Only the parts that differ from the
+  /// previous call's scene are rasterised again (see above); the overlay is always drawn afresh.
   Image render(const DrawScene& scene, const Camera& camera);
 
   /// camera.project(p_W, width(), height()).

@@ -150,6 +150,49 @@ TEST(Renderer, OverlayMarkersLabelsLegendAndTitle) {
   EXPECT_GT(changed_bottom, 100);  // label and marker
 }
 
+// A scene at step k of a small animation: a box and a sphere moving (the sphere passes under the
+// translucent region), a path growing by a few points per step, and a translucent ghost moving
+// across the region. Step 5 restarts the path (a new round) with another colour.
+DrawScene animated_scene(int k) {
+  DrawScene scene = known_scene();
+  scene.meshes.push_back({unit_sphere(), placed(Vec3(0.4 * k, 1, 0.3), Vec3(0.3, 0.3, 0.3)), kBox});
+  scene.meshes[2].X_WM = placed(Vec3(-2 + 0.3 * k, 2 - 0.2 * k, 0.25), Vec3(0.6, 0.6, 0.5));
+  scene.meshes.push_back({unit_sphere(), placed(Vec3(3 - 0.35 * k, 0.5, 0.6), Vec3(0.5, 0.4, 0.4)),
+                          kPath.with_alpha(0.4)});
+  Polyline path{{}, k < 5 ? kPath : kBox, 3};
+  for (int p = 0; p <= 40 * (k < 5 ? k : k - 5) + 1; ++p) {
+    path.points_W.push_back(Vec3(-4 + 0.05 * p, -1 + std::sin(0.2 * p), 0.4));
+  }
+  scene.polylines.push_back(path);
+  return scene;
+}
+
+// render() redraws only the pixels that can differ from the previous picture; every picture must
+// equal, bit for bit, what a renderer drawing everything afresh gives (both are the same GL
+// rasteriser on the same primitives, so no tolerance).
+void expect_redraws_equal_fresh_renders(const Camera& camera, int width, int height, int supersample) {
+  FERRY_MAKE_RENDERER_OR_SKIP(incremental, width, height, supersample);
+  for (int k = 0; k < 8; ++k) {
+    const DrawScene scene = animated_scene(k);
+    const Image redrawn = incremental->render(scene, camera);
+    const Image fresh = Renderer(width, height, supersample).render(scene, camera);
+    int differing = 0;
+    for (std::size_t b = 0; b < fresh.rgb.size(); ++b) differing += redrawn.rgb[b] != fresh.rgb[b];
+    EXPECT_EQ(differing, 0) << "step " << k;
+    if (k == 4) testing::save_for_inspection(redrawn, "renderer_redrawn_step4");
+  }
+  // A step back in time changes almost everything at once.
+  EXPECT_EQ(incremental->render(animated_scene(1), camera).rgb, Renderer(width, height, supersample).render(animated_scene(1), camera).rgb);
+}
+
+TEST(Renderer, RedrawingChangedPixelsEqualsFreshRenderTopDown) {
+  expect_redraws_equal_fresh_renders(Camera::top_down(geometry::Ball(Vec3::Zero(), 5), 480.0 / 320.0), 480, 320, 2);
+}
+
+TEST(Renderer, RedrawingChangedPixelsEqualsFreshRenderPerspective) {
+  expect_redraws_equal_fresh_renders(Camera::perspective(geometry::Ball(Vec3::Zero(), 5), 400.0 / 300.0), 400, 300, 3);
+}
+
 TEST(Renderer, RejectsBadSizes) {
   EXPECT_THROW(Renderer(8, 480), InputError);
   EXPECT_THROW(Renderer(640, 480, 7), InputError);
