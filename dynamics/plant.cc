@@ -155,10 +155,20 @@ struct ObjectBody {
   geometry::Inertial inertial;
 };
 
+// Bullet's default pools hold 4096 contact manifolds and collision algorithms, and building their free
+// lists touches ~4 MB per plant (4 % of a simulated Fig. 2 round). A plant of a few agents needs far
+// fewer; beyond the pool Bullet allocates from the heap, so this changes memory use only.
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 256;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  return info;
+}
+
 }  // namespace
 
 struct Plant::World {
-  btDefaultCollisionConfiguration configuration;
+  btDefaultCollisionConfiguration configuration{small_pools()};
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
@@ -513,7 +523,8 @@ geometry::Pose Plant::object_pose(int object) const {
   const World& w = *world_;
   const ObjectBody& o = w.objects[object];
   const int holder = w.holder_of_object[object];
-  const Pose X_WB = holder >= 0 ? w.bullet_frame(w.agents[holder], w.agents[holder].load_link)
+  // A held object's collider carries its load link's pose, kept current by every step and set_agent_state.
+  const Pose X_WB = holder >= 0 ? from_bt(w.agents[holder].load_collider->getWorldTransform())
                                 : from_bt(o.body->getCenterOfMassTransform());
   return X_WB * o.X_OB.inverse();
 }
