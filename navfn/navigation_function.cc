@@ -41,6 +41,10 @@ struct PosedAgent {
   std::vector<PosedBody> bodies;
   std::vector<Jacobian> jacobians;  // per body; empty matrix until first needed
   Vec3 tracked = Vec3::Zero();
+  // A ball B(bound_center, bound_radius) containing every body: pairs of far-apart agents are culled
+  // with one test instead of one per pair of bodies (see FactorSum::far_apart).
+  Vec3 bound_center = Vec3::Zero();
+  double bound_radius = 0.0;
 
   const Jacobian& jacobian(int body) {
     if (jacobians[body].size() == 0) {
@@ -76,6 +80,10 @@ PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
   const Pose X_WO = posed.X_WL[ee] * agent.X_EO;
   for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) posed.bodies.push_back(posed_body(e_O, X_WO, ee, label++));
   posed.jacobians.resize(posed.bodies.size());
+  for (const PosedBody& body : posed.bodies) posed.bound_center += body.center / static_cast<double>(posed.bodies.size());
+  for (const PosedBody& body : posed.bodies) {
+    posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius());
+  }
   posed.tracked = agent.carried_object >= 0 ? Vec3(X_WO.translation()) : Vec3(posed.X_WL[ee].translation());
   return posed;
 }
@@ -139,6 +147,15 @@ class FactorSum {
   }
 
   const FactorId& min_factor() const { return min_id_; }
+
+  // True when no body of agent a can be within the cutoff of the ball B(c, ρ) (another agent's bound or
+  // a fixed body's bounding sphere), so that evaluate_pair would reject every one of its pairs: by the
+  // triangle inequality each pair's bound is ≥ |c − c_a| − ρ_a − ρ. The margin of 1e-9 r_0 keeps the
+  // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact.
+  bool far_apart(int a, const Vec3& c, double rho) const {
+    const PosedAgent& A = posed_[a];
+    return (c - A.bound_center).norm() - A.bound_radius - rho >= (cutoff_ + 1e-9) * r0_;
+  }
 
  private:
   // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
@@ -232,16 +249,27 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   FactorSum factors(scene, posed, value);
   for (int a = 0; a < static_cast<int>(scene.agents.size()); ++a) {
     const MovingAgent& agent = scene.agents[a];
+    // Which other movers, static bodies and regions can be within the cutoff of agent a at all.
+    std::vector<int> near_movers, near_statics, near_regions;
+    for (int b = a + 1; b < static_cast<int>(scene.agents.size()); ++b) {  // other movers, each pair once
+      if (!factors.far_apart(a, posed[b].bound_center, posed[b].bound_radius)) near_movers.push_back(b);
+    }
+    for (int k = 0; k < static_cast<int>(static_bodies.size()); ++k) {
+      if (!factors.far_apart(a, static_bodies[k].center, static_bodies[k].radius())) near_statics.push_back(k);
+    }
+    for (int region : agent.avoided_regions) {
+      if (!factors.far_apart(a, region_bodies[region].center, region_bodies[region].radius())) {
+        near_regions.push_back(region);
+      }
+    }
     for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
-      for (int b = a + 1; b < static_cast<int>(scene.agents.size()); ++b) {  // other movers, each pair once
+      for (int b : near_movers) {
         for (int j = 0; j < static_cast<int>(posed[b].bodies.size()); ++j) {
           factors.add_moving_pair(a, i, b, j, FactorId::Kind::kMovingPair);
         }
       }
-      for (int k = 0; k < static_cast<int>(static_bodies.size()); ++k) {
-        factors.add_fixed_pair(a, i, static_bodies[k], FactorId::Kind::kStatic, k);
-      }
-      for (int region : agent.avoided_regions) {
+      for (int k : near_statics) factors.add_fixed_pair(a, i, static_bodies[k], FactorId::Kind::kStatic, k);
+      for (int region : near_regions) {
         factors.add_fixed_pair(a, i, region_bodies[region], FactorId::Kind::kRegion, region);
       }
       factors.add_boundary(a, i);
