@@ -140,7 +140,8 @@ struct AgentBody {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   Eigen::VectorXd tau;
   // The held object is a link of the agent's multibody (see attach): `load_link`, the last Bullet
-  // link, fixed to the end-effector's; massless and without a collider while the agent is free.
+  // link, fixed to the end-effector's; massless and without a collider while the agent is free, and
+  // absent (−1) until the agent first grasps (a link costs time in every step).
   int load_link = -1;
   int held_object = -1;
   Pose X_EO = Pose::Identity();
@@ -173,6 +174,7 @@ struct Plant::World {
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  PlantOptions options;
   std::vector<int> holder_of_object;
   std::set<std::pair<int, int>> ignored_pairs;
   PairFilter filter{holder_of_object, ignored_pairs};
@@ -226,9 +228,11 @@ struct Plant::World {
                                 btVector3(0, 0, 0));
   }
 
-  void add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options);
+  void add_agent(int index, const geometry::KinematicChain& chain);
+  void build_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link);
+  void add_load_link(AgentBody& agent, const geometry::KinematicChain& chain);
   void add_ellipsoids(btCompoundShape& compound, const geometry::Link& link, const Pose& X_LB);
-  void add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO, const PlantOptions& options);
+  void add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO);
 
   void update_kinematics(AgentBody& agent) {
     agent.multibody->forwardKinematics(scratch_rotations, scratch_positions);
@@ -330,13 +334,11 @@ RigidGroups rigid_groups(const geometry::KinematicChain& chain) {
 }  // namespace
 
 // One fixed-base multibody per agent: Bullet's base is the root's rigid group, Bullet link k the group
-// moved by the k-th moving joint, and one more link, last, for a held object (see attach).
-void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, const PlantOptions& options) {
-  require_moving_mass(chain);
+// moved by the k-th moving joint, and, with_load_link, one more link, last, for a held object.
+void Plant::World::build_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link) {
   const auto& links = chain.links();
   const auto& joints = chain.joints();
   const RigidGroups groups = rigid_groups(chain);
-  AgentBody agent;
   agent.X_LB.resize(links.size());
   std::vector<Vec3> moments(links.size());
   for (size_t l = 0; l < links.size(); ++l) {
@@ -351,8 +353,8 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
   FERRY_CHECK(root < static_cast<int>(links.size()));
   int num_moving = 0;
   for (const geometry::Joint& joint : joints) num_moving += joint.type != geometry::JointType::kFixed;
-  agent.multibody = std::make_unique<btMultiBody>(num_moving + 1, groups.inertial[root].mass, to_bt(moments[root]),
-                                                  /*fixedBase=*/true, options.allow_sleeping);
+  agent.multibody = std::make_unique<btMultiBody>(num_moving + (with_load_link ? 1 : 0), groups.inertial[root].mass,
+                                                  to_bt(moments[root]), /*fixedBase=*/true, options.allow_sleeping);
   btMultiBody& mb = *agent.multibody;
   mb.setBaseWorldTransform(to_bt(agent.X_LB[root]));  // the root link is the world frame (identity)
   agent.bullet_link_of_link.assign(links.size(), -1);
@@ -382,12 +384,50 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
     ++link;
   }
   for (size_t l = 0; l < links.size(); ++l) agent.bullet_link_of_link[l] = agent.bullet_link_of_link[groups.head[l]];
-  agent.load_link = num_moving;
-  set_load(agent, agent.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
+  agent.load_link = with_load_link ? num_moving : -1;
+  if (with_load_link) set_load(agent, agent.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
   mb.finalizeMultiDof();
   mb.setLinearDamping(options.link_damping);
   mb.setAngularDamping(options.link_damping);
   mb.setHasSelfCollision(false);
+}
+
+// The first grasp of an agent rebuilds its multibody with a load link, in the same state: the new
+// link is massless until set_load, so the dynamics are unchanged.
+void Plant::World::add_load_link(AgentBody& agent, const geometry::KinematicChain& chain) {
+  if (agent.load_link >= 0) return;
+  std::vector<double> q, qd;
+  for (int link : agent.bullet_link_of_q) {
+    q.push_back(agent.multibody->getJointPos(link));
+    qd.push_back(agent.multibody->getJointVel(link));
+  }
+  world.removeMultiBody(agent.multibody.get());
+  const std::unique_ptr<btMultiBody> old = std::move(agent.multibody);  // the colliders' until re-pointed
+  build_multibody(agent, chain, /*with_load_link=*/true);
+  btMultiBody& mb = *agent.multibody;
+  for (size_t k = 0; k < q.size(); ++k) {
+    mb.setJointPos(agent.bullet_link_of_q[k], q[k]);
+    mb.setJointVel(agent.bullet_link_of_q[k], qd[k]);
+  }
+  for (auto& collider : agent.colliders) {
+    collider->m_multiBody = &mb;
+    if (collider->m_link < 0) {
+      mb.setBaseCollider(collider.get());
+    } else {
+      mb.getLink(collider->m_link).m_collider = collider.get();
+    }
+  }
+  world.addMultiBody(&mb);
+  update_kinematics(agent);
+}
+
+void Plant::World::add_agent(int index, const geometry::KinematicChain& chain) {
+  require_moving_mass(chain);
+  const auto& links = chain.links();
+  AgentBody agent;
+  build_multibody(agent, chain, /*with_load_link=*/false);
+  btMultiBody& mb = *agent.multibody;
+  const RigidGroups groups = rigid_groups(chain);
   world.addMultiBody(&mb);
 
   // One collider per Bullet link: the ellipsoids of every chain link of the group. Its user pointer is
@@ -423,8 +463,7 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain, c
 }
 
 // One free rigid body per object, at X_WO and at rest.
-void Plant::World::add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO,
-                              const PlantOptions& options) {
+void Plant::World::add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO) {
   require_input(chain.links().size() == 1, source_name(chain) + ": an object must have exactly one link (got " +
                                                std::to_string(chain.links().size()) + ")");
   const geometry::Link& link = chain.links()[0];
@@ -467,6 +506,7 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   require_input(options.solver_iterations > 0, "PlantOptions.solver_iterations must be > 0 (got " +
                                                    std::to_string(options.solver_iterations) + ")");
   World& w = *world_;
+  w.options = options;
   w.world.setGravity(to_bt(options.gravity));
   w.world.getSolverInfo().m_numIterations = options.solver_iterations;
   w.world.getPairCache()->setOverlapFilterCallback(&w.filter);
@@ -480,11 +520,11 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   w.world.addRigidBody(w.ground.get());
 
   for (size_t i = 0; i < scenario_.agents.size(); ++i) {
-    w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain, options);
+    w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain);
   }
   for (size_t j = 0; j < scenario_.objects.size(); ++j) {
     const int object = static_cast<int>(j);
-    w.add_object(object, *scenario_.objects[j].chain, scenario_.initial_object_pose(object), options);
+    w.add_object(object, *scenario_.objects[j].chain, scenario_.initial_object_pose(object));
   }
 
   for (size_t i = 0; i < w.agents.size(); ++i) {
@@ -632,6 +672,7 @@ void Plant::attach(int agent, int object) {
   // relative to the end-effector, and leaves the world as a free body. The grasp is instantaneous:
   // the object takes the end-effector's velocity (the grasp controller attaches at rest).
   w.world.removeRigidBody(o.body.get());
+  w.add_load_link(a, chain);
   w.set_load(a, ee_bullet, &o, X_WBe.inverse() * X_WBo);
   a.load_collider = std::make_unique<btMultiBodyLinkCollider>(a.multibody.get(), a.load_link);
   a.load_collider->setCollisionShape(o.body->getCollisionShape());
