@@ -13,6 +13,7 @@ ferry_add_module(ltl
     planning_problem.cc
     transition_system.cc
     product.cc
+    region_relaxation.cc
     planner.cc
     plan_io.cc
   PUBLIC_DEPS

@@ -11,6 +11,8 @@
 
 #include "common/errors.h"
 #include "ltl/formula.h"
+#include "ltl/internal/pair_key_table.h"
+#include "ltl/region_relaxation.h"
 #include "ltl/translate.h"
 
 namespace ferry::ltl {
@@ -25,68 +27,38 @@ struct Node {
   std::uint64_t key_a, key_b;
   double g;
   std::uint32_t parent;
-  bool closed;
 };
 
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t x = a * 0x9e3779b97f4a7c15ULL ^ (b + 0x632be59bd9b4e019ULL + (a << 6) + (a >> 2));
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-// Node store with an open-addressing index. Slots keep the keys inline, so that a probe touches one
-// cache line instead of following the node number into the node array.
+// Node store: nodes by number, indexed by key.
 class NodeTable {
  public:
-  NodeTable() : slots_(1 << 12) {}
   // The node with this key, created with g = +inf if new. `created` reports which.
   std::uint32_t find_or_add(std::uint64_t a, std::uint64_t b, bool& created) {
-    const std::size_t mask = slots_.size() - 1;
-    std::size_t slot = mix(a, b) & mask;
-    for (; slots_[slot].id != kNoNode; slot = (slot + 1) & mask) {
-      if (slots_[slot].key_a == a && slots_[slot].key_b == b) {
-        created = false;
-        return slots_[slot].id;
-      }
-    }
     FERRY_CHECK(nodes_.size() < kNoNode);
-    const auto id = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back({a, b, std::numeric_limits<double>::infinity(), kNoNode, false});
-    slots_[slot] = {a, b, id};
-    created = true;
-    if (2 * nodes_.size() > slots_.size()) grow();
+    const auto next = static_cast<std::uint32_t>(nodes_.size());
+    const std::uint32_t id = index_.find_or_add(a, b, next, created);
+    if (created) nodes_.push_back({a, b, std::numeric_limits<double>::infinity(), kNoNode});
     return id;
   }
   Node& operator[](std::uint32_t id) { return nodes_[id]; }
   std::size_t size() const { return nodes_.size(); }
 
  private:
-  struct Slot {
-    std::uint64_t key_a = 0, key_b = 0;
-    std::uint32_t id = kNoNode;
-  };
-  void grow() {
-    std::vector<Slot> slots(slots_.size() * 2);
-    const std::size_t mask = slots.size() - 1;
-    for (const Slot& old : slots_) {
-      if (old.id == kNoNode) continue;
-      std::size_t slot = mix(old.key_a, old.key_b) & mask;
-      while (slots[slot].id != kNoNode) slot = (slot + 1) & mask;
-      slots[slot] = old;
-    }
-    slots_.swap(slots);
-  }
   std::vector<Node> nodes_;
-  std::vector<Slot> slots_;
+  internal::PairKeyTable<std::uint32_t> index_;
 };
 
 struct QueueEntry {
   double f;  // g + h
   double g;
   std::uint32_t node;
-  // Smallest f first; ties by node number, which follows the deterministic discovery order.
-  bool operator<(const QueueEntry& o) const { return f != o.f ? f > o.f : node > o.node; }
+  // Smallest f first; among equal f the deepest (largest g), which reaches a goal without expanding
+  // every node of the last f level; then by node number, the deterministic discovery order.
+  bool operator<(const QueueEntry& o) const {
+    if (f != o.f) return f > o.f;
+    if (g != o.g) return g < o.g;
+    return node > o.node;
+  }
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -298,15 +270,16 @@ std::vector<double> agent_distances_to(TransitionSystem& ts, const std::vector<i
 // iff such a pair exists (prefix reading u to (x, q), cycle v), so the first goal popped is the
 // cheapest c(u) + β c(v) over all accepted TS lassos, whatever automaton recognizes φ.
 //
-// The search is A* with a consistent lower bound. D_ik is agent i's share of the cost to reach a
-// state whose label lets the automaton collect mark k. On a cycle at anchor x that still misses k,
-// agent i pays ≥ D_ik(y) + D_ik(x) (reach T_k and come back); to get back to x it pays
-// ≥ |D_ik(y) − D_ik(x)| for every k (triangle inequality on the reversible TS); the cycle needs one
-// more round unless it is at x already; and the shares of the agents add up. (A subset-DP tour
-// bound over set-to-set distances was tried: the sets are large and adjacent, so it pruned 4 % more
-// nodes at a higher cost per node.) A prefix node must still pay for a cycle (≥ one round at β)
-// and to get near every mark (≥ min(1, 2β) · Σ_i max_k D_ik). Each term changes by at most the cost of a round, so A*
-// needs no reopening.
+// The search is A* with consistent lower bounds. Marks collected where one entity stands in one
+// region are bounded by the region relaxation (region_relaxation.h): the agents' walks through the
+// regions that they and the objects still need, back to the anchor's regions, plus unavoidable
+// grasps and releases. For any other mark k, D_ik is agent i's share of the cost to reach a state
+// whose label lets the automaton collect k: on a cycle at anchor x that still misses k, agent i pays
+// ≥ D_ik(y) + D_ik(x) (reach T_k and come back); to get back to x it pays ≥ |D_ik(y) − D_ik(x)|
+// (triangle inequality on the reversible TS); the shares of the agents add up. The cycle needs one
+// more round unless it is at x already. A prefix node must still pay for a cycle and for reaching
+// every mark (prefix_bound below). Each bound is the optimum of a relaxation, so it drops by at most
+// the cost of a round; nodes are reopened anyway if a cheaper path turns up.
 Lasso find_cheapest_lasso(Product& product, double beta) {
   TransitionSystem& ts = product.ts();
   ts.explore_all();
@@ -318,15 +291,10 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
 
   std::vector<int> letter(num_states);
   for (int s = 0; s < num_states; ++s) letter[s] = laps.letter_id(ts.label(s));
-  // D[i][k][s]: agent i's share of the least cost from s to a state whose label lets the automaton
-  // collect mark k. A round's cost is the sum of the agents' shares, so lower bounds of the agents
-  // add up: agent i must itself pay D[i][k] to help reach T_k, whoever else moves.
+  // collecting[k]: the states whose label lets the automaton collect mark k.
   const int m = product.num_marks();
-  const int num_agents = ts.num_agents();
-  std::vector<std::vector<std::vector<double>>> D(num_agents, std::vector<std::vector<double>>(m));
-  std::vector<bool> reachable_mark(m, false);
-  for (int k = 0; k < m; ++k) {
-    std::vector<int> collecting;
+  std::vector<std::vector<int>> collecting(m);
+  for (int k = 0; k < m; ++k)
     for (int s = 0; s < num_states; ++s) {
       bool collects = false;
       for (int q = 0; q < product.num_automaton_states() && !collects; ++q)
@@ -335,27 +303,29 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
             collects = true;
             break;
           }
-      if (collects) collecting.push_back(s);
+      if (collects) collecting[k].push_back(s);
     }
-    reachable_mark[k] = !collecting.empty();
-    for (int i = 0; i < num_agents; ++i) D[i][k] = agent_distances_to(ts, collecting, i);
-  }
-  auto prefix_bound = [&](int s) {
-    for (int k = 0; k < m; ++k)
-      if (!reachable_mark[k]) return std::numeric_limits<double>::infinity();
-    double agents = 0;
-    for (int i = 0; i < num_agents; ++i) {
-      double farthest = 0;
-      for (int k = 0; k < m; ++k) farthest = std::max(farthest, D[i][k][s]);
-      agents += farthest;
-    }
-    return std::max(std::min(1.0, 2 * beta) * agents, beta * min_round);
-  };
-  auto cycle_bound = [&](int x, int y, std::uint32_t unseen, bool moved) {
+  bool every_mark_reachable = true;
+  for (int k = 0; k < m; ++k) every_mark_reachable = every_mark_reachable && !collecting[k].empty();
+
+  // Marks of the form "entity in region" are bounded by the region relaxation; for the others,
+  // D[i][k][s] is agent i's share of the least cost from s to a state that collects mark k. A
+  // round's cost is the sum of the agents' shares, so these bounds of the agents add up: agent i
+  // must itself pay D[i][k] to help reach T_k, whoever else moves.
+  RegionRelaxation relaxation(ts, collecting);
+  const std::uint32_t other_marks = relaxation.unclassified_marks();
+  const int num_agents = ts.num_agents();
+  std::vector<std::vector<std::vector<double>>> D(num_agents, std::vector<std::vector<double>>(m));
+  for (int k = 0; k < m; ++k)
+    if ((other_marks >> k & 1) && !collecting[k].empty())
+      for (int i = 0; i < num_agents; ++i) D[i][k] = agent_distances_to(ts, collecting[k], i);
+  auto other_marks_cycle = [&](int x, int y, std::uint32_t unseen) {
     double agents = 0;
     for (int i = 0; i < num_agents; ++i) {
       double share = 0;
-      for (int k = 0; k < m; ++k) {
+      for (std::uint32_t bits = other_marks; bits != 0; bits &= bits - 1) {
+        const int k = __builtin_ctz(bits);
+        if (collecting[k].empty()) continue;
         const double dy = D[i][k][y], dx = D[i][k][x];
         if (unseen >> k & 1) share = std::max(share, dy + dx);  // reach T_k, then back to x
         // landmarks: the walk must get back to x
@@ -363,7 +333,29 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
       }
       agents += share;
     }
-    return beta * std::max(agents, (moved && y == x) ? 0.0 : min_round);
+    return agents;
+  };
+  auto cycle_bound = [&](int x, int y, std::uint32_t unseen, bool moved) {
+    const double walk = std::max(other_marks_cycle(x, y, unseen), relaxation.cycle_cost(x, y, unseen));
+    return beta * std::max(walk, (moved && y == x) ? 0.0 : min_round);
+  };
+  // Every cycle costs at least `least_cycle` (the bound at its own start); a prefix node s must
+  // still pay for one: d(s, x) + β·C(x) ≥ [d(s, x) + C(x)] + (β − 1)·C(x), where the bracket is a
+  // run from s that collects every mark (≥ future_cost(s)) and C(x) ≥ least_cycle.
+  double least_cycle = std::numeric_limits<double>::infinity();
+  if (every_mark_reachable)
+    for (int x = 0; x < num_states; ++x)
+      least_cycle = std::min(least_cycle, cycle_bound(x, x, product.all_marks(), false) / beta);
+  auto prefix_bound = [&](int s) {
+    if (!every_mark_reachable) return std::numeric_limits<double>::infinity();
+    double agents = 0;
+    for (int i = 0; i < num_agents; ++i) {
+      double farthest = 0;
+      for (std::uint32_t bits = other_marks; bits != 0; bits &= bits - 1) farthest = std::max(farthest, D[i][__builtin_ctz(bits)][s]);
+      agents += farthest;
+    }
+    const double future = std::min(1.0, beta) * relaxation.future_cost(s) + std::max(0.0, beta - 1) * least_cycle;
+    return std::max({std::min(1.0, 2 * beta) * agents, beta * least_cycle, future});
   };
 
   // One best-first search. f = g + weight · h: weight 1 is exact A*, a larger weight finds a good
@@ -396,8 +388,7 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
       const QueueEntry top = queue.top();
       queue.pop();
       Node& node = nodes[top.node];
-      if (node.closed || top.g > node.g) continue;
-      node.closed = true;
+      if (top.g > node.g) continue;  // a stale entry
       ++result.search_nodes;
       const double g = node.g;
       const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing

@@ -327,6 +327,12 @@ TransitionSystem::Successors TransitionSystem::successors(int state) {
   return {first, first + edges_count_[state]};
 }
 
+int TransitionSystem::holder_of_object(int id, int j) const {
+  for (int i = 0; i < num_agents_; ++i)
+    if (grasp_of(packed_[id], i) == j) return i;
+  return -1;
+}
+
 double TransitionSystem::agent_cost(int from, int to, int agent) const {
   const std::uint64_t a = packed_[from], b = packed_[to];
   const int ra = agent_region(a, agent), rb = agent_region(b, agent);

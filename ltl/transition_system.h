@@ -102,6 +102,13 @@ class TransitionSystem {
   PropSet label(int state) const { return labels_[state]; }
 
   TsState state(int id) const;
+  /// Region of agent i / object j in state `id`, and the agent holding object j (-1 if none).
+  int region_of_agent(int id, int i) const { return agent_region(packed_[id], i); }
+  int region_of_object(int id, int j) const { return object_region(packed_[id], j); }
+  int holder_of_object(int id, int j) const;
+  /// Cost of one agent's motion between two regions, and of one grasp or release (CostModel).
+  double motion_cost_between(int from_region, int to_region) const { return motion_cost(from_region, to_region); }
+  double manipulation_cost() const { return cost_model_.manipulation; }
   /// The id of `state` if it has been discovered.
   std::optional<int> find(const TsState& state) const;
 

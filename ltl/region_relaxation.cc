@@ -1,0 +1,234 @@
+#include "ltl/region_relaxation.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "common/errors.h"
+
+namespace ferry::ltl {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+RegionRelaxation::RegionRelaxation(const TransitionSystem& ts, const std::vector<std::vector<int>>& collecting)
+    : ts_(ts),
+      num_regions_(ts.num_regions()),
+      num_agents_(ts.num_agents()),
+      num_objects_(ts.num_objects()),
+      requirement_(collecting.size()) {
+  const int marks = static_cast<int>(collecting.size());
+  FERRY_CHECK(marks <= 32);
+  for (int k = 0; k < marks; ++k) unclassified_ |= 1u << k;
+  enabled_ = num_regions_ <= kMaxRegions && num_agents_ <= 64 && num_objects_ <= 64;
+  if (!enabled_) return;
+  while ((1 << region_bits_) < num_regions_) ++region_bits_;
+  while ((1 << object_bits_) < num_objects_) ++object_bits_;
+
+  // A mark is "entity e in region set R" when its collecting states are exactly the states that
+  // put e in R; only singletons give a region to visit, and R = every region needs nothing.
+  const int num_states = ts.num_discovered();
+  const int entities = num_agents_ + num_objects_;
+  auto region_of = [&](int s, int e) { return e < num_agents_ ? ts.region_of_agent(s, e) : ts.region_of_object(s, e - num_agents_); };
+  std::vector<std::vector<int>> states_in(entities, std::vector<int>(num_regions_, 0));
+  for (int s = 0; s < num_states; ++s)
+    for (int e = 0; e < entities; ++e) ++states_in[e][region_of(s, e)];
+  for (int k = 0; k < marks; ++k) {
+    for (int e = 0; e < entities; ++e) {
+      std::vector<int> count(num_regions_, 0);
+      for (int s : collecting[k]) ++count[region_of(s, e)];
+      bool exact = true;
+      int regions = 0, occupied = 0, region = -1;
+      for (int r = 0; r < num_regions_; ++r) {
+        if (states_in[e][r] > 0) ++occupied;
+        if (count[r] == 0) continue;
+        exact = exact && count[r] == states_in[e][r];
+        ++regions;
+        region = r;
+      }
+      if (!exact || regions == 0) continue;
+      if (regions == occupied) {  // collected in every state: nothing to visit
+        unclassified_ &= ~(1u << k);
+        break;
+      }
+      if (regions == 1) {
+        requirement_[k] = {e, region};
+        unclassified_ &= ~(1u << k);
+        required_marks_ |= 1u << k;
+        break;
+      }
+    }
+  }
+
+  // Region distances closed under shortest paths, then the walk tables by dynamic programming over
+  // visited sets: best[S][v] = cheapest walk from a that has visited S and stands at v ∈ S.
+  const int K = num_regions_;
+  std::vector<double> distance(static_cast<std::size_t>(K) * K);
+  for (int a = 0; a < K; ++a)
+    for (int b = 0; b < K; ++b) distance[a * K + b] = a == b ? 0.0 : ts.motion_cost_between(a, b);
+  for (int via = 0; via < K; ++via)
+    for (int a = 0; a < K; ++a)
+      for (int b = 0; b < K; ++b) distance[a * K + b] = std::min(distance[a * K + b], distance[a * K + via] + distance[via * K + b]);
+  const std::size_t sets = std::size_t{1} << K;
+  closed_.assign(static_cast<std::size_t>(K) * K * sets, kInfinity);
+  open_.assign(static_cast<std::size_t>(K) * sets, kInfinity);
+  std::vector<double> best(sets * K);
+  for (int a = 0; a < K; ++a) {
+    std::fill(best.begin(), best.end(), kInfinity);
+    for (int v = 0; v < K; ++v) best[(std::size_t{1} << v) * K + v] = distance[a * K + v];
+    for (std::size_t S = 1; S < sets; ++S)
+      for (int v = 0; v < K; ++v) {
+        const double here = best[S * K + v];
+        if (!(S >> v & 1) || here == kInfinity) continue;
+        for (int w = 0; w < K; ++w) {
+          if (S >> w & 1) continue;
+          double& next = best[(S | std::size_t{1} << w) * K + w];
+          next = std::min(next, here + distance[v * K + w]);
+        }
+      }
+    for (std::size_t S = 0; S < sets; ++S) {
+      double any_end = S == 0 ? 0.0 : kInfinity;
+      for (int v = 0; v < K; ++v)
+        if (S >> v & 1) any_end = std::min(any_end, best[S * K + v]);
+      open_[a * sets + S] = any_end;
+      for (int b = 0; b < K; ++b) {
+        double to_b = S == 0 ? distance[a * K + b] : kInfinity;
+        for (int v = 0; v < K; ++v)
+          if (S >> v & 1) to_b = std::min(to_b, best[S * K + v] + distance[v * K + b]);
+        closed_[(static_cast<std::size_t>(a) * K + b) * sets + S] = to_b;
+      }
+    }
+  }
+}
+
+double RegionRelaxation::walk(int from, int to, std::uint32_t visit) const {
+  const std::size_t sets = std::size_t{1} << num_regions_;
+  return to < 0 ? open_[from * sets + visit] : closed_[(static_cast<std::size_t>(from) * num_regions_ + to) * sets + visit];
+}
+
+RegionRelaxation::Needs RegionRelaxation::needs(int x, int y, std::uint32_t needed) const {
+  Needs result;
+  auto add_visit = [&](int object, int region) {
+    for (int v = 0; v < result.visits; ++v)
+      if (result.visit_object[v] == object && result.visit_region[v] == region) return;
+    if (result.visits == kMaxVisits) return;  // left out: a weaker bound, still a bound
+    result.visit_object[result.visits] = object;
+    result.visit_region[result.visits++] = region;
+  };
+  std::uint64_t moving = 0;  // objects that must change region
+  for (std::uint32_t bits = needed & required_marks_; bits != 0; bits &= bits - 1) {
+    const Requirement& r = requirement_[__builtin_ctz(bits)];
+    if (r.entity < num_agents_) {
+      if (ts_.region_of_agent(y, r.entity) != r.region) result.own[r.entity] |= 1u << r.region;
+    } else if (ts_.region_of_object(y, r.entity - num_agents_) != r.region) {
+      add_visit(r.entity - num_agents_, r.region);
+      moving |= std::uint64_t{1} << (r.entity - num_agents_);
+    }
+  }
+  for (int j = 0; j < num_objects_; ++j) {
+    const int at = ts_.region_of_object(y, j);
+    if (x >= 0 && ts_.region_of_object(x, j) != at) {  // the cycle brings it back
+      add_visit(j, ts_.region_of_object(x, j));
+      moving |= std::uint64_t{1} << j;
+    }
+    const int holder = ts_.holder_of_object(y, j);
+    if (holder >= 0) {
+      result.held[holder] |= std::uint64_t{1} << j;
+      ++result.credit;  // it needs no grasp
+    } else if (moving >> j & 1) {
+      add_visit(j, at);  // someone comes to grasp it
+    }
+    const int holder_at_end = x >= 0 ? ts_.holder_of_object(x, j) : -1;
+    if (holder_at_end >= 0) {
+      result.held[holder_at_end] |= std::uint64_t{1} << j;
+      ++result.credit;  // it needs no release
+    }
+  }
+  return result;
+}
+
+double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
+  const int n = needs.visits;
+  if (num_agents_ == 0) return n == 0 ? 0.0 : kInfinity;
+
+  // Memo key: per agent both ends of its walk, its own regions and the objects it holds; then the
+  // visits and whether the walk's end is open; when all of it fits in two words.
+  std::uint64_t key[2] = {0, 0};
+  int bit = 0;
+  auto put = [&](std::uint64_t value, int width) {
+    if (bit + width > 128) {
+      bit = 129;  // does not fit: no memo
+      return;
+    }
+    for (int done = 0; done < width;) {
+      const int word = bit / 64, offset = bit % 64, take = std::min(width - done, 64 - offset);
+      const std::uint64_t part = (value >> done) & (take == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << take) - 1);
+      key[word] |= part << offset;
+      bit += take;
+      done += take;
+    }
+  };
+  for (int i = 0; i < num_agents_; ++i) {
+    put(static_cast<std::uint64_t>(ts_.region_of_agent(y, i)), region_bits_);
+    put(x < 0 ? 0 : static_cast<std::uint64_t>(ts_.region_of_agent(x, i)), region_bits_);
+    put(needs.own[i], num_regions_);
+    put(needs.held[i], num_objects_);
+  }
+  put(static_cast<std::uint64_t>(n), 3);
+  for (int v = 0; v < n; ++v) {
+    put(static_cast<std::uint64_t>(needs.visit_object[v]), object_bits_);
+    put(static_cast<std::uint64_t>(needs.visit_region[v]), region_bits_);
+  }
+  put(x < 0, 1);
+  const bool memoizable = bit <= 128;
+  if (memoizable)
+    if (const double* cached = memo_.find(key[0], key[1])) return *cached - needs.credit * ts_.manipulation_cost();
+
+  // cover[S]: least cost of the agents so far that make the visits S. An agent that holds objects
+  // H (for the visits it makes, or at y or x) grasps and releases each: 2 |H| manipulations in a
+  // cycle, |H| grasps for an open end; `credit` takes off those that were not needed.
+  const double per_holding = (x < 0 ? 1 : 2) * ts_.manipulation_cost();
+  const int subsets = 1 << n;
+  std::array<double, 1 << kMaxVisits> cover, next, agent_cost;
+  std::fill(cover.begin(), cover.begin() + subsets, kInfinity);
+  cover[0] = 0;
+  for (int i = 0; i < num_agents_; ++i) {
+    const int from = ts_.region_of_agent(y, i), to = x < 0 ? -1 : ts_.region_of_agent(x, i);
+    for (int T = 0; T < subsets; ++T) {
+      std::uint32_t regions = needs.own[i];
+      std::uint64_t holds = needs.held[i];
+      for (int v = 0; v < n; ++v)
+        if (T >> v & 1) {
+          regions |= 1u << needs.visit_region[v];
+          holds |= std::uint64_t{1} << needs.visit_object[v];
+        }
+      agent_cost[T] = walk(from, to, regions) + per_holding * __builtin_popcountll(holds);
+    }
+    for (int S = 0; S < subsets; ++S) {
+      double least = kInfinity;
+      for (int T = S;; T = (T - 1) & S) {  // T: the visits agent i makes
+        least = std::min(least, cover[S ^ T] + agent_cost[T]);
+        if (T == 0) break;
+      }
+      next[S] = least;
+    }
+    std::swap(cover, next);
+  }
+  const double result = cover[subsets - 1];
+  bool created;
+  if (memoizable) memo_.find_or_add(key[0], key[1], result, created);
+  return result - needs.credit * ts_.manipulation_cost();
+}
+
+double RegionRelaxation::cycle_cost(int x, int y, std::uint32_t unseen) {
+  if (!enabled_) return 0.0;
+  return share_out(x, y, needs(x, y, unseen));
+}
+
+double RegionRelaxation::future_cost(int s) {
+  if (!enabled_) return 0.0;
+  return share_out(-1, s, needs(-1, s, required_marks_));
+}
+
+}  // namespace ferry::ltl
