@@ -166,6 +166,19 @@ btDefaultCollisionConstructionInfo small_pools() {
   return info;
 }
 
+// Bullet's multibody world predicts every link collider's pose at the end of the step before solving
+// (predictMultiBodyTransforms), for continuous collision detection and deformable bodies. Neither is
+// used here (discrete collision detection of rigid shapes): the rigid bodies' prediction is kept.
+class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+
+ protected:
+  void predictUnconstraintMotion(btScalar timeStep) override {
+    btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);
+  }
+};
+
 }  // namespace
 
 struct Plant::World {
@@ -173,7 +186,7 @@ struct Plant::World {
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  DiscreteMultiBodyWorld world{&dispatcher, &broadphase, &solver, &configuration};
   PlantOptions options;
   std::vector<int> holder_of_object;
   std::set<std::pair<int, int>> ignored_pairs;
