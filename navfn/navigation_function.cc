@@ -142,8 +142,9 @@ class FactorSum {
     const Saturated psi = saturate(delta, cutoff_);
     if (!record(psi.value, delta * r0_, {FactorId::Kind::kBoundary, a, i, -1, -1}) || psi.derivative == 0.0) return;
     const Vec3 ddelta_dc = -2.0 * c_hat / (scale * r0_);  // ∂δ/∂c in 1/m
-    value_.gradient_log_beta[a] +=
-        (psi.derivative / psi.value) * (posed_[a].jacobian(i).topRows<3>().transpose() * ddelta_dc);
+    Eigen::VectorXd& dq = scratch(a);
+    dq.noalias() = posed_[a].jacobian(i).topRows<3>().transpose() * ddelta_dc;
+    value_.gradient_log_beta[a] += (psi.derivative / psi.value) * dq;
   }
 
   const FactorId& min_factor() const { return min_id_; }
@@ -170,7 +171,10 @@ class FactorSum {
 
   void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw) {
     const Jacobian& J = posed_[a].jacobian(i);
-    value_.gradient_log_beta[a] += weight * (J.topRows<3>().transpose() * ds_dc + J.bottomRows<3>().transpose() * ds_dw);
+    Eigen::VectorXd& dq = scratch(a);  // Jᵀ [∂s/∂c; ∂s/∂ω], without a heap temporary per factor
+    dq.noalias() = J.topRows<3>().transpose() * ds_dc;
+    dq.noalias() += J.bottomRows<3>().transpose() * ds_dw;
+    value_.gradient_log_beta[a] += weight * dq;
   }
 
   // Adds log(factor); returns false when the factor means contact.
@@ -189,8 +193,14 @@ class FactorSum {
     return true;
   }
 
+  Eigen::VectorXd& scratch(int a) {
+    scratch_.resize(value_.gradient_log_beta[a].size());
+    return scratch_;
+  }
+
   const NavigationScene& scene_;
   std::vector<PosedAgent>& posed_;
+  Eigen::VectorXd scratch_;
   NavigationValue& value_;
   double r0_;
   double cutoff_;
