@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
 
 #include "common/errors.h"
 #include "viz/camera.h"
@@ -333,7 +334,17 @@ VideoReport write_trajectory_video(const std::filesystem::path& path, const scen
                                    const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video) {
   TrajectoryAnimation animation(s, trajectory, options, video);
   VideoFile file(path, options.width, options.height, video.fps, video.codec);
-  for (int f = 0; f < animation.frames(); ++f) file.add(animation.frame(f));
+  // Frame f is converted and handed to the encoder on a second thread while frame f + 1 renders:
+  // the two take similar time, and the renderer's own threads leave a core partly idle.
+  Image encoding;
+  std::future<void> encoded;
+  for (int f = 0; f < animation.frames(); ++f) {
+    Image rendered = animation.frame(f);
+    if (encoded.valid()) encoded.get();  // rethrows the encoder's error, if any
+    encoding = std::move(rendered);
+    encoded = std::async(std::launch::async, [&file, &encoding] { file.add(encoding); });
+  }
+  if (encoded.valid()) encoded.get();
   file.finish();
   return {file.frames(), file.codec(), file.frames() / video.fps, file.encoder()};
 }

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+
 
 #include <filesystem>
 
@@ -145,6 +148,37 @@ TEST_F(Figures, VideoHasTheFramesAndSizeAsked) {
   cv::Mat frame;
   while (capture.read(frame)) ++frames;
   EXPECT_EQ(frames, 41);
+}
+
+// The default video (H.264 at 1280×720 from the 2×-supersampled frames) shows what the animation
+// drew: every decoded frame is compared with the animation's own frame.
+TEST_F(Figures, DefaultVideoReproducesTheRenderedFrames) {
+  const ferry::test::ScratchFolder scratch;
+  const std::filesystem::path path = scratch / "default.mp4";
+  const FigureOptions options;  // the defaults of `ferry render --video`
+  VideoOptions video;           // avc1, falling back to mp4v
+  video.speed = 10;             // the 10 s round in 1 s: 31 frames at 30 fps
+  const VideoReport report = write_trajectory_video(path, *scenario_, *trajectory_, options, video);
+  ASSERT_EQ(report.frames, 31);
+  cv::VideoCapture capture(path.string());
+  ASSERT_TRUE(capture.isOpened());
+  TrajectoryAnimation animation(*scenario_, *trajectory_, options, video);
+  double worst_psnr = 1e9;
+  int frames = 0;
+  for (cv::Mat decoded; capture.read(decoded); ++frames) {
+    ASSERT_LT(frames, animation.frames());
+    const Image drawn = animation.frame(frames);
+    const cv::Mat drawn_rgb(drawn.height, drawn.width, CV_8UC3, const_cast<std::uint8_t*>(drawn.rgb.data()));
+    cv::Mat decoded_rgb;
+    cv::cvtColor(decoded, decoded_rgb, cv::COLOR_BGR2RGB);
+    worst_psnr = std::min(worst_psnr, cv::PSNR(drawn_rgb, decoded_rgb));
+  }
+  EXPECT_EQ(frames, 31);
+  // Measured on these frames: 4:2:0 chroma alone (libx264 lossless, CRF 0) limits the worst frame to
+  // 39.3 dB; libx264 veryfast CRF 20 gives 38.1 dB (cv::VideoWriter's old medium CRF 23: 38.1 dB),
+  // MPEG-4 at quantiser 3 38.8 dB. Red and blue swapped gives at most 35.0 dB, the picture shifted by
+  // one pixel at most 26.6 dB: 36.5 dB separates the two.
+  EXPECT_GT(worst_psnr, 36.5) << "codec " << report.codec << " (" << report.encoder << ")";
 }
 
 }  // namespace
