@@ -51,7 +51,9 @@ void BM_NavigationFunctionAndGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_NavigationFunctionAndGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// One whole Fig. 2 round per iteration; rtf = simulated time / wall time.
+// One whole Fig. 2 round per iteration (plant construction included); rtf = simulated time / wall time,
+// rtf_cpu = simulated time / process CPU time (the meaningful figure on a shared, loaded machine), and
+// the same as µs of wall and CPU time per simulated step of dt (target: ≥ 100× real time, ≤ 10 µs).
 void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
   const scenario::Scenario& s = fig2();
   double simulated = 0, wall = 0, cpu = 0;
@@ -64,11 +66,14 @@ void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
     simulated += trajectory.rounds.back().t_end - trajectory.rounds.front().t_start;
     if (trajectory.rounds.back().status != "reached") state.SkipWithError("the Fig. 2 round did not end reached");
   }
+  const double steps = simulated / s.simulation.dt;
   state.counters["simulated_s"] = simulated / state.iterations();
   state.counters["rtf"] = simulated / wall;
-  state.counters["rtf_cpu"] = simulated / cpu;  // per CPU second: meaningful on a shared, loaded machine
+  state.counters["rtf_cpu"] = simulated / cpu;
+  state.counters["us_per_step"] = wall / steps * 1e6;
+  state.counters["us_per_step_cpu"] = cpu / steps * 1e6;
   state.counters["dt_ms"] = s.simulation.dt * 1e3;
 }
-BENCHMARK(BM_Fig2RoundRealTimeFactor)->Iterations(2)->Unit(benchmark::kSecond);
+BENCHMARK(BM_Fig2RoundRealTimeFactor)->Iterations(5)->Unit(benchmark::kSecond);
 
 }  // namespace
