@@ -26,18 +26,25 @@ constexpr std::uint32_t kNoNode = ~std::uint32_t{0};
 struct Node {
   std::uint64_t key_a, key_b;
   double g;
+  double h;  // the lower bound, computed once
   std::uint32_t parent;
 };
 
 // Node store: nodes by number, indexed by key.
 class NodeTable {
  public:
-  // The node with this key, created with g = +inf if new. `created` reports which.
-  std::uint32_t find_or_add(std::uint64_t a, std::uint64_t b, bool& created) {
+  // The node with this key, or kNoNode.
+  std::uint32_t find(std::uint64_t a, std::uint64_t b) const {
+    const std::uint32_t* id = index_.find(a, b);
+    return id == nullptr ? kNoNode : *id;
+  }
+  // A new node (the key must not exist yet) with g = +inf.
+  std::uint32_t add(std::uint64_t a, std::uint64_t b, double h) {
     FERRY_CHECK(nodes_.size() < kNoNode);
-    const auto next = static_cast<std::uint32_t>(nodes_.size());
-    const std::uint32_t id = index_.find_or_add(a, b, next, created);
-    if (created) nodes_.push_back({a, b, std::numeric_limits<double>::infinity(), kNoNode});
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    bool created;
+    index_.find_or_add(a, b, id, created);
+    nodes_.push_back({a, b, std::numeric_limits<double>::infinity(), h, kNoNode});
     return id;
   }
   Node& operator[](std::uint32_t id) { return nodes_[id]; }
@@ -46,6 +53,33 @@ class NodeTable {
  private:
   std::vector<Node> nodes_;
   internal::PairKeyTable<std::uint32_t> index_;
+};
+
+// Lower bounds of keys that were not made nodes (their bound already reached the search's limit),
+// so that a key relaxed again from another parent is not estimated again: direct mapped, a newer
+// key replaces an older one.
+class EstimateCache {
+ public:
+  explicit EstimateCache(std::size_t min_entries) {
+    std::size_t size = 1024;
+    while (size < min_entries && size < (std::size_t{1} << 20)) size *= 2;
+    entries_.resize(size);
+  }
+  const double* find(std::uint64_t a, std::uint64_t b) const {
+    const Entry& e = entries_[internal::mix_pair(a, b) & (entries_.size() - 1)];
+    return e.used && e.a == a && e.b == b ? &e.h : nullptr;
+  }
+  void put(std::uint64_t a, std::uint64_t b, double h) {
+    entries_[internal::mix_pair(a, b) & (entries_.size() - 1)] = {a, b, h, true};
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t a = 0, b = 0;
+    double h = 0;
+    bool used = false;
+  };
+  std::vector<Entry> entries_;
 };
 
 struct QueueEntry {
@@ -346,7 +380,7 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   if (every_mark_reachable)
     for (int x = 0; x < num_states; ++x)
       least_cycle = std::min(least_cycle, cycle_bound(x, x, product.all_marks(), false) / beta);
-  auto prefix_bound = [&](int s) {
+  auto prefix_bound_uncached = [&](int s) {
     if (!every_mark_reachable) return std::numeric_limits<double>::infinity();
     double agents = 0;
     for (int i = 0; i < num_agents; ++i) {
@@ -356,6 +390,11 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
     }
     const double future = std::min(1.0, beta) * relaxation.future_cost(s) + std::max(0.0, beta - 1) * least_cycle;
     return std::max({std::min(1.0, 2 * beta) * agents, beta * least_cycle, future});
+  };
+  std::vector<double> prefix_bound_of(num_states, std::numeric_limits<double>::quiet_NaN());
+  auto prefix_bound = [&](int s) {
+    if (std::isnan(prefix_bound_of[s])) prefix_bound_of[s] = prefix_bound_uncached(s);
+    return prefix_bound_of[s];
   };
 
   // One best-first search. f = g + weight · h: weight 1 is exact A*, a larger weight finds a good
@@ -367,21 +406,30 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   };
   auto search = [&](double weight, double bound) {
     NodeTable nodes;
+    EstimateCache pruned(4 * static_cast<std::size_t>(num_states));
     std::priority_queue<QueueEntry> queue;
-    auto relax = [&](std::uint64_t a, std::uint64_t b, double g, double h, std::uint32_t parent) {
-      if (!(g + h < bound)) return;  // also drops h = inf: some mark is out of reach this way
-      bool created;
-      const std::uint32_t id = nodes.find_or_add(a, b, created);
+    // `estimate()` gives the node's lower bound; it is called only for keys never estimated before.
+    auto relax = [&](std::uint64_t a, std::uint64_t b, double g, auto&& estimate, std::uint32_t parent) {
+      std::uint32_t id = nodes.find(a, b);
+      if (id == kNoNode) {
+        const double* known = pruned.find(a, b);
+        const double h = known != nullptr ? *known : estimate();
+        if (!(g + h < bound)) {  // also drops h = inf: some mark is out of reach this way
+          if (known == nullptr) pruned.put(a, b, h);
+          return;
+        }
+        id = nodes.add(a, b, h);
+        if (b == kPrefixLayer) ++result.product_states;
+      }
       Node& n = nodes[id];
-      if (b == kPrefixLayer && created) ++result.product_states;
-      if (g < n.g) {
+      if (g < n.g && g + n.h < bound) {
         n.g = g;
         n.parent = parent;
-        queue.push({g + weight * h, g, id});
+        queue.push({g + weight * n.h, g, id});
       }
     };
     for (ProductState p : product.initial_states())
-      relax(p, kPrefixLayer, 0.0, prefix_bound(product.ts_state(p)), kNoNode);
+      relax(p, kPrefixLayer, 0.0, [&] { return prefix_bound(product.ts_state(p)); }, kNoNode);
 
     std::uint32_t goal = kNoNode;
     while (!queue.empty()) {
@@ -400,14 +448,15 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
         const int s = product.ts_state(at), q = product.automaton_state(at);
         for (std::uint32_t next : ts.successors(s)) {
           const double cost = ts.cost(s, static_cast<int>(next));
-          const double h = prefix_bound(static_cast<int>(next));
+          const auto h = [&] { return prefix_bound(static_cast<int>(next)); };
           for (int q_next = 0; q_next < laps.num_automaton_states(); ++q_next)
             if (laps.letter_entry(letter[next], q, q_next))
               relax(product.make(static_cast<int>(next), q_next), kPrefixLayer, g + cost, h, top.node);
         }
         if (product.may_reach_acceptance(q))
           relax(at, static_cast<std::uint64_t>(s) << 32 | laps.identity(), g,
-                cycle_bound(s, s, product.all_marks() & ~laps.marks_seen(laps.identity()), false), top.node);
+                [&] { return cycle_bound(s, s, product.all_marks() & ~laps.marks_seen(laps.identity()), false); },
+                top.node);
         continue;
       }
 
@@ -424,8 +473,8 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
         const int next_relation = laps.step(relation, letter[next]);
         const std::uint32_t unseen = product.all_marks() & ~laps.marks_seen(next_relation);
         relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
-              g + beta * ts.cost(at, static_cast<int>(next)), cycle_bound(x, static_cast<int>(next), unseen, true),
-              top.node);
+              g + beta * ts.cost(at, static_cast<int>(next)),
+              [&] { return cycle_bound(x, static_cast<int>(next), unseen, true); }, top.node);
       }
     }
     Found found;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include "common/errors.h"
 
@@ -145,7 +146,8 @@ TransitionSystem::TransitionSystem(const PlanningProblem& problem, std::vector<s
   for (const AgentSpec& agent : problem.agents) initial.agent_region.push_back(agent.start_region);
   for (const ObjectSpec& object : problem.objects) initial.object_region.push_back(object.start_region);
   initial.grasp = problem.initial_grasp.empty() ? std::vector<int>(num_agents_, -1) : problem.initial_grasp;
-  slot_key_.assign(1024, kNotExpanded);
+  if (total_bits <= kMaxBitmapBits) seen_.assign((std::size_t{1} << total_bits) / 64 + 1, 0);
+  slot_key_.assign(1024, kEmptySlot);
   slot_id_.assign(1024, 0);
   FERRY_CHECK(intern(pack(initial)) == 0);
 }
@@ -201,7 +203,7 @@ std::optional<int> TransitionSystem::lookup(std::uint64_t packed) const {
   const std::size_t mask = slot_key_.size() - 1;
   for (std::size_t slot = splitmix(packed) & mask;; slot = (slot + 1) & mask) {
     if (slot_key_[slot] == packed) return static_cast<int>(slot_id_[slot]);
-    if (slot_key_[slot] == kNotExpanded) return std::nullopt;
+    if (slot_key_[slot] == kEmptySlot) return std::nullopt;
   }
 }
 
@@ -220,12 +222,12 @@ std::optional<int> TransitionSystem::find(const TsState& state) const {
 }
 
 void TransitionSystem::grow_table() {
-  std::vector<std::uint64_t> keys(slot_key_.size() * 2, kNotExpanded);
+  std::vector<std::uint64_t> keys(slot_key_.size() * 2, kEmptySlot);
   std::vector<std::uint32_t> ids(keys.size(), 0);
   const std::size_t mask = keys.size() - 1;
   for (std::size_t id = 0; id < packed_.size(); ++id) {
     std::size_t slot = splitmix(packed_[id]) & mask;
-    while (keys[slot] != kNotExpanded) slot = (slot + 1) & mask;
+    while (keys[slot] != kEmptySlot) slot = (slot + 1) & mask;
     keys[slot] = packed_[id];
     ids[slot] = static_cast<std::uint32_t>(id);
   }
@@ -233,21 +235,27 @@ void TransitionSystem::grow_table() {
   slot_id_.swap(ids);
 }
 
+bool TransitionSystem::known(std::uint64_t packed) const {
+  if (!seen_.empty()) return seen_[packed >> 6] >> (packed & 63) & 1;
+  return lookup(packed).has_value();
+}
+
 int TransitionSystem::intern(std::uint64_t packed) {
   const std::size_t mask = slot_key_.size() - 1;
   std::size_t slot = splitmix(packed) & mask;
-  for (; slot_key_[slot] != kNotExpanded; slot = (slot + 1) & mask)
+  for (; slot_key_[slot] != kEmptySlot; slot = (slot + 1) & mask)
     if (slot_key_[slot] == packed) return static_cast<int>(slot_id_[slot]);
   const int id = static_cast<int>(packed_.size());
   FERRY_CHECK(packed_.size() < std::numeric_limits<std::uint32_t>::max());
   slot_key_[slot] = packed;
   slot_id_[slot] = static_cast<std::uint32_t>(id);
   packed_.push_back(packed);
+  if (!seen_.empty()) seen_[packed >> 6] |= std::uint64_t{1} << (packed & 63);
   PropSet label = 0;
   for (int i = 0; i < num_agents_; ++i) label |= agent_labels_[i][agent_region(packed, i)];
   for (int j = 0; j < num_objects_; ++j) label |= object_labels_[j][object_region(packed, j)];
   labels_.push_back(label);
-  edges_begin_.push_back(kNotExpanded);
+  edges_first_.push_back(nullptr);
   edges_count_.push_back(0);
   if (2 * packed_.size() > slot_key_.size()) grow_table();  // load factor ≤ 1/2
   return id;
@@ -298,7 +306,7 @@ void TransitionSystem::enumerate_rounds(int i, std::uint64_t next, std::uint32_t
   }
 }
 
-void TransitionSystem::expand(int state) {
+void TransitionSystem::enumerate_successors(int state) {
   const std::uint64_t packed = packed_[state];
   int region[64], grasp[64];
   std::uint32_t resting = 0;  // regions of objects nobody holds
@@ -311,19 +319,28 @@ void TransitionSystem::expand(int state) {
     for (int i = 0; i < num_agents_; ++i) held = held || grasp[i] == j;
     if (!held) resting |= 1u << object_region(packed, j);
   }
-  std::vector<std::uint64_t> next;
-  enumerate_rounds(0, packed, 0, resting, region, grasp, next);
-  std::vector<std::uint32_t> ids;
-  ids.reserve(next.size());
-  for (std::uint64_t successor : next) ids.push_back(static_cast<std::uint32_t>(intern(successor)));
-  edges_begin_[state] = edges_.size();
-  edges_count_[state] = static_cast<std::uint32_t>(ids.size());
-  edges_.insert(edges_.end(), ids.begin(), ids.end());
+  rounds_.clear();
+  enumerate_rounds(0, packed, 0, resting, region, grasp, rounds_);
+}
+
+void TransitionSystem::expand(int state) {
+  enumerate_successors(state);
+  const std::size_t count = rounds_.size();
+  if (edge_blocks_.empty() || block_used_ + count > block_size_) {  // a fresh block; old ones never move
+    block_size_ = std::max<std::size_t>(kEdgeBlock, count);
+    edge_blocks_.push_back(std::make_unique<std::uint32_t[]>(block_size_));
+    block_used_ = 0;
+  }
+  std::uint32_t* first = edge_blocks_.back().get() + block_used_;
+  block_used_ += count;
+  for (std::size_t e = 0; e < count; ++e) first[e] = static_cast<std::uint32_t>(intern(rounds_[e]));
+  edges_first_[state] = first;
+  edges_count_[state] = static_cast<std::uint32_t>(count);
 }
 
 TransitionSystem::Successors TransitionSystem::successors(int state) {
-  if (edges_begin_[state] == kNotExpanded) expand(state);
-  const std::uint32_t* first = edges_.data() + edges_begin_[state];
+  if (edges_first_[state] == nullptr) expand(state);
+  const std::uint32_t* first = edges_first_[state];
   return {first, first + edges_count_[state]};
 }
 
@@ -347,7 +364,22 @@ double TransitionSystem::cost(int from, int to) const {
 }
 
 int TransitionSystem::explore_all() {
-  for (int s = 0; s < num_discovered(); ++s) successors(s);  // ids grow in breadth-first order
+  if (explored_) return num_discovered();
+  // Breadth first, interning successors in the order successors() lists them, so ids are the same
+  // as if every state had been expanded; the lists themselves are not kept (they can be ~2,000 per
+  // state), successors() regenerates those the search asks for.
+  transitions_ = self_loops_ = 0;
+  for (int s = 0; s < num_discovered(); ++s) {
+    enumerate_successors(s);
+    for (std::uint64_t successor : rounds_) {
+      if (successor == packed_[s])
+        ++self_loops_;
+      else
+        ++transitions_;
+      if (!known(successor)) intern(successor);
+    }
+  }
+  explored_ = true;
   return num_discovered();
 }
 
@@ -356,13 +388,8 @@ TsCounts TransitionSystem::counts() {
   counts.bound = state_bound(num_regions_, num_agents_, num_objects_);
   counts.occupancy = occupancy_state_count(num_regions_, num_agents_, num_objects_);
   counts.reachable = static_cast<std::uint64_t>(explore_all());
-  for (int s = 0; s < num_discovered(); ++s)
-    for (std::uint32_t t : successors(s)) {
-      if (static_cast<int>(t) == s)
-        ++counts.self_loops;
-      else
-        ++counts.transitions;
-    }
+  counts.transitions = transitions_;
+  counts.self_loops = self_loops_;
   return counts;
 }
 

@@ -11,6 +11,7 @@
 // while holding; the all-idle round is a self-loop with positive cost (CostModel::idle_round).
 // Grasp consistency (a held object shares its holder's region) is a state invariant.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,7 +92,7 @@ class TransitionSystem {
     std::size_t size() const { return static_cast<std::size_t>(last - first); }
   };
   /// The successor ids of `state`, including the all-idle self-loop, in a deterministic order.
-  /// Generated on the first call. The range stays valid until successors() expands another state.
+  /// Generated on the first call; the range stays valid as long as the TS.
   Successors successors(int state);
   /// Cost of the round from `from` to its successor `to` (CostModel, sum over agents).
   double cost(int from, int to) const;
@@ -112,7 +113,9 @@ class TransitionSystem {
   /// The id of `state` if it has been discovered.
   std::optional<int> find(const TsState& state) const;
 
-  /// Discovers every reachable state (breadth first) and expands it. Returns the reachable count.
+  /// Discovers every reachable state (breadth first, ids in the order successors() would give them)
+  /// and counts the transitions. Successor lists are not kept: successors() makes them on demand.
+  /// Returns the reachable count.
   int explore_all();
   /// Explores everything and returns the counts of Remark 2.
   TsCounts counts();
@@ -125,6 +128,8 @@ class TransitionSystem {
   int intern(std::uint64_t packed);  // id of a packed state, discovering it if new
   std::optional<int> lookup(std::uint64_t packed) const;
   void expand(int state);
+  void enumerate_successors(int state);  // packed successors of `state` into rounds_
+  bool known(std::uint64_t packed) const;
   void enumerate_rounds(int agent, std::uint64_t next, std::uint32_t agent_used, std::uint32_t object_used,
                         const int* agent_region, const int* grasp, std::vector<std::uint64_t>& out) const;
   int agent_region(std::uint64_t packed, int i) const;
@@ -145,11 +150,22 @@ class TransitionSystem {
 
   std::vector<std::uint64_t> packed_;  // by id
   std::vector<PropSet> labels_;        // by id
-  static constexpr std::uint64_t kNotExpanded = ~std::uint64_t{0};
-  std::vector<std::uint64_t> edges_begin_;  // by id: offset into edges_, or kNotExpanded
+  static constexpr std::uint64_t kEmptySlot = ~std::uint64_t{0};
+  // Successor lists by id (nullptr until expanded), in blocks that never move, so that a list stays
+  // valid while others are made.
+  std::vector<const std::uint32_t*> edges_first_;
   std::vector<std::uint32_t> edges_count_;
-  std::vector<std::uint32_t> edges_;
-  // Open-addressing hash table packed state → id (empty slots hold kNotExpanded as key).
+  static constexpr std::size_t kEdgeBlock = std::size_t{1} << 20;
+  std::vector<std::unique_ptr<std::uint32_t[]>> edge_blocks_;
+  std::size_t block_used_ = 0, block_size_ = 0;
+  std::vector<std::uint64_t> rounds_;  // scratch of enumerate_successors()
+  bool explored_ = false;
+  std::uint64_t transitions_ = 0, self_loops_ = 0;  // counted by explore_all()
+  // Bit set over packed states, when they have at most kMaxBitmapBits bits (32 MiB): a faster
+  // "discovered?" test than the hash table for the hundreds of millions of rounds of explore_all().
+  static constexpr int kMaxBitmapBits = 28;
+  std::vector<std::uint64_t> seen_;
+  // Open-addressing hash table packed state → id (empty slots hold kEmptySlot as key).
   std::vector<std::uint64_t> slot_key_;
   std::vector<std::uint32_t> slot_id_;
   void grow_table();
