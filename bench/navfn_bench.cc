@@ -24,7 +24,12 @@ const scenario::Scenario& fig2() {
 
 // The Fig. 2 scene, with the moving agents either at their start or near the crossing at the origin
 // (pair terms active: the expensive case).
-void BM_NavigationFunctionAndGradient(benchmark::State& state) {
+struct Fig2Scene {
+  navfn::NavigationScene scene;
+  std::vector<Eigen::VectorXd> q;
+};
+
+Fig2Scene fig2_scene(bool near_crossing) {
   const scenario::Scenario& s = fig2();
   std::vector<Eigen::VectorXd> q_all;
   std::vector<geometry::Pose> poses;
@@ -32,17 +37,24 @@ void BM_NavigationFunctionAndGradient(benchmark::State& state) {
   for (size_t j = 0; j < s.objects.size(); ++j) poses.push_back(s.initial_object_pose(static_cast<int>(j)));
   navfn::NavigationOptions options;
   options.kappa = s.control.kappa;
-  navfn::NavigationScene scene = navfn::build_navigation_scene(s, s.initial_state(), s.rounds[0], q_all, poses, options);
-  std::vector<Eigen::VectorXd> q = navfn::moving_configurations(scene, q_all);
-  navfn::normalize_gamma_at(scene, q);
-  if (state.range(0) == 1) {  // near the crossing: a1, a2 and a3 within ~0.6 m of each other
-    q[0] << -0.4, -0.3, 0.0;
-    q[1] << 0.5, 0.2, 1.5;
-    q[2] << 0.1, 0.6, 1.5;
+  Fig2Scene fig;
+  fig.scene = navfn::build_navigation_scene(s, s.initial_state(), s.rounds[0], q_all, poses, options);
+  fig.q = navfn::moving_configurations(fig.scene, q_all);
+  navfn::normalize_gamma_at(fig.scene, fig.q);
+  if (near_crossing) {  // a1, a2 and a3 within ~0.6 m of each other
+    fig.q[0] << -0.4, -0.3, 0.0;
+    fig.q[1] << 0.5, 0.2, 1.5;
+    fig.q[2] << 0.1, 0.6, 1.5;
   }
+  return fig;
+}
+
+// One call of evaluate_navigation (sets up its working memory each time).
+void BM_NavigationFunctionAndGradient(benchmark::State& state) {
+  const Fig2Scene fig = fig2_scene(state.range(0) == 1);
   int factors = 0;
   for (auto _ : state) {
-    const navfn::NavigationValue value = navfn::evaluate_navigation(scene, q);
+    const navfn::NavigationValue value = navfn::evaluate_navigation(fig.scene, fig.q);
     factors = value.num_factors;
     benchmark::DoNotOptimize(value.phi);
   }
@@ -50,6 +62,21 @@ void BM_NavigationFunctionAndGradient(benchmark::State& state) {
   state.SetLabel(state.range(0) == 1 ? "near the crossing" : "at the start");
 }
 BENCHMARK(BM_NavigationFunctionAndGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The round executor's per-step evaluation: a NavigationEvaluator reusing its working memory.
+void BM_NavigationEvaluator(benchmark::State& state) {
+  const Fig2Scene fig = fig2_scene(state.range(0) == 1);
+  navfn::NavigationEvaluator evaluator(fig.scene);
+  int factors = 0;
+  for (auto _ : state) {
+    const navfn::NavigationValue& value = evaluator.evaluate(fig.q);
+    factors = value.num_factors;
+    benchmark::DoNotOptimize(value.phi);
+  }
+  state.counters["evaluated_factors"] = factors;
+  state.SetLabel(state.range(0) == 1 ? "near the crossing" : "at the start");
+}
+BENCHMARK(BM_NavigationEvaluator)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One whole Fig. 2 round per iteration (plant construction included); rtf = simulated time / wall time,
 // rtf_cpu = simulated time / process CPU time (the meaningful figure on a shared, loaded machine), and

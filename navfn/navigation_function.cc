@@ -39,7 +39,8 @@ struct PosedAgent {
   const Eigen::VectorXd* q = nullptr;
   std::vector<Pose> X_WL;
   std::vector<PosedBody> bodies;
-  std::vector<Jacobian> jacobians;  // per body; empty matrix until first needed
+  std::vector<Jacobian> jacobians;  // per body, computed on first use
+  std::vector<bool> have_jacobian;
   Vec3 tracked = Vec3::Zero();
   // A ball B(bound_center, bound_radius) containing every body: pairs of far-apart agents are culled
   // with one test instead of one per pair of bodies (see FactorSum::far_apart).
@@ -47,8 +48,9 @@ struct PosedAgent {
   double bound_radius = 0.0;
 
   const Jacobian& jacobian(int body) {
-    if (jacobians[body].size() == 0) {
+    if (!have_jacobian[body]) {
       jacobians[body] = agent->chain->jacobian(*q, X_WL, bodies[body].link, bodies[body].center);
+      have_jacobian[body] = true;
     }
     return jacobians[body];
   }
@@ -65,13 +67,13 @@ std::vector<std::string> body_labels(const MovingAgent& agent) {
   return labels;
 }
 
-PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
+// Poses the agent's bodies at q into `posed`, reusing its memory.
+void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& posed) {
   const geometry::KinematicChain& chain = *agent.chain;
-  PosedAgent posed;
   posed.agent = &agent;
   posed.q = &q;
   posed.X_WL = chain.link_poses(q);
-  posed.bodies.reserve(chain.num_ellipsoids() + agent.carried_ellipsoids_O.size());
+  posed.bodies.clear();
   int label = 0;
   for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
     for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) posed.bodies.push_back(posed_body(e_L, posed.X_WL[l], l, label++));
@@ -80,11 +82,19 @@ PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
   const Pose X_WO = posed.X_WL[ee] * agent.X_EO;
   for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) posed.bodies.push_back(posed_body(e_O, X_WO, ee, label++));
   posed.jacobians.resize(posed.bodies.size());
+  posed.have_jacobian.assign(posed.bodies.size(), false);
+  posed.bound_center.setZero();
+  posed.bound_radius = 0.0;
   for (const PosedBody& body : posed.bodies) posed.bound_center += body.center / static_cast<double>(posed.bodies.size());
   for (const PosedBody& body : posed.bodies) {
     posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius());
   }
   posed.tracked = agent.carried_object >= 0 ? Vec3(X_WO.translation()) : Vec3(posed.X_WL[ee].translation());
+}
+
+PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
+  PosedAgent posed;
+  pose_agent(agent, q, posed);
   return posed;
 }
 
@@ -99,12 +109,13 @@ struct FactorId {
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
 class FactorSum {
  public:
-  FactorSum(const NavigationScene& scene, std::vector<PosedAgent>& posed, NavigationValue& value)
-      : scene_(scene), posed_(posed), value_(value), r0_(scene.workspace.radius), cutoff_(scene.options.cutoff) {
-    value_.gradient_log_beta.clear();
-    value_.gradient_log_beta.reserve(scene.agents.size());
-    for (const MovingAgent& agent : scene.agents) {
-      value_.gradient_log_beta.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
+  FactorSum(const NavigationScene& scene, std::vector<PosedAgent>& posed, NavigationValue& value,
+            Eigen::VectorXd& scratch)
+      : scene_(scene), posed_(posed), scratch_(scratch), value_(value), r0_(scene.workspace.radius),
+        cutoff_(scene.options.cutoff) {
+    value_.gradient_log_beta.resize(scene.agents.size());
+    for (size_t a = 0; a < scene.agents.size(); ++a) {
+      value_.gradient_log_beta[a].setZero(scene.agents[a].chain->num_positions());
     }
   }
 
@@ -200,7 +211,7 @@ class FactorSum {
 
   const NavigationScene& scene_;
   std::vector<PosedAgent>& posed_;
-  Eigen::VectorXd scratch_;
+  Eigen::VectorXd& scratch_;
   NavigationValue& value_;
   double r0_;
   double cutoff_;
@@ -236,18 +247,46 @@ std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const E
   return bodies;
 }
 
-NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vector<Eigen::VectorXd>& q) {
+// The working memory of an evaluation, kept by a NavigationEvaluator from one evaluation to the next.
+struct NavigationEvaluator::Workspace {
+  std::vector<PosedAgent> posed;
+  std::vector<PosedBody> region_bodies, static_bodies;
+  std::vector<int> near_movers, near_statics, near_regions;
+  Eigen::VectorXd scratch;
+  NavigationValue value;
+};
+
+NavigationEvaluator::NavigationEvaluator(const NavigationScene& scene)
+    : scene_(scene), workspace_(std::make_unique<Workspace>()) {}
+NavigationEvaluator::~NavigationEvaluator() = default;
+
+const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::VectorXd>& q) {
+  const NavigationScene& scene = scene_;
   FERRY_CHECK(q.size() == scene.agents.size());
   const double r0 = scene.workspace.radius;
   const double kappa = scene.options.kappa;
-  NavigationValue value;
+  Workspace& w = *workspace_;
+  // Every field back to its default, keeping the vectors' memory.
+  NavigationValue& value = w.value;
+  {
+    std::vector<Eigen::VectorXd> gradient = std::move(value.gradient), gradient_gamma = std::move(value.gradient_gamma),
+                                 gradient_log_beta = std::move(value.gradient_log_beta);
+    std::string min_factor_pair = std::move(value.min_factor_pair);
+    value = NavigationValue();
+    value.gradient = std::move(gradient);
+    value.gradient_gamma = std::move(gradient_gamma);
+    value.gradient_log_beta = std::move(gradient_log_beta);
+    min_factor_pair.clear();
+    value.min_factor_pair = std::move(min_factor_pair);
+  }
 
-  std::vector<PosedAgent> posed;
-  posed.reserve(scene.agents.size());
-  for (size_t a = 0; a < scene.agents.size(); ++a) posed.push_back(pose_agent(scene.agents[a], q[a]));
-  std::vector<PosedBody> region_bodies, static_bodies;
-  region_bodies.reserve(scene.regions.size());
-  static_bodies.reserve(scene.obstacles.size());
+  std::vector<PosedAgent>& posed = w.posed;
+  posed.resize(scene.agents.size());
+  for (size_t a = 0; a < scene.agents.size(); ++a) pose_agent(scene.agents[a], q[a], posed[a]);
+  std::vector<PosedBody>& region_bodies = w.region_bodies;
+  std::vector<PosedBody>& static_bodies = w.static_bodies;
+  region_bodies.clear();
+  static_bodies.clear();
   for (const scenario::Region& region : scene.regions) {
     region_bodies.push_back({region.ball.center, geometry::Mat3::Identity(), Vec3::Constant(region.ball.radius)});
   }
@@ -256,11 +295,16 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   }
 
   // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1).
-  FactorSum factors(scene, posed, value);
+  FactorSum factors(scene, posed, value, w.scratch);
   for (int a = 0; a < static_cast<int>(scene.agents.size()); ++a) {
     const MovingAgent& agent = scene.agents[a];
     // Which other movers, static bodies and regions can be within the cutoff of agent a at all.
-    std::vector<int> near_movers, near_statics, near_regions;
+    std::vector<int>& near_movers = w.near_movers;
+    std::vector<int>& near_statics = w.near_statics;
+    std::vector<int>& near_regions = w.near_regions;
+    near_movers.clear();
+    near_statics.clear();
+    near_regions.clear();
     for (int b = a + 1; b < static_cast<int>(scene.agents.size()); ++b) {  // other movers, each pair once
       if (!factors.far_apart(a, posed[b].bound_center, posed[b].bound_radius)) near_movers.push_back(b);
     }
@@ -291,14 +335,14 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
 
   // γ: Σ over moving agents of |p − p_goal|²/r_0² plus the joint-space term, divided by gamma_scale.
   double gamma = 0.0;
-  value.gradient_gamma.clear();
-  value.gradient_gamma.reserve(scene.agents.size());
+  value.gradient_gamma.resize(scene.agents.size());
   for (size_t a = 0; a < scene.agents.size(); ++a) {
     const MovingAgent& agent = scene.agents[a];
     const Vec3 error = posed[a].tracked - agent.goal_point_W;
     const Jacobian J_tracked =
         agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked);
-    Eigen::VectorXd grad = 2.0 * J_tracked.topRows<3>().transpose() * error / (r0 * r0);
+    Eigen::VectorXd& grad = value.gradient_gamma[a];
+    grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * error / (r0 * r0);
     gamma += error.squaredNorm() / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const double scale = coordinate_scale(*agent.chain, j, r0);
@@ -307,15 +351,12 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
       grad[j] += 2.0 * scene.options.joint_goal_weight * dq / scale;
     }
     grad /= scene.options.gamma_scale;
-    value.gradient_gamma.push_back(std::move(grad));
   }
   gamma /= scene.options.gamma_scale;
   value.gamma = gamma;
 
-  value.gradient.reserve(scene.agents.size());
-  for (const MovingAgent& agent : scene.agents) {
-    value.gradient.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
-  }
+  value.gradient.resize(scene.agents.size());
+  for (size_t a = 0; a < scene.agents.size(); ++a) value.gradient[a].setZero(scene.agents[a].chain->num_positions());
   if (value.contact) {
     value.phi = 1.0;
     value.one_minus_phi = 0.0;
@@ -342,6 +383,10 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
     value.gradient[a] = scale * (value.gradient_gamma[a] - (gamma / kappa) * value.gradient_log_beta[a]);
   }
   return value;
+}
+
+NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vector<Eigen::VectorXd>& q) {
+  return NavigationEvaluator(scene).evaluate(q);
 }
 
 std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count) {

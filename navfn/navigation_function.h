@@ -9,6 +9,7 @@
 // naive evaluation rounds φ to exactly 1.0 and its gradient to ~1e-11 (math.md §8 R1). docs/control.md
 // lists the obstacle sets, goals, normalizations and deviations from the paper.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -101,6 +102,23 @@ struct NavigationValue {
 /// Evaluates (5) at q (one vector per moving agent, in scene order). Never throws for a contact: it
 /// reports it (contact = true, min_factor ≤ 0 names the pair).
 NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
+
+/// The same evaluation, repeated (once per simulation step) without reallocating its working memory.
+/// Keeps a reference to the scene, which may change between evaluations (e.g. its gamma_scale).
+class NavigationEvaluator {
+ public:
+  explicit NavigationEvaluator(const NavigationScene& scene);
+  ~NavigationEvaluator();
+  NavigationEvaluator(const NavigationEvaluator&) = delete;
+  NavigationEvaluator& operator=(const NavigationEvaluator&) = delete;
+  /// Bit for bit evaluate_navigation(scene, q); valid until the next call.
+  const NavigationValue& evaluate(const std::vector<Eigen::VectorXd>& q);
+
+ private:
+  struct Workspace;  // posed bodies, Jacobians, scratch vectors (navigation_function.cc)
+  const NavigationScene& scene_;
+  std::unique_ptr<Workspace> workspace_;
+};
 
 /// Pairs of ellipsoids of a chain on links that are neither rigidly connected (fixed joints) nor
 /// adjacent across one movable joint: the non-adjacent self pairs of Sec. 4.1. With `carried_count`

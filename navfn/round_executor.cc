@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "common/errors.h"
@@ -63,8 +64,8 @@ class RoundRunner {
     while (!finished) {
       const long step = plant_.step_count() - start_step_;
       read_state();
-      NavigationValue value;
-      if (has_motion_) value = evaluate_navigation(scene_, moving_q());
+      static const NavigationValue kNoMotion;
+      const NavigationValue& value = has_motion_ ? evaluator_->evaluate(moving_q()) : kNoMotion;
       // V of Lemma 1 at every sample (the mass matrices are not needed for control).
       const bool sample_now = step % sample_steps_ == 0;
       const double V = has_motion_ && sample_now ? lyapunov(value) : std::nan("");
@@ -114,6 +115,7 @@ class RoundRunner {
       return;
     }
     normalize_gamma_at(scene_, moving_q());
+    evaluator_ = std::make_unique<NavigationEvaluator>(scene_);
     stuck_anchor_.assign(scene_.agents.size(), geometry::Vec3::Zero());
     stuck_since_.assign(scene_.agents.size(), -1);  // no observation yet
   }
@@ -139,7 +141,12 @@ class RoundRunner {
     for (int j = 0; j < plant_.num_objects(); ++j) object_poses_.push_back(plant_.object_pose(j));
   }
 
-  std::vector<Eigen::VectorXd> moving_q() const { return moving_configurations(scene_, q_); }
+  // The moving agents' configurations, in scene order (in place: this runs every step).
+  const std::vector<Eigen::VectorXd>& moving_q() {
+    moving_q_.resize(scene_.agents.size());
+    for (size_t a = 0; a < scene_.agents.size(); ++a) moving_q_[a] = q_[scene_.agents[a].agent];
+    return moving_q_;
+  }
 
   double lyapunov(const NavigationValue& value) const {
     double kinetic = 0;
@@ -298,6 +305,8 @@ class RoundRunner {
   long sample_steps_ = 1, max_steps_ = 0, start_step_ = 0;
   bool has_motion_ = false;
   NavigationScene scene_;
+  std::unique_ptr<NavigationEvaluator> evaluator_;  // of scene_, once built
+  std::vector<Eigen::VectorXd> moving_q_;
   std::vector<Eigen::VectorXd> q_, qd_;
   std::vector<geometry::Pose> object_poses_;
   std::vector<geometry::Vec3> stuck_anchor_;
