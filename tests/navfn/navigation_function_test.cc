@@ -184,5 +184,40 @@ TEST_F(Fig2Scene, ContactIsReportedWithThePairNeverMultipliedThrough) {
   EXPECT_NE(value.min_factor_pair.find("region pi2"), std::string::npos) << value.min_factor_pair;
 }
 
+// The round executor evaluates (5) through a NavigationEvaluator that keeps its working memory from
+// step to step: it must give exactly what evaluate_navigation gives, whatever was evaluated before
+// (contacts included) and after a change of the scene's options.
+TEST_F(Fig2Scene, EvaluatorRepeatsEvaluateNavigationBitForBit) {
+  std::mt19937_64 rng(11);
+  NavigationEvaluator evaluator(scene_);
+  int contacts = 0;
+  for (int k = 0; k < 200; ++k) {
+    const std::vector<VectorXd> q = clustered(rng, k % 2 == 0 ? 0.3 : 1.5);
+    if (k == 100) scene_.options.gamma_scale *= 2;
+    const NavigationValue expected = evaluate_navigation(scene_, q);
+    const NavigationValue& value = evaluator.evaluate(q);
+    contacts += expected.contact;
+    ASSERT_EQ(value.contact, expected.contact) << k;
+    // Exact comparisons (NaN-free here): the same arithmetic in the same order.
+    EXPECT_EQ(value.phi, expected.phi) << k;
+    EXPECT_EQ(value.one_minus_phi, expected.one_minus_phi) << k;
+    EXPECT_EQ(value.log_phi, expected.log_phi) << k;
+    EXPECT_EQ(value.gamma, expected.gamma) << k;
+    EXPECT_EQ(value.log_beta, expected.log_beta) << k;
+    EXPECT_EQ(value.min_factor, expected.min_factor) << k;
+    EXPECT_EQ(value.min_factor_pair, expected.min_factor_pair) << k;
+    EXPECT_EQ(value.min_factor_separation, expected.min_factor_separation) << k;
+    EXPECT_EQ(value.num_factors, expected.num_factors) << k;
+    ASSERT_EQ(value.gradient.size(), expected.gradient.size());
+    for (size_t a = 0; a < expected.gradient.size(); ++a) {
+      EXPECT_EQ(value.gradient[a], expected.gradient[a]) << k;
+      EXPECT_EQ(value.gradient_gamma[a], expected.gradient_gamma[a]) << k;
+      EXPECT_EQ(value.gradient_log_beta[a], expected.gradient_log_beta[a]) << k;
+    }
+  }
+  EXPECT_GT(contacts, 0);    // both outcomes were exercised
+  EXPECT_LT(contacts, 200);
+}
+
 }  // namespace
 }  // namespace ferry::navfn
