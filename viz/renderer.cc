@@ -191,6 +191,7 @@ struct Renderer::Impl {
     std::vector<std::vector<PixelRect>> chunk_rects;  // per polyline, per run of kSegmentsPerChunk segments
   } drawn;
   cv::Mat picture;                     // BGRA, output size: the drawn scene reduced, without the overlay
+  cv::Mat overlaid;                    // BGR, output size: the picture with the overlay (kept to reuse its memory)
   std::vector<std::uint8_t> readback;  // BGRA rows of one redrawn rectangle at the render size
 
   Impl(int w, int h, int s) : width(w), height(h), supersample(s), render_width(w * s), render_height(h * s) {
@@ -586,14 +587,13 @@ Image Renderer::render(const DrawScene& scene, const Camera& camera) {
   now.polylines = scene.polylines;
   gl.drawn = std::move(now);
 
-  cv::Mat bgr;
-  cv::cvtColor(gl.picture, bgr, cv::COLOR_BGRA2BGR);
+  cv::cvtColor(gl.picture, gl.overlaid, cv::COLOR_BGRA2BGR);
   // OpenCV puts pixel centres at integer coordinates, project() at half-integers.
-  internal::draw_overlay(bgr, scene, [&](const geometry::Vec3& p_W) {
+  internal::draw_overlay(gl.overlaid, scene, [&](const geometry::Vec3& p_W) {
     const Eigen::Vector3d p = project(camera, p_W);
     return Eigen::Vector3d(p.x() - 0.5, p.y() - 0.5, p.z());
   });
-  return internal::from_bgr(bgr);
+  return internal::from_bgr(gl.overlaid);
 }
 
 }  // namespace ferry::viz

@@ -176,8 +176,9 @@ TEST_F(Figures, DefaultVideoReproducesTheRenderedFrames) {
   EXPECT_EQ(frames, 31);
   // Measured on these frames: 4:2:0 chroma alone (libx264 lossless, CRF 0) limits the worst frame to
   // 39.3 dB; libx264 veryfast CRF 20 gives 38.1 dB (cv::VideoWriter's old medium CRF 23: 38.1 dB),
-  // MPEG-4 at quantiser 3 38.8 dB. Red and blue swapped gives at most 35.0 dB, the picture shifted by
-  // one pixel at most 26.6 dB: 36.5 dB separates the two.
+  // MPEG-4 at quantiser 3 38.8 dB. Red and blue swapped gives at most 35.0 dB, chroma taken from one
+  // pixel of four (swscale's fast BGR24 path) 35.2 dB, the picture shifted by one pixel at most
+  // 26.6 dB: 36.5 dB separates the two groups.
   EXPECT_GT(worst_psnr, 36.5) << "codec " << report.codec << " (" << report.encoder << ")";
 }
 
