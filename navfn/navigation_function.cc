@@ -238,7 +238,10 @@ double coordinate_scale(const geometry::KinematicChain& chain, int index, double
 }  // namespace
 
 geometry::Vec3 tracked_point(const MovingAgent& agent, const Eigen::VectorXd& q) {
-  return pose_agent(agent, q).tracked;
+  // What pose_agent computes as `tracked`, without posing the bodies (the executor asks every sample).
+  const geometry::KinematicChain& chain = *agent.chain;
+  const Pose X_WE = chain.link_poses(q)[chain.end_effector_link()];
+  return agent.carried_object >= 0 ? Vec3((X_WE * agent.X_EO).translation()) : Vec3(X_WE.translation());
 }
 
 std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const Eigen::VectorXd& q) {
