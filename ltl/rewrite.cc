@@ -1,5 +1,6 @@
 #include "ltl/rewrite.h"
 
+#include <memory>
 #include <unordered_map>
 
 #include "common/errors.h"
@@ -196,6 +197,26 @@ bool may_absorb_obligation(const FormulaPtr& keeper, const FormulaPtr& implied) 
   return !has_eventuality(implied) || is_suspendable(keeper);
 }
 
+// The propositions of f as bits (hash mod 64) and whether f contains true or false. Every
+// derivation of syntactically_implies(a, b) ends in equal subformulas or in a constant, so when
+// neither contains a constant and their bits are disjoint, a cannot imply b: the test is skipped.
+struct AtomSketch {
+  std::uint64_t atoms = 0;
+  bool constant = false;
+};
+AtomSketch sketch(const Formula& f) {
+  AtomSketch result;
+  if (f.op() == Op::kAtom) result.atoms = std::uint64_t{1} << (f.hash() % 64);
+  result.constant = f.is_constant();
+  for (const FormulaPtr& child : f.children()) {
+    const AtomSketch below = sketch(*child);
+    result.atoms |= below.atoms;
+    result.constant = result.constant || below.constant;
+  }
+  return result;
+}
+bool may_imply(const AtomSketch& a, const AtomSketch& b) { return a.constant || b.constant || (a.atoms & b.atoms) != 0; }
+
 // Shared by conjunction and disjunction. For a conjunction (is_and): complementary literals give
 // false, a child implied by another child is dropped, X b & X c = X(b & c). Dually for a
 // disjunction.
@@ -204,6 +225,8 @@ FormulaPtr make_junction(bool conservative, bool is_and, std::vector<FormulaPtr>
   const Op op = is_and ? Op::kAnd : Op::kOr;
   if (joined->op() != op) return joined;
   const std::vector<FormulaPtr>& all = joined->children();
+  std::vector<AtomSketch> sketches;
+  for (const FormulaPtr& child : all) sketches.push_back(sketch(*child));
   std::vector<FormulaPtr> kept;
   std::vector<FormulaPtr> next_operands;
   for (size_t i = 0; i < all.size(); ++i) {
@@ -211,6 +234,7 @@ FormulaPtr make_junction(bool conservative, bool is_and, std::vector<FormulaPtr>
     for (size_t j = 0; j < all.size() && !redundant; ++j) {
       if (i == j) continue;
       if (complementary_literals(all[i], all[j])) return make_constant(!is_and);
+      if (!may_imply(sketches[i], sketches[j])) continue;  // the relation is symmetric
       // all[j] makes all[i] redundant; on mutual implication keep the earlier one.
       const bool dominates = is_and ? syntactically_implies(all[j], all[i]) &&
                                           (!conservative || may_absorb_obligation(all[j], all[i]))
@@ -279,6 +303,9 @@ FormulaPtr make_disjunction(bool conservative, std::vector<FormulaPtr> children)
   return make_junction(conservative, false, std::move(children));
 }
 
+}  // namespace
+
+// Declared in rewrite.h for StateSimplifier; its memo keeps every rewritten subformula.
 class Simplifier {
  public:
   explicit Simplifier(bool conservative) : conservative_(conservative) {}
@@ -325,9 +352,30 @@ class Simplifier {
   std::unordered_map<FormulaPtr, FormulaPtr, FormulaHash, FormulaEqual> memo_;
 };
 
+namespace {
+// Whether f is in negation normal form already (then NNF is f itself, without a copy).
+bool in_negation_normal_form(const Formula& f) {
+  switch (f.op()) {
+    case Op::kTrue:
+    case Op::kFalse:
+    case Op::kAtom: return true;
+    case Op::kNot: return f.child(0)->op() == Op::kAtom;
+    case Op::kNext:
+    case Op::kFinally:
+    case Op::kGlobally:
+    case Op::kUntil:
+    case Op::kRelease:
+    case Op::kAnd:
+    case Op::kOr:
+      for (const FormulaPtr& child : f.children())
+        if (!in_negation_normal_form(*child)) return false;
+      return true;
+    default: return false;
+  }
+}
 }  // namespace
 
-FormulaPtr negation_normal_form(const FormulaPtr& f) { return nnf(f, false); }
+FormulaPtr negation_normal_form(const FormulaPtr& f) { return in_negation_normal_form(*f) ? f : nnf(f, false); }
 FormulaPtr negated_normal_form(const FormulaPtr& f) { return nnf(f, true); }
 
 FormulaPtr simplify(const FormulaPtr& f) {
@@ -335,10 +383,11 @@ FormulaPtr simplify(const FormulaPtr& f) {
   return simplifier.run(negation_normal_form(f));
 }
 
-FormulaPtr simplify_state(const FormulaPtr& f) {
-  Simplifier simplifier(true);
-  return simplifier.run(negation_normal_form(f));
-}
+StateSimplifier::StateSimplifier() : simplifier_(std::make_unique<Simplifier>(true)) {}
+StateSimplifier::~StateSimplifier() = default;
+FormulaPtr StateSimplifier::operator()(const FormulaPtr& f) { return simplifier_->run(negation_normal_form(f)); }
+
+FormulaPtr simplify_state(const FormulaPtr& f) { return StateSimplifier()(f); }
 
 bool is_eventual(const FormulaPtr& f) {
   switch (f->op()) {

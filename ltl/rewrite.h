@@ -2,6 +2,8 @@
 // Language-preserving rewriting of LTL formulas before translation: negation normal form and
 // simplification rules (Somenzi & Bloem 2000; Babiak et al. 2012, "LTL to Büchi automata
 // translation: fast and more deterministic"), plus a cheap syntactic implication test.
+#include <memory>
+
 #include "ltl/formula.h"
 
 namespace ferry::ltl {
@@ -24,6 +26,19 @@ FormulaPtr simplify(const FormulaPtr& f);
 /// eventualities the remaining conjuncts would keep postponing (see may_absorb_obligation in
 /// rewrite.cc), so the translator's acceptance marks stay correct.
 FormulaPtr simplify_state(const FormulaPtr& f);
+
+class Simplifier;
+/// simplify_state() for many formulas in a row: rewritten subformulas are remembered between calls
+/// (the states of one tableau share most of their conjuncts).
+class StateSimplifier {
+ public:
+  StateSimplifier();
+  ~StateSimplifier();
+  FormulaPtr operator()(const FormulaPtr& f);
+
+ private:
+  std::unique_ptr<Simplifier> simplifier_;
+};
 
 /// Sound but incomplete: true only if every word satisfying `a` satisfies `b`. Both in NNF.
 bool syntactically_implies(const FormulaPtr& a, const FormulaPtr& b);

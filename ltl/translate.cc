@@ -133,7 +133,7 @@ class Translator {
       std::map<std::pair<int, std::uint32_t>, Guard> edges;
       for (const Term& term : expand(formula_of[state])) {
         FormulaPtr successor = make_and(term.next);
-        if (options_.simplify) successor = simplify_state(successor);
+        if (options_.simplify) successor = simplify_state_(successor);
         if (successor->op() == Op::kFalse) continue;
         const int target = state_for(successor);
         edges[{target, term.promises}].cubes.push_back(term.letter);
@@ -219,6 +219,7 @@ class Translator {
   std::vector<std::string> propositions_;
   std::map<std::string, int> index_;
   std::vector<FormulaPtr> eventualities_;
+  StateSimplifier simplify_state_;  // one for all states: they share their conjuncts
   std::unordered_map<FormulaPtr, int, FormulaHash, FormulaEqual> set_of_;
   std::unordered_map<FormulaPtr, std::vector<Term>, FormulaHash, FormulaEqual> expansion_;
 };

@@ -199,5 +199,68 @@ TEST(PlannerOptimality, RandomSmallProblemsAgreeWithBruteForce) {
   EXPECT_GE(satisfied, 12);  // the sample must exercise the search, not only unsatisfiable cases
 }
 
+// The region relaxation (region_relaxation.h) bounds marks of the form "entity in region": tasks on
+// such propositions only, with objects to carry, grasps held at the start, uneven manipulation
+// costs and distances that break the triangle inequality, each against brute force.
+TEST(PlannerOptimality, RegionTasksWithObjectsAgreeWithBruteForce) {
+  std::mt19937_64 rng(20261213);  // fixed seed: the cases are reproducible
+  const std::vector<std::string> templates = {"G F x & G F y", "G F (x & F y)", "F x & G F y", "G F x",
+                                              "F (x & F y)",   "G F x & F G y", "x U y"};
+  int satisfied = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int K = 3, N = 1 + static_cast<int>(rng() % 2), M = 1 + static_cast<int>(rng() % 2);
+    PlanningProblem problem = testing::bare_problem(K, N, M);
+    // One proposition per entity and region ("o1@r2"), as in the scaling family.
+    auto name = [](const std::string& entity, int k) { return entity + "_at_r" + std::to_string(k); };
+    for (auto& a : problem.agents)
+      for (int k = 0; k < K; ++k) a.services[k] = {name(a.name, k)};
+    for (auto& o : problem.objects)
+      for (int k = 0; k < K; ++k) o.services[k] = {name(o.name, k)};
+    auto instantiate = [&](const std::string& entity) {
+      const std::string text = templates[rng() % templates.size()];
+      const std::string x = name(entity, static_cast<int>(rng() % K)), y = name(entity, static_cast<int>(rng() % K));
+      std::string out;
+      for (char c : text) out += c == 'x' ? x : c == 'y' ? y : std::string(1, c);
+      return out;
+    };
+    for (auto& o : problem.objects) o.task = instantiate(o.name);
+    if (rng() % 2 == 0) problem.agents[0].task = instantiate(problem.agents[0].name);
+    if (rng() % 2 == 0) {  // a0 starts holding o0, which shares its start region
+      problem.initial_grasp.assign(N, -1);
+      problem.initial_grasp[0] = 0;
+    }
+    problem.beta = 1 + static_cast<double>(rng() % 10);
+    problem.cost.manipulation = 0.2 + static_cast<double>(rng() % 20) / 10;
+    if (trial % 2 == 1) {
+      problem.cost.motion = MotionCost::kRegionDistance;
+      problem.region_distance.assign(K, std::vector<double>(K, 0.0));
+      for (int a = 0; a < K; ++a)
+        for (int b = a + 1; b < K; ++b)
+          problem.region_distance[a][b] = problem.region_distance[b][a] = 0.5 + static_cast<double>(rng() % 40) / 10;
+    }
+    std::string tasks;
+    for (const auto& a : problem.agents) tasks += a.task + " ; ";
+    for (const auto& o : problem.objects) tasks += o.task + " ; ";
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": N = " + std::to_string(N) + ", M = " + std::to_string(M) + ": " + tasks);
+    satisfied += std::isfinite(check_against_brute_force(problem, 6));
+  }
+  EXPECT_GE(satisfied, 16);  // the sample must exercise the search, not only unsatisfiable cases
+}
+
+// The scaling family's optima, as the search found them with its per-agent bounds alone (before the
+// region relaxation existed; docs/planning.md): a stronger bound must not change them.
+TEST(PlannerOptimality, ScalingFamilyOptimaDoNotDependOnTheBounds) {
+  const struct {
+    int K, N, M;
+    double cost;
+  } cases[] = {{2, 2, 1, 41}, {5, 2, 1, 54}, {6, 2, 1, 54}, {7, 2, 1, 54},
+               {4, 2, 2, 65}, {4, 3, 1, 71}, {5, 3, 1, 75}, {6, 3, 2, 96}};
+  for (const auto& c : cases) {
+    const Plan result = plan(scaling_family_problem(c.K, c.N, c.M));
+    ASSERT_EQ(result.status, PlanStatus::kSatisfied) << result.message;
+    EXPECT_NEAR(result.total_cost, c.cost, kCostTolerance) << "K" << c.K << "N" << c.N << "M" << c.M;
+  }
+}
+
 }  // namespace
 }  // namespace ferry::ltl
