@@ -100,12 +100,8 @@ struct VideoFile::Impl {
     const AVRational frame_rate = av_d2q(fps, 100000);
     encoder->time_base = av_inv_q(frame_rate);
     encoder->framerate = frame_rate;
-    encoder->pix_fmt = AV_PIX_FMT_YUV420P;
-    if (codec_found->pix_fmts != nullptr) {
-      bool has_yuv420p = false;
-      for (const AVPixelFormat* f = codec_found->pix_fmts; *f != AV_PIX_FMT_NONE; ++f) has_yuv420p |= *f == AV_PIX_FMT_YUV420P;
-      if (!has_yuv420p) encoder->pix_fmt = codec_found->pix_fmts[0];  // MJPEG: full-range yuvj420p
-    }
+    // The encoder's first choice: 4:2:0 for libx264 and MPEG-4, full-range 4:2:0 for MJPEG.
+    encoder->pix_fmt = codec_found->pix_fmts != nullptr ? codec_found->pix_fmts[0] : AV_PIX_FMT_YUV420P;
     // swscale converts with the BT.601 matrix; saying so keeps players from assuming BT.709 for HD.
     encoder->colorspace = AVCOL_SPC_SMPTE170M;
     encoder->color_primaries = AVCOL_PRI_SMPTE170M;
