@@ -81,20 +81,47 @@ TEST(RunBadInput, UnwritableOutputFolderWritesNothing) {
   EXPECT_EQ(std::distance(fs::directory_iterator(scratch.path()), fs::directory_iterator()), 1);  // only a_file
 }
 
+// Writes the LTL scenario with `from` (which must occur) replaced by `to` into `folder`, with the
+// model paths made absolute; returns its path.
+fs::path scenario_variant(const fs::path& folder, const std::string& from, const std::string& to) {
+  std::string yaml = slurp(kLtlScenario);
+  const std::size_t at = yaml.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  yaml.replace(at, from.size(), to);
+  const std::string models = "../models/";
+  for (std::size_t m = yaml.find(models); m != std::string::npos; m = yaml.find(models, m))
+    yaml.replace(m, models.size(), (fs::path(FERRY_ASSETS_DIR) / "models").string() + "/");
+  const fs::path path = folder / "variant.yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
 TEST(RunUnsatisfiable, ReportsTheFormulasAndExitsOne) {
   ScratchFolder scratch;
-  std::string yaml = slurp(kLtlScenario);
-  const std::string task = "task: \"G F (red & F blue)\"";
-  yaml.replace(yaml.find(task), task.size(), "task: \"G red & F blue\"");  // a1 must stay in pi1 yet reach pi2
-  const std::string models = "../models/";
-  for (std::size_t at = yaml.find(models); at != std::string::npos; at = yaml.find(models, at))
-    yaml.replace(at, models.size(), (fs::path(FERRY_ASSETS_DIR) / "models").string() + "/");
-  std::ofstream(scratch.path() / "unsat.yaml") << yaml;
-  const ProcessResult r = run_ferry({"run", (scratch.path() / "unsat.yaml").string(), "--quiet", "-o", (scratch.path() / "out").string()},
+  // a1 must stay in pi1 yet reach pi2.
+  const fs::path unsat = scenario_variant(scratch.path(), "task: \"G F (red & F blue)\"", "task: \"G red & F blue\"");
+  const ProcessResult r = run_ferry({"run", unsat.string(), "--quiet", "-o", (scratch.path() / "out").string()},
                                     scratch.path());
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("unsatisfiable"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("G red & F blue"), std::string::npos) << "the message must name the formula: " << r.out;
+}
+
+// A round that cannot finish in time stops the run: everything produced so far is written, the
+// report says which round ended how, and the exit code is 1.
+TEST(RunTimeout, StopsCleanlyWritesWhatItHasAndExitsOne) {
+  ScratchFolder scratch;
+  // 0.2 s of simulated time is far too short for the first round (each takes seconds).
+  const fs::path hurried = scenario_variant(scratch.path(), "max_round_time: 60", "max_round_time: 0.2");
+  const fs::path out = scratch.path() / "out";
+  const ProcessResult r = run_ferry({"run", hurried.string(), "--no-video", "--quiet", "-o", out.string()}, scratch.path());
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  for (const char* file : {"plan.json", "trajectory.csv", "verify.json", "report.md"})
+    EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+  const std::string report = slurp(out / "report.md");
+  EXPECT_NE(report.find("**Verdict: FAILED**"), std::string::npos) << report;
+  EXPECT_NE(report.find("ended timeout"), std::string::npos) << report;
+  EXPECT_NE(report.find("the run stopped there"), std::string::npos) << report;
 }
 
 }  // namespace
