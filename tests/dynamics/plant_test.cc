@@ -240,6 +240,46 @@ TEST(PlantTest, ContactsNameTheLinkInsideARigidGroup) {
   EXPECT_TRUE(boom);
 }
 
+// An agent gets its load link at its first grasp: its multibody is rebuilt mid-motion. The rebuild
+// must keep the state exactly, and the massless load link left after a release must not change the
+// agent's dynamics.
+TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing) {
+  const scenario::Scenario scenario = sec5();
+  Plant reference(scenario), rebuilt(scenario);
+  Pose far = Pose::Identity();
+  far.translation() << 0, -8, 0.05;  // o1 on the ground, far from every agent
+  for (Plant* plant : {&reference, &rebuilt}) {
+    plant->detach(kA1);
+    plant->set_object_pose(kO1, far);
+  }
+  const auto drive = [](Plant& plant) {  // a2 accelerates along x and swings its arm
+    for (int i = 0; i < plant.num_agents(); ++i) plant.set_torques(i, plant.gravity_compensation(i));
+    plant.set_torques(kA2, plant.gravity_compensation(kA2) + Eigen::Vector3d(20, -10, 2));
+    plant.step();
+  };
+  for (int s = 0; s < 200; ++s) {
+    drive(reference);
+    drive(rebuilt);
+  }
+  const Eigen::VectorXd q = rebuilt.q(kA2), qd = rebuilt.qd(kA2);
+  ASSERT_GT(qd.norm(), 0.1);  // moving
+  rebuilt.attach(kA2, kO1);  // a2's first grasp: rebuilt with a load link
+  EXPECT_EQ(rebuilt.q(kA2), q);  // exactly
+  EXPECT_EQ(rebuilt.qd(kA2), qd);
+  rebuilt.detach(kA2);  // the load link stays, massless
+  double worst = 0;
+  for (int s = 0; s < 1000; ++s) {
+    drive(reference);
+    drive(rebuilt);
+    worst = std::max(worst, (rebuilt.q(kA2) - reference.q(kA2)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (rebuilt.qd(kA2) - reference.qd(kA2)).cwiseAbs().maxCoeff());
+  }
+  std::cout << "[ measured ] a2 with vs without a massless load link, 1 s: max |Δq|, |Δq̇| = " << worst << "\n";
+  // A zero-mass fixed link adds exact zeros to Bullet's articulated-body sums (measured 0); the bound
+  // 1e-12 would still allow round-off from a different summation order.
+  EXPECT_LT(worst, 1e-12);
+}
+
 // A general serial chain (tests/dynamics/data/skew_arm.urdf: rotated joint and inertial frames,
 // off-axis joints, full inertia tensors) replaces a2: Bullet's model of it must have Ferry's B and g.
 TEST(PlantTest, GeneralChainHasFerrysMassMatrixAndGravityVector) {
