@@ -363,7 +363,7 @@ struct Renderer::Impl {
       if (in_old) changed.push_back(drawn.mesh_rects[i]);
       if (in_new) changed.push_back(now.mesh_rects[i]);
     }
-    const std::size_t line_count = std::max(drawn.polylines.size(), now.polylines.size());
+    const std::size_t line_count = std::max(drawn.polylines.size(), scene.polylines.size());
     for (std::size_t l = 0; l < line_count; ++l) {
       const bool in_old = l < drawn.polylines.size(), in_new = l < scene.polylines.size();
       // Points shared by both versions: chunks made only of them are drawn identically.

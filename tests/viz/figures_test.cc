@@ -150,6 +150,23 @@ TEST_F(Figures, VideoHasTheFramesAndSizeAsked) {
   EXPECT_EQ(frames, 41);
 }
 
+// Frames of one animation are redrawn only where something changed (viz/renderer.h); each must equal
+// the same frame drawn from scratch by a new animation, bit for bit.
+TEST_F(Figures, AnimationFramesEqualFramesDrawnFromScratch) {
+  FigureOptions options;
+  options.width = 480;
+  options.height = 270;
+  VideoOptions video;
+  video.speed = 10;  // 31 frames of the 10 s round
+  TrajectoryAnimation animation(*scenario_, *trajectory_, options, video);
+  for (int f = 0; f < animation.frames(); ++f) {
+    const Image redrawn = animation.frame(f);
+    if (f % 6 != 0) continue;  // frames 0, 6, …, 30: the paths appear, grow and the bodies move between them
+    TrajectoryAnimation fresh(*scenario_, *trajectory_, options, video);
+    EXPECT_EQ(redrawn.rgb, fresh.frame(f).rgb) << "frame " << f;
+  }
+}
+
 // The default video (H.264 at 1280×720 from the 2×-supersampled frames) shows what the animation
 // drew: every decoded frame is compared with the animation's own frame.
 TEST_F(Figures, DefaultVideoReproducesTheRenderedFrames) {

@@ -152,7 +152,8 @@ TEST(Renderer, OverlayMarkersLabelsLegendAndTitle) {
 
 // A scene at step k of a small animation: a box and a sphere moving (the sphere passes under the
 // translucent region), a path growing by a few points per step, and a translucent ghost moving
-// across the region. Step 5 restarts the path (a new round) with another colour.
+// across the region. Step 5 restarts the path (a new round) with another colour. A second path
+// exists in steps 2…5 only (a body that starts and stops moving), and one mesh exists from step 3 on.
 DrawScene animated_scene(int k) {
   DrawScene scene = known_scene();
   scene.meshes.push_back({unit_sphere(), placed(Vec3(0.4 * k, 1, 0.3), Vec3(0.3, 0.3, 0.3)), kBox});
@@ -164,6 +165,8 @@ DrawScene animated_scene(int k) {
     path.points_W.push_back(Vec3(-4 + 0.05 * p, -1 + std::sin(0.2 * p), 0.4));
   }
   scene.polylines.push_back(path);
+  if (k >= 2 && k <= 5) scene.polylines.push_back({{Vec3(-4, 3, 0.4), Vec3(-1, 4, 0.4), Vec3(1, 3.5 - 0.2 * k, 0.4)}, kBox, 5});
+  if (k >= 3) scene.meshes.push_back({unit_box(), placed(Vec3(3, -2, 0.2), Vec3(0.5, 0.5, 0.4)), kPath});
   return scene;
 }
 
