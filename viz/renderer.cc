@@ -149,8 +149,8 @@ struct PixelRect {
 // Polylines are culled against the redrawn rectangles in runs of this many segments.
 constexpr std::size_t kSegmentsPerChunk = 32;
 
-// Rasterisation touches pixels whose centres lie inside a primitive, and lines are quads grown by
-// half their width at both ends: two render pixels beyond that is a safe bound for what a primitive
+// Rasterisation touches only pixels whose centres lie inside a primitive: two render pixels beyond a
+// primitive's projected bounds (for lines: their quads, see chunk_bounds) is a safe bound for what it
 // can change.
 constexpr int kRectMarginPx = 2;
 
@@ -347,7 +347,9 @@ struct Renderer::Impl {
       points.clear();
       const std::size_t last = std::min((c + 1) * kSegmentsPerChunk, line.points_W.size() - 1);
       for (std::size_t k = c * kSegmentsPerChunk; k <= last; ++k) points.push_back(line.points_W[k].cast<float>());
-      rects.push_back(bounds(view_projection, points, 0.5 * line.width_px * supersample));
+      // A segment's quad reaches half the width along and across it from each end: at most
+      // width·√2/2 from the end point in x or y.
+      rects.push_back(bounds(view_projection, points, std::sqrt(0.5) * line.width_px * supersample));
     }
     return rects;
   }
