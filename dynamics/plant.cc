@@ -571,6 +571,18 @@ Eigen::VectorXd Plant::qd(int agent) const {
   return qd;
 }
 
+void Plant::joint_state(int agent, Eigen::VectorXd& q, Eigen::VectorXd& qd) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  const AgentBody& a = world_->agents[agent];
+  const int n = static_cast<int>(a.bullet_link_of_q.size());
+  q.resize(n);
+  qd.resize(n);
+  for (int k = 0; k < n; ++k) {
+    q[k] = a.multibody->getJointPos(a.bullet_link_of_q[k]);
+    qd[k] = a.multibody->getJointVel(a.bullet_link_of_q[k]);
+  }
+}
+
 geometry::Pose Plant::object_pose(int object) const {
   FERRY_CHECK(object >= 0 && object < num_objects());
   const World& w = *world_;

@@ -70,6 +70,9 @@ class Plant {
   /// Joint positions q_i (m, rad) and velocities q̇_i (m/s, rad/s) in the chain's q order.
   Eigen::VectorXd q(int agent) const;
   Eigen::VectorXd qd(int agent) const;
+  /// Both at once into q and qd, reusing their memory when they already have the size (the round
+  /// executor reads every agent every step).
+  void joint_state(int agent, Eigen::VectorXd& q, Eigen::VectorXd& qd) const;
   /// X_WO: pose of the object's frame (its URDF root link) in the world.
   geometry::Pose object_pose(int object) const;
   /// [v_WOo; ω_WO]: linear velocity of the object frame's origin and angular velocity, world frame

@@ -130,15 +130,12 @@ class RoundRunner {
     }
   }
 
-  void read_state() {
-    q_.clear();
-    qd_.clear();
-    object_poses_.clear();
-    for (int i = 0; i < plant_.num_agents(); ++i) {
-      q_.push_back(plant_.q(i));
-      qd_.push_back(plant_.qd(i));
-    }
-    for (int j = 0; j < plant_.num_objects(); ++j) object_poses_.push_back(plant_.object_pose(j));
+  void read_state() {  // in place: this runs every step
+    q_.resize(plant_.num_agents());
+    qd_.resize(plant_.num_agents());
+    object_poses_.resize(plant_.num_objects());
+    for (int i = 0; i < plant_.num_agents(); ++i) plant_.joint_state(i, q_[i], qd_[i]);
+    for (int j = 0; j < plant_.num_objects(); ++j) object_poses_[j] = plant_.object_pose(j);
   }
 
   // The moving agents' configurations, in scene order (in place: this runs every step).
@@ -277,7 +274,8 @@ class RoundRunner {
   }
 
   void apply_torques(const NavigationValue& value) {
-    std::vector<bool> commanded(round_.size(), false);
+    std::vector<bool>& commanded = commanded_;
+    commanded.assign(round_.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const int i = scene_.agents[a].agent;
       plant_.set_torques(i, navigation_torque(gains_, plant_.gravity_compensation(i), value.gradient[a], qd_[i]));
@@ -307,6 +305,7 @@ class RoundRunner {
   NavigationScene scene_;
   std::unique_ptr<NavigationEvaluator> evaluator_;  // of scene_, once built
   std::vector<Eigen::VectorXd> moving_q_;
+  std::vector<bool> commanded_;  // apply_torques: agents already given a torque this step
   std::vector<Eigen::VectorXd> q_, qd_;
   std::vector<geometry::Pose> object_poses_;
   std::vector<geometry::Vec3> stuck_anchor_;
