@@ -53,9 +53,13 @@ TEST(PlantTest, StartsFromTheScenarioInitialState) {
   EXPECT_EQ(plant.num_agents(), 3);
   EXPECT_EQ(plant.num_objects(), 1);
   EXPECT_EQ(plant.dt(), scenario.simulation.dt);
+  Eigen::VectorXd q, qd = Eigen::VectorXd::Ones(7);  // joint_state resizes what it is given
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(plant.q(i), scenario.initial_configuration(i));  // set exactly, read back exactly
     EXPECT_TRUE(plant.qd(i).isZero(0));
+    plant.joint_state(i, q, qd);
+    EXPECT_EQ(q, plant.q(i));
+    EXPECT_EQ(qd, plant.qd(i));
   }
   EXPECT_EQ(plant.grasped_object(kA1), kO1);
   EXPECT_EQ(plant.grasped_object(kA2), -1);
