@@ -148,13 +148,10 @@ FigureList make_figures(const StagedFolder& out, const scenario::Scenario& s, co
     if (options.video) {
       viz::VideoOptions video;
       // At most 30 s of video (900 frames at 30 fps): long runs play faster than real time. Frames
-      // are not supersampled, which keeps encoding to about 30 ms a frame on this machine kind
-      // (docs/figures.md); the still figures keep 2x supersampling.
+      // are anti-aliased like the still figures (about 8 ms a frame, docs/figures.md).
       const double duration = trajectory.samples.back().t - trajectory.samples.front().t;
       video.speed = std::max(1.0, duration / 30.0);
-      viz::FigureOptions frames = figure;
-      frames.supersample = 1;
-      const viz::VideoReport report = viz::write_trajectory_video(out.file("video.mp4"), s, trajectory, frames, video);
+      const viz::VideoReport report = viz::write_trajectory_video(out.file("video.mp4"), s, trajectory, figure, video);
       figures.files.push_back({"video.mp4", "Animation of the whole run (" + std::to_string(report.frames) + " frames, " + report.codec +
                                                 ", " + fixed(video.speed, 1) + "x real time)"});
     }

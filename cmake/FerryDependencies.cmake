@@ -19,6 +19,8 @@ if(FERRY_WITH_RENDERING)
   set(OpenGL_GL_PREFERENCE GLVND)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
   pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc libcgraph)
+  # FFmpeg's libraries encode the videos (viz/video.cc: libx264 presets that OpenCV cannot set).
+  pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 endif()
 if(FERRY_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -326,9 +326,11 @@ void TransitionSystem::enumerate_successors(int state) {
 void TransitionSystem::expand(int state) {
   enumerate_successors(state);
   const std::size_t count = rounds_.size();
-  if (edge_blocks_.empty() || block_used_ + count > block_size_) {  // a fresh block; old ones never move
-    block_size_ = std::max<std::size_t>(kEdgeBlock, count);
-    edge_blocks_.push_back(std::make_unique<std::uint32_t[]>(block_size_));
+  if (edge_blocks_.empty() || block_used_ + count > block_size_) {
+    // A fresh block, twice the last one up to kMaxEdgeBlock (small systems stay small); old blocks
+    // never move. Left uninitialized: every entry is written before it is read.
+    block_size_ = std::max(std::min(2 * block_size_, kMaxEdgeBlock), std::max<std::size_t>(kMinEdgeBlock, count));
+    edge_blocks_.emplace_back(new std::uint32_t[block_size_]);
     block_used_ = 0;
   }
   std::uint32_t* first = edge_blocks_.back().get() + block_used_;

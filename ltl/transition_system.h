@@ -155,7 +155,7 @@ class TransitionSystem {
   // valid while others are made.
   std::vector<const std::uint32_t*> edges_first_;
   std::vector<std::uint32_t> edges_count_;
-  static constexpr std::size_t kEdgeBlock = std::size_t{1} << 20;
+  static constexpr std::size_t kMinEdgeBlock = 1024, kMaxEdgeBlock = std::size_t{1} << 20;
   std::vector<std::unique_ptr<std::uint32_t[]>> edge_blocks_;
   std::size_t block_used_ = 0, block_size_ = 0;
   std::vector<std::uint64_t> rounds_;  // scratch of enumerate_successors()

@@ -1,7 +1,5 @@
 # Module viz: headless rendering of figures and videos (EGL, OpenGL, OpenCV, Graphviz, assimp private).
 # Built only with FERRY_WITH_RENDERING. One source per line.
-# FFmpeg's libraries encode the videos (viz/video.cc); Debian's libopencv-dev already depends on them.
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 ferry_add_module(viz
   SOURCES
     camera.cc
