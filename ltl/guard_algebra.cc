@@ -65,6 +65,33 @@ Guard negate(const Guard& guard) {
   return result;
 }
 
+Guard subtract(const Guard& a, const Guard& b) {
+  std::vector<Cube> pieces = a.cubes;
+  for (const Cube& removed : b.cubes) {
+    std::vector<Cube> outside;
+    for (const Cube& piece : pieces) {
+      if (!conjoin(piece, removed)) {  // disjoint already
+        outside.push_back(piece);
+        continue;
+      }
+      // piece & !(l1 & l2 & …) = piece & !l1 | piece & l1 & !l2 | …, over the literals of `removed`
+      // that piece does not fix (it fixes none against them: they intersect).
+      Cube prefix = piece;
+      for (int p = 0; p < kMaxPropositions; ++p) {
+        const PropSet bit = PropSet{1} << p;
+        const bool positive = removed.positive & bit, negative = removed.negative & bit;
+        if ((!positive && !negative) || ((prefix.positive | prefix.negative) & bit)) continue;
+        Cube opposite = prefix;
+        (positive ? opposite.negative : opposite.positive) |= bit;
+        outside.push_back(opposite);
+        (positive ? prefix.positive : prefix.negative) |= bit;
+      }
+    }
+    pieces = std::move(outside);
+  }
+  return simplify_guard(Guard{std::move(pieces)});
+}
+
 bool implies(const Guard& a, const Guard& b) {
   for (const Cube& cube : a.cubes)
     if (!cube_implies_guard(cube, b.cubes)) return false;

@@ -18,6 +18,9 @@ Guard conjoin(const Guard& a, const Guard& b);
 Guard disjoin(const Guard& a, const Guard& b);
 /// The complement (De Morgan on the DNF, simplified).
 Guard negate(const Guard& guard);
+/// a & !b, cube by cube: a cube that contradicts a cube of b keeps it whole, one that overlaps it
+/// is split into disjoint pieces outside it (cheaper and shorter than conjoin(a, negate(b))).
+Guard subtract(const Guard& a, const Guard& b);
 /// Exact: every valuation matching `a` matches `b`.
 bool implies(const Guard& a, const Guard& b);
 bool equivalent(const Guard& a, const Guard& b);

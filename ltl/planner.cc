@@ -160,6 +160,9 @@ class LapRelations {
       for (const Product::Edge& edge : product_.automaton_edges(j))
         if (edge.guard->matches(label)) matrix[static_cast<std::size_t>(j) * n_ + edge.target] |= kReachBit | edge.marks;
     const int id = static_cast<int>(letters_.size());
+    std::uint32_t marks = 0;
+    for (std::uint32_t entry : matrix) marks |= entry & ~kReachBit;
+    letter_marks_.push_back(marks);
     letters_.push_back(std::move(matrix));
     letter_of_label_.emplace(label, id);
     return id;
@@ -186,6 +189,9 @@ class LapRelations {
     step_cache_[relation][letter] = id;  // `row` may have moved: intern() grows step_cache_
     return id;
   }
+
+  /// The marks that some automaton edge reading the letter carries.
+  std::uint32_t letter_marks(int letter) const { return letter_marks_[letter]; }
 
   /// Entry [from][to] of a letter's step matrix (kReachBit | marks, or 0 without an edge).
   std::uint32_t letter_entry(int letter, int from, int to) const {
@@ -262,6 +268,7 @@ class LapRelations {
   std::vector<std::vector<std::uint32_t>> relations_;
   std::unordered_map<std::vector<std::uint32_t>, int, VectorHash> ids_;
   std::vector<std::vector<std::uint32_t>> letters_;
+  std::vector<std::uint32_t> letter_marks_;  // by letter id
   std::unordered_map<PropSet, int> letter_of_label_;
   std::vector<std::uint32_t> marks_seen_;      // by relation id
   std::vector<std::vector<int>> step_cache_;  // [relation][letter] → relation, −1 if not computed
@@ -328,17 +335,9 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   // collecting[k]: the states whose label lets the automaton collect mark k.
   const int m = product.num_marks();
   std::vector<std::vector<int>> collecting(m);
-  for (int k = 0; k < m; ++k)
-    for (int s = 0; s < num_states; ++s) {
-      bool collects = false;
-      for (int q = 0; q < product.num_automaton_states() && !collects; ++q)
-        for (const Product::Edge& e : product.automaton_edges(q))
-          if ((e.marks >> k & 1) && e.guard->matches(ts.label(s))) {
-            collects = true;
-            break;
-          }
-      if (collects) collecting[k].push_back(s);
-    }
+  for (int s = 0; s < num_states; ++s)
+    for (std::uint32_t bits = laps.letter_marks(letter[s]); bits != 0; bits &= bits - 1)
+      collecting[__builtin_ctz(bits)].push_back(s);
   bool every_mark_reachable = true;
   for (int k = 0; k < m; ++k) every_mark_reachable = every_mark_reachable && !collecting[k].empty();
 

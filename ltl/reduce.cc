@@ -176,7 +176,7 @@ Automaton simplify_edges(const Automaton& a) {
         if (implies(guard, edges[j].guard)) {
           guard = Guard::never();
         } else if (intersects(guard, edges[j].guard)) {
-          guard = conjoin(guard, negate(edges[j].guard));
+          guard = subtract(guard, edges[j].guard);
         }
       }
       if (!guard.cubes.empty()) kept.push_back(Transition{edges[i].target, guard, edges[i].marks});

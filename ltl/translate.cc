@@ -132,7 +132,7 @@ class Translator {
       // Edges with equal target and promises share one guard.
       std::map<std::pair<int, std::uint32_t>, Guard> edges;
       for (const Term& term : expand(formula_of[state])) {
-        FormulaPtr successor = make_and(term.next);
+        FormulaPtr successor = make_and(options_.simplify ? without_recurring_eventualities(term.next) : term.next);
         if (options_.simplify) successor = simplify_state_(successor);
         if (successor->op() == Op::kFalse) continue;
         const int target = state_for(successor);
@@ -152,6 +152,21 @@ class Translator {
   }
 
  private:
+  // Drops every F a of a state's conjuncts that also holds G F a: G F a re-expands F a at every step,
+  // so simplify_state() would absorb it anyway (may_absorb_obligation), but only after comparing every
+  // pair of conjuncts. Done here, all 2^n letters of G F p1 & … & G F pn lead to one successor formula,
+  // which the simplifier has seen before.
+  static std::vector<FormulaPtr> without_recurring_eventualities(const std::vector<FormulaPtr>& conjuncts) {
+    std::unordered_set<FormulaPtr, FormulaHash, FormulaEqual> recurring;
+    for (const FormulaPtr& f : conjuncts)
+      if (f->op() == Op::kGlobally && f->child(0)->op() == Op::kFinally) recurring.insert(f->child(0));
+    if (recurring.empty()) return conjuncts;
+    std::vector<FormulaPtr> kept;
+    for (const FormulaPtr& f : conjuncts)
+      if (!recurring.count(f)) kept.push_back(f);
+    return kept;
+  }
+
   static void collect_eventualities(const FormulaPtr& f,
                                     std::unordered_set<FormulaPtr, FormulaHash, FormulaEqual>& goals) {
     if (f->op() == Op::kFinally) goals.insert(f->child(0));

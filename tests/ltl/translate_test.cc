@@ -1,10 +1,13 @@
 // Translator sizes and input checks (ltl/translate.h). Language correctness is the business of
-// crosscheck_test.cc; here: the size targets of the brief and the error paths.
+// crosscheck_test.cc; here: the size targets of the brief, the error paths and the guard algebra.
 #include "ltl/translate.h"
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "common/errors.h"
+#include "ltl/guard_algebra.h"
 #include "lasso_evaluator.h"
 #include "ltl/reduce.h"
 #include "omega_oracle.h"
@@ -98,6 +101,43 @@ TEST(TranslateTest, RejectsMoreThan32Eventualities) {
   std::string text = "G F p0";
   for (int i = 1; i < 33; ++i) text += " & G F p" + std::to_string(i);
   EXPECT_THROW(translate_to_tgba(parse(text)), InputError);
+}
+
+// Guards are DNFs over the propositions; every operation must agree with the truth table.
+TEST(GuardAlgebra, OperationsAgreeWithTheTruthTable) {
+  std::mt19937_64 rng(7);  // fixed seed: reproducible guards
+  constexpr int kProps = 5;
+  auto random_guard = [&] {
+    Guard g;
+    const int cubes = static_cast<int>(rng() % 4);
+    for (int c = 0; c < cubes; ++c) {
+      Cube cube;
+      for (int p = 0; p < kProps; ++p) {
+        const auto roll = rng() % 3;  // absent, positive, negative
+        if (roll == 1) cube.positive |= PropSet{1} << p;
+        if (roll == 2) cube.negative |= PropSet{1} << p;
+      }
+      g.cubes.push_back(cube);
+    }
+    return g;
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Guard a = random_guard(), b = random_guard();
+    const Guard both = conjoin(a, b), either = disjoin(a, b), not_a = negate(a), a_not_b = subtract(a, b);
+    bool a_implies_b = true, overlap = false;
+    for (PropSet v = 0; v < (PropSet{1} << kProps); ++v) {
+      const bool in_a = a.matches(v), in_b = b.matches(v);
+      ASSERT_EQ(both.matches(v), in_a && in_b) << "trial " << trial;
+      ASSERT_EQ(either.matches(v), in_a || in_b) << "trial " << trial;
+      ASSERT_EQ(not_a.matches(v), !in_a) << "trial " << trial;
+      ASSERT_EQ(a_not_b.matches(v), in_a && !in_b) << "trial " << trial;
+      ASSERT_EQ(simplify_guard(a).matches(v), in_a) << "trial " << trial;
+      a_implies_b = a_implies_b && (!in_a || in_b);
+      overlap = overlap || (in_a && in_b);
+    }
+    ASSERT_EQ(implies(a, b), a_implies_b) << "trial " << trial;
+    ASSERT_EQ(intersects(a, b), overlap) << "trial " << trial;
+  }
 }
 
 TEST(ReduceTest, SccsFollowEdges) {
