@@ -1,4 +1,5 @@
-// Speed of the navigation function (5) with its gradient on the paper's Fig. 2 scene, and the
+// Speed of the navigation function (5) with its gradient on the paper's Fig. 2 scene (a one-off
+// evaluate_navigation, and the round executor's NavigationEvaluator that reuses its memory), and the
 // real-time factor (simulated seconds per wall second, and per CPU second) of the whole Fig. 2 round
 // at dt = 1 ms.
 // Deterministic scene, no randomness (seed: the scenario's, 1).
