@@ -655,6 +655,10 @@ Eigen::VectorXd Plant::gravity_compensation(int agent) const {
                         held_load(agent));
 }
 
+Eigen::VectorXd Plant::gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL) const {
+  return gravity_vector(*scenario_.agents.at(agent).chain, X_WL, from_bt(world_->world.getGravity()), held_load(agent));
+}
+
 Eigen::MatrixXd Plant::mass_matrix(int agent) const {
   return dynamics::mass_matrix(*scenario_.agents.at(agent).chain, q(agent), held_load(agent));
 }

@@ -93,6 +93,9 @@ class Plant {
 
   /// g_i(q_i), or ḡ_{i,j} of eq. (6b) when holding object j, at the current state (N, N·m).
   Eigen::VectorXd gravity_compensation(int agent) const;
+  /// The same from agent i's link poses at its current q (X_WL = chain.link_poses(q(i))), for a
+  /// controller that has computed them already.
+  Eigen::VectorXd gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL) const;
   /// B_i(q_i), or B̄_{i,j} of eq. (6b) when holding object j, at the current state.
   Eigen::MatrixXd mass_matrix(int agent) const;
 

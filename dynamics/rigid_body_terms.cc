@@ -41,10 +41,15 @@ void for_each_massive_body(const geometry::KinematicChain& chain, const Eigen::V
 Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                                const Vec3& gravity_W, const std::optional<HeldLoad>& load) {
   FERRY_CHECK(q.size() == chain.num_positions());
+  return gravity_vector(chain, chain.link_poses(q), gravity_W, load);
+}
+
+Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std::vector<Pose>& X_WL,
+                               const Vec3& gravity_W, const std::optional<HeldLoad>& load) {
+  FERRY_CHECK(X_WL.size() == chain.links().size());
   // g_k = −Σ_b m_b J_v,b,kᵀ g over the bodies b moved by joint k, summed per subtree in O(n) instead of
   // one Jacobian per body: with the subtree's mass M and first mass moment h = Σ m_b p_b, a prismatic
   // column contributes −a·(M g) and a revolute one −a·((h − M o) × g) (axis a through o).
-  const std::vector<Pose> X_WL = chain.link_poses(q);
   const auto& links = chain.links();
   std::vector<double> mass(links.size());
   std::vector<Vec3> moment(links.size());

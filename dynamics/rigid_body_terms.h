@@ -5,6 +5,7 @@
 // evaluate them at any configuration, not only at the simulator's current state.
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "geometry/kinematic_chain.h"
 
@@ -26,6 +27,9 @@ inline geometry::Vec3 standard_gravity() { return geometry::Vec3(0, 0, -9.81); }
 Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                                const geometry::Vec3& gravity_W = standard_gravity(),
                                const std::optional<HeldLoad>& load = std::nullopt);
+/// The same from the link poses X_WL = chain.link_poses(q), for a caller that has them already.
+Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std::vector<geometry::Pose>& X_WL,
+                               const geometry::Vec3& gravity_W, const std::optional<HeldLoad>& load);
 
 /// The joint-space inertia matrix B_i(q) = Σ_links (J_vᵀ m J_v + J_ωᵀ R I Rᵀ J_ω) (kg, kg·m, kg·m²),
 /// J_v the Jacobian of each link's centre of mass. With a load it is the coupled

@@ -388,6 +388,11 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   return value;
 }
 
+const std::vector<geometry::Pose>& NavigationEvaluator::link_poses(int a) const {
+  FERRY_CHECK(a >= 0 && a < static_cast<int>(workspace_->posed.size()));
+  return workspace_->posed[a].X_WL;
+}
+
 NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vector<Eigen::VectorXd>& q) {
   return NavigationEvaluator(scene).evaluate(q);
 }

@@ -113,6 +113,8 @@ class NavigationEvaluator {
   NavigationEvaluator& operator=(const NavigationEvaluator&) = delete;
   /// Bit for bit evaluate_navigation(scene, q); valid until the next call.
   const NavigationValue& evaluate(const std::vector<Eigen::VectorXd>& q);
+  /// Moving agent a's link poses X_WL at the q of the last evaluate (its chain's link_poses).
+  const std::vector<geometry::Pose>& link_poses(int a) const;
 
  private:
   struct Workspace;  // posed bodies, Jacobians, scratch vectors (navigation_function.cc)

@@ -278,7 +278,9 @@ class RoundRunner {
     commanded.assign(round_.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const int i = scene_.agents[a].agent;
-      plant_.set_torques(i, navigation_torque(gains_, plant_.gravity_compensation(i), value.gradient[a], qd_[i]));
+      // ḡ from the link poses φ was just evaluated at (this step's q): computed once, not twice.
+      const Eigen::VectorXd gravity = plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
+      plant_.set_torques(i, navigation_torque(gains_, gravity, value.gradient[a], qd_[i]));
       commanded[i] = true;
     }
     for (size_t i = 0; i < round_.size(); ++i) {

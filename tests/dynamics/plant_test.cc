@@ -60,6 +60,8 @@ TEST(PlantTest, StartsFromTheScenarioInitialState) {
     plant.joint_state(i, q, qd);
     EXPECT_EQ(q, plant.q(i));
     EXPECT_EQ(qd, plant.qd(i));
+    const geometry::KinematicChain& chain = *scenario.agents[i].chain;
+    EXPECT_EQ(plant.gravity_compensation(i, chain.link_poses(q)), plant.gravity_compensation(i));  // ḡ for a1
   }
   EXPECT_EQ(plant.grasped_object(kA1), kO1);
   EXPECT_EQ(plant.grasped_object(kA2), -1);

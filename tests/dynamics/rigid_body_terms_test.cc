@@ -36,6 +36,18 @@ TEST_F(RigidBodyTermsTest, GravityVectorIsTheArmMomentAboutTheJoint) {
   }
 }
 
+// A controller that has the link poses passes them instead of q: the same computation, bit for bit.
+TEST_F(RigidBodyTermsTest, GravityVectorFromLinkPosesEqualsTheOneFromQ) {
+  HeldLoad load{cube.links()[0].inertial, geometry::Pose::Identity()};
+  load.X_EO.translation() << 0.05, 0.0, -0.02;
+  for (double theta : {-0.9038, 0.4, 1.2}) {
+    const Eigen::Vector3d q(1.5, -2.0, theta);
+    EXPECT_EQ(gravity_vector(agent, agent.link_poses(q), standard_gravity(), load),
+              gravity_vector(agent, q, standard_gravity(), load));
+    EXPECT_EQ(gravity_vector(agent, agent.link_poses(q), standard_gravity(), std::nullopt), gravity_vector(agent, q));
+  }
+}
+
 TEST_F(RigidBodyTermsTest, CoupledGravityAddsTheHeldObjectAtItsCentreOfMass) {
   HeldLoad load{cube.links()[0].inertial, geometry::Pose::Identity()};
   load.X_EO.translation() = geometry::Vec3(0.03, 0, -0.04);  // object centre 5 cm from the tip
