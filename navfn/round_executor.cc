@@ -28,6 +28,12 @@ std::string format_time(double t) {
   return out.str();
 }
 
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
 bool is_motion(ActionType type) { return type == ActionType::kGoto || type == ActionType::kTransport; }
 bool is_manipulation(ActionType type) { return type == ActionType::kGrasp || type == ActionType::kRelease; }
 
@@ -219,20 +225,22 @@ class RoundRunner {
     }
     if (has_motion_ && check_stuck(value)) return true;
     if (step >= max_steps_) {
-      std::ostringstream detail;
-      detail << "not finished after " << scenario_.simulation.max_round_time << " s:";
+      std::vector<std::string> unfinished;
       for (const MovingAgent& agent : scene_.agents) {
         if (arrived(agent)) continue;
         const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
-        detail << " " << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm()
-               << " m from its goal;";
+        std::ostringstream item;
+        item << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm() << " m from its goal";
+        unfinished.push_back(item.str());
       }
       for (size_t i = 0; i < round_.size(); ++i) {
         if (is_manipulation(round_[i].type) &&
             manipulation_[i].status() != dynamics::ManipulationStatus::kSucceeded) {
-          detail << " " << scenario_.agents[i].name << " has not completed its " << action_name(round_[i].type) << ";";
+          unfinished.push_back(scenario_.agents[i].name + " has not completed its " + action_name(round_[i].type));
         }
       }
+      std::ostringstream detail;
+      detail << "not finished after " << scenario_.simulation.max_round_time << " s: " << join(unfinished, "; ");
       finish(RoundStatus::kTimeout, detail.str());
       return true;
     }
@@ -260,16 +268,17 @@ class RoundRunner {
     }
     if (!any_unfinished || !all_stuck) return false;
     // The report is written only when it is needed: formatting it at every sample cost ~5 % of a round.
-    std::ostringstream detail;
-    detail << "local minimum or deadlock at t = " << format_time(plant_.time()) << ":";
+    std::vector<std::string> items;
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       if (!unfinished[a]) continue;
       const MovingAgent& agent = scene_.agents[a];
       const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
-      detail << " " << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm()
-             << " m from its goal, |grad phi| = " << value.gradient[a].norm() << ";";
+      std::ostringstream item;
+      item << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm()
+           << " m from its goal, |grad phi| = " << value.gradient[a].norm();
+      items.push_back(item.str());
     }
-    finish(RoundStatus::kStuck, detail.str());
+    finish(RoundStatus::kStuck, "local minimum or deadlock at t = " + format_time(plant_.time()) + ": " + join(items, "; "));
     return true;
   }
 
