@@ -61,7 +61,7 @@ class NodeTable {
 class EstimateCache {
  public:
   explicit EstimateCache(std::size_t min_entries) {
-    std::size_t size = 1024;
+    std::size_t size = 256;
     while (size < min_entries && size < (std::size_t{1} << 20)) size *= 2;
     entries_.resize(size);
   }

@@ -18,7 +18,7 @@ inline std::uint64_t mix_pair(std::uint64_t a, std::uint64_t b) {
 template <class Value>
 class PairKeyTable {
  public:
-  PairKeyTable() : slots_(1 << 12) {}
+  PairKeyTable() : slots_(1 << 8) {}  // grows by doubling; small problems stay small
 
   /// The value stored under (a, b), or nullptr.
   const Value* find(std::uint64_t a, std::uint64_t b) const {
