@@ -85,6 +85,7 @@ class Loader {
   void load_grasps(const YAML::Node& root);
   void compute_grasp_transforms();
   void check_assumption_1(const YAML::Node& root) const;
+  YAML::Node agent_key(const YAML::Node& root, std::size_t i, const char* key) const;
   void load_rounds(const YAML::Node& root);
   void load_parameters(const YAML::Node& root);
   // Def. 7 (i): at most one agent and one object per region, here at the start.
@@ -353,6 +354,13 @@ void Loader::compute_grasp_transforms() {
 
 // Assumption 1 and Problem 1: in every region, each agent parked, each agent carrying and each
 // object at rest lie inside the region with margin epsilon (Defs. 1-2); at the start nothing touches.
+// The node of agents[i].key for error locations, or the agent's own node when the key is absent
+// (its default was used).
+YAML::Node Loader::agent_key(const YAML::Node& root, std::size_t i, const char* key) const {
+  const YAML::Node agent = root["agents"][i];
+  return agent[key] ? agent[key] : agent;
+}
+
 void Loader::check_assumption_1(const YAML::Node& root) const {
   const double epsilon = s_.simulation.epsilon;
   for (std::size_t i = 0; i < s_.agents.size(); ++i) {
@@ -363,7 +371,7 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
         const Eigen::VectorXd q = carrying ? agent.carrying_configuration(region) : agent.parking_configuration(region);
         const double margin = geometry::containment_margin(agent.chain->posed_ellipsoids(agent.chain->link_poses(q)), region.ball);
         if (margin < epsilon)
-          reader_.fail(root["agents"][i][carrying ? "carry" : "park"], field + (carrying ? ".carry" : ".park"),
+          reader_.fail(agent_key(root, i, carrying ? "carry" : "park"), field + (carrying ? ".carry" : ".park"),
                        "in region " + region.name + " the agent's body is not inside the region with margin epsilon = " +
                            full_precision(epsilon) + " m (Defs. 1-2, Assumption 1): margin " + full_precision(margin) + " m");
       }
@@ -387,7 +395,7 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
         const auto agent_body = agent.chain->posed_ellipsoids(agent.chain->link_poses(agent.parking_configuration(region)));
         const auto object_body = object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), object.rest_pose(region)));
         if (!bodies_disjoint(agent_body, object_body))
-          reader_.fail(root["agents"][i]["park"], "agents[" + std::to_string(i) + "].park",
+          reader_.fail(agent_key(root, i, "park"), "agents[" + std::to_string(i) + "].park",
                        "in region " + region.name + " the parked agent touches object " + object.name +
                            " at its spot (Assumption 1 needs them collision-free)");
       }
@@ -402,7 +410,7 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
           object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), object.rest_pose(region))), p_WE);
       constexpr double kGraspReach = 0.02;  // m
       if (gap > kGraspReach)
-        reader_.fail(root["agents"][i]["carry"], "agents[" + std::to_string(i) + "].carry",
+        reader_.fail(agent_key(root, i, "carry"), "agents[" + std::to_string(i) + "].carry",
                      "in the carrying configuration the end-effector is " + full_precision(gap) + " m from object " +
                          object.name + " at " + text(object.rest_pose(region).translation()) + " (must be within 0.02 m to grasp it)");
     }

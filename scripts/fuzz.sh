@@ -18,8 +18,14 @@ for corpus in tests/fuzz/corpus/*/; do
   cp "$corpus"/* "$work"/
   [ -d "tests/fuzz/regressions/$target" ] && cp "tests/fuzz/regressions/$target"/* "$work"/ 2>/dev/null || true
   echo "fuzz: $target for ${seconds}s"
-  "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
-    -max_len=65536 -artifact_prefix="$artifacts/$target-" -print_final_stats=1 2>&1 | tail -n 4
-  rm -rf "$work"
+  log="$work.log"
+  if ! "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
+      -max_len=65536 -artifact_prefix="$artifacts/$target-" -print_final_stats=1 > "$log" 2>&1; then
+    tail -n 60 "$log"  # the sanitizer's or libFuzzer's report
+    echo "fuzz: $target failed; the input is in $artifacts/ (add it to tests/fuzz/regressions/$target/)"
+    exit 1
+  fi
+  tail -n 4 "$log"
+  rm -rf "$work" "$log"
 done
 echo "fuzz: all targets ran without a crash"

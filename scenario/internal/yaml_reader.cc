@@ -11,7 +11,8 @@ namespace ferry::scenario::internal {
 void YamlReader::fail(const YAML::Node& node, const std::string& path, const std::string& message) const {
   std::ostringstream out;
   out << file_;
-  const YAML::Mark mark = node.Mark();
+  // A node looked up under a missing key has no position (and Mark() would throw on it).
+  const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
   if (mark.line >= 0) out << ":" << mark.line + 1 << ":" << mark.column + 1;
   out << ": " << path << ": " << message;
   throw InputError(out.str());
