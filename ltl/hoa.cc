@@ -243,7 +243,11 @@ class HoaReader {
       const HoaToken header = current_;
       advance();
       if (header.text == "States") {
+        const HoaToken count = current_;
         declared_states_ = read_integer("a number of states");
+        if (declared_states_ > kMaxHoaStates)
+          lexer_.fail(count, "States: " + std::to_string(declared_states_) + " is more than the " +
+                                 std::to_string(kMaxHoaStates) + " states supported");
       } else if (header.text == "Start") {
         starts_.push_back(read_integer("a start state"));
         if (at("&")) lexer_.fail(current_, "alternating automata (Start: with '&') are not supported");
@@ -387,6 +391,10 @@ class HoaReader {
     return result;
   }
   int state_number(const HoaToken& token, int value) {
+    // Without a States: header the largest number sizes the automaton: bound it before allocating.
+    if (value >= kMaxHoaStates)
+      lexer_.fail(token, "state " + std::to_string(value) + " is beyond the " + std::to_string(kMaxHoaStates) +
+                             " states supported");
     if (declared_states_ >= 0 && value >= declared_states_)
       lexer_.fail(token, "state " + std::to_string(value) + " is out of range (States: " +
                              std::to_string(declared_states_) + ")");

@@ -14,6 +14,9 @@ namespace ferry::ltl {
 /// labels over AP indices, e.g. `[0&!1] 2 {0}`.
 std::string write_hoa(const Automaton& automaton);
 
+/// The most states read_hoa() accepts (far beyond what a translator emits for a task formula).
+constexpr int kMaxHoaStates = 1 << 20;
+
 /// Reads one HOA v1 automaton with acceptance `t` or a conjunction of Inf(k) (Büchi, generalized
 /// Büchi), explicit state or edge labels, state or edge marks, aliases, several `Start:` lines.
 /// State marks with one set give a state-based automaton; otherwise marks go on edges. Everything

@@ -135,6 +135,15 @@ TEST(HoaTest, RejectsWhatItCannotRepresent) {
   EXPECT_EQ(read_error(many), "in.hoa:4:5: automaton has 65 atomic propositions; at most 64 are supported");
 }
 
+// Regression from fuzz_hoa_reader (tests/fuzz/regressions/fuzz_hoa_reader/huge_state_number.hoa):
+// without a States: header a target numbered 999999999 made the reader allocate a billion states
+// (over 1 s under ASan). Numbers beyond kMaxHoaStates are located errors now.
+TEST(HoaRegression, StateNumbersAreBoundedBeforeAllocating) {
+  const std::string head = "HOA: v1\nStart: 0\nAP: 1 \"p\"\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0\n";
+  EXPECT_EQ(read_error(head + "[0] 999999999\n--END--\n"), "in.hoa:7:5: state 999999999 is beyond the 1048576 states supported");
+  EXPECT_EQ(read_error("HOA: v1\nStates: 2000000\n"), "in.hoa:2:9: States: 2000000 is more than the 1048576 states supported");
+}
+
 }  // namespace
 }  // namespace ferry::ltl
 
