@@ -76,6 +76,26 @@ SyntheticRound transitions_round(double bulge_a1 = 1.0, double bulge_a2 = 1.0) {
 
 std::string why(const Report& report) { return report_summary(report); }
 
+// When `clause` is violated in a dense recording: [first, last] over its violations (first > last
+// if never).
+struct Window {
+  double first = 1e9, last = -1e9;
+};
+Window violation_window(const Report& report, const std::string& clause) {
+  Window w;
+  for (const Violation& v : report.violations)
+    if (v.clause == clause) w.first = std::min(w.first, v.t_first), w.last = std::max(w.last, v.t_last);
+  return w;
+}
+
+// Sample times every `dt` over [0, duration] except those within `margin` of the window.
+std::vector<double> times_outside(double duration, double dt, const Window& w, double margin) {
+  std::vector<double> times;
+  for (double t : testing::uniform_times(0, duration, dt))
+    if (t < w.first - margin || t > w.last + margin) times.push_back(t);
+  return times;
+}
+
 TEST(VerifierTransitions, CleanTrajectoryPassesInBothModes) {
   const Scenario& s = transitions();
   const Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
@@ -249,15 +269,11 @@ TEST(VerifierLtl, ContactOnlyBetweenSamplesIsCaughtByStrictModeOnly) {
   // A fast head-on swap (2 s): find the contact window on a dense (1 kHz) recording...
   const SyntheticRound round = swap_round(2, 0.0, 0.0);
   const Report dense = run(s, testing::make_trajectory(s, round, testing::uniform_times(0, 2, 0.001)), swap_rounds(), false);
-  double t_first = 1e9, t_last = -1e9;
-  for (const Violation& v : dense.violations)
-    if (v.clause == "Def3") t_first = std::min(t_first, v.t_first), t_last = std::max(t_last, v.t_last);
+  const Window contact = violation_window(dense, "Def3");
+  const double t_first = contact.first, t_last = contact.last;
   ASSERT_LT(t_first, t_last) << why(dense);
   // ... then record every 10 ms except inside that window (plus one dense step either side).
-  std::vector<double> times;
-  for (double t : testing::uniform_times(0, 2, 0.01))
-    if (t < t_first - 0.001 || t > t_last + 0.001) times.push_back(t);
-  const Trajectory sparse = testing::make_trajectory(s, round, times);
+  const Trajectory sparse = testing::make_trajectory(s, round, times_outside(2, 0.01, contact, 0.001));
   const Report sample = run(s, sparse, swap_rounds(), false, kFastAcceleration);
   EXPECT_TRUE(sample.pass) << why(sample);
   const Report strict = run(s, sparse, swap_rounds(), true, kFastAcceleration);
@@ -277,14 +293,10 @@ TEST(VerifierLtl, StrictModeIsSoundWhenTheInterpolationMissesTheFault) {
   // lies inside the (convex) workspace: sample mode and the interpolation alone see nothing.
   const SyntheticRound round = swap_round(20, 5.9, -1.0);
   const Report dense = run(s, testing::make_trajectory(s, round, testing::uniform_times(0, 20, 0.01)), swap_rounds(), false);
-  double t_first = 1e9, t_last = -1e9;
-  for (const Violation& v : dense.violations)
-    if (v.clause == "workspace") t_first = std::min(t_first, v.t_first), t_last = std::max(t_last, v.t_last);
+  const Window outside = violation_window(dense, "workspace");
+  const double t_first = outside.first, t_last = outside.last;
   ASSERT_LT(t_first, t_last) << why(dense);
-  std::vector<double> times;
-  for (double t : testing::uniform_times(0, 20, 0.01))
-    if (t < t_first - 0.01 || t > t_last + 0.01) times.push_back(t);
-  const Trajectory sparse = testing::make_trajectory(s, round, times);
+  const Trajectory sparse = testing::make_trajectory(s, round, times_outside(20, 0.01, outside, 0.01));
   EXPECT_TRUE(run(s, sparse, swap_rounds(), false).pass);
   const Report strict = run(s, sparse, swap_rounds(), true);
   const Violation* v = find(strict, "workspace", {"a1"}, 0.5 * (t_first + t_last), 0.5 * (t_last - t_first));
