@@ -39,7 +39,7 @@ std::vector<scenario::Round> plan_rounds(const std::string& path, const scenario
       scenario::Action action;
       action.agent = index(plan.agents, static_cast<int>(i), s.agent_index(plan.agents[i]), "agent");
       require_input(action.agent == static_cast<int>(i), path + ": agents are not in the scenario's order");
-      action.type = static_cast<scenario::ActionType>(static_cast<int>(round[i].type));  // same enumerators, same order
+      action.type = round[i].type;
       action.object = index(plan.objects, round[i].object, round[i].object >= 0 ? s.object_index(plan.objects[round[i].object]) : -1, "object");
       action.from = index(plan.regions, round[i].from, round[i].from >= 0 ? s.region_index(plan.regions[round[i].from]) : -1, "region");
       action.to = index(plan.regions, round[i].to, round[i].to >= 0 ? s.region_index(plan.regions[round[i].to]) : -1, "region");

@@ -1,1 +1,1 @@
-ferry_add_module(common SOURCES errors.cc atomic_file.cc)
+ferry_add_module(common SOURCES errors.cc atomic_file.cc action_type.cc)

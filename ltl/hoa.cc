@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "ltl/guard_algebra.h"
+#include "ltl/internal/text_cursor.h"
 
 namespace ferry::ltl {
 namespace {
@@ -66,7 +67,7 @@ struct HoaToken {
 
 class HoaLexer {
  public:
-  HoaLexer(std::string_view text, const std::string& source) : text_(text), source_(source) {}
+  HoaLexer(std::string_view text, const std::string& source) : cursor_(text), source_(source) {}
 
   [[noreturn]] void fail(int line, int column, const std::string& message) const {
     throw InputError(source_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
@@ -79,70 +80,55 @@ class HoaLexer {
   HoaToken next() {
     skip_space_and_comments();
     HoaToken token;
-    token.line = line_;
-    token.column = column_;
-    if (position_ >= text_.size()) return token;
-    const char c = text_[position_];
+    token.line = cursor_.line();
+    token.column = cursor_.column();
+    if (cursor_.at_end()) return token;
+    const char c = cursor_.peek();
     if (c == '"') {
-      advance();
-      while (true) {
-        if (position_ >= text_.size()) fail(token, "unterminated string");
-        char d = text_[position_];
-        if (d == '"') break;
-        if (d == '\\') {
-          advance();
-          if (position_ >= text_.size()) fail(token, "unterminated string");
-          d = text_[position_];
-        }
-        token.text += d;
-        advance();
-      }
-      advance();
+      std::optional<std::string> content = cursor_.read_quoted();
+      if (!content) fail(token, "unterminated string");
+      token.text = std::move(*content);
       token.kind = Kind::kString;
       return token;
     }
-    if (c >= '0' && c <= '9') {
-      while (position_ < text_.size() && text_[position_] >= '0' && text_[position_] <= '9') {
-        token.text += text_[position_];
-        advance();
+    // Appends characters to the token's text while `accept` holds.
+    auto take_while = [&](auto accept) {
+      while (!cursor_.at_end() && accept(cursor_.peek())) {
+        token.text += cursor_.peek();
+        cursor_.advance();
       }
+    };
+    auto is_digit = [](char d) { return d >= '0' && d <= '9'; };
+    if (is_digit(c)) {
+      take_while(is_digit);
       token.kind = Kind::kInteger;
       return token;
     }
-    auto is_name_char = [](char d) {
-      return (d >= 'a' && d <= 'z') || (d >= 'A' && d <= 'Z') || (d >= '0' && d <= '9') ||
-             d == '_' || d == '-' || d == '.';
+    auto is_name_char = [&](char d) {
+      return (d >= 'a' && d <= 'z') || (d >= 'A' && d <= 'Z') || is_digit(d) || d == '_' || d == '-' || d == '.';
     };
     if (c == '@' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_') {
       token.text += c;
-      advance();
-      while (position_ < text_.size() && is_name_char(text_[position_])) {
-        token.text += text_[position_];
-        advance();
-      }
+      cursor_.advance();
+      take_while(is_name_char);
       if (c == '@') {
         token.kind = Kind::kAlias;
-      } else if (position_ < text_.size() && text_[position_] == ':') {
-        advance();
+      } else if (cursor_.peek() == ':') {
+        cursor_.advance();
         token.kind = Kind::kHeader;
       } else {
         token.kind = Kind::kIdentifier;
       }
       return token;
     }
-    if (text_.substr(position_, 7) == "--BODY-" || text_.substr(position_, 6) == "--END-" ||
-        text_.substr(position_, 8) == "--ABORT-") {
-      while (position_ < text_.size() && text_[position_] != '\n' && text_[position_] != ' ' &&
-             text_[position_] != '\t' && text_[position_] != '\r') {
-        token.text += text_[position_];
-        advance();
-      }
+    if (cursor_.starts_with("--BODY-") || cursor_.starts_with("--END-") || cursor_.starts_with("--ABORT-")) {
+      take_while([](char d) { return d != '\n' && d != ' ' && d != '\t' && d != '\r'; });
       token.kind = Kind::kPunctuation;
       return token;
     }
     if (std::string_view("[]{}()!&|").find(c) != std::string_view::npos) {
       token.text = std::string(1, c);
-      advance();
+      cursor_.advance();
       token.kind = Kind::kPunctuation;
       return token;
     }
@@ -150,49 +136,30 @@ class HoaLexer {
   }
 
  private:
-  void advance() {
-    if (text_[position_] == '\n') {
-      ++line_;
-      column_ = 1;
-    } else {
-      ++column_;
-    }
-    ++position_;
-  }
   void skip_space_and_comments() {
-    while (position_ < text_.size()) {
-      const char c = text_[position_];
-      if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
-        advance();
-      } else if (text_.substr(position_, 2) == "/*") {
-        // HOA comments nest.
-        const int line = line_, column = column_;
-        int depth = 0;
-        do {
-          if (position_ >= text_.size()) fail(line, column, "unterminated comment");
-          if (text_.substr(position_, 2) == "/*") {
-            ++depth;
-            advance();
-            advance();
-          } else if (text_.substr(position_, 2) == "*/") {
-            --depth;
-            advance();
-            advance();
-          } else {
-            advance();
-          }
-        } while (depth > 0);
-      } else {
-        return;
-      }
+    while (true) {
+      cursor_.skip_whitespace();
+      if (!cursor_.starts_with("/*")) return;
+      // HOA comments nest.
+      const int line = cursor_.line(), column = cursor_.column();
+      int depth = 0;
+      do {
+        if (cursor_.at_end()) fail(line, column, "unterminated comment");
+        if (cursor_.starts_with("/*")) {
+          ++depth;
+          cursor_.advance(2);
+        } else if (cursor_.starts_with("*/")) {
+          --depth;
+          cursor_.advance(2);
+        } else {
+          cursor_.advance();
+        }
+      } while (depth > 0);
     }
   }
 
-  std::string_view text_;
+  internal::TextCursor cursor_;
   const std::string& source_;
-  size_t position_ = 0;
-  int line_ = 1;
-  int column_ = 1;
 };
 
 // A label expression in HOA syntax, converted to DNF on the fly.

@@ -1,8 +1,10 @@
 // Recursive-descent parser for LTL in Spot and Spin syntax (see formula.h for the grammar).
 // The first error ends parsing; it is reported with its line and column, never thrown.
+#include <optional>
 #include <stdexcept>
 
 #include "ltl/formula.h"
+#include "ltl/internal/text_cursor.h"
 
 namespace ferry::ltl {
 namespace {
@@ -48,15 +50,15 @@ bool is_identifier_char(char c) {
 
 class Lexer {
  public:
-  explicit Lexer(std::string_view text) : text_(text) {}
+  explicit Lexer(std::string_view text) : cursor_(text) {}
 
   Lexeme next() {
-    skip_space();
+    cursor_.skip_whitespace();
     Lexeme lexeme;
-    lexeme.line = line_;
-    lexeme.column = column_;
-    if (at_end()) return lexeme;
-    const char c = peek();
+    lexeme.line = cursor_.line();
+    lexeme.column = cursor_.column();
+    if (cursor_.at_end()) return lexeme;
+    const char c = cursor_.peek();
     // Multi-character operators first, longest match wins.
     struct Spelling {
       const char* text;
@@ -72,8 +74,8 @@ class Lexer {
     };
     for (const Spelling& spelling : kSpellings) {
       const std::string_view s(spelling.text);
-      if (text_.substr(position_, s.size()) == s) {
-        advance(s.size());
+      if (cursor_.starts_with(s)) {
+        cursor_.advance(s.size());
         lexeme.token = spelling.token;
         lexeme.text = std::string(s);
         return lexeme;
@@ -82,18 +84,18 @@ class Lexer {
     if (c == '"') return quoted(lexeme);
     if (c == '0' || c == '1') {
       // A lone digit is a constant; digits followed by more identifier characters are not.
-      if (position_ + 1 < text_.size() && is_identifier_char(text_[position_ + 1]))
+      if (is_identifier_char(cursor_.peek(1)))
         throw error(lexeme, "a proposition must start with a lowercase letter or '_'");
-      advance(1);
+      cursor_.advance();
       lexeme.token = c == '1' ? Token::kTrue : Token::kFalse;
       lexeme.text = std::string(1, c);
       return lexeme;
     }
     if (is_identifier_start(c)) {
-      size_t end = position_;
-      while (end < text_.size() && is_identifier_char(text_[end])) ++end;
-      lexeme.text = std::string(text_.substr(position_, end - position_));
-      advance(end - position_);
+      while (is_identifier_char(cursor_.peek())) {
+        lexeme.text += cursor_.peek();
+        cursor_.advance();
+      }
       if (lexeme.text == "true") {
         lexeme.token = Token::kTrue;
       } else if (lexeme.text == "false") {
@@ -113,7 +115,7 @@ class Lexer {
     };
     for (const Spelling& letter : kLetters) {
       if (c == letter.text[0]) {
-        advance(1);
+        cursor_.advance();
         lexeme.token = letter.token;
         lexeme.text = letter.text;
         return lexeme;
@@ -129,50 +131,16 @@ class Lexer {
   }
 
  private:
-  bool at_end() const { return position_ >= text_.size(); }
-  char peek() const { return text_[position_]; }
-  void advance(size_t count) {
-    for (size_t i = 0; i < count && !at_end(); ++i) {
-      if (text_[position_] == '\n') {
-        ++line_;
-        column_ = 1;
-      } else {
-        ++column_;
-      }
-      ++position_;
-    }
-  }
-  void skip_space() {
-    while (!at_end() && (peek() == ' ' || peek() == '\t' || peek() == '\n' || peek() == '\r'))
-      advance(1);
-  }
-
   Lexeme quoted(Lexeme lexeme) {
-    advance(1);  // opening quote
-    std::string name;
-    while (true) {
-      if (at_end()) throw error(lexeme, "unterminated double-quoted proposition");
-      char c = peek();
-      if (c == '"') break;
-      if (c == '\\') {
-        advance(1);
-        if (at_end()) throw error(lexeme, "unterminated double-quoted proposition");
-        c = peek();
-      }
-      name += c;
-      advance(1);
-    }
-    advance(1);  // closing quote
-    if (name.empty()) throw error(lexeme, "empty proposition name \"\"");
+    std::optional<std::string> name = cursor_.read_quoted();
+    if (!name) throw error(lexeme, "unterminated double-quoted proposition");
+    if (name->empty()) throw error(lexeme, "empty proposition name \"\"");
     lexeme.token = Token::kAtom;
-    lexeme.text = std::move(name);
+    lexeme.text = std::move(*name);
     return lexeme;
   }
 
-  std::string_view text_;
-  size_t position_ = 0;
-  int line_ = 1;
-  int column_ = 1;
+  internal::TextCursor cursor_;
 };
 
 // Binding strength of binary operators (higher binds tighter); 0 means "not binary".

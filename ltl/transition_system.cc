@@ -49,17 +49,6 @@ std::uint64_t splitmix(std::uint64_t x) {
 
 }  // namespace
 
-const char* action_name(ActionType type) {
-  switch (type) {
-    case ActionType::kGoto: return "goto";
-    case ActionType::kTransport: return "transport";
-    case ActionType::kGrasp: return "grasp";
-    case ActionType::kRelease: return "release";
-    case ActionType::kIdle: return "idle";
-  }
-  return "idle";
-}
-
 std::vector<AgentAction> round_actions(const TsState& from, const TsState& to) {
   std::vector<AgentAction> actions(from.agent_region.size());
   for (size_t i = 0; i < actions.size(); ++i) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/action_type.h"
 #include "ltl/automaton.h"
 #include "ltl/planning_problem.h"
 
@@ -31,9 +32,8 @@ struct TsState {
   bool operator!=(const TsState& other) const { return !(*this == other); }
 };
 
-enum class ActionType { kGoto, kTransport, kGrasp, kRelease, kIdle };
-/// "goto", "transport", "grasp", "release", "idle" (the names of plan.json).
-const char* action_name(ActionType type);
+using ferry::ActionType;
+using ferry::action_name;
 
 /// One agent's part of a round, Def. 7 (iii) cases (1)–(4) or idle. Indices into the problem's lists.
 struct AgentAction {

@@ -19,17 +19,6 @@ using geometry::Pose;
 using geometry::Vec3;
 using internal::YamlReader;
 
-const char* action_name(ActionType type) {
-  switch (type) {
-    case ActionType::kGoto: return "goto";
-    case ActionType::kTransport: return "transport";
-    case ActionType::kGrasp: return "grasp";
-    case ActionType::kRelease: return "release";
-    case ActionType::kIdle: return "idle";
-  }
-  return "idle";
-}
-
 namespace {
 
 Eigen::VectorXd offset_by_region(const Agent& agent, const Eigen::VectorXd& offset, const Region& region) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/action_type.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/kinematic_chain.h"
 
@@ -66,8 +67,8 @@ struct Object {
   geometry::Pose rest_pose(const Region& region) const;
 };
 
-enum class ActionType { kGoto, kTransport, kGrasp, kRelease, kIdle };
-const char* action_name(ActionType type);
+using ferry::ActionType;
+using ferry::action_name;
 
 /// One agent's action in a round. Regions and objects are indices into the scenario's lists.
 struct Action {

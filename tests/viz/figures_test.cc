@@ -25,9 +25,7 @@ namespace {
 using geometry::Vec3;
 using testing::colour_distance;
 using testing::describe;
-
-// As in renderer_test.cc: 8-bit rounding on both sides plus area averaging of the 2× supersamples.
-constexpr int kColourTolerance = 3;
+using testing::kColourTolerance;
 
 class Figures : public ::testing::Test {
  protected:

@@ -16,11 +16,7 @@ namespace {
 using geometry::Vec3;
 using testing::colour_distance;
 using testing::describe;
-
-// 8-bit rounding (±0.5 level) on each side and area averaging of 2×2 samples that all see the same
-// surface: 3 levels covers both with margin. Anything systematic (wrong shading, wrong blend) is
-// tens of levels off.
-constexpr int kColourTolerance = 3;
+using testing::kColourTolerance;
 
 const Color kBackground{1, 1, 1};
 const Color kFloor{0.80, 0.80, 0.78};

@@ -23,6 +23,11 @@ namespace ferry::viz::testing {
     GTEST_SKIP() << "headless EGL rendering cannot start on this machine: " << error.what(); \
   }
 
+/// Tolerance of colour_distance: 8-bit rounding (±0.5 level) on each side and area averaging of
+/// 2×2 supersamples that all see the same surface; 3 levels covers both with margin. Anything
+/// systematic (wrong shading, wrong blend) is tens of levels off.
+constexpr int kColourTolerance = 3;
+
 /// Largest per-channel difference between a pixel and an expected colour (0–255 levels).
 inline int colour_distance(const std::array<std::uint8_t, 3>& pixel, const Color& expected) {
   const auto want = to_bytes(expected);
