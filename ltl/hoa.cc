@@ -204,11 +204,16 @@ class HoaReader {
 
   void read_headers() {
     bool seen_acceptance = false;
+    std::set<std::string> seen_headers;
     while (!(current_.kind == Kind::kPunctuation && current_.text == "--BODY--")) {
       if (current_.kind == Kind::kEnd) lexer_.fail(current_, "missing --BODY--");
       if (current_.kind != Kind::kHeader) lexer_.fail(current_, "expected a header name ending in ':'");
       const HoaToken header = current_;
       advance();
+      // HOA v1: these headers may appear at most once (a second AP: would add propositions).
+      static const std::set<std::string> kOnce = {"HOA", "States", "AP", "Acceptance", "acc-name", "name", "tool"};
+      if (kOnce.count(header.text) && !seen_headers.insert(header.text).second)
+        lexer_.fail(header, "header '" + header.text + ":' given twice");
       if (header.text == "States") {
         const HoaToken count = current_;
         declared_states_ = read_integer("a number of states");

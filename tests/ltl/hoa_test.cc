@@ -144,6 +144,19 @@ TEST(HoaRegression, StateNumbersAreBoundedBeforeAllocating) {
   EXPECT_EQ(read_error("HOA: v1\nStates: 2000000\n"), "in.hoa:2:9: States: 2000000 is more than the 1048576 states supported");
 }
 
+// Regression from fuzz_hoa_reader (tests/fuzz/regressions/fuzz_hoa_reader/repeated_ap_header.hoa):
+// every AP: header appended its propositions, so repeated headers passed the 64-proposition limit
+// that each one checked alone, and writing the automaton back hit an internal invariant. HOA v1
+// allows these headers once.
+TEST(HoaRegression, OnceOnlyHeadersAreRejectedWhenRepeated) {
+  const std::string head = "HOA: v1\nStates: 1\nStart: 0\nAP: 40";
+  std::string names;
+  for (int i = 0; i < 40; ++i) names += " \"p" + std::to_string(i) + "\"";
+  EXPECT_EQ(read_error(head + names + "\nAP: 40" + names + "\n"), "in.hoa:5:1: header 'AP:' given twice");
+  EXPECT_EQ(read_error("HOA: v1\nStates: 1\nStates: 1\n"), "in.hoa:3:1: header 'States:' given twice");
+  EXPECT_EQ(read_error("HOA: v1\nAcceptance: 0 t\nAcceptance: 0 t\n"), "in.hoa:3:1: header 'Acceptance:' given twice");
+}
+
 }  // namespace
 }  // namespace ferry::ltl
 
