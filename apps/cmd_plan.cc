@@ -11,6 +11,7 @@
 #include "apps/plan_problem.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "ltl/hoa.h"
 #include "ltl/plan_io.h"
 #include "ltl/planner.h"
 #include "scenario/scenario.h"
@@ -22,6 +23,7 @@ struct PlanCommandOptions {
   std::string scenario_path;
   std::string output_path = "plan.json";
   std::string dot_path;
+  std::string automaton_path;
   std::string cost = "unit";
   double beta = 10.0;
   double manipulation = 1.0;
@@ -61,12 +63,20 @@ int run_plan(const PlanCommandOptions& options) {
   costs.manipulation = options.manipulation;
   costs.idle_round = options.idle_round;
   const ltl::PlanningProblem problem = planning_problem_from(scenario, costs);
-  const ltl::Plan plan = ltl::plan(problem);
+  const ltl::Plan plan =
+      options.automaton_path.empty()
+          ? ltl::plan(problem)
+          : ltl::plan_with_automaton(problem, ltl::read_hoa(read_file(options.automaton_path), options.automaton_path),
+                                     options.automaton_path);
 
   write_plan_json(options.output_path, problem, plan, !options.no_timing);
   if (!options.dot_path.empty()) write_file_atomically(options.dot_path, ltl::transition_system_dot(problem, &plan));
 
-  std::printf("scenario %s: phi = %s\n", scenario.name.c_str(), plan.formula.c_str());
+  if (plan.automaton_source.empty())
+    std::printf("scenario %s: phi = %s\n", scenario.name.c_str(), plan.formula.c_str());
+  else
+    std::printf("scenario %s: automaton %s (the scenario's tasks are not used)\n", scenario.name.c_str(),
+                plan.automaton_source.c_str());
   std::printf("status: %s\n", ltl::status_name(plan.status));
   if (plan.status == ltl::PlanStatus::kSatisfied || plan.ts.reachable > 0) {
     std::printf("TS: %llu states by Remark 2's bound, %llu with one agent and one object per region, %llu reachable; "
@@ -103,6 +113,9 @@ const CommandRegistration registration(
           ->required();
       command.add_option("-o,--output", options->output_path, "plan JSON to write (default plan.json)");
       command.add_option("--dot", options->dot_path, "also write the reachable transition system as Graphviz DOT");
+      command.add_option("--automaton", options->automaton_path,
+                         "plan against this Buchi automaton (HOA v1, e.g. from Spot's ltl2tgba -H) instead of "
+                         "translating the tasks; its propositions are services of the scenario's labels");
       command.add_option("--cost", options->cost,
                          "motion cost: 'unit' (every goto/transport costs 1, default) or 'distance' (distance "
                          "between region centres, m)");
@@ -115,7 +128,8 @@ const CommandRegistration registration(
       command.footer(
           "Builds the transition system of Def. 7 from the scenario (regions, per-region labels, start\n"
           "regions, initial grasps), translates the conjunction of all tasks into a generalized Buchi\n"
-          "automaton and searches the product for the accepting lasso prefix . suffix^w of least\n"
+          "automaton (or reads the one --automaton names) and searches the product for the accepting\n"
+          "lasso prefix . suffix^w of least\n"
           "cost(prefix) + beta * cost(one period of the suffix). A round's cost is the sum of its agents'\n"
           "action costs. Prints the TS sizes (32/16/8 for paper_sec5_ltl.yaml), the cost and one line per\n"
           "round; plan.json holds the states, the rounds (part prefix/suffix) and the statistics.\n"

@@ -14,8 +14,10 @@ namespace ferry::ltl {
 /// labels over AP indices, e.g. `[0&!1] 2 {0}`.
 std::string write_hoa(const Automaton& automaton);
 
-/// The most states read_hoa() accepts (far beyond what a translator emits for a task formula).
-constexpr int kMaxHoaStates = 1 << 20;
+/// The most states read_hoa() accepts: far beyond what a translator emits for a task formula (tens
+/// of states), and small enough that reading, writing back and re-reading a hostile file stays well
+/// under the fuzzers' 1 s per input under ASan (a million states took 4.8 s).
+constexpr int kMaxHoaStates = 1 << 16;
 
 /// Reads one HOA v1 automaton with acceptance `t` or a conjunction of Inf(k) (Büchi, generalized
 /// Büchi), explicit state or edge labels, state or edge marks, aliases, several `Start:` lines.

@@ -184,6 +184,7 @@ std::string plan_to_json(const PlanningProblem& problem, const Plan& plan, bool 
   root["automaton"] = {{"states", plan.automaton_states},
                        {"edges", plan.automaton_edges},
                        {"acceptance_sets", plan.acceptance_sets}};
+  if (!plan.automaton_source.empty()) root["automaton"]["source"] = plan.automaton_source;
   root["product"] = {{"explored", plan.product_states}, {"search_nodes", plan.search_nodes}};
   root["prefix"] = Json::array();
   for (const TsState& s : plan.prefix) root["prefix"].push_back(state_json(s, regions, agents, objects));
@@ -252,6 +253,7 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   plan.automaton_edges = static_cast<int>(in.count(in.member(automaton, "edges", "automaton"), "automaton.edges"));
   plan.acceptance_sets =
       static_cast<int>(in.count(in.member(automaton, "acceptance_sets", "automaton"), "automaton.acceptance_sets"));
+  if (automaton.contains("source")) plan.automaton_source = in.string(automaton["source"], "automaton.source");
   const Json& product = in.member(root, "product", "(top level)");
   plan.product_states = in.count(in.member(product, "explored", "product"), "product.explored");
   plan.search_nodes = in.count(in.member(product, "search_nodes", "product"), "product.search_nodes");

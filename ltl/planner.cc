@@ -564,57 +564,31 @@ TransitionSystem transition_system_for(const PlanningProblem& problem) {
   return TransitionSystem(problem, atomic_propositions(conjunction(parse_tasks(problem))));
 }
 
-Plan plan(const PlanningProblem& problem) {
-  const auto start = std::chrono::steady_clock::now();
-  validate(problem);
-  Plan result;
-  result.beta = problem.beta;
-  const std::vector<Task> tasks = parse_tasks(problem);
-  const FormulaPtr phi = conjunction(tasks);
-  result.formula = phi->to_string();
+namespace {
 
-  // Every proposition must be a service of some region for some agent or object (Def. 7 (iv)).
+// Every service some agent or object has in some region (Def. 7 (iv)): the propositions a plan can use.
+std::set<std::string> provided_services(const PlanningProblem& problem) {
   std::set<std::string> provided;
   for (const AgentSpec& agent : problem.agents)
     for (const auto& services : agent.services) provided.insert(services.begin(), services.end());
   for (const ObjectSpec& object : problem.objects)
     for (const auto& services : object.services) provided.insert(services.begin(), services.end());
-  for (const Task& task : tasks) {
-    std::string missing;
-    for (const std::string& p : atomic_propositions(task.formula))
-      if (!provided.count(p)) missing += (missing.empty() ? "'" : ", '") + p + "'";
-    if (!missing.empty()) {
-      result.status = PlanStatus::kUnknownProposition;
-      result.message += (result.message.empty() ? "" : "; ") + describe(task) + " uses " + missing +
-                        ", which no region's label set provides";
-    }
-  }
-  if (result.status == PlanStatus::kUnknownProposition) {
-    result.timing.total = seconds_since(start);
-    return result;
-  }
+  return provided;
+}
 
+// "'a', 'b'" for the propositions not in `provided`, or "".
+std::string missing_propositions(const std::vector<std::string>& propositions, const std::set<std::string>& provided) {
+  std::string missing;
+  for (const std::string& p : propositions)
+    if (!provided.count(p)) missing += (missing.empty() ? "'" : ", '") + p + "'";
+  return missing;
+}
+
+// The part shared by plan() and plan_with_automaton() once the automaton is known to accept some word:
+// the TS, the product and the cheapest lasso. `what` names the specification in a failure message.
+void search_product(const PlanningProblem& problem, const Automaton& automaton, const std::string& what,
+                    Plan& result) {
   auto clock = std::chrono::steady_clock::now();
-  const Automaton automaton = translate_to_tgba(phi);
-  result.timing.translate = seconds_since(clock);
-  result.automaton_states = automaton.num_states();
-  result.automaton_edges = automaton.num_edges();
-  result.acceptance_sets = automaton.num_acceptance_sets;
-  std::string all_tasks;
-  for (const Task& task : tasks) all_tasks += (all_tasks.empty() ? "" : ", ") + describe(task);
-  if (language_empty(automaton)) {
-    // Name the culprits: tasks unsatisfiable by themselves, else the contradiction between them.
-    result.status = PlanStatus::kUnsatisfiable;
-    for (const Task& task : tasks)
-      if (language_empty(translate_to_tgba(task.formula)))
-        result.message += (result.message.empty() ? "" : "; ") + describe(task) + " is unsatisfiable by itself";
-    if (result.message.empty())
-      result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
-    result.timing.total = seconds_since(start);
-    return result;
-  }
-
-  clock = std::chrono::steady_clock::now();
   TransitionSystem ts(problem, automaton.propositions);
   result.ts = ts.counts();
   result.timing.explore = seconds_since(clock);
@@ -627,15 +601,86 @@ Plan plan(const PlanningProblem& problem) {
   result.search_nodes = lasso.search_nodes;
   if (lasso.cycle.empty()) {
     result.status = PlanStatus::kUnsatisfiable;
-    result.message = "no run of the transition system satisfies the conjunction of " +
-                     (all_tasks.empty() ? std::string("no tasks") : all_tasks);
+    result.message = "no run of the transition system satisfies " + what;
+    return;
+  }
+  result.status = PlanStatus::kSatisfied;
+  for (int s : lasso.prefix) result.prefix.push_back(ts.state(s));
+  for (int s : lasso.cycle) result.suffix.push_back(ts.state(s));
+  result.prefix_cost = lasso.prefix_cost;
+  result.suffix_cost = lasso.cycle_cost;
+  result.total_cost = lasso.prefix_cost + problem.beta * lasso.cycle_cost;
+}
+
+void record_automaton_size(const Automaton& automaton, Plan& result) {
+  result.automaton_states = automaton.num_states();
+  result.automaton_edges = automaton.num_edges();
+  result.acceptance_sets = automaton.num_acceptance_sets;
+}
+
+}  // namespace
+
+Plan plan(const PlanningProblem& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(problem);
+  Plan result;
+  result.beta = problem.beta;
+  const std::vector<Task> tasks = parse_tasks(problem);
+  const FormulaPtr phi = conjunction(tasks);
+  result.formula = phi->to_string();
+
+  const std::set<std::string> provided = provided_services(problem);
+  for (const Task& task : tasks) {
+    const std::string missing = missing_propositions(atomic_propositions(task.formula), provided);
+    if (!missing.empty()) {
+      result.status = PlanStatus::kUnknownProposition;
+      result.message += (result.message.empty() ? "" : "; ") + describe(task) + " uses " + missing +
+                        ", which no region's label set provides";
+    }
+  }
+  if (result.status == PlanStatus::kUnknownProposition) {
+    result.timing.total = seconds_since(start);
+    return result;
+  }
+
+  const auto clock = std::chrono::steady_clock::now();
+  const Automaton automaton = translate_to_tgba(phi);
+  result.timing.translate = seconds_since(clock);
+  record_automaton_size(automaton, result);
+  std::string all_tasks;
+  for (const Task& task : tasks) all_tasks += (all_tasks.empty() ? "" : ", ") + describe(task);
+  if (language_empty(automaton)) {
+    // Name the culprits: tasks unsatisfiable by themselves, else the contradiction between them.
+    result.status = PlanStatus::kUnsatisfiable;
+    for (const Task& task : tasks)
+      if (language_empty(translate_to_tgba(task.formula)))
+        result.message += (result.message.empty() ? "" : "; ") + describe(task) + " is unsatisfiable by itself";
+    if (result.message.empty())
+      result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
   } else {
-    result.status = PlanStatus::kSatisfied;
-    for (int s : lasso.prefix) result.prefix.push_back(ts.state(s));
-    for (int s : lasso.cycle) result.suffix.push_back(ts.state(s));
-    result.prefix_cost = lasso.prefix_cost;
-    result.suffix_cost = lasso.cycle_cost;
-    result.total_cost = lasso.prefix_cost + problem.beta * lasso.cycle_cost;
+    search_product(problem, automaton, "the conjunction of " + (all_tasks.empty() ? std::string("no tasks") : all_tasks),
+                   result);
+  }
+  result.timing.total = seconds_since(start);
+  return result;
+}
+
+Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automaton, const std::string& source) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(problem);
+  Plan result;
+  result.beta = problem.beta;
+  result.automaton_source = source;
+  record_automaton_size(automaton, result);
+  const std::string missing = missing_propositions(automaton.propositions, provided_services(problem));
+  if (!missing.empty()) {
+    result.status = PlanStatus::kUnknownProposition;
+    result.message = "the automaton " + source + " uses " + missing + ", which no region's label set provides";
+  } else if (language_empty(automaton)) {
+    result.status = PlanStatus::kUnsatisfiable;
+    result.message = "the automaton " + source + " accepts no word";
+  } else {
+    search_product(problem, automaton, "the automaton " + source, result);
   }
   result.timing.total = seconds_since(start);
   return result;

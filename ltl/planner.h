@@ -65,8 +65,11 @@ struct Plan {
   PlanStatus status = PlanStatus::kUnsatisfiable;
   /// For a failed status: what went wrong, naming the formulas involved.
   std::string message;
-  /// The conjunction φ that was planned for, in Spot syntax.
+  /// The conjunction φ that was planned for, in Spot syntax (empty for plan_with_automaton).
   std::string formula;
+  /// Where the automaton came from when it was given rather than translated (plan_with_automaton),
+  /// e.g. the HOA file's path; empty otherwise.
+  std::string automaton_source;
   std::vector<TsState> prefix;  ///< prefix[0] is the initial state (unless the prefix is empty)
   std::vector<TsState> suffix;  ///< one period; after suffix.back() the run continues at suffix[0]
   double prefix_cost = 0, suffix_cost = 0, total_cost = 0;  ///< total = prefix + beta · suffix
@@ -82,6 +85,12 @@ struct Plan {
 /// translates φ to a TGBA, explores the TS and searches the product. Expected failures come back
 /// as the status, never as an exception.
 Plan plan(const PlanningProblem& problem);
+
+/// Plans against a given automaton instead of the problem's tasks (which are ignored): for example
+/// one that Spot made, read with read_hoa. Its propositions are services of the label sets; one
+/// that no label set provides gives kUnknownProposition, an automaton without accepting runs
+/// kUnsatisfiable. `source` names it in messages and in the plan (automaton_source).
+Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automaton, const std::string& source);
 
 /// The TS the plan refers to, built with the propositions of the problem's tasks (the same one
 /// plan() searches; for DOT output and for checking a plan read from a file).

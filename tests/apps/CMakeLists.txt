@@ -1,6 +1,6 @@
 # End-to-end tests of the `ferry` program (run as a subprocess).
-foreach(test bad_inputs_test run_test)
-  ferry_add_test(${test} SOURCES ${test}.cc support.cc LIBS TIMEOUT 900)
+foreach(test bad_inputs_test run_test plan_test)
+  ferry_add_test(${test} SOURCES ${test}.cc support.cc LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
   target_compile_definitions(${test} PRIVATE FERRY_BINARY="$<TARGET_FILE:ferry>")
   add_dependencies(${test} ferry)
   if(FERRY_WITH_RENDERING)

@@ -137,11 +137,13 @@ TEST(HoaTest, RejectsWhatItCannotRepresent) {
 
 // Regression from fuzz_hoa_reader (tests/fuzz/regressions/fuzz_hoa_reader/huge_state_number.hoa):
 // without a States: header a target numbered 999999999 made the reader allocate a billion states
-// (over 1 s under ASan). Numbers beyond kMaxHoaStates are located errors now.
+// (over 1 s under ASan). Numbers beyond kMaxHoaStates are located errors now. The bound was 2^20 at
+// first; state_996030_slow.hoa (a body state 996030) then took 4.8 s under ASan, so it is 2^16.
 TEST(HoaRegression, StateNumbersAreBoundedBeforeAllocating) {
   const std::string head = "HOA: v1\nStart: 0\nAP: 1 \"p\"\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0\n";
-  EXPECT_EQ(read_error(head + "[0] 999999999\n--END--\n"), "in.hoa:7:5: state 999999999 is beyond the 1048576 states supported");
-  EXPECT_EQ(read_error("HOA: v1\nStates: 2000000\n"), "in.hoa:2:9: States: 2000000 is more than the 1048576 states supported");
+  EXPECT_EQ(read_error(head + "[0] 999999999\n--END--\n"), "in.hoa:7:5: state 999999999 is beyond the 65536 states supported");
+  EXPECT_EQ(read_error(head + "[0] 996030\n--END--\n"), "in.hoa:7:5: state 996030 is beyond the 65536 states supported");
+  EXPECT_EQ(read_error("HOA: v1\nStates: 2000000\n"), "in.hoa:2:9: States: 2000000 is more than the 65536 states supported");
 }
 
 // Regression from fuzz_hoa_reader (tests/fuzz/regressions/fuzz_hoa_reader/repeated_ap_header.hoa):

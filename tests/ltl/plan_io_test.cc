@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
+#include "ltl/formula.h"
 #include "ltl/plan_io.h"
+#include "ltl/translate.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {
@@ -52,6 +54,19 @@ TEST(PlanIo, FailedPlansRoundTripWithTheirMessage) {
   EXPECT_EQ(doc.plan.status, PlanStatus::kUnknownProposition);
   EXPECT_EQ(doc.plan.message, failed.message);
   EXPECT_TRUE(doc.prefix_rounds.empty() && doc.suffix_rounds.empty());
+}
+
+TEST(PlanIo, GivenAutomatonSourceRoundTrips) {
+  const PlanningProblem problem = testing::fig3_problem();
+  const Automaton tgba = translate_to_tgba(*parse_formula("G F (red & F blue) & G F (goal1 & F goal2)").formula);
+  const Plan planned = plan_with_automaton(problem, tgba, "spot/phi.hoa");
+  const std::string text = plan_to_json(problem, planned, false);
+  EXPECT_NE(text.find("\"source\": \"spot/phi.hoa\""), std::string::npos) << text;
+  EXPECT_EQ(parse_plan_json(text, "plan.json").plan.automaton_source, "spot/phi.hoa");
+  // Translated from the tasks: no source key, and none read back.
+  const std::string translated = plan_to_json(problem, plan(problem), false);
+  EXPECT_EQ(translated.find("\"source\""), std::string::npos);
+  EXPECT_EQ(parse_plan_json(translated, "plan.json").plan.automaton_source, "");
 }
 
 TEST(PlanIo, ReaderNamesTheFieldOfABadValue) {

@@ -143,5 +143,39 @@ TEST(PlannerAutomata, NoTasksMeansTheCheapestCycleIsIdling) {
   EXPECT_DOUBLE_EQ(result.total_cost, problem.beta * problem.cost.idle_round);
 }
 
+// An automaton given instead of the tasks (`ferry plan --automaton`): the same optimum as the
+// translated tasks when it recognizes the same φ, whatever the scenario's tasks say, and the two
+// failure statuses naming the automaton.
+TEST(PlannerAutomata, GivenAutomatonReplacesTheTasks) {
+  PlanningProblem problem = testing::fig3_problem();
+  const FormulaPtr phi = *parse_formula("G F (red & F blue) & G F (green & F yellow) & G F (goal1 & F goal2)").formula;
+  const Automaton counter = recurrence_counter_ba({"red", "blue", "green", "yellow", "goal1", "goal2"});
+  for (auto& a : problem.agents) a.task = "";  // ignored: the automaton is the specification
+  problem.objects[0].task = "G !goal2";
+  for (const Automaton& given : {translate_to_ba(phi), counter}) {
+    const Plan result = plan_with_automaton(problem, given, "phi.hoa");
+    ASSERT_EQ(result.status, PlanStatus::kSatisfied) << result.message;
+    EXPECT_DOUBLE_EQ(result.total_cost, 41.0);  // as plan() on fig3_problem()
+    EXPECT_EQ(result.automaton_source, "phi.hoa");
+    EXPECT_EQ(result.formula, "");
+    EXPECT_EQ(result.automaton_states, given.num_states());
+  }
+
+  const Plan unknown = plan_with_automaton(problem, recurrence_tgba({"red", "purple"}), "phi.hoa");
+  EXPECT_EQ(unknown.status, PlanStatus::kUnknownProposition);
+  EXPECT_EQ(unknown.message, "the automaton phi.hoa uses 'purple', which no region's label set provides");
+
+  Automaton never_accepting = counter;
+  never_accepting.accepting.assign(never_accepting.accepting.size(), false);
+  const Plan empty = plan_with_automaton(problem, never_accepting, "phi.hoa");
+  EXPECT_EQ(empty.status, PlanStatus::kUnsatisfiable);
+  EXPECT_EQ(empty.message, "the automaton phi.hoa accepts no word");
+
+  // G (red & blue) has words, but no TS run: red and blue are a1's services in different regions.
+  const Plan no_run = plan_with_automaton(problem, translate_to_tgba(*parse_formula("G (red & blue)").formula), "both.hoa");
+  EXPECT_EQ(no_run.status, PlanStatus::kUnsatisfiable);
+  EXPECT_EQ(no_run.message, "no run of the transition system satisfies the automaton both.hoa");
+}
+
 }  // namespace
 }  // namespace ferry::ltl

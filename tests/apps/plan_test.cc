@@ -1,0 +1,57 @@
+// `ferry plan --automaton`: an automaton exchanged as HOA (here the translator's own, through `ferry
+// ltl --hoa`, standing in for Spot's ltl2tgba -H) replaces the scenario's tasks and gives the same
+// optimal rounds as translating them; the file is named when it does not parse.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support.h"
+
+namespace ferry::test {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kLtlScenario = (fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_ltl.yaml").string();
+// The conjunction of the tasks of paper_sec5_ltl.yaml.
+const std::string kPhi = "G F (red & F blue) & G F (green & F yellow) & G F (goal1 & F goal2)";
+
+TEST(PlanWithAutomaton, HoaOfTheTasksGivesTheSameRounds) {
+  const ScratchFolder scratch("plan_with_automaton");
+  for (const char* kind : {"--ba", "--tgba"}) {
+    const ProcessResult hoa = run_ferry({"ltl", kPhi, "--hoa", kind}, scratch.path());
+    ASSERT_EQ(hoa.exit_code, 0) << hoa.err;
+    const fs::path automaton = scratch.path() / "phi.hoa";
+    std::ofstream(automaton) << hoa.out;
+
+    const ProcessResult given =
+        run_ferry({"plan", kLtlScenario, "--automaton", automaton.string(), "--no-timing", "-o", "given.json"}, scratch.path());
+    ASSERT_EQ(given.exit_code, 0) << given.out << given.err;
+    EXPECT_NE(given.out.find("automaton " + automaton.string() + " (the scenario's tasks are not used)"), std::string::npos)
+        << given.out;
+    const ProcessResult translated = run_ferry({"plan", kLtlScenario, "--no-timing", "-o", "translated.json"}, scratch.path());
+    ASSERT_EQ(translated.exit_code, 0) << translated.err;
+
+    const auto given_plan = nlohmann::json::parse(slurp(scratch.path() / "given.json"));
+    const auto translated_plan = nlohmann::json::parse(slurp(scratch.path() / "translated.json"));
+    EXPECT_EQ(given_plan["automaton"]["source"], automaton.string());
+    EXPECT_EQ(given_plan["cost"], translated_plan["cost"]) << kind;
+    EXPECT_EQ(given_plan["rounds"], translated_plan["rounds"]) << kind;
+    EXPECT_EQ(given_plan["cost"]["total"], 41.0);
+  }
+}
+
+TEST(PlanWithAutomaton, UnknownPropositionIsBadInputNamingTheFile) {
+  const ScratchFolder scratch("plan_automaton_unknown");
+  const ProcessResult hoa = run_ferry({"ltl", "G F purple", "--hoa"}, scratch.path());
+  ASSERT_EQ(hoa.exit_code, 0) << hoa.err;
+  std::ofstream(scratch.path() / "purple.hoa") << hoa.out;
+  const ProcessResult result = run_ferry({"plan", kLtlScenario, "--automaton", "purple.hoa", "-o", "plan.json"}, scratch.path());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.out.find("the automaton purple.hoa uses 'purple', which no region's label set provides"), std::string::npos)
+      << result.out;
+}
+
+}  // namespace
+}  // namespace ferry::test
