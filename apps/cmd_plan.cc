@@ -11,7 +11,6 @@
 #include "apps/plan_problem.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
-#include "ltl/hoa.h"
 #include "ltl/plan_io.h"
 #include "ltl/planner.h"
 #include "scenario/scenario.h"
@@ -63,11 +62,7 @@ int run_plan(const PlanCommandOptions& options) {
   costs.manipulation = options.manipulation;
   costs.idle_round = options.idle_round;
   const ltl::PlanningProblem problem = planning_problem_from(scenario, costs);
-  const ltl::Plan plan =
-      options.automaton_path.empty()
-          ? ltl::plan(problem)
-          : ltl::plan_with_automaton(problem, ltl::read_hoa(read_file(options.automaton_path), options.automaton_path),
-                                     options.automaton_path);
+  const ltl::Plan plan = plan_for(problem, options.automaton_path);
 
   write_plan_json(options.output_path, problem, plan, !options.no_timing);
   if (!options.dot_path.empty()) write_file_atomically(options.dot_path, ltl::transition_system_dot(problem, &plan));

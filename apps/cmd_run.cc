@@ -17,12 +17,15 @@ const CommandRegistration registration{
       auto scenario = std::make_shared<std::string>();
       auto options = std::make_shared<RunOptions>();
       auto output = std::make_shared<std::string>();
+      auto automaton = std::make_shared<std::string>();
       auto quiet = std::make_shared<bool>(false);
       auto as_json = std::make_shared<bool>(false);
       auto no_figures = std::make_shared<bool>(false);
       auto no_video = std::make_shared<bool>(false);
       command.add_option("SCENARIO", *scenario, "scenario YAML file (docs/scenario.md)")->required();
       command.add_option("--cycles", options->cycles, "executions of the plan's suffix after its prefix (default 2)");
+      command.add_option("--automaton", *automaton,
+                         "plan against this Buchi automaton (HOA v1, e.g. from Spot) instead of the tasks");
       command.add_option("-o,--output", *output, "output folder (default out/<scenario name>); replaced when it exists");
       command.add_flag("--quiet", *quiet, "no progress display");
       command.add_flag("--json", *as_json, "machine-readable output: one JSON object per progress line and a summary");
@@ -40,6 +43,7 @@ const CommandRegistration registration{
           "tasks are unsatisfiable, 2 bad input (nothing is written).");
       return [=]() {
         options->output_dir = *output;
+        options->automaton = *automaton;
         options->figures = !*no_figures;
         options->video = !*no_video;
         if (*as_json) {

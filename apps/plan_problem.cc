@@ -1,6 +1,8 @@
 #include "apps/plan_problem.h"
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
+#include "ltl/hoa.h"
 
 namespace ferry::app {
 
@@ -22,6 +24,12 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
   problem.cost.idle_round = costs.idle_round;
   problem.beta = costs.beta;
   return problem;
+}
+
+ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path) {
+  if (automaton_path.empty()) return ltl::plan(problem);
+  const std::string source = automaton_path.string();
+  return ltl::plan_with_automaton(problem, ltl::read_hoa(read_file(automaton_path), source), source);
 }
 
 scenario::Round to_scenario_round(const ltl::PlanRound& round) {

@@ -2,10 +2,12 @@
 // The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so the app
 // turns the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem, and the
 // planner's rounds back into scenario rounds (used by `ferry plan`, `ferry run`, `ferry demo`).
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "ltl/plan_io.h"
+#include "ltl/planner.h"
 #include "ltl/planning_problem.h"
 #include "scenario/scenario.h"
 
@@ -21,6 +23,11 @@ struct PlanCostOptions {
 /// The planning problem of `scenario`: its regions (with the distances between their centres, m),
 /// agents and objects with their per-region labels, tasks and start regions, and its initial grasps.
 ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, const PlanCostOptions& costs = {});
+
+/// Plans for `problem` from its tasks, or, when `automaton_path` is not empty, against the HOA v1
+/// automaton in that file (ltl::plan_with_automaton; a file that does not read or parse throws
+/// InputError naming it). Shared by `ferry plan` and `ferry run`.
+ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path);
 
 /// The scenario round that performs a planned round (same agent order and indices).
 scenario::Round to_scenario_round(const ltl::PlanRound& round);

@@ -80,8 +80,11 @@ struct PlannedRounds {
   std::vector<std::string> part;  // per round: "prefix", "cycle 1", …, or "scenario"
 };
 
-PlannedRounds plan_rounds_for(const scenario::Scenario& s, int cycles) {
+PlannedRounds plan_rounds_for(const scenario::Scenario& s, int cycles, const fs::path& automaton) {
   PlannedRounds result;
+  require_input(automaton.empty() || s.rounds.empty(),
+                "--automaton " + automaton.string() + ": the scenario " + s.source.string() +
+                    " lists its rounds explicitly, so there is nothing to plan");
   if (!s.rounds.empty()) {
     result.rounds = s.rounds;
     result.part.assign(s.rounds.size(), "scenario");
@@ -89,7 +92,7 @@ PlannedRounds plan_rounds_for(const scenario::Scenario& s, int cycles) {
   }
   result.from_plan = true;
   result.problem = planning_problem_from(s);
-  result.plan = ltl::plan(result.problem);
+  result.plan = plan_for(result.problem, automaton);
   if (result.plan.status != ltl::PlanStatus::kSatisfied) return result;
   std::vector<ltl::PlanRound> prefix, suffix;
   ltl::plan_rounds(result.plan, prefix, suffix);
@@ -197,6 +200,8 @@ std::string report_markdown(const scenario::Scenario& s, int cycles, const Plann
     md << "The scenario lists its rounds explicitly; no planning.\n\n";
   } else {
     const ltl::Plan& p = planned.plan;
+    if (!p.automaton_source.empty())
+      md << "Specification: the automaton `" << p.automaton_source << "` (`--automaton`); the tasks above are not used.\n\n";
     md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + p.message) << ".\n\n";
     md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << p.ts.bound << ", one agent and one object per region "
        << p.ts.occupancy << ", reachable " << p.ts.reachable << ", transitions " << p.ts.transitions << ". Büchi automaton: "
@@ -277,7 +282,7 @@ RunSummary run_scenario(const fs::path& scenario_path, const RunOptions& options
   json timing;
 
   auto t0 = std::chrono::steady_clock::now();
-  const PlannedRounds planned = plan_rounds_for(s, options.cycles);
+  const PlannedRounds planned = plan_rounds_for(s, options.cycles, options.automaton);
   timing["plan"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.rounds_planned = static_cast<int>(planned.rounds.size());
   if (planned.from_plan) {

@@ -11,6 +11,8 @@ namespace ferry::app {
 
 struct RunOptions {
   int cycles = 2;                    ///< executions of the plan's suffix after its prefix
+  /// Plan against this HOA v1 automaton instead of translating the tasks (empty: translate them).
+  std::filesystem::path automaton;
   std::filesystem::path output_dir;  ///< default out/<scenario name>
   bool figures = true;               ///< figures and video (needs rendering; skipped with a note if EGL fails)
   bool video = true;

@@ -53,5 +53,20 @@ TEST(PlanWithAutomaton, UnknownPropositionIsBadInputNamingTheFile) {
       << result.out;
 }
 
+// The whole loop with a given automaton: the report names it and passes.
+TEST(PlanWithAutomaton, RunExecutesThePlanOfTheGivenAutomaton) {
+  const ScratchFolder scratch("run_with_automaton");
+  const ProcessResult hoa = run_ferry({"ltl", kPhi, "--hoa", "--ba"}, scratch.path());
+  ASSERT_EQ(hoa.exit_code, 0) << hoa.err;
+  std::ofstream(scratch.path() / "phi.hoa") << hoa.out;
+  const ProcessResult run = run_ferry(
+      {"run", kLtlScenario, "--automaton", "phi.hoa", "--cycles", "1", "--no-figures", "--quiet", "-o", "out"}, scratch.path());
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::string report = slurp(scratch.path() / "out" / "report.md");
+  EXPECT_NE(report.find("Specification: the automaton `phi.hoa`"), std::string::npos) << report;
+  EXPECT_NE(report.find("**Verdict: PASS**"), std::string::npos) << report;
+  EXPECT_NE(report.find("Büchi automaton: 7 states"), std::string::npos) << report;
+}
+
 }  // namespace
 }  // namespace ferry::test
