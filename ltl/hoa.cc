@@ -373,6 +373,7 @@ class HoaReader {
     if (value >= static_cast<int>(edges_.size())) {
       edges_.resize(static_cast<size_t>(value) + 1);
       state_marks_.resize(static_cast<size_t>(value) + 1, 0);
+      defined_.resize(static_cast<size_t>(value) + 1, false);
     }
     return value;
   }
@@ -396,8 +397,9 @@ class HoaReader {
       }
       const HoaToken id_token = current_;
       const int state = state_number(id_token, read_integer("a state number"));
-      if (!defined_.insert(state).second)
+      if (defined_[state])
         lexer_.fail(id_token, "state " + std::to_string(state) + " is defined twice");
+      defined_[state] = true;
       if (current_.kind == Kind::kString) advance();  // state name
       const std::uint32_t marks = read_marks();
       state_marks_[state] = marks;
@@ -476,7 +478,7 @@ class HoaReader {
   std::string name_;
   std::vector<std::vector<Transition>> edges_;
   std::vector<std::uint32_t> state_marks_;
-  std::set<int> defined_;
+  std::vector<bool> defined_;  ///< per state number: its State: line has been read
   bool any_state_marks_ = false;
   bool any_edge_marks_ = false;
   bool declared_state_acceptance_ = false;

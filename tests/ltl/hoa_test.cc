@@ -126,6 +126,8 @@ TEST(HoaTest, RejectsWhatItCannotRepresent) {
             "in.hoa:8:2: proposition 1 is not declared in 'AP:'");
   EXPECT_EQ(read_error(head + "Acceptance: 1 Inf(0)\n--BODY--\nState: 0\n[t] 3\n--END--\n"),
             "in.hoa:8:5: state 3 is out of range (States: 1)");
+  EXPECT_EQ(read_error(head + "Acceptance: 1 Inf(0)\n--BODY--\nState: 0\n[t] 0\nState: 0\n[t] 0\n--END--\n"),
+            "in.hoa:9:8: state 0 is defined twice");
   EXPECT_EQ(read_error("HOA: v2\n"), "in.hoa:1:6: unsupported HOA version 'v2' (expected v1)");
   EXPECT_EQ(read_error(head + "Acceptance: 1 Inf(0)\n--BODY--\nState: 0\n[t] 0\n"),
             "in.hoa:9:1: missing --END--");
