@@ -91,16 +91,9 @@ class HoaLexer {
       token.kind = Kind::kString;
       return token;
     }
-    // Appends characters to the token's text while `accept` holds.
-    auto take_while = [&](auto accept) {
-      while (!cursor_.at_end() && accept(cursor_.peek())) {
-        token.text += cursor_.peek();
-        cursor_.advance();
-      }
-    };
     auto is_digit = [](char d) { return d >= '0' && d <= '9'; };
     if (is_digit(c)) {
-      take_while(is_digit);
+      token.text = cursor_.take_while(is_digit);
       token.kind = Kind::kInteger;
       return token;
     }
@@ -110,7 +103,7 @@ class HoaLexer {
     if (c == '@' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_') {
       token.text += c;
       cursor_.advance();
-      take_while(is_name_char);
+      token.text += cursor_.take_while(is_name_char);
       if (c == '@') {
         token.kind = Kind::kAlias;
       } else if (cursor_.peek() == ':') {
@@ -122,7 +115,7 @@ class HoaLexer {
       return token;
     }
     if (cursor_.starts_with("--BODY-") || cursor_.starts_with("--END-") || cursor_.starts_with("--ABORT-")) {
-      take_while([](char d) { return d != '\n' && d != ' ' && d != '\t' && d != '\r'; });
+      token.text = cursor_.take_while([](char d) { return d != '\n' && d != ' ' && d != '\t' && d != '\r'; });
       token.kind = Kind::kPunctuation;
       return token;
     }

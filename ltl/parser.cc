@@ -92,10 +92,7 @@ class Lexer {
       return lexeme;
     }
     if (is_identifier_start(c)) {
-      while (is_identifier_char(cursor_.peek())) {
-        lexeme.text += cursor_.peek();
-        cursor_.advance();
-      }
+      lexeme.text = cursor_.take_while(is_identifier_char);
       if (lexeme.text == "true") {
         lexeme.token = Token::kTrue;
       } else if (lexeme.text == "false") {

@@ -34,6 +34,17 @@ class TextCursor {
     }
   }
 
+  /// Reads characters while `accept` holds for them (never past the end).
+  template <typename Predicate>
+  std::string take_while(Predicate accept) {
+    std::string taken;
+    while (!at_end() && accept(peek())) {
+      taken += peek();
+      advance();
+    }
+    return taken;
+  }
+
   void skip_whitespace() {
     while (!at_end() && (peek() == ' ' || peek() == '\t' || peek() == '\n' || peek() == '\r')) advance();
   }

@@ -42,7 +42,7 @@ TEST(PlanWithAutomaton, HoaOfTheTasksGivesTheSameRounds) {
   }
 }
 
-TEST(PlanWithAutomaton, UnknownPropositionIsBadInputNamingTheFile) {
+TEST(PlanWithAutomaton, UnknownPropositionIsBadInputInPlanAndRun) {
   const ScratchFolder scratch("plan_automaton_unknown");
   const ProcessResult hoa = run_ferry({"ltl", "G F purple", "--hoa"}, scratch.path());
   ASSERT_EQ(hoa.exit_code, 0) << hoa.err;
@@ -51,6 +51,14 @@ TEST(PlanWithAutomaton, UnknownPropositionIsBadInputNamingTheFile) {
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.out.find("the automaton purple.hoa uses 'purple', which no region's label set provides"), std::string::npos)
       << result.out;
+
+  // `ferry run`: the same message as an error, exit 2, and no output folder.
+  const ProcessResult run = run_ferry({"run", kLtlScenario, "--automaton", "purple.hoa", "--quiet", "-o", "out"}, scratch.path());
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("ferry: error: the automaton purple.hoa uses 'purple', which no region's label set provides"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "out"));
 }
 
 // The whole loop with a given automaton: the report names it and passes.
