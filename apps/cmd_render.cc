@@ -4,9 +4,11 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <regex>
 
 #include "apps/command_registry.h"
+#include "apps/plan_problem.h"
 #include "common/errors.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
@@ -58,9 +60,22 @@ int run_render(const RenderArguments& args) {
   options.base_paths = args.base_paths;
 
   if (args.figure == "fig3") {
-    require_input(!args.dot_file.empty(), "fig3 needs --dot TS.dot (written by `ferry plan --dot`)");
     const std::string output = args.output.empty() ? "fig3.png" : args.output;
-    const viz::TsGraphSummary summary = viz::render_transition_system(args.dot_file, args.plan_file, output);
+    viz::TsGraphSummary summary;
+    if (!args.dot_file.empty()) {
+      summary = viz::render_transition_system(args.dot_file, args.plan_file, output);
+    } else {
+      // Without --dot the reachable TS comes from the scenario, with the plan's states marked.
+      const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
+      std::optional<ltl::PlanDocument> plan;
+      if (!args.plan_file.empty()) {
+        plan = ltl::read_plan_json(args.plan_file);
+        require_plan_matches(s, *plan, args.plan_file);
+      }
+      const std::string dot = ltl::transition_system_dot(planning_problem_from(s), plan ? &plan->plan : nullptr);
+      summary = viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file,
+                                                   output);
+    }
     std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
               << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
               << " and cycle " << summary.cycle_states << " states marked\n";
@@ -116,8 +131,10 @@ const CommandRegistration registration{
                          "Round index (fig2: the round, default 0; fig4: repeat for several rows, default the first\n"
                          "two rounds with motion; --video: only this round)");
       command.add_option("--plan", args->plan_file,
-                         "fig3: plan.json of the same `ferry plan` run; the graph must agree with its TS counts");
-      command.add_option("--dot", args->dot_file, "fig3: the reachable transition system as DOT (`ferry plan --dot`)");
+                         "fig3: plan.json (`ferry plan`) whose states and rounds are marked; the graph must agree\n"
+                         "with its TS counts");
+      command.add_option("--dot", args->dot_file,
+                         "fig3: draw this DOT file (`ferry plan --dot`) instead of the scenario's reachable TS");
       command.add_option("--video", args->video, "Also write an animation of the trajectory (.mp4)");
       command.add_option("--fps", args->fps, "Video frames per second")->capture_default_str();
       command.add_option("--speed", args->speed, "Video playback speed (trajectory seconds per second)")->capture_default_str();
@@ -131,7 +148,7 @@ const CommandRegistration registration{
       command.footer("Rendering is headless (EGL surfaceless, Mesa llvmpipe): no display or GPU is needed.\n"
                      "Examples (docs/figures.md):\n"
                      "  ferry render assets/scenarios/paper_sec5_transitions.yaml run.csv --figure fig2 -o fig2.png\n"
-                     "  ferry render assets/scenarios/paper_sec5_ltl.yaml --figure fig3 --dot ts.dot --plan plan.json -o fig3.svg\n"
+                     "  ferry render assets/scenarios/paper_sec5_ltl.yaml --plan plan.json --figure fig3 -o fig3.svg\n"
                      "  ferry render S.yaml run.csv --figure timeseries --video run.mp4 --fps 30\n"
                      "Exit code 0 on success, 1 when headless rendering cannot start, 2 on bad input.");
       return [args]() {

@@ -82,15 +82,19 @@ const char* kCycleColor = "#e07b00";
 
 TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
                                         const std::filesystem::path& output) {
+  return render_transition_system_text(read_file(dot_path), dot_path.string(), plan_path, output);  // names a missing file
+}
+
+TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
+                                             const std::filesystem::path& plan_path, const std::filesystem::path& output) {
   std::string format = output.extension().string();
   if (!format.empty()) format.erase(0, 1);
   std::transform(format.begin(), format.end(), format.begin(), ::tolower);
   require_input(format == "png" || format == "svg" || format == "pdf",
                 output.string() + ": fig3 output must end in .png, .svg or .pdf");
-  const std::string text = read_file(dot_path);  // names the file when missing
 
   std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(agmemread(text.c_str()), agclose);
-  require_input(graph != nullptr, dot_path.string() + ": not a DOT graph (Graphviz could not parse it)");
+  require_input(graph != nullptr, dot_name + ": not a DOT graph (Graphviz could not parse it)");
   Agraph_t* g = graph.get();
 
   TsGraphSummary summary;
@@ -156,7 +160,7 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
   if (!plan_path.empty()) {
     const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
     auto agree = [&](const char* what, long long in_dot, long long in_plan) {
-      require_input(in_dot == in_plan, dot_path.string() + " and " + plan_path.string() + " disagree: the DOT has " +
+      require_input(in_dot == in_plan, dot_name + " and " + plan_path.string() + " disagree: the DOT has " +
                                            std::to_string(in_dot) + " " + what + ", the plan " + std::to_string(in_plan));
     };
     agree("reachable states", summary.states - summary.unreachable_states, static_cast<long long>(plan.plan.ts.reachable));
@@ -181,7 +185,7 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
   // A small TS is a few cycles of rounds: a circular layout shows them as rings, like the paper's
   // figure. Large ones are unreadable in a circle and get the layered layout.
   const char* engine = summary.states <= 40 ? "circo" : "dot";
-  require_input(gvLayout(context.get(), g, engine) == 0, dot_path.string() + ": Graphviz layout failed");
+  require_input(gvLayout(context.get(), g, engine) == 0, dot_name + ": Graphviz layout failed");
   AtomicOutputPath file(output);
   const int rendered = gvRenderFilename(context.get(), g, format.c_str(), file.temporary().string().c_str());
   gvFreeLayout(context.get(), g);

@@ -8,6 +8,7 @@
 //   - an edge labelled with planner round names "p<i>" (prefix) and/or "s<i>" (suffix), or with an
 //     attribute plan="prefix" / "cycle": a plan round; its tail state is on the prefix / cycle.
 #include <filesystem>
+#include <string>
 
 namespace ferry::viz {
 
@@ -28,5 +29,10 @@ struct TsGraphSummary {
 /// missing or malformed, when they disagree, or when the output extension is unknown.
 TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
                                         const std::filesystem::path& output);
+
+/// The same for DOT text in memory (for example ltl::transition_system_dot's); `dot_name` stands for
+/// it in messages.
+TsGraphSummary render_transition_system_text(const std::string& dot_text, const std::string& dot_name,
+                                             const std::filesystem::path& plan_path, const std::filesystem::path& output);
 
 }  // namespace ferry::viz

@@ -1,6 +1,7 @@
 // `ferry plan --automaton`: an automaton exchanged as HOA (here the translator's own, through `ferry
 // ltl --hoa`, standing in for Spot's ltl2tgba -H) replaces the scenario's tasks and gives the same
-// optimal rounds as translating them; the file is named when it does not parse.
+// optimal rounds as translating them; the file is named when it does not parse. And `ferry render
+// --plan plan.json --figure fig3` draws the same graph as from `ferry plan --dot`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -75,6 +76,32 @@ TEST(PlanWithAutomaton, RunExecutesThePlanOfTheGivenAutomaton) {
   EXPECT_NE(report.find("**Verdict: PASS**"), std::string::npos) << report;
   EXPECT_NE(report.find("Büchi automaton: 7 states"), std::string::npos) << report;
 }
+
+#ifdef FERRY_WITH_RENDERING
+// Fig. 3 from the scenario and plan.json alone: the same figure as from the plan's DOT file.
+TEST(RenderFig3, FromThePlanAloneMatchesTheDotFile) {
+  const ScratchFolder scratch("render_fig3_from_plan");
+  const ProcessResult planned = run_ferry({"plan", kLtlScenario, "--no-timing", "-o", "plan.json", "--dot", "ts.dot"}, scratch.path());
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const ProcessResult from_plan =
+      run_ferry({"render", kLtlScenario, "--plan", "plan.json", "--figure", "fig3", "-o", "from_plan.svg"}, scratch.path());
+  ASSERT_EQ(from_plan.exit_code, 0) << from_plan.err;
+  EXPECT_NE(from_plan.out.find("8 states (0 unreachable), 16 transitions, plan prefix 1 and cycle 2 states marked"),
+            std::string::npos)
+      << from_plan.out;
+  const ProcessResult from_dot = run_ferry(
+      {"render", kLtlScenario, "--plan", "plan.json", "--dot", "ts.dot", "--figure", "fig3", "-o", "from_dot.svg"}, scratch.path());
+  ASSERT_EQ(from_dot.exit_code, 0) << from_dot.err;
+  EXPECT_EQ(slurp(scratch.path() / "from_plan.svg"), slurp(scratch.path() / "from_dot.svg"));
+
+  // A plan of another scenario is refused by name.
+  const std::string fig2_scenario = (fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_transitions.yaml").string();
+  const ProcessResult other = run_ferry({"render", fig2_scenario, "--plan", "plan.json", "--figure", "fig3", "-o", "x.svg"}, scratch.path());
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("plan.json: regions do not match the scenario"), std::string::npos) << other.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "x.svg"));
+}
+#endif
 
 }  // namespace
 }  // namespace ferry::test
