@@ -17,7 +17,9 @@ const CommandRegistration registration{
     [](CLI::App& command) -> std::function<int()> {
       auto output = std::make_shared<std::string>("out");
       auto quiet = std::make_shared<bool>(false);
+      auto force = std::make_shared<bool>(false);
       command.add_option("-o,--output", *output, "folder for the two runs (default out/)");
+      command.add_flag("--force", *force, "as in `ferry run`: also write run folders holding other files (they are kept)");
       command.add_flag("--quiet", *quiet, "no progress display");
       command.footer(
           "Runs assets/scenarios/paper_sec5_transitions.yaml (a1 transports o1 pi1->pi2 while a2 goes pi2->pi1\n"
@@ -31,6 +33,7 @@ const CommandRegistration registration{
         for (const char* file : {"paper_sec5_transitions.yaml", "paper_sec5_ltl.yaml"}) {
           RunOptions options;
           options.cycles = 2;
+          options.force = *force;
           const std::string name = fs::path(file).stem().string();
           if (!*quiet) options.progress = [name](const std::string& line) { std::cout << "[" << name << "] " << line << std::endl; };
           options.output_dir = fs::path(*output) / fs::path(file).stem();

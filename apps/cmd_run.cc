@@ -26,7 +26,11 @@ const CommandRegistration registration{
       command.add_option("--cycles", options->cycles, "executions of the plan's suffix after its prefix (default 2)");
       command.add_option("--automaton", *automaton,
                          "plan against this Buchi automaton (HOA v1, e.g. from Spot) instead of the tasks");
-      command.add_option("-o,--output", *output, "output folder (default out/<scenario name>); replaced when it exists");
+      command.add_option("-o,--output", *output,
+                         "output folder (default out/<scenario name>): a new or empty folder, or one an earlier run wrote, "
+                         "which is replaced");
+      command.add_flag("--force", options->force,
+                       "also write into a folder holding other files; they are kept, never deleted (docs/formats.md)");
       command.add_flag("--quiet", *quiet, "no progress display");
       command.add_flag("--json", *as_json, "machine-readable output: one JSON object per progress line and a summary");
       command.add_flag("--no-figures", *no_figures, "skip figures and video");
@@ -38,7 +42,10 @@ const CommandRegistration registration{
           "mode, and writes into OUTDIR: plan.json, ts.dot, trajectory.csv (+ .json sidecar), verify.json,\n"
           "figures (fig2_round<k>.png, fig3.png, fig4.png, timeseries.png), video.mp4, timing.json and\n"
           "report.md. A round that ends stuck, in collision or by timeout stops the run; what was produced\n"
-          "so far is written and the report says failed. The folder appears only when complete.\n"
+          "so far is written and the report says failed. The folder appears only when complete, in one atomic\n"
+          "swap; Ferry refuses an existing file, the current folder or one above it, a folder holding an input\n"
+          "of the run, and (without --force) a folder with files it did not write; a second run into the same\n"
+          "folder while one is writing it is refused.\n"
           "Exit status: 0 every round reached and verified, 1 a round failed, verification failed or the\n"
           "tasks are unsatisfiable, 2 bad input (nothing is written).");
       return [=]() {

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <unistd.h>
 
 #include "apps/plan_problem.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/output_folder.h"
 #include "ltl/plan_io.h"
 #include "ltl/planner.h"
 #include "navfn/round_executor.h"
@@ -37,40 +37,6 @@ std::string fixed(double value, int digits) {
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
   return buffer;
 }
-
-// The output folder is assembled in a staging folder beside it and renamed over it at the end, so a
-// reader never sees a half-written run; bad input is found before the staging folder exists.
-class StagedFolder {
- public:
-  explicit StagedFolder(fs::path target) : target_(std::move(target)) {
-    const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
-    std::error_code error;
-    fs::create_directories(parent, error);
-    require_input(!error && fs::is_directory(parent, error),
-                  target_.string() + ": cannot create the output folder's parent '" + parent.string() + "'");
-    require_input(::access(parent.c_str(), W_OK) == 0, target_.string() + ": output folder '" + parent.string() + "' is not writable");
-    staging_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
-    fs::remove_all(staging_, error);
-    fs::create_directory(staging_, error);
-    require_input(!error, target_.string() + ": cannot create the output folder in '" + parent.string() + "' (" + error.message() + ")");
-  }
-  ~StagedFolder() {
-    std::error_code ignored;
-    if (!committed_) fs::remove_all(staging_, ignored);
-  }
-  fs::path file(const std::string& name) const { return staging_ / name; }
-  void commit() {
-    std::error_code error;
-    fs::remove_all(target_, error);
-    fs::rename(staging_, target_, error);
-    require_input(!error, target_.string() + ": cannot move the finished run into place (" + error.message() + ")");
-    committed_ = true;
-  }
-
- private:
-  fs::path target_, staging_;
-  bool committed_ = false;
-};
 
 struct PlannedRounds {
   bool from_plan = false;
@@ -125,7 +91,7 @@ struct FigureList {
 };
 
 #ifdef FERRY_WITH_RENDERING
-FigureList make_figures(const StagedFolder& out, const scenario::Scenario& s, const scenario::Trajectory& trajectory,
+FigureList make_figures(OutputFolder& out, const scenario::Scenario& s, const scenario::Trajectory& trajectory,
                         const PlannedRounds& planned, const RunOptions& options) {
   FigureList figures;
   if (planned.from_plan) {
@@ -166,7 +132,7 @@ FigureList make_figures(const StagedFolder& out, const scenario::Scenario& s, co
   return figures;
 }
 #else
-FigureList make_figures(const StagedFolder&, const scenario::Scenario&, const scenario::Trajectory&, const PlannedRounds&,
+FigureList make_figures(OutputFolder&, const scenario::Scenario&, const scenario::Trajectory&, const PlannedRounds&,
                         const RunOptions&) {
   return {{}, {"figures skipped: this build has rendering switched off (FERRY_WITH_RENDERING=OFF)"}};
 }
@@ -280,7 +246,7 @@ RunSummary run_scenario(const fs::path& scenario_path, const RunOptions& options
   RunSummary summary;
   summary.scenario = s.name;
   summary.output_dir = options.output_dir.empty() ? fs::path("out") / s.name : options.output_dir;
-  StagedFolder out(summary.output_dir);
+  OutputFolder out(summary.output_dir, {"run", fs::absolute(scenario_path).lexically_normal().string()}, options.force);
   json timing;
 
   auto t0 = std::chrono::steady_clock::now();
@@ -314,6 +280,7 @@ RunSummary run_scenario(const fs::path& scenario_path, const RunOptions& options
     json rounds_wall = json::array();
     for (const scenario::RoundRecord& r : trajectory.rounds) rounds_wall.push_back(r.wall_time);
     timing["rounds"] = rounds_wall;
+    out.file("trajectory.csv.json");  // the sidecar write_trajectory puts beside the CSV
     scenario::write_trajectory(out.file("trajectory.csv"), s, trajectory);
     summary.rounds_run = static_cast<int>(trajectory.rounds.size());
     for (const scenario::RoundRecord& r : trajectory.rounds) summary.rounds_reached += (r.status == "reached" || r.status == "done");

@@ -2,7 +2,7 @@
 // The paper's hybrid framework end to end (`ferry run`, `ferry demo`): plan from the LTL tasks (or
 // take the scenario's rounds), execute the prefix and C cycles of the suffix in the physics plant,
 // verify every round in strict mode, and write plan, trajectory, verdict, figures, video and a
-// report into one output folder, atomically (a staging folder renamed at the end).
+// report into one output folder, atomically (common/output_folder.h: staged, then swapped in).
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -14,6 +14,8 @@ struct RunOptions {
   /// Plan against this HOA v1 automaton instead of translating the tasks (empty: translate them).
   std::filesystem::path automaton;
   std::filesystem::path output_dir;  ///< default out/<scenario name>
+  /// Also write into a folder holding files Ferry did not write (they are kept; docs/formats.md).
+  bool force = false;
   bool figures = true;               ///< figures and video (needs rendering; skipped with a note if EGL fails)
   bool video = true;
   /// Progress lines (round i of n, simulated time, real-time factor); empty = silent.

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 
 namespace ferry {
 namespace fs = std::filesystem;
@@ -45,6 +46,7 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
 AtomicOutputPath::AtomicOutputPath(fs::path target)
     : target_(std::move(target)), temporary_(temporary_beside(target_)) {
   require_writable_folder(target_);
+  require_not_an_input(target_);
 }
 
 AtomicOutputPath::~AtomicOutputPath() {
@@ -71,6 +73,7 @@ std::string read_file(const fs::path& path) {
   std::ostringstream content;
   content << stream.rdbuf();
   require_input(!stream.bad(), path.string() + ": read error");
+  note_input_file(path);
   return content.str();
 }
 

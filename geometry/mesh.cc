@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -33,6 +34,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const Vec3& scale) {
                                   aiProcess_PreTransformVertices | aiProcess_DropNormals);
   if (scene == nullptr) throw InputError(file + ": cannot read mesh: " + importer.GetErrorString());
   require_input((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) == 0, file + ": the mesh file is incomplete");
+  note_input_file(path);
 
   // Assimp joins identical vertices within each mesh of the scene; joining positions across meshes
   // too gives one vertex per position, which the volume and the hull do not need but a reader expects.

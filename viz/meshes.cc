@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 #include "viz/draw_scene.h"
 
 namespace ferry::viz {
@@ -142,6 +143,7 @@ MeshPtr load_mesh(const std::filesystem::path& path) {
                          aiProcess_PreTransformVertices);
   require_input(scene != nullptr && scene->mNumMeshes > 0,
                 path.string() + ": cannot load mesh (" + importer.GetErrorString() + ")");
+  note_input_file(path);
   auto mesh = std::make_shared<TriangleMesh>();
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];

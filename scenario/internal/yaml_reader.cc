@@ -62,11 +62,15 @@ std::string YamlReader::string(const YAML::Node& node, const std::string& path) 
 
 std::string YamlReader::name(const YAML::Node& node, const std::string& path) const {
   const std::string text = string(node, path);
-  bool ok = !text.empty() && text.size() <= 64;
+  // Names become file and folder names (out/<scenario name>/, fig2_round<k>.png): no separators, and
+  // no leading '.', which rules out "." and ".." and hidden files.
+  bool ok = !text.empty() && text.size() <= 64 && text.front() != '.' && text.front() != '-';
   for (unsigned char c : text) {
     if (!(std::isalnum(c) || c == '_' || c == '-' || c == '.')) ok = false;
   }
-  if (!ok) fail(node, path, "must be a name of 1-64 letters, digits, '_', '-' or '.' (got " + show(node) + ")");
+  if (!ok)
+    fail(node, path,
+         "must be a name of 1-64 letters, digits, '_', '-' or '.' that starts with a letter, digit or '_' (got " + show(node) + ")");
   return text;
 }
 

@@ -81,6 +81,27 @@ TEST(RunBadInput, UnwritableOutputFolderWritesNothing) {
   EXPECT_EQ(std::distance(fs::directory_iterator(scratch.path()), fs::directory_iterator()), 1);  // only a_file
 }
 
+// The output-folder contract end to end (docs/formats.md): a rerun replaces the run folder; a file
+// the user added to it makes the next run refuse (exit 2) until --force, which keeps the file.
+TEST(RunOutputFolder, ReplacesItsOwnRunAndNeverDeletesTheUsersFiles) {
+  ScratchFolder scratch;
+  const fs::path out = scratch.path() / "out";
+  const std::vector<std::string> run = {"run", kLtlScenario, "--cycles", "1", "--no-figures", "--quiet", "-o", out.string()};
+  ASSERT_EQ(run_ferry(run, scratch.path()).exit_code, 0);
+  ASSERT_EQ(run_ferry(run, scratch.path()).exit_code, 0);
+  EXPECT_EQ(std::distance(fs::directory_iterator(scratch.path()), fs::directory_iterator()), 1);  // no staging, lock or old folder
+  std::ofstream(out / "notes.md") << "my notes";
+  const ProcessResult refused = run_ferry(run, scratch.path());
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("holds files Ferry did not write (notes.md)"), std::string::npos) << refused.err;
+  std::vector<std::string> forced = run;
+  forced.push_back("--force");
+  ASSERT_EQ(run_ferry(forced, scratch.path()).exit_code, 0);
+  EXPECT_EQ(slurp(out / "notes.md"), "my notes");
+  EXPECT_TRUE(fs::is_regular_file(out / "report.md"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(scratch.path()), fs::directory_iterator()), 1);
+}
+
 // Writes the LTL scenario with `from` (which must occur) replaced by `to` into `folder`, with the
 // model paths made absolute; returns its path.
 fs::path scenario_variant(const fs::path& folder, const std::string& from, const std::string& to) {

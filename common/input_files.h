@@ -1,0 +1,19 @@
+#pragma once
+// The files a command has read, so that no output of the same command can land on one of them
+// (`ferry plan s.yaml -o s.yaml` must not replace the scenario) and no output folder can swallow one.
+// Every reader records its file through ferry::read_file (common/atomic_file.h) or note_input_file.
+#include <filesystem>
+#include <vector>
+
+namespace ferry {
+
+/// Records `path` as an input of this process (its canonical form; a missing file is not recorded).
+void note_input_file(const std::filesystem::path& path);
+
+/// The inputs recorded so far, canonical, in the order first read.
+std::vector<std::filesystem::path> input_files();
+
+/// Throws InputError if `output` names an existing file that this process read as an input.
+void require_not_an_input(const std::filesystem::path& output);
+
+}  // namespace ferry
