@@ -12,12 +12,14 @@ option(FERRY_WITH_RENDERING "Build viz/ (EGL, OpenGL, Graphviz) and the render c
 option(FERRY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FERRY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FERRY_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(FERRY_WERROR "Treat warnings in Ferry's own code as errors (on in CI: scripts/test.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(FerryDependencies)
 include(FerryModule)
 
-# The assets folder is read at run time (bundled scenarios, models, demo inputs).
+# The assets folder is read at run time (bundled scenarios, models, demo inputs) by apps/, tests/ and
+# bench/ only, which define FERRY_ASSETS_DIR for themselves: the libraries know no source path.
 set(FERRY_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 # Module order follows the dependency direction: common <- geometry <- scenario <- dynamics <- navfn;

@@ -2,7 +2,8 @@
 
 # Warnings for Ferry's own code only (never for third-party headers).
 function(ferry_set_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           $<$<BOOL:${FERRY_WERROR}>:-Werror>)
 endfunction()
 
 # ferry_add_module(NAME SOURCES a.cc b.cc PUBLIC_DEPS ... PRIVATE_DEPS ...)
@@ -13,7 +14,6 @@ function(ferry_add_module name)
   add_library(ferry::${name} ALIAS ferry_${name})
   target_include_directories(ferry_${name} PUBLIC "${PROJECT_SOURCE_DIR}")
   target_link_libraries(ferry_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
-  target_compile_definitions(ferry_${name} PUBLIC FERRY_ASSETS_DIR="${FERRY_ASSETS_DIR}")
   set_target_properties(ferry_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   ferry_set_warnings(ferry_${name})
 endfunction()

@@ -3,6 +3,6 @@
 # then the sanitizer and fuzzing job (scripts/sanitize.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-bash scripts/build.sh default
+bash scripts/build.sh default -DFERRY_WERROR=ON
 ctest --preset default
 bash scripts/sanitize.sh 20

@@ -15,3 +15,6 @@ add_subdirectory(apps)
 if(FERRY_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The include graph follows the layering of docs/architecture.md.
+add_test(NAME Layering.IncludeGraph COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.sh" "${PROJECT_SOURCE_DIR}")
