@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 #include <utility>
@@ -138,7 +139,9 @@ struct AgentBody {
   std::vector<int> bullet_link_of_link;  // chain link → Bullet link (−1: Bullet's base)
   std::vector<Pose> X_LB;                // chain link frame → Bullet's CoM frame
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  Eigen::VectorXd tau;
+  Eigen::VectorXd tau;           // as commanded by set_torques
+  Eigen::VectorXd effort_limit;  // per coordinate (N, N·m); +∞ where not saturated
+  long saturated_steps = 0;
   // The held object is a link of the agent's multibody (see attach): `load_link`, the last Bullet
   // link, fixed to the end-effector's; massless and without a collider while the agent is free, and
   // absent (−1) until the agent first grasps (a link costs time in every step).
@@ -344,6 +347,17 @@ RigidGroups rigid_groups(const geometry::KinematicChain& chain) {
   return groups;
 }
 
+// The torque bound of each coordinate: its joint's URDF effort limit, +∞ where the URDF gives none
+// (effort 0) or saturation is off.
+Eigen::VectorXd effort_limits_of(const geometry::KinematicChain& chain, bool saturate) {
+  Eigen::VectorXd limits(chain.num_positions());
+  for (int k = 0; k < chain.num_positions(); ++k) {
+    const double effort = chain.joint_of_position(k).effort;
+    limits[k] = saturate && effort > 0 ? effort : std::numeric_limits<double>::infinity();
+  }
+  return limits;
+}
+
 }  // namespace
 
 // One fixed-base multibody per agent: Bullet's base is the root's rigid group, Bullet link k the group
@@ -472,6 +486,7 @@ void Plant::World::add_agent(int index, const geometry::KinematicChain& chain) {
     agent.colliders.push_back(std::move(collider));
   }
   agent.tau = Eigen::VectorXd::Zero(chain.num_positions());
+  agent.effort_limit = effort_limits_of(chain, options.saturate_torques);
   agents.push_back(std::move(agent));
 }
 
@@ -676,9 +691,27 @@ const Eigen::VectorXd& Plant::torques(int agent) const {
   return world_->agents[agent].tau;
 }
 
+const Eigen::VectorXd& Plant::effort_limits(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  return world_->agents[agent].effort_limit;
+}
+
+long Plant::saturated_steps(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  return world_->agents[agent].saturated_steps;
+}
+
 void Plant::step() {
   for (AgentBody& a : world_->agents) {
-    for (int k = 0; k < a.tau.size(); ++k) a.multibody->addJointTorque(a.bullet_link_of_q[k], a.tau[k]);
+    bool saturated = false;
+    for (int k = 0; k < a.tau.size(); ++k) {
+      // The actuators deliver at most the URDF effort: τ_k is clamped to [−effort_k, effort_k].
+      const double limit = a.effort_limit[k];
+      const double applied = std::clamp(a.tau[k], -limit, limit);
+      saturated = saturated || applied != a.tau[k];
+      a.multibody->addJointTorque(a.bullet_link_of_q[k], applied);
+    }
+    a.saturated_steps += saturated;
   }
   // maxSubSteps = 0: exactly one step of dt (the default would use a fixed 1/60 s sub-step).
   world_->world.stepSimulation(dt_, 0, dt_);

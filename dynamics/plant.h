@@ -29,6 +29,9 @@ struct PlantOptions {
   bool allow_sleeping = false;                     ///< Bullet skips gravity on sleeping bodies: keep off
   int solver_iterations = 20;                      ///< constraint/contact solver iterations per step
   double friction = 0.8;                           ///< Coulomb friction coefficient of objects and ground
+  /// Clamp every joint torque to ±(its URDF effort limit) in step(), as real actuators do; a joint
+  /// whose URDF gives no effort (0) is never clamped.
+  bool saturate_torques = true;
 };
 
 /// A body of the plant, as named in contacts.
@@ -102,7 +105,12 @@ class Plant {
   /// Joint torques τ_i (N, N·m) applied during every following step until set again.
   void set_torques(int agent, const Eigen::VectorXd& tau);
   const Eigen::VectorXd& torques(int agent) const;
-  /// Advances exactly one step of dt.
+  /// The bound step() clamps each of agent i's torques to (N, N·m; +∞ where not clamped): the URDF
+  /// effort limits, unless PlantOptions::saturate_torques is off.
+  const Eigen::VectorXd& effort_limits(int agent) const;
+  /// Number of steps so far in which some torque of agent i was clamped.
+  long saturated_steps(int agent) const;
+  /// Advances exactly one step of dt, with each torque clamped to its effort limit.
   void step();
 
   /// Rigid grasp (Def. 4): fixes object j to agent i's end-effector at their current relative pose

@@ -1,5 +1,6 @@
 #include "navfn/navigation_function.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -100,10 +101,19 @@ PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
 
 // Which factor is the smallest, kept as indices; its text is made once, at the end.
 struct FactorId {
-  enum class Kind { kMovingPair, kSelfPair, kStatic, kRegion, kBoundary } kind = Kind::kBoundary;
-  int agent = -1, body = -1;  // the protected body
-  int other = -1, other_body = -1;  // other agent and its body, or the static body / region index
+  enum class Kind { kMovingPair, kSelfPair, kStatic, kRegion, kBoundary, kJointLimit } kind = Kind::kBoundary;
+  int agent = -1, body = -1;  // the protected body (for a joint limit: the coordinate's index in q)
+  // Other agent and its body, or the static body / region index; for a joint limit 0 (lower) or 1 (upper).
+  int other = -1, other_body = -1;
 };
+
+// Length scale Λ of coordinate `index`: r_0 for a prismatic joint, 1 rad for a revolute one.
+double coordinate_scale(const geometry::KinematicChain& chain, int index, double r0) {
+  return chain.joint_of_position(index).type == geometry::JointType::kPrismatic ? r0 : 1.0;
+}
+
+// A URDF limit is finite when given (geometry::Joint stores ±1e300 otherwise).
+bool finite_limit(double limit) { return std::abs(limit) < 1e299; }
 
 // Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
@@ -156,6 +166,28 @@ class FactorSum {
     Eigen::VectorXd& dq = scratch(a);
     dq.noalias() = posed_[a].jacobian(i).topRows<3>().transpose() * ddelta_dc;
     value_.gradient_log_beta[a] += (psi.derivative / psi.value) * dq;
+  }
+
+  // The joint-limit factors of agent a: for each finite URDF position limit of each coordinate q_j,
+  // ψ(g/Λ_j) of the distance g to that limit (g = q_j − lower or upper − q_j, Λ_j as in the joint
+  // goal term), saturated at `joint_limit_cutoff`. A factor of β vanishes at the limit, so φ → 1 there
+  // and V < Φ₀ of Lemma 1 keeps every joint strictly inside its limits, as it keeps bodies apart.
+  void add_joint_limits(int a) {
+    const geometry::KinematicChain& chain = *scene_.agents[a].chain;
+    const Eigen::VectorXd& q = *posed_[a].q;
+    for (int j = 0; j < chain.num_positions(); ++j) {
+      const geometry::Joint& joint = chain.joint_of_position(j);
+      const double scale = coordinate_scale(chain, j, r0_);
+      for (const int side : {0, 1}) {
+        const double limit = side == 0 ? joint.lower : joint.upper;
+        if (!finite_limit(limit)) continue;
+        const double gap = side == 0 ? q[j] - limit : limit - q[j];  // m or rad
+        const Saturated psi = saturate(gap / scale, scene_.options.joint_limit_cutoff);
+        if (!record(psi.value, gap, {FactorId::Kind::kJointLimit, a, j, side, -1}) || psi.derivative == 0.0) continue;
+        const double dgap_dq = side == 0 ? 1.0 : -1.0;
+        value_.gradient_log_beta[a][j] += dgap_dq * psi.derivative / (psi.value * scale);
+      }
+    }
   }
 
   const FactorId& min_factor() const { return min_id_; }
@@ -219,6 +251,12 @@ class FactorSum {
 };
 
 std::string describe(const NavigationScene& scene, const FactorId& id) {
+  if (id.kind == FactorId::Kind::kJointLimit) {
+    const MovingAgent& agent = scene.agents[id.agent];
+    const geometry::Joint& joint = agent.chain->joint_of_position(id.body);
+    return agent.name + " joint " + joint.name + " – " + (id.other == 0 ? "lower limit " : "upper limit ") +
+           full_precision(id.other == 0 ? joint.lower : joint.upper);
+  }
   const auto body = [&](int agent, int index) { return body_labels(scene.agents[agent])[index]; };
   const std::string protected_body = body(id.agent, id.body);
   switch (id.kind) {
@@ -227,12 +265,9 @@ std::string describe(const NavigationScene& scene, const FactorId& id) {
     case FactorId::Kind::kStatic: return protected_body + " – " + scene.obstacles[id.other].name;
     case FactorId::Kind::kRegion: return protected_body + " – region " + scene.regions[id.other].name;
     case FactorId::Kind::kBoundary: return protected_body + " – workspace boundary";
+    case FactorId::Kind::kJointLimit: break;  // described above
   }
   return protected_body;
-}
-
-double coordinate_scale(const geometry::KinematicChain& chain, int index, double r0) {
-  return chain.joint_of_position(index).type == geometry::JointType::kPrismatic ? r0 : 1.0;
 }
 
 }  // namespace
@@ -297,7 +332,8 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     static_bodies.push_back(posed_body(body.ellipsoid, Pose::Identity(), -1, -1));
   }
 
-  // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1).
+  // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1), and
+  // every moving agent's joint-limit factors.
   FactorSum factors(scene, posed, value, w.scratch);
   for (int a = 0; a < static_cast<int>(scene.agents.size()); ++a) {
     const MovingAgent& agent = scene.agents[a];
@@ -332,6 +368,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
       factors.add_boundary(a, i);
     }
     for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
+    factors.add_joint_limits(a);
   }
   // Naming the pair costs string work: done for contacts, or on request.
   if (value.contact || scene.options.name_smallest_factor) value.min_factor_pair = describe(scene, factors.min_factor());
@@ -345,8 +382,9 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     const Jacobian J_tracked =
         agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked);
     Eigen::VectorXd& grad = value.gradient_gamma[a];
-    grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * error / (r0 * r0);
-    gamma += error.squaredNorm() / (r0 * r0);
+    const Vec3 metric_error = agent.goal_metric ? Vec3(*agent.goal_metric * error) : error;  // M e (M symmetric)
+    grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * metric_error / (r0 * r0);
+    gamma += (agent.goal_metric ? error.dot(metric_error) : error.squaredNorm()) / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const double scale = coordinate_scale(*agent.chain, j, r0);
       const double dq = (q[a][j] - agent.q_goal[j]) / scale;
@@ -525,6 +563,16 @@ void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorX
   scene.options.gamma_scale = 1.0;
   const double gamma = evaluate_navigation(scene, q).gamma;
   if (gamma > 0) scene.options.gamma_scale = gamma;
+}
+
+geometry::Mat3 escape_goal_metric(const geometry::Vec3& heading_W, double anisotropy) {
+  FERRY_CHECK(anisotropy > 0 && anisotropy < 1);
+  Vec3 heading(heading_W.x(), heading_W.y(), 0.0);
+  FERRY_CHECK(heading.norm() > 0);
+  heading.normalize();
+  const Vec3 left = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()) * heading;
+  const Vec3 right = Eigen::AngleAxisd(-M_PI / 4, Vec3::UnitZ()) * heading;
+  return left * left.transpose() + anisotropy * right * right.transpose() + Vec3::UnitZ() * Vec3::UnitZ().transpose();
 }
 
 std::vector<Eigen::VectorXd> moving_configurations(const NavigationScene& scene,

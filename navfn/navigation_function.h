@@ -10,6 +10,7 @@
 // lists the obstacle sets, goals, normalizations and deviations from the paper.
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,9 @@ struct NavigationOptions {
   /// swap of the Sec. 5 LTL scenario brakes so hard near contact (4 mm) that the 1 ms integration step
   /// adds measurable energy (V rose by 0.08 J); with 0.1 the closest approach is 5 cm and V decreases.
   double cutoff = 0.1;
+  /// Normalized distance to a URDF joint limit (in units of Λ: r_0 for prismatic, 1 rad for revolute
+  /// coordinates) beyond which that limit's factor of β is exactly 1 (docs/control.md, joint limits).
+  double joint_limit_cutoff = 0.2;
   /// Weight of the joint-space goal term w·|Λ⁻¹(q − q_goal)|², Λ = r_0 for prismatic and 1 rad for
   /// revolute coordinates; it makes the goal a unique non-degenerate minimum (math.md §7).
   double joint_goal_weight = 0.01;
@@ -54,6 +58,10 @@ struct MovingAgent {
   /// parking or carrying configuration of the goal region).
   geometry::Vec3 goal_point_W = geometry::Vec3::Zero();
   Eigen::VectorXd q_goal;
+  /// The stall escape (docs/control.md): when set, the point term of γ is eᵀ M e instead of |e|²,
+  /// e = p − goal_point_W, with M symmetric and 0 < M ≤ I, so the goal stays the unique minimum and γ
+  /// (hence φ and V) can only decrease when M is switched on. Unset: the plain |e|².
+  std::optional<geometry::Mat3> goal_metric;
   int goal_region = -1;
   int start_region = -1;
   /// Regions that are solid obstacles for this agent: every region except its start and goal.
@@ -90,9 +98,10 @@ struct NavigationValue {
   std::vector<Eigen::VectorXd> gradient;
   /// The ingredients of the direction d(q) of math.md §1.3, per agent: ∇γ and Σ_j ∇β_j/β_j.
   std::vector<Eigen::VectorXd> gradient_gamma, gradient_log_beta;
-  /// The smallest factor (a saturated pair term or boundary term, dimensionless), which pair it is
-  /// (named on contact or with options.name_smallest_factor; "" otherwise), and that pair's signed
-  /// separation s (in m; for the boundary, the conservative gap).
+  /// The smallest factor (a saturated pair, boundary or joint-limit term, dimensionless), which pair it
+  /// is (named on contact or with options.name_smallest_factor; "" otherwise), and that pair's signed
+  /// separation s (in m; for the boundary, the conservative gap; for a joint limit, the distance of the
+  /// coordinate to it in m or rad).
   double min_factor = 1.0;
   std::string min_factor_pair;
   double min_factor_separation = 0.0;
@@ -142,6 +151,13 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
 /// Sets options.gamma_scale so that γ(q) = 1 at the given configuration (the round's start): the
 /// normalization the round executor uses (docs/control.md). Leaves the scale alone if γ(q) = 0.
 void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
+
+/// The goal metric of the stall escape for an agent heading along `heading_W` (its goal direction;
+/// only the horizontal part counts): eigenvalue 1 along the heading turned 45° to the left (about +z)
+/// and along z, `anisotropy` ∈ (0, 1) along the heading turned 45° to the right. Its pull M(goal − p)
+/// leans (1 − a)/2 to the left of the heading: agents meeting head-on, or crossing a point, swerve
+/// the same way round instead of stopping in a symmetric saddle.
+geometry::Mat3 escape_goal_metric(const geometry::Vec3& heading_W, double anisotropy);
 
 /// The moving agents' part of the scenario-wide configuration list, in scene order.
 std::vector<Eigen::VectorXd> moving_configurations(const NavigationScene& scene,

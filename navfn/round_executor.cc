@@ -1,8 +1,10 @@
 #include "navfn/round_executor.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include "common/errors.h"
@@ -61,6 +63,8 @@ class RoundRunner {
     const auto wall_start = std::chrono::steady_clock::now();
     outcome_.t_start = plant_.time();
     start_step_ = plant_.step_count();
+    for (int i = 0; i < plant_.num_agents(); ++i) saturated_at_start_.push_back(plant_.saturated_steps(i));
+    outcome_.time_to_goal.assign(plant_.num_agents(), std::nan(""));
     if (has_motion_) prepare_navigation();
     start_manipulation();
 
@@ -104,6 +108,9 @@ class RoundRunner {
       }
     }
     outcome_.t_end = plant_.time();
+    for (const MovingAgent& agent : scene_.agents) {
+      outcome_.saturated_steps += plant_.saturated_steps(agent.agent) - saturated_at_start_[agent.agent];
+    }
     outcome_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return outcome_;
   }
@@ -207,7 +214,14 @@ class RoundRunner {
 
   bool check_termination(const NavigationValue& value, long step) {
     bool all_arrived = true;
-    for (const MovingAgent& agent : scene_.agents) all_arrived = all_arrived && arrived(agent);
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      const MovingAgent& agent = scene_.agents[a];
+      const bool here = arrived(agent);
+      all_arrived = all_arrived && here;
+      if (here && std::isnan(outcome_.time_to_goal[agent.agent])) {
+        outcome_.time_to_goal[agent.agent] = plant_.time() - outcome_.t_start;
+      }
+    }
     bool manipulation_complete = true;
     for (size_t i = 0; i < round_.size(); ++i) {
       if (!is_manipulation(round_[i].type)) continue;
@@ -267,6 +281,10 @@ class RoundRunner {
       all_stuck = all_stuck && now - stuck_since_[a] >= stuck_steps;
     }
     if (!any_unfinished || !all_stuck) return false;
+    if (static_cast<int>(outcome_.escapes.size()) < options_.max_escapes) {
+      escape(unfinished);
+      return false;
+    }
     // The report is written only when it is needed: formatting it at every sample cost ~5 % of a round.
     std::vector<std::string> items;
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
@@ -278,8 +296,40 @@ class RoundRunner {
            << " m from its goal, |grad phi| = " << value.gradient[a].norm();
       items.push_back(item.str());
     }
-    finish(RoundStatus::kStuck, "local minimum or deadlock at t = " + format_time(plant_.time()) + ": " + join(items, "; "));
+    finish(RoundStatus::kStuck, "local minimum or deadlock at t = " + format_time(plant_.time()) + " after " +
+                                    std::to_string(outcome_.escapes.size()) + " escapes: " + join(items, "; "));
     return true;
+  }
+
+  // The stall escape (docs/control.md): every stalled agent's goal term gets the metric M of
+  // escape_goal_metric, its anisotropy drawn from the run's seed, the round and the escape's number.
+  // M is scaled down where needed so that the agent's point term does not grow at the current q: γ,
+  // φ and V can only fall at the switch, and Lemma 1 holds piecewise with V non-increasing throughout.
+  void escape(const std::vector<bool>& stalled) {
+    std::seed_seq seed{scenario_.simulation.seed, static_cast<std::uint64_t>(index_),
+                       static_cast<std::uint64_t>(outcome_.escapes.size())};
+    std::mt19937_64 rng(seed);
+    const double anisotropy = std::uniform_real_distribution<double>(0.2, 0.5)(rng);
+    scenario::EscapeRecord record;
+    record.t = plant_.time();
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      MovingAgent& agent = scene_.agents[a];
+      const geometry::Vec3 error = tracked_point(agent, q_[agent.agent]) - agent.goal_point_W;
+      if (!stalled[a] || std::hypot(error.x(), error.y()) < 1e-6) continue;
+      geometry::Mat3 metric = escape_goal_metric(-error, anisotropy);
+      const double before = agent.goal_metric ? error.dot(*agent.goal_metric * error) : error.squaredNorm();
+      const double after = error.dot(metric * error);
+      if (after > before) metric *= before / after;
+      agent.goal_metric = metric;
+      record.agents.push_back(agent.agent);
+      stuck_since_[a] = -1;
+    }
+    std::ostringstream what;
+    what.precision(4);
+    what << "escape " << outcome_.escapes.size() + 1 << ": goal metric leaning 45 deg left of each agent's goal "
+         << "direction, anisotropy " << anisotropy;
+    record.what = what.str();
+    outcome_.escapes.push_back(std::move(record));
   }
 
   void apply_torques(const NavigationValue& value) {
@@ -312,6 +362,7 @@ class RoundRunner {
   std::vector<scenario::TrajectorySample>& samples_;
   ControlGains gains_;
   long sample_steps_ = 1, max_steps_ = 0, start_step_ = 0;
+  std::vector<long> saturated_at_start_;  // per agent: Plant::saturated_steps at the round start
   bool has_motion_ = false;
   NavigationScene scene_;
   std::unique_ptr<NavigationEvaluator> evaluator_;  // of scene_, once built
@@ -338,6 +389,29 @@ const char* status_name(RoundStatus status) {
   return "unknown";
 }
 
+namespace {
+std::vector<double> finite_sorted(const std::vector<double>& values) {
+  std::vector<double> finite;
+  for (const double v : values) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  std::sort(finite.begin(), finite.end());
+  return finite;
+}
+}  // namespace
+
+double median_time_to_goal(const std::vector<double>& time_to_goal) {
+  const std::vector<double> t = finite_sorted(time_to_goal);
+  if (t.empty()) return std::nan("");
+  const size_t n = t.size();
+  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
+double worst_time_to_goal(const std::vector<double>& time_to_goal) {
+  const std::vector<double> t = finite_sorted(time_to_goal);
+  return t.empty() ? std::nan("") : t.back();
+}
+
 RoundOutcome execute_round(dynamics::Plant& plant, const scenario::DiscreteState& state, const scenario::Round& round,
                            int round_index, const ExecutorOptions& options,
                            std::vector<scenario::TrajectorySample>& samples) {
@@ -350,6 +424,7 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
   scenario::Trajectory trajectory;
   trajectory.dt = plant.dt();
   trajectory.seed = scenario.simulation.seed;
+  for (int i = 0; i < plant.num_agents(); ++i) trajectory.effort_limits.push_back(plant.effort_limits(i));
   scenario::DiscreteState state = scenario.initial_state();
   for (size_t k = 0; k < rounds.size(); ++k) {
     const RoundOutcome outcome = execute_round(plant, state, rounds[k], static_cast<int>(k), options, trajectory.samples);
@@ -361,6 +436,9 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
     record.t_start = outcome.t_start;
     record.t_end = outcome.t_end;
     record.wall_time = outcome.wall_time;
+    record.saturated_steps = outcome.saturated_steps;
+    record.time_to_goal = outcome.time_to_goal;
+    record.escapes = outcome.escapes;
     trajectory.rounds.push_back(std::move(record));
     if (options.on_round_end) options.on_round_end(trajectory.rounds.back());
     if (outcome.status != RoundStatus::kReached && outcome.status != RoundStatus::kDone) break;

@@ -27,6 +27,10 @@ struct ExecutorOptions {
   /// `stuck_distance` (m) while every one of them was nearly at rest.
   double stuck_time = 5.0;
   double stuck_distance = 0.01;
+  /// A stall (the stuck condition above) is first met by an escape (docs/control.md): the stalled
+  /// agents' goal terms get a seeded anisotropic metric that leans their pull to one side. Up to this
+  /// many escapes per round; a stall after the last one ends the round as `stuck`.
+  int max_escapes = 3;
   /// Called by run_rounds after each round with its record (progress displays); may be empty.
   std::function<void(const scenario::RoundRecord&)> on_round_end;
 };
@@ -40,7 +44,20 @@ struct RoundOutcome {
   /// Largest increase of V between consecutive samples over the round (J): zero in exact arithmetic
   /// (dV/dt = −d|q̇|² ≤ 0), so it measures the integration error.
   double max_V_increase = 0;
+  /// Steps of the round in which the plant clamped some moving agent's torque to its effort limit
+  /// (Plant::saturated_steps): where it is > 0, what was applied was not the law (6).
+  long saturated_steps = 0;
+  /// Per agent (scenario order): simulated time from the round start to the first sample at which it
+  /// was in its goal region at rest (the `reached` test of one agent); NaN for agents that do not move
+  /// or did not arrive.
+  std::vector<double> time_to_goal;
+  /// The stall escapes used (when, which agents, what), in order.
+  std::vector<scenario::EscapeRecord> escapes;
 };
+
+/// Median and largest of the finite entries of a round's time_to_goal (s); NaN if there are none.
+double median_time_to_goal(const std::vector<double>& time_to_goal);
+double worst_time_to_goal(const std::vector<double>& time_to_goal);
 
 /// Runs one round from the plant's current state; `state` is the discrete state at the round start.
 /// Appends samples (every sample_period, the first at the round start) to `samples`. The round must

@@ -237,16 +237,6 @@ void Loader::load_agents(const YAML::Node& root) {
         reader_.fail(node["carry"], field + ".carry", "must have " + std::to_string(n) + " entries, one per joint (got " +
                                                           std::to_string(agent.carry_offset.size()) + ")");
     }
-    for (const Eigen::VectorXd* offset : {&agent.park_offset, &agent.carry_offset}) {
-      for (int j = 0; j < n; ++j) {
-        const geometry::Joint& joint = agent.chain->joint_of_position(j);
-        if (j == agent.base_x || j == agent.base_y) continue;
-        if ((*offset)[j] < joint.lower || (*offset)[j] > joint.upper)
-          reader_.fail(node[offset == &agent.park_offset ? "park" : "carry"], field,
-                       "joint '" + joint.name + "' value " + full_precision((*offset)[j]) + " is outside its limits [" +
-                           full_precision(joint.lower) + ", " + full_precision(joint.upper) + "]");
-      }
-    }
     s_.agents.push_back(std::move(agent));
   }
   require_distinct_starts(s_.agents, agents, "agents", "agent");
@@ -358,6 +348,16 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
     for (const Region& region : s_.regions) {
       for (const bool carrying : {false, true}) {
         const Eigen::VectorXd q = carrying ? agent.carrying_configuration(region) : agent.parking_configuration(region);
+        // The configuration must be reachable: every coordinate within its URDF limits (base joints
+        // included, which carry the region centre).
+        for (int j = 0; j < q.size(); ++j) {
+          const geometry::Joint& joint = agent.chain->joint_of_position(j);
+          if (q[j] < joint.lower || q[j] > joint.upper)
+            reader_.fail(agent_key(root, i, carrying ? "carry" : "park"), field + (carrying ? ".carry" : ".park"),
+                         "in region " + region.name + " joint '" + joint.name + "' would be at " + full_precision(q[j]) +
+                             ", outside its URDF limits [" + full_precision(joint.lower) + ", " +
+                             full_precision(joint.upper) + "] (Assumption 1 configurations must be reachable)");
+        }
         const double margin = geometry::containment_margin(agent.chain->posed_ellipsoids(agent.chain->link_poses(q)), region.ball);
         if (margin < epsilon)
           reader_.fail(agent_key(root, i, carrying ? "carry" : "park"), field + (carrying ? ".carry" : ".park"),

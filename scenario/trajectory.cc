@@ -95,14 +95,37 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
   sidecar["seed"] = trajectory.seed;
   sidecar["dt"] = trajectory.dt;
   sidecar["sample_period"] = s.simulation.sample_period;
+  if (!trajectory.effort_limits.empty()) {
+    FERRY_CHECK(trajectory.effort_limits.size() == s.agents.size());
+    json limits = json::object();  // agent name → one bound per coordinate, null where unbounded
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      json row = json::array();
+      for (const double limit : trajectory.effort_limits[i]) row.push_back(std::isfinite(limit) ? json(limit) : json());
+      limits[s.agents[i].name] = row;
+    }
+    sidecar["effort_limits"] = limits;
+  }
   json rounds = json::array();
   for (const RoundRecord& record : trajectory.rounds) {
+    json arrivals = json::object();  // only the agents that arrived
+    for (std::size_t i = 0; i < record.time_to_goal.size(); ++i) {
+      if (std::isfinite(record.time_to_goal[i])) arrivals[s.agents.at(i).name] = record.time_to_goal[i];
+    }
+    json escapes = json::array();
+    for (const EscapeRecord& escape : record.escapes) {
+      json agents = json::array();
+      for (const int agent : escape.agents) agents.push_back(s.agents.at(agent).name);
+      escapes.push_back({{"t", escape.t}, {"agents", agents}, {"what", escape.what}});
+    }
     rounds.push_back({{"index", record.index},
                       {"status", record.status},
                       {"detail", record.detail},
                       {"t_start", record.t_start},
                       {"t_end", record.t_end},
                       {"wall_time", record.wall_time},
+                      {"saturated_steps", record.saturated_steps},
+                      {"time_to_goal", arrivals},
+                      {"escapes", escapes},
                       {"actions", json::parse(round_to_json_text(s, record.actions))}});
   }
   sidecar["rounds"] = rounds;
@@ -198,6 +221,38 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
   return trajectory;
 }
 
+namespace {
+// The sidecar's effort_limits: one array per agent of the scenario, one entry per coordinate, each a
+// positive number or null (no bound).
+std::vector<Eigen::VectorXd> read_effort_limits(const json& node, const Scenario& s, const std::string& source) {
+  if (!node.is_object()) throw InputError(source + ": effort_limits must be an object (agent name -> array)");
+  std::vector<Eigen::VectorXd> limits;
+  for (const Agent& agent : s.agents) {
+    const std::string field = source + ": effort_limits." + agent.name;
+    if (!node.contains(agent.name)) throw InputError(field + " is missing");
+    const json& row = node.at(agent.name);
+    const int n = agent.chain->num_positions();
+    if (!row.is_array() || static_cast<int>(row.size()) != n)
+      throw InputError(field + " must be an array of " + std::to_string(n) + " entries (got " + row.dump() + ")");
+    Eigen::VectorXd bounds(n);
+    for (int k = 0; k < n; ++k) {
+      if (row[k].is_null()) {
+        bounds[k] = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      if (!row[k].is_number() || !(row[k].get<double>() > 0))
+        throw InputError(field + "[" + std::to_string(k) + "] must be a positive number or null (got " + row[k].dump() + ")");
+      bounds[k] = row[k].get<double>();
+    }
+    limits.push_back(bounds);
+  }
+  if (node.size() != s.agents.size())
+    throw InputError(source + ": effort_limits names " + std::to_string(node.size()) + " agents, the scenario has " +
+                     std::to_string(s.agents.size()));
+  return limits;
+}
+}  // namespace
+
 Trajectory read_trajectory(const fs::path& path, const Scenario& s) {
   Trajectory trajectory = parse_trajectory_csv(read_file(path), path.string(), s);
   const fs::path sidecar_path(path.string() + ".json");
@@ -210,6 +265,7 @@ Trajectory read_trajectory(const fs::path& path, const Scenario& s) {
     if (sidecar.value("format", "") != kFormat) throw InputError(source + ": format must be '" + std::string(kFormat) + "'");
     trajectory.dt = sidecar.at("dt").get<double>();
     trajectory.seed = sidecar.at("seed").get<std::uint64_t>();
+    if (sidecar.contains("effort_limits")) trajectory.effort_limits = read_effort_limits(sidecar["effort_limits"], s, source);
     DiscreteState state = s.initial_state();
     for (const json& record : sidecar.at("rounds")) {
       RoundRecord round;
@@ -219,6 +275,29 @@ Trajectory read_trajectory(const fs::path& path, const Scenario& s) {
       round.t_start = record.at("t_start").get<double>();
       round.t_end = record.at("t_end").get<double>();
       round.wall_time = record.value("wall_time", 0.0);
+      round.saturated_steps = record.value("saturated_steps", 0L);
+      round.time_to_goal.assign(s.agents.size(), std::numeric_limits<double>::quiet_NaN());
+      if (record.contains("time_to_goal")) {
+        for (const auto& [name, t] : record.at("time_to_goal").items()) {
+          const int agent = s.agent_index(name);
+          if (agent < 0 || !t.is_number() || !std::isfinite(t.get<double>()) || t.get<double>() < 0)
+            throw InputError(source + ": rounds[" + std::to_string(round.index) + "].time_to_goal." + name +
+                             ": must name an agent of the scenario and be a time >= 0 (got " + t.dump() + ")");
+          round.time_to_goal[agent] = t.get<double>();
+        }
+      }
+      for (const json& escape : record.value("escapes", json::array())) {
+        EscapeRecord entry;
+        entry.t = escape.at("t").get<double>();
+        entry.what = escape.at("what").get<std::string>();
+        for (const json& name : escape.at("agents")) {
+          const int agent = s.agent_index(name.get<std::string>());
+          if (agent < 0)
+            throw InputError(source + ": rounds[" + std::to_string(round.index) + "].escapes: unknown agent " + name.dump());
+          entry.agents.push_back(agent);
+        }
+        round.escapes.push_back(std::move(entry));
+      }
       round.actions = round_from_json_text(s, record.at("actions").dump(), state, source + ": rounds[" + std::to_string(round.index) + "]");
       state = s.apply(state, round.actions);
       trajectory.rounds.push_back(std::move(round));

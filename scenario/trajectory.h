@@ -25,6 +25,13 @@ struct TrajectorySample {
   double V = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// A stall escape the simulator used in a round (docs/control.md): at time t, for these agents.
+struct EscapeRecord {
+  double t = 0;             ///< s
+  std::vector<int> agents;  ///< scenario indices
+  std::string what;         ///< what was changed, with its seeded parameters
+};
+
 /// Outcome of one round, in the sidecar.
 struct RoundRecord {
   int index = 0;
@@ -33,6 +40,12 @@ struct RoundRecord {
   std::string detail;          ///< human-readable reason for a non-reached status ("" otherwise)
   double t_start = 0, t_end = 0;  ///< simulated time (s)
   double wall_time = 0;           ///< s of wall-clock time
+  /// Steps in which the simulator clamped a moving agent's torque to its effort limit (0 if unknown).
+  long saturated_steps = 0;
+  /// Per agent (scenario order): time from the round start until it was first in its goal region at
+  /// rest (s); NaN for agents that did not move or did not arrive, or when unknown.
+  std::vector<double> time_to_goal;
+  std::vector<EscapeRecord> escapes;  ///< in order; empty when none was needed (or unknown)
 };
 
 struct Trajectory {
@@ -40,6 +53,10 @@ struct Trajectory {
   std::vector<RoundRecord> rounds;  ///< from the sidecar; may be empty for foreign trajectories
   double dt = 0;                    ///< integration step (s), from the sidecar; 0 if unknown
   std::uint64_t seed = 0;
+  /// Per agent, per coordinate: the bound the simulator clamped the joint torque to (N, N·m; +∞ for a
+  /// coordinate it never clamped). From the sidecar's `effort_limits`; empty if unknown (sidecars
+  /// written before it was recorded, foreign trajectories).
+  std::vector<Eigen::VectorXd> effort_limits;
 };
 
 /// The CSV header row for a scenario, column by column.

@@ -329,6 +329,32 @@ TEST(PlantTest, GeneralChainHasFerrysMassMatrixAndGravityVector) {
 }
 
 // Same inputs, same trajectories, bit for bit.
+TEST(PlantTest, TorquesAreClampedToTheUrdfEffortLimits) {
+  const scenario::Scenario scenario = sec5();
+  PlantOptions no_saturation;
+  no_saturation.saturate_torques = false;
+  Plant commanded(scenario), at_limit(scenario), unclamped(scenario, no_saturation);
+  EXPECT_EQ(commanded.effort_limits(kA2), Eigen::Vector3d(1000, 1000, 100));  // paper_agent.urdf's <limit effort>
+  EXPECT_TRUE(std::isinf(unclamped.effort_limits(kA2)[2]));
+  // 5 kN on x and −500 N·m on θ are beyond the limits; 10 N on y is not.
+  const Eigen::Vector3d excessive(5000, 10, -500), clamped(1000, 10, -100);
+  for (int s = 0; s < 20; ++s) {
+    commanded.set_torques(kA2, excessive);
+    at_limit.set_torques(kA2, clamped);
+    unclamped.set_torques(kA2, excessive);
+    commanded.step();
+    at_limit.step();
+    unclamped.step();
+  }
+  EXPECT_EQ(commanded.q(kA2), at_limit.q(kA2));    // what was applied is exactly the clamped torque
+  EXPECT_EQ(commanded.qd(kA2), at_limit.qd(kA2));
+  EXPECT_EQ(commanded.torques(kA2), excessive);     // the command itself is kept as given
+  EXPECT_EQ(commanded.saturated_steps(kA2), 20);
+  EXPECT_EQ(at_limit.saturated_steps(kA2), 0);      // a torque exactly at the limit is not clamped
+  EXPECT_EQ(commanded.saturated_steps(kA1), 0);
+  EXPECT_GT(unclamped.qd(kA2)[0], 4 * commanded.qd(kA2)[0]);  // unclamped, 5 kN accelerates 5 times as fast
+}
+
 TEST(PlantTest, IsDeterministic) {
   const scenario::Scenario scenario = sec5();
   auto run = [&] {

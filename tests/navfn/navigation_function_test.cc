@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
 
+#include "navfn/point_world.h"
 #include "scenario/scenario.h"
 
 namespace ferry::navfn {
@@ -116,6 +118,108 @@ TEST_F(Fig2Scene, AnalyticGradientMatchesCentralDifferences) {
   }
   EXPECT_EQ(checked, 300);
   EXPECT_GT(active, 100);  // most checks include active obstacle terms, not only γ
+}
+
+TEST_F(Fig2Scene, JointLimitFactorsHaveAnalyticGradientsAndVanishAtTheLimits) {
+  // a2 and a3 at their starts (far from everything) with θ near its URDF limits [−1.3, 1.9]; the base
+  // limits ±100 m are never near. Against the same scene without joint-limit factors, log β differs by
+  // exactly Σ log ψ(gap / 1 rad) over the limits within the cutoff.
+  const geometry::Joint& theta = scene_.agents[1].chain->joint_of_position(2);
+  ASSERT_EQ(theta.name, "theta");
+  const double cutoff = scene_.options.joint_limit_cutoff;
+  NavigationScene without_limits = scene_;
+  without_limits.options.joint_limit_cutoff = 1e-300;
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> gap(0.02, 0.25);  // rad from the limit; beyond the cutoff: factor 1
+  std::uniform_int_distribution<int> side(0, 1);
+  int active = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<VectorXd> q = moving_configurations(scene_, q0_);
+    double expected_log_factors = 0;
+    for (size_t a = 1; a < q.size(); ++a) {
+      q[a][2] = side(rng) ? theta.upper - gap(rng) : theta.lower + gap(rng);
+      for (const double distance : {q[a][2] - theta.lower, theta.upper - q[a][2]}) {
+        expected_log_factors += std::log(saturate(distance, cutoff).value);
+      }
+    }
+    const NavigationValue value = evaluate_navigation(scene_, q);
+    ASSERT_FALSE(value.contact);
+    EXPECT_NEAR(value.log_beta - evaluate_navigation(without_limits, q).log_beta, expected_log_factors, 1e-12);
+    active += expected_log_factors < 0;
+    // h = 1e-6 rad: with every gap ≥ 0.02 rad the factor ψ ≥ 0.27 and the third derivative of log ψ is
+    // below ~1e5, so the truncation error of φ's central difference stays below ~1e-8; rounding ≈ 2e-10.
+    const double h = 1e-6;
+    for (size_t a = 0; a < q.size(); ++a) {
+      for (int j = 0; j < q[a].size(); ++j) {
+        std::vector<VectorXd> plus = q, minus = q;
+        plus[a][j] += h;
+        minus[a][j] -= h;
+        const double fd = (evaluate_navigation(scene_, plus).phi - evaluate_navigation(scene_, minus).phi) / (2 * h);
+        EXPECT_NEAR(value.gradient[a][j], fd, 2e-8 + 1e-6 * std::abs(fd)) << "agent " << a << " coordinate " << j;
+      }
+    }
+  }
+  EXPECT_GT(active, 150);
+
+  // Towards a limit, φ rises to 1 (β → 0): V < Φ₀ of Lemma 1 keeps θ strictly inside.
+  std::vector<VectorXd> q = moving_configurations(scene_, q0_);
+  double previous_phi = 0;
+  for (const double distance : {0.3, 0.1, 1e-2, 1e-4, 1e-8}) {
+    q[1][2] = theta.upper - distance;
+    const NavigationValue value = evaluate_navigation(scene_, q);
+    EXPECT_GT(value.phi, previous_phi) << distance;
+    previous_phi = value.phi;
+  }
+  EXPECT_GT(previous_phi, 0.999);
+  // At or past a limit the factor is ≤ 0: a contact naming the joint, never multiplied through.
+  q[1][2] = theta.upper + 1e-3;
+  const NavigationValue past = evaluate_navigation(scene_, q);
+  EXPECT_TRUE(past.contact);
+  EXPECT_EQ(past.phi, 1.0);
+  EXPECT_EQ(past.min_factor_pair, "a2 joint theta – upper limit 1.8999999999999999");
+  EXPECT_NEAR(past.min_factor_separation, -1e-3, 1e-12);
+}
+
+TEST_F(Fig2Scene, EscapeGoalMetricLeansLeftLowersPhiAndKeepsTheAnalyticGradient) {
+  // M is symmetric with eigenvalues {a, 1, 1}: 0 < M ≤ I, so eᵀMe ≤ |e|² and the goal stays the minimum.
+  const double a = 0.3;
+  const geometry::Mat3 M = escape_goal_metric(geometry::Vec3(2, 0, 0.5), a);  // heading +x (z ignored)
+  EXPECT_LT((M - M.transpose()).norm(), 1e-15);
+  const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<geometry::Mat3>(M).eigenvalues();
+  EXPECT_NEAR(eigenvalues[0], a, 1e-15);
+  EXPECT_NEAR(eigenvalues[1], 1.0, 1e-15);
+  EXPECT_NEAR(eigenvalues[2], 1.0, 1e-15);
+  // The pull M·heading leans (1 − a)/2 to the left (+y for a heading +x): head-on agents swerve apart.
+  const geometry::Vec3 pull = M * geometry::Vec3::UnitX();
+  EXPECT_NEAR(pull.x(), (1 + a) / 2, 1e-15);
+  EXPECT_NEAR(pull.y(), (1 - a) / 2, 1e-15);
+
+  NavigationScene escaped = scene_;
+  std::mt19937_64 rng(31);
+  int checked = 0;
+  for (int trial = 0; trial < 2000 && checked < 100; ++trial) {
+    const std::vector<VectorXd> q = clustered(rng, 0.6);
+    for (size_t k = 0; k < escaped.agents.size(); ++k) {
+      escaped.agents[k].goal_metric = escape_goal_metric(escaped.agents[k].goal_point_W - tracked_point(escaped.agents[k], q[k]), a);
+    }
+    const NavigationValue plain = evaluate_navigation(scene_, q);
+    const NavigationValue value = evaluate_navigation(escaped, q);
+    if (value.contact || value.min_factor < 0.05) continue;
+    ++checked;
+    EXPECT_LE(value.gamma, plain.gamma);  // switching the metric on can only lower γ, φ and V
+    EXPECT_LE(value.phi, plain.phi);
+    const double h = 1e-6;
+    for (size_t k = 0; k < q.size(); ++k) {
+      for (int j = 0; j < q[k].size(); ++j) {
+        std::vector<VectorXd> plus = q, minus = q;
+        plus[k][j] += h;
+        minus[k][j] -= h;
+        const double fd = (evaluate_navigation(escaped, plus).phi - evaluate_navigation(escaped, minus).phi) / (2 * h);
+        EXPECT_NEAR(value.gradient[k][j], fd, 5e-9 + 1e-6 * std::abs(fd)) << "agent " << k << " coordinate " << j;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 100);
 }
 
 TEST_F(Fig2Scene, LogSpaceAgreesWithTheNaiveFormulaWhereItIsRepresentable) {

@@ -90,21 +90,43 @@ TEST(RoundExecutor, TimeoutNamesTheUnfinishedAgents) {
   EXPECT_NEAR(trajectory.rounds[0].t_end, 1.0, 1e-9);
 }
 
-TEST(RoundExecutor, StuckDetectorNamesEveryUnfinishedAgent) {
-  // Thresholds that call any motion "not getting anywhere": the detector must fire after stuck_time
-  // and report each unfinished agent with its position and distance to the goal.
+TEST(RoundExecutor, StallDetectorEscapesThenNamesEveryUnfinishedAgent) {
+  // Thresholds that call any motion "not getting anywhere": the detector must fire after stuck_time,
+  // use its max_escapes escapes (each recorded with its time and agents, V never rising), and then
+  // report each unfinished agent with its position and distance to the goal.
   const scenario::Scenario s = fig2();
   ExecutorOptions options;
   options.rest_speed = 1e3;       // everybody counts as nearly at rest
   options.stuck_distance = 1e3;   // and as not having moved
   options.stuck_time = 0.5;
+  options.max_escapes = 2;
   const scenario::Trajectory trajectory = run_rounds(s, s.rounds, options);
   ASSERT_EQ(trajectory.rounds.size(), 1u);
-  EXPECT_EQ(trajectory.rounds[0].status, "stuck");
+  const scenario::RoundRecord& round = trajectory.rounds[0];
+  EXPECT_EQ(round.status, "stuck");
   for (const char* agent : {"a1 at", "a2 at", "a3 at"}) {
-    EXPECT_NE(trajectory.rounds[0].detail.find(agent), std::string::npos) << trajectory.rounds[0].detail;
+    EXPECT_NE(round.detail.find(agent), std::string::npos) << round.detail;
   }
-  EXPECT_NEAR(trajectory.rounds[0].t_end, 0.5, 0.02);  // detected at the first sample past stuck_time
+  EXPECT_NE(round.detail.find("after 2 escapes"), std::string::npos) << round.detail;
+  // Each stall is detected at the first sample past stuck_time since the previous one.
+  ASSERT_EQ(round.escapes.size(), 2u);
+  EXPECT_NEAR(round.escapes[0].t, 0.5, 0.02);
+  EXPECT_NEAR(round.escapes[1].t, 1.0, 0.03);
+  for (const scenario::EscapeRecord& escape : round.escapes) {
+    EXPECT_EQ(escape.agents, (std::vector<int>{0, 1, 2}));
+    EXPECT_NE(escape.what.find("anisotropy"), std::string::npos) << escape.what;
+  }
+  EXPECT_NEAR(round.t_end, 1.5, 0.04);
+  // The escapes only lower γ at the switch: V keeps decreasing (Lemma 1 piecewise).
+  for (size_t k = 1; k < trajectory.samples.size(); ++k) {
+    EXPECT_LE(trajectory.samples[k].V - trajectory.samples[k - 1].V, 1e-4) << "t = " << trajectory.samples[k].t;
+  }
+
+  options.max_escapes = 0;  // no escape: stuck at the first stall
+  const scenario::Trajectory plain = run_rounds(s, s.rounds, options);
+  EXPECT_EQ(plain.rounds[0].status, "stuck");
+  EXPECT_TRUE(plain.rounds[0].escapes.empty());
+  EXPECT_NEAR(plain.rounds[0].t_end, 0.5, 0.02);
 }
 
 TEST(RoundExecutor, ContactIsACollisionStatusNamingThePair) {

@@ -1,0 +1,137 @@
+// round_family: runs the generated round family (tests/navfn/round_family.h) through the round
+// executor and the strict verifier and prints one line per case and the summary table of
+// docs/control.md. A measurement tool, not a test (the CI suite runs two of its cases,
+// round_family_test).
+//
+//   round_family [--only TEXT] [--out DIR]
+//
+// --only runs the cases whose name contains TEXT; --out writes every case's scenario to DIR (and the
+// trajectory of every case that is not reached or does not verify), to reproduce it with
+// `ferry simulate DIR/NAME.yaml` and `ferry verify --strict`. Exit status 0 when every case reached
+// and verified, 1 otherwise.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "common/atomic_file.h"
+#include "navfn/round_executor.h"
+#include "scenario/scenario.h"
+#include "scenario/trajectory.h"
+#include "tests/navfn/round_family.h"
+#include "verify/verifier.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace ferry;
+
+struct Result {
+  navfn::family::Case spec;
+  int objects = 0;  // as generated (may be fewer than asked)
+  std::string status;
+  bool verified = false;
+  double round_time = 0;  // simulated s
+  double wall_time = 0;   // s
+  int escapes = 0, splits = 0;
+  long saturated_steps = 0;
+};
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+Result run_case(const navfn::family::Case& spec, const std::string& out_dir) {
+  const std::string yaml = navfn::family::scenario_yaml(spec, FERRY_ASSETS_DIR);
+  const fs::path path = out_dir.empty() ? fs::temp_directory_path() / (spec.name() + ".yaml")
+                                        : fs::path(out_dir) / (spec.name() + ".yaml");
+  if (!out_dir.empty()) write_file_atomically(path, yaml);
+  const scenario::Scenario s = scenario::load_scenario_text(yaml, path);
+  Result result;
+  result.spec = spec;
+  result.objects = static_cast<int>(s.objects.size());
+  const scenario::Trajectory trajectory = navfn::run_rounds(s, s.rounds);
+  for (const scenario::RoundRecord& record : trajectory.rounds) {
+    result.status = record.status;
+    result.round_time += record.t_end - record.t_start;
+    result.wall_time += record.wall_time;
+    result.saturated_steps += record.saturated_steps;
+  }
+  verify::Options options;
+  options.strict = true;
+  const verify::Report report = verify::verify(s, trajectory, s.rounds, options);
+  result.verified = report.pass;
+  const bool good = result.status == "reached" && result.verified;
+  if (!good && !out_dir.empty()) scenario::write_trajectory(fs::path(out_dir) / (spec.name() + ".csv"), s, trajectory);
+  if (!good) {
+    for (const scenario::RoundRecord& record : trajectory.rounds) {
+      if (!record.detail.empty()) std::cout << "    " << record.detail << "\n";
+    }
+    if (!report.pass) std::cout << verify::report_summary(report);
+  }
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string only, out_dir;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if ((arg == "--only" || arg == "--out") && a + 1 < argc) {
+      (arg == "--only" ? only : out_dir) = argv[++a];
+    } else {
+      std::cerr << "usage: round_family [--only TEXT] [--out DIR]\n";
+      return 2;
+    }
+  }
+  if (!out_dir.empty()) fs::create_directories(out_dir);
+  std::vector<Result> results;
+  for (const navfn::family::Case& spec : navfn::family::standard_family()) {
+    if (spec.name().find(only) == std::string::npos) continue;
+    results.push_back(run_case(spec, out_dir));
+    const Result& r = results.back();
+    std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  splits %d  saturated %ld\n",
+                spec.name().c_str(), r.status.c_str(), r.verified ? "pass" : "FAIL", r.round_time, r.wall_time,
+                r.escapes, r.splits, r.saturated_steps);
+    std::fflush(stdout);
+  }
+
+  // The table of docs/control.md: one row per (pattern, N, objects).
+  std::map<std::tuple<std::string, int, int>, std::vector<const Result*>> groups;
+  for (const Result& r : results) {
+    const std::string kind = r.spec.name().substr(0, r.spec.name().find("-n"));
+    groups[{kind, r.spec.agents, r.objects}].push_back(&r);
+  }
+  std::printf("\n| layout | N | K | objects | rounds | reached + verified | escapes | splits | median / worst round time (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  int good = 0;
+  for (const auto& [key, members] : groups) {
+    int reached = 0, escapes = 0, splits = 0, k_min = 1 << 30, k_max = 0;
+    std::vector<double> times;
+    for (const Result* r : members) {
+      const bool ok = r->status == "reached" && r->verified;
+      reached += ok;
+      escapes += r->escapes;
+      splits += r->splits;
+      times.push_back(r->round_time);
+      k_min = std::min(k_min, r->spec.regions);
+      k_max = std::max(k_max, r->spec.regions);
+    }
+    good += reached;
+    const std::string k = k_min == k_max ? std::to_string(k_min) : std::to_string(k_min) + "–" + std::to_string(k_max);
+    std::printf("| %s | %d | %s | %d | %zu | %d | %d | %d | %.1f / %.1f |\n", std::get<0>(key).c_str(), std::get<1>(key),
+                k.c_str(), std::get<2>(key), members.size(), reached, escapes, splits, median(times),
+                *std::max_element(times.begin(), times.end()));
+  }
+  std::printf("\n%d of %zu rounds reached and verified (strict)\n", good, results.size());
+  return good == static_cast<int>(results.size()) ? 0 : 1;
+}
