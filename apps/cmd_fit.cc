@@ -118,15 +118,17 @@ const CommandRegistration registration{
       command.add_option("MESH", args->mesh, "Mesh file (any format assimp reads: OBJ, STL, PLY, glTF, DAE, ...)")
           ->required();
       command.add_option("-k,--ellipsoids", args->options.ellipsoids,
-                         "Number K of ellipsoids (default 1: the minimum-volume enclosing ellipsoid)")
-          ->check(CLI::PositiveNumber);
+                         "Number K of ellipsoids, 1 to " + std::to_string(geometry::kMaxFitEllipsoids) +
+                             " (default 1: the minimum-volume enclosing ellipsoid)")
+          ->check(CLI::Range(1, geometry::kMaxFitEllipsoids));
       command.add_option("-o,--output", args->output, "Write the result as YAML to this file (atomically)");
       command.add_option("--scale", args->scale, "Scale factors x y z applied to the mesh (as URDF <mesh scale>)")
           ->expected(3);
       command.add_option("--seed", args->options.seed, "Seed of the Monte Carlo union volume (K > 1)");
       command.add_option("--samples", args->options.volume_samples,
-                         "Monte Carlo samples per ellipsoid for the union volume (default 20000)")
-          ->check(CLI::Range(100, 100000000));
+                         "Monte Carlo samples per ellipsoid for the union volume, 100 to " +
+                             std::to_string(geometry::kMaxVolumeSamples) + " (default 20000)")
+          ->check(CLI::Range(100, geometry::kMaxVolumeSamples));
       command.footer(
           "Every vertex of the mesh lies in the union. With K > 1 the mesh is cut recursively (each cut\n"
           "through a part's centroid across a principal axis, keeping the cut that shrinks the union most);\n"

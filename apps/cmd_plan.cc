@@ -28,6 +28,8 @@ struct PlanCommandOptions {
   double manipulation = 1.0;
   double idle_round = 1.0;
   bool no_timing = false;
+  ltl::PlanningLimits limits;
+  double max_memory_mib = static_cast<double>(limits.max_memory_bytes >> 20);
 };
 
 std::string describe_action(const ltl::PlanningProblem& p, const ltl::AgentAction& a) {
@@ -61,11 +63,17 @@ int run_plan(const PlanCommandOptions& options) {
   costs.beta = options.beta;
   costs.manipulation = options.manipulation;
   costs.idle_round = options.idle_round;
-  const ltl::PlanningProblem problem = planning_problem_from(scenario, costs);
+  ltl::PlanningProblem problem = planning_problem_from(scenario, costs);
+  require_input(options.max_memory_mib >= 1 && options.max_memory_mib <= 1 << 30,
+                "--max-memory must be between 1 and 2^30 MiB (got " + full_precision(options.max_memory_mib) + ")");
+  require_input(options.limits.max_seconds > 0 && options.limits.max_seconds <= 1e7,
+                "--max-seconds must be > 0 and at most 1e7 (got " + full_precision(options.limits.max_seconds) + ")");
+  problem.limits = options.limits;
+  problem.limits.max_memory_bytes = static_cast<std::uint64_t>(options.max_memory_mib * 1024 * 1024);
   const ltl::Plan plan = plan_for(problem, options.automaton_path);
 
   write_plan_json(options.output_path, problem, plan, !options.no_timing);
-  if (!options.dot_path.empty()) write_file_atomically(options.dot_path, ltl::transition_system_dot(problem, &plan));
+  if (!options.dot_path.empty() && plan.status != ltl::PlanStatus::kBudgetExceeded) write_file_atomically(options.dot_path, ltl::transition_system_dot(problem, &plan));
 
   if (plan.automaton_source.empty())
     std::printf("scenario %s: phi = %s\n", scenario.name.c_str(), plan.formula.c_str());
@@ -85,6 +93,8 @@ int run_plan(const PlanCommandOptions& options) {
   }
   if (plan.status != ltl::PlanStatus::kSatisfied) {
     std::printf("%s\n", plan.message.c_str());
+    if (plan.status == ltl::PlanStatus::kBudgetExceeded)
+      std::printf("raise the limits with --max-memory MIB and --max-seconds S\n");
     std::printf("wrote %s\n", options.output_path.c_str());
     return plan.status == ltl::PlanStatus::kUnknownProposition ? kBadInput : kCheckFailed;
   }
@@ -118,6 +128,10 @@ const CommandRegistration registration(
       command.add_option("--manipulation-cost", options->manipulation, "cost of a grasp or release (default 1)");
       command.add_option("--idle-cost", options->idle_round,
                          "cost of a round in which nobody acts (default 1, must be > 0)");
+      command.add_option("--max-memory", options->max_memory_mib,
+                         "memory the planner may use, in MiB (default 1024); beyond it: status budget_exceeded");
+      command.add_option("--max-seconds", options->limits.max_seconds,
+                         "wall-clock time the planner may use (default 300 s); beyond it: status budget_exceeded");
       command.add_flag("--no-timing", options->no_timing,
                        "leave the measured times out of plan.json, making it byte-identical run to run");
       command.footer(
@@ -128,7 +142,8 @@ const CommandRegistration registration(
           "cost(prefix) + beta * cost(one period of the suffix). A round's cost is the sum of its agents'\n"
           "action costs. Prints the TS sizes (32/16/8 for paper_sec5_ltl.yaml), the cost and one line per\n"
           "round; plan.json holds the states, the rounds (part prefix/suffix) and the statistics.\n"
-          "Exit status: 0 a plan was found, 1 the tasks are unsatisfiable (the message names them),\n"
+          "Exit status: 0 a plan was found, 1 the tasks are unsatisfiable (the message names them) or the\n"
+          "planner reached --max-memory or --max-seconds (budget_exceeded, naming the limit and the TS size),\n"
           "2 bad input (scenario, formula syntax, or a proposition no region provides).");
       return [options]() { return run_plan(*options); };
     });

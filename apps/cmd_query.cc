@@ -7,6 +7,7 @@
 
 #include "apps/command_registry.h"
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "geometry/query_io.h"
 
 namespace ferry::app {
@@ -38,7 +39,7 @@ const CommandRegistration registration{
           "Exit codes: 0 answered, 2 bad input (the message names the file, the query id and the field).\n"
           "Example: ferry query queries.json");
       return [=]() {
-        const std::vector<geometry::Query> queries = geometry::parse_queries(read_file(*input), *input);
+        const std::vector<geometry::Query> queries = geometry::parse_queries(read_input_file(*input, "query FILE", kMaxTextInputBytes), *input);
         std::vector<geometry::QueryValue> answers;
         answers.reserve(queries.size());
         for (const geometry::Query& query : queries) answers.push_back(geometry::answer_query(query));

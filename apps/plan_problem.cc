@@ -1,6 +1,6 @@
 #include "apps/plan_problem.h"
 
-#include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/hoa.h"
 
@@ -29,7 +29,7 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path) {
   if (automaton_path.empty()) return ltl::plan(problem);
   const std::string source = automaton_path.string();
-  return ltl::plan_with_automaton(problem, ltl::read_hoa(read_file(automaton_path), source), source);
+  return ltl::plan_with_automaton(problem, ltl::read_hoa(read_input_file(automaton_path, "--automaton", kMaxTextInputBytes), source), source);
 }
 
 scenario::Round to_scenario_round(const ltl::PlanRound& round) {

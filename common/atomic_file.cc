@@ -62,16 +62,4 @@ void AtomicOutputPath::commit() {
   committed_ = true;
 }
 
-std::string read_file(const fs::path& path) {
-  std::error_code error;
-  require_input(fs::exists(path, error), path.string() + ": file not found");
-  require_input(!fs::is_directory(path, error), path.string() + ": is a folder, expected a file");
-  std::ifstream stream(path, std::ios::binary);
-  require_input(static_cast<bool>(stream), path.string() + ": cannot open for reading");
-  std::ostringstream content;
-  content << stream.rdbuf();
-  require_input(!stream.bad(), path.string() + ": read error");
-  return content.str();
-}
-
 }  // namespace ferry

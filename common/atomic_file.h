@@ -31,7 +31,4 @@ class AtomicOutputPath {
   bool committed_ = false;
 };
 
-/// Reads a whole file; throws InputError naming the path when it is missing or unreadable.
-std::string read_file(const std::filesystem::path& path);
-
 }  // namespace ferry

@@ -300,10 +300,12 @@ UnionVolume union_volume(const std::vector<Ellipsoid>& ellipsoids, int samples_p
 }
 
 MeshFit fit_mesh(const TriangleMesh& mesh, const FitOptions& options, const std::string& what) {
-  require_input(options.ellipsoids >= 1, what + ": the number of ellipsoids must be >= 1 (got " +
-                                             std::to_string(options.ellipsoids) + ")");
-  require_input(options.volume_samples >= 100, what + ": volume_samples must be >= 100 (got " +
-                                                   std::to_string(options.volume_samples) + ")");
+  require_input(options.ellipsoids >= 1 && options.ellipsoids <= kMaxFitEllipsoids,
+                what + ": the number of ellipsoids must be between 1 and " + std::to_string(kMaxFitEllipsoids) +
+                    " (got " + std::to_string(options.ellipsoids) + ")");
+  require_input(options.volume_samples >= 100 && options.volume_samples <= kMaxVolumeSamples,
+                what + ": volume_samples must be between 100 and " + std::to_string(kMaxVolumeSamples) + " (got " +
+                    std::to_string(options.volume_samples) + ")");
   require_input(!mesh.triangles.empty(), what + ": the mesh has no triangles");
   std::vector<Triangle> triangles;
   triangles.reserve(mesh.triangles.size());

@@ -40,6 +40,12 @@ struct UnionVolume {
 /// the same seed gives the same samples for every candidate compared (common random numbers).
 UnionVolume union_volume(const std::vector<Ellipsoid>& ellipsoids, int samples_per_ellipsoid, std::uint64_t seed);
 
+/// Bounds of FitOptions: each greedy split tries every cut of every part and estimates the union of
+/// up to K ellipsoids by volume_samples samples each, so one fit costs about K³ · cuts · samples
+/// ellipsoid tests (docs/robustness.md, "Limits").
+inline constexpr int kMaxFitEllipsoids = 16;
+inline constexpr int kMaxVolumeSamples = 1000000;
+
 struct FitOptions {
   int ellipsoids = 1;              ///< requested number K ≥ 1
   double epsilon = 1e-7;           ///< Khachiyan certificate tolerance

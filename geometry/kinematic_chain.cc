@@ -11,7 +11,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "geometry/fit.h"
 #include "geometry/mesh.h"
@@ -269,7 +269,8 @@ std::filesystem::path resolve_mesh(const std::string& filename, const std::files
   if (local.rfind("file://", 0) == 0) local = local.substr(7);
   std::filesystem::path path(local);
   if (path.is_relative()) path = urdf_folder / path;
-  where.require(std::filesystem::is_regular_file(path), "mesh file " + path.string() + " does not exist");
+  const std::string problem = input_file_problem(path, kMaxMeshFileBytes);
+  where.require(problem.empty(), "mesh file " + path.string() + ": " + problem);
   return path;
 }
 
@@ -384,7 +385,7 @@ Inertial to_inertial(const urdf::Inertial& inertial, const Place& where) {
 
 KinematicChain KinematicChain::load_urdf(const std::filesystem::path& urdf_path) {
   const std::string file = urdf_path.string();
-  const std::string text = read_file(urdf_path);
+  const std::string text = read_input_file(urdf_path, "URDF", kMaxTextInputBytes);
   const XmlModel xml = read_xml_model(text, file);
   const Tree tree = check_tree(xml, file);
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(text, file);

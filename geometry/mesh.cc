@@ -7,12 +7,15 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <assimp/Importer.hpp>
 #include <map>
 #include <memory>
 #include <tuple>
 
 #include "common/errors.h"
+#include "common/read_file.h"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -20,9 +23,31 @@ extern "C" {
 
 namespace ferry::geometry {
 
+void require_plausible_mesh_file(const std::filesystem::path& path) {
+  require_input_file(path, "mesh", kMaxMeshFileBytes);
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  // A PLY header declares its element counts, which assimp allocates before it reads a vertex (a
+  // 202-byte file declaring 10^9 vertices took 11.8 GB). Every element of a real PLY file takes at
+  // least one byte, ASCII or binary, so the declared counts cannot add up to more than the file size.
+  std::ifstream stream(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(stream, line) || line.rfind("ply", 0) != 0) return;
+  std::uintmax_t declared = 0;
+  for (int lines = 0; lines < 10000 && std::getline(stream, line) && line.rfind("end_header", 0) != 0; ++lines) {
+    std::istringstream words(line);
+    std::string keyword, element;
+    double count = 0;
+    if (!(words >> keyword >> element >> count) || keyword != "element") continue;
+    require_input(count >= 0 && count <= static_cast<double>(size) - static_cast<double>(declared),
+                  path.string() + ": the PLY header declares " + full_precision(count) + " " + element + " elements, more than " +
+                      "a file of " + std::to_string(size) + " bytes can hold");
+    declared += static_cast<std::uintmax_t>(count);
+  }
+}
+
 TriangleMesh load_mesh(const std::filesystem::path& path, const Vec3& scale) {
   const std::string file = path.string();
-  require_input(std::filesystem::is_regular_file(path), file + ": mesh file does not exist");
+  require_plausible_mesh_file(path);
   require_input(scale.allFinite() && (scale.array() != 0).all(),
                 file + ": mesh scale must be finite and non-zero per axis");
   Assimp::Importer importer;
@@ -33,6 +58,10 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const Vec3& scale) {
                                   aiProcess_PreTransformVertices | aiProcess_DropNormals);
   if (scene == nullptr) throw InputError(file + ": cannot read mesh: " + importer.GetErrorString());
   require_input((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) == 0, file + ": the mesh file is incomplete");
+  std::uint64_t num_vertices = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) num_vertices += scene->mMeshes[m]->mNumVertices;
+  require_input(num_vertices <= kMaxMeshVertices, file + ": " + std::to_string(num_vertices) + " vertices, at most " +
+                                                       std::to_string(kMaxMeshVertices) + " are supported");
 
   // Assimp joins identical vertices within each mesh of the scene; joining positions across meshes
   // too gives one vertex per position, which the volume and the hull do not need but a reader expects.

@@ -15,10 +15,19 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3i> triangles;     ///< vertex indices, counter-clockwise seen from outside
 };
 
+/// The most vertices a mesh file may hold (all its meshes together, before identical ones are
+/// joined). The fit's cost grows with the hull's vertex count; see docs/robustness.md, "Limits".
+inline constexpr unsigned kMaxMeshVertices = 1000000;
+
+/// Refuses, before assimp reads it, a path that is not a regular file of at most kMaxMeshFileBytes
+/// (common/read_file.h) and a PLY whose header declares more elements than its size can hold. Every
+/// mesh reader calls it (geometry here, the renderer's in viz/).
+void require_plausible_mesh_file(const std::filesystem::path& path);
+
 /// Loads every mesh of the file's scene, with the node transforms applied and scaled per axis by
 /// `scale` (URDF <mesh scale>). Faces are triangulated and identical vertices joined; points and lines
-/// are dropped. Throws ferry::InputError naming the file when it cannot be read, holds no triangles, or
-/// has non-finite coordinates.
+/// are dropped. Throws ferry::InputError naming the file when it cannot be read, holds no triangles,
+/// more than kMaxMeshVertices vertices, or has non-finite coordinates.
 TriangleMesh load_mesh(const std::filesystem::path& path, const Vec3& scale = Vec3::Ones());
 
 /// Signed enclosed volume by the divergence theorem, Σ v0·(v1 × v2)/6 over the triangles (in m³).

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 
 namespace ferry::ltl {
@@ -229,7 +230,8 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   Plan& plan = doc.plan;
   const std::string status = in.string(in.member(root, "status", "(top level)"), "status");
   bool known = false;
-  for (PlanStatus s : {PlanStatus::kSatisfied, PlanStatus::kUnsatisfiable, PlanStatus::kUnknownProposition})
+  for (PlanStatus s : {PlanStatus::kSatisfied, PlanStatus::kUnsatisfiable, PlanStatus::kUnknownProposition,
+                       PlanStatus::kBudgetExceeded})
     if (status == status_name(s)) {
       plan.status = s;
       known = true;
@@ -304,12 +306,27 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
 }
 
 PlanDocument read_plan_json(const std::filesystem::path& path) {
-  return parse_plan_json(read_file(path), path.string());
+  return parse_plan_json(read_input_file(path, "plan", kMaxTextInputBytes), path.string());
 }
 
 std::string transition_system_dot(const PlanningProblem& problem, const Plan* plan) {
-  TransitionSystem ts = transition_system_for(problem);
-  const int n = ts.explore_all();
+  // A TS within the DOT limits needs a few MiB: a tighter memory budget stops a huge one early.
+  PlanningProblem bounded = problem;
+  bounded.limits.max_memory_bytes = std::min<std::uint64_t>(problem.limits.max_memory_bytes, std::uint64_t{64} << 20);
+  TransitionSystem ts = transition_system_for(bounded);
+  auto too_large = [&](const std::string& size) {
+    return "the transition system is too large for a DOT graph: " + size + " (at most " + std::to_string(kMaxDotStates) +
+           " states and " + std::to_string(kMaxDotTransitions) + " transitions)";
+  };
+  TsCounts counts;
+  try {
+    counts = ts.counts();
+  } catch (const BudgetExceeded& exceeded) {
+    throw InputError(too_large(std::string(exceeded.what()) + " while exploring it, at " + std::to_string(ts.num_discovered()) + " states"));
+  }
+  require_input(counts.reachable <= static_cast<std::uint64_t>(kMaxDotStates) && counts.transitions <= kMaxDotTransitions,
+                too_large(std::to_string(counts.reachable) + " states, " + std::to_string(counts.transitions) + " transitions"));
+  const int n = static_cast<int>(counts.reachable);
   auto label = [&](int id) {
     const TsState s = ts.state(id);
     std::string text = "(";

@@ -40,11 +40,16 @@ void write_plan_json(const std::filesystem::path& path, const PlanningProblem& p
 PlanDocument parse_plan_json(const std::string& text, const std::string& source_name);
 PlanDocument read_plan_json(const std::filesystem::path& path);
 
+inline constexpr int kMaxDotStates = 10000;
+inline constexpr std::uint64_t kMaxDotTransitions = 200000;
+
 /// The reachable TS in Graphviz DOT: nodes "s<id>" in breadth-first order from the initial state
 /// (stable run to run), labelled "(pi1, pi2, pi1, AG1,0, AG2,0)" as in Fig. 3 (agent regions, object
 /// regions, grasp AG_{i,j} with j the 1-based object index, 0 = free). The initial state is filled
 /// green, the plan's states and rounds are drawn thick blue with their round numbers; the all-idle
 /// self-loops are left out (as in Fig. 3). `plan` may be null (TS only) or unsatisfied.
+/// A TS beyond kMaxDotStates states or kMaxDotTransitions transitions (a graph nobody can read, of
+/// megabytes) throws ferry::InputError naming its size; exploring it is bounded by problem.limits.
 std::string transition_system_dot(const PlanningProblem& problem, const Plan* plan);
 
 }  // namespace ferry::ltl

@@ -145,6 +145,7 @@ class LapRelations {
   static constexpr std::uint32_t kReachBit = 1u << 31;
 
   explicit LapRelations(const Product& product) : product_(product), n_(product.num_automaton_states()) {
+    reserve_matrix();
     std::vector<std::uint32_t> identity(static_cast<std::size_t>(n_) * n_, 0);
     for (int i = 0; i < n_; ++i) identity[static_cast<std::size_t>(i) * n_ + i] = kReachBit;
     identity_ = intern(identity);
@@ -155,6 +156,7 @@ class LapRelations {
   int letter_id(PropSet label) {
     auto it = letter_of_label_.find(label);
     if (it != letter_of_label_.end()) return it->second;
+    reserve_matrix();
     std::vector<std::uint32_t> matrix(static_cast<std::size_t>(n_) * n_, 0);
     for (int j = 0; j < n_; ++j)
       for (const Product::Edge& edge : product_.automaton_edges(j))
@@ -164,6 +166,7 @@ class LapRelations {
     for (std::uint32_t entry : matrix) marks |= entry & ~kReachBit;
     letter_marks_.push_back(marks);
     letters_.push_back(std::move(matrix));
+    bytes_ += matrix_bytes();
     letter_of_label_.emplace(label, id);
     return id;
   }
@@ -175,8 +178,10 @@ class LapRelations {
     if (row[letter] >= 0) return row[letter];
     const std::vector<std::uint32_t>& r = relations_[relation];
     const std::vector<std::uint32_t>& e = letters_[letter];
+    reserve_matrix();
     std::vector<std::uint32_t> result(r.size(), 0);
-    for (int i = 0; i < n_; ++i)
+    for (int i = 0; i < n_; ++i) {
+      if ((i & 63) == 0) product_.ts().check_budget(bytes_);  // |Q|³ steps: a large automaton is slow
       for (int j = 0; j < n_; ++j) {
         const std::uint32_t rij = r[static_cast<std::size_t>(i) * n_ + j];
         if (!rij) continue;
@@ -185,6 +190,7 @@ class LapRelations {
           if (ejk) result[static_cast<std::size_t>(i) * n_ + k] |= rij | ejk;
         }
       }
+    }
     const int id = intern(result);
     step_cache_[relation][letter] = id;  // `row` may have moved: intern() grows step_cache_
     return id;
@@ -198,6 +204,10 @@ class LapRelations {
     return letters_[letter][static_cast<std::size_t>(from) * n_ + to];
   }
   int num_automaton_states() const { return n_; }
+
+  /// Bytes held by letters and relations (each |Q|² words; a relation is kept twice, as a value
+  /// and as its key).
+  std::uint64_t bytes() const { return bytes_; }
 
   /// Marks carried by some entry of the relation (the walk has collected them somewhere).
   std::uint32_t marks_seen(int relation) const { return marks_seen_[relation]; }
@@ -221,9 +231,15 @@ class LapRelations {
     }
   };
 
+  // Checks the budget for one more |Q|² matrix before it is allocated (with |Q| = 65,536 one
+  // would take 16 GiB): the new one and, when it is interned, its two stored copies.
+  void reserve_matrix() const { product_.ts().check_budget(bytes_ + 3 * matrix_bytes()); }
+  std::uint64_t matrix_bytes() const { return static_cast<std::uint64_t>(n_) * n_ * sizeof(std::uint32_t); }
+
   int intern(const std::vector<std::uint32_t>& relation) {
     auto it = ids_.find(relation);
     if (it != ids_.end()) return it->second;
+    bytes_ += 2 * matrix_bytes();
     const int id = static_cast<int>(relations_.size());
     FERRY_CHECK(relations_.size() < (1u << 31) - 1);  // ids share a word with the search's moved bit
     relations_.push_back(relation);
@@ -264,6 +280,7 @@ class LapRelations {
 
   const Product& product_;
   int n_;
+  std::uint64_t bytes_ = 0;
   int identity_;
   std::vector<std::vector<std::uint32_t>> relations_;
   std::unordered_map<std::vector<std::uint32_t>, int, VectorHash> ids_;
@@ -327,6 +344,8 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   Lasso result;
   LapRelations laps(product);
   constexpr std::uint32_t kMoved = 1u << 31;
+  // A node and its slot in the table's index (at most half full: two slots of a key pair and id).
+  constexpr std::uint64_t kBytesPerNode = sizeof(Node) + 2 * (2 * sizeof(std::uint64_t) + sizeof(std::uint32_t));
   const int num_states = ts.num_discovered();
   const double min_round = ts.min_transition_cost();
 
@@ -436,7 +455,8 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
       queue.pop();
       Node& node = nodes[top.node];
       if (top.g > node.g) continue;  // a stale entry
-      ++result.search_nodes;
+      if ((++result.search_nodes & 1023) == 0)
+        ts.check_budget(laps.bytes() + nodes.size() * kBytesPerNode + queue.size() * sizeof(QueueEntry));
       const double g = node.g;
       const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
 
@@ -517,6 +537,7 @@ const char* status_name(PlanStatus status) {
     case PlanStatus::kSatisfied: return "satisfied";
     case PlanStatus::kUnsatisfiable: return "unsatisfiable";
     case PlanStatus::kUnknownProposition: return "unknown_proposition";
+    case PlanStatus::kBudgetExceeded: return "budget_exceeded";
   }
   return "unsatisfiable";
 }
@@ -587,15 +608,30 @@ std::string missing_propositions(const std::vector<std::string>& propositions, c
 // The part shared by plan() and plan_with_automaton() once the automaton is known to accept some word:
 // the TS, the product and the cheapest lasso. `what` names the specification in a failure message.
 void search_product(const PlanningProblem& problem, const Automaton& automaton, const std::string& what,
-                    Plan& result) {
+                    std::chrono::steady_clock::time_point start, Plan& result) {
   auto clock = std::chrono::steady_clock::now();
-  TransitionSystem ts(problem, automaton.propositions);
-  result.ts = ts.counts();
-  result.timing.explore = seconds_since(clock);
-
-  clock = std::chrono::steady_clock::now();
-  Product product(ts, automaton);
-  const Lasso lasso = find_cheapest_lasso(product, problem.beta);
+  TransitionSystem ts(problem, automaton.propositions, start);
+  Lasso lasso;
+  bool explored = false;
+  try {
+    result.ts = ts.counts();
+    explored = true;
+    result.timing.explore = seconds_since(clock);
+    clock = std::chrono::steady_clock::now();
+    Product product(ts, automaton);
+    lasso = find_cheapest_lasso(product, problem.beta);
+  } catch (const BudgetExceeded& exceeded) {
+    // The TS size reached says how far the problem is from fitting (Remark 2's bound: how far it can go).
+    const std::string reached =
+        explored ? "all " + std::to_string(result.ts.reachable) + " reachable states"
+                 : std::to_string(ts.num_discovered()) + " states discovered (Remark 2's bound: " +
+                       std::to_string(state_bound(ts.num_regions(), ts.num_agents(), ts.num_objects())) + ")";
+    result.status = PlanStatus::kBudgetExceeded;
+    result.ts = TsCounts{};
+    result.message = std::string("planning stopped: ") + exceeded.what() + ", with the TS at " + reached;
+    result.timing.explore = seconds_since(clock);
+    return;
+  }
   result.timing.search = seconds_since(clock);
   result.product_states = lasso.product_states;
   result.search_nodes = lasso.search_nodes;
@@ -659,7 +695,7 @@ Plan plan(const PlanningProblem& problem) {
       result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
   } else {
     search_product(problem, automaton, "the conjunction of " + (all_tasks.empty() ? std::string("no tasks") : all_tasks),
-                   result);
+                   start, result);
   }
   result.timing.total = seconds_since(start);
   return result;
@@ -680,7 +716,7 @@ Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automa
     result.status = PlanStatus::kUnsatisfiable;
     result.message = "the automaton " + source + " accepts no word";
   } else {
-    search_product(problem, automaton, "the automaton " + source, result);
+    search_product(problem, automaton, "the automaton " + source, start, result);
   }
   result.timing.total = seconds_since(start);
   return result;

@@ -36,6 +36,7 @@ struct Lasso {
 /// walk^ω accepted from q (planner.cc explains the relation and the lower bounds). A quick weighted
 /// pass supplies an upper bound for the exact pass. Explores the whole TS first (the bounds need
 /// TS distances). `cycle` is empty when no accepting lasso exists.
+/// Checks the TS's budget as the search grows (throws BudgetExceeded).
 Lasso find_cheapest_lasso(Product& product, double beta);
 
 /// Rewrites prefix · cycle^ω without changing the run: the cycle becomes its primitive period and the
@@ -50,8 +51,9 @@ enum class PlanStatus {
   kSatisfied,           ///< a plan was found
   kUnsatisfiable,       ///< no run of the TS satisfies φ (or a task is unsatisfiable by itself)
   kUnknownProposition,  ///< a task mentions a service that no region's label set provides
+  kBudgetExceeded,      ///< the run reached a PlanningLimits bound (memory or time) before an answer
 };
-/// "satisfied", "unsatisfiable", "unknown_proposition".
+/// "satisfied", "unsatisfiable", "unknown_proposition", "budget_exceeded".
 const char* status_name(PlanStatus status);
 
 struct PlanTiming {
@@ -83,7 +85,8 @@ struct Plan {
 /// Plans for the problem: parses every task (a syntax error throws ferry::InputError naming the
 /// agent or object and the location), checks that every proposition is provided by some label set,
 /// translates φ to a TGBA, explores the TS and searches the product. Expected failures come back
-/// as the status, never as an exception.
+/// as the status, never as an exception; problem.limits bounds memory and time (kBudgetExceeded,
+/// the message naming the limit and the TS size reached).
 Plan plan(const PlanningProblem& problem);
 
 /// Plans against a given automaton instead of the problem's tasks (which are ignored): for example

@@ -2,6 +2,7 @@
 // The discrete planning problem of Sec. 4.2, free of physics: K regions, N agents and M objects with
 // their service labels and LTL tasks, the initial grasps, and the cost model. The app builds it from a
 // scenario (apps/plan_problem.h); tests and benchmarks build it in code.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ struct CostModel {
   double idle_round = 1.0;    ///< cost of a round in which nobody acts (> 0)
 };
 
+/// What one planning run may spend (docs/robustness.md, "Limits"). The TS, the product search and
+/// the lap relations grow with the problem (K^{N+M} states, Remark 2) and the automaton (|Q|² per
+/// relation); past either limit, plan() stops with status budget_exceeded instead of exhausting the
+/// machine. The defaults leave a 2-core 8 GiB machine usable and are ~4x what the benchmark's
+/// largest case (K8N4M2: 270 MiB, 10 s) needs.
+struct PlanningLimits {
+  std::uint64_t max_memory_bytes = std::uint64_t{1024} << 20;  ///< estimated bytes of planning data
+  double max_seconds = 300;                                    ///< wall clock from the start of plan()
+};
+
 struct PlanningProblem {
   std::vector<std::string> regions;  ///< π_1 … π_K, names unique
   /// K×K distances between region centres (m): symmetric, zero diagonal, positive elsewhere.
@@ -53,6 +64,7 @@ struct PlanningProblem {
   CostModel cost;
   /// Weight of one period of the cycle in the plan cost: prefix + beta · suffix (P_MAS_TG's β).
   double beta = 10.0;
+  PlanningLimits limits;
 };
 
 /// Checks the problem: names unique and non-empty, label tables K long, start regions valid and

@@ -41,6 +41,7 @@ class Product {
   Product(TransitionSystem& ts, const Automaton& automaton);
 
   TransitionSystem& ts() { return ts_; }
+  const TransitionSystem& ts() const { return ts_; }
   int num_automaton_states() const { return num_automaton_states_; }
   ProductState make(int ts_state, int automaton_state) const {
     return static_cast<ProductState>(ts_state) * num_automaton_states_ + automaton_state;

@@ -1,6 +1,7 @@
 #include "ltl/transition_system.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <limits>
 #include <map>
 #include <memory>
@@ -90,8 +91,23 @@ std::uint64_t grasp_consistent_state_count(int K, int N, int M) {
   return saturating_mul(saturating_mul(sum, falling(N, N)), falling(M, M));
 }
 
-TransitionSystem::TransitionSystem(const PlanningProblem& problem, std::vector<std::string> propositions)
-    : num_regions_(static_cast<int>(problem.regions.size())),
+PlanningBudget::PlanningBudget(const PlanningLimits& limits, std::chrono::steady_clock::time_point start)
+    : limits_(limits),
+      deadline_(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(std::min(limits.max_seconds, 1e9)))) {}
+
+void PlanningBudget::check(std::uint64_t bytes) const {
+  if (bytes > limits_.max_memory_bytes)
+    throw BudgetExceeded("the memory limit of " + std::to_string(limits_.max_memory_bytes >> 20) +
+                         " MiB was reached (" + std::to_string(bytes >> 20) + " MiB needed)");
+  if (std::chrono::steady_clock::now() > deadline_)
+    throw BudgetExceeded("the time limit of " + full_precision(limits_.max_seconds) + " s was reached");
+}
+
+TransitionSystem::TransitionSystem(const PlanningProblem& problem, std::vector<std::string> propositions,
+                                   std::chrono::steady_clock::time_point start)
+    : budget_(problem.limits, start),
+      num_regions_(static_cast<int>(problem.regions.size())),
       num_agents_(static_cast<int>(problem.agents.size())),
       num_objects_(static_cast<int>(problem.objects.size())),
       cost_model_(problem.cost),
@@ -246,7 +262,12 @@ int TransitionSystem::intern(std::uint64_t packed) {
   labels_.push_back(label);
   edges_first_.push_back(nullptr);
   edges_count_.push_back(0);
-  if (2 * packed_.size() > slot_key_.size()) grow_table();  // load factor ≤ 1/2
+  if (2 * packed_.size() > slot_key_.size()) {  // load factor ≤ 1/2
+    check_budget(slot_key_.size() * 2 * (sizeof(std::uint64_t) + sizeof(std::uint32_t)));  // the new table
+    grow_table();
+  } else if ((packed_.size() & 4095) == 0) {
+    check_budget();
+  }
   return id;
 }
 
@@ -258,6 +279,8 @@ void TransitionSystem::enumerate_rounds(int i, std::uint64_t next, std::uint32_t
                                         std::vector<std::uint64_t>& out) const {
   if (i == num_agents_) {
     out.push_back(next);
+    // One state of many agents may have billions of rounds (about K^N): bound them as they come.
+    if ((out.size() & 0xffff) == 0) check_budget();
     return;
   }
   const int here = region[i];
@@ -319,7 +342,9 @@ void TransitionSystem::expand(int state) {
     // A fresh block, twice the last one up to kMaxEdgeBlock (small systems stay small); old blocks
     // never move. Left uninitialized: every entry is written before it is read.
     block_size_ = std::max(std::min(2 * block_size_, kMaxEdgeBlock), std::max<std::size_t>(kMinEdgeBlock, count));
+    check_budget(block_size_ * sizeof(std::uint32_t));
     edge_blocks_.emplace_back(new std::uint32_t[block_size_]);
+    edge_block_bytes_ += block_size_ * sizeof(std::uint32_t);
     block_used_ = 0;
   }
   std::uint32_t* first = edge_blocks_.back().get() + block_used_;
@@ -361,6 +386,7 @@ int TransitionSystem::explore_all() {
   // state), successors() regenerates those the search asks for.
   transitions_ = self_loops_ = 0;
   for (int s = 0; s < num_discovered(); ++s) {
+    if ((s & 255) == 0) check_budget();
     enumerate_successors(s);
     for (std::uint64_t successor : rounds_) {
       if (successor == packed_[s])
@@ -372,6 +398,14 @@ int TransitionSystem::explore_all() {
   }
   explored_ = true;
   return num_discovered();
+}
+
+std::uint64_t TransitionSystem::memory_bytes() const {
+  auto bytes = [](const auto& vector) {
+    return static_cast<std::uint64_t>(vector.capacity()) * sizeof(typename std::decay_t<decltype(vector)>::value_type);
+  };
+  return bytes(packed_) + bytes(labels_) + bytes(edges_first_) + bytes(edges_count_) + bytes(rounds_) + bytes(seen_) +
+         bytes(slot_key_) + bytes(slot_id_) + edge_block_bytes_;
 }
 
 TsCounts TransitionSystem::counts() {

@@ -10,9 +10,11 @@
 // actions, so swaps (an agent entering a region another agent leaves) are allowed; an agent may idle
 // while holding; the all-idle round is a self-loop with positive cost (CostModel::idle_round).
 // Grasp consistency (a held object shares its holder's region) is a state invariant.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -68,11 +70,35 @@ std::uint64_t occupancy_state_count(int K, int N, int M);
 /// object or not), saturating. All of them are reachable when N ≥ 1 and K > M (tested up to K = 5).
 std::uint64_t grasp_consistent_state_count(int K, int N, int M);
 
+/// Thrown when a planning run reaches one of its PlanningLimits; plan() turns it into the status
+/// budget_exceeded, the message naming the limit.
+class BudgetExceeded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The clock and memory limit of one planning run, checked as its data structures grow.
+class PlanningBudget {
+ public:
+  explicit PlanningBudget(const PlanningLimits& limits,
+                          std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
+  /// Throws BudgetExceeded when `bytes` (an estimate of what the run holds, from its structures'
+  /// sizes) exceeds the memory limit or the time is up.
+  void check(std::uint64_t bytes) const;
+  const PlanningLimits& limits() const { return limits_; }
+
+ private:
+  PlanningLimits limits_;
+  std::chrono::steady_clock::time_point deadline_;
+};
+
 class TransitionSystem {
  public:
   /// `propositions` fixes the meaning of the PropSet labels (bit p = propositions[p]), normally the
   /// automaton's; services not listed do not appear in labels. Validates the problem.
-  TransitionSystem(const PlanningProblem& problem, std::vector<std::string> propositions);
+  /// The budget's clock (problem.limits) runs from `start`.
+  TransitionSystem(const PlanningProblem& problem, std::vector<std::string> propositions,
+                   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
 
   int num_regions() const { return num_regions_; }
   int num_agents() const { return num_agents_; }
@@ -123,6 +149,11 @@ class TransitionSystem {
   /// a lower bound for every transition.
   double min_transition_cost() const { return min_transition_cost_; }
 
+  /// Bytes held by the TS's tables and successor lists (an estimate from their sizes).
+  std::uint64_t memory_bytes() const;
+  /// The run's budget check with the TS's own bytes plus `other_bytes` (the search's structures).
+  void check_budget(std::uint64_t other_bytes = 0) const { budget_.check(memory_bytes() + other_bytes); }
+
  private:
   std::uint64_t pack(const TsState& state) const;
   int intern(std::uint64_t packed);  // id of a packed state, discovering it if new
@@ -140,6 +171,8 @@ class TransitionSystem {
   std::uint64_t with_grasp(std::uint64_t packed, int i, int object) const;
   double motion_cost(int from, int to) const;
 
+  PlanningBudget budget_;
+  std::uint64_t edge_block_bytes_ = 0;
   int num_regions_, num_agents_, num_objects_;
   int region_bits_, grasp_bits_;
   CostModel cost_model_;

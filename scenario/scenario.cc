@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "geometry/pair_queries.h"
 #include "geometry/point_queries.h"
@@ -67,6 +67,7 @@ class Loader {
   fs::path model_path(const YAML::Node& node, const std::string& field) const;
   std::vector<std::vector<std::string>> labels(const YAML::Node& node, const std::string& field) const;
   int region(const YAML::Node& node, const std::string& field) const;
+  void check_counts(const YAML::Node& root) const;
   void load_workspace_and_regions(const YAML::Node& root);
   void load_agents(const YAML::Node& root);
   void load_objects(const YAML::Node& root);
@@ -102,9 +103,8 @@ class Loader {
 fs::path Loader::model_path(const YAML::Node& node, const std::string& field) const {
   const std::string relative = reader_.string(node, field);
   const fs::path model = (path_.parent_path() / relative).lexically_normal();
-  std::error_code error;
-  if (fs::is_directory(model, error)) reader_.fail(node, field, "model is a folder, expected a URDF file: " + model.string());
-  if (!fs::is_regular_file(model, error)) reader_.fail(node, field, "model file not found: " + model.string());
+  const std::string problem = input_file_problem(model, kMaxTextInputBytes);
+  if (!problem.empty()) reader_.fail(node, field, "model " + model.string() + ": " + problem);
   return model;
 }
 
@@ -137,6 +137,19 @@ std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, con
     }
   }
   return result;
+}
+
+void Loader::check_counts(const YAML::Node& root) const {
+  const YAML::Node regions = root["regions"], agents = root["agents"], objects = root["objects"];
+  if (!regions.IsDefined() || !regions.IsSequence()) return;  // load_workspace_and_regions() reports it
+  if (regions.size() > static_cast<std::size_t>(kMaxRegions))
+    reader_.fail(regions, "regions", "at most " + std::to_string(kMaxRegions) + " regions are supported (got " +
+                                         std::to_string(regions.size()) + ")");
+  // Def. 7 (i): at most one agent and one object per region.
+  for (const auto& [entities, field] : {std::pair{agents, "agents"}, std::pair{objects, "objects"}})
+    if (entities.IsDefined() && entities.IsSequence() && entities.size() > regions.size())
+      reader_.fail(entities, field, std::to_string(entities.size()) + " " + field + " cannot fit in " +
+                                        std::to_string(regions.size()) + " regions (at most one per region, Def. 7 (i))");
 }
 
 void Loader::load_workspace_and_regions(const YAML::Node& root) {
@@ -525,6 +538,7 @@ Scenario Loader::load() {
       check_region_workspace_clearance_ = reader_.boolean(checks["region_workspace_clearance"], "checks.region_workspace_clearance");
     if (checks["region_separation"]) check_region_separation_ = reader_.boolean(checks["region_separation"], "checks.region_separation");
   }
+  check_counts(root);  // before any per-entry work: URDF loading, the pairwise region checks
   load_parameters(root);
   load_workspace_and_regions(root);
   load_agents(root);
@@ -643,7 +657,7 @@ std::string check_round(const Scenario& s, const DiscreteState& state, const Rou
   return "";
 }
 
-Scenario load_scenario(const fs::path& path) { return Loader(path, read_file(path)).load(); }
+Scenario load_scenario(const fs::path& path) { return Loader(path, read_input_file(path, "scenario", kMaxScenarioBytes)).load(); }
 
 Scenario load_scenario_text(const std::string& yaml, const fs::path& as_path) { return Loader(as_path, yaml).load(); }
 

@@ -90,6 +90,11 @@ struct DiscreteState {
   }
 };
 
+/// The most regions a scenario may have: the transition system of Def. 7 keeps the regions in use as
+/// one bit each of a 32-bit word (ltl/transition_system.h). Checked before any other work, so that a
+/// hostile count costs nothing; agents and objects are at most one per region, so at most this too.
+inline constexpr int kMaxRegions = 32;
+
 struct Scenario {
   std::string name;
   std::filesystem::path source;  ///< absolute path of the YAML file

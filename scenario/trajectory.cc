@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "scenario/plan_actions.h"
 
@@ -199,14 +200,14 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
 }
 
 Trajectory read_trajectory(const fs::path& path, const Scenario& s) {
-  Trajectory trajectory = parse_trajectory_csv(read_file(path), path.string(), s);
+  Trajectory trajectory = parse_trajectory_csv(read_input_file(path, "trajectory", kMaxTrajectoryBytes), path.string(), s);
   const fs::path sidecar_path(path.string() + ".json");
   std::error_code error;
   if (!fs::exists(sidecar_path, error)) return trajectory;
   const std::string source = sidecar_path.string();
   json sidecar;
   try {
-    sidecar = json::parse(read_file(sidecar_path));
+    sidecar = json::parse(read_input_file(sidecar_path, "trajectory sidecar", kMaxTextInputBytes));
     if (sidecar.value("format", "") != kFormat) throw InputError(source + ": format must be '" + std::string(kFormat) + "'");
     trajectory.dt = sidecar.at("dt").get<double>();
     trajectory.seed = sidecar.at("seed").get<std::uint64_t>();

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian 12 machine (as root): install, build, run ctest (Release),
-# then the sanitizer and fuzzing job (scripts/sanitize.sh).
+# the hostile-resources stage (scripts/hostile.sh), then the sanitizer and fuzzing job
+# (scripts/sanitize.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/build.sh default
 ctest --preset default
+bash scripts/hostile.sh build/release/apps/ferry
 bash scripts/sanitize.sh 20

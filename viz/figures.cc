@@ -293,18 +293,25 @@ TrajectoryAnimation::TrajectoryAnimation(const scenario::Scenario& s, const Traj
   require_input(video.speed > 0 && std::isfinite(video.speed),
                 "animation: playback speed must be > 0 (got " + full_precision(video.speed) + ")");
   require_input(video.fps > 0 && video.fps <= 240, "animation: fps must be in (0, 240] (got " + full_precision(video.fps) + ")");
+  std::size_t begin = 0, end = trajectory.samples.size();
+  if (video.round >= 0) std::tie(begin, end) = round_samples(trajectory, video.round);
+  // Bounded before anything is rendered: a tiny speed would ask for billions of frames (and overflow int).
+  const double duration = trajectory.samples[end - 1].t - trajectory.samples[begin].t;
+  const double frames = 1 + std::floor(duration / video.speed * video.fps + 1e-9);
+  require_input(frames <= kMaxVideoFrames,
+                "animation: " + full_precision(duration) + " s of trajectory at speed " + full_precision(video.speed) +
+                    " and " + full_precision(video.fps) + " fps would take " + full_precision(frames) + " frames, at most " +
+                    std::to_string(kMaxVideoFrames) + " are made (raise --speed or lower --fps)");
   impl_ = std::make_unique<Impl>(s, trajectory, options, video);
   Impl& a = *impl_;
-  a.begin = 0;
-  a.end = trajectory.samples.size();
-  if (video.round >= 0) std::tie(a.begin, a.end) = round_samples(trajectory, video.round);
+  a.begin = begin;
+  a.end = end;
   a.paths = trace(a.world, trajectory, a.begin, a.end, options.base_paths);
   for (std::size_t k = a.begin; k < a.end; ++k) {
     const bool new_round = k == a.begin || trajectory.samples[k].round != trajectory.samples[k - 1].round;
     a.round_begin.push_back(new_round ? k : a.round_begin.back());
   }
-  const double duration = trajectory.samples[a.end - 1].t - trajectory.samples[a.begin].t;
-  a.frames = 1 + static_cast<int>(std::floor(duration / video.speed * video.fps + 1e-9));
+  a.frames = static_cast<int>(frames);
 }
 
 TrajectoryAnimation::~TrajectoryAnimation() = default;

@@ -46,6 +46,9 @@ Image render_round_snapshots(const scenario::Scenario& scenario, const scenario:
 Image render_timeseries(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
                         const FigureOptions& options);
 
+/// The most frames one video may have: 30 min of video at 30 fps.
+inline constexpr int kMaxVideoFrames = 54000;
+
 struct VideoOptions {
   double fps = 30;          ///< frames per second of the video
   double speed = 1;         ///< trajectory seconds per video second

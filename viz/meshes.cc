@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "common/errors.h"
+#include "geometry/mesh.h"
 #include "viz/draw_scene.h"
 
 namespace ferry::viz {
@@ -136,6 +137,7 @@ MeshPtr load_mesh(const std::filesystem::path& path) {
   std::lock_guard<std::mutex> lock(mutex);
   if (auto found = cache.find(path); found != cache.end()) return found->second;
 
+  geometry::require_plausible_mesh_file(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |

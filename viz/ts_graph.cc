@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/plan_io.h"
 
@@ -75,6 +76,32 @@ std::string paper_notation(std::string label) {
   return out + label;
 }
 
+// Graphviz reports parse errors through a callback (in pieces: "Error: ", then the text), then may
+// still return a (partial) graph: the start of the messages is kept, and any error refuses the input.
+std::string& graphviz_errors() {
+  static std::string text;
+  return text;
+}
+int keep_graphviz_error(char* message) {
+  std::string& text = graphviz_errors();
+  if (text.size() < 200) text += message;
+  return 0;
+}
+
+// agmemread with errors captured instead of printed.
+Agraph_t* parse_dot(const std::string& text, const std::string& dot_name) {
+  graphviz_errors().clear();
+  agreseterrors();
+  const agusererrf previous = agseterrf(keep_graphviz_error);
+  Agraph_t* graph = agmemread(text.c_str());
+  agseterrf(previous);
+  std::string error = graphviz_errors();
+  if (graph != nullptr && agerrors() == 0) return graph;
+  if (graph != nullptr) agclose(graph);
+  error = error.substr(0, std::min(error.find('\n'), std::size_t{200}));  // one line, not an echo of the input
+  throw InputError(dot_name + ": not a DOT graph (Graphviz: " + (error.empty() ? "no graph found" : error) + ")");
+}
+
 const char* kPrefixColor = "#1f5fbf";
 const char* kCycleColor = "#e07b00";
 
@@ -82,7 +109,7 @@ const char* kCycleColor = "#e07b00";
 
 TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
                                         const std::filesystem::path& output) {
-  return render_transition_system_text(read_file(dot_path), dot_path.string(), plan_path, output);  // names a missing file
+  return render_transition_system_text(read_input_file(dot_path, "DOT graph", kMaxTextInputBytes), dot_path.string(), plan_path, output);
 }
 
 TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
@@ -93,9 +120,13 @@ TsGraphSummary render_transition_system_text(const std::string& text, const std:
   require_input(format == "png" || format == "svg" || format == "pdf",
                 output.string() + ": fig3 output must end in .png, .svg or .pdf");
 
-  std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(agmemread(text.c_str()), agclose);
-  require_input(graph != nullptr, dot_name + ": not a DOT graph (Graphviz could not parse it)");
+  std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(parse_dot(text, dot_name), agclose);
   Agraph_t* g = graph.get();
+  // Graphviz's layout is superlinear and recursive: bound the graph before it runs.
+  require_input(agnnodes(g) <= kMaxDrawnStates && agnedges(g) <= kMaxDrawnEdges,
+                dot_name + ": " + std::to_string(agnnodes(g)) + " states and " + std::to_string(agnedges(g)) +
+                    " edges are too many to draw (at most " + std::to_string(kMaxDrawnStates) + " states and " +
+                    std::to_string(kMaxDrawnEdges) + " edges)");
 
   TsGraphSummary summary;
   set(g, "rankdir", "LR");

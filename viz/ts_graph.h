@@ -12,6 +12,11 @@
 
 namespace ferry::viz {
 
+/// The largest graph drawn: beyond it Graphviz takes minutes (or overflows its stack) for a figure
+/// nobody can read.
+inline constexpr int kMaxDrawnStates = 500;
+inline constexpr int kMaxDrawnEdges = 5000;
+
 struct TsGraphSummary {
   int states = 0;              ///< nodes of the graph
   int transitions = 0;         ///< edges between distinct states
@@ -26,7 +31,8 @@ struct TsGraphSummary {
 /// paper. When `plan_path` is not empty, the plan.json of the same planner run is read and the graph
 /// must agree with it: as many states as its TS has reachable states, as many transitions, and as
 /// many prefix and cycle states as the plan has. Throws ferry::InputError naming the file when one is
-/// missing or malformed, when they disagree, or when the output extension is unknown.
+/// missing or malformed (any Graphviz parse error), too large (kMaxDrawnStates, kMaxDrawnEdges),
+/// when they disagree, or when the output extension is unknown.
 TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
                                         const std::filesystem::path& output);
 

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "support/scratch_folder.h"
 
@@ -22,7 +23,7 @@ class AtomicFile : public ::testing::Test {
 TEST_F(AtomicFile, WritesAndReplaces) {
   write_file_atomically(dir_ / "a.txt", "first");
   write_file_atomically(dir_ / "a.txt", "second");
-  EXPECT_EQ(read_file(dir_ / "a.txt"), "second");
+  EXPECT_EQ(read_input_file(dir_ / "a.txt", "test", kMiB), "second");
   EXPECT_EQ(files_in_dir(), 1u);  // no temporary left behind
 }
 
@@ -46,15 +47,6 @@ TEST_F(AtomicFile, UncommittedTemporaryIsRemoved) {
 TEST_F(AtomicFile, CommitWithoutOutputFails) {
   AtomicOutputPath output(dir_ / "c.txt");
   EXPECT_THROW(output.commit(), InputError);
-}
-
-TEST(ReadFile, MissingFileNamesThePath) {
-  try {
-    read_file("/nonexistent/ferry.yaml");
-    ADD_FAILURE();
-  } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("/nonexistent/ferry.yaml: file not found"), std::string::npos);
-  }
 }
 
 }  // namespace

@@ -216,10 +216,29 @@ TEST(Fit, RejectsUnreadableEmptyAndFlatMeshes) {
       EXPECT_THAT(error.what(), HasSubstr(problem));
     }
   };
-  expect_error(test_folder() / "none.obj", "does not exist");
+  expect_error(test_folder() / "none.obj", "file not found");
   expect_error(write_file("garbage.stl", "this is not a mesh\x01\x02"), "cannot read mesh");
   expect_error(write_file("empty.obj", "# nothing\nv 0 0 0\n"), "");
   expect_error(write_file("flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"), "");
+}
+
+// Hostile sizes: a PLY header declaring more vertices than its bytes can hold is refused before
+// assimp allocates them (10^9 took 11.8 GB), and K is bounded (the fit grows as K³).
+TEST(Fit, RejectsHostileSizes) {
+  const fs::path ply = write_file("billion.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\n"
+                                                 "property float y\nproperty float z\nend_header\n0 0 0\n");
+  try {
+    load_mesh(ply);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("declares 1000000000 vertex elements, more than a file of"));
+  }
+  FitOptions options;
+  options.ellipsoids = kMaxFitEllipsoids + 1;
+  EXPECT_THROW(fit_mesh(box_mesh(Vec3(1, 1, 1)), options, "box"), InputError);
+  options.ellipsoids = 1;
+  options.volume_samples = kMaxVolumeSamples + 1;
+  EXPECT_THROW(fit_mesh(box_mesh(Vec3(1, 1, 1)), options, "box"), InputError);
 }
 
 // Random points of the solid box are inside the union: the cut points make every part's hull cover the

@@ -259,7 +259,7 @@ TEST(KinematicChain, RejectsBadUrdfsWithMessagesNamingFileAndElement) {
   expect_rejected("missing_mesh.urdf",
                   robot("<link name=\"a\"><collision><geometry><mesh filename=\"meshes/none.stl\"/></geometry>"
                         "</collision></link>"),
-                  "link 'a'", "none.stl does not exist");
+                  "link 'a'", "none.stl: file not found");
   expect_rejected("bad_radii.urdf", robot("<link name=\"a\"><ferry_ellipsoid radii=\"0.1 -0.2 0.1\"/></link>"),
                   "<ferry_ellipsoid> of link 'a'", "radii must be > 0");
   expect_rejected("short_radii.urdf", robot("<link name=\"a\"><ferry_ellipsoid radii=\"0.1 0.2\"/></link>"),

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "scenario/trajectory.h"
 #include "support/scratch_folder.h"
@@ -81,7 +82,7 @@ TEST_F(TrajectoryFile, RoundTripIsExact) {
 void expect_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
   const test::ScratchFolder dir;
   write_trajectory(dir / "t.csv", scenario(), two_samples(), false);
-  std::string text = read_file(dir / "t.csv");
+  std::string text = read_input_file(dir / "t.csv", "test", kMaxTrajectoryBytes);
   edit(text);
   try {
     parse_trajectory_csv(text, "t.csv", scenario());

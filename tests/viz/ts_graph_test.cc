@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/plan_io.h"
 #include "ltl/planner.h"
@@ -59,7 +60,7 @@ TEST_F(TsGraph, CountsMatchTheDotFile) {
 
 TEST_F(TsGraph, SvgHasOneNodePerStateAndNoSelfLoops) {
   render_transition_system(dot_, "", folder_ / "fig3.svg");
-  const std::string svg = read_file(folder_ / "fig3.svg");
+  const std::string svg = read_input_file(folder_ / "fig3.svg", "test", kMaxTextInputBytes);
   auto count = [&](const std::string& pattern) {
     const std::regex re(pattern);
     return std::distance(std::sregex_iterator(svg.begin(), svg.end(), re), std::sregex_iterator());
@@ -105,14 +106,14 @@ TEST_F(TsGraph, PlannerOutputGivesThePapersEightStates) {
   EXPECT_EQ(summary.transitions, 16);
   EXPECT_EQ(summary.unreachable_states, 0);
   EXPECT_GE(summary.cycle_states, 2);
-  const std::string svg = read_file(folder_ / "fig3.svg");
+  const std::string svg = read_input_file(folder_ / "fig3.svg", "test", kMaxTextInputBytes);
   const std::regex node(R"(class="node")");
   EXPECT_EQ(std::distance(std::sregex_iterator(svg.begin(), svg.end(), node), std::sregex_iterator()), 8);
   render_transition_system(folder_ / "planned.dot", folder_ / "plan.json", folder_ / "fig3_planned.png");
   testing::save_for_inspection(read_image(folder_ / "fig3_planned.png"), "fig3_planned");
 
   // A DOT that lost a state no longer agrees with the plan.
-  std::string dot = read_file(folder_ / "planned.dot");
+  std::string dot = read_input_file(folder_ / "planned.dot", "test", kMaxTextInputBytes);
   dot = std::regex_replace(dot, std::regex(R"(\n  s7 \[[^\n]*)"), "");
   dot = std::regex_replace(dot, std::regex(R"(\n  s\d+ -> s7[^\n]*|\n  s7 -> s\d+[^\n]*)"), "");
   write_file_atomically(folder_ / "damaged.dot", dot);
@@ -124,6 +125,34 @@ TEST_F(TsGraph, RejectsBadInput) {
   write_file_atomically(folder_ / "bad.dot", "this is not { DOT");
   EXPECT_THROW(render_transition_system(folder_ / "bad.dot", "", folder_ / "fig3.png"), InputError);
   EXPECT_THROW(render_transition_system(dot_, "", folder_ / "fig3.bmp"), InputError);
+}
+
+// Graphviz reports a syntax error and may still return the graph read so far: that is bad input too,
+// with Graphviz's own message, and no figure is written.
+TEST_F(TsGraph, AnySyntaxErrorIsBadInput) {
+  write_file_atomically(folder_ / "broken.dot", "digraph ts {\n  s0 -> s1;\n  s1 -> -> s0;\n}\n");
+  try {
+    render_transition_system(folder_ / "broken.dot", "", folder_ / "broken.svg");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("syntax error"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(fs::exists(folder_ / "broken.svg"));
+}
+
+TEST_F(TsGraph, RefusesGraphsBeyondTheDrawingLimit) {
+  std::string ring = "digraph ts {\n";
+  for (int s = 0; s <= kMaxDrawnStates; ++s) ring += "  s" + std::to_string(s) + " -> s" + std::to_string((s + 1) % (kMaxDrawnStates + 1)) + ";\n";
+  write_file_atomically(folder_ / "ring.dot", ring + "}\n");
+  try {
+    render_transition_system(folder_ / "ring.dot", "", folder_ / "ring.svg");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    const std::string count = std::to_string(kMaxDrawnStates + 1);
+    EXPECT_NE(std::string(error.what()).find(count + " states and " + count + " edges are too many to draw"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_FALSE(fs::exists(folder_ / "ring.svg"));
 }
 
 }  // namespace
