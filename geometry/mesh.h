@@ -15,9 +15,10 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3i> triangles;     ///< vertex indices, counter-clockwise seen from outside
 };
 
-/// The most vertices a mesh file may hold (all its meshes together, before identical ones are
-/// joined). The fit's cost grows with the hull's vertex count; see docs/robustness.md, "Limits".
-inline constexpr unsigned kMaxMeshVertices = 1000000;
+/// The most vertices a mesh file may hold (all its meshes together, identical ones joined). The
+/// fit's cost grows with the hull's vertex count: a mesh whose vertices all lie on its hull (a
+/// sphere) took 32 s at 20,000 vertices and 116 s at 60,000 on the 2-core machine.
+inline constexpr unsigned kMaxMeshVertices = 20000;
 
 /// Refuses, before assimp reads it, a path that is not a regular file of at most kMaxMeshFileBytes
 /// (common/read_file.h) and a PLY whose header declares more elements than its size can hold. Every

@@ -61,13 +61,16 @@ awk 'BEGIN { n = 65536; printf "HOA: v1\nStates: %d\nStart: 0\nAP: 1 \"red\"\nAc
 awk 'BEGIN { print "digraph ts {"; for (s = 0; s < 200000; ++s) printf "  s%d -> s%d;\n", s, s + 1; print "}" }' > "$inputs/chain200k.dot"
 printf 'digraph ts {\n  s0 -> s1;\n  s1 -> -> s0;\n}\n' > "$inputs/syntax_error.dot"
 
-# Meshes: a 202-byte PLY declaring 10^9 vertices; an OBJ of 1,000,000 vertices on a sphere (fan
-# triangles), beyond kMaxMeshVertices by one vertex; a small cube for fit -k.
+# Meshes: a 189-byte PLY declaring 10^9 vertices; OBJs of points on a sphere (fan triangles): 1,000,001
+# vertices (60 MB, beyond the file size limit) and 20,001 (one beyond kMaxMeshVertices); a cube.
 { printf 'ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\n'
   printf 'element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n'; } > "$inputs/billion.ply"
 awk 'BEGIN { n = 1000001; srand(1)
   for (v = 0; v < n; ++v) { z = 2 * rand() - 1; a = 6.283185307179586 * rand(); r = sqrt(1 - z * z); printf "v %.6f %.6f %.6f\n", r * cos(a), r * sin(a), z }
   for (v = 2; v < n; ++v) printf "f 1 %d %d\n", v, v + 1 }' > "$inputs/sphere1m.obj"
+awk 'BEGIN { n = 20001; srand(2)
+  for (v = 0; v < n; ++v) { z = 2 * rand() - 1; a = 6.283185307179586 * rand(); r = sqrt(1 - z * z); printf "v %.6f %.6f %.6f\n", r * cos(a), r * sin(a), z }
+  for (v = 2; v < n; ++v) printf "f 1 %d %d\n", v, v + 1 }' > "$inputs/sphere20001.obj"
 printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n' > "$inputs/cube.obj"
 
 # A two-sample trajectory of the paper scenario, 10 s long (for the video frame count).
@@ -129,6 +132,7 @@ run_case render-dot-200k-nodes  2 "too many to draw"      render "$paper" --figu
 run_case render-dot-syntax      2 "syntax error"          render "$paper" --figure fig3 --dot "$inputs/syntax_error.dot" -o fig3.svg
 run_case fit-ply-billion        2 "more than a file of"   fit "$inputs/billion.ply"
 run_case fit-obj-1m-vertices    2 "is larger than 32 MiB" fit "$inputs/sphere1m.obj"
+run_case fit-obj-20001-vertices 2 "vertices, at most"     fit "$inputs/sphere20001.obj"
 run_case fit-k-64               2 "not in range"          fit "$inputs/cube.obj" -k 64
 run_case video-speed-1e-9       2 "frames, at most"       render "$paper" "$inputs/two_samples.csv" --video v.mp4 --speed 1e-9
 run_case video-speed-1e-6       2 "frames, at most"       render "$paper" "$inputs/two_samples.csv" --video v.mp4 --speed 1e-6
