@@ -8,7 +8,7 @@
 #include <mutex>
 
 #include "common/errors.h"
-#include "common/input_files.h"
+#include "geometry/mesh.h"
 #include "viz/draw_scene.h"
 
 namespace ferry::viz {
@@ -137,13 +137,13 @@ MeshPtr load_mesh(const std::filesystem::path& path) {
   std::lock_guard<std::mutex> lock(mutex);
   if (auto found = cache.find(path); found != cache.end()) return found->second;
 
+  geometry::require_plausible_mesh_file(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
                          aiProcess_PreTransformVertices);
   require_input(scene != nullptr && scene->mNumMeshes > 0,
                 path.string() + ": cannot load mesh (" + importer.GetErrorString() + ")");
-  note_input_file(path);
   auto mesh = std::make_shared<TriangleMesh>();
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
