@@ -82,14 +82,14 @@ TEST_F(TrajectoryFile, EffortLimitsRoundTripAndOlderSidecarsHaveNone) {
   Trajectory written = two_samples();
   EXPECT_TRUE(written.effort_limits.empty());
   write_trajectory(dir_ / "old.csv", scenario(), written);  // no limits known: the field is left out
-  EXPECT_EQ(read_file(dir_ / "old.csv.json").find("effort_limits"), std::string::npos);
+  EXPECT_EQ(read_input_file(dir_ / "old.csv.json", "sidecar", kMaxTextInputBytes).find("effort_limits"), std::string::npos);
   EXPECT_TRUE(read_trajectory(dir_ / "old.csv", scenario()).effort_limits.empty());
 
   const double unbounded = std::numeric_limits<double>::infinity();
   written.effort_limits = {Eigen::Vector3d(1000, 1000, 100), Eigen::Vector3d(1000, 1000, 100),
                            Eigen::Vector3d(1000, unbounded, 2.5)};
   write_trajectory(dir_ / "t.csv", scenario(), written);
-  EXPECT_NE(read_file(dir_ / "t.csv.json").find("null"), std::string::npos);  // +inf is written as null
+  EXPECT_NE(read_input_file(dir_ / "t.csv.json", "sidecar", kMaxTextInputBytes).find("null"), std::string::npos);  // +inf is written as null
   const Trajectory read = read_trajectory(dir_ / "t.csv", scenario());
   ASSERT_EQ(read.effort_limits.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(read.effort_limits[i], written.effort_limits[i]);
@@ -99,7 +99,7 @@ TEST_F(TrajectoryFile, MalformedEffortLimitsAreRejectedNamingTheAgent) {
   Trajectory written = two_samples();
   written.effort_limits.assign(3, Eigen::Vector3d(1000, 1000, 100));
   write_trajectory(dir_ / "t.csv", scenario(), written);
-  const std::string sidecar = read_file(dir_ / "t.csv.json");
+  const std::string sidecar = read_input_file(dir_ / "t.csv.json", "sidecar", kMaxTextInputBytes);
   std::string negative = sidecar;
   negative.replace(negative.find("100.0\n"), 5, "-1");  // a1's θ: the first array in the file
   write_file_atomically(dir_ / "t.csv.json", negative);
