@@ -7,8 +7,11 @@
 #include <sstream>
 
 #include "apps/command_registry.h"
+#include "apps/plan_problem.h"
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/formula.h"
+#include "ltl/planner.h"
 #include "scenario/scenario.h"
 
 namespace ferry::app {
@@ -32,7 +35,7 @@ std::string check_task(const std::string& file, const std::string& field, const 
                        const std::vector<std::vector<std::string>>& labels) {
   if (task.empty()) return "";
   const ltl::ParseResult parsed = ltl::parse_formula(task);
-  if (!parsed.formula) throw InputError(file + ": " + field + ": \"" + task + "\" : " + parsed.diagnostics.front().to_string());
+  if (!parsed.formula) throw InputError(file + ": " + field + ": \"" + echoed(task) + "\" : " + parsed.diagnostics.front().to_string());
   std::set<std::string> services;
   for (const auto& region_services : labels) services.insert(region_services.begin(), region_services.end());
   for (const std::string& proposition : ltl::atomic_propositions(*parsed.formula)) {
@@ -97,6 +100,15 @@ const CommandRegistration registration{
           for (std::size_t j = 0; j < s.objects.size(); ++j) {
             const std::string p = check_task(file, "objects[" + std::to_string(j) + "].task", s.objects[j].task, s.objects[j].labels);
             if (!p.empty()) problems.push_back(p);
+          }
+          // What `plan` and `run` refuse before they plan (the planning problem's rules, the transition
+          // system's size limits) is refused here too. A scenario with explicit rounds is not planned.
+          if (s.rounds.empty()) {
+            try {
+              ltl::transition_system_for(planning_problem_from(s));
+            } catch (const InputError& error) {
+              throw InputError(file + ": " + error.what());
+            }
           }
           for (const std::string& p : problems) std::cout << "  problem    " << p << "\n";
           std::cout << (problems.empty() ? "  OK\n" : "  FAILED\n");

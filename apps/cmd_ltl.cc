@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "apps/command_registry.h"
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/formula.h"
 #include "ltl/hoa.h"
@@ -74,9 +75,7 @@ const CommandRegistration registration{
       return [=]() {
         const ltl::ParseResult parsed = ltl::parse_formula(*formula_text);
         if (!parsed.formula) {
-          const std::string& text = *formula_text;
-          const std::string quoted = text.size() <= 80 ? text : text.substr(0, 80) + "…";
-          throw InputError("\"" + quoted + "\" : " + parsed.diagnostics.front().to_string());
+          throw InputError("\"" + echoed(*formula_text) + "\" : " + parsed.diagnostics.front().to_string());
         }
         ltl::TranslateOptions options;
         options.simplify = !*no_simplify;

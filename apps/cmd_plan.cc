@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/command_registry.h"
+#include "apps/option_checks.h"
 #include "apps/plan_problem.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -55,8 +56,6 @@ void print_rounds(const ltl::PlanningProblem& problem, const std::vector<ltl::Pl
 int run_plan(const PlanCommandOptions& options) {
   const scenario::Scenario scenario = scenario::load_scenario(options.scenario_path);
   PlanCostOptions costs;
-  require_input(options.cost == "unit" || options.cost == "distance",
-                "--cost must be 'unit' or 'distance' (got '" + options.cost + "')");
   costs.motion = options.cost == "unit" ? ltl::MotionCost::kUnit : ltl::MotionCost::kRegionDistance;
   costs.beta = options.beta;
   costs.manipulation = options.manipulation;
@@ -86,7 +85,7 @@ int run_plan(const PlanCommandOptions& options) {
   if (plan.status != ltl::PlanStatus::kSatisfied) {
     std::printf("%s\n", plan.message.c_str());
     std::printf("wrote %s\n", options.output_path.c_str());
-    return plan.status == ltl::PlanStatus::kUnknownProposition ? kBadInput : kCheckFailed;
+    return kCheckFailed;
   }
   std::printf("cost: prefix %.6g + beta %.6g x suffix %.6g = %.6g\n", plan.prefix_cost, plan.beta, plan.suffix_cost,
               plan.total_cost);
@@ -113,11 +112,15 @@ const CommandRegistration registration(
                          "translating the tasks; its propositions are services of the scenario's labels");
       command.add_option("--cost", options->cost,
                          "motion cost: 'unit' (every goto/transport costs 1, default) or 'distance' (distance "
-                         "between region centres, m)");
-      command.add_option("--beta", options->beta, "weight of one period of the suffix (default 10)");
-      command.add_option("--manipulation-cost", options->manipulation, "cost of a grasp or release (default 1)");
+                         "between region centres, m)")
+          ->check(CLI::IsMember({"unit", "distance"}));
+      command.add_option("--beta", options->beta, "weight of one period of the suffix (default 10, at most 1e6)")
+          ->check(finite_number(0, Bound::kIncluded, ltl::kMaxCostWeight));
+      command.add_option("--manipulation-cost", options->manipulation, "cost of a grasp or release (default 1)")
+          ->check(finite_number(0, Bound::kExcluded, ltl::kMaxCostWeight));
       command.add_option("--idle-cost", options->idle_round,
-                         "cost of a round in which nobody acts (default 1, must be > 0)");
+                         "cost of a round in which nobody acts (default 1, must be > 0)")
+          ->check(finite_number(0, Bound::kExcluded, ltl::kMaxCostWeight));
       command.add_flag("--no-timing", options->no_timing,
                        "leave the measured times out of plan.json, making it byte-identical run to run");
       command.footer(

@@ -8,7 +8,9 @@
 #include <regex>
 
 #include "apps/command_registry.h"
+#include "apps/option_checks.h"
 #include "apps/plan_problem.h"
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
@@ -32,11 +34,11 @@ struct RenderArguments {
 void parse_size(const std::string& text, viz::FigureOptions& options) {
   std::smatch match;
   require_input(std::regex_match(text, match, std::regex(R"((\d{2,5})x(\d{2,5}))")),
-                "--size must be WIDTHxHEIGHT in pixels, e.g. 1280x720 (got '" + text + "')");
+                "--size must be WIDTHxHEIGHT in pixels, e.g. 1280x720 (got '" + echoed(text) + "')");
   options.width = std::stoi(match[1]);
   options.height = std::stoi(match[2]);
   require_input(options.width >= 64 && options.width <= 8192 && options.height >= 64 && options.height <= 8192,
-                "--size must be within 64…8192 pixels per side (got '" + text + "')");
+                "--size must be within 64…8192 pixels per side (got '" + echoed(text) + "')");
 }
 
 // Fig. 4's default: the first two rounds in which somebody moves (goto or transport).
@@ -51,6 +53,28 @@ std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scen
   return chosen;
 }
 
+// Fig. 3: the transition system from --dot, or else the scenario's reachable TS, with the plan marked.
+void render_fig3(const RenderArguments& args) {
+  const std::string output = args.output.empty() ? "fig3.png" : args.output;
+  viz::TsGraphSummary summary;
+  if (!args.dot_file.empty()) {
+    summary = viz::render_transition_system(args.dot_file, args.plan_file, output);
+  } else {
+    const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
+    std::optional<ltl::PlanDocument> plan;
+    if (!args.plan_file.empty()) {
+      plan = ltl::read_plan_json(args.plan_file);
+      require_plan_matches(s, *plan, args.plan_file);
+    }
+    const std::string dot = ltl::transition_system_dot(planning_problem_from(s), plan ? &plan->plan : nullptr);
+    summary = viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file,
+                                                 output);
+  }
+  std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
+            << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
+            << " and cycle " << summary.cycle_states << " states marked\n";
+}
+
 int run_render(const RenderArguments& args) {
   require_input(!args.figure.empty() || !args.video.empty(), "render: give --figure, --video or both");
   viz::FigureOptions options;
@@ -59,57 +83,46 @@ int run_render(const RenderArguments& args) {
   options.ellipsoids = args.ellipsoids;
   options.base_paths = args.base_paths;
 
-  if (args.figure == "fig3") {
-    const std::string output = args.output.empty() ? "fig3.png" : args.output;
-    viz::TsGraphSummary summary;
-    if (!args.dot_file.empty()) {
-      summary = viz::render_transition_system(args.dot_file, args.plan_file, output);
-    } else {
-      // Without --dot the reachable TS comes from the scenario, with the plan's states marked.
-      const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
-      std::optional<ltl::PlanDocument> plan;
-      if (!args.plan_file.empty()) {
-        plan = ltl::read_plan_json(args.plan_file);
-        require_plan_matches(s, *plan, args.plan_file);
-      }
-      const std::string dot = ltl::transition_system_dot(planning_problem_from(s), plan ? &plan->plan : nullptr);
-      summary = viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file,
-                                                   output);
-    }
-    std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
-              << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
-              << " and cycle " << summary.cycle_states << " states marked\n";
-    if (args.video.empty()) return kSuccess;
+  // Everything but Fig. 3 draws a trajectory. It is read, and the video opened (which checks every
+  // video option), before any file is written: a failing command leaves nothing behind.
+  std::optional<scenario::Scenario> s;
+  std::optional<scenario::Trajectory> trajectory;
+  if (args.figure != "fig3" || !args.video.empty()) {
+    s = scenario::load_scenario(args.scenario_file);
+    require_input(!args.trajectory_file.empty(), "render: --figure " + (args.figure.empty() ? "--video" : args.figure) +
+                                                     " needs a TRAJECTORY.csv (written by `ferry simulate`)");
+    trajectory = scenario::read_trajectory(args.trajectory_file, *s);
+    require_input(!trajectory->samples.empty(), args.trajectory_file + ": the trajectory has no samples");
+  }
+  std::optional<viz::TrajectoryVideo> video;
+  if (!args.video.empty()) {
+    viz::VideoOptions video_options;
+    video_options.fps = args.fps;
+    video_options.speed = args.speed;
+    video_options.codec = args.codec;
+    video_options.top_down = !args.perspective_video;
+    if (args.rounds.size() == 1) video_options.round = args.rounds.front();
+    video.emplace(args.video, *s, *trajectory, options, video_options);
   }
 
-  const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
-  require_input(!args.trajectory_file.empty(), "render: --figure " + (args.figure.empty() ? "--video" : args.figure) +
-                                                   " needs a TRAJECTORY.csv (written by `ferry simulate`)");
-  const scenario::Trajectory trajectory = scenario::read_trajectory(args.trajectory_file, s);
-  require_input(!trajectory.samples.empty(), args.trajectory_file + ": the trajectory has no samples");
-
-  if (!args.figure.empty() && args.figure != "fig3") {
+  if (args.figure == "fig3") {
+    render_fig3(args);
+  } else if (!args.figure.empty()) {
     const std::string output = args.output.empty() ? args.figure + ".png" : args.output;
     viz::Image image;
     if (args.figure == "fig2") {
-      image = viz::render_round_paths(s, trajectory, args.rounds.empty() ? 0 : args.rounds.front(), options);
+      image = viz::render_round_paths(*s, *trajectory, args.rounds.empty() ? 0 : args.rounds.front(), options);
     } else if (args.figure == "fig4") {
-      image = viz::render_round_snapshots(s, trajectory, args.rounds.empty() ? default_snapshot_rounds(s, trajectory) : args.rounds,
-                                          options);
+      image = viz::render_round_snapshots(
+          *s, *trajectory, args.rounds.empty() ? default_snapshot_rounds(*s, *trajectory) : args.rounds, options);
     } else {
-      image = viz::render_timeseries(s, trajectory, options);
+      image = viz::render_timeseries(*s, *trajectory, options);
     }
     viz::write_image(output, image);
     std::cout << "wrote " << output << " (" << image.width << "x" << image.height << ")\n";
   }
-  if (!args.video.empty()) {
-    viz::VideoOptions video;
-    video.fps = args.fps;
-    video.speed = args.speed;
-    video.codec = args.codec;
-    video.top_down = !args.perspective_video;
-    if (args.rounds.size() == 1) video.round = args.rounds.front();
-    const viz::VideoReport report = viz::write_trajectory_video(args.video, s, trajectory, options, video);
+  if (video) {
+    const viz::VideoReport report = video->write();
     std::cout << "wrote " << args.video << ": " << report.frames << " frames, " << report.duration << " s, codec "
               << report.codec << "\n";
   }
@@ -136,15 +149,21 @@ const CommandRegistration registration{
       command.add_option("--dot", args->dot_file,
                          "fig3: draw this DOT file (`ferry plan --dot`) instead of the scenario's reachable TS");
       command.add_option("--video", args->video, "Also write an animation of the trajectory (.mp4)");
-      command.add_option("--fps", args->fps, "Video frames per second")->capture_default_str();
-      command.add_option("--speed", args->speed, "Video playback speed (trajectory seconds per second)")->capture_default_str();
+      command.add_option("--fps", args->fps, "Video frames per second, at most 240")
+          ->capture_default_str()
+          ->check(finite_number(0, Bound::kExcluded, 240));
+      command.add_option("--speed", args->speed, "Video playback speed (trajectory seconds per second)")
+          ->capture_default_str()
+          ->check(finite_number(0, Bound::kExcluded));
       command.add_option("--codec", args->codec, "Video FourCC: avc1 (H.264, falls back to mp4v), mp4v, MJPG")
           ->capture_default_str();
       command.add_flag("--perspective-video", args->perspective_video, "Video from the perspective preset, not top-down");
       command.add_flag("--ellipsoids", args->ellipsoids, "Draw bodies as their ellipsoid unions instead of their meshes");
       command.add_flag("--base-paths", args->base_paths, "Trace the agents' bases instead of their end-effectors");
       command.add_option("--size", args->size, "Image and video size WIDTHxHEIGHT")->capture_default_str();
-      command.add_option("--supersample", args->supersample, "Anti-aliasing factor 1-4")->capture_default_str();
+      command.add_option("--supersample", args->supersample, "Anti-aliasing factor 1-4")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 4));
       command.footer("Rendering is headless (EGL surfaceless, Mesa llvmpipe): no display or GPU is needed.\n"
                      "Examples (docs/figures.md):\n"
                      "  ferry render assets/scenarios/paper_sec5_transitions.yaml run.csv --figure fig2 -o fig2.png\n"

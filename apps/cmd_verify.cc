@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "apps/command_registry.h"
+#include "apps/option_checks.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "ltl/plan_io.h"
@@ -91,9 +92,11 @@ const CommandRegistration registration(
                        "also prove every clearance between samples (conservative advancement; slower)");
       command.add_option("-o,--output", args->report, "write the JSON report here (atomically)");
       command.add_option("--max-acceleration", args->options.max_joint_acceleration,
-                         "strict mode: bound on every joint acceleration between samples, m/s^2 or rad/s^2 (default 50)");
+                         "strict mode: bound on every joint acceleration between samples, m/s^2 or rad/s^2 (default 50)")
+          ->check(finite_number(0, Bound::kIncluded));
       command.add_option("--clearance-slack", args->options.clearance_slack,
-                         "a clearance below this counts as contact, m (default 1e-8)");
+                         "a clearance below this counts as contact, m (default 1e-8)")
+          ->check(finite_number(0, Bound::kIncluded));
       command.footer(
           "Poses every body from the recorded q and object poses (a held object is part of its carrier) and\n"
           "checks, at every sample and for every round: no contact between bodies of different owners\n"

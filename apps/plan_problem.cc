@@ -27,9 +27,14 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 }
 
 ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path) {
-  if (automaton_path.empty()) return ltl::plan(problem);
   const std::string source = automaton_path.string();
-  return ltl::plan_with_automaton(problem, ltl::read_hoa(read_file(automaton_path), source), source);
+  ltl::Plan plan = automaton_path.empty()
+                       ? ltl::plan(problem)
+                       : ltl::plan_with_automaton(problem, ltl::read_hoa(read_file(automaton_path), source), source);
+  // A proposition no label set provides is bad input: exit 2 before any output (the status stays a
+  // value in ltl/, whose callers need not be command lines).
+  require_input(plan.status != ltl::PlanStatus::kUnknownProposition, plan.message);
+  return plan;
 }
 
 scenario::Round to_scenario_round(const ltl::PlanRound& round) {

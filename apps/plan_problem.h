@@ -26,7 +26,9 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 
 /// Plans for `problem` from its tasks, or, when `automaton_path` is not empty, against the HOA v1
 /// automaton in that file (ltl::plan_with_automaton; a file that does not read or parse throws
-/// InputError naming it). Shared by `ferry plan` and `ferry run`.
+/// InputError naming it). A task or automaton proposition that no label set provides
+/// (ltl::PlanStatus::kUnknownProposition) throws InputError with the planner's message. Shared by
+/// `ferry plan` and `ferry run`.
 ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path);
 
 /// The scenario round that performs a planned round (same agent order and indices).

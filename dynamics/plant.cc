@@ -268,13 +268,8 @@ std::string source_name(const geometry::KinematicChain& chain) { return chain.so
 // Bullet's articulated-body algorithm divides by the inertia a joint moves; a joint that moves no
 // mass has no dynamics (eq. 1 needs B_i positive definite).
 void require_moving_mass(const geometry::KinematicChain& chain) {
-  const auto& links = chain.links();
-  const auto& joints = chain.joints();
-  std::vector<double> mass_below(links.size());
-  for (size_t l = 0; l < links.size(); ++l) mass_below[l] = links[l].inertial.mass;
-  for (auto joint = joints.rbegin(); joint != joints.rend(); ++joint)
-    mass_below[joint->parent_link] += mass_below[joint->child_link];
-  for (const geometry::Joint& joint : joints) {
+  const std::vector<double> mass_below = chain.subtree_masses();
+  for (const geometry::Joint& joint : chain.joints()) {
     require_input(joint.type == geometry::JointType::kFixed || mass_below[joint.child_link] > 0,
                   source_name(chain) + ": joint '" + joint.name + "' moves no mass (links below it have mass 0)");
   }

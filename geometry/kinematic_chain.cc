@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "geometry/fit.h"
 #include "geometry/mesh.h"
@@ -40,7 +41,7 @@ struct Place {
   }
 };
 
-std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
+std::string in_quotes(const std::string& s) { return "'" + echoed(s) + "'"; }
 
 std::string attribute_or_empty(const tinyxml2::XMLElement& element, const char* name) {
   const char* value = element.Attribute(name);
@@ -112,6 +113,13 @@ XmlModel read_xml_model(const std::string& text, const std::string& file) {
   tinyxml2::XMLDocument document;
   if (document.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS) {
     Place{file, document.ErrorLineNum(), ""}.fail(std::string("not well-formed XML: ") + document.ErrorStr());
+  }
+  // urdfdom's own XML reader does not know document type declarations and reports a DOCTYPE as "Could
+  // not find the 'robot' element"; a URDF needs none, so it is refused here, with its line.
+  for (const tinyxml2::XMLNode* node = document.FirstChild(); node; node = node->NextSibling()) {
+    const tinyxml2::XMLUnknown* unknown = node->ToUnknown();
+    if (unknown != nullptr && std::string(unknown->Value()).rfind("DOCTYPE", 0) == 0)
+      Place{file, node->GetLineNum(), ""}.fail("a <!DOCTYPE …> declaration is not supported in a URDF; remove it");
   }
   const tinyxml2::XMLElement* robot = document.FirstChildElement("robot");
   Place{file, 0, ""}.require(robot != nullptr, "no <robot> element: not a URDF file");
@@ -269,6 +277,15 @@ std::filesystem::path resolve_mesh(const std::string& filename, const std::files
   if (local.rfind("file://", 0) == 0) local = local.substr(7);
   std::filesystem::path path(local);
   if (path.is_relative()) path = urdf_folder / path;
+  // A model reads only its own files: a mesh outside the URDF's folder tree (an absolute path, '..',
+  // a symbolic link leading out) is refused, so that a downloaded model cannot make Ferry read, say,
+  // /etc/shadow.
+  std::error_code error;
+  const std::filesystem::path folder = std::filesystem::weakly_canonical(urdf_folder, error);
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+  const bool inside = !error && std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end()).first == folder.end();
+  where.require(inside, "mesh " + in_quotes(filename) + " lies outside the URDF's folder " + folder.string() +
+                            " (meshes must be in that folder or below it)");
   where.require(std::filesystem::is_regular_file(path), "mesh file " + path.string() + " does not exist");
   return path;
 }
@@ -332,17 +349,22 @@ Visual to_visual(const urdf::Visual& visual, const std::filesystem::path& urdf_f
     case urdf::Geometry::SPHERE:
       result.shape = Visual::Shape::kSphere;
       result.size = Vec3(static_cast<const urdf::Sphere&>(geometry).radius, 0, 0);
+      where.require(std::isfinite(result.size.x()) && result.size.x() > 0, "visual sphere radius must be > 0");
       break;
     case urdf::Geometry::BOX: {
       const urdf::Vector3& size = static_cast<const urdf::Box&>(geometry).dim;
       result.shape = Visual::Shape::kBox;
       result.size = Vec3(size.x, size.y, size.z);
+      where.require(result.size.allFinite() && (result.size.array() > 0).all(), "visual box size must be > 0");
       break;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
       result.shape = Visual::Shape::kCylinder;
       result.size = Vec3(cylinder.radius, cylinder.length, 0);
+      where.require(std::isfinite(cylinder.radius) && cylinder.radius > 0 && std::isfinite(cylinder.length) &&
+                        cylinder.length > 0,
+                    "visual cylinder radius and length must be > 0");
       break;
     }
     case urdf::Geometry::MESH: {
@@ -350,6 +372,12 @@ Visual to_visual(const urdf::Visual& visual, const std::filesystem::path& urdf_f
       result.shape = Visual::Shape::kMesh;
       result.mesh = resolve_mesh(mesh.filename, urdf_folder, where);
       result.scale = Vec3(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      // Only rendering draws it, late; reading it now finds a file that is not a mesh at load time.
+      try {
+        load_mesh(result.mesh, result.scale);
+      } catch (const InputError& error) {
+        where.fail(std::string("visual ") + error.what());
+      }
       break;
     }
   }
@@ -512,6 +540,14 @@ void KinematicChain::throw_position_count_mismatch(Eigen::Index given) const {
 double KinematicChain::total_mass() const {
   double mass = 0;
   for (const Link& link : links_) mass += link.inertial.mass;
+  return mass;
+}
+
+std::vector<double> KinematicChain::subtree_masses() const {
+  std::vector<double> mass(links_.size());
+  for (std::size_t l = 0; l < links_.size(); ++l) mass[l] = links_[l].inertial.mass;
+  // Joints are in topological order: in reverse, every child's subtree is complete before its parent's.
+  for (auto joint = joints_.rbegin(); joint != joints_.rend(); ++joint) mass[joint->parent_link] += mass[joint->child_link];
   return mass;
 }
 

@@ -82,6 +82,8 @@ class KinematicChain {
   /// Total number of ellipsoids over all links.
   int num_ellipsoids() const;
   double total_mass() const;
+  /// Per link: its mass plus the mass of every link below it (in kg), the mass its parent joint moves.
+  std::vector<double> subtree_masses() const;
 
   /// X_WL for every link, with the root at X_WR (identity for agents: their prismatic joints move them).
   std::vector<Pose> link_poses(const Eigen::VectorXd& q, const Pose& X_WR = Pose::Identity()) const;

@@ -27,15 +27,16 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const Vec3& scale) {
                 file + ": mesh scale must be finite and non-zero per axis");
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Normals are dropped so that vertices shared by faces of different orientation can be joined.
-  const aiScene* scene =
-      importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                                  aiProcess_PreTransformVertices | aiProcess_DropNormals);
+  // No aiProcess_JoinIdenticalVertices: its spatial sort compares positions, and a NaN coordinate
+  // broke it (a NaN vertex of a binary STL was merged into a finite one, i.e. silently dropped).
+  // Vertices are joined below, after each one is checked to be finite.
+  const aiScene* scene = importer.ReadFile(
+      file, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices | aiProcess_DropNormals);
   if (scene == nullptr) throw InputError(file + ": cannot read mesh: " + importer.GetErrorString());
   require_input((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) == 0, file + ": the mesh file is incomplete");
 
-  // Assimp joins identical vertices within each mesh of the scene; joining positions across meshes
-  // too gives one vertex per position, which the volume and the hull do not need but a reader expects.
+  // One vertex per position (across the meshes of the scene too), which the volume and the hull do
+  // not need but a reader expects.
   TriangleMesh mesh;
   std::map<std::tuple<double, double, double>, int> index_of_position;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/echoed_json.h"
 #include "common/errors.h"
 #include "geometry/pair_queries.h"
 #include "geometry/region_queries.h"
@@ -24,16 +25,16 @@ class QueryReader {
 
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
     std::string query = "queries[" + std::to_string(index_) + "]";
-    if (!id_.empty()) query += " (id \"" + id_ + "\")";
+    if (!id_.empty()) query += " (id \"" + echoed(id_) + "\")";
     throw InputError(source_ + ": " + query + ": " + (field.empty() ? "" : "field \"" + field + "\" ") + problem);
   }
 
   void require_object(const json& value, const std::string& field, std::initializer_list<const char*> allowed) const {
-    if (!value.is_object()) fail(field, "must be an object (got " + value.dump() + ")");
+    if (!value.is_object()) fail(field, "must be an object (got " + echoed_json(value) + ")");
     for (const auto& [key, unused] : value.items()) {
       bool known = false;
       for (const char* name : allowed) known = known || key == name;
-      if (!known) fail(join(field, key), "is not a known field");
+      if (!known) fail(join(field, echoed(key)), "is not a known field");
     }
   }
 
@@ -44,26 +45,38 @@ class QueryReader {
   }
 
   double number(const json& value, const std::string& field) const {
-    if (!value.is_number()) fail(field, "must be a number (got " + value.dump() + ")");
+    if (!value.is_number()) fail(field, "must be a number (got " + echoed_json(value) + ")");
     const double x = value.get<double>();
-    if (!std::isfinite(x)) fail(field, "must be finite (got " + value.dump() + ")");
+    if (!std::isfinite(x)) fail(field, "must be finite (got " + echoed_json(value) + ")");
+    return x;
+  }
+
+  double length(const json& value, const std::string& field) const {
+    const double x = number(value, field);
+    if (std::abs(x) > kMaxQueryLength) fail(field, "must be within ±1e9 m (got " + full_precision(x) + ")");
     return x;
   }
 
   template <int N>
   Eigen::Matrix<double, N, 1> vector(const json& value, const std::string& field) const {
     if (!value.is_array() || value.size() != N) {
-      fail(field, "must be an array of " + std::to_string(N) + " numbers (got " + value.dump() + ")");
+      fail(field, "must be an array of " + std::to_string(N) + " numbers (got " + echoed_json(value) + ")");
     }
     Eigen::Matrix<double, N, 1> v;
     for (int i = 0; i < N; ++i) v[i] = number(value[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]");
     return v;
   }
 
-  double positive(const json& value, const std::string& field) const {
-    const double x = number(value, field);
-    if (!(x > 0.0)) fail(field, "must be > 0 (got " + full_precision(x) + ")");
+  double radius(const json& value, const std::string& field) const {
+    const double x = length(value, field);
+    if (!(x >= kMinQueryRadius)) fail(field, "must be >= 1e-9 m (got " + full_precision(x) + ")");
     return x;
+  }
+
+  Vec3 point(const json& value, const std::string& field) const {
+    Vec3 p = vector<3>(value, field);
+    for (int i = 0; i < 3; ++i) length(value[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]");
+    return p;
   }
 
   Shape shape(const json& value, const std::string& field) const {
@@ -73,13 +86,13 @@ class QueryReader {
       const std::string path = join(field, "ball");
       const json& ball = value["ball"];
       require_object(ball, path, {"center", "radius"});
-      return Ball(vector<3>(member(ball, path, "center"), join(path, "center")),
-                  positive(member(ball, path, "radius"), join(path, "radius")));
+      return Ball(point(member(ball, path, "center"), join(path, "center")),
+                  radius(member(ball, path, "radius"), join(path, "radius")));
     }
     const std::string path = join(field, "ellipsoid");
     const json& ellipsoid = value["ellipsoid"];
     require_object(ellipsoid, path, {"center", "quat_wxyz", "radii"});
-    const Vec3 center = vector<3>(member(ellipsoid, path, "center"), join(path, "center"));
+    const Vec3 center = point(member(ellipsoid, path, "center"), join(path, "center"));
     const std::string quat_field = join(path, "quat_wxyz");
     const Eigen::Vector4d wxyz = vector<4>(member(ellipsoid, path, "quat_wxyz"), quat_field);
     if (std::abs(wxyz.norm() - 1.0) > kQuaternionNormTolerance) {
@@ -89,7 +102,7 @@ class QueryReader {
     const std::string radii_field = join(path, "radii");
     const json& radii_value = member(ellipsoid, path, "radii");
     const Vec3 radii = vector<3>(radii_value, radii_field);
-    for (int i = 0; i < 3; ++i) positive(radii_value[static_cast<std::size_t>(i)], radii_field + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < 3; ++i) radius(radii_value[static_cast<std::size_t>(i)], radii_field + "[" + std::to_string(i) + "]");
     return Ellipsoid(center, q.normalized().toRotationMatrix(), radii);
   }
 
@@ -110,7 +123,7 @@ QueryOp parse_op(const QueryReader& reader, const json& value) {
     if (op == "separated") return QueryOp::kSeparated;
     if (op == "inside") return QueryOp::kInside;
   }
-  reader.fail("op", "must be one of \"distance\", \"separated\", \"inside\" (got " + value.dump() + ")");
+  reader.fail("op", "must be one of \"distance\", \"separated\", \"inside\" (got " + echoed_json(value) + ")");
 }
 
 Ellipsoid as_ellipsoid(const Shape& shape) {
@@ -125,7 +138,7 @@ std::vector<Query> parse_queries(std::string_view text, const std::string& sourc
   try {
     document = json::parse(text.begin(), text.end());
   } catch (const json::exception& error) {  // syntax errors, and numbers overflowing a double
-    throw InputError(source_name + ": not valid JSON: " + error.what());
+    throw InputError(source_name + ": not valid JSON: " + json_error_text(error));
   }
   if (!document.is_array()) throw InputError(source_name + ": must be a JSON array of queries");
 
@@ -134,10 +147,10 @@ std::vector<Query> parse_queries(std::string_view text, const std::string& sourc
   for (std::size_t index = 0; index < document.size(); ++index) {
     QueryReader reader(source_name, index);
     const json& item = document[index];
-    if (!item.is_object()) reader.fail("", "must be an object (got " + item.dump() + ")");
+    if (!item.is_object()) reader.fail("", "must be an object (got " + echoed_json(item) + ")");
     const json& id = reader.member(item, "", "id");
     if (!id.is_string() || id.get<std::string>().empty()) {
-      reader.fail("id", "must be a non-empty string (got " + id.dump() + ")");
+      reader.fail("id", "must be a non-empty string (got " + echoed_json(id) + ")");
     }
     reader.set_id(id.get<std::string>());  // from here on, messages name the query by its id too
     reader.require_object(item, "", {"id", "op", "a", "b", "margin"});
@@ -147,7 +160,7 @@ std::vector<Query> parse_queries(std::string_view text, const std::string& sourc
     Shape b = reader.shape(reader.member(item, "", "b"), "b");
     double margin = 0.0;
     if (item.contains("margin")) {
-      margin = reader.number(item["margin"], "margin");
+      margin = reader.length(item["margin"], "margin");
       if (margin < 0.0) reader.fail("margin", "must be >= 0 (got " + full_precision(margin) + ")");
     }
     if (op == QueryOp::kInside && !std::holds_alternative<Ball>(b)) {

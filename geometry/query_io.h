@@ -36,9 +36,18 @@ struct Query {
 /// (it is more likely a wrong field than rounding).
 inline constexpr double kQuaternionNormTolerance = 1e-6;
 
+/// Largest magnitude of a length in a query (a centre coordinate, a radius, a margin; in m). Beyond
+/// it the squared distances the predicates form would lose their precision and, near 1e154, overflow
+/// (a centre at 1e308 gave distance 0); 1e9 m is far beyond any workspace.
+inline constexpr double kMaxQueryLength = 1e9;
+
+/// Smallest radius of a query shape (in m): below it the squared radius (1e-18 m²) leaves too few
+/// bits beside a metre-sized coordinate.
+inline constexpr double kMinQueryRadius = 1e-9;
+
 /// Parses and validates a query batch. Throws ferry::InputError naming `source_name`, the query (its
 /// index and id) and the field, for: malformed JSON, a missing, unknown or wrongly typed field, a
-/// non-finite number, a non-positive radius, a quaternion norm off by more than 1e-6, an unknown op,
+/// non-finite number, a length beyond kMaxQueryLength, a radius below kMinQueryRadius, a quaternion norm off by more than 1e-6, an unknown op,
 /// a duplicate id, `inside` with b not a ball, and a non-zero margin on `distance`.
 std::vector<Query> parse_queries(std::string_view json, const std::string& source_name);
 

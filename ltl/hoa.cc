@@ -5,6 +5,7 @@
 #include <optional>
 #include <set>
 
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/guard_algebra.h"
 #include "ltl/internal/text_cursor.h"
@@ -168,7 +169,7 @@ class HoaReader {
       lexer_.fail(first, "expected 'HOA: v1' at the start of the automaton");
     advance();
     if (current_.kind != Kind::kIdentifier || current_.text != "v1")
-      lexer_.fail(current_, "unsupported HOA version '" + current_.text + "' (expected v1)");
+      lexer_.fail(current_, "unsupported HOA version '" + echoed(current_.text) + "' (expected v1)");
     advance();
     read_headers();
     read_body();
@@ -206,7 +207,7 @@ class HoaReader {
       // HOA v1: these headers may appear at most once (a second AP: would add propositions).
       static const std::set<std::string> kOnce = {"HOA", "States", "AP", "Acceptance", "acc-name", "name", "tool"};
       if (kOnce.count(header.text) && !seen_headers.insert(header.text).second)
-        lexer_.fail(header, "header '" + header.text + ":' given twice");
+        lexer_.fail(header, "header '" + echoed(header.text) + ":' given twice");
       if (header.text == "States") {
         const HoaToken count = current_;
         declared_states_ = read_integer("a number of states");
@@ -243,7 +244,7 @@ class HoaReader {
         }
       } else if (header.text[0] >= 'A' && header.text[0] <= 'Z' && header.text != "HOA") {
         // Uppercase headers carry semantics (HOA spec); an unknown one cannot be ignored safely.
-        lexer_.fail(header, "unsupported header '" + header.text + ":'");
+        lexer_.fail(header, "unsupported header '" + echoed(header.text) + ":'");
       } else {
         // Informative headers (acc-name, tool, properties, …): skip their values, noting
         // "state-acc", which makes a Büchi automaton without accepting states state-based.
@@ -272,7 +273,7 @@ class HoaReader {
         const HoaToken term = current_;
         if (term.kind != Kind::kIdentifier || term.text != "Inf")
           lexer_.fail(term, "only Büchi and generalized Büchi acceptance (t or Inf(0)&Inf(1)&…) "
-                            "is supported, found '" + term.text + "'");
+                            "is supported, found '" + echoed(term.text) + "'");
         advance();
         expect("(");
         if (at("!")) lexer_.fail(current_, "Inf(!k) is not supported");
@@ -346,7 +347,7 @@ class HoaReader {
       result.cubes.push_back(negated ? Cube{0, bit} : Cube{bit, 0});
     } else if (token.kind == Kind::kAlias) {
       auto found = aliases_.find(token.text);
-      if (found == aliases_.end()) lexer_.fail(token, "undefined alias '" + token.text + "'");
+      if (found == aliases_.end()) lexer_.fail(token, "undefined alias '" + echoed(token.text) + "'");
       advance();
       result = negated ? negate(found->second) : found->second;
     } else {

@@ -3,6 +3,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/echoed.h"
+#include "common/errors.h"
 #include "ltl/formula.h"
 #include "ltl/internal/text_cursor.h"
 
@@ -181,7 +183,7 @@ class Parser {
     if (current_.token != Token::kEnd) {
       const std::string what = current_.token == Token::kRightParen
                                    ? "unmatched ')'"
-                                   : "unexpected '" + current_.text + "' after a complete formula";
+                                   : "unexpected '" + echoed(current_.text) + "' after a complete formula";
       throw Lexer::error(current_, what);
     }
     return f;
@@ -225,13 +227,13 @@ class Parser {
                                            ? "missing ')' for the '(' at " +
                                                  std::to_string(start.line) + ":" +
                                                  std::to_string(start.column)
-                                           : "expected ')' but found '" + current_.text + "'");
+                                           : "expected ')' but found '" + echoed(current_.text) + "'");
         advance();
         return inner;
       }
       case Token::kEnd: throw Lexer::error(current_, "expected formula");
       default:
-        throw Lexer::error(current_, "expected formula but found '" + current_.text + "'");
+        throw Lexer::error(current_, "expected formula but found '" + echoed(current_.text) + "'");
     }
   }
 

@@ -7,6 +7,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/json_fields.h"
 
 namespace ferry::ltl {
 namespace {
@@ -53,39 +54,17 @@ Json round_json(const PlanRound& round, const std::vector<std::string>& regions,
   return actions;
 }
 
-// Field access with located errors for the reader.
-class Reader {
+// Field access with located errors for the reader, plus plan.json's name lists.
+class Reader : public JsonFields<Json> {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    throw InputError(source_ + ": " + field + ": " + problem);
-  }
-  const Json& member(const Json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) fail(field, "expected an object");
-    auto it = object.find(key);
-    if (it == object.end()) fail(field + "." + key, "missing");
-    return *it;
-  }
-  std::string string(const Json& value, const std::string& field) const {
-    if (!value.is_string()) fail(field, "expected a string, got " + value.dump());
-    return value.get<std::string>();
-  }
-  double number(const Json& value, const std::string& field) const {
-    if (!value.is_number()) fail(field, "expected a number, got " + value.dump());
-    return value.get<double>();
-  }
-  std::uint64_t count(const Json& value, const std::string& field) const {
-    if (!value.is_number_unsigned() && !(value.is_number_integer() && value.get<std::int64_t>() >= 0))
-      fail(field, "expected a non-negative integer, got " + value.dump());
-    return value.get<std::uint64_t>();
-  }
+  using JsonFields<Json>::JsonFields;
   std::vector<std::string> names(const Json& value, const std::string& field) const {
-    if (!value.is_array()) fail(field, "expected an array of names");
+    array(value, field);
     std::vector<std::string> result;
     std::set<std::string> seen;
     for (size_t i = 0; i < value.size(); ++i) {
       result.push_back(string(value[i], field + "[" + std::to_string(i) + "]"));
-      if (!seen.insert(result.back()).second) fail(field, "name '" + result.back() + "' appears twice");
+      if (!seen.insert(result.back()).second) fail(field, "name '" + echoed(result.back()) + "' appears twice");
     }
     return result;
   }
@@ -93,11 +72,8 @@ class Reader {
                const char* kind) const {
     for (size_t i = 0; i < names.size(); ++i)
       if (names[i] == name) return static_cast<int>(i);
-    fail(field, "unknown " + std::string(kind) + " '" + name + "'");
+    fail(field, "unknown " + std::string(kind) + " '" + echoed(name) + "'");
   }
-
- private:
-  std::string source_;
 };
 
 TsState read_state(const Reader& in, const Json& value, const std::string& field, const PlanDocument& doc) {
@@ -117,7 +93,7 @@ TsState read_state(const Reader& in, const Json& value, const std::string& field
     s.object_region[j] =
         in.index_of(doc.regions, in.string(in.member(objects, doc.objects[j], field + ".objects"), f), f, "region");
   }
-  if (!grasps.is_object()) in.fail(field + ".grasps", "expected an object");
+  in.object(grasps, field + ".grasps");
   for (auto it = grasps.begin(); it != grasps.end(); ++it) {
     const std::string f = field + ".grasps." + it.key();
     const int agent = in.index_of(doc.agents, it.key(), f, "agent");
@@ -141,7 +117,7 @@ PlanRound read_round(const Reader& in, const Json& value, const std::string& fie
                                                      {"release", ActionType::kRelease},
                                                      {"idle", ActionType::kIdle}};
     auto it = types.find(type);
-    if (it == types.end()) in.fail(f + ".type", "unknown action type '" + type + "'");
+    if (it == types.end()) in.fail(f + ".type", "unknown action type '" + echoed(type) + "'");
     a.type = it->second;
     a.from = in.index_of(doc.regions, in.string(in.member(action, "from", f), f + ".from"), f + ".from", "region");
     a.to = in.index_of(doc.regions, in.string(in.member(action, "to", f), f + ".to"), f + ".to", "region");
@@ -216,12 +192,12 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   Json root;
   try {
     root = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source_name + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers overflowing a double
+    throw InputError(source_name + ": not valid JSON (" + json_error_text(e) + ")");
   }
-  if (!root.is_object()) in.fail("(top level)", "expected an object");
+  in.object(root, "(top level)");
   const std::string format = in.string(in.member(root, "format", "(top level)"), "format");
-  if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + format + "'");
+  if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + echoed(format) + "'");
   PlanDocument doc;
   doc.regions = in.names(in.member(root, "regions", "(top level)"), "regions");
   doc.agents = in.names(in.member(root, "agents", "(top level)"), "agents");
@@ -234,7 +210,7 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
       plan.status = s;
       known = true;
     }
-  if (!known) in.fail("status", "unknown status '" + status + "'");
+  if (!known) in.fail("status", "unknown status '" + echoed(status) + "'");
   plan.message = in.string(in.member(root, "message", "(top level)"), "message");
   plan.formula = in.string(in.member(root, "formula", "(top level)"), "formula");
   plan.beta = in.number(in.member(root, "beta", "(top level)"), "beta");
@@ -249,10 +225,9 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   plan.ts.transitions = in.count(in.member(ts, "transitions", "ts"), "ts.transitions");
   plan.ts.self_loops = in.count(in.member(ts, "self_loops", "ts"), "ts.self_loops");
   const Json& automaton = in.member(root, "automaton", "(top level)");
-  plan.automaton_states = static_cast<int>(in.count(in.member(automaton, "states", "automaton"), "automaton.states"));
-  plan.automaton_edges = static_cast<int>(in.count(in.member(automaton, "edges", "automaton"), "automaton.edges"));
-  plan.acceptance_sets =
-      static_cast<int>(in.count(in.member(automaton, "acceptance_sets", "automaton"), "automaton.acceptance_sets"));
+  plan.automaton_states = in.small_count(in.member(automaton, "states", "automaton"), "automaton.states");
+  plan.automaton_edges = in.small_count(in.member(automaton, "edges", "automaton"), "automaton.edges");
+  plan.acceptance_sets = in.small_count(in.member(automaton, "acceptance_sets", "automaton"), "automaton.acceptance_sets");
   if (automaton.contains("source")) plan.automaton_source = in.string(automaton["source"], "automaton.source");
   const Json& product = in.member(root, "product", "(top level)");
   plan.product_states = in.count(in.member(product, "explored", "product"), "product.explored");
@@ -260,7 +235,7 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
 
   for (const char* part : {"prefix", "suffix"}) {
     const Json& states = in.member(root, part, "(top level)");
-    if (!states.is_array()) in.fail(part, "expected an array of states");
+    in.array(states, part);
     for (size_t i = 0; i < states.size(); ++i)
       (std::string(part) == "prefix" ? plan.prefix : plan.suffix)
           .push_back(read_state(in, states[i], std::string(part) + "[" + std::to_string(i) + "]", doc));
@@ -273,7 +248,7 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   std::vector<PlanRound> expected_prefix, expected_suffix;
   plan_rounds(plan, expected_prefix, expected_suffix);
   const Json& rounds = in.member(root, "rounds", "(top level)");
-  if (!rounds.is_array()) in.fail("rounds", "expected an array");
+  in.array(rounds, "rounds");
   const std::uint64_t suffix_start = in.count(in.member(root, "suffix_start_round", "(top level)"), "suffix_start_round");
   if (suffix_start != expected_prefix.size())
     in.fail("suffix_start_round", "is " + std::to_string(suffix_start) + " but the prefix has " +
@@ -286,7 +261,7 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
     const bool in_prefix = r < expected_prefix.size();
     const std::string part = in.string(in.member(rounds[r], "part", field), field + ".part");
     if (part != (in_prefix ? "prefix" : "suffix"))
-      in.fail(field + ".part", "expected '" + std::string(in_prefix ? "prefix" : "suffix") + "', got '" + part + "'");
+      in.fail(field + ".part", "expected '" + std::string(in_prefix ? "prefix" : "suffix") + "', got '" + echoed(part) + "'");
     PlanRound round = read_round(in, in.member(rounds[r], "actions", field), field + ".actions", doc);
     const PlanRound& expected = in_prefix ? expected_prefix[r] : expected_suffix[r - expected_prefix.size()];
     if (!(round == expected)) in.fail(field, "does not take its state to the next one");

@@ -9,6 +9,7 @@
 #include <queue>
 #include <set>
 
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/formula.h"
 #include "ltl/internal/pair_key_table.h"
@@ -535,7 +536,7 @@ std::vector<Task> parse_tasks(const PlanningProblem& problem) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) return;  // no task
     ParseResult parsed = parse_formula(text);
     if (!parsed.formula) {
-      std::string message = "planning problem: " + field + " '" + text + "' of " + owner + ":";
+      std::string message = "planning problem: " + field + " '" + echoed(text) + "' of " + owner + ":";
       for (const Diagnostic& d : parsed.diagnostics) message += " " + d.to_string() + ";";
       message.pop_back();
       throw InputError(message);

@@ -69,12 +69,12 @@ void validate(const PlanningProblem& problem) {
     }
   }
 
-  require_input(problem.beta >= 0 && std::isfinite(problem.beta),
-                kWhere + "beta must be finite and >= 0 (got " + full_precision(problem.beta) + ")");
-  require_input(problem.cost.manipulation > 0 && std::isfinite(problem.cost.manipulation),
-                kWhere + "cost.manipulation must be > 0 (got " + full_precision(problem.cost.manipulation) + ")");
-  require_input(problem.cost.idle_round > 0 && std::isfinite(problem.cost.idle_round),
-                kWhere + "cost.idle_round must be > 0 (got " + full_precision(problem.cost.idle_round) + ")");
+  require_input(problem.beta >= 0 && problem.beta <= kMaxCostWeight,
+                kWhere + "beta must be from 0 to 1e6 (got " + full_precision(problem.beta) + ")");
+  require_input(problem.cost.manipulation > 0 && problem.cost.manipulation <= kMaxCostWeight,
+                kWhere + "cost.manipulation must be > 0 and <= 1e6 (got " + full_precision(problem.cost.manipulation) + ")");
+  require_input(problem.cost.idle_round > 0 && problem.cost.idle_round <= kMaxCostWeight,
+                kWhere + "cost.idle_round must be > 0 and <= 1e6 (got " + full_precision(problem.cost.idle_round) + ")");
   if (problem.cost.motion == MotionCost::kRegionDistance || !problem.region_distance.empty()) {
     const auto& D = problem.region_distance;
     require_input(static_cast<int>(D.size()) == K, kWhere + "region_distance must be " + std::to_string(K) +

@@ -41,6 +41,11 @@ struct CostModel {
   double idle_round = 1.0;    ///< cost of a round in which nobody acts (> 0)
 };
 
+/// Largest beta, manipulation cost and idle-round cost. A plan's cost sums at most a few million
+/// rounds of costs this large times beta, ~1e18, far from overflow; with beta = 1e308 the cost of
+/// every lasso was infinite and a satisfiable problem came out "unsatisfiable".
+inline constexpr double kMaxCostWeight = 1e6;
+
 struct PlanningProblem {
   std::vector<std::string> regions;  ///< π_1 … π_K, names unique
   /// K×K distances between region centres (m): symmetric, zero diagonal, positive elsewhere.

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/echoed_json.h"
 #include "common/errors.h"
 
 namespace ferry::scenario {
@@ -35,7 +36,7 @@ Round round_from_json_text(const Scenario& s, const std::string& json_text, cons
   try {
     in = json::parse(json_text);
   } catch (const json::exception& e) {
-    throw InputError(where + ": " + e.what());
+    throw InputError(where + ": not valid JSON (" + json_error_text(e) + ")");
   }
   require_input(in.is_object(), where + ": a round must be an object of agent actions");
   Round round(s.agents.size());
@@ -44,9 +45,9 @@ Round round_from_json_text(const Scenario& s, const std::string& json_text, cons
     round[i].from = round[i].to = state.agent_region[i];
   }
   for (auto it = in.begin(); it != in.end(); ++it) {
-    const std::string field = where + "." + it.key();
+    const std::string field = where + "." + echoed(it.key());
     const int i = s.agent_index(it.key());
-    require_input(i >= 0, field + ": unknown agent '" + it.key() + "'");
+    require_input(i >= 0, field + ": unknown agent '" + echoed(it.key()) + "'");
     const json& entry = it.value();
     require_input(entry.is_object() && entry.contains("type") && entry["type"].is_string(),
                   field + ": an action needs a \"type\" (goto, transport, grasp, release, idle)");
@@ -59,7 +60,7 @@ Round round_from_json_text(const Scenario& s, const std::string& json_text, cons
     auto region_field = [&](const char* key) {
       const std::string name = name_field(key);
       const int k = s.region_index(name);
-      require_input(k >= 0, field + "." + key + ": unknown region '" + name + "'");
+      require_input(k >= 0, field + "." + key + ": unknown region '" + echoed(name) + "'");
       return k;
     };
     if (type == "goto") a.type = ActionType::kGoto;
@@ -67,13 +68,13 @@ Round round_from_json_text(const Scenario& s, const std::string& json_text, cons
     else if (type == "grasp") a.type = ActionType::kGrasp;
     else if (type == "release") a.type = ActionType::kRelease;
     else if (type == "idle") a.type = ActionType::kIdle;
-    else throw InputError(field + ".type: unknown action type '" + type + "'");
+    else throw InputError(field + ".type: unknown action type '" + echoed(type) + "'");
     if (entry.contains("from")) a.from = region_field("from");
     a.to = entry.contains("to") ? region_field("to") : a.from;
     if (a.type == ActionType::kTransport || a.type == ActionType::kGrasp || a.type == ActionType::kRelease) {
       const std::string object = name_field("object");
       a.object = s.object_index(object);
-      require_input(a.object >= 0, field + ".object: unknown object '" + object + "'");
+      require_input(a.object >= 0, field + ".object: unknown object '" + echoed(object) + "'");
     }
   }
   const std::string problem = check_round(s, state, round);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/echoed.h"
 #include "common/errors.h"
 #include "geometry/pair_queries.h"
 #include "geometry/point_queries.h"
@@ -111,7 +112,7 @@ fs::path Loader::model_path(const YAML::Node& node, const std::string& field) co
 int Loader::region(const YAML::Node& node, const std::string& field) const {
   const std::string name = reader_.string(node, field);
   const int k = s_.region_index(name);
-  if (k < 0) reader_.fail(node, field, "unknown region '" + name + "'");
+  if (k < 0) reader_.fail(node, field, "unknown region '" + echoed(name) + "'");
   return k;
 }
 
@@ -123,7 +124,7 @@ std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, con
     const std::string region_name = reader_.string(entry.first, field);
     const std::string entry_field = field + "." + region_name;
     const int k = s_.region_index(region_name);
-    if (k < 0) reader_.fail(entry.first, entry_field, "unknown region '" + region_name + "'");
+    if (k < 0) reader_.fail(entry.first, entry_field, "unknown region '" + echoed(region_name) + "'");
     if (!result[k].empty()) reader_.fail(entry.first, entry_field, "region given twice");
     reader_.require_sequence(entry.second, entry_field);
     for (std::size_t i = 0; i < entry.second.size(); ++i) {
@@ -132,7 +133,7 @@ std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, con
       const std::string service = reader_.name(entry.second[i], entry_field + "[" + std::to_string(i) + "]");
       if (!std::islower(static_cast<unsigned char>(service[0])))
         reader_.fail(entry.second[i], entry_field + "[" + std::to_string(i) + "]",
-                     "a service must start with a lowercase letter (got '" + service + "')");
+                     "a service must start with a lowercase letter (got '" + echoed(service) + "')");
       result[k].push_back(service);
     }
   }
@@ -212,6 +213,11 @@ void Loader::load_agents(const YAML::Node& root) {
     }
     agent.chain = chain;
     if (agent.chain->num_positions() == 0) reader_.fail(node["model"], field + ".model", "an agent needs at least one joint");
+    // The dynamics (eq. 1) need a positive definite inertia: every movable joint must move some mass.
+    const std::vector<double> moved_mass = agent.chain->subtree_masses();
+    for (const geometry::Joint& joint : agent.chain->joints())
+      if (joint.type != geometry::JointType::kFixed && !(moved_mass[joint.child_link] > 0))
+        reader_.fail(node["model"], field + ".model", "joint '" + joint.name + "' moves no mass (the links below it have mass 0)");
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const geometry::Joint& joint = agent.chain->joint_of_position(j);
       if (joint.type != geometry::JointType::kPrismatic) continue;
@@ -272,6 +278,18 @@ void Loader::load_objects(const YAML::Node& root) {
     }
     if (object.chain->num_positions() != 0)
       reader_.fail(node["model"], field + ".model", "an object is one rigid body: its URDF must have no movable joints");
+    // The simulation makes the object one rigid body (dynamics/plant.h): one link, a mass, and a box
+    // for its contact with the ground.
+    if (object.chain->links().size() != 1)
+      reader_.fail(node["model"], field + ".model", "an object is one rigid body: its URDF must have exactly one link (got " +
+                                                        std::to_string(object.chain->links().size()) + ")");
+    const geometry::Link& body = object.chain->links().front();
+    if (!(body.inertial.mass > 0))
+      reader_.fail(node["model"], field + ".model", "link '" + body.name + "' needs an <inertial> mass > 0 kg (got " +
+                                                        full_precision(body.inertial.mass) + ")");
+    if (std::none_of(body.visuals.begin(), body.visuals.end(),
+                     [](const geometry::Visual& v) { return v.shape == geometry::Visual::Shape::kBox; }))
+      reader_.fail(node["model"], field + ".model", "link '" + body.name + "' needs a <visual> <box>: the simulation uses it for the object's contact with the ground");
     if (object.chain->num_ellipsoids() == 0)
       reader_.fail(node["model"], field + ".model", "the object has no collision volume");
     object.start_region = region(node["start"], field + ".start");
@@ -313,11 +331,11 @@ void Loader::load_grasps(const YAML::Node& root) {
     const std::string agent_name = reader_.string(entry.first, "grasped");
     const std::string field = "grasped." + agent_name;
     const int i = s_.agent_index(agent_name);
-    if (i < 0) reader_.fail(entry.first, field, "unknown agent '" + agent_name + "'");
+    if (i < 0) reader_.fail(entry.first, field, "unknown agent '" + echoed(agent_name) + "'");
     if (s_.initial_grasp[i] >= 0) reader_.fail(entry.first, field, "agent given twice");
     const std::string object_name = reader_.string(entry.second, field);
     const int j = s_.object_index(object_name);
-    if (j < 0) reader_.fail(entry.second, field, "unknown object '" + object_name + "'");
+    if (j < 0) reader_.fail(entry.second, field, "unknown object '" + echoed(object_name) + "'");
     if (!held.insert(j).second) reader_.fail(entry.second, field, "object " + object_name + " is held by two agents");
     if (s_.objects[j].start_region != s_.agents[i].start_region)
       reader_.fail(entry.second, field, "agent " + agent_name + " (in " + s_.regions[s_.agents[i].start_region].name +
@@ -417,13 +435,13 @@ Action parse_action(const YamlReader& reader, const Scenario& s, const YAML::Nod
   auto object_of = [&](const char* key) {
     const std::string name = reader.string(node[key], field + "." + key);
     const int j = s.object_index(name);
-    if (j < 0) reader.fail(node[key], field + "." + key, "unknown object '" + name + "'");
+    if (j < 0) reader.fail(node[key], field + "." + key, "unknown object '" + echoed(name) + "'");
     return j;
   };
   auto region_of = [&](const char* key) {
     const std::string name = reader.string(node[key], field + "." + key);
     const int k = s.region_index(name);
-    if (k < 0) reader.fail(node[key], field + "." + key, "unknown region '" + name + "'");
+    if (k < 0) reader.fail(node[key], field + "." + key, "unknown region '" + echoed(name) + "'");
     return k;
   };
   if (node["goto"]) {
@@ -467,7 +485,7 @@ void Loader::load_rounds(const YAML::Node& root) {
     for (const auto& entry : node) {
       const std::string agent_name = reader_.string(entry.first, field);
       const int i = s_.agent_index(agent_name);
-      if (i < 0) reader_.fail(entry.first, field + "." + agent_name, "unknown agent '" + agent_name + "'");
+      if (i < 0) reader_.fail(entry.first, field + "." + echoed(agent_name), "unknown agent '" + echoed(agent_name) + "'");
       if (!given.insert(i).second) reader_.fail(entry.first, field + "." + agent_name, "agent given twice");
       round[i] = parse_action(reader_, s_, entry.second, field + "." + agent_name, i, state);
     }
@@ -504,14 +522,19 @@ void Loader::load_parameters(const YAML::Node& root) {
 }
 
 Scenario Loader::load() {
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(content_);
+    documents = YAML::LoadAll(content_);
   } catch (const YAML::Exception& error) {
     std::ostringstream out;
     out << path_.string() << ":" << error.mark.line + 1 << ":" << error.mark.column + 1 << ": malformed YAML: " << error.msg;
     throw InputError(out.str());
   }
+  // yaml-cpp's Load() reads the first document only; a second one would be ignored without a word.
+  if (documents.size() > 1)
+    reader_.fail(documents[1], "(document 2)", "a scenario file holds one YAML document (found " +
+                                                   std::to_string(documents.size()) + ", separated by '---')");
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
   if (!root.IsMap()) reader_.fail_file("a scenario must be a YAML map (got " + YamlReader::show(root) + ")");
   reader_.require_keys(root, "",
                        {"name", "description", "workspace", "regions", "agents", "objects", "grasped", "rounds", "control",
@@ -519,6 +542,7 @@ Scenario Loader::load() {
                        {"name", "workspace", "regions", "agents"});
   s_.source = path_;
   s_.name = reader_.name(root["name"], "name");
+  if (root["description"]) reader_.string(root["description"], "description");  // free text, but text
   if (const YAML::Node checks = root["checks"]) {
     reader_.require_keys(checks, "checks", {"region_workspace_clearance", "region_separation"}, {});
     if (checks["region_workspace_clearance"])

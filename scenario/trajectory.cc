@@ -10,6 +10,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/json_fields.h"
 #include "scenario/plan_actions.h"
 
 namespace ferry::scenario {
@@ -123,11 +124,11 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
   const std::vector<std::string> expected = trajectory_columns(s);
   std::map<std::string, std::size_t> position;
   for (std::size_t c = 0; c < header.size(); ++c) {
-    if (!position.emplace(header[c], c).second) fail(1, "column '" + header[c] + "' appears twice");
+    if (!position.emplace(header[c], c).second) fail(1, "column '" + echoed(header[c]) + "' appears twice");
   }
   for (const std::string& column : header) {
     if (std::find(expected.begin(), expected.end(), column) == expected.end())
-      fail(1, "unknown column '" + column + "' (scenario " + s.name + " has columns t, round, <agent>/q<j>, <agent>/qd<j>, "
+      fail(1, "unknown column '" + echoed(column) + "' (scenario " + s.name + " has columns t, round, <agent>/q<j>, <agent>/qd<j>, "
               "<agent>/grasp, <object>/px..qz, phi, V; see docs/formats.md)");
   }
   for (const std::string& column : expected) {
@@ -151,19 +152,19 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
       }
       char* end = nullptr;
       const double parsed = std::strtod(value.c_str(), &end);
-      if (end != value.c_str() + value.size()) fail(line_number, "column '" + column + "': not a number ('" + value + "')");
-      if (!std::isfinite(parsed)) fail(line_number, "column '" + column + "': not finite ('" + value + "')");
+      if (end != value.c_str() + value.size()) fail(line_number, "column '" + column + "': not a number ('" + echoed(value) + "')");
+      if (!std::isfinite(parsed)) fail(line_number, "column '" + column + "': not finite ('" + echoed(value) + "')");
       return parsed;
     };
     TrajectorySample sample;
     sample.t = number("t", false);
     const double round = number("round", false);
     if (round < 0 || round != std::floor(round) || round > 1e9)
-      fail(line_number, "column 'round' must be a whole number >= 0 (got '" + cell("round") + "')");
+      fail(line_number, "column 'round' must be a whole number >= 0 (got '" + echoed(cell("round")) + "')");
     sample.round = static_cast<int>(round);
     if (!trajectory.samples.empty()) {
       const TrajectorySample& previous = trajectory.samples.back();
-      if (sample.t < previous.t) fail(line_number, "time runs backwards (" + cell("t") + " after " + full_precision(previous.t) + ")");
+      if (sample.t < previous.t) fail(line_number, "time runs backwards (" + echoed(cell("t")) + " after " + full_precision(previous.t) + ")");
       if (sample.round < previous.round) fail(line_number, "round index decreases");
     }
     for (const Agent& agent : s.agents) {
@@ -175,7 +176,7 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
       sample.qd.push_back(qd);
       const std::string& held = cell(agent.name + "/grasp");
       const int object = held.empty() ? -1 : s.object_index(held);
-      if (!held.empty() && object < 0) fail(line_number, "column '" + agent.name + "/grasp': unknown object '" + held + "'");
+      if (!held.empty() && object < 0) fail(line_number, "column '" + agent.name + "/grasp': unknown object '" + echoed(held) + "'");
       sample.grasp.push_back(object);
     }
     for (const Object& object : s.objects) {
@@ -198,34 +199,70 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
   return trajectory;
 }
 
+// The scenario named must be `s`, so that a sidecar copied from another run is not taken for this one.
+void parse_trajectory_sidecar(const std::string& text, const std::string& source, const Scenario& s, Trajectory& trajectory) {
+  const JsonFields<json> in(source);
+  json sidecar;
+  try {
+    sidecar = json::parse(text);
+  } catch (const json::exception& e) {  // syntax errors, and numbers overflowing a double
+    throw InputError(source + ": not valid JSON (" + json_error_text(e) + ")");
+  }
+  in.require_known_keys(sidecar, "(top level)", {"format", "scenario", "scenario_file", "seed", "dt", "sample_period", "rounds"});
+  const std::string format = in.string(in.member(sidecar, "format", "(top level)"), "format");
+  if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + echoed(format) + "'");
+  const std::string name = in.string(in.member(sidecar, "scenario", "(top level)"), "scenario");
+  if (name != s.name)
+    in.fail("scenario", "the trajectory was written for scenario '" + echoed(name) + "', not '" + s.name + "' (" +
+                            s.source.string() + ")");
+  if (sidecar.contains("scenario_file")) in.string(sidecar["scenario_file"], "scenario_file");
+  trajectory.seed = in.count(in.member(sidecar, "seed", "(top level)"), "seed");
+  trajectory.dt = in.number(in.member(sidecar, "dt", "(top level)"), "dt");
+  // The bounds of the scenario's simulation.dt (docs/scenario.md).
+  if (!(trajectory.dt > 0 && trajectory.dt <= 0.1)) in.fail("dt", "must be > 0 and <= 0.1 s (got " + full_precision(trajectory.dt) + ")");
+  if (sidecar.contains("sample_period")) {
+    const double period = in.number(sidecar["sample_period"], "sample_period");
+    if (!(period > 0)) in.fail("sample_period", "must be > 0 s (got " + full_precision(period) + ")");
+  }
+  const json& rounds = in.array(in.member(sidecar, "rounds", "(top level)"), "rounds");
+  DiscreteState state = s.initial_state();
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    const std::string field = "rounds[" + std::to_string(r) + "]";
+    const json& record = rounds[r];
+    in.require_known_keys(record, field, {"index", "status", "detail", "t_start", "t_end", "wall_time", "actions"});
+    RoundRecord round;
+    round.index = in.small_count(in.member(record, "index", field), field + ".index");
+    if (!trajectory.rounds.empty() && round.index <= trajectory.rounds.back().index)
+      in.fail(field + ".index", "must grow from round to round (got " + std::to_string(round.index) + " after " +
+                                    std::to_string(trajectory.rounds.back().index) + ")");
+    round.status = in.string(in.member(record, "status", field), field + ".status");
+    if (round.status != "reached" && round.status != "stuck" && round.status != "collision" && round.status != "timeout" &&
+        round.status != "done")
+      in.fail(field + ".status", "must be reached, stuck, collision, timeout or done (got '" + echoed(round.status) + "')");
+    if (record.contains("detail")) round.detail = in.string(record["detail"], field + ".detail");
+    round.t_start = in.number(in.member(record, "t_start", field), field + ".t_start");
+    round.t_end = in.number(in.member(record, "t_end", field), field + ".t_end");
+    if (!(round.t_end >= round.t_start))
+      in.fail(field + ".t_end", "must be >= t_start " + full_precision(round.t_start) + " (got " + full_precision(round.t_end) + ")");
+    if (record.contains("wall_time")) round.wall_time = in.number(record["wall_time"], field + ".wall_time");
+    // Actions are {agent: {key: name}}: checked that flat before they are dumped for the round reader.
+    const json& actions = in.object(in.member(record, "actions", field), field + ".actions");
+    for (auto it = actions.begin(); it != actions.end(); ++it) {
+      const std::string action_field = field + ".actions." + it.key();
+      for (auto entry = in.object(it.value(), action_field).begin(); entry != it.value().end(); ++entry)
+        in.string(entry.value(), action_field + "." + entry.key());
+    }
+    round.actions = round_from_json_text(s, actions.dump(), state, source + ": " + field);
+    state = s.apply(state, round.actions);
+    trajectory.rounds.push_back(std::move(round));
+  }
+}
+
 Trajectory read_trajectory(const fs::path& path, const Scenario& s) {
   Trajectory trajectory = parse_trajectory_csv(read_file(path), path.string(), s);
   const fs::path sidecar_path(path.string() + ".json");
   std::error_code error;
-  if (!fs::exists(sidecar_path, error)) return trajectory;
-  const std::string source = sidecar_path.string();
-  json sidecar;
-  try {
-    sidecar = json::parse(read_file(sidecar_path));
-    if (sidecar.value("format", "") != kFormat) throw InputError(source + ": format must be '" + std::string(kFormat) + "'");
-    trajectory.dt = sidecar.at("dt").get<double>();
-    trajectory.seed = sidecar.at("seed").get<std::uint64_t>();
-    DiscreteState state = s.initial_state();
-    for (const json& record : sidecar.at("rounds")) {
-      RoundRecord round;
-      round.index = record.at("index").get<int>();
-      round.status = record.at("status").get<std::string>();
-      round.detail = record.value("detail", "");
-      round.t_start = record.at("t_start").get<double>();
-      round.t_end = record.at("t_end").get<double>();
-      round.wall_time = record.value("wall_time", 0.0);
-      round.actions = round_from_json_text(s, record.at("actions").dump(), state, source + ": rounds[" + std::to_string(round.index) + "]");
-      state = s.apply(state, round.actions);
-      trajectory.rounds.push_back(std::move(round));
-    }
-  } catch (const json::exception& e) {
-    throw InputError(source + ": " + e.what());
-  }
+  if (fs::exists(sidecar_path, error)) parse_trajectory_sidecar(read_file(sidecar_path), sidecar_path.string(), s, trajectory);
   return trajectory;
 }
 

@@ -53,5 +53,11 @@ void write_trajectory(const std::filesystem::path& path, const Scenario& scenari
 Trajectory read_trajectory(const std::filesystem::path& path, const Scenario& scenario);
 /// The same from text (for tests and fuzzing); `source_name` is used in messages.
 Trajectory parse_trajectory_csv(const std::string& text, const std::string& source_name, const Scenario& scenario);
+/// Reads the sidecar text into `trajectory` (seed, dt, rounds). Throws ferry::InputError naming the
+/// field and value on a missing, unknown or mistyped field, a sidecar written for another scenario
+/// (its `scenario` name differs), an unknown round status, dt outside (0, 0.1] s, rounds that are
+/// out of order or whose actions do not apply to the state the previous rounds reach.
+void parse_trajectory_sidecar(const std::string& text, const std::string& source_name, const Scenario& scenario,
+                              Trajectory& trajectory);
 
 }  // namespace ferry::scenario

@@ -598,9 +598,14 @@ Report Checker::run() {
 Report verify(const Scenario& scenario, const Trajectory& trajectory, const std::vector<scenario::Round>& expected_rounds,
               const Options& options) {
   validate_input(scenario, trajectory);
-  require_input(options.clearance_slack >= 0 && options.containment_tolerance >= 0 && options.max_joint_acceleration >= 0 &&
-                    options.min_subinterval > 0 && options.max_bisection_depth >= 0,
-                "verify options: tolerances must be >= 0 and min_subinterval > 0");
+  const auto require_option = [](bool holds, const char* name, const char* rule, double value) {
+    require_input(holds, std::string("verify options: ") + name + " must be " + rule + " (got " + full_precision(value) + ")");
+  };
+  require_option(options.clearance_slack >= 0, "clearance_slack", ">= 0", options.clearance_slack);
+  require_option(options.containment_tolerance >= 0, "containment_tolerance", ">= 0", options.containment_tolerance);
+  require_option(options.max_joint_acceleration >= 0, "max_joint_acceleration", ">= 0", options.max_joint_acceleration);
+  require_option(options.min_subinterval > 0, "min_subinterval", "> 0", options.min_subinterval);
+  require_option(options.max_bisection_depth >= 0, "max_bisection_depth", ">= 0", options.max_bisection_depth);
   Checker checker(scenario, trajectory, expected_rounds, options);
   return checker.run();
 }

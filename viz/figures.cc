@@ -330,10 +330,27 @@ Image TrajectoryAnimation::frame(int index) {
   return a.renderer.render(scene, a.camera);
 }
 
-VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& s,
-                                   const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video) {
-  TrajectoryAnimation animation(s, trajectory, options, video);
-  VideoFile file(path, options.width, options.height, video.fps, video.codec);
+struct TrajectoryVideo::Impl {
+  TrajectoryAnimation animation;
+  VideoFile file;
+  double fps;
+
+  Impl(const std::filesystem::path& path, const scenario::Scenario& s, const Trajectory& trajectory,
+       const FigureOptions& options, const VideoOptions& video)
+      : animation(s, trajectory, options, video),
+        file(path, options.width, options.height, video.fps, video.codec),
+        fps(video.fps) {}
+};
+
+TrajectoryVideo::TrajectoryVideo(const std::filesystem::path& path, const scenario::Scenario& s,
+                                 const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video)
+    : impl_(std::make_unique<Impl>(path, s, trajectory, options, video)) {}
+
+TrajectoryVideo::~TrajectoryVideo() = default;
+
+VideoReport TrajectoryVideo::write() {
+  TrajectoryAnimation& animation = impl_->animation;
+  VideoFile& file = impl_->file;
   // Frame f is converted and handed to the encoder on a second thread while frame f + 1 renders:
   // the two take similar time, and the renderer's own threads leave a core partly idle.
   Image encoding;
@@ -346,7 +363,12 @@ VideoReport write_trajectory_video(const std::filesystem::path& path, const scen
   }
   if (encoded.valid()) encoded.get();
   file.finish();
-  return {file.frames(), file.codec(), file.frames() / video.fps, file.encoder()};
+  return {file.frames(), file.codec(), file.frames() / impl_->fps, file.encoder()};
+}
+
+VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& s,
+                                   const Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video) {
+  return TrajectoryVideo(path, s, trajectory, options, video).write();
 }
 
 }  // namespace ferry::viz

@@ -82,8 +82,27 @@ class TrajectoryAnimation {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Encodes every frame of a TrajectoryAnimation. Written atomically; throws ferry::InputError when
-/// the path's folder is missing or no encoder opens.
+/// A video of a TrajectoryAnimation in two steps, so that a caller finds every bad video option
+/// before it writes any file: the constructor checks the options (speed, fps, codec, size), starts the
+/// renderer and opens the encoder on a temporary file beside `path` (ferry::InputError when the
+/// path's folder is missing or no encoder opens); write() encodes every frame and moves the file into
+/// place. Destroyed before write(), it leaves no file. Keeps references to `scenario` and `trajectory`.
+class TrajectoryVideo {
+ public:
+  TrajectoryVideo(const std::filesystem::path& path, const scenario::Scenario& scenario,
+                  const scenario::Trajectory& trajectory, const FigureOptions& options, const VideoOptions& video);
+  ~TrajectoryVideo();
+  TrajectoryVideo(const TrajectoryVideo&) = delete;
+  TrajectoryVideo& operator=(const TrajectoryVideo&) = delete;
+
+  VideoReport write();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// TrajectoryVideo(...).write(): both steps at once.
 VideoReport write_trajectory_video(const std::filesystem::path& path, const scenario::Scenario& scenario,
                                    const scenario::Trajectory& trajectory, const FigureOptions& options,
                                    const VideoOptions& video);

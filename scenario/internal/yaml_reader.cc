@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "common/echoed.h"
 #include "common/errors.h"
 
 namespace ferry::scenario::internal {
@@ -22,7 +23,7 @@ void YamlReader::fail_file(const std::string& message) const { throw InputError(
 
 std::string YamlReader::show(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + echoed(node.Scalar()) + "'";
   if (node.IsSequence()) return "a list";
   return "a map";
 }
@@ -46,9 +47,9 @@ void YamlReader::require_keys(const YAML::Node& map, const std::string& path, co
     if (!allowed.count(key)) {
       std::string known;
       for (const std::string& k : allowed) known += (known.empty() ? "" : ", ") + k;
-      fail(entry.first, prefix + key, "unknown key (known keys: " + known + ")");
+      fail(entry.first, prefix + echoed(key), "unknown key (known keys: " + known + ")");
     }
-    if (!seen.insert(key).second) fail(entry.first, prefix + key, "key given twice");
+    if (!seen.insert(key).second) fail(entry.first, prefix + echoed(key), "key given twice");
   }
   for (const std::string& key : required) {
     if (!seen.count(key)) fail(map, prefix + key, "missing (required)");

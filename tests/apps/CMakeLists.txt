@@ -7,3 +7,7 @@ foreach(test bad_inputs_test run_test plan_test)
     target_compile_definitions(${test} PRIVATE FERRY_WITH_RENDERING)
   endif()
 endforeach()
+
+# The error boundary of main(), tested in-process.
+ferry_add_test(guarded_main_test SOURCES guarded_main_test.cc ${PROJECT_SOURCE_DIR}/apps/guarded_main.cc LIBS ferry::common)
+target_include_directories(guarded_main_test PRIVATE "${PROJECT_SOURCE_DIR}")

@@ -25,6 +25,7 @@ struct Case {
   int exit_code = 2;
   std::string error;  // the exact first line of stderr, with {in} substituted
   int line = 0;
+  bool needs_rendering = false;  // "needs: rendering": skipped in a build without rendering
 };
 
 std::string substitute(std::string text, const fs::path& out_dir) {
@@ -45,7 +46,7 @@ std::vector<Case> read_catalogue(const fs::path& out_dir) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
     if (line.front() == '[' && line.back() == ']') {
-      cases.push_back({line.substr(1, line.size() - 2), {}, 2, "", number});
+      cases.push_back({line.substr(1, line.size() - 2), {}, 2, "", number, false});
     } else if (line.rfind("run: ", 0) == 0) {
       std::istringstream words(line.substr(5));
       for (std::string word; words >> word;) {
@@ -56,6 +57,8 @@ std::vector<Case> read_catalogue(const fs::path& out_dir) {
       cases.back().exit_code = std::stoi(line.substr(6));
     } else if (line.rfind("error: ", 0) == 0) {
       cases.back().error = substitute(line.substr(7), out_dir);
+    } else if (line == "needs: rendering") {
+      cases.back().needs_rendering = true;
     } else {
       ADD_FAILURE() << "catalogue.txt:" << number << ": cannot read '" << line << "'";
     }
@@ -69,9 +72,9 @@ std::set<std::string> listing(const fs::path& dir) {
   return names;
 }
 
-TEST(BadInputs, CatalogueHasAtLeastFortyCases) {
+TEST(BadInputs, CatalogueHasAtLeastAHundredCases) {
   const std::vector<Case> cases = read_catalogue("/tmp");
-  EXPECT_GE(cases.size(), 40u);
+  EXPECT_GE(cases.size(), 100u);
   std::set<std::string> names;
   for (const Case& c : cases) {
     EXPECT_TRUE(names.insert(c.name).second) << "duplicate case " << c.name;
@@ -86,6 +89,9 @@ TEST(BadInputs, EveryCaseFailsCleanlyWithItsExactError) {
   const fs::path cwd = work / "cwd", out = work / "out";
   const std::set<std::string> catalogue_before = listing(kCatalogueDir);
   for (const Case& c : read_catalogue(out)) {
+#ifndef FERRY_WITH_RENDERING
+    if (c.needs_rendering) continue;
+#endif
     fs::remove_all(work);
     fs::create_directories(cwd);
     fs::create_directories(out);

@@ -50,8 +50,10 @@ TEST(PlanWithAutomaton, UnknownPropositionIsBadInputInPlanAndRun) {
   std::ofstream(scratch.path() / "purple.hoa") << hoa.out;
   const ProcessResult result = run_ferry({"plan", kLtlScenario, "--automaton", "purple.hoa", "-o", "plan.json"}, scratch.path());
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.out.find("the automaton purple.hoa uses 'purple', which no region's label set provides"), std::string::npos)
-      << result.out;
+  EXPECT_NE(result.err.find("ferry: error: the automaton purple.hoa uses 'purple', which no region's label set provides"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "plan.json")) << "bad input, yet plan.json was written";
 
   // `ferry run`: the same message as an error, exit 2, and no output folder.
   const ProcessResult run = run_ferry({"run", kLtlScenario, "--automaton", "purple.hoa", "--quiet", "-o", "out"}, scratch.path());

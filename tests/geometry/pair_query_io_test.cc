@@ -123,6 +123,21 @@ TEST(QueryIoTest, RejectionsNameTheQueryAndTheField) {
   EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, huge) + "]"), AllOf(HasSubstr("not valid JSON"), HasSubstr("1e400")));
 }
 
+// Lengths beyond kMaxQueryLength made the predicates overflow: centres at ±1e308 gave distance 0.
+TEST(QueryIoTest, LengthsBeyondTheBoundAreRejected) {
+  const std::string far_ball = R"({"ball": {"center": [1e308, 0, 0], "radius": 1}})";
+  EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, far_ball) + "]"),
+              HasSubstr("field \"b.ball.center[0]\" must be within ±1e9 m (got 1e+308)"));
+  const std::string tiny_ball = R"({"ball": {"center": [0, 0, 0], "radius": 1e-12}})";
+  EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, tiny_ball) + "]"), HasSubstr("must be >= 1e-9 m (got 9.9999999999999998e-13)"));
+}
+
+// 200 KB of brackets: echoing the value used to recurse through it (SIGSEGV); now it is cut.
+TEST(QueryIoTest, DeeplyNestedValueIsRejectedWithACutEcho) {
+  EXPECT_THAT(error_of(std::string(100000, '[') + std::string(100000, ']')),
+              AllOf(HasSubstr("queries[0]: must be an object (got [[[["), HasSubstr("…)")));
+}
+
 TEST(QueryIoTest, EmptyBatchGivesAnEmptyArray) {
   const std::vector<Query> queries = parse_queries("[]", "batch.json");
   EXPECT_TRUE(queries.empty());

@@ -130,5 +130,54 @@ TEST(TrajectoryRejection, EmptyFile) {
   }
 }
 
+// Edits the sidecar text of two_samples() and expects a rejection naming the field.
+void expect_sidecar_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
+  const test::ScratchFolder dir;
+  write_trajectory(dir / "t.csv", scenario(), two_samples());
+  std::string text = read_file(dir / "t.csv.json");
+  edit(text);
+  Trajectory trajectory;
+  try {
+    parse_trajectory_sidecar(text, "t.csv.json", scenario(), trajectory);
+    ADD_FAILURE() << "accepted a bad sidecar: " << text.substr(0, 300);
+  } catch (const InputError& error) {
+    for (const std::string& f : fragments) EXPECT_NE(std::string(error.what()).find(f), std::string::npos) << f << " in " << error.what();
+  }
+}
+
+void replace_first(std::string& text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+TEST(SidecarRejection, AnotherScenariosSidecar) {
+  expect_sidecar_rejected([](std::string& t) { replace_first(t, "\"paper-sec5-transitions\"", "\"paper-sec5-ltl\""); },
+                          {"t.csv.json: scenario: the trajectory was written for scenario 'paper-sec5-ltl', not 'paper-sec5-transitions'"});
+}
+TEST(SidecarRejection, UnknownStatus) {
+  expect_sidecar_rejected([](std::string& t) { replace_first(t, "\"reached\"", "\"exploded\""); },
+                          {"rounds[0].status: must be reached, stuck, collision, timeout or done (got 'exploded')"});
+}
+TEST(SidecarRejection, NegativeStep) {
+  expect_sidecar_rejected([](std::string& t) { replace_first(t, "\"dt\": 0.001", "\"dt\": -1"); },
+                          {"t.csv.json: dt: must be > 0 and <= 0.1 s (got -1)"});
+}
+TEST(SidecarRejection, WrongTypeNamesTheField) {
+  expect_sidecar_rejected([](std::string& t) { replace_first(t, "\"seed\": 7", "\"seed\": \"seven\""); },
+                          {"t.csv.json: seed: expected a non-negative integer, got \"seven\""});
+}
+TEST(SidecarRejection, DeeplyNestedActionsAreCutNotDumped) {
+  expect_sidecar_rejected(
+      [](std::string& t) {
+        replace_first(t, "\"actions\": {", "\"actions\": {\"zz\": " + std::string(200000, '[') + std::string(200000, ']') + ", ");
+      },
+      {"rounds[0].actions.zz: expected an object, got [[[[", "…"});
+}
+TEST(SidecarRejection, NumberOverflowIsNotValidJson) {
+  expect_sidecar_rejected([](std::string& t) { replace_first(t, "\"dt\": 0.001", "\"dt\": 1e400"); },
+                          {"t.csv.json: not valid JSON (number overflow"});
+}
+
 }  // namespace
 }  // namespace ferry::scenario
