@@ -141,7 +141,7 @@ std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, con
 
 void Loader::check_counts(const YAML::Node& root) const {
   const YAML::Node regions = root["regions"], agents = root["agents"], objects = root["objects"];
-  if (!regions.IsDefined() || !regions.IsSequence()) return;  // load_workspace_and_regions() reports it
+  if (!regions.IsDefined() || !regions.IsSequence() || regions.size() == 0) return;  // load_workspace_and_regions() reports it
   if (regions.size() > static_cast<std::size_t>(kMaxRegions))
     reader_.fail(regions, "regions", "at most " + std::to_string(kMaxRegions) + " regions are supported (got " +
                                          std::to_string(regions.size()) + ")");
