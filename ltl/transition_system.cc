@@ -99,7 +99,7 @@ PlanningBudget::PlanningBudget(const PlanningLimits& limits, std::chrono::steady
 void PlanningBudget::check(std::uint64_t bytes) const {
   if (bytes > limits_.max_memory_bytes)
     throw BudgetExceeded("the memory limit of " + std::to_string(limits_.max_memory_bytes >> 20) +
-                         " MiB was reached (" + std::to_string(bytes >> 20) + " MiB needed)");
+                         " MiB was reached (an estimated " + std::to_string(bytes >> 20) + " MiB in use)");
   if (std::chrono::steady_clock::now() > deadline_)
     throw BudgetExceeded("the time limit of " + full_precision(limits_.max_seconds) + " s was reached");
 }
