@@ -49,7 +49,7 @@ TEST(EchoedJson, LongStringsAndKeysAreCut) {
 
 TEST(JsonErrorText, DropsTheTagAndCutsTheQuotedInput) {
   try {
-    (void)nlohmann::json::parse("[\"" + std::string(5000, 'a') + "\x01\"]");  // a control character ends the string
+    [[maybe_unused]] const nlohmann::json parsed = nlohmann::json::parse("[\"" + std::string(5000, 'a') + "\x01\"]");  // a control character ends the string
     FAIL();
   } catch (const nlohmann::json::exception& error) {
     const std::string text = json_error_text(error);
@@ -59,7 +59,7 @@ TEST(JsonErrorText, DropsTheTagAndCutsTheQuotedInput) {
     EXPECT_LT(text.size(), 400u) << text;
   }
   try {
-    (void)nlohmann::json::parse("1e400");
+    [[maybe_unused]] const nlohmann::json parsed = nlohmann::json::parse("1e400");
     FAIL();
   } catch (const nlohmann::json::exception& error) {
     EXPECT_EQ(json_error_text(error), "number overflow parsing '1e400'");
