@@ -1,5 +1,7 @@
 #include "navfn/controller.h"
 
+#include <algorithm>
+
 namespace ferry::navfn {
 
 ControlGains control_gains(const scenario::ControlParams& params, const geometry::Ball& workspace) {
@@ -8,7 +10,17 @@ ControlGains control_gains(const scenario::ControlParams& params, const geometry
 
 Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
                                   const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd) {
-  return gravity - gains.potential_scale * grad_phi - gains.damping * qd;
+  return navigation_torque(gains, gravity, grad_phi, qd, gains.damping);
+}
+
+double proximity_damping(const ControlGains& gains, double min_factor, double proximity_gain) {
+  const double psi = std::clamp(min_factor, 1e-12, 1.0);
+  return gains.damping * (1.0 + proximity_gain * (1.0 - psi) / psi);
+}
+
+Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
+                                  const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd, double damping) {
+  return gravity - gains.potential_scale * grad_phi - damping * qd;
 }
 
 Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd) {

@@ -28,6 +28,16 @@ ControlGains control_gains(const scenario::ControlParams& params, const geometry
 Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
                                   const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd);
 
+/// The damping of mover i near obstacles (docs/control.md, proximity damping): d·(1 + c·(1 − ψ_i)/ψ_i),
+/// ψ_i ∈ [0, 1] the smallest factor of β between agent i and anything else, c = `proximity_gain`. Any
+/// damping ≥ 0 keeps Lemma 1 (dV/dt = −D|q̇|² ≤ 0); this one spends the approach's kinetic energy
+/// before the barrier would need more torque than the actuators' effort limits give.
+double proximity_damping(const ControlGains& gains, double min_factor, double proximity_gain);
+
+/// Eq. (6) with the damping D given: τ = ḡ − Φ₀ ∇φ − D q̇.
+Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
+                                  const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd, double damping);
+
 /// Holding still (idle agents, and agents between actions): τ = ḡ − d q̇.
 Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd);
 

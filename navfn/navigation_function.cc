@@ -123,6 +123,7 @@ class FactorSum {
             Eigen::VectorXd& scratch)
       : scene_(scene), posed_(posed), scratch_(scratch), value_(value), r0_(scene.workspace.radius),
         cutoff_(scene.options.cutoff) {
+    value_.min_factor_of_agent.assign(scene.agents.size(), 1.0);
     value_.gradient_log_beta.resize(scene.agents.size());
     for (size_t a = 0; a < scene.agents.size(); ++a) {
       value_.gradient_log_beta[a].setZero(scene.agents[a].chain->num_positions());
@@ -223,6 +224,15 @@ class FactorSum {
   // Adds log(factor); returns false when the factor means contact.
   bool record(double factor, double separation, const FactorId& id) {
     ++value_.num_factors;
+    // Per moving agent, against everything outside itself (not its self pairs and joint limits, which
+    // a carried object keeps active all the time): the protected body's agent, and the other mover.
+    const bool external = id.kind != FactorId::Kind::kSelfPair && id.kind != FactorId::Kind::kJointLimit;
+    double& own = value_.min_factor_of_agent[id.agent];
+    if (external) own = std::min(own, factor);
+    if (id.kind == FactorId::Kind::kMovingPair) {
+      double& other = value_.min_factor_of_agent[id.other];
+      other = std::min(other, factor);
+    }
     if (factor < value_.min_factor) {
       value_.min_factor = factor;
       value_.min_factor_separation = separation;
@@ -310,12 +320,14 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     std::vector<Eigen::VectorXd> gradient = std::move(value.gradient), gradient_gamma = std::move(value.gradient_gamma),
                                  gradient_log_beta = std::move(value.gradient_log_beta);
     std::string min_factor_pair = std::move(value.min_factor_pair);
+    std::vector<double> min_factor_of_agent = std::move(value.min_factor_of_agent);
     value = NavigationValue();
     value.gradient = std::move(gradient);
     value.gradient_gamma = std::move(gradient_gamma);
     value.gradient_log_beta = std::move(gradient_log_beta);
     min_factor_pair.clear();
     value.min_factor_pair = std::move(min_factor_pair);
+    value.min_factor_of_agent = std::move(min_factor_of_agent);
   }
 
   std::vector<PosedAgent>& posed = w.posed;

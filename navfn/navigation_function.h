@@ -106,6 +106,10 @@ struct NavigationValue {
   std::string min_factor_pair;
   double min_factor_separation = 0.0;
   int num_factors = 0;
+  /// Per moving agent: the smallest factor between it and anything else (other movers, static bodies,
+  /// regions, the boundary; not its self pairs or joint limits), 1 when none is within the cutoff.
+  /// The executor's proximity damping reads it.
+  std::vector<double> min_factor_of_agent;
 };
 
 /// Evaluates (5) at q (one vector per moving agent, in scene order). Never throws for a contact: it

@@ -339,7 +339,8 @@ class RoundRunner {
       const int i = scene_.agents[a].agent;
       // ḡ from the link poses φ was just evaluated at (this step's q): computed once, not twice.
       const Eigen::VectorXd gravity = plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
-      plant_.set_torques(i, navigation_torque(gains_, gravity, value.gradient[a], qd_[i]));
+      const double damping = proximity_damping(gains_, value.min_factor_of_agent[a], options_.proximity_gain);
+      plant_.set_torques(i, navigation_torque(gains_, gravity, value.gradient[a], qd_[i], damping));
       commanded[i] = true;
     }
     for (size_t i = 0; i < round_.size(); ++i) {

@@ -31,6 +31,9 @@ struct ExecutorOptions {
   /// agents' goal terms get a seeded anisotropic metric that leans their pull to one side. Up to this
   /// many escapes per round; a stall after the last one ends the round as `stuck`.
   int max_escapes = 3;
+  /// c of the proximity damping d·(1 + c·(1 − ψ_i)/ψ_i) applied to each mover (navfn/controller.h);
+  /// 0 gives the plain damping d of (6).
+  double proximity_gain = 2.0;
   /// Called by run_rounds after each round with its record (progress displays); may be empty.
   std::function<void(const scenario::RoundRecord&)> on_round_end;
 };

@@ -25,6 +25,17 @@ TEST(Controller, TorqueIsGravityMinusGradientMinusDamping) {
   EXPECT_TRUE(holding_torque(gains, g, qd).isApprox(g - 10.0 * qd, 1e-15));
 }
 
+TEST(Controller, ProximityDampingIsTheScenarioDampingFarAwayAndGrowsTowardsContact) {
+  const ControlGains gains{300.0, 10.0};
+  EXPECT_DOUBLE_EQ(proximity_damping(gains, 1.0, 2.0), 10.0);  // nothing within the cutoff: d
+  EXPECT_DOUBLE_EQ(proximity_damping(gains, 0.5, 2.0), 30.0);  // d (1 + c (1 − ψ)/ψ)
+  EXPECT_DOUBLE_EQ(proximity_damping(gains, 0.1, 2.0), 190.0);
+  EXPECT_DOUBLE_EQ(proximity_damping(gains, 0.1, 0.0), 10.0);  // c = 0: the plain law (6)
+  EXPECT_TRUE(std::isfinite(proximity_damping(gains, 0.0, 2.0)));  // at contact: large, finite
+  const Eigen::Vector3d g(1.0, -2.0, 0.5), grad(0.01, 0.0, -0.002), qd(0.1, 0.2, -0.3);
+  EXPECT_TRUE(navigation_torque(gains, g, grad, qd, 30.0).isApprox(g - 300.0 * grad - 30.0 * qd, 1e-15));
+}
+
 // Lemma 1 for a unit mass driven by (6) in the potential φ(q) = 1 − exp(−|q|²) (values in [0, 1)),
 // with gravity exactly compensated: V = Φ₀φ + ½|q̇|² must fall exactly by ∫ d|q̇|² dt.
 TEST(Controller, EnergyBalanceOfLemmaOne) {
