@@ -12,6 +12,9 @@
 #include "navfn/navigation_function.h"
 #include "navfn/round_executor.h"
 #include "scenario/scenario.h"
+#ifdef FERRY_HAVE_ROUND_FAMILY
+#include "tests/navfn/round_family.h"
+#endif
 
 namespace {
 
@@ -79,11 +82,10 @@ void BM_NavigationEvaluator(benchmark::State& state) {
 }
 BENCHMARK(BM_NavigationEvaluator)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// One whole Fig. 2 round per iteration (plant construction included); rtf = simulated time / wall time,
+// The rounds of `s` once per iteration (plant construction included); rtf = simulated time / wall time,
 // rtf_cpu = simulated time / process CPU time (the meaningful figure on a shared, loaded machine), and
-// the same as µs of wall and CPU time per simulated step of dt (target: ≥ 100× real time, ≤ 10 µs).
-void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
-  const scenario::Scenario& s = fig2();
+// the same as µs of wall and CPU time per simulated step of dt.
+void measure_rounds(benchmark::State& state, const scenario::Scenario& s) {
   double simulated = 0, wall = 0, cpu = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
@@ -92,7 +94,7 @@ void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
     cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     simulated += trajectory.rounds.back().t_end - trajectory.rounds.front().t_start;
-    if (trajectory.rounds.back().status != "reached") state.SkipWithError("the Fig. 2 round did not end reached");
+    if (trajectory.rounds.back().status != "reached") state.SkipWithError("the round did not end reached");
   }
   const double steps = simulated / s.simulation.dt;
   state.counters["simulated_s"] = simulated / state.iterations();
@@ -102,6 +104,21 @@ void BM_Fig2RoundRealTimeFactor(benchmark::State& state) {
   state.counters["us_per_step_cpu"] = cpu / steps * 1e6;
   state.counters["dt_ms"] = s.simulation.dt * 1e3;
 }
+
+// One whole Fig. 2 round per iteration (target: ≥ 100× real time, ≤ 10 µs per step).
+void BM_Fig2RoundRealTimeFactor(benchmark::State& state) { measure_rounds(state, fig2()); }
 BENCHMARK(BM_Fig2RoundRealTimeFactor)->Iterations(5)->Unit(benchmark::kSecond);
+
+#ifdef FERRY_HAVE_ROUND_FAMILY
+// 8 agents on a ring of 12 regions, 2 of them transporting a cube, at dt = 1 ms: a case of the generated
+// round family (tests/navfn/round_family.h; target: ≥ 40× real time).
+void BM_EightAgentRoundRealTimeFactor(benchmark::State& state) {
+  const navfn::family::Case eight{navfn::family::Layout::kRing, navfn::family::Pattern::kRandom, 8, 12, 2, 2, 1};
+  static const scenario::Scenario s =
+      scenario::load_scenario_text(navfn::family::scenario_yaml(eight, FERRY_ASSETS_DIR), "/bench/" + eight.name() + ".yaml");
+  measure_rounds(state, s);
+}
+BENCHMARK(BM_EightAgentRoundRealTimeFactor)->Iterations(2)->Unit(benchmark::kSecond);
+#endif
 
 }  // namespace

@@ -28,9 +28,14 @@ struct Point {
 std::vector<Point> region_centres(const Case& c, std::mt19937_64& rng) {
   std::vector<Point> centres;
   if (c.layout == Layout::kRing) {
-    // Neighbours 2 R sin(π/K) apart; a random rotation of the whole ring.
+    // Neighbours 2 R sin(π/K) apart. Random rounds: a random rotation of the whole ring. The symmetric
+    // patterns are placed exactly mirror-symmetric about the x axis (a head-on pair on the y axis, a
+    // rotation with a region on the +x axis): every agent faces +x, so y → −y maps the round onto itself
+    // with the agents exchanged, and a symmetric saddle is not broken by the layout.
     const double radius = std::max(kSpacing / 2, kSpacing / (2 * std::sin(M_PI / c.regions)));
-    const double offset = std::uniform_real_distribution<double>(0, 2 * M_PI / c.regions)(rng);
+    const double offset = c.pattern == Pattern::kRandom ? std::uniform_real_distribution<double>(0, 2 * M_PI / c.regions)(rng)
+                          : c.pattern == Pattern::kHeadOn ? M_PI / 2
+                                                          : 0.0;
     for (int k = 0; k < c.regions; ++k) {
       const double angle = offset + 2 * M_PI * k / c.regions;
       centres.push_back({radius * std::cos(angle), radius * std::sin(angle)});
