@@ -44,6 +44,7 @@ struct PlannedRounds {
   ltl::Plan plan;
   std::vector<scenario::Round> rounds;
   std::vector<std::string> part;  // per round: "prefix", "cycle 1", …, or "scenario"
+  bool ts_dot_written = false;     // ts.dot exists (a TS within the DOT limits, ltl/plan_io.h)
 };
 
 PlannedRounds plan_rounds_for(const scenario::Scenario& s, int cycles, const fs::path& automaton) {
@@ -91,13 +92,36 @@ struct FigureList {
 };
 
 #ifdef FERRY_WITH_RENDERING
+// Figures are drawn from this run's own outputs. One that cannot be drawn (a round without samples,
+// a graph past viz's limits) becomes a note in the report: every outcome of a run ends in a report.
+void draw_figure(FigureList& figures, const std::string& what, const std::function<void()>& draw) {
+  try {
+    draw();
+  } catch (const InputError& error) {
+    figures.notes.push_back(what + " skipped: " + error.what());
+  }
+}
+
 FigureList make_figures(OutputFolder& out, const scenario::Scenario& s, const scenario::Trajectory& trajectory,
                         const PlannedRounds& planned, const RunOptions& options) {
   FigureList figures;
-  if (planned.from_plan) {
-    const viz::TsGraphSummary graph = viz::render_transition_system(out.file("ts.dot"), out.file("plan.json"), out.file("fig3.png"));
-    figures.files.push_back({"fig3.png", "The transition system (Fig. 3): " + std::to_string(graph.states) + " reachable states, " +
-                                             std::to_string(graph.transitions) + " transitions; initial state green, plan in blue"});
+  if (planned.ts_dot_written) {
+    const ltl::TsCounts& ts = planned.plan.ts;
+    if (ts.reachable > static_cast<std::uint64_t>(viz::kMaxDrawnStates) || ts.transitions > static_cast<std::uint64_t>(viz::kMaxDrawnEdges)) {
+      figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
+                              std::to_string(ts.transitions) + " transitions, more than Graphviz draws readably (" +
+                              std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
+    } else {
+      draw_figure(figures, "Fig. 3", [&] {
+        // Without a plan (unsatisfiable) the graph is drawn unmarked.
+        const bool marked = planned.plan.status == ltl::PlanStatus::kSatisfied;
+        const viz::TsGraphSummary graph =
+            viz::render_transition_system(out.file("ts.dot"), marked ? out.file("plan.json") : fs::path(), out.file("fig3.png"));
+        figures.files.push_back({"fig3.png", "The transition system (Fig. 3): " + std::to_string(graph.states) + " reachable states, " +
+                                                 std::to_string(graph.transitions) + " transitions; initial state green" +
+                                                 (marked ? ", plan in blue" : "")});
+      });
+    }
   }
   if (trajectory.samples.empty()) return figures;
   try {
@@ -106,25 +130,33 @@ FigureList make_figures(OutputFolder& out, const scenario::Scenario& s, const sc
     for (std::size_t k = 0; k < trajectory.rounds.size(); ++k) {
       if (!moves(trajectory.rounds[k].actions)) continue;
       const std::string name = "fig2_round" + std::to_string(k) + ".png";
-      viz::write_image(out.file(name), viz::render_round_paths(s, trajectory, static_cast<int>(k), figure));
-      figures.files.push_back({name, "Round " + std::to_string(k) + " (Fig. 2 style): " + scenario::describe_round(s, trajectory.rounds[k].actions)});
-      if (snapshot_rounds.size() < 2) snapshot_rounds.push_back(static_cast<int>(k));
+      draw_figure(figures, "Fig. 2 of round " + std::to_string(k), [&] {
+        viz::write_image(out.file(name), viz::render_round_paths(s, trajectory, static_cast<int>(k), figure));
+        figures.files.push_back({name, "Round " + std::to_string(k) + " (Fig. 2 style): " + scenario::describe_round(s, trajectory.rounds[k].actions)});
+        if (snapshot_rounds.size() < 2) snapshot_rounds.push_back(static_cast<int>(k));
+      });
     }
     if (!snapshot_rounds.empty()) {
-      viz::write_image(out.file("fig4.png"), viz::render_round_snapshots(s, trajectory, snapshot_rounds, figure));
-      figures.files.push_back({"fig4.png", "Snapshots (start, middle, end) of the first motion rounds (Fig. 4 style)"});
+      draw_figure(figures, "Fig. 4", [&] {
+        viz::write_image(out.file("fig4.png"), viz::render_round_snapshots(s, trajectory, snapshot_rounds, figure));
+        figures.files.push_back({"fig4.png", "Snapshots (start, middle, end) of the first motion rounds (Fig. 4 style)"});
+      });
     }
-    viz::write_image(out.file("timeseries.png"), viz::render_timeseries(s, trajectory, figure));
-    figures.files.push_back({"timeseries.png", "phi(t), V(t) and the minimum clearance per round"});
+    draw_figure(figures, "The time series", [&] {
+      viz::write_image(out.file("timeseries.png"), viz::render_timeseries(s, trajectory, figure));
+      figures.files.push_back({"timeseries.png", "phi(t), V(t) and the minimum clearance per round"});
+    });
     if (options.video) {
       viz::VideoOptions video;
       // At most 30 s of video (900 frames at 30 fps): long runs play faster than real time. Frames
       // are anti-aliased like the still figures (about 8 ms a frame, docs/figures.md).
       const double duration = trajectory.samples.back().t - trajectory.samples.front().t;
       video.speed = std::max(1.0, duration / 30.0);
-      const viz::VideoReport report = viz::write_trajectory_video(out.file("video.mp4"), s, trajectory, figure, video);
-      figures.files.push_back({"video.mp4", "Animation of the whole run (" + std::to_string(report.frames) + " frames, " + report.codec +
-                                                ", " + fixed(video.speed, 1) + "x real time)"});
+      draw_figure(figures, "The video", [&] {
+        const viz::VideoReport report = viz::write_trajectory_video(out.file("video.mp4"), s, trajectory, figure, video);
+        figures.files.push_back({"video.mp4", "Animation of the whole run (" + std::to_string(report.frames) + " frames, " + report.codec +
+                                                  ", " + fixed(video.speed, 1) + "x real time)"});
+      });
     }
   } catch (const viz::RenderUnavailable& error) {
     figures.notes.push_back(std::string("figures skipped: rendering is unavailable on this machine (") + error.what() + ")");
@@ -150,6 +182,7 @@ std::string state_text(const ltl::PlanningProblem& problem, const ltl::TsState& 
 std::string plural(std::size_t n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
 std::string report_markdown(const scenario::Scenario& s, int cycles, const PlannedRounds& planned, const scenario::Trajectory& trajectory,
+                            const std::vector<std::string>& files,
                             const verify::Report* verdict, const FigureList& figures, const RunSummary& summary) {
   std::ostringstream md;
   md << "# Ferry run: " << s.name << "\n\n";
@@ -221,7 +254,7 @@ std::string report_markdown(const scenario::Scenario& s, int cycles, const Plann
     if (shown < verdict->violations.size()) md << "- … see verify.json for all\n";
     md << "\n";
   }
-  md << "## Figures\n\n";
+  if (!figures.files.empty() || !figures.notes.empty()) md << "## Figures\n\n";
   for (const auto& [file, caption] : figures.files) {
     if (file.size() > 4 && file.substr(file.size() - 4) == ".mp4")
       md << "- [" << file << "](" << file << "): " << caption << "\n";
@@ -230,9 +263,9 @@ std::string report_markdown(const scenario::Scenario& s, int cycles, const Plann
   }
   for (const std::string& note : figures.notes) md << "- " << note << "\n";
   md << "\n## Files\n\n";
-  md << "`plan.json`, `ts.dot` (with a plan), `trajectory.csv` and its sidecar `trajectory.csv.json`, `verify.json`, the figures above, "
-        "and `timing.json` (wall-clock times: they vary run to run, so they are kept out of this report, which is byte-identical "
-        "for the same scenario and seed).\n\n";
+  for (const std::string& file : files) md << "`" << file << "`, ";
+  md << "this report and `timing.json` (wall-clock times: they vary run to run, so they are kept out of this report, which is "
+        "byte-identical for the same scenario and seed).\n\n";
   md << "Simulated time " << fixed(summary.simulated_time, 3) << " s over " << summary.rounds_run << " rounds.\n";
   return md.str();
 }
@@ -250,12 +283,16 @@ RunSummary run_scenario(const fs::path& scenario_path, const RunOptions& options
   json timing;
 
   auto t0 = std::chrono::steady_clock::now();
-  const PlannedRounds planned = plan_rounds_for(s, options.cycles, options.automaton);
+  PlannedRounds planned = plan_rounds_for(s, options.cycles, options.automaton);
   timing["plan"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.rounds_planned = static_cast<int>(planned.rounds.size());
   if (planned.from_plan) {
     ltl::write_plan_json(out.file("plan.json"), planned.problem, planned.plan, false);
-    write_file_atomically(out.file("ts.dot"), ltl::transition_system_dot(planned.problem, &planned.plan));
+    // ts.dot holds the whole reachable TS, so only one explored to the end and within the DOT limits.
+    const ltl::TsCounts& ts = planned.plan.ts;
+    planned.ts_dot_written = planned.plan.status != ltl::PlanStatus::kBudgetExceeded &&
+                             ts.reachable <= static_cast<std::uint64_t>(ltl::kMaxDotStates) && ts.transitions <= ltl::kMaxDotTransitions;
+    if (planned.ts_dot_written) write_file_atomically(out.file("ts.dot"), ltl::transition_system_dot(planned.problem, &planned.plan));
     summary.plan_states = static_cast<int>(planned.plan.prefix.size() + planned.plan.suffix.size());
     timing["planner"] = {{"translate", planned.plan.timing.translate}, {"search", planned.plan.timing.search}, {"total", planned.plan.timing.total}};
   }
@@ -315,7 +352,7 @@ RunSummary run_scenario(const fs::path& scenario_path, const RunOptions& options
   timing["figures"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   timing["total"] = summary.wall_time;
-  write_file_atomically(out.file("report.md"), report_markdown(s, options.cycles, planned, trajectory, verdict ? &*verdict : nullptr, figures, summary));
+  write_file_atomically(out.file("report.md"), report_markdown(s, options.cycles, planned, trajectory, out.written_files(), verdict ? &*verdict : nullptr, figures, summary));
   write_file_atomically(out.file("timing.json"), timing.dump(2) + "\n");
   out.commit();
   return summary;

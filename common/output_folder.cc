@@ -247,6 +247,15 @@ fs::path OutputFolder::file(const std::string& name) {
   return staging_ / name;
 }
 
+std::vector<std::string> OutputFolder::written_files() const {
+  std::vector<std::string> written;
+  std::error_code error;
+  for (const std::string& name : files_) {
+    if (fs::exists(staging_ / name, error)) written.push_back(name);
+  }
+  return written;
+}
+
 void OutputFolder::write_manifest(bool complete) const {
   const json manifest = {{"ferry_output_folder", 1},
                          {"command", owner_.command},

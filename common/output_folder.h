@@ -42,6 +42,8 @@ class OutputFolder {
   void commit();
 
   const std::filesystem::path& target() const { return target_; }
+  /// The names passed to file() whose files exist in the staging folder now, in the order first named.
+  std::vector<std::string> written_files() const;
 
  private:
   void write_manifest(bool complete) const;

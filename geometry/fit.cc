@@ -19,7 +19,7 @@ namespace {
 constexpr int kDimension = 3;
 constexpr double kLift = kDimension + 1;  // d + 1 in Khachiyan's algorithm
 
-// Khachiyan's algorithm with Todd–Yildirim away steps on lifted points z_i = [p_i; 1] (math.md §4.5).
+// Khachiyan's algorithm with Todd–Yildirim away steps on lifted points z_i = [p_i; 1] (docs/math.md §4.5).
 // M_i = z_iᵀ X⁻¹ z_i with X = Σ u_i z_i z_iᵀ; the weights u are optimal when max M_i = d + 1. Each step
 // moves weight towards the point with the largest M (Khachiyan) or away from the weighted point with the
 // smallest M (Todd–Yildirim), whichever is further from optimal; X⁻¹ and M follow by rank-one updates.
@@ -87,7 +87,7 @@ KhachiyanResult khachiyan(const Eigen::Matrix<double, 4, Eigen::Dynamic>& Z, dou
   }
 }
 
-// Grows the semi-axes until Ellipsoid::level ≤ 0 at every point: the rescaling of math.md §4.5 is exact
+// Grows the semi-axes until Ellipsoid::level ≤ 0 at every point: the rescaling of docs/math.md §4.5 is exact
 // in real arithmetic, this makes it exact in floating point too (one pass in practice).
 Ellipsoid enclose_exactly(const Ellipsoid& e, const std::vector<Vec3>& points) {
   Ellipsoid result = e;

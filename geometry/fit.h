@@ -1,6 +1,6 @@
 #pragma once
 // Enclosing ellipsoids for meshes: the minimum-volume enclosing ellipsoid (MVEE) of a point set by
-// Khachiyan's algorithm with Todd–Yildirim away steps (math.md §4.5), and the covering of a mesh by K
+// Khachiyan's algorithm with Todd–Yildirim away steps (docs/math.md §4.5), and the covering of a mesh by K
 // ellipsoids through recursive splitting. Every rigid body of the paper is a union of ellipsoids (Sec. 3);
 // this is how a mesh becomes one.
 #include <cstdint>

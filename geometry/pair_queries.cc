@@ -31,7 +31,7 @@ bool canonically_before(const Ellipsoid& A, const Ellipsoid& B) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Perram–Wertheim (math.md §2.3b)
+// Perram–Wertheim (docs/math.md §2.3b)
 
 // f(λ) = λ(1−λ) rᵀG⁻¹r with G = (1−λ)P_A + λP_B, and its first two derivatives. With w = G⁻¹r,
 // D = P_B − P_A and dw/dλ = −G⁻¹Dw:
@@ -91,7 +91,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   const double l1 = lambda * (1.0 - lambda);
   result.F = s.f;
   result.lambda = lambda;
-  // Envelope theorem (math.md §2.3b): ∂F/∂c_B = 2λ(1−λ) w, ∂F/∂ω_A = −2λ(1−λ)² (P_A w)×w,
+  // Envelope theorem (docs/math.md §2.3b): ∂F/∂c_B = 2λ(1−λ) w, ∂F/∂ω_A = −2λ(1−λ)² (P_A w)×w,
   // ∂F/∂ω_B = −2λ²(1−λ) (P_B w)×w.
   result.dF_dcenter_B = 2.0 * l1 * s.w;
   result.dF_dcenter_A = -result.dF_dcenter_B;
@@ -101,7 +101,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Wang–Wang–Kim (math.md §4.2)
+// Wang–Wang–Kim (docs/math.md §4.2)
 
 enum class PencilVerdict { kSeparated, kNotSeparated, kIllConditioned };
 
@@ -172,7 +172,7 @@ SeparationResult separation_ordered(const Ellipsoid& A, const Ellipsoid& B) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Euclidean gap: Newton on the dual (math.md §4.3 replaced by a certified method)
+// Euclidean gap: Newton on the dual (docs/math.md §4.3 replaced by a certified method)
 
 // The support function of the centred ellipsoid, h(n) = √(nᵀPn), and the support point P n / h(n).
 struct Support {
@@ -300,7 +300,7 @@ EllipsoidGap distance_with_witnesses(const Ellipsoid& A, const Ellipsoid& B) {
 
 double distance(const Ellipsoid& A, const Ellipsoid& B) { return distance_with_witnesses(A, B).distance; }
 
-// Ellipsoid–ball: exact through the closest point of the ellipsoid to the ball centre (math.md §4.3).
+// Ellipsoid–ball: exact through the closest point of the ellipsoid to the ball centre (docs/math.md §4.3).
 bool separated(const Ellipsoid& A, const Ball& B) { return distance_to_point(A, B.center) > B.radius; }
 bool separated(const Ball& A, const Ellipsoid& B) { return separated(B, A); }
 bool separated(const Ball& A, const Ball& B) { return (B.center - A.center).norm() > A.radius + B.radius; }

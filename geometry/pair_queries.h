@@ -1,7 +1,7 @@
 #pragma once
 // Pairwise queries between solid ellipsoids and balls: the Perram–Wertheim contact function with its
-// analytic gradients (the pair term of the navigation function, eq. (5) of the paper, math.md §2.3b),
-// the exact Wang–Wang–Kim separation test (math.md §4.2) and the Euclidean gap (math.md §4.3).
+// analytic gradients (the pair term of the navigation function, eq. (5) of the paper, docs/math.md §2.3b),
+// the exact Wang–Wang–Kim separation test (docs/math.md §4.2) and the Euclidean gap (docs/math.md §4.3).
 //
 // Every query is symmetric in (A, B) bit for bit: the pair is put in a canonical order before any
 // arithmetic, so that swapping the arguments cannot change a rounding.
@@ -28,7 +28,7 @@ struct PerramWertheim {
   int iterations = 0;  ///< safeguarded Newton iterations used
 };
 
-/// F_AB with λ* and the envelope-theorem gradients of math.md §2.3b. Never throws; accurate for axis
+/// F_AB with λ* and the envelope-theorem gradients of docs/math.md §2.3b. Never throws; accurate for axis
 /// ratios up to at least 1e3 (λ* is bracketed, so Newton cannot leave [0, 1]).
 PerramWertheim perram_wertheim_contact(const Ellipsoid& A, const Ellipsoid& B);
 /// F_AB alone (dimensionless).
@@ -44,7 +44,7 @@ bool separated(const Ball& A, const Ellipsoid& B);
 bool separated(const Ball& A, const Ball& B);
 
 /// The four roots of det(λ Q_A − Q_B), Q the homogeneous quadric normalized to be −1 at the centre
-/// (math.md §4.2): always two positive roots; two distinct negative real roots iff separated, a
+/// (docs/math.md §4.2): always two positive roots; two distinct negative real roots iff separated, a
 /// negative double root when touching, a complex pair when overlapping, four positive roots when one
 /// contains the other. Swapping A and B maps every root λ to 1/λ.
 Eigen::Vector4cd separation_pencil_roots(const Ellipsoid& A, const Ellipsoid& B);

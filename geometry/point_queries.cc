@@ -11,7 +11,7 @@ namespace ferry::geometry {
 namespace {
 
 // Both queries reduce to one scalar equation in the Lagrange multiplier x of the stationarity
-// condition (math.md §4.1), written in local coordinates u = Rᵀ(p − c):
+// condition (docs/math.md §4.1), written in local coordinates u = Rᵀ(p − c):
 //   F(x) = Σ_i w_i² / (o_i + x)² − 1,  w_i = a_i u_i,
 // with offsets o_i chosen so that every o_i + x > 0 on the search interval. There each term is
 // decreasing and convex, so F is too and has one root. Newton's method started left of the root (where
@@ -102,7 +102,7 @@ LocalFarthest local_farthest(const Vec3& u, const Vec3& a) {
   if (major_norm2 == 0.0) {
     // Degenerate case (e.g. p at the centre): F is finite at s = 0. If F(0) ≤ 0, the farthest points sit
     // at the pole s = 0, the minor components fixed and the major ones taking the rest of the surface
-    // constraint (math.md §4.1). If F(0) > 0 there is a root s* > 0 as in the regular case.
+    // constraint (docs/math.md §4.1). If F(0) > 0 there is a root s* > 0 as in the regular case.
     double value_at_pole = 0, slope = 0;
     equation.evaluate(0.0, value_at_pole, slope);
     if (value_at_pole <= 0.0) {

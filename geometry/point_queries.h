@@ -1,6 +1,6 @@
 #pragma once
 // Exact point–ellipsoid queries: closest and farthest points of a solid ellipsoid from a point, by the
-// secular equation of the Lagrange conditions (math.md §4.1). They are the building blocks of the
+// secular equation of the Lagrange conditions (docs/math.md §4.1). They are the building blocks of the
 // region predicates of Defs. 1–3 (geometry/region_queries.h) and of the ellipsoid–ball distance.
 #include <vector>
 

@@ -27,7 +27,7 @@ bool inside_ball(const Ellipsoid& e, const Ball& ball, double margin) {
   require_margin(margin);
   const double allowed = ball.radius - margin;
   const double offset = centre_distance(e, ball);
-  // E ⊂ B(c_E, a_max) gives the sufficient test; B(c_E, a_min) ⊂ E the necessary one (math.md §4.1).
+  // E ⊂ B(c_E, a_max) gives the sufficient test; B(c_E, a_min) ⊂ E the necessary one (docs/math.md §4.1).
   if (offset + e.max_semi_axis() <= allowed) return true;
   if (offset + e.min_semi_axis() > allowed) return false;
   return farthest_distance(e, ball.center) <= allowed;

@@ -1,6 +1,6 @@
 #pragma once
 // Exact predicates and clearances between ellipsoids (or unions of them, the paper's rigid bodies) and
-// balls (regions of interest and the workspace): Defs. 1–3 of the paper, math.md §4.1, §4.3, §4.4.
+// balls (regions of interest and the workspace): Defs. 1–3 of the paper, docs/math.md §4.1, §4.3, §4.4.
 #include <vector>
 
 #include "geometry/ellipsoid.h"
@@ -17,7 +17,7 @@ bool inside_ball(const Ellipsoid& e, const Ball& ball, double margin);
 /// inside_ball(e, ball, ε) holds; negative when E pokes out of the ball.
 double containment_margin(const Ellipsoid& e, const Ball& ball);
 
-/// E intersects the boundary sphere ∂B (Def. 3's condition on ∂π_m, math.md §4.4):
+/// E intersects the boundary sphere ∂B (Def. 3's condition on ∂π_m, docs/math.md §4.4):
 /// dist(c_B, E) ≤ r ≤ farthest distance(c_B, E). A sphere inside the solid E counts as meeting it.
 bool meets_sphere(const Ellipsoid& e, const Ball& ball);
 
@@ -28,7 +28,7 @@ bool meets_sphere(const Ellipsoid& e, const Ball& ball);
 double sphere_clearance(const Ellipsoid& e, const Ball& ball);
 
 /// Euclidean distance between the solid ellipsoid and the solid ball (in m), 0 when they overlap:
-/// max(0, dist(c_B, E) − ρ) (math.md §4.3, exact).
+/// max(0, dist(c_B, E) − ρ) (docs/math.md §4.3, exact).
 double distance_ellipsoid_ball(const Ellipsoid& e, const Ball& ball);
 
 /// The same for a body made of a union of ellipsoids (Sec. 3): inside iff every ellipsoid is inside;

@@ -3,7 +3,7 @@
 // word (region of every agent, region of every object, grasp of every agent) and receives a dense id
 // when first discovered; its successors are enumerated on the first request and then cached.
 //
-// Semantics (docs/planning.md, math.md §6.4): frame axioms (whoever does not act keeps its region
+// Semantics (docs/planning.md, docs/math.md §6.4): frame axioms (whoever does not act keeps its region
 // and grasp, objects nobody carries stay put); at most one agent and one object per region after
 // every round; grasp only with a co-located free object, release mirrors grasp; transport moves
 // agent and object together; one transition = one synchronized round of simultaneous compatible
@@ -65,7 +65,7 @@ struct TsCounts {
 std::uint64_t state_bound(int K, int N, int M);
 /// K!/(K−N)! · K!/(K−M)! · (M+1)^N: Def. 7 (i) without grasp consistency (saturating).
 std::uint64_t occupancy_state_count(int K, int N, int M);
-/// N! M! Σ_c C(K,c) C(K−c,N−c) C(K−N,M−c) 2^c (math.md §6.1): states that also satisfy grasp
+/// N! M! Σ_c C(K,c) C(K−c,N−c) C(K−N,M−c) 2^c (docs/math.md §6.1): states that also satisfy grasp
 /// consistency (c = regions holding both an agent and an object; each such agent may hold its
 /// object or not), saturating. All of them are reachable when N ≥ 1 and K > M (tested up to K = 5).
 std::uint64_t grasp_consistent_state_count(int K, int N, int M);

@@ -115,7 +115,7 @@ double coordinate_scale(const geometry::KinematicChain& chain, int index, double
 // A URDF limit is finite when given (geometry::Joint stores ±1e300 otherwise).
 bool finite_limit(double limit) { return std::abs(limit) < 1e299; }
 
-// Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (math.md §1.4), with the smallest
+// Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (docs/math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
 class FactorSum {
  public:
@@ -423,7 +423,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     return value;
   }
   // log φ = ℓ_γ − L/κ with L = log(γ^κ + β) by a stable log-sum-exp; ∇φ = exp(ℓ_β − (1+1/κ)L)·d(q),
-  // d = ∇γ − (γ/κ) Σ ∇β_j/β_j (math.md §1.3–§1.4).
+  // d = ∇γ − (γ/κ) Σ ∇β_j/β_j (docs/math.md §1.3–§1.4).
   const double log_gamma = std::log(gamma);
   const double a_term = kappa * log_gamma;
   const double m = std::max(a_term, value.log_beta);
@@ -537,7 +537,7 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
       moving.self_pairs = self_collision_pairs(*moving.chain, static_cast<int>(moving.carried_ellipsoids_O.size()));
       scene.agents.push_back(std::move(moving));
     } else if (action.type == scenario::ActionType::kIdle) {
-      // An idle agent is a static obstacle, together with whatever it holds (math.md §6.4.2).
+      // An idle agent is a static obstacle, together with whatever it holds (docs/math.md §6.4.2).
       const geometry::KinematicChain& chain = *agent.chain;
       const std::vector<Ellipsoid> ellipsoids = chain.posed_ellipsoids(chain.link_poses(q[action.agent]));
       const std::vector<geometry::EllipsoidId> ids = chain.ellipsoid_ids();

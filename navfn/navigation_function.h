@@ -5,8 +5,8 @@
 //
 // over the stacked coordinates q̃ of the moving agents (transitions Z and transports V). Every length
 // is divided by the workspace radius r_0 before γ and β are formed, and φ is evaluated in log space
-// with an analytic gradient (math.md §1.3–§1.4), because with the paper's numbers (r_0 = 10 m, κ = 7) a
-// naive evaluation rounds φ to exactly 1.0 and its gradient to ~1e-11 (math.md §8 R1). docs/control.md
+// with an analytic gradient (docs/math.md §1.3–§1.4), because with the paper's numbers (r_0 = 10 m, κ = 7) a
+// naive evaluation rounds φ to exactly 1.0 and its gradient to ~1e-11 (docs/math.md §8 R1). docs/control.md
 // lists the obstacle sets, goals, normalizations and deviations from the paper.
 #include <Eigen/Core>
 #include <memory>
@@ -33,7 +33,7 @@ struct NavigationOptions {
   /// coordinates) beyond which that limit's factor of β is exactly 1 (docs/control.md, joint limits).
   double joint_limit_cutoff = 0.2;
   /// Weight of the joint-space goal term w·|Λ⁻¹(q − q_goal)|², Λ = r_0 for prismatic and 1 rad for
-  /// revolute coordinates; it makes the goal a unique non-degenerate minimum (math.md §7).
+  /// revolute coordinates; it makes the goal a unique non-degenerate minimum (docs/math.md §7).
   double joint_goal_weight = 0.01;
   /// γ is divided by this constant (dimensionless, > 0); the round executor sets it to γ(q̃(t_0)) so
   /// that γ starts at 1 — equivalent to scaling β by gamma_scale^κ, which keeps the NF property.
@@ -96,7 +96,7 @@ struct NavigationValue {
   double log_beta = 0.0;       ///< Σ log of every factor of β_obs·Πδ
   /// ∂φ/∂q_i per moving agent (in 1/m for prismatic, 1/rad for revolute coordinates); zero on contact.
   std::vector<Eigen::VectorXd> gradient;
-  /// The ingredients of the direction d(q) of math.md §1.3, per agent: ∇γ and Σ_j ∇β_j/β_j.
+  /// The ingredients of the direction d(q) of docs/math.md §1.3, per agent: ∇γ and Σ_j ∇β_j/β_j.
   std::vector<Eigen::VectorXd> gradient_gamma, gradient_log_beta;
   /// The smallest factor (a saturated pair, boundary or joint-limit term, dimensionless), which pair it
   /// is (named on contact or with options.name_smallest_factor; "" otherwise), and that pair's signed
@@ -141,7 +141,7 @@ class NavigationEvaluator {
 /// ellipsoid not rigidly attached to the end-effector.
 std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count);
 
-/// Builds the scene of one round (Sec. 4.1 obstacle lists with the fixes of math.md §7): moving agents
+/// Builds the scene of one round (Sec. 4.1 obstacle lists with the fixes of docs/math.md §7): moving agents
 /// are the round's goto and transport actions; idle agents (with what they hold) and free objects are
 /// static obstacles; agents grasping or releasing, and their objects, are left out because their
 /// regions are obstacles. `q` and `object_poses` are the current configurations of every agent and

@@ -10,7 +10,7 @@ namespace ferry::navfn {
 
 namespace {
 
-// s = |r|(1 − 1/√F) and its derivatives from F and the derivatives of F (math.md §2.3b).
+// s = |r|(1 − 1/√F) and its derivatives from F and the derivatives of F (docs/math.md §2.3b).
 PointWorldPair from_contact_function(const Vec3& c_A, const Vec3& c_B, double F, const Vec3& dF_dcB,
                                      const Vec3& dF_dwA, const Vec3& dF_dwB) {
   PointWorldPair pair;
@@ -51,7 +51,7 @@ PointWorldPair coincident(const Vec3& c_A, const Vec3& c_B) {
 PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B) {
   const Vec3 r = c_B - c_A;
   if (r.isZero(0.0)) return coincident(c_A, c_B);
-  // Closed form (math.md §2.3c): G = ((1−λ)ρ_A² + λρ_B²) I, maximised at λ* = ρ_A/(ρ_A+ρ_B), where
+  // Closed form (docs/math.md §2.3c): G = ((1−λ)ρ_A² + λρ_B²) I, maximised at λ* = ρ_A/(ρ_A+ρ_B), where
   // F = |r|²/(ρ_A+ρ_B)²; a sphere's rotation changes nothing.
   const double rho = rho_A + rho_B;
   const double lambda = rho_A / rho;

@@ -1,8 +1,8 @@
 #pragma once
 // The point-world substitute for the Tanner et al. (2003) transform that the paper's Sec. 4.1 relies
-// on (that construction is not available: math.md §2.2). Each pair of rigid bodies (ellipsoids, balls
+// on (that construction is not available: docs/math.md §2.2). Each pair of rigid bodies (ellipsoids, balls
 // as spheres) is mapped to two points built from the Perram–Wertheim contact function F_AB
-// (math.md §2.3b): scale both bodies about their centres by 1/√F and take the points where the
+// (docs/math.md §2.3b): scale both bodies about their centres by 1/√F and take the points where the
 // scaled surfaces touch. The points coincide exactly when the bodies touch, and their signed
 // separation
 //     s = |r| (1 − 1/√F),   r = c_B − c_A,
@@ -43,7 +43,7 @@ PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_
 /// eq. (5): ψ(u) = 1 − (1 − u/u_c)³ for 0 ≤ u < u_c, 1 for u ≥ u_c, and the same cubic (negative) below 0.
 /// ψ(0) = 0 with ψ'(0) = 3/u_c > 0 (a non-degenerate contact zero), and ψ is C² at u_c, where its first
 /// two derivatives vanish, so a pair farther apart than the cutoff u_c has no influence at all (the
-/// sensing-radius normalization of multi-agent NFs, math.md §3, made twice differentiable).
+/// sensing-radius normalization of multi-agent NFs, docs/math.md §3, made twice differentiable).
 struct Saturated {
   double value = 1.0;       ///< ψ(u)
   double derivative = 0.0;  ///< ψ'(u)

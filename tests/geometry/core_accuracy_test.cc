@@ -50,7 +50,7 @@ Real bisect(const RealVec& w, const RealVec& o, Real lower, Real upper) {
   return (lower + upper) / 2;
 }
 
-// Reference closest distance (math.md §4.1), extended precision.
+// Reference closest distance (docs/math.md §4.1), extended precision.
 Real reference_distance(const Ellipsoid& e, const Vec3& p) {
   const RealVec u = local_point(e, p);
   const RealVec a = e.semi_axes().cast<Real>();

@@ -297,7 +297,7 @@ TEST(KinematicChain, ExtensionEndEffectorAndRelativeMeshPaths) {
 }
 
 TEST(KinematicChain, CollisionMeshesBecomeTheirEnclosingEllipsoid) {
-  // A 0.3 m cube as OBJ, 12 outward triangles: its MVEE is the sphere of radius 0.15·√3 (math.md §4.5).
+  // A 0.3 m cube as OBJ, 12 outward triangles: its MVEE is the sphere of radius 0.15·√3 (docs/math.md §4.5).
   fs::create_directories(test_folder() / "meshes");
   write_file("meshes/cube.obj",
              "v -0.15 -0.15 -0.15\nv 0.15 -0.15 -0.15\nv -0.15 0.15 -0.15\nv 0.15 0.15 -0.15\n"

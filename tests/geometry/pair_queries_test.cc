@@ -85,7 +85,7 @@ TEST(PerramWertheimTest, ExtremeAxisRatiosAndTinyOffsets) {
 }
 
 TEST(PerramWertheimTest, ScaledEllipsoidsTouchAtTheContactPoint) {
-  // At λ*, x = c_A + (1−λ) P_A w lies on both ellipsoids scaled by √F (math.md §2.3b): an independent
+  // At λ*, x = c_A + (1−λ) P_A w lies on both ellipsoids scaled by √F (docs/math.md §2.3b): an independent
   // check of F and λ*, including extreme axis ratios (up to 1e3 between and within the bodies).
   std::mt19937_64 rng(20261213);
   for (int i = 0; i < 2000; ++i) {
@@ -143,7 +143,7 @@ TEST(PerramWertheimTest, GradientsMatchCentralDifferences) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Wang–Wang–Kim: the four canonical cases of math.md §4.2 (the sign convention is the trap)
+// Wang–Wang–Kim: the four canonical cases of docs/math.md §4.2 (the sign convention is the trap)
 
 TEST(WangWangKimTest, SeparatedSpheresHaveTwoDistinctNegativeRoots) {
   // Unit spheres 3 apart: roots 1, 1 and −(7 ± 3√5)/2 = −0.1459…, −6.854….
@@ -226,7 +226,7 @@ TEST(DistanceTest, SpheresAndCoaxialEllipsoids) {
   EXPECT_NEAR(distance(unit_sphere_at(0), unit_sphere_at(3)), 1.0, 1e-15);
   EXPECT_EQ(distance(unit_sphere_at(0), unit_sphere_at(1.5)), 0.0);
   // Aligned ellipsoids on the common x axis: the vertices have a common normal, so they are the
-  // closest points (math.md §4.3), gap = d − a_x − b_x.
+  // closest points (docs/math.md §4.3), gap = d − a_x − b_x.
   const Ellipsoid A(Vec3::Zero(), Mat3::Identity(), Vec3(2.0, 1.0, 0.5));
   const Ellipsoid B(Vec3(3.25, 0, 0), Mat3::Identity(), Vec3(1.0, 3.0, 3.0));
   EXPECT_NEAR(distance(A, B), 0.25, 1e-14);

@@ -45,7 +45,7 @@ TEST(QueryIoTest, ParsesAndAnswersABatchInOrder) {
   EXPECT_EQ(queries[2].margin, 0.4);
   std::vector<QueryValue> answers;
   for (const Query& q : queries) answers.push_back(answer_query(q));
-  // Along the common x axis: gap = 3.5 − 2 − 1 (aligned vertices, math.md §4.3).
+  // Along the common x axis: gap = 3.5 − 2 − 1 (aligned vertices, docs/math.md §4.3).
   EXPECT_NEAR(std::get<double>(answers[0]), 0.5, 1e-15);
   EXPECT_TRUE(std::get<bool>(answers[1]));
   EXPECT_TRUE(std::get<bool>(answers[2]));  // farthest point 2 ≤ 2.5 − 0.4

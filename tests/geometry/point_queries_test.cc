@@ -126,7 +126,7 @@ TEST(PointQueries, RandomCasesAgainstSurfaceSamplingAndOptimality) {
   }
 }
 
-// Dense parametric sampling as in math.md §4.1: the exact values never lose against the grid and stay
+// Dense parametric sampling as in docs/math.md §4.1: the exact values never lose against the grid and stay
 // within its resolution. A grid point lies within a_max·√((Δθ/2)² + (Δφ/2)²) of any surface point
 // (the map (θ, φ) ↦ x has derivatives bounded by a_max), and distances are 1-Lipschitz.
 TEST(PointQueries, DenseSurfaceGrid) {

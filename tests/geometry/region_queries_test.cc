@@ -64,7 +64,7 @@ TEST(RegionQueries, SpheresMatchClosedForm) {
 }
 
 TEST(RegionQueries, PaperCubeInRegion) {
-  // The 0.3 m cube of the paper's agents as its MVEE (a sphere of radius 0.15·√3 ≈ 0.26 m, math.md
+  // The 0.3 m cube of the paper's agents as its MVEE (a sphere of radius 0.15·√3 ≈ 0.26 m, docs/math.md
   // §4.5) in a region of radius 0.5 m: inside with a margin of 0.5 − 0.26 m, not with a larger one.
   const Ellipsoid cube = Ellipsoid::sphere(Vec3(1.0, 2.0, 0.15), 0.15 * std::sqrt(3.0));
   const Ball region(Vec3(1.0, 2.0, 0.0), 0.5);

@@ -106,7 +106,7 @@ TEST(PlanIo, DotShowsFigure3WithInitialStateAndPlan) {
   for (size_t at = dot.find("penwidth=3, label="); at != std::string::npos; at = dot.find("penwidth=3, label=", at + 1))
     ++plan_edges;
   EXPECT_EQ(nodes, 8u);
-  EXPECT_EQ(edges, 16u);  // math.md §6.2: 16 transitions besides the self-loops
+  EXPECT_EQ(edges, 16u);  // docs/math.md §6.2: 16 transitions besides the self-loops
   EXPECT_EQ(plan_edges, planned.prefix.size() + planned.suffix.size());  // 3 distinct edges here
   EXPECT_EQ(transition_system_dot(problem, &planned), dot);  // stable ids and order
 }

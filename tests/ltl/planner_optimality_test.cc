@@ -109,7 +109,7 @@ TEST(PlannerOptimality, Figure3OptimumIsTheShuttleNotThePapersPlan) {
   const PlanningProblem problem = testing::fig3_problem();
   const Plan result = plan(problem);
   ASSERT_EQ(result.status, PlanStatus::kSatisfied) << result.message;
-  // math.md §6.2: a1 grasps o1, then the cycle shuttles it between π1 and π2 while a2 swaps.
+  // docs/math.md §6.2: a1 grasps o1, then the cycle shuttles it between π1 and π2 while a2 swaps.
   // Prefix: grasp (1); cycle: two rounds of transport + goto (2 each): 1 + 10 · 4 = 41.
   EXPECT_DOUBLE_EQ(result.total_cost, 41.0);
   EXPECT_EQ(result.suffix.size(), 2u);

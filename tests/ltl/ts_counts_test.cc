@@ -1,5 +1,5 @@
 // State counts of the Def. 7 transition system: Remark 2's bound, the one-per-region count, the
-// grasp-consistent closed form of math.md §6.1, and the reachable count, against brute force.
+// grasp-consistent closed form of docs/math.md §6.1, and the reachable count, against brute force.
 #include <gtest/gtest.h>
 
 #include <tuple>
@@ -53,12 +53,12 @@ TEST(TsCounts, Figure3Is32Then16Then8WithSixteenTransitions) {
   EXPECT_EQ(counts.bound, 32u);
   EXPECT_EQ(counts.occupancy, 16u);
   EXPECT_EQ(counts.reachable, 8u);
-  EXPECT_EQ(counts.transitions, 16u);  // math.md §6.2 table
+  EXPECT_EQ(counts.transitions, 16u);  // docs/math.md §6.2 table
   EXPECT_EQ(counts.self_loops, 8u);    // the all-idle round at every state
 }
 
 TEST(TsCounts, ClosedFormsMatchBruteForceAndReachability) {
-  // Triples of math.md §6.1 (its checked values: 8, 30, 168, 312, 3000) plus edge cases (no objects,
+  // Triples of docs/math.md §6.1 (its checked values: 8, 30, 168, 312, 3000) plus edge cases (no objects,
   // no agents, K == N with several objects).
   const std::vector<std::tuple<int, int, int, std::uint64_t>> cases = {
       {2, 2, 1, 8}, {3, 2, 1, 30}, {4, 3, 1, 168}, {4, 2, 2, 312}, {5, 3, 2, 3000},
@@ -88,7 +88,7 @@ TEST(TsCounts, ScalingFamilyK8N4M2Has208320States) {
   // The size the benchmark brief states for its largest case; the closed form is cheap, the TS is
   // explored in the benchmark, not here.
   EXPECT_EQ(grasp_consistent_state_count(8, 4, 2), 208320u);
-  EXPECT_EQ(grasp_consistent_state_count(6, 3, 3), 45360u);  // math.md §6.1
+  EXPECT_EQ(grasp_consistent_state_count(6, 3, 3), 45360u);  // docs/math.md §6.1
 }
 
 TEST(TsCounts, SaturatesInsteadOfOverflowing) {

@@ -1,4 +1,4 @@
-// Transitions of the Def. 7 TS: the Fig. 3 edge table of math.md §6.2, an independent check of the
+// Transitions of the Def. 7 TS: the Fig. 3 edge table of docs/math.md §6.2, an independent check of the
 // transition relation on every pair of states, labels, costs and reversibility.
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ TsState make_state(std::vector<int> agents, std::vector<int> objects, std::vecto
   return {std::move(agents), std::move(objects), std::move(grasp)};
 }
 
-// Def. 7 (iii) read per agent, with the resolutions of math.md §6.4, written independently of the
+// Def. 7 (iii) read per agent, with the resolutions of docs/math.md §6.4, written independently of the
 // backtracking enumerator: every agent does exactly one of idle / goto / transport / grasp / release,
 // objects follow their holders or stay, and the target is a state of Def. 7 (i).
 bool is_round(const TsState& s, const TsState& t, int K) {
@@ -53,7 +53,7 @@ bool is_round(const TsState& s, const TsState& t, int K) {
 TEST(TsTransitions, Figure3MatchesTheTableOfMathNote) {
   TransitionSystem ts(testing::fig3_problem(), {});
   ts.explore_all();
-  // Numbering A of math.md §6.2: (agent regions, object region, grasps), 0 = π1.
+  // Numbering A of docs/math.md §6.2: (agent regions, object region, grasps), 0 = π1.
   const std::vector<TsState> A = {
       make_state({0, 1}, {0}, {-1, -1}), make_state({0, 1}, {0}, {0, -1}), make_state({0, 1}, {1}, {-1, 0}),
       make_state({0, 1}, {1}, {-1, -1}), make_state({1, 0}, {0}, {-1, -1}), make_state({1, 0}, {0}, {-1, 0}),
@@ -127,7 +127,7 @@ TEST(TsTransitions, RoundsAreReversibleAtEqualCostAndNeverFree) {
 }
 
 TEST(TsTransitions, LabelIsTheUnionOfServicesAtTheRegions) {
-  // Def. 7 (v) resolved as a union (math.md §6.4 item 7); services not in the proposition list are
+  // Def. 7 (v) resolved as a union (docs/math.md §6.4 item 7); services not in the proposition list are
   // ignored, propositions in the list keep their bit positions.
   TransitionSystem ts(testing::fig3_problem(), {"blue", "goal1", "green", "red", "unused"});
   // Initially a1 is in π1 (red), a2 in π2 (yellow, not listed), o1 in π1 (goal1).

@@ -72,7 +72,7 @@ TEST_F(Fig2Scene, PhiIsZeroExactlyAtTheGoalAndInUnitIntervalElsewhere) {
   for (const VectorXd& g : at_goal.gradient) EXPECT_EQ(g.norm(), 0.0);
 
   const NavigationValue at_start = evaluate_navigation(scene_, moving_configurations(scene_, q0_));
-  // The safety margin 1 − φ(q(0)) of Lemma 1 must be far above rounding (math.md §8 R1).
+  // The safety margin 1 − φ(q(0)) of Lemma 1 must be far above rounding (docs/math.md §8 R1).
   EXPECT_GT(at_start.one_minus_phi, 1e-3);
 
   std::mt19937_64 rng(5);
@@ -239,7 +239,7 @@ TEST_F(Fig2Scene, LogSpaceAgreesWithTheNaiveFormulaWhereItIsRepresentable) {
     // Both evaluate the same closed form; log/exp round trips cost a few ulps each.
     EXPECT_NEAR(value.phi, phi_naive, 1e-13);
     for (size_t a = 0; a < q.size(); ++a) {
-      // ∇φ = (γ^κ+β)^(−1−1/κ) [β∇γ − (γ/κ)∇β], ∇β = β Σ∇log β_j (math.md §1.3).
+      // ∇φ = (γ^κ+β)^(−1−1/κ) [β∇γ − (γ/κ)∇β], ∇β = β Σ∇log β_j (docs/math.md §1.3).
       const VectorXd naive = std::pow(denominator, -1.0 - 1.0 / kappa) *
                              (beta * value.gradient_gamma[a] - (gamma / kappa) * beta * value.gradient_log_beta[a]);
       EXPECT_LE((value.gradient[a] - naive).norm(), 1e-12 * (1.0 + naive.norm()));

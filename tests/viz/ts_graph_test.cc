@@ -1,4 +1,4 @@
-// Figure 3 from a hand-written DOT of the paper's transition system (math.md §6.2, numbering A): 8
+// Figure 3 from a hand-written DOT of the paper's transition system (docs/math.md §6.2, numbering A): 8
 // reachable states, 16 transitions, the plan π1 π2 (π7 π8 π4 π3 π6 π5 π1 π2)^ω marked, and two
 // unreachable states added to check the red colouring.
 #include "viz/ts_graph.h"
@@ -84,7 +84,7 @@ TEST_F(TsGraph, PngIsAPictureOfTheGraph) {
 }
 
 // The paper's Sec. 5 problem planned by ltl/, its DOT and plan.json written by ltl/plan_io.h: the
-// figure must have the 8 reachable states and 16 transitions of Fig. 3 (math.md §6.2) and agree with
+// figure must have the 8 reachable states and 16 transitions of Fig. 3 (docs/math.md §6.2) and agree with
 // the plan file.
 ltl::PlanningProblem paper_fig3_problem() {
   ltl::PlanningProblem problem;

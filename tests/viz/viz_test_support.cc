@@ -22,7 +22,7 @@ int distinct_colours(const Image& image) {
 
 }  // namespace ferry::viz::testing
 
-// Under AddressSanitizer, Mesa's EGL/llvmpipe leaks a few bytes per process (dependencies.md), which
+// Under AddressSanitizer, Mesa's EGL/llvmpipe leaks a few bytes per process (docs/dependencies.md), which
 // would fail every viz test at exit; leak checking is therefore off in the viz test programs only.
 // Without ASan nothing calls this.
 extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }

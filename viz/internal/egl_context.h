@@ -1,6 +1,6 @@
 #pragma once
 // A headless OpenGL 3.3+ core context on EGL's surfaceless platform (Mesa llvmpipe on machines with
-// no display and no GPU, dependencies.md "EGL headless"). All drawing goes into framebuffer objects;
+// no display and no GPU, docs/dependencies.md "EGL headless on Mesa llvmpipe"). All drawing goes into framebuffer objects;
 // the context owns no window surface.
 #include <EGL/egl.h>
 
