@@ -3,7 +3,7 @@
 //   ltl_size_table CORPUS.csv [--each]
 //
 // CORPUS.csv: a header line, then formula,tgba_states,tgba_edges,tgba_sets,ba_states,ba_edges of the
-// reference translator per line // (the columns of tests/ltl/data/spot29_pattern_sizes.csv: Spot 2.9 ltl2tgba, measured, for the TGBA and
+// reference translator per line (the columns of tests/ltl/data/spot29_pattern_sizes.csv: Spot 2.9 ltl2tgba, measured, for the TGBA and
 // ltl2tgba -B for the BA). Prints, for the TGBA and the BA, the sums of states and edges of both translators
 // and their ratio, how many formulas each translator gives the smaller automaton for, and how many
 // formulas get a ferry TGBA with more states than ferry's BA. --each adds one line per formula.
