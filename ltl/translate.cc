@@ -241,9 +241,45 @@ class Translator {
 
 }  // namespace
 
-Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
+namespace {
+
+// The tableau's TGBA, reduced when options.reduce: the automaton both modes start from.
+Automaton tableau_tgba(const FormulaPtr& f, const TranslateOptions& options) {
   Automaton tgba = Translator(f, options).run();
   return options.reduce ? reduce(tgba) : tgba;
+}
+
+// The BA read as a TGBA with one acceptance set: an edge is in the set iff it leaves an accepting
+// state (visiting accepting states infinitely often = taking such edges infinitely often).
+Automaton as_transition_based(const Automaton& ba) {
+  Automaton tgba = ba;
+  tgba.state_based_acceptance = false;
+  tgba.accepting.clear();
+  tgba.num_acceptance_sets = 1;
+  for (int s = 0; s < ba.num_states(); ++s)
+    for (Transition& e : tgba.out[s]) e.marks = ba.accepting[s] ? 1U : 0U;
+  return tgba;
+}
+
+bool smaller(const Automaton& a, const Automaton& b) {
+  return a.num_states() != b.num_states() ? a.num_states() < b.num_states()
+                                          : a.num_edges() < b.num_edges();
+}
+
+Automaton ba_of_tgba(const Automaton& tgba, const TranslateOptions& options) {
+  Automaton ba = degeneralize(tgba);
+  return options.reduce ? reduce(ba) : ba;
+}
+
+}  // namespace
+
+Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
+  Automaton tgba = tableau_tgba(f, options);
+  if (!options.reduce) return tgba;
+  // The BA is a TGBA too: where degeneralization and the BA reductions end smaller (the counter
+  // can let simulation merge what the generalized marks keep apart), the TGBA mode returns it.
+  Automaton ba = reduce(as_transition_based(ba_of_tgba(tgba, options)));
+  return smaller(ba, tgba) ? ba : tgba;
 }
 
 Automaton degeneralize(const Automaton& tgba) {
@@ -331,8 +367,7 @@ Automaton degeneralize(const Automaton& tgba) {
 }
 
 Automaton translate_to_ba(const FormulaPtr& f, const TranslateOptions& options) {
-  Automaton ba = degeneralize(translate_to_tgba(f, options));
-  return options.reduce ? reduce(ba) : ba;
+  return ba_of_tgba(tableau_tgba(f, options), options);
 }
 
 }  // namespace ferry::ltl

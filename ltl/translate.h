@@ -20,7 +20,9 @@ struct TranslateOptions {
 
 /// Transition-based generalized Büchi automaton of `f` (one acceptance set per eventuality, at most
 /// 32). Throws InputError if `f` has more than kMaxPropositions propositions or more than 32
-/// eventualities. `propositions` are the formula's proposition names, sorted.
+/// eventualities. `propositions` are the formula's proposition names, sorted. With options.reduce it
+/// never has more states than translate_to_ba(f, options): when the BA is smaller, it is returned
+/// as a TGBA with one acceptance set (the edges leaving accepting states).
 Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options = {});
 
 /// State-based Büchi automaton with the language of `tgba` (counter construction: a state remembers

@@ -11,6 +11,7 @@
 #include "lasso_evaluator.h"
 #include "ltl/reduce.h"
 #include "omega_oracle.h"
+#include "random_formulas.h"
 
 namespace ferry::ltl {
 namespace {
@@ -44,6 +45,19 @@ TEST(TranslateTest, GeneralizedBuchiConjunctionsNeedNPlusOneStates) {
     const FormulaPtr f = parse(gf_conjunction(n));
     EXPECT_EQ(translate_to_tgba(f).num_states(), 1) << n;
     EXPECT_EQ(translate_to_ba(f).num_states(), n + 1) << n;
+  }
+}
+
+TEST(TranslateTest, TgbaIsNeverLargerThanTheBa) {
+  // Seeded random formulas of every operator (the cross-check's generator), both polarities.
+  std::mt19937_64 rng(20261217);
+  for (int i = 0; i < 200; ++i) {
+    const FormulaPtr f = testing::random_formula(rng, 4 + i % 12, 3);
+    for (const FormulaPtr& g : {f, make_unary(Op::kNot, f)}) {
+      const Automaton tgba = translate_to_tgba(g), ba = translate_to_ba(g);
+      EXPECT_LE(tgba.num_states(), ba.num_states()) << g->to_string();
+      EXPECT_FALSE(tgba.state_based_acceptance);
+    }
   }
 }
 
