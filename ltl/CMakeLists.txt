@@ -6,6 +6,7 @@ ferry_add_module(ltl
     formula.cc
     parser.cc
     rewrite.cc
+    containment.cc
     guard_algebra.cc
     translate.cc
     reduce.cc

@@ -217,6 +217,26 @@ AtomSketch sketch(const Formula& f) {
 }
 bool may_imply(const AtomSketch& a, const AtomSketch& b) { return a.constant || b.constant || (a.atoms & b.atoms) != 0; }
 
+// G a | (a U b) = a W b = b R (a | b), and dually F a & (a R b) = a M b = b U (a & b) (Babiak et
+// al. 2012): one state less, as the operands share their obligations.
+void merge_weak_operators(bool is_and, std::vector<FormulaPtr>& operands) {
+  const Op unary = is_and ? Op::kFinally : Op::kGlobally;
+  const Op binary = is_and ? Op::kRelease : Op::kUntil;
+  for (size_t i = 0; i < operands.size(); ++i) {
+    if (operands[i]->op() != unary) continue;
+    const FormulaPtr& a = operands[i]->child(0);
+    for (size_t j = 0; j < operands.size(); ++j) {
+      if (operands[j]->op() != binary || !equal(*operands[j]->child(0), *a)) continue;
+      const FormulaPtr b = operands[j]->child(1);
+      operands[j] = is_and ? make_binary(Op::kUntil, b, make_and(a, b))
+                           : make_binary(Op::kRelease, b, make_or(a, b));
+      operands.erase(operands.begin() + static_cast<std::ptrdiff_t>(i));
+      --i;
+      break;
+    }
+  }
+}
+
 // Shared by conjunction and disjunction. For a conjunction (is_and): complementary literals give
 // false, a child implied by another child is dropped, X b & X c = X(b & c). Dually for a
 // disjunction.
@@ -250,6 +270,7 @@ FormulaPtr make_junction(bool conservative, bool is_and, std::vector<FormulaPtr>
       kept.push_back(all[i]);
     }
   }
+  merge_weak_operators(is_and, kept);
   // F G b & F G c = F G(b & c) and G F b | G F c = G F(b | c): one component instead of a
   // product of them. Built directly; the G/F rules would distribute them apart again.
   const Op outer = is_and ? Op::kFinally : Op::kGlobally;
@@ -263,11 +284,12 @@ FormulaPtr make_junction(bool conservative, bool is_and, std::vector<FormulaPtr>
       ++it;
     }
   }
-  // F b | F c = F(b | c) (one eventuality instead of two), F G excepted: it merged above.
+  // F b | F c = F(b | c) (one eventuality instead of two; for F G b | F G c one component that
+  // leaves for G b or G c).
   if (!is_and) {
     std::vector<FormulaPtr> eventually_operands;
     for (auto it = kept.begin(); it != kept.end();) {
-      if ((*it)->op() == Op::kFinally && !is_universal(*it)) {
+      if ((*it)->op() == Op::kFinally) {
         eventually_operands.push_back((*it)->child(0));
         it = kept.erase(it);
       } else {

@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "common/errors.h"
+#include "ltl/containment.h"
 #include "ltl/guard_algebra.h"
 #include "ltl/reduce.h"
 #include "ltl/rewrite.h"
@@ -86,7 +87,9 @@ class Translator {
  public:
   Translator(const FormulaPtr& formula, const TranslateOptions& options)
       : options_(options), source_text_(shortened(formula->to_string())) {
-    root_ = options.simplify ? simplify(formula) : negation_normal_form(formula);
+    root_ = !options.simplify            ? negation_normal_form(formula)
+            : options.language_simplify ? simplify_by_language(formula)
+                                        : simplify(formula);
     const std::vector<std::string> names = atomic_propositions(root_);
     const std::vector<std::string> all_names = atomic_propositions(formula);
     require_input(static_cast<int>(all_names.size()) <= kMaxPropositions,
@@ -119,6 +122,11 @@ class Translator {
     auto state_for = [&](const FormulaPtr& f) {
       auto [it, inserted] = state_of.emplace(f, static_cast<int>(formula_of.size()));
       if (inserted) {
+        require_input(static_cast<int>(formula_of.size()) < options_.max_states,
+                      "formula '" + source_text_ + "' needs more than " +
+                          std::to_string(options_.max_states) +
+                          " automaton states (the translation budget); split it into smaller "
+                          "tasks or simplify it");
         formula_of.push_back(f);
         tgba.out.emplace_back();
         to_expand.push_back(it->second);

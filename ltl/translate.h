@@ -10,12 +10,20 @@
 
 namespace ferry::ltl {
 
+inline constexpr int kDefaultMaxTranslationStates = 4096;
+
 struct TranslateOptions {
   /// Rewrite the formula first (NNF, F F a = F a, G F(a & F b) = G F a & G F b, … see rewrite.h).
   bool simplify = true;
+  /// With simplify: also the automata-based rules of containment.h (implication between small
+  /// subformulas decided by emptiness checks).
+  bool language_simplify = true;
   /// Reduce the automata: drop states that cannot reach an accepting cycle, dominated edges and
   /// acceptance marks outside cycles, and merge bisimilar states.
   bool reduce = true;
+  /// The translation budget: more tableau states than this end in InputError (F p1 & … & F pn
+  /// needs 2^n states: n = 13 is refused rather than left to run for minutes).
+  int max_states = kDefaultMaxTranslationStates;
 };
 
 /// Transition-based generalized Büchi automaton of `f` (one acceptance set per eventuality, at most
