@@ -247,13 +247,116 @@ Automaton merge_bisimilar_states(const Automaton& a) {
   }
 }
 
+namespace {
+// The same language with every edge that lies on no cycle in all acceptance sets: a run takes such
+// an edge at most once, so its marks cannot matter, and all marks let it simulate most.
+Automaton with_transient_edges_fully_marked(const Automaton& a) {
+  const SccDecomposition scc = strongly_connected_components(a);
+  Automaton result = a;
+  for (int s = 0; s < a.num_states(); ++s)
+    for (Transition& e : result.out[s])
+      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target]) e.marks = all_marks(a);
+  return result;
+}
+}  // namespace
+
+std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton) {
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  const int n = a.num_states();
+  std::vector<std::vector<bool>> simulates(static_cast<size_t>(n), std::vector<bool>(static_cast<size_t>(n), true));
+  if (a.state_based_acceptance)
+    for (int p = 0; p < n; ++p)
+      for (int q = 0; q < n; ++q) simulates[p][q] = !a.accepting[p] || a.accepting[q];
+  // q keeps simulating p while every edge p -(g, M)-> p' is covered, letter by letter, by edges
+  // q -(h, N)-> q' with M ⊆ N and q' simulating p'. Greatest fixpoint: remove pairs until stable.
+  auto covered = [&](int p, size_t edge, int q) {
+    const Transition& e = a.out[p][edge];
+    Guard cover;
+    for (size_t k = 0; k < a.out[q].size(); ++k) {
+      const Transition& f = a.out[q][k];
+      if ((e.marks & ~f.marks) == 0 && simulates[e.target][f.target]) cover = disjoin(cover, f.guard);
+    }
+    return implies(e.guard, cover);
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int p = 0; p < n; ++p)
+      for (int q = 0; q < n; ++q) {
+        if (p == q || !simulates[p][q]) continue;
+        for (size_t edge = 0; edge < a.out[p].size() && simulates[p][q]; ++edge)
+          if (!covered(p, edge, q)) {
+            simulates[p][q] = false;
+            changed = true;
+          }
+      }
+  }
+  return simulates;
+}
+
+Automaton reduce_by_simulation(const Automaton& automaton) {
+  const int n = automaton.num_states();
+  if (n == 0 || n > kMaxSimulationStates) return automaton;
+  // The quotient keeps the marks the simulation was computed with (merging states can put a
+  // transient edge on a cycle); simplify_edges clears those of edges still transient afterwards.
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  const std::vector<std::vector<bool>> simulates = direct_simulation(a);
+  // Quotient: states that simulate each other are one class (the first of them names it).
+  std::vector<int> class_of(static_cast<size_t>(n), -1);
+  std::vector<int> representative;
+  for (int s = 0; s < n; ++s) {
+    for (size_t c = 0; c < representative.size() && class_of[s] < 0; ++c) {
+      const int r = representative[c];
+      if (simulates[s][r] && simulates[r][s]) class_of[s] = static_cast<int>(c);
+    }
+    if (class_of[s] < 0) {
+      class_of[s] = static_cast<int>(representative.size());
+      representative.push_back(s);
+    }
+  }
+  const int classes = static_cast<int>(representative.size());
+  // Every member's edges, retargeted to classes and merged per (target, marks).
+  std::vector<std::map<std::pair<int, std::uint32_t>, Guard>> edges(static_cast<size_t>(classes));
+  for (int s = 0; s < n; ++s)
+    for (const Transition& e : a.out[s]) {
+      Guard& guard = edges[class_of[s]][{class_of[e.target], e.marks}];
+      guard = disjoin(guard, e.guard);
+    }
+  // Pruning little brothers: letters of an edge that another edge of the same state reads too,
+  // with at least its marks and a target that strictly simulates its target (or the same target
+  // with strictly more marks), are never needed (direct simulation; Somenzi & Bloem 2000,
+  // Bustan & Grumberg 2003). Strictness makes "dominated by" a strict order, so all of them can go
+  // at once: a dominating edge is itself dominated only by edges that dominate the first.
+  auto class_simulates = [&](int c, int d) { return simulates[representative[c]][representative[d]]; };
+  Automaton result = a;
+  result.out.assign(static_cast<size_t>(classes), {});
+  if (a.state_based_acceptance) {
+    result.accepting.assign(static_cast<size_t>(classes), false);
+    for (int c = 0; c < classes; ++c) result.accepting[c] = a.accepting[representative[c]];
+  }
+  for (int c = 0; c < classes; ++c) {
+    for (const auto& [key, guard] : edges[c]) {
+      const auto& [target, marks] = key;
+      Guard kept = guard;
+      for (const auto& [other_key, other_guard] : edges[c]) {
+        const auto& [other_target, other_marks] = other_key;
+        if (kept.cubes.empty()) break;
+        if (other_key == key || (marks & ~other_marks) != 0 || !class_simulates(target, other_target)) continue;
+        kept = subtract(kept, other_guard);
+      }
+      if (!kept.cubes.empty()) result.out[c].push_back(Transition{target, simplify_guard(kept), marks});
+    }
+  }
+  result.initial_state = class_of[a.initial_state];
+  return result;
+}
+
 Automaton reduce(const Automaton& automaton) {
   Automaton a = automaton;
   for (int round = 0; round < 8; ++round) {
     const int states = a.num_states(), edges = a.num_edges();
     a = remove_useless_states(simplify_edges(a));
     a = merge_bisimilar_states(a);
-    a = remove_useless_states(a);  // renumbers breadth-first
+    a = remove_useless_states(reduce_by_simulation(a));  // renumbers breadth-first
     if (a.num_states() == states && a.num_edges() == edges) break;
   }
   return a;

@@ -31,6 +31,18 @@ Automaton simplify_edges(const Automaton& automaton);
 /// same guard up to equivalence), by partition refinement.
 Automaton merge_bisimilar_states(const Automaton& automaton);
 
+/// simulates[p][q]: q directly simulates p (every run from p has a run from q over the same word,
+/// step by step, whose edges carry at least the same marks and, state-based, visit an accepting
+/// state whenever p's do), so L(p) ⊆ L(q). Marks on edges outside cycles count as all marks.
+std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton);
+
+/// Automata with more states are left to bisimulation (the simulation is quadratic in states).
+inline constexpr int kMaxSimulationStates = 400;
+
+/// Merges states that simulate each other and removes from each edge the letters that another
+/// edge of its state reads toward a strictly simulating target with at least its marks.
+Automaton reduce_by_simulation(const Automaton& automaton);
+
 /// All of the above, to a fixpoint.
 Automaton reduce(const Automaton& automaton);
 

@@ -161,5 +161,28 @@ TEST(ReduceTest, SccsFollowEdges) {
     for (const Transition& e : a.out[s]) EXPECT_LE(scc.component[e.target], scc.component[s]);
 }
 
+// Two states over {p}: 0 loops on true in set 0 and reads p to 1; 1 loops on p in set 0. State 0
+// simulates 1 (it reads everything 1 reads, with the same marks, staying where it simulates), not
+// conversely (1 cannot read !p). The edge 0 -p-> 1 is a little brother of the loop and goes.
+TEST(ReduceTest, SimulationPrunesEdgesTowardSimulatedStates) {
+  Automaton a;
+  a.propositions = {"p"};
+  a.num_acceptance_sets = 1;
+  const Cube p{1, 0};
+  a.out = {{Transition{0, Guard::always(), 1U}, Transition{1, Guard{{p}}, 1U}},
+           {Transition{1, Guard{{p}}, 1U}}};
+  const std::vector<std::vector<bool>> simulates = direct_simulation(a);
+  EXPECT_TRUE(simulates[1][0]);
+  EXPECT_FALSE(simulates[0][1]);
+  const Automaton reduced = remove_useless_states(reduce_by_simulation(a));
+  EXPECT_EQ(reduced.num_states(), 1);
+  EXPECT_EQ(reduced.num_edges(), 1);
+  // Without the mark on 0's loop, 0 still simulates 1 (through its edge to 1, which lies on no
+  // cycle and so counts as fully marked), and 1 still cannot read !p.
+  a.out[0][0].marks = 0;
+  EXPECT_TRUE(direct_simulation(a)[1][0]);
+  EXPECT_FALSE(direct_simulation(a)[0][1]);
+}
+
 }  // namespace
 }  // namespace ferry::ltl
