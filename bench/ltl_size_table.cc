@@ -97,15 +97,16 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       const ferry::ltl::Automaton t = ferry::ltl::translate_to_tgba(*parsed.formula);
       const ferry::ltl::Automaton b = ferry::ltl::translate_to_ba(*parsed.formula);
-      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      seconds += elapsed;
       tgba.add(t.num_states(), t.num_edges(), row.reference[0], row.reference[1]);
       ba.add(b.num_states(), b.num_edges(), row.reference[3], row.reference[4]);
       if (t.num_states() > b.num_states()) ++tgba_larger_than_ba;
       if (each)
-        std::printf("tgba %3d/%4d/%2d ref %3ld/%4ld/%2ld   ba %3d/%4d ref %3ld/%4ld   %s\n",
+        std::printf("tgba %3d/%4d/%2d ref %3ld/%4ld/%2ld   ba %3d/%4d ref %3ld/%4ld   %7.1f ms   %s\n",
                     t.num_states(), t.num_edges(), t.num_acceptance_sets, row.reference[0],
                     row.reference[1], row.reference[2], b.num_states(), b.num_edges(),
-                    row.reference[3], row.reference[4], row.formula.c_str());
+                    row.reference[3], row.reference[4], 1000 * elapsed, row.formula.c_str());
     }
     std::printf("%zu formulas from %s (ferry vs reference)\n", rows.size(), argv[1]);
     tgba.print("TGBA");

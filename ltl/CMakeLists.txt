@@ -10,6 +10,7 @@ ferry_add_module(ltl
     guard_algebra.cc
     translate.cc
     reduce.cc
+    wdba.cc
     hoa.cc
     planning_problem.cc
     transition_system.cc

@@ -124,9 +124,12 @@ Guard simplify_guard(Guard guard) {
     }
     changed = kept.size() != cubes.size();
     cubes = std::move(kept);
-    // Merge two cubes equal except for the sign of one proposition.
-    for (size_t i = 0; i < cubes.size() && !changed; ++i) {
-      for (size_t j = i + 1; j < cubes.size() && !changed; ++j) {
+    // Merge cubes equal except for the sign of one proposition, as many pairs per pass as meet
+    // (restarting after each merge made minterm lists cubic).
+    std::vector<bool> merged_away(cubes.size(), false);
+    for (size_t i = 0; i < cubes.size(); ++i) {
+      for (size_t j = i + 1; j < cubes.size() && !merged_away[i]; ++j) {
+        if (merged_away[j]) continue;
         const PropSet flipped = cubes[i].positive ^ cubes[j].positive;
         if (flipped == 0 || (flipped & (flipped - 1)) != 0) continue;  // exactly one proposition
         if ((cubes[i].negative ^ cubes[j].negative) != flipped) continue;
@@ -134,10 +137,14 @@ Guard simplify_guard(Guard guard) {
           continue;
         cubes[i].positive &= ~flipped;
         cubes[i].negative &= ~flipped;
-        cubes.erase(cubes.begin() + static_cast<std::ptrdiff_t>(j));
+        merged_away[j] = true;
         changed = true;
       }
     }
+    std::vector<Cube> remaining;
+    for (size_t i = 0; i < cubes.size(); ++i)
+      if (!merged_away[i]) remaining.push_back(cubes[i]);
+    cubes = std::move(remaining);
   }
   std::sort(cubes.begin(), cubes.end(), cube_order);
   return guard;

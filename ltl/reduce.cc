@@ -274,7 +274,8 @@ std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton) {
     Guard cover;
     for (size_t k = 0; k < a.out[q].size(); ++k) {
       const Transition& f = a.out[q][k];
-      if ((e.marks & ~f.marks) == 0 && simulates[e.target][f.target]) cover = disjoin(cover, f.guard);
+      if ((e.marks & ~f.marks) == 0 && simulates[e.target][f.target])  // implies() needs no simplified DNF
+        cover.cubes.insert(cover.cubes.end(), f.guard.cubes.begin(), f.guard.cubes.end());
     }
     return implies(e.guard, cover);
   };

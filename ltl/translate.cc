@@ -11,6 +11,7 @@
 #include "ltl/guard_algebra.h"
 #include "ltl/reduce.h"
 #include "ltl/rewrite.h"
+#include "ltl/wdba.h"
 
 namespace ferry::ltl {
 namespace {
@@ -110,6 +111,8 @@ class Translator {
                       " distinct eventualities; at most " + std::to_string(kMaxAcceptanceSets) +
                       " acceptance sets are supported");
   }
+
+  const FormulaPtr& root() const { return root_; }
 
   Automaton run() {
     Automaton tgba;
@@ -251,10 +254,16 @@ class Translator {
 
 namespace {
 
-// The tableau's TGBA, reduced when options.reduce: the automaton both modes start from.
-Automaton tableau_tgba(const FormulaPtr& f, const TranslateOptions& options) {
-  Automaton tgba = Translator(f, options).run();
-  return options.reduce ? reduce(tgba) : tgba;
+// The tableau's TGBA, reduced when options.reduce: the automaton both modes start from, and
+// whether the (rewritten) formula is a syntactic obligation.
+struct Tableau {
+  Automaton tgba;
+  bool obligation = false;
+};
+Tableau tableau(const FormulaPtr& f, const TranslateOptions& options) {
+  Translator translator(f, options);
+  Automaton tgba = translator.run();
+  return Tableau{options.reduce ? reduce(tgba) : tgba, is_syntactic_obligation(translator.root())};
 }
 
 // The BA read as a TGBA with one acceptance set: an edge is in the set iff it leaves an accepting
@@ -274,20 +283,30 @@ bool smaller(const Automaton& a, const Automaton& b) {
                                           : a.num_edges() < b.num_edges();
 }
 
-Automaton ba_of_tgba(const Automaton& tgba, const TranslateOptions& options) {
-  Automaton ba = degeneralize(tgba);
-  return options.reduce ? reduce(ba) : ba;
+// The degeneralized tableau or, for an obligation formula, its minimized weak deterministic
+// automaton when that is smaller.
+Automaton ba_of(const Tableau& t, const TranslateOptions& options) {
+  Automaton ba = degeneralize(t.tgba);
+  if (!options.reduce) return ba;
+  ba = reduce(ba);
+  if (t.obligation)
+    if (std::optional<Automaton> wdba = minimize_obligation(t.tgba)) {
+      Automaton reduced = reduce(*wdba);
+      if (smaller(reduced, ba)) ba = std::move(reduced);
+    }
+  return ba;
 }
 
 }  // namespace
 
 Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
-  Automaton tgba = tableau_tgba(f, options);
-  if (!options.reduce) return tgba;
-  // The BA is a TGBA too: where degeneralization and the BA reductions end smaller (the counter
-  // can let simulation merge what the generalized marks keep apart), the TGBA mode returns it.
-  Automaton ba = reduce(as_transition_based(ba_of_tgba(tgba, options)));
-  return smaller(ba, tgba) ? ba : tgba;
+  const Tableau t = tableau(f, options);
+  if (!options.reduce) return t.tgba;
+  // The BA is a TGBA too: where degeneralization, WDBA minimization and the BA reductions end
+  // smaller (the counter can let simulation merge what the generalized marks keep apart), the
+  // TGBA mode returns it.
+  Automaton ba = reduce(as_transition_based(ba_of(t, options)));
+  return smaller(ba, t.tgba) ? ba : t.tgba;
 }
 
 Automaton degeneralize(const Automaton& tgba) {
@@ -375,7 +394,7 @@ Automaton degeneralize(const Automaton& tgba) {
 }
 
 Automaton translate_to_ba(const FormulaPtr& f, const TranslateOptions& options) {
-  return ba_of_tgba(tableau_tgba(f, options), options);
+  return ba_of(tableau(f, options), options);
 }
 
 }  // namespace ferry::ltl

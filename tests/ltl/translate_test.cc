@@ -10,6 +10,8 @@
 #include "ltl/guard_algebra.h"
 #include "lasso_evaluator.h"
 #include "ltl/reduce.h"
+#include "ltl/rewrite.h"
+#include "ltl/wdba.h"
 #include "omega_oracle.h"
 #include "random_formulas.h"
 
@@ -58,6 +60,23 @@ TEST(TranslateTest, TgbaIsNeverLargerThanTheBa) {
       EXPECT_LE(tgba.num_states(), ba.num_states()) << g->to_string();
       EXPECT_FALSE(tgba.state_based_acceptance);
     }
+  }
+}
+
+TEST(TranslateTest, ObligationFormulasGetTheirMinimalWeakDeterministicAutomaton) {
+  EXPECT_TRUE(is_syntactic_obligation(simplify(parse("G !p0 | F(p0 & F p1)"))));
+  EXPECT_TRUE(is_syntactic_obligation(simplify(parse("F p0 <-> F p1"))));
+  EXPECT_FALSE(is_syntactic_obligation(simplify(parse("G F p0"))));
+  EXPECT_FALSE(is_syntactic_obligation(simplify(parse("G(p0 -> F p1)"))));
+  // (formula, BA states): the minimal WDBA's sizes (Spot 2.9 ltl2tgba -B gives the same).
+  const std::pair<const char*, int> expected[] = {
+      {"G !p0 | F(p0 & F p1)", 3}, {"F p0 <-> F p1", 4}, {"!(F p0 <-> F p1)", 3},
+      {"F(p0 & X F p1) -> (!p0 U p2)", 3}};
+  for (const auto& [text, states] : expected) {
+    const Automaton ba = translate_to_ba(parse(text));
+    EXPECT_EQ(ba.num_states(), states) << text;
+    const Automaton not_ba = translate_to_ba(make_unary(Op::kNot, parse(text)));
+    EXPECT_TRUE(testing::intersection_is_empty(ba, not_ba)) << text;
   }
 }
 

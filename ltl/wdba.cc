@@ -1,0 +1,231 @@
+#include "ltl/wdba.h"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+
+#include "common/errors.h"
+#include "ltl/guard_algebra.h"
+#include "ltl/reduce.h"
+
+namespace ferry::ltl {
+namespace {
+
+// Syntactic safety (universal = true) or guarantee (false) formulas in NNF.
+bool in_class(const FormulaPtr& f, bool safety) {
+  switch (f->op()) {
+    case Op::kTrue:
+    case Op::kFalse:
+    case Op::kAtom:
+    case Op::kNot: return true;
+    case Op::kNext:
+    case Op::kAnd:
+    case Op::kOr:
+      return std::all_of(f->children().begin(), f->children().end(),
+                         [safety](const FormulaPtr& c) { return in_class(c, safety); });
+    case Op::kGlobally:
+    case Op::kRelease:
+      return safety && std::all_of(f->children().begin(), f->children().end(),
+                                   [](const FormulaPtr& c) { return in_class(c, true); });
+    case Op::kFinally:
+    case Op::kUntil:
+      return !safety && std::all_of(f->children().begin(), f->children().end(),
+                                    [](const FormulaPtr& c) { return in_class(c, false); });
+    default: return false;
+  }
+}
+
+// The propositions the guards mention, as bit indices.
+std::vector<int> guard_propositions(const Automaton& a) {
+  PropSet used = 0;
+  for (const auto& edges : a.out)
+    for (const Transition& e : edges)
+      for (const Cube& cube : e.guard.cubes) used |= cube.positive | cube.negative;
+  std::vector<int> bits;
+  for (int i = 0; i < kMaxPropositions; ++i)
+    if (used >> i & 1U) bits.push_back(i);
+  return bits;
+}
+
+using StateSet = std::vector<int>;  // sorted
+
+// The deterministic automaton of subsets, with an explicit successor per letter (-1: the empty
+// set, left out).
+struct Powerset {
+  std::vector<StateSet> subsets;
+  std::vector<std::vector<int>> successor;  // [subset][letter]
+  std::vector<PropSet> letters;             // letter index → valuation
+};
+
+std::optional<Powerset> powerset(const Automaton& a, const std::vector<int>& bits, int max_states) {
+  Powerset result;
+  const size_t num_letters = size_t{1} << bits.size();
+  for (size_t l = 0; l < num_letters; ++l) {
+    PropSet valuation = 0;
+    for (size_t i = 0; i < bits.size(); ++i)
+      if (l >> i & 1U) valuation |= PropSet{1} << bits[i];
+    result.letters.push_back(valuation);
+  }
+  std::map<StateSet, int> index;
+  std::deque<int> to_expand;
+  auto state_for = [&](StateSet set) {
+    auto [it, inserted] = index.emplace(set, static_cast<int>(result.subsets.size()));
+    if (inserted) {
+      result.subsets.push_back(std::move(set));
+      result.successor.emplace_back();
+      to_expand.push_back(it->second);
+    }
+    return it->second;
+  };
+  state_for({a.initial_state});
+  while (!to_expand.empty()) {
+    if (static_cast<int>(result.subsets.size()) > max_states) return std::nullopt;
+    const int s = to_expand.front();
+    to_expand.pop_front();
+    for (PropSet valuation : result.letters) {
+      StateSet next;
+      for (int q : result.subsets[s])
+        for (const Transition& e : a.out[q])
+          if (e.guard.matches(valuation)) next.push_back(e.target);
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      const int target = next.empty() ? -1 : state_for(std::move(next));
+      result.successor[s].push_back(target);
+    }
+  }
+  return result;
+}
+
+// Whether some word that loops forever in `members` (one SCC of the powerset), read from the subset
+// `start` of it, is accepted by `a` from a state of that subset: the product of the component with
+// `a` has an accepting cycle. A fresh initial state 0 leads to every (start, q).
+bool component_accepts(const Automaton& a, const Powerset& p, const std::vector<int>& members,
+                       int start) {
+  std::vector<int> local(p.subsets.size(), -1);
+  for (size_t i = 0; i < members.size(); ++i) local[members[i]] = static_cast<int>(i);
+  const int n = a.num_states();
+  Automaton product;
+  product.num_acceptance_sets = a.num_acceptance_sets;
+  product.out.assign(1 + members.size() * static_cast<size_t>(n), {});
+  auto id = [&](int member, int q) { return 1 + member * n + q; };
+  for (int q : p.subsets[start])
+    product.out[0].push_back(Transition{id(local[start], q), Guard::always(), 0});
+  for (size_t m = 0; m < members.size(); ++m) {
+    for (size_t l = 0; l < p.letters.size(); ++l) {
+      const int next = p.successor[members[m]][l];
+      if (next < 0 || local[next] < 0) continue;
+      for (int q : p.subsets[members[m]])
+        for (const Transition& e : a.out[q])
+          if (e.guard.matches(p.letters[l]))
+            product.out[id(static_cast<int>(m), q)].push_back(
+                Transition{id(local[next], e.target), Guard::always(), e.marks});
+    }
+  }
+  return remove_useless_states(product).num_edges() > 0;
+}
+
+}  // namespace
+
+bool is_syntactic_obligation(const FormulaPtr& f) {
+  if (in_class(f, true) || in_class(f, false)) return true;
+  switch (f->op()) {
+    case Op::kNext:
+    case Op::kAnd:
+    case Op::kOr:
+      return std::all_of(f->children().begin(), f->children().end(), is_syntactic_obligation);
+    default: return false;
+  }
+}
+
+std::optional<Automaton> minimize_obligation(const Automaton& a, int max_states,
+                                             int max_propositions) {
+  FERRY_CHECK(!a.state_based_acceptance);
+  const std::vector<int> bits = guard_propositions(a);
+  if (static_cast<int>(bits.size()) > max_propositions) return std::nullopt;
+  const std::optional<Powerset> p = powerset(a, bits, max_states);
+  if (!p) return std::nullopt;
+  const int n = static_cast<int>(p->subsets.size());
+  // The powerset as an automaton, for its SCCs.
+  Automaton graph;
+  graph.out.assign(static_cast<size_t>(n), {});
+  for (int s = 0; s < n; ++s)
+    for (int target : p->successor[s])
+      if (target >= 0) graph.out[s].push_back(Transition{target, Guard::always(), 0});
+  const SccDecomposition scc = strongly_connected_components(graph);
+  std::vector<std::vector<int>> members(static_cast<size_t>(scc.count));
+  for (int s = 0; s < n; ++s) members[scc.component[s]].push_back(s);
+  // Löding's normalization (FSTTCS 2001): colors that never increase along edges, even exactly on
+  // accepting components. A component without a cycle is visited at most once by a run, so its
+  // color is free: it takes the least color of its successors, which lets it merge with them below.
+  // Components are numbered successors first.
+  const int top = 2 * scc.count + 2;
+  std::vector<int> color(static_cast<size_t>(scc.count), top);
+  for (int c = 0; c < scc.count; ++c) {
+    bool cyclic = false;
+    int least = top;
+    for (int s : members[c])
+      for (int target : p->successor[s]) {
+        if (target < 0) continue;
+        if (scc.component[target] == c) {
+          cyclic = true;
+        } else {
+          least = std::min(least, color[scc.component[target]]);
+        }
+      }
+    if (!cyclic) {
+      color[c] = least;
+    } else {
+      const bool accepting = component_accepts(a, *p, members[c], members[c][0]);
+      color[c] = least % 2 == (accepting ? 0 : 1) ? least : least - 1;
+    }
+  }
+  std::vector<bool> final(static_cast<size_t>(scc.count));
+  for (int c = 0; c < scc.count; ++c) final[c] = color[c] % 2 == 0;
+  // Moore's partition refinement: states with the same finality whose successors, letter by
+  // letter, lie in the same classes accept the same words (a weak automaton accepts iff its run
+  // ends among final states).
+  std::vector<int> class_of(static_cast<size_t>(n));
+  for (int s = 0; s < n; ++s) class_of[s] = final[scc.component[s]] ? 1 : 0;
+  for (int previous = -1;;) {
+    std::map<std::vector<int>, int> classes;
+    std::vector<int> refined(static_cast<size_t>(n));
+    for (int s = 0; s < n; ++s) {
+      std::vector<int> signature = {class_of[s]};
+      for (int target : p->successor[s]) signature.push_back(target < 0 ? -1 : class_of[target]);
+      refined[s] = classes.emplace(signature, static_cast<int>(classes.size())).first->second;
+    }
+    class_of = std::move(refined);
+    if (static_cast<int>(classes.size()) == previous) break;
+    previous = static_cast<int>(classes.size());
+  }
+  const int classes = *std::max_element(class_of.begin(), class_of.end()) + 1;
+  Automaton result;
+  result.propositions = a.propositions;
+  result.name = a.name;
+  result.state_based_acceptance = true;
+  result.num_acceptance_sets = 1;
+  result.out.assign(static_cast<size_t>(classes), {});
+  result.accepting.assign(static_cast<size_t>(classes), false);
+  std::vector<bool> built(static_cast<size_t>(classes), false);
+  for (int s = 0; s < n; ++s) {
+    const int c = class_of[s];
+    if (built[c]) continue;
+    built[c] = true;
+    result.accepting[c] = final[scc.component[s]];
+    std::map<int, Guard> by_target;
+    for (size_t l = 0; l < p->letters.size(); ++l) {
+      const int target = p->successor[s][l];
+      if (target < 0) continue;
+      Cube letter;
+      for (int bit : bits)
+        (p->letters[l] >> bit & 1U ? letter.positive : letter.negative) |= PropSet{1} << bit;
+      by_target[class_of[target]].cubes.push_back(letter);
+    }
+    for (auto& [target, guard] : by_target)
+      result.out[c].push_back(Transition{target, simplify_guard(std::move(guard)), 0});
+  }
+  result.initial_state = class_of[0];
+  return remove_useless_states(result);
+}
+
+}  // namespace ferry::ltl

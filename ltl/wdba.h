@@ -1,0 +1,27 @@
+#pragma once
+// Minimization of weak deterministic Büchi automata (WDBA) for obligation formulas (Dax, Eisinger
+// & Klaedtke, ATVA 2007, "Mechanizing the powerset construction for restricted classes of
+// ω-automata"; as in Spot's minimize_obligation). The powerset construction of an automaton whose
+// language is an obligation gives a deterministic automaton in which a strongly connected component
+// is accepting iff some word looping in it is accepted by the original; merging states that agree
+// on every finite continuation (DFA minimization) then gives a small, often minimal, WDBA.
+#include <optional>
+
+#include "ltl/automaton.h"
+#include "ltl/formula.h"
+
+namespace ferry::ltl {
+
+/// Syntactic obligation class (Černá & Pelánková 2003), on NNF: Boolean combinations and X of
+/// syntactic safety formulas (literals, &, |, X, G, R) and syntactic guarantee formulas (literals,
+/// &, |, X, F, U). Such a formula's language is an obligation, so minimize_obligation applies.
+bool is_syntactic_obligation(const FormulaPtr& f);
+
+/// The minimized WDBA of `automaton` (state-based, one acceptance set, no edge to a rejecting sink)
+/// when its language is an obligation, or nothing when the powerset has more than `max_states`
+/// states or the guards use more than `max_propositions` propositions. For any other language the
+/// result is not equivalent: call it only on automata of obligation formulas.
+std::optional<Automaton> minimize_obligation(const Automaton& automaton, int max_states = 256,
+                                             int max_propositions = 8);
+
+}  // namespace ferry::ltl
