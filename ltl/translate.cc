@@ -198,6 +198,18 @@ class Translator {
     return std::uint32_t{1} << it->second;
   }
 
+  // A formula's expansion has a term per edge of its state: as many as max_states of them stop the
+  // translation as surely as that many states (F p1 & … & F pn has 2^n terms at its first state,
+  // and pruning them is quadratic).
+  std::vector<Term> within_budget(std::vector<Term> terms) const {
+    require_input(static_cast<int>(terms.size()) <= options_.max_states,
+                  "formula '" + source_text_ + "' needs more than " +
+                      std::to_string(options_.max_states) +
+                      " edges from one automaton state (the translation budget); split it into "
+                      "smaller tasks or simplify it");
+    return terms;
+  }
+
   // The expansion f ≡ ∨ (letter ∧ X next), memoized per subformula.
   const std::vector<Term>& expand(const FormulaPtr& f) {
     auto found = expansion_.find(f);
@@ -218,12 +230,12 @@ class Translator {
       case Op::kNot: return {Term{Cube{0, PropSet{1} << index_.at(c[0]->name())}, {}, 0}};
       case Op::kAnd: {
         std::vector<Term> terms = {Term{}};
-        for (const FormulaPtr& child : c) terms = product(terms, expand(child));
+        for (const FormulaPtr& child : c) terms = within_budget(product(terms, expand(child)));
         return terms;
       }
       case Op::kOr: {
         std::vector<Term> terms;
-        for (const FormulaPtr& child : c) terms = sum(std::move(terms), expand(child));
+        for (const FormulaPtr& child : c) terms = within_budget(sum(std::move(terms), expand(child)));
         return terms;
       }
       case Op::kNext: return obligation(c[0], 0);

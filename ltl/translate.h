@@ -21,8 +21,9 @@ struct TranslateOptions {
   /// Reduce the automata: drop states that cannot reach an accepting cycle, dominated edges and
   /// acceptance marks outside cycles, and merge bisimilar states.
   bool reduce = true;
-  /// The translation budget: more tableau states than this end in InputError (F p1 & … & F pn
-  /// needs 2^n states: n = 13 is refused rather than left to run for minutes).
+  /// The translation budget: more tableau states than this, or more edges from one state, end in
+  /// InputError (F p1 & … & F pn needs 2^n states: n = 13 is refused rather than left to run for
+  /// minutes).
   int max_states = kDefaultMaxTranslationStates;
 };
 

@@ -96,32 +96,43 @@ std::optional<Powerset> powerset(const Automaton& a, const std::vector<int>& bit
   return result;
 }
 
-// Whether some word that loops forever in `members` (one SCC of the powerset), read from the subset
-// `start` of it, is accepted by `a` from a state of that subset: the product of the component with
-// `a` has an accepting cycle. A fresh initial state 0 leads to every (start, q).
-bool component_accepts(const Automaton& a, const Powerset& p, const std::vector<int>& members,
-                       int start) {
-  std::vector<int> local(p.subsets.size(), -1);
-  for (size_t i = 0; i < members.size(); ++i) local[members[i]] = static_cast<int>(i);
-  const int n = a.num_states();
+// accepting[c] for each component c of the powerset: some word looping forever in c is accepted
+// by `a` (Dax et al.'s acceptance of a component). One product of the powerset with `a`, states
+// (subset S, state q ∈ S): a component is accepting iff a product component with an accepting
+// cycle projects into it.
+std::vector<bool> accepting_subset_components(const Automaton& a, const Powerset& p,
+                                              const SccDecomposition& subset_scc) {
+  std::map<std::pair<int, int>, int> id;
+  std::vector<std::pair<int, int>> pair_of;
   Automaton product;
   product.num_acceptance_sets = a.num_acceptance_sets;
-  product.out.assign(1 + members.size() * static_cast<size_t>(n), {});
-  auto id = [&](int member, int q) { return 1 + member * n + q; };
-  for (int q : p.subsets[start])
-    product.out[0].push_back(Transition{id(local[start], q), Guard::always(), 0});
-  for (size_t m = 0; m < members.size(); ++m) {
-    for (size_t l = 0; l < p.letters.size(); ++l) {
-      const int next = p.successor[members[m]][l];
-      if (next < 0 || local[next] < 0) continue;
-      for (int q : p.subsets[members[m]])
-        for (const Transition& e : a.out[q])
-          if (e.guard.matches(p.letters[l]))
-            product.out[id(static_cast<int>(m), q)].push_back(
-                Transition{id(local[next], e.target), Guard::always(), e.marks});
+  auto state_for = [&](int subset, int q) {
+    auto [it, inserted] = id.emplace(std::make_pair(subset, q), static_cast<int>(pair_of.size()));
+    if (inserted) {
+      pair_of.emplace_back(subset, q);
+      product.out.emplace_back();
     }
+    return it->second;
+  };
+  state_for(0, a.initial_state);
+  for (size_t i = 0; i < pair_of.size(); ++i) {
+    const auto [subset, q] = pair_of[i];
+    std::map<std::pair<int, std::uint32_t>, bool> edges;  // (target, marks), deduplicated
+    for (size_t l = 0; l < p.letters.size(); ++l) {
+      const int next = p.successor[subset][l];
+      if (next < 0) continue;
+      for (const Transition& e : a.out[q])
+        if (e.guard.matches(p.letters[l])) edges[{state_for(next, e.target), e.marks}] = true;
+    }
+    for (const auto& [edge, unused] : edges)
+      product.out[i].push_back(Transition{edge.first, Guard::always(), edge.second});
   }
-  return remove_useless_states(product).num_edges() > 0;
+  const SccDecomposition scc = strongly_connected_components(product);
+  const std::vector<bool> accepting = accepting_components(product, scc);
+  std::vector<bool> result(static_cast<size_t>(subset_scc.count), false);
+  for (size_t i = 0; i < pair_of.size(); ++i)
+    if (accepting[scc.component[i]]) result[subset_scc.component[pair_of[i].first]] = true;
+  return result;
 }
 
 }  // namespace
@@ -137,12 +148,12 @@ bool is_syntactic_obligation(const FormulaPtr& f) {
   }
 }
 
-std::optional<Automaton> minimize_obligation(const Automaton& a, int max_states,
-                                             int max_propositions) {
+std::optional<Automaton> minimize_obligation(const Automaton& a, const WdbaLimits& limits) {
   FERRY_CHECK(!a.state_based_acceptance);
   const std::vector<int> bits = guard_propositions(a);
-  if (static_cast<int>(bits.size()) > max_propositions) return std::nullopt;
-  const std::optional<Powerset> p = powerset(a, bits, max_states);
+  if (static_cast<int>(bits.size()) > limits.max_propositions || a.num_states() > limits.max_input_states)
+    return std::nullopt;
+  const std::optional<Powerset> p = powerset(a, bits, limits.max_powerset_states);
   if (!p) return std::nullopt;
   const int n = static_cast<int>(p->subsets.size());
   // The powerset as an automaton, for its SCCs.
@@ -158,6 +169,7 @@ std::optional<Automaton> minimize_obligation(const Automaton& a, int max_states,
   // accepting components. A component without a cycle is visited at most once by a run, so its
   // color is free: it takes the least color of its successors, which lets it merge with them below.
   // Components are numbered successors first.
+  const std::vector<bool> accepting = accepting_subset_components(a, *p, scc);
   const int top = 2 * scc.count + 2;
   std::vector<int> color(static_cast<size_t>(scc.count), top);
   for (int c = 0; c < scc.count; ++c) {
@@ -175,8 +187,7 @@ std::optional<Automaton> minimize_obligation(const Automaton& a, int max_states,
     if (!cyclic) {
       color[c] = least;
     } else {
-      const bool accepting = component_accepts(a, *p, members[c], members[c][0]);
-      color[c] = least % 2 == (accepting ? 0 : 1) ? least : least - 1;
+      color[c] = least % 2 == (accepting[c] ? 0 : 1) ? least : least - 1;
     }
   }
   std::vector<bool> final(static_cast<size_t>(scc.count));

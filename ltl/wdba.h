@@ -17,11 +17,17 @@ namespace ferry::ltl {
 /// &, |, X, F, U). Such a formula's language is an obligation, so minimize_obligation applies.
 bool is_syntactic_obligation(const FormulaPtr& f);
 
+/// The limits of minimize_obligation: the work is about (input states) × (powerset states) ×
+/// 2^(propositions), so F p1 & … & F p6 (64 states) is left to the other reductions.
+struct WdbaLimits {
+  int max_input_states = 32;
+  int max_powerset_states = 128;
+  int max_propositions = 6;
+};
+
 /// The minimized WDBA of `automaton` (state-based, one acceptance set, no edge to a rejecting sink)
-/// when its language is an obligation, or nothing when the powerset has more than `max_states`
-/// states or the guards use more than `max_propositions` propositions. For any other language the
-/// result is not equivalent: call it only on automata of obligation formulas.
-std::optional<Automaton> minimize_obligation(const Automaton& automaton, int max_states = 256,
-                                             int max_propositions = 8);
+/// when its language is an obligation, or nothing when it is over `limits`. For any other language
+/// the result is not equivalent: call it only on automata of obligation formulas.
+std::optional<Automaton> minimize_obligation(const Automaton& automaton, const WdbaLimits& limits = {});
 
 }  // namespace ferry::ltl

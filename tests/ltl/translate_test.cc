@@ -130,6 +130,27 @@ TEST(TranslateTest, RejectsMoreThan64Propositions) {
   EXPECT_EQ(translate_to_ba(parse(sixty_four)).propositions.size(), 64u);
 }
 
+TEST(TranslateTest, TheStateBudgetEndsInAClearError) {
+  // F p0 & … & F p13 needs 2^14 states, and its first state 2^14 edges; the default budget stops
+  // the tableau at 4096.
+  std::string text = "F p0";
+  for (int i = 1; i < 14; ++i) text += " & F p" + std::to_string(i);
+  try {
+    translate_to_tgba(parse(text));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("needs more than 4096 edges from one automaton state"),
+              std::string::npos)
+        << error.what();
+  }
+  // A smaller budget refuses a smaller formula; one within it translates.
+  TranslateOptions tight;
+  tight.max_states = 7;
+  EXPECT_THROW(translate_to_ba(parse("F p0 & F p1 & F p2"), tight), InputError);
+  EXPECT_THROW(translate_to_ba(parse("G(p0 | p1 | p2 | p3 | p4 | p5 | p6 | p7)"), tight), InputError);
+  EXPECT_EQ(translate_to_ba(parse("F p0 & F p1"), tight).num_states(), 4);
+}
+
 TEST(TranslateTest, RejectsMoreThan32Eventualities) {
   std::string text = "G F p0";
   for (int i = 1; i < 33; ++i) text += " & G F p" + std::to_string(i);
