@@ -8,7 +8,3 @@ if(FERRY_WITH_RENDERING)
 endif()
 ferry_add_bench(navfn_bench SOURCES navfn_bench.cc LIBS ferry::navfn ferry::scenario)
 ferry_add_bench(ltl_translate_bench SOURCES ltl_translate_bench.cc LIBS ferry::ltl)
-# Not a Google Benchmark: sizes against a reference translator's, over a corpus (see the file).
-add_executable(ltl_size_table ltl_size_table.cc)
-target_link_libraries(ltl_size_table PRIVATE ferry::ltl)
-ferry_set_warnings(ltl_size_table)

@@ -55,6 +55,17 @@ Automaton empty_language(const Automaton& a) {
   return result;
 }
 
+// Which of 64 fixed valuations the guard matches: equivalent guards have equal fingerprints.
+std::uint64_t guard_fingerprint(const Guard& guard) {
+  std::uint64_t fingerprint = 0;
+  std::uint64_t valuation = 0x9E3779B97F4A7C15ULL;
+  for (int bit = 0; bit < 64; ++bit) {
+    valuation = valuation * 6364136223846793005ULL + 1442695040888963407ULL;  // Knuth's MMIX LCG
+    if (guard.matches(valuation)) fingerprint |= std::uint64_t{1} << bit;
+  }
+  return fingerprint;
+}
+
 }  // namespace
 
 SccDecomposition strongly_connected_components(const Automaton& a) {
@@ -215,13 +226,23 @@ Automaton merge_bisimilar_states(const Automaton& a) {
     for (int s = 0; s < n; ++s) signatures[s] = signature_of(s);
     std::vector<int> refined(static_cast<size_t>(n), -1);
     std::vector<int> representative;
+    // Candidates are looked up by a fingerprint that equivalent signatures share, so that only
+    // states of one bucket are compared exactly (linear scans made 4096 states take a minute).
+    std::map<std::vector<std::uint64_t>, std::vector<int>> buckets;
     for (int s = 0; s < n; ++s) {
-      for (size_t c = 0; c < representative.size() && refined[s] < 0; ++c) {
-        const int r = representative[c];
-        if (class_of[r] == class_of[s] && same(signatures[r], signatures[s]))
-          refined[s] = static_cast<int>(c);
+      std::vector<std::uint64_t> key = {static_cast<std::uint64_t>(class_of[s])};
+      for (const auto& [marks_and_class, guard] : signatures[s]) {
+        key.push_back(marks_and_class.first);
+        key.push_back(static_cast<std::uint64_t>(marks_and_class.second));
+        key.push_back(guard_fingerprint(guard));
+      }
+      std::vector<int>& candidates = buckets[key];
+      for (size_t k = 0; k < candidates.size() && refined[s] < 0; ++k) {
+        const int c = candidates[k];
+        if (same(signatures[representative[c]], signatures[s])) refined[s] = c;
       }
       if (refined[s] < 0) {
+        candidates.push_back(static_cast<int>(representative.size()));
         refined[s] = static_cast<int>(representative.size());
         representative.push_back(s);
       }

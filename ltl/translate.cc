@@ -17,6 +17,9 @@ namespace ferry::ltl {
 namespace {
 
 constexpr int kMaxAcceptanceSets = 32;
+// The budget's edges: 16 per state of TranslateOptions::max_states (F p1 & … & F pn has 3^n edges:
+// n = 10 fits 4096 × 16, n = 11 does not; reducing 3^11 edges takes tens of seconds).
+constexpr int kEdgesPerStateOfBudget = 16;
 
 /// One disjunct of a formula's expansion: letter ∧ X(∧ next), postponing the eventualities in
 /// `promises` (bit k: acceptance set k is missed by the edge).
@@ -137,6 +140,7 @@ class Translator {
       return it->second;
     };
     tgba.initial_state = state_for(root_);
+    int num_edges = 0;
     while (!to_expand.empty()) {
       const int state = to_expand.front();
       to_expand.pop_front();
@@ -149,6 +153,12 @@ class Translator {
         const int target = state_for(successor);
         edges[{target, term.promises}].cubes.push_back(term.letter);
       }
+      num_edges += static_cast<int>(edges.size());
+      require_input(num_edges <= kEdgesPerStateOfBudget * options_.max_states,
+                    "formula '" + source_text_ + "' needs more than " +
+                        std::to_string(kEdgesPerStateOfBudget * options_.max_states) +
+                        " automaton edges (the translation budget); split it into smaller tasks "
+                        "or simplify it");
       for (auto& [key, guard] : edges)
         // The promises sit in `marks` until the number of sets is known (below).
         tgba.out[state].push_back(Transition{key.first, simplify_guard(std::move(guard)), key.second});
@@ -311,14 +321,20 @@ Automaton ba_of(const Tableau& t, const TranslateOptions& options) {
 
 }  // namespace
 
-Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
+Translation translate(const FormulaPtr& f, const TranslateOptions& options) {
   const Tableau t = tableau(f, options);
-  if (!options.reduce) return t.tgba;
+  Automaton ba = ba_of(t, options);
+  if (!options.reduce) return Translation{t.tgba, std::move(ba)};
   // The BA is a TGBA too: where degeneralization, WDBA minimization and the BA reductions end
   // smaller (the counter can let simulation merge what the generalized marks keep apart), the
   // TGBA mode returns it.
-  Automaton ba = reduce(as_transition_based(ba_of(t, options)));
-  return smaller(ba, t.tgba) ? ba : t.tgba;
+  Automaton ba_as_tgba = reduce(as_transition_based(ba));
+  return Translation{smaller(ba_as_tgba, t.tgba) ? std::move(ba_as_tgba) : t.tgba, std::move(ba)};
+}
+
+Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
+  if (!options.reduce) return tableau(f, options).tgba;
+  return translate(f, options).tgba;
 }
 
 Automaton degeneralize(const Automaton& tgba) {

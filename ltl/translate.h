@@ -21,9 +21,9 @@ struct TranslateOptions {
   /// Reduce the automata: drop states that cannot reach an accepting cycle, dominated edges and
   /// acceptance marks outside cycles, and merge bisimilar states.
   bool reduce = true;
-  /// The translation budget: more tableau states than this, or more edges from one state, end in
-  /// InputError (F p1 & … & F pn needs 2^n states: n = 13 is refused rather than left to run for
-  /// minutes).
+  /// The translation budget: more tableau states than this, more edges from one state or more than
+  /// 16 times as many edges in all end in InputError (F p1 & … & F pn needs 2^n states and 3^n
+  /// edges: n = 11 is refused rather than left to run for minutes).
   int max_states = kDefaultMaxTranslationStates;
 };
 
@@ -39,7 +39,16 @@ Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options
 /// restarts whenever the run enters another strongly connected component).
 Automaton degeneralize(const Automaton& tgba);
 
-/// degeneralize(translate_to_tgba(f)) followed, when options.reduce, by the BA reductions.
+/// degeneralize(translate_to_tgba(f)) followed, when options.reduce, by the BA reductions (or,
+/// for a syntactic obligation formula, the minimized weak deterministic automaton when smaller).
 Automaton translate_to_ba(const FormulaPtr& f, const TranslateOptions& options = {});
+
+/// Both automata from one tableau: what translate_to_tgba and translate_to_ba return, for half the
+/// work when both are needed.
+struct Translation {
+  Automaton tgba;
+  Automaton ba;
+};
+Translation translate(const FormulaPtr& f, const TranslateOptions& options = {});
 
 }  // namespace ferry::ltl

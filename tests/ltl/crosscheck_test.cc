@@ -154,8 +154,8 @@ void cross_check(const FormulaPtr& phi, const Reference& theirs, Tally& tally) {
   const FormulaPtr not_phi = make_unary(Op::kNot, phi);
   const Automaton& their_phi = theirs.phi;
   const Automaton& their_not_phi = theirs.not_phi;
-  const Automaton ours[2][2] = {{translate_to_ba(phi), translate_to_tgba(phi)},
-                                {translate_to_ba(not_phi), translate_to_tgba(not_phi)}};
+  const Translation positive = translate(phi), negative = translate(not_phi);
+  const Automaton ours[2][2] = {{positive.ba, positive.tgba}, {negative.ba, negative.tgba}};
   ++tally.formulas;
   for (int style = 0; style < 2; ++style) {
     const char* name = style == 0 ? "BA" : "TGBA";
@@ -218,7 +218,7 @@ TEST(CrossCheckTest, AcceptsExactlyTheSatisfyingLassos) {
   std::vector<FormulaPtr> formulas = random_formulas();
   for (const FormulaPtr& phi : pattern_formulas()) formulas.push_back(phi);
   for (const FormulaPtr& phi : formulas) {
-    const Automaton ba = translate_to_ba(phi), tgba = translate_to_tgba(phi);
+    const auto [tgba, ba] = translate(phi);
     TranslateOptions plain;
     plain.simplify = false;
     plain.reduce = false;
