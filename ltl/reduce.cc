@@ -161,6 +161,47 @@ Automaton remove_useless_states(const Automaton& a) {
   return restrict_to(a, keep);
 }
 
+Automaton remove_redundant_acceptance_sets(const Automaton& a) {
+  if (a.state_based_acceptance || a.num_acceptance_sets == 0) return a;
+  const SccDecomposition scc = strongly_connected_components(a);
+  // The mark sets of the edges that lie on cycles: only those decide acceptance.
+  std::vector<std::uint32_t> cycle_marks;
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s])
+      if (scc.component[s] >= 0 && scc.component[s] == scc.component[e.target]) cycle_marks.push_back(e.marks);
+  // Set j is redundant when it is on every cycle edge, or when some other kept set k is never on a
+  // cycle edge without j: a run seeing k infinitely often then sees j infinitely often too.
+  std::uint32_t kept = all_marks(a);
+  for (int j = 0; j < a.num_acceptance_sets; ++j) {
+    const std::uint32_t bit_j = 1U << j;
+    bool redundant = true;
+    for (std::uint32_t m : cycle_marks) redundant = redundant && (m & bit_j);
+    for (int k = 0; k < a.num_acceptance_sets && !redundant; ++k) {
+      const std::uint32_t bit_k = 1U << k;
+      if (k == j || !(kept & bit_k)) continue;
+      bool implied = true;
+      for (std::uint32_t m : cycle_marks) implied = implied && (!(m & bit_k) || (m & bit_j));
+      redundant = implied;
+    }
+    if (redundant) kept &= ~bit_j;
+  }
+  if (kept == all_marks(a)) return a;
+  std::vector<int> new_index(static_cast<size_t>(a.num_acceptance_sets), -1);
+  int count = 0;
+  for (int j = 0; j < a.num_acceptance_sets; ++j)
+    if (kept >> j & 1U) new_index[j] = count++;
+  Automaton result = a;
+  result.num_acceptance_sets = count;
+  for (auto& edges : result.out)
+    for (Transition& e : edges) {
+      std::uint32_t marks = 0;
+      for (int j = 0; j < a.num_acceptance_sets; ++j)
+        if ((e.marks >> j & 1U) && new_index[j] >= 0) marks |= 1U << new_index[j];
+      e.marks = marks;
+    }
+  return result;
+}
+
 Automaton simplify_edges(const Automaton& a) {
   const SccDecomposition scc = strongly_connected_components(a);
   Automaton result = a;
@@ -168,6 +209,8 @@ Automaton simplify_edges(const Automaton& a) {
     std::map<std::pair<int, std::uint32_t>, Guard> merged;
     for (const Transition& e : a.out[s]) {
       if (e.guard.cubes.empty()) continue;
+      // (Marks on the cycles of components that cannot accept do not matter either, but clearing
+      // them would weaken those edges as simulating edges: measured, it made some automata larger.)
       const bool on_cycle = scc.component[s] >= 0 && scc.component[s] == scc.component[e.target];
       const std::uint32_t marks = on_cycle ? e.marks : 0;
       Guard& guard = merged[{e.target, marks}];

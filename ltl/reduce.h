@@ -22,9 +22,12 @@ std::vector<bool> accepting_components(const Automaton& automaton, const SccDeco
 /// the initial state first, in breadth-first order. An empty language gives one state, no edges.
 Automaton remove_useless_states(const Automaton& automaton);
 
-/// Removes acceptance marks from edges that lie on no cycle (they cannot matter), merges the
-/// guards of edges with equal target and marks, and removes from an edge the letters of another
-/// edge of the same state to the same target with a superset of its marks.
+/// Drops the acceptance sets that every cycle edge carries, or that another kept set implies on
+/// cycle edges (seeing it infinitely often means seeing them infinitely often), renumbering the rest.
+Automaton remove_redundant_acceptance_sets(const Automaton& automaton);
+
+/// Removes acceptance marks from edges that lie on no cycle (they cannot matter), merges the guards of edges with equal target and marks, and removes from an edge the
+/// letters of another edge of the same state to the same target with a superset of its marks.
 Automaton simplify_edges(const Automaton& automaton);
 
 /// Merges states that are bisimilar (same acceptance, and for every (marks, class of target) the

@@ -329,7 +329,12 @@ Translation translate(const FormulaPtr& f, const TranslateOptions& options) {
   // smaller (the counter can let simulation merge what the generalized marks keep apart), the
   // TGBA mode returns it.
   Automaton ba_as_tgba = reduce(as_transition_based(ba));
-  return Translation{smaller(ba_as_tgba, t.tgba) ? std::move(ba_as_tgba) : t.tgba, std::move(ba)};
+  // Fewer acceptance sets can let the reductions merge more; the BA above is degeneralized from the
+  // automaton with all of them, as the counter's result depends on the sets (measured: dropping
+  // sets first made some BAs larger).
+  Automaton tgba = reduce(remove_redundant_acceptance_sets(t.tgba));
+  if (smaller(t.tgba, tgba)) tgba = t.tgba;
+  return Translation{smaller(ba_as_tgba, tgba) ? std::move(ba_as_tgba) : std::move(tgba), std::move(ba)};
 }
 
 Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {

@@ -224,5 +224,20 @@ TEST(ReduceTest, SimulationPrunesEdgesTowardSimulatedStates) {
   EXPECT_FALSE(direct_simulation(a)[0][1]);
 }
 
+// One state over {p, q}: p & q loops in sets 0 and 1, p & !q in set 0 only, !p in set 2 only.
+// Set 1 is never seen without set 0, so set 0 goes; sets 1 and 2 stay (renumbered 0 and 1).
+TEST(ReduceTest, RedundantAcceptanceSetsAreDropped) {
+  Automaton a;
+  a.propositions = {"p", "q"};
+  a.num_acceptance_sets = 3;
+  a.out = {{Transition{0, Guard{{Cube{3, 0}}}, 3U}, Transition{0, Guard{{Cube{1, 2}}}, 1U},
+            Transition{0, Guard{{Cube{0, 1}}}, 4U}}};
+  const Automaton reduced = remove_redundant_acceptance_sets(a);
+  EXPECT_EQ(reduced.num_acceptance_sets, 2);
+  EXPECT_EQ(reduced.out[0][0].marks, 1U);
+  EXPECT_EQ(reduced.out[0][1].marks, 0U);
+  EXPECT_EQ(reduced.out[0][2].marks, 2U);
+}
+
 }  // namespace
 }  // namespace ferry::ltl
