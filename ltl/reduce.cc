@@ -202,6 +202,50 @@ Automaton remove_redundant_acceptance_sets(const Automaton& a) {
   return result;
 }
 
+Automaton share_acceptance_sets(const Automaton& a) {
+  if (a.state_based_acceptance || a.num_acceptance_sets <= 1) return a;
+  const SccDecomposition scc = strongly_connected_components(a);
+  const auto on_cycle = [&](int s, const Transition& e) {
+    return scc.component[s] >= 0 && scc.component[s] == scc.component[e.target];
+  };
+  // relevant[c]: the sets missing from some cycle edge of component c.
+  std::vector<std::uint32_t> on_every_edge(static_cast<size_t>(scc.count), all_marks(a));
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s])
+      if (on_cycle(s, e)) on_every_edge[scc.component[s]] &= e.marks;
+  int shared = 0;
+  std::vector<std::uint32_t> relevant(static_cast<size_t>(scc.count));
+  for (int c = 0; c < scc.count; ++c) {
+    relevant[c] = all_marks(a) & ~on_every_edge[c];
+    int count = 0;
+    for (std::uint32_t m = relevant[c]; m != 0; m &= m - 1) ++count;
+    shared = std::max(shared, count);
+  }
+  if (shared >= a.num_acceptance_sets) return a;
+  // Component c maps its relevant sets, in order, to 0, 1, …; the shared sets it has no relevant
+  // set for are on all its cycle edges.
+  Automaton result = a;
+  result.num_acceptance_sets = shared;
+  const std::uint32_t all_shared = shared == 0 ? 0 : static_cast<std::uint32_t>((std::uint64_t{1} << shared) - 1);
+  for (int s = 0; s < a.num_states(); ++s) {
+    for (Transition& e : result.out[s]) {
+      if (!on_cycle(s, e)) {
+        e.marks = 0;
+        continue;
+      }
+      std::uint32_t marks = all_shared;
+      int index = 0;
+      for (int k = 0; k < a.num_acceptance_sets; ++k) {
+        if (!(relevant[scc.component[s]] >> k & 1U)) continue;
+        if (!(e.marks >> k & 1U)) marks &= ~(1U << index);
+        ++index;
+      }
+      e.marks = marks;
+    }
+  }
+  return result;
+}
+
 Automaton simplify_edges(const Automaton& a) {
   const SccDecomposition scc = strongly_connected_components(a);
   Automaton result = a;

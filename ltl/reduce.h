@@ -26,6 +26,11 @@ Automaton remove_useless_states(const Automaton& automaton);
 /// cycle edges (seeing it infinitely often means seeing them infinitely often), renumbering the rest.
 Automaton remove_redundant_acceptance_sets(const Automaton& automaton);
 
+/// A run ends in one strongly connected component, so components can share acceptance sets: each
+/// maps the sets missing from some of its cycle edges onto sets 0, 1, … and carries the others on
+/// all its cycle edges. The result has as many sets as the most demanding component needs.
+Automaton share_acceptance_sets(const Automaton& automaton);
+
 /// Removes acceptance marks from edges that lie on no cycle (they cannot matter), merges the guards of edges with equal target and marks, and removes from an edge the
 /// letters of another edge of the same state to the same target with a superset of its marks.
 Automaton simplify_edges(const Automaton& automaton);

@@ -329,11 +329,14 @@ Translation translate(const FormulaPtr& f, const TranslateOptions& options) {
   // smaller (the counter can let simulation merge what the generalized marks keep apart), the
   // TGBA mode returns it.
   Automaton ba_as_tgba = reduce(as_transition_based(ba));
-  // Fewer acceptance sets can let the reductions merge more; the BA above is degeneralized from the
-  // automaton with all of them, as the counter's result depends on the sets (measured: dropping
-  // sets first made some BAs larger).
-  Automaton tgba = reduce(remove_redundant_acceptance_sets(t.tgba));
-  if (smaller(t.tgba, tgba)) tgba = t.tgba;
+  // The same automaton without its redundant acceptance sets, reduced again (kept unless larger),
+  // then with the sets shared between components. The BA above is degeneralized from the one with
+  // all sets, as the counter's result depends on them (measured: starting from fewer sets made some
+  // BAs larger and none smaller; reducing again after sharing made some TGBAs larger).
+  Automaton tgba = t.tgba;
+  Automaton fewer_sets = reduce(remove_redundant_acceptance_sets(t.tgba));
+  if (!smaller(tgba, fewer_sets)) tgba = std::move(fewer_sets);
+  tgba = share_acceptance_sets(tgba);
   return Translation{smaller(ba_as_tgba, tgba) ? std::move(ba_as_tgba) : std::move(tgba), std::move(ba)};
 }
 

@@ -239,5 +239,28 @@ TEST(ReduceTest, RedundantAcceptanceSetsAreDropped) {
   EXPECT_EQ(reduced.out[0][2].marks, 2U);
 }
 
+// State 0 reads p to 1 or !p to 2. 1 loops on true, in set 0 on q; 2 loops on true, in set 1 on
+// r (set 0 on all of 2's loops, set 1 on all of 1's). Each component needs one set: they share it.
+TEST(ReduceTest, ComponentsShareAcceptanceSets) {
+  Automaton a;
+  a.propositions = {"p", "q", "r"};
+  a.num_acceptance_sets = 2;
+  const Guard p{{Cube{1, 0}}}, not_p{{Cube{0, 1}}}, q{{Cube{2, 0}}}, not_q{{Cube{0, 2}}},
+      r{{Cube{4, 0}}}, not_r{{Cube{0, 4}}};
+  a.out = {{Transition{1, p, 0}, Transition{2, not_p, 0}},
+           {Transition{1, q, 3U}, Transition{1, not_q, 2U}},
+           {Transition{2, r, 3U}, Transition{2, not_r, 1U}}};
+  const Automaton shared = share_acceptance_sets(a);
+  EXPECT_EQ(shared.num_acceptance_sets, 1);
+  EXPECT_EQ(shared.out[1][0].marks, 1U);
+  EXPECT_EQ(shared.out[1][1].marks, 0U);
+  EXPECT_EQ(shared.out[2][0].marks, 1U);
+  EXPECT_EQ(shared.out[2][1].marks, 0U);
+  // Same language: p q^ω and !p r^ω are accepted, p (!q)^ω is not.
+  EXPECT_TRUE(testing::accepts(shared, testing::Lasso{{{"p"}}, {{"q"}}}));
+  EXPECT_TRUE(testing::accepts(shared, testing::Lasso{{{}}, {{"r"}}}));
+  EXPECT_FALSE(testing::accepts(shared, testing::Lasso{{{"p"}}, {{"r"}}}));
+}
+
 }  // namespace
 }  // namespace ferry::ltl
