@@ -128,11 +128,8 @@ class Translator {
     auto state_for = [&](const FormulaPtr& f) {
       auto [it, inserted] = state_of.emplace(f, static_cast<int>(formula_of.size()));
       if (inserted) {
-        require_input(static_cast<int>(formula_of.size()) < options_.max_states,
-                      "formula '" + source_text_ + "' needs more than " +
-                          std::to_string(options_.max_states) +
-                          " automaton states (the translation budget); split it into smaller "
-                          "tasks or simplify it");
+        require_within_budget(static_cast<int>(formula_of.size()) + 1, options_.max_states,
+                              "automaton states");
         formula_of.push_back(f);
         tgba.out.emplace_back();
         to_expand.push_back(it->second);
@@ -154,11 +151,7 @@ class Translator {
         edges[{target, term.promises}].cubes.push_back(term.letter);
       }
       num_edges += static_cast<int>(edges.size());
-      require_input(num_edges <= kEdgesPerStateOfBudget * options_.max_states,
-                    "formula '" + source_text_ + "' needs more than " +
-                        std::to_string(kEdgesPerStateOfBudget * options_.max_states) +
-                        " automaton edges (the translation budget); split it into smaller tasks "
-                        "or simplify it");
+      require_within_budget(num_edges, kEdgesPerStateOfBudget * options_.max_states, "automaton edges");
       for (auto& [key, guard] : edges)
         // The promises sit in `marks` until the number of sets is known (below).
         tgba.out[state].push_back(Transition{key.first, simplify_guard(std::move(guard)), key.second});
@@ -212,12 +205,16 @@ class Translator {
   // translation as surely as that many states (F p1 & … & F pn has 2^n terms at its first state,
   // and pruning them is quadratic).
   std::vector<Term> within_budget(std::vector<Term> terms) const {
-    require_input(static_cast<int>(terms.size()) <= options_.max_states,
-                  "formula '" + source_text_ + "' needs more than " +
-                      std::to_string(options_.max_states) +
-                      " edges from one automaton state (the translation budget); split it into "
-                      "smaller tasks or simplify it");
+    require_within_budget(static_cast<int>(terms.size()), options_.max_states,
+                          "edges from one automaton state");
     return terms;
+  }
+
+  void require_within_budget(int count, int limit, const std::string& what) const {
+    require_input(count <= limit, "formula '" + source_text_ + "' needs more than " +
+                                      std::to_string(limit) + " " + what +
+                                      " (the translation budget); split it into smaller tasks or "
+                                      "simplify it");
   }
 
   // The expansion f ≡ ∨ (letter ∧ X next), memoized per subformula.
@@ -271,10 +268,6 @@ class Translator {
   std::unordered_map<FormulaPtr, int, FormulaHash, FormulaEqual> set_of_;
   std::unordered_map<FormulaPtr, std::vector<Term>, FormulaHash, FormulaEqual> expansion_;
 };
-
-}  // namespace
-
-namespace {
 
 // The tableau's TGBA, reduced when options.reduce: the automaton both modes start from, and
 // whether the (rewritten) formula is a syntactic obligation.
