@@ -1,5 +1,8 @@
 #include "ltl/containment.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include "common/errors.h"
 #include "ltl/reduce.h"
 #include "ltl/rewrite.h"
@@ -33,6 +36,12 @@ bool EmptinessOracle::proves_implies(const FormulaPtr& a, const FormulaPtr& b) {
 }
 
 namespace {
+
+bool share_a_proposition(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  std::vector<std::string> common;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
+  return !common.empty();
+}
 
 class LanguageSimplifier {
  public:
@@ -80,17 +89,21 @@ class LanguageSimplifier {
         const bool is_and = f->op() == Op::kAnd;
         std::vector<FormulaPtr> kept;
         for (const FormulaPtr& child : c) kept.push_back(run(child));
+        std::vector<std::vector<std::string>> names;
+        for (const FormulaPtr& child : kept) names.push_back(atomic_propositions(child));
         // Drop, one at a time, an operand that another remaining operand makes redundant: each
-        // step keeps the junction equivalent.
+        // step keeps the junction equivalent. Operands without a common proposition are skipped:
+        // one can imply the other only if it is false or the other true, which run() has decided.
         for (size_t i = 0; i < kept.size();) {
           bool redundant = false;
           for (size_t j = 0; j < kept.size() && !redundant; ++j) {
-            if (i == j) continue;
+            if (i == j || !share_a_proposition(names[i], names[j])) continue;
             redundant = is_and ? oracle_.proves_implies(kept[j], kept[i])
                                : oracle_.proves_implies(kept[i], kept[j]);
           }
           if (redundant) {
             kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(i));
+            names.erase(names.begin() + static_cast<std::ptrdiff_t>(i));
           } else {
             ++i;
           }
