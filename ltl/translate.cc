@@ -246,14 +246,25 @@ class Translator {
         return terms;
       }
       case Op::kNext: return obligation(c[0], 0);
-      case Op::kFinally:  // F b = b | X F b (postponing b)
-        return sum(expand(c[0]), obligation(f, promise(c[0])));
+      case Op::kFinally: {  // F b = b | X F b (postponing b)
+        // promise() numbers the acceptance sets as it meets eventualities, and so does expand():
+        // the order is spelled out, not left to the compiler's order of argument evaluation (which
+        // gave other set numbers, and other degeneralized sizes, with clang than with GCC).
+        const std::uint32_t postponed = promise(c[0]);
+        std::vector<Term> now = expand(c[0]);
+        return sum(std::move(now), obligation(f, postponed));
+      }
       case Op::kGlobally:  // G b = b & X G b
         return product(expand(c[0]), obligation(f, 0));
-      case Op::kUntil:  // a U b = b | (a & X(a U b)) (postponing b)
-        return sum(expand(c[1]), product(expand(c[0]), obligation(f, promise(c[1]))));
-      case Op::kRelease:  // a R b = b & (a | X(a R b))
-        return product(expand(c[1]), sum(expand(c[0]), obligation(f, 0)));
+      case Op::kUntil: {  // a U b = b | (a & X(a U b)) (postponing b)
+        const std::uint32_t postponed = promise(c[1]);  // in this order, as for F above
+        std::vector<Term> later = product(expand(c[0]), obligation(f, postponed));
+        return sum(expand(c[1]), later);
+      }
+      case Op::kRelease: {  // a R b = b & (a | X(a R b))
+        std::vector<Term> released = sum(expand(c[0]), obligation(f, 0));  // a first, as for F above
+        return product(expand(c[1]), released);
+      }
       default: FERRY_CHECK(false && "translator expects negation normal form"); return {};
     }
   }
