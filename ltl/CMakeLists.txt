@@ -6,9 +6,11 @@ ferry_add_module(ltl
     formula.cc
     parser.cc
     rewrite.cc
+    containment.cc
     guard_algebra.cc
     translate.cc
     reduce.cc
+    wdba.cc
     hoa.cc
     planning_problem.cc
     transition_system.cc

@@ -55,6 +55,17 @@ Automaton empty_language(const Automaton& a) {
   return result;
 }
 
+// Which of 64 fixed valuations the guard matches: equivalent guards have equal fingerprints.
+std::uint64_t guard_fingerprint(const Guard& guard) {
+  std::uint64_t fingerprint = 0;
+  std::uint64_t valuation = 0x9E3779B97F4A7C15ULL;
+  for (int bit = 0; bit < 64; ++bit) {
+    valuation = valuation * 6364136223846793005ULL + 1442695040888963407ULL;  // Knuth's MMIX LCG
+    if (guard.matches(valuation)) fingerprint |= std::uint64_t{1} << bit;
+  }
+  return fingerprint;
+}
+
 }  // namespace
 
 SccDecomposition strongly_connected_components(const Automaton& a) {
@@ -150,6 +161,91 @@ Automaton remove_useless_states(const Automaton& a) {
   return restrict_to(a, keep);
 }
 
+Automaton remove_redundant_acceptance_sets(const Automaton& a) {
+  if (a.state_based_acceptance || a.num_acceptance_sets == 0) return a;
+  const SccDecomposition scc = strongly_connected_components(a);
+  // The mark sets of the edges that lie on cycles: only those decide acceptance.
+  std::vector<std::uint32_t> cycle_marks;
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s])
+      if (scc.component[s] >= 0 && scc.component[s] == scc.component[e.target]) cycle_marks.push_back(e.marks);
+  // Set j is redundant when it is on every cycle edge, or when some other kept set k is never on a
+  // cycle edge without j: a run seeing k infinitely often then sees j infinitely often too.
+  std::uint32_t kept = all_marks(a);
+  for (int j = 0; j < a.num_acceptance_sets; ++j) {
+    const std::uint32_t bit_j = 1U << j;
+    bool redundant = true;
+    for (std::uint32_t m : cycle_marks) redundant = redundant && (m & bit_j);
+    for (int k = 0; k < a.num_acceptance_sets && !redundant; ++k) {
+      const std::uint32_t bit_k = 1U << k;
+      if (k == j || !(kept & bit_k)) continue;
+      bool implied = true;
+      for (std::uint32_t m : cycle_marks) implied = implied && (!(m & bit_k) || (m & bit_j));
+      redundant = implied;
+    }
+    if (redundant) kept &= ~bit_j;
+  }
+  if (kept == all_marks(a)) return a;
+  std::vector<int> new_index(static_cast<size_t>(a.num_acceptance_sets), -1);
+  int count = 0;
+  for (int j = 0; j < a.num_acceptance_sets; ++j)
+    if (kept >> j & 1U) new_index[j] = count++;
+  Automaton result = a;
+  result.num_acceptance_sets = count;
+  for (auto& edges : result.out)
+    for (Transition& e : edges) {
+      std::uint32_t marks = 0;
+      for (int j = 0; j < a.num_acceptance_sets; ++j)
+        if ((e.marks >> j & 1U) && new_index[j] >= 0) marks |= 1U << new_index[j];
+      e.marks = marks;
+    }
+  return result;
+}
+
+Automaton share_acceptance_sets(const Automaton& a) {
+  if (a.state_based_acceptance || a.num_acceptance_sets <= 1) return a;
+  const SccDecomposition scc = strongly_connected_components(a);
+  const auto on_cycle = [&](int s, const Transition& e) {
+    return scc.component[s] >= 0 && scc.component[s] == scc.component[e.target];
+  };
+  // relevant[c]: the sets missing from some cycle edge of component c.
+  std::vector<std::uint32_t> on_every_edge(static_cast<size_t>(scc.count), all_marks(a));
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s])
+      if (on_cycle(s, e)) on_every_edge[scc.component[s]] &= e.marks;
+  int shared = 0;
+  std::vector<std::uint32_t> relevant(static_cast<size_t>(scc.count));
+  for (int c = 0; c < scc.count; ++c) {
+    relevant[c] = all_marks(a) & ~on_every_edge[c];
+    int count = 0;
+    for (std::uint32_t m = relevant[c]; m != 0; m &= m - 1) ++count;
+    shared = std::max(shared, count);
+  }
+  if (shared >= a.num_acceptance_sets) return a;
+  // Component c maps its relevant sets, in order, to 0, 1, …; the shared sets it has no relevant
+  // set for are on all its cycle edges.
+  Automaton result = a;
+  result.num_acceptance_sets = shared;
+  const std::uint32_t all_shared = shared == 0 ? 0 : static_cast<std::uint32_t>((std::uint64_t{1} << shared) - 1);
+  for (int s = 0; s < a.num_states(); ++s) {
+    for (Transition& e : result.out[s]) {
+      if (!on_cycle(s, e)) {
+        e.marks = 0;
+        continue;
+      }
+      std::uint32_t marks = all_shared;
+      int index = 0;
+      for (int k = 0; k < a.num_acceptance_sets; ++k) {
+        if (!(relevant[scc.component[s]] >> k & 1U)) continue;
+        if (!(e.marks >> k & 1U)) marks &= ~(1U << index);
+        ++index;
+      }
+      e.marks = marks;
+    }
+  }
+  return result;
+}
+
 Automaton simplify_edges(const Automaton& a) {
   const SccDecomposition scc = strongly_connected_components(a);
   Automaton result = a;
@@ -157,6 +253,8 @@ Automaton simplify_edges(const Automaton& a) {
     std::map<std::pair<int, std::uint32_t>, Guard> merged;
     for (const Transition& e : a.out[s]) {
       if (e.guard.cubes.empty()) continue;
+      // (Marks on the cycles of components that cannot accept do not matter either, but clearing
+      // them would weaken those edges as simulating edges: measured, it made some automata larger.)
       const bool on_cycle = scc.component[s] >= 0 && scc.component[s] == scc.component[e.target];
       const std::uint32_t marks = on_cycle ? e.marks : 0;
       Guard& guard = merged[{e.target, marks}];
@@ -215,13 +313,23 @@ Automaton merge_bisimilar_states(const Automaton& a) {
     for (int s = 0; s < n; ++s) signatures[s] = signature_of(s);
     std::vector<int> refined(static_cast<size_t>(n), -1);
     std::vector<int> representative;
+    // Candidates are looked up by a fingerprint that equivalent signatures share, so that only
+    // states of one bucket are compared exactly (linear scans made 4096 states take a minute).
+    std::map<std::vector<std::uint64_t>, std::vector<int>> buckets;
     for (int s = 0; s < n; ++s) {
-      for (size_t c = 0; c < representative.size() && refined[s] < 0; ++c) {
-        const int r = representative[c];
-        if (class_of[r] == class_of[s] && same(signatures[r], signatures[s]))
-          refined[s] = static_cast<int>(c);
+      std::vector<std::uint64_t> key = {static_cast<std::uint64_t>(class_of[s])};
+      for (const auto& [marks_and_class, guard] : signatures[s]) {
+        key.push_back(marks_and_class.first);
+        key.push_back(static_cast<std::uint64_t>(marks_and_class.second));
+        key.push_back(guard_fingerprint(guard));
+      }
+      std::vector<int>& candidates = buckets[key];
+      for (size_t k = 0; k < candidates.size() && refined[s] < 0; ++k) {
+        const int c = candidates[k];
+        if (same(signatures[representative[c]], signatures[s])) refined[s] = c;
       }
       if (refined[s] < 0) {
+        candidates.push_back(static_cast<int>(representative.size()));
         refined[s] = static_cast<int>(representative.size());
         representative.push_back(s);
       }
@@ -247,13 +355,117 @@ Automaton merge_bisimilar_states(const Automaton& a) {
   }
 }
 
+namespace {
+// The same language with every edge that lies on no cycle in all acceptance sets: a run takes such
+// an edge at most once, so its marks cannot matter, and all marks let it simulate most.
+Automaton with_transient_edges_fully_marked(const Automaton& a) {
+  const SccDecomposition scc = strongly_connected_components(a);
+  Automaton result = a;
+  for (int s = 0; s < a.num_states(); ++s)
+    for (Transition& e : result.out[s])
+      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target]) e.marks = all_marks(a);
+  return result;
+}
+}  // namespace
+
+std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton) {
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  const int n = a.num_states();
+  std::vector<std::vector<bool>> simulates(static_cast<size_t>(n), std::vector<bool>(static_cast<size_t>(n), true));
+  if (a.state_based_acceptance)
+    for (int p = 0; p < n; ++p)
+      for (int q = 0; q < n; ++q) simulates[p][q] = !a.accepting[p] || a.accepting[q];
+  // q keeps simulating p while every edge p -(g, M)-> p' is covered, letter by letter, by edges
+  // q -(h, N)-> q' with M ⊆ N and q' simulating p'. Greatest fixpoint: remove pairs until stable.
+  auto covered = [&](int p, size_t edge, int q) {
+    const Transition& e = a.out[p][edge];
+    Guard cover;
+    for (size_t k = 0; k < a.out[q].size(); ++k) {
+      const Transition& f = a.out[q][k];
+      if ((e.marks & ~f.marks) == 0 && simulates[e.target][f.target])  // implies() needs no simplified DNF
+        cover.cubes.insert(cover.cubes.end(), f.guard.cubes.begin(), f.guard.cubes.end());
+    }
+    return implies(e.guard, cover);
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int p = 0; p < n; ++p)
+      for (int q = 0; q < n; ++q) {
+        if (p == q || !simulates[p][q]) continue;
+        for (size_t edge = 0; edge < a.out[p].size() && simulates[p][q]; ++edge)
+          if (!covered(p, edge, q)) {
+            simulates[p][q] = false;
+            changed = true;
+          }
+      }
+  }
+  return simulates;
+}
+
+Automaton reduce_by_simulation(const Automaton& automaton) {
+  const int n = automaton.num_states();
+  if (n == 0 || n > kMaxSimulationStates) return automaton;
+  // The quotient keeps the marks the simulation was computed with (merging states can put a
+  // transient edge on a cycle); simplify_edges clears those of edges still transient afterwards.
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  const std::vector<std::vector<bool>> simulates = direct_simulation(a);
+  // Quotient: states that simulate each other are one class (the first of them names it).
+  std::vector<int> class_of(static_cast<size_t>(n), -1);
+  std::vector<int> representative;
+  for (int s = 0; s < n; ++s) {
+    for (size_t c = 0; c < representative.size() && class_of[s] < 0; ++c) {
+      const int r = representative[c];
+      if (simulates[s][r] && simulates[r][s]) class_of[s] = static_cast<int>(c);
+    }
+    if (class_of[s] < 0) {
+      class_of[s] = static_cast<int>(representative.size());
+      representative.push_back(s);
+    }
+  }
+  const int classes = static_cast<int>(representative.size());
+  // Every member's edges, retargeted to classes and merged per (target, marks).
+  std::vector<std::map<std::pair<int, std::uint32_t>, Guard>> edges(static_cast<size_t>(classes));
+  for (int s = 0; s < n; ++s)
+    for (const Transition& e : a.out[s]) {
+      Guard& guard = edges[class_of[s]][{class_of[e.target], e.marks}];
+      guard = disjoin(guard, e.guard);
+    }
+  // Pruning little brothers: letters of an edge that another edge of the same state reads too,
+  // with at least its marks and a target that strictly simulates its target (or the same target
+  // with strictly more marks), are never needed (direct simulation; Somenzi & Bloem 2000,
+  // Bustan & Grumberg 2003). Strictness makes "dominated by" a strict order, so all of them can go
+  // at once: a dominating edge is itself dominated only by edges that dominate the first.
+  auto class_simulates = [&](int c, int d) { return simulates[representative[c]][representative[d]]; };
+  Automaton result = a;
+  result.out.assign(static_cast<size_t>(classes), {});
+  if (a.state_based_acceptance) {
+    result.accepting.assign(static_cast<size_t>(classes), false);
+    for (int c = 0; c < classes; ++c) result.accepting[c] = a.accepting[representative[c]];
+  }
+  for (int c = 0; c < classes; ++c) {
+    for (const auto& [key, guard] : edges[c]) {
+      const auto& [target, marks] = key;
+      Guard kept = guard;
+      for (const auto& [other_key, other_guard] : edges[c]) {
+        const auto& [other_target, other_marks] = other_key;
+        if (kept.cubes.empty()) break;
+        if (other_key == key || (marks & ~other_marks) != 0 || !class_simulates(target, other_target)) continue;
+        kept = subtract(kept, other_guard);
+      }
+      if (!kept.cubes.empty()) result.out[c].push_back(Transition{target, simplify_guard(kept), marks});
+    }
+  }
+  result.initial_state = class_of[a.initial_state];
+  return result;
+}
+
 Automaton reduce(const Automaton& automaton) {
   Automaton a = automaton;
   for (int round = 0; round < 8; ++round) {
     const int states = a.num_states(), edges = a.num_edges();
     a = remove_useless_states(simplify_edges(a));
     a = merge_bisimilar_states(a);
-    a = remove_useless_states(a);  // renumbers breadth-first
+    a = remove_useless_states(reduce_by_simulation(a));  // renumbers breadth-first
     if (a.num_states() == states && a.num_edges() == edges) break;
   }
   return a;

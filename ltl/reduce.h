@@ -22,14 +22,34 @@ std::vector<bool> accepting_components(const Automaton& automaton, const SccDeco
 /// the initial state first, in breadth-first order. An empty language gives one state, no edges.
 Automaton remove_useless_states(const Automaton& automaton);
 
-/// Removes acceptance marks from edges that lie on no cycle (they cannot matter), merges the
-/// guards of edges with equal target and marks, and removes from an edge the letters of another
-/// edge of the same state to the same target with a superset of its marks.
+/// Drops the acceptance sets that every cycle edge carries, or that another kept set implies on
+/// cycle edges (seeing it infinitely often means seeing them infinitely often), renumbering the rest.
+Automaton remove_redundant_acceptance_sets(const Automaton& automaton);
+
+/// A run ends in one strongly connected component, so components can share acceptance sets: each
+/// maps the sets missing from some of its cycle edges onto sets 0, 1, … and carries the others on
+/// all its cycle edges. The result has as many sets as the most demanding component needs.
+Automaton share_acceptance_sets(const Automaton& automaton);
+
+/// Removes acceptance marks from edges that lie on no cycle (they cannot matter), merges the guards of edges with equal target and marks, and removes from an edge the
+/// letters of another edge of the same state to the same target with a superset of its marks.
 Automaton simplify_edges(const Automaton& automaton);
 
 /// Merges states that are bisimilar (same acceptance, and for every (marks, class of target) the
 /// same guard up to equivalence), by partition refinement.
 Automaton merge_bisimilar_states(const Automaton& automaton);
+
+/// simulates[p][q]: q directly simulates p (every run from p has a run from q over the same word,
+/// step by step, whose edges carry at least the same marks and, state-based, visit an accepting
+/// state whenever p's do), so L(p) ⊆ L(q). Marks on edges outside cycles count as all marks.
+std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton);
+
+/// Automata with more states are left to bisimulation (the simulation is quadratic in states).
+inline constexpr int kMaxSimulationStates = 400;
+
+/// Merges states that simulate each other and removes from each edge the letters that another
+/// edge of its state reads toward a strictly simulating target with at least its marks.
+Automaton reduce_by_simulation(const Automaton& automaton);
 
 /// All of the above, to a fixpoint.
 Automaton reduce(const Automaton& automaton);

@@ -7,14 +7,19 @@
 #include <unordered_set>
 
 #include "common/errors.h"
+#include "ltl/containment.h"
 #include "ltl/guard_algebra.h"
 #include "ltl/reduce.h"
 #include "ltl/rewrite.h"
+#include "ltl/wdba.h"
 
 namespace ferry::ltl {
 namespace {
 
 constexpr int kMaxAcceptanceSets = 32;
+// The budget's edges: 16 per state of TranslateOptions::max_states (F p1 & … & F pn has 3^n edges:
+// n = 10 fits 4096 × 16, n = 11 does not; reducing 3^11 edges takes tens of seconds).
+constexpr int kEdgesPerStateOfBudget = 16;
 
 /// One disjunct of a formula's expansion: letter ∧ X(∧ next), postponing the eventualities in
 /// `promises` (bit k: acceptance set k is missed by the edge).
@@ -86,7 +91,9 @@ class Translator {
  public:
   Translator(const FormulaPtr& formula, const TranslateOptions& options)
       : options_(options), source_text_(shortened(formula->to_string())) {
-    root_ = options.simplify ? simplify(formula) : negation_normal_form(formula);
+    root_ = !options.simplify            ? negation_normal_form(formula)
+            : options.language_simplify ? simplify_by_language(formula)
+                                        : simplify(formula);
     const std::vector<std::string> names = atomic_propositions(root_);
     const std::vector<std::string> all_names = atomic_propositions(formula);
     require_input(static_cast<int>(all_names.size()) <= kMaxPropositions,
@@ -108,6 +115,8 @@ class Translator {
                       " acceptance sets are supported");
   }
 
+  const FormulaPtr& root() const { return root_; }
+
   Automaton run() {
     Automaton tgba;
     tgba.propositions = propositions_;
@@ -119,6 +128,8 @@ class Translator {
     auto state_for = [&](const FormulaPtr& f) {
       auto [it, inserted] = state_of.emplace(f, static_cast<int>(formula_of.size()));
       if (inserted) {
+        require_within_budget(static_cast<int>(formula_of.size()) + 1, options_.max_states,
+                              "automaton states");
         formula_of.push_back(f);
         tgba.out.emplace_back();
         to_expand.push_back(it->second);
@@ -126,6 +137,7 @@ class Translator {
       return it->second;
     };
     tgba.initial_state = state_for(root_);
+    int num_edges = 0;
     while (!to_expand.empty()) {
       const int state = to_expand.front();
       to_expand.pop_front();
@@ -138,6 +150,8 @@ class Translator {
         const int target = state_for(successor);
         edges[{target, term.promises}].cubes.push_back(term.letter);
       }
+      num_edges += static_cast<int>(edges.size());
+      require_within_budget(num_edges, kEdgesPerStateOfBudget * options_.max_states, "automaton edges");
       for (auto& [key, guard] : edges)
         // The promises sit in `marks` until the number of sets is known (below).
         tgba.out[state].push_back(Transition{key.first, simplify_guard(std::move(guard)), key.second});
@@ -187,6 +201,22 @@ class Translator {
     return std::uint32_t{1} << it->second;
   }
 
+  // A formula's expansion has a term per edge of its state: as many as max_states of them stop the
+  // translation as surely as that many states (F p1 & … & F pn has 2^n terms at its first state,
+  // and pruning them is quadratic).
+  std::vector<Term> within_budget(std::vector<Term> terms) const {
+    require_within_budget(static_cast<int>(terms.size()), options_.max_states,
+                          "edges from one automaton state");
+    return terms;
+  }
+
+  void require_within_budget(int count, int limit, const std::string& what) const {
+    require_input(count <= limit, "formula '" + source_text_ + "' needs more than " +
+                                      std::to_string(limit) + " " + what +
+                                      " (the translation budget); split it into smaller tasks or "
+                                      "simplify it");
+  }
+
   // The expansion f ≡ ∨ (letter ∧ X next), memoized per subformula.
   const std::vector<Term>& expand(const FormulaPtr& f) {
     auto found = expansion_.find(f);
@@ -207,23 +237,34 @@ class Translator {
       case Op::kNot: return {Term{Cube{0, PropSet{1} << index_.at(c[0]->name())}, {}, 0}};
       case Op::kAnd: {
         std::vector<Term> terms = {Term{}};
-        for (const FormulaPtr& child : c) terms = product(terms, expand(child));
+        for (const FormulaPtr& child : c) terms = within_budget(product(terms, expand(child)));
         return terms;
       }
       case Op::kOr: {
         std::vector<Term> terms;
-        for (const FormulaPtr& child : c) terms = sum(std::move(terms), expand(child));
+        for (const FormulaPtr& child : c) terms = within_budget(sum(std::move(terms), expand(child)));
         return terms;
       }
       case Op::kNext: return obligation(c[0], 0);
-      case Op::kFinally:  // F b = b | X F b (postponing b)
-        return sum(expand(c[0]), obligation(f, promise(c[0])));
+      case Op::kFinally: {  // F b = b | X F b (postponing b)
+        // promise() numbers the acceptance sets as it meets eventualities, and so does expand():
+        // the order is spelled out, not left to the compiler's order of argument evaluation (which
+        // gave other set numbers, and other degeneralized sizes, with clang than with GCC).
+        const std::uint32_t postponed = promise(c[0]);
+        std::vector<Term> now = expand(c[0]);
+        return sum(std::move(now), obligation(f, postponed));
+      }
       case Op::kGlobally:  // G b = b & X G b
         return product(expand(c[0]), obligation(f, 0));
-      case Op::kUntil:  // a U b = b | (a & X(a U b)) (postponing b)
-        return sum(expand(c[1]), product(expand(c[0]), obligation(f, promise(c[1]))));
-      case Op::kRelease:  // a R b = b & (a | X(a R b))
-        return product(expand(c[1]), sum(expand(c[0]), obligation(f, 0)));
+      case Op::kUntil: {  // a U b = b | (a & X(a U b)) (postponing b)
+        const std::uint32_t postponed = promise(c[1]);  // in this order, as for F above
+        std::vector<Term> later = product(expand(c[0]), obligation(f, postponed));
+        return sum(expand(c[1]), later);
+      }
+      case Op::kRelease: {  // a R b = b & (a | X(a R b))
+        std::vector<Term> released = sum(expand(c[0]), obligation(f, 0));  // a first, as for F above
+        return product(expand(c[1]), released);
+      }
       default: FERRY_CHECK(false && "translator expects negation normal form"); return {};
     }
   }
@@ -239,11 +280,73 @@ class Translator {
   std::unordered_map<FormulaPtr, std::vector<Term>, FormulaHash, FormulaEqual> expansion_;
 };
 
+// The tableau's TGBA, reduced when options.reduce: the automaton both modes start from, and
+// whether the (rewritten) formula is a syntactic obligation.
+struct Tableau {
+  Automaton tgba;
+  bool obligation = false;
+};
+Tableau tableau(const FormulaPtr& f, const TranslateOptions& options) {
+  Translator translator(f, options);
+  Automaton tgba = translator.run();
+  return Tableau{options.reduce ? reduce(tgba) : tgba, is_syntactic_obligation(translator.root())};
+}
+
+// The BA read as a TGBA with one acceptance set: an edge is in the set iff it leaves an accepting
+// state (visiting accepting states infinitely often = taking such edges infinitely often).
+Automaton as_transition_based(const Automaton& ba) {
+  Automaton tgba = ba;
+  tgba.state_based_acceptance = false;
+  tgba.accepting.clear();
+  tgba.num_acceptance_sets = 1;
+  for (int s = 0; s < ba.num_states(); ++s)
+    for (Transition& e : tgba.out[s]) e.marks = ba.accepting[s] ? 1U : 0U;
+  return tgba;
+}
+
+bool smaller(const Automaton& a, const Automaton& b) {
+  return a.num_states() != b.num_states() ? a.num_states() < b.num_states()
+                                          : a.num_edges() < b.num_edges();
+}
+
+// The degeneralized tableau or, for an obligation formula, its minimized weak deterministic
+// automaton when that is smaller.
+Automaton ba_of(const Tableau& t, const TranslateOptions& options) {
+  Automaton ba = degeneralize(t.tgba);
+  if (!options.reduce) return ba;
+  ba = reduce(ba);
+  if (t.obligation)
+    if (std::optional<Automaton> wdba = minimize_obligation(t.tgba)) {
+      Automaton reduced = reduce(*wdba);
+      if (smaller(reduced, ba)) ba = std::move(reduced);
+    }
+  return ba;
+}
+
 }  // namespace
 
+Translation translate(const FormulaPtr& f, const TranslateOptions& options) {
+  const Tableau t = tableau(f, options);
+  Automaton ba = ba_of(t, options);
+  if (!options.reduce) return Translation{t.tgba, std::move(ba)};
+  // The BA is a TGBA too: where degeneralization, WDBA minimization and the BA reductions end
+  // smaller (the counter can let simulation merge what the generalized marks keep apart), the
+  // TGBA mode returns it.
+  Automaton ba_as_tgba = reduce(as_transition_based(ba));
+  // The same automaton without its redundant acceptance sets, reduced again (kept unless larger),
+  // then with the sets shared between components. The BA above is degeneralized from the one with
+  // all sets, as the counter's result depends on them (measured: starting from fewer sets made some
+  // BAs larger and none smaller; reducing again after sharing made some TGBAs larger).
+  Automaton tgba = t.tgba;
+  Automaton fewer_sets = reduce(remove_redundant_acceptance_sets(t.tgba));
+  if (!smaller(tgba, fewer_sets)) tgba = std::move(fewer_sets);
+  tgba = share_acceptance_sets(tgba);
+  return Translation{smaller(ba_as_tgba, tgba) ? std::move(ba_as_tgba) : std::move(tgba), std::move(ba)};
+}
+
 Automaton translate_to_tgba(const FormulaPtr& f, const TranslateOptions& options) {
-  Automaton tgba = Translator(f, options).run();
-  return options.reduce ? reduce(tgba) : tgba;
+  if (!options.reduce) return tableau(f, options).tgba;
+  return translate(f, options).tgba;
 }
 
 Automaton degeneralize(const Automaton& tgba) {
@@ -331,8 +434,7 @@ Automaton degeneralize(const Automaton& tgba) {
 }
 
 Automaton translate_to_ba(const FormulaPtr& f, const TranslateOptions& options) {
-  Automaton ba = degeneralize(translate_to_tgba(f, options));
-  return options.reduce ? reduce(ba) : ba;
+  return ba_of(tableau(f, options), options);
 }
 
 }  // namespace ferry::ltl

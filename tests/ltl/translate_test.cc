@@ -10,7 +10,10 @@
 #include "ltl/guard_algebra.h"
 #include "lasso_evaluator.h"
 #include "ltl/reduce.h"
+#include "ltl/rewrite.h"
+#include "ltl/wdba.h"
 #include "omega_oracle.h"
+#include "random_formulas.h"
 
 namespace ferry::ltl {
 namespace {
@@ -44,6 +47,36 @@ TEST(TranslateTest, GeneralizedBuchiConjunctionsNeedNPlusOneStates) {
     const FormulaPtr f = parse(gf_conjunction(n));
     EXPECT_EQ(translate_to_tgba(f).num_states(), 1) << n;
     EXPECT_EQ(translate_to_ba(f).num_states(), n + 1) << n;
+  }
+}
+
+TEST(TranslateTest, TgbaIsNeverLargerThanTheBa) {
+  // Seeded random formulas of every operator (the cross-check's generator), both polarities.
+  std::mt19937_64 rng(20261217);
+  for (int i = 0; i < 200; ++i) {
+    const FormulaPtr f = testing::random_formula(rng, 4 + i % 12, 3);
+    for (const FormulaPtr& g : {f, make_unary(Op::kNot, f)}) {
+      const Automaton tgba = translate_to_tgba(g), ba = translate_to_ba(g);
+      EXPECT_LE(tgba.num_states(), ba.num_states()) << g->to_string();
+      EXPECT_FALSE(tgba.state_based_acceptance);
+    }
+  }
+}
+
+TEST(TranslateTest, ObligationFormulasGetTheirMinimalWeakDeterministicAutomaton) {
+  EXPECT_TRUE(is_syntactic_obligation(simplify(parse("G !p0 | F(p0 & F p1)"))));
+  EXPECT_TRUE(is_syntactic_obligation(simplify(parse("F p0 <-> F p1"))));
+  EXPECT_FALSE(is_syntactic_obligation(simplify(parse("G F p0"))));
+  EXPECT_FALSE(is_syntactic_obligation(simplify(parse("G(p0 -> F p1)"))));
+  // (formula, BA states): the minimal WDBA's sizes (Spot 2.9 ltl2tgba -B gives the same).
+  const std::pair<const char*, int> expected[] = {
+      {"G !p0 | F(p0 & F p1)", 3}, {"F p0 <-> F p1", 4}, {"!(F p0 <-> F p1)", 3},
+      {"F(p0 & X F p1) -> (!p0 U p2)", 3}};
+  for (const auto& [text, states] : expected) {
+    const Automaton ba = translate_to_ba(parse(text));
+    EXPECT_EQ(ba.num_states(), states) << text;
+    const Automaton not_ba = translate_to_ba(make_unary(Op::kNot, parse(text)));
+    EXPECT_TRUE(testing::intersection_is_empty(ba, not_ba)) << text;
   }
 }
 
@@ -97,6 +130,27 @@ TEST(TranslateTest, RejectsMoreThan64Propositions) {
   EXPECT_EQ(translate_to_ba(parse(sixty_four)).propositions.size(), 64u);
 }
 
+TEST(TranslateTest, TheStateBudgetEndsInAClearError) {
+  // F p0 & … & F p13 needs 2^14 states, and its first state 2^14 edges; the default budget stops
+  // the tableau at 4096.
+  std::string text = "F p0";
+  for (int i = 1; i < 14; ++i) text += " & F p" + std::to_string(i);
+  try {
+    translate_to_tgba(parse(text));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("needs more than 4096 edges from one automaton state"),
+              std::string::npos)
+        << error.what();
+  }
+  // A smaller budget refuses a smaller formula; one within it translates.
+  TranslateOptions tight;
+  tight.max_states = 7;
+  EXPECT_THROW(translate_to_ba(parse("F p0 & F p1 & F p2"), tight), InputError);
+  EXPECT_THROW(translate_to_ba(parse("G(p0 | p1 | p2 | p3 | p4 | p5 | p6 | p7)"), tight), InputError);
+  EXPECT_EQ(translate_to_ba(parse("F p0 & F p1"), tight).num_states(), 4);
+}
+
 TEST(TranslateTest, RejectsMoreThan32Eventualities) {
   std::string text = "G F p0";
   for (int i = 1; i < 33; ++i) text += " & G F p" + std::to_string(i);
@@ -145,6 +199,67 @@ TEST(ReduceTest, SccsFollowEdges) {
   const SccDecomposition scc = strongly_connected_components(a);
   for (int s = 0; s < a.num_states(); ++s)
     for (const Transition& e : a.out[s]) EXPECT_LE(scc.component[e.target], scc.component[s]);
+}
+
+// Two states over {p}: 0 loops on true in set 0 and reads p to 1; 1 loops on p in set 0. State 0
+// simulates 1 (it reads everything 1 reads, with the same marks, staying where it simulates), not
+// conversely (1 cannot read !p). The edge 0 -p-> 1 is a little brother of the loop and goes.
+TEST(ReduceTest, SimulationPrunesEdgesTowardSimulatedStates) {
+  Automaton a;
+  a.propositions = {"p"};
+  a.num_acceptance_sets = 1;
+  const Cube p{1, 0};
+  a.out = {{Transition{0, Guard::always(), 1U}, Transition{1, Guard{{p}}, 1U}},
+           {Transition{1, Guard{{p}}, 1U}}};
+  const std::vector<std::vector<bool>> simulates = direct_simulation(a);
+  EXPECT_TRUE(simulates[1][0]);
+  EXPECT_FALSE(simulates[0][1]);
+  const Automaton reduced = remove_useless_states(reduce_by_simulation(a));
+  EXPECT_EQ(reduced.num_states(), 1);
+  EXPECT_EQ(reduced.num_edges(), 1);
+  // Without the mark on 0's loop, 0 still simulates 1 (through its edge to 1, which lies on no
+  // cycle and so counts as fully marked), and 1 still cannot read !p.
+  a.out[0][0].marks = 0;
+  EXPECT_TRUE(direct_simulation(a)[1][0]);
+  EXPECT_FALSE(direct_simulation(a)[0][1]);
+}
+
+// One state over {p, q}: p & q loops in sets 0 and 1, p & !q in set 0 only, !p in set 2 only.
+// Set 1 is never seen without set 0, so set 0 goes; sets 1 and 2 stay (renumbered 0 and 1).
+TEST(ReduceTest, RedundantAcceptanceSetsAreDropped) {
+  Automaton a;
+  a.propositions = {"p", "q"};
+  a.num_acceptance_sets = 3;
+  a.out = {{Transition{0, Guard{{Cube{3, 0}}}, 3U}, Transition{0, Guard{{Cube{1, 2}}}, 1U},
+            Transition{0, Guard{{Cube{0, 1}}}, 4U}}};
+  const Automaton reduced = remove_redundant_acceptance_sets(a);
+  EXPECT_EQ(reduced.num_acceptance_sets, 2);
+  EXPECT_EQ(reduced.out[0][0].marks, 1U);
+  EXPECT_EQ(reduced.out[0][1].marks, 0U);
+  EXPECT_EQ(reduced.out[0][2].marks, 2U);
+}
+
+// State 0 reads p to 1 or !p to 2. 1 loops on true, in set 0 on q; 2 loops on true, in set 1 on
+// r (set 0 on all of 2's loops, set 1 on all of 1's). Each component needs one set: they share it.
+TEST(ReduceTest, ComponentsShareAcceptanceSets) {
+  Automaton a;
+  a.propositions = {"p", "q", "r"};
+  a.num_acceptance_sets = 2;
+  const Guard p{{Cube{1, 0}}}, not_p{{Cube{0, 1}}}, q{{Cube{2, 0}}}, not_q{{Cube{0, 2}}},
+      r{{Cube{4, 0}}}, not_r{{Cube{0, 4}}};
+  a.out = {{Transition{1, p, 0}, Transition{2, not_p, 0}},
+           {Transition{1, q, 3U}, Transition{1, not_q, 2U}},
+           {Transition{2, r, 3U}, Transition{2, not_r, 1U}}};
+  const Automaton shared = share_acceptance_sets(a);
+  EXPECT_EQ(shared.num_acceptance_sets, 1);
+  EXPECT_EQ(shared.out[1][0].marks, 1U);
+  EXPECT_EQ(shared.out[1][1].marks, 0U);
+  EXPECT_EQ(shared.out[2][0].marks, 1U);
+  EXPECT_EQ(shared.out[2][1].marks, 0U);
+  // Same language: p q^ω and !p r^ω are accepted, p (!q)^ω is not.
+  EXPECT_TRUE(testing::accepts(shared, testing::Lasso{{{"p"}}, {{"q"}}}));
+  EXPECT_TRUE(testing::accepts(shared, testing::Lasso{{{}}, {{"r"}}}));
+  EXPECT_FALSE(testing::accepts(shared, testing::Lasso{{{"p"}}, {{"r"}}}));
 }
 
 }  // namespace
