@@ -8,6 +8,7 @@
 #include "apps/command_registry.h"
 #include "common/echoed.h"
 #include "common/errors.h"
+#include "ltl/containment.h"
 #include "ltl/formula.h"
 #include "ltl/hoa.h"
 #include "ltl/rewrite.h"
@@ -25,7 +26,8 @@ std::string mark_list(std::uint32_t marks) {
 
 void print_readable(const ltl::Automaton& a, const ltl::FormulaPtr& formula, bool simplified) {
   std::cout << "formula     " << formula->to_string() << "\n";
-  if (simplified) std::cout << "simplified  " << ltl::simplify(formula)->to_string() << "\n";
+  // The formula the translator works on (TranslateOptions: rewriting plus the language-based rules).
+  if (simplified) std::cout << "simplified  " << ltl::simplify_by_language(formula)->to_string() << "\n";
   std::cout << "automaton   "
             << (a.state_based_acceptance
                     ? std::string("Büchi, state-based acceptance")
