@@ -122,8 +122,10 @@ class Checker {
   };
   using PartsFn = std::function<std::vector<BodyPart>()>;
 
+  // t_begin: where the entry starts when it is earlier than t (an interval [t_k, t_k+1] inferred
+  // from two samples); NaN means t.
   void record(const Key& key, long step, int round, double t, double value, double threshold, const std::string& quantity,
-              const PartsFn& parts, const std::string& detail);
+              const PartsFn& parts, const std::string& detail, double t_begin = std::numeric_limits<double>::quiet_NaN());
   void record_discrete(long step, int round, double t, const std::string& detail) {
     record({"discrete", -1, -1, -1, false, detail}, step, round, t, 0, 0, "", nullptr, detail);
   }
@@ -139,6 +141,7 @@ class Checker {
   void check_grasp_columns(std::size_t k, const internal::RoundRules& rules);
   void evaluate_items(std::size_t k, RoundReport& round_report);
   void check_interval(std::size_t k, RoundReport& round_report);
+  void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
   void check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start);
   void check_exact(const std::vector<Item>& items, std::size_t k);
   double body_margin(int first, int last, int region) const;
@@ -170,10 +173,21 @@ class Checker {
   std::vector<std::array<double, 2>> reference_path_;
   std::vector<char> exact_, exact_prev_;
   bool values_prev_valid_ = false;
+  // Continuity (docs/verification.md §3): per element and region, which side of ∂π the element was on
+  // at the last sample it was judged against that region, that sample's index, and whether it was
+  // wholly outside at some sample of the current round.
+  enum class Side : char { kOutside, kInside, kMeeting };
+  struct SideRecord {
+    Side side = Side::kOutside;
+    long step = -2;
+    bool outside_seen = false;
+  };
+  std::vector<SideRecord> sides_;
+  long round_first_step_ = 0;
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
-                     const std::string& quantity, const PartsFn& parts, const std::string& detail) {
+                     const std::string& quantity, const PartsFn& parts, const std::string& detail, double t_begin) {
   auto it = open_.find(key);
   if (it != open_.end() && it->second.last_step >= step - 1) {
     Violation& v = report_.violations[it->second.violation];
@@ -191,6 +205,7 @@ void Checker::record(const Key& key, long step, int round, double t, double valu
   v.clause = key.clause;
   v.round = round;
   v.t_first = v.t_last = v.t_worst = t;
+  if (std::isfinite(t_begin)) v.t_first = t_begin;
   v.occurrences = 1;
   v.value = value;
   v.threshold = threshold;
@@ -440,18 +455,55 @@ void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
                              (item.b >= 0 ? path_length_[item.b] - reference_path_[m][1] : 0.0);
     double& best = *round_min[item.clearance_class];
     value_[m] = reference_bound_[m] - travelled;
-    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) continue;
+    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) {
+      if (item.kind == ItemKind::kBoundary) check_continuity(item, k, false);
+      continue;
+    }
     value_[m] = evaluator_.lower_bound(item, E_);
     reference_bound_[m] = value_[m];
     reference_path_[m] = {path_length_[item.a], item.b >= 0 ? path_length_[item.b] : 0.0};
     // Exact values only where the bound could be a violation or a new minimum of the round.
-    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) continue;
+    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) {
+      if (item.kind == ItemKind::kBoundary) check_continuity(item, k, false);
+      continue;
+    }
     value_[m] = evaluator_.value(item, E_);
+    if (item.kind == ItemKind::kBoundary) check_continuity(item, k, value_[m] < item.threshold);
     exact_[m] = 1;
     best = std::min(best, value_[m] - item.reference);
     if (value_[m] < item.threshold)
       record_item(item, static_cast<long>(k), sample.round, sample.t, value_[m], false, sample_parts(item, sample, E_), "");
   }
+}
+
+void Checker::check_continuity(const Item& item, std::size_t k, bool meets_boundary) {
+  // A moving body must never meet ∂π_m (Def. 3, Def. 5 (i)). Its clearance to ∂π_m is a continuous
+  // function of time, so a body wholly outside π_m at one instant and wholly inside at another met
+  // ∂π_m in between, whatever it did between the samples: certain, no interpolation assumed. With
+  // no contact at a sample, the element's centre tells its side.
+  const TrajectorySample& sample = samples_[k];
+  const geometry::Ball& ball = evaluator_.ball(item);
+  const Side now = meets_boundary ? Side::kMeeting
+                   : (E_[item.a].center - ball.center).norm() < ball.radius ? Side::kInside
+                                                                              : Side::kOutside;
+  SideRecord& record_of = sides_[static_cast<std::size_t>(item.a) * s_.regions.size() + item.region];
+  const long step = static_cast<long>(k);
+  if (record_of.step < round_first_step_) record_of.outside_seen = false;  // a new round
+  const bool judged_before = record_of.step == step - 1 && step > round_first_step_;
+  const bool crossed = judged_before && ((record_of.side == Side::kOutside && now == Side::kInside) ||
+                                         (record_of.side == Side::kInside && now == Side::kOutside));
+  if (crossed || (now == Side::kInside && record_of.outside_seen)) {
+    const double depth = (E_[item.a].center - ball.center).norm() - ball.radius;
+    const double t_begin = crossed ? samples_[k - 1].t : sample.t;
+    record({item.clause, item.a, -1, item.region, false, "continuity"}, step, sample.round, sample.t,
+           now == Side::kInside ? depth : 0.0, 0.0, "centre depth", sample_parts(item, sample, E_),
+           "outside the region at one sample and inside it at another in the same round: by continuity it "
+           "crossed the region's boundary between them",
+           t_begin);
+  }
+  if (now == Side::kOutside) record_of.outside_seen = true;
+  record_of.side = now;
+  record_of.step = step;
 }
 
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
@@ -521,6 +573,7 @@ Report Checker::run() {
   report_.options = options_;
   prepare_rounds();
   E_.resize(model_.num_elements());
+  sides_.assign(static_cast<std::size_t>(model_.num_elements()) * s_.regions.size(), SideRecord{});
   owner_.assign(s_.objects.size(), -1);
 
   report_.rounds.resize(rules_.size());
@@ -542,6 +595,7 @@ Report Checker::run() {
     pose_sample(k);
     update_owner(k);
     if (round_start) {
+      round_first_step_ = static_cast<long>(k);
       round_report.t_start = sample.t;
       items_stale_ = true;
       lyapunov_samples = 0;

@@ -150,6 +150,26 @@ TEST(VerifierTransitions, AgentClippingANonGoalRegion) {
   for (const Violation& w : report.violations) EXPECT_TRUE(involves(w, "a2")) << why(report);
 }
 
+TEST(VerifierTransitions, TeleportIntoAForbiddenRegionIsCaughtByContinuity) {
+  const Scenario& s = transitions();
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  // a3 (going pi3 -> pi4) sits wholly inside pi1 for t in [5, 6] s: it never touches ∂pi1 at a sample,
+  // yet it was outside at t = 4.99 s and inside at t = 5 s.
+  const Eigen::VectorXd q_in_pi1 = s.agents[2].parking_configuration(s.regions[region(s, "pi1")]);
+  for (auto& sample : trajectory.samples)
+    if (sample.t >= 5.0 - 1e-9 && sample.t <= 6.0 + 1e-9) sample.q[2] = q_in_pi1, sample.qd[2].setZero();
+  for (bool strict : {false, true}) {
+    const Report report = run(s, trajectory, s.rounds, strict);
+    const Violation* v = nullptr;
+    for (const Violation& w : report.violations)
+      if (w.clause == "Def3" && w.region == "pi1" && involves(w, "a3") && !w.between_samples) v = &w;
+    ASSERT_NE(v, nullptr) << why(report);
+    EXPECT_NEAR(v->t_first, 4.99, 1e-9);  // the interval [t_k, t_k+1] of the entry
+    EXPECT_NEAR(v->t_last, 6.01, 1e-9);   // ... and of the exit
+    EXPECT_LT(v->value, 0.0);
+  }
+}
+
 TEST(VerifierTransitions, ObjectDroppedOutsideTheGoalRegion) {
   const Scenario& s = transitions();
   SyntheticRound round = transitions_round();
