@@ -8,6 +8,7 @@ ferry_add_module(verify
     internal/checks.cc
     internal/fcl_distance.cc
     internal/interval_prover.cc
+    internal/urdf_model.cc
   PUBLIC_DEPS
     ferry::geometry
     ferry::scenario
@@ -16,4 +17,5 @@ ferry_add_module(verify
     ferry::common
     fcl
     nlohmann_json::nlohmann_json
+    tinyxml2::tinyxml2
 )

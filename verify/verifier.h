@@ -1,8 +1,8 @@
 #pragma once
 // The referee: an independent check of a recorded trajectory against Defs. 1–5 of the paper, the
 // discrete plan (Def. 7) and the Lyapunov certificate of Lemma 1 (docs/verification.md). It shares no
-// code with the controller it judges: it poses bodies with geometry/ (forward kinematics), measures
-// every body–body distance with FCL, and reads only the recorded trajectory.
+// code with the controller it judges: it reads the URDFs and poses bodies with its own forward
+// kinematics, measures every body–body distance with FCL, and reads only the recorded trajectory.
 #include <Eigen/Core>
 #include <limits>
 #include <string>

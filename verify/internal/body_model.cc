@@ -1,6 +1,9 @@
 #include "verify/internal/body_model.h"
 
 #include <cmath>
+#include <map>
+
+#include "common/errors.h"
 
 namespace ferry::verify::internal {
 
@@ -8,19 +11,45 @@ using geometry::Ellipsoid;
 using geometry::KinematicChain;
 using geometry::Pose;
 
+namespace {
+
+// One UrdfModel per distinct file (agents usually share one).
+std::shared_ptr<const UrdfModel> model_of(const std::filesystem::path& path,
+                                          std::map<std::filesystem::path, std::shared_ptr<const UrdfModel>>& cache) {
+  auto& model = cache[path];
+  if (!model) model = std::make_shared<const UrdfModel>(UrdfModel::read(path));
+  return model;
+}
+
+int model_link_of(const UrdfModel& model, const KinematicChain& chain, int link) {
+  const int index = model.link_index(chain.links()[link].name);
+  require_input(index >= 0, chain.source().string() + ": link " + chain.links()[link].name + " not found by the verifier's URDF reader");
+  return index;
+}
+
+}  // namespace
+
 BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
+  std::map<std::filesystem::path, std::shared_ptr<const UrdfModel>> cache;
   for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
     agent_first_.push_back(num_elements());
     const KinematicChain& chain = *scenario.agents[i].chain;
+    agent_models_.push_back(model_of(chain.source(), cache));
+    const UrdfModel& model = *agent_models_.back();
+    require_input(model.num_positions() == chain.num_positions(),
+                  chain.source().string() + ": the verifier's URDF reader finds " + std::to_string(model.num_positions()) +
+                      " coordinates, the scenario's model " + std::to_string(chain.num_positions()));
+    end_effector_.push_back(model_link_of(model, chain, chain.end_effector_link()));
     for (const geometry::EllipsoidId& id : chain.ellipsoid_ids()) {
       const Ellipsoid& E_L = chain.links()[id.link].ellipsoids_L[id.index];
       Element element;
       element.agent = static_cast<int>(i);
       element.link = id.link;
+      element.model_link = model_link_of(model, chain, id.link);
       element.index = id.index;
       element.bound_radius = E_L.max_semi_axis();
       element.sphere = E_L.is_sphere();
-      element.levers = levers_to_link(static_cast<int>(i), id.link, E_L.center().norm() + E_L.max_semi_axis());
+      element.levers = levers_to_link(static_cast<int>(i), element.model_link, E_L.center().norm() + E_L.max_semi_axis());
       elements_.push_back(element);
       reference_.push_back(E_L);
     }
@@ -29,18 +58,21 @@ BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
   for (std::size_t j = 0; j < scenario.objects.size(); ++j) {
     object_first_.push_back(num_elements());
     const KinematicChain& chain = *scenario.objects[j].chain;
+    object_models_.push_back(model_of(chain.source(), cache));
+    const UrdfModel& model = *object_models_.back();
     // An object is one rigid body: every link is posed from X_WO with the chain at its zero q.
-    const std::vector<Pose> X_OL = chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()));
+    std::vector<Pose> X_OL;
+    model.link_poses(Eigen::VectorXd::Zero(model.num_positions()), X_OL);
     for (const geometry::EllipsoidId& id : chain.ellipsoid_ids()) {
       const Ellipsoid& E_L = chain.links()[id.link].ellipsoids_L[id.index];
-      const Ellipsoid E_O = E_L.transformed(X_OL[id.link]);
       Element element;
       element.object = static_cast<int>(j);
       element.link = id.link;
+      element.model_link = model_link_of(model, chain, id.link);
       element.index = id.index;
       element.bound_radius = E_L.max_semi_axis();
       element.sphere = E_L.is_sphere();
-      element.reach_from_origin = E_O.center().norm() + E_O.max_semi_axis();
+      element.reach_from_origin = (X_OL[element.model_link] * E_L.center()).norm() + E_L.max_semi_axis();
       elements_.push_back(element);
       reference_.push_back(E_L);
     }
@@ -48,21 +80,21 @@ BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
   object_first_.push_back(num_elements());
 }
 
-std::vector<LeverTerm> BodyModel::levers_to_link(int agent, int link, double tail) const {
-  const KinematicChain& chain = *scenario_.agents[agent].chain;
-  // Joints from the root down to `link`.
-  std::vector<const geometry::Joint*> path;
-  for (int l = link; chain.links()[l].parent_joint >= 0;) {
-    const geometry::Joint& joint = chain.joints()[chain.links()[l].parent_joint];
+std::vector<LeverTerm> BodyModel::levers_to_link(int agent, int model_link, double tail) const {
+  const UrdfModel& model = *agent_models_[agent];
+  // Joints from the root down to `model_link`.
+  std::vector<const UrdfJoint*> path;
+  for (int l = model_link; model.links()[l].parent_joint >= 0;) {
+    const UrdfJoint& joint = model.joints()[model.links()[l].parent_joint];
     path.insert(path.begin(), &joint);
     l = joint.parent_link;
   }
   std::vector<LeverTerm> levers;
   for (std::size_t a = 0; a < path.size(); ++a) {
-    if (path[a]->type == geometry::JointType::kFixed) continue;
+    if (path[a]->type == UrdfJoint::Type::kFixed) continue;
     LeverTerm term;
     term.q_index = path[a]->q_index;
-    if (path[a]->type == geometry::JointType::kPrismatic) {
+    if (path[a]->type == UrdfJoint::Type::kPrismatic) {
       term.fixed = 1.0;  // a unit axis: every point moves exactly |Δq|
     } else {
       // |p − o_a| ≤ Σ_{b>a} |offset of joint b| + Σ prismatic |q_b| + |c_L| + a_max, for every q:
@@ -70,7 +102,7 @@ std::vector<LeverTerm> BodyModel::levers_to_link(int agent, int link, double tai
       term.fixed = tail;
       for (std::size_t b = a + 1; b < path.size(); ++b) {
         term.fixed += path[b]->X_PJ.translation().norm();
-        if (path[b]->type == geometry::JointType::kPrismatic) term.prismatic_below.push_back(path[b]->q_index);
+        if (path[b]->type == UrdfJoint::Type::kPrismatic) term.prismatic_below.push_back(path[b]->q_index);
       }
     }
     levers.push_back(term);
@@ -78,27 +110,23 @@ std::vector<LeverTerm> BodyModel::levers_to_link(int agent, int link, double tai
   return levers;
 }
 
-void BodyModel::pose_links(int first, const KinematicChain& chain, const std::vector<Pose>& X_WL,
-                           std::vector<PosedEllipsoid>& out) const {
-  // Elements of a body follow the chain's ellipsoid_ids() order (links in order, ellipsoids in link order).
-  int e = first;
-  for (std::size_t l = 0; l < chain.links().size(); ++l) {
-    for (const Ellipsoid& E_L : chain.links()[l].ellipsoids_L) {
-      out[e].center = X_WL[l] * E_L.center();
-      out[e].rotation = X_WL[l].linear() * E_L.rotation();
-      ++e;
-    }
+void BodyModel::pose_elements(int first, int last, const std::vector<Pose>& X_WL, std::vector<PosedEllipsoid>& out) const {
+  for (int e = first; e < last; ++e) {
+    const Pose& X = X_WL[elements_[e].model_link];
+    out[e].center = X * reference_[e].center();
+    out[e].rotation = X.linear() * reference_[e].rotation();
   }
 }
 
 void BodyModel::pose_agent(int i, const Eigen::VectorXd& q, std::vector<PosedEllipsoid>& out) const {
-  const KinematicChain& chain = *scenario_.agents[i].chain;
-  pose_links(agent_first_[i], chain, chain.link_poses(q), out);
+  agent_models_[i]->link_poses(q, X_WL_);
+  pose_elements(agent_first_[i], agent_first_[i + 1], X_WL_, out);
 }
 
 void BodyModel::pose_object(int j, const Pose& X_WO, std::vector<PosedEllipsoid>& out) const {
-  const KinematicChain& chain = *scenario_.objects[j].chain;
-  pose_links(object_first_[j], chain, chain.link_poses(Eigen::VectorXd::Zero(chain.num_positions()), X_WO), out);
+  const UrdfModel& model = *object_models_[j];
+  model.link_poses(Eigen::VectorXd::Zero(model.num_positions()), X_WL_, X_WO);
+  pose_elements(object_first_[j], object_first_[j + 1], X_WL_, out);
 }
 
 Ellipsoid BodyModel::ellipsoid(int e, const PosedEllipsoid& pose) const {
@@ -106,12 +134,12 @@ Ellipsoid BodyModel::ellipsoid(int e, const PosedEllipsoid& pose) const {
 }
 
 Pose BodyModel::end_effector_pose(int i, const Eigen::VectorXd& q) const {
-  const KinematicChain& chain = *scenario_.agents[i].chain;
-  return chain.link_poses(q)[chain.end_effector_link()];
+  agent_models_[i]->link_poses(q, X_WL_);
+  return X_WL_[end_effector_[i]];
 }
 
 std::vector<LeverTerm> BodyModel::carried_levers(int agent, double reach) const {
-  return levers_to_link(agent, scenario_.agents[agent].chain->end_effector_link(), reach);
+  return levers_to_link(agent, end_effector_[agent], reach);
 }
 
 double element_displacement_bound(const std::vector<LeverTerm>& levers, const Eigen::VectorXd& q_anchor,

@@ -1,13 +1,16 @@
 #pragma once
 // Every rigid body of a scenario as a flat list of ellipsoids ("elements"): the agents' links posed by
-// forward kinematics from a recorded q, the objects posed from their recorded X_WO. For strict mode,
+// the verifier's own forward kinematics (urdf_model.h) from a recorded q, the objects posed from their
+// recorded X_WO. The ellipsoids themselves (in their link frames) are the scenario's. For strict mode,
 // each agent element also carries configuration-independent lever arms that bound how far it moves
 // when a joint moves (docs/verification.md §3).
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "geometry/ellipsoid.h"
 #include "scenario/scenario.h"
+#include "verify/internal/urdf_model.h"
 
 namespace ferry::verify::internal {
 
@@ -31,7 +34,8 @@ struct PosedEllipsoid {
 struct Element {
   int agent = -1;   ///< owning agent, or -1 for an object element
   int object = -1;  ///< owning object, or -1 for an agent element
-  int link = -1;    ///< link of the chain
+  int link = -1;    ///< link of the scenario's chain (for names in reports)
+  int model_link = -1;  ///< the same link in the verifier's UrdfModel
   int index = -1;   ///< ellipsoid index within the link
   double bound_radius = 0;  ///< largest semi-axis (m): the ellipsoid lies in B(centre, bound_radius)
   bool sphere = false;      ///< all semi-axes equal: closed-form region queries are exact
@@ -66,14 +70,18 @@ class BodyModel {
   /// Lever arms of object element e while rigidly held by agent i: the ellipsoid is `reach` (m) from
   /// the end-effector frame origin at most.
   std::vector<LeverTerm> carried_levers(int agent, double reach) const;
+  /// The verifier's model of agent i's URDF, and the end-effector's link in it.
+  const UrdfModel& agent_model(int i) const { return *agent_models_[i]; }
+  int end_effector_model_link(int i) const { return end_effector_[i]; }
 
  private:
-  std::vector<LeverTerm> levers_to_link(int agent, int link, double tail) const;
-
-  void pose_links(int first, const geometry::KinematicChain& chain, const std::vector<geometry::Pose>& X_WL,
-                  std::vector<PosedEllipsoid>& out) const;
+  std::vector<LeverTerm> levers_to_link(int agent, int model_link, double tail) const;
+  void pose_elements(int first, int last, const std::vector<geometry::Pose>& X_WL, std::vector<PosedEllipsoid>& out) const;
 
   const scenario::Scenario& scenario_;
+  std::vector<std::shared_ptr<const UrdfModel>> agent_models_, object_models_;
+  std::vector<int> end_effector_;
+  mutable std::vector<geometry::Pose> X_WL_;  // scratch of pose_agent / pose_object
   std::vector<Element> elements_;
   std::vector<geometry::Ellipsoid> reference_;
   std::vector<int> agent_first_, object_first_;
