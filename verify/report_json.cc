@@ -31,6 +31,7 @@ json rotation_json(const geometry::Mat3& R) {
 json body_json(const BodyPart& p) {
   json out = {{"kind", p.kind}, {"name", p.name}, {"link", p.link}, {"ellipsoid", p.ellipsoid}};
   if (!p.carried_by.empty()) out["carried_by"] = p.carried_by;
+  if (!p.joint.empty()) out["joint"] = p.joint;
   if (p.kind == "agent")
     out["q"] = vector_json(p.q);
   else
@@ -47,7 +48,9 @@ json clearance_json(const ClearanceSummary& c) {
           {"object_object", number_or_null(c.object_object)},
           {"region_boundary", number_or_null(c.region_boundary)},
           {"region_containment", number_or_null(c.region_containment)},
-          {"workspace", number_or_null(c.workspace)}};
+          {"workspace", number_or_null(c.workspace)},
+          {"self_contact", number_or_null(c.self_contact)},
+          {"joint_limit", number_or_null(c.joint_limit)}};
 }
 
 }  // namespace
@@ -65,6 +68,7 @@ std::string report_json(const Report& report) {
                     {"containment_tolerance", o.containment_tolerance},
                     {"lyapunov_absolute", o.lyapunov_absolute},
                     {"lyapunov_relative", o.lyapunov_relative},
+                    {"joint_limit_tolerance", o.joint_limit_tolerance},
                     {"max_joint_acceleration", o.max_joint_acceleration},
                     {"min_subinterval", o.min_subinterval},
                     {"max_bisection_depth", o.max_bisection_depth}};
@@ -110,7 +114,9 @@ std::string report_summary(const Report& report) {
     out << "  min clearance (m): agent-agent " << show(r.min_clearance.agent_agent) << ", agent-object "
         << show(r.min_clearance.agent_object) << ", object-object " << show(r.min_clearance.object_object)
         << ", region boundary " << show(r.min_clearance.region_boundary) << ", region containment - eps "
-        << show(r.min_clearance.region_containment) << ", workspace " << show(r.min_clearance.workspace) << "\n";
+        << show(r.min_clearance.region_containment) << ", workspace " << show(r.min_clearance.workspace)
+        << ", self-contact " << show(r.min_clearance.self_contact) << ", joint limit " << show(r.min_clearance.joint_limit)
+        << "\n";
     out << "  lyapunov: " << r.lyapunov << "\n";
     if (report.mode == Mode::kStrict)
       out << "  intervals: " << r.intervals_direct << " proven directly, " << r.intervals_bisected << " after bisection, "

@@ -11,6 +11,7 @@
 #include "verify/internal/body_model.h"
 #include "verify/internal/checks.h"
 #include "verify/internal/interval_prover.h"
+#include "verify/internal/urdf_model.h"
 
 namespace ferry::verify {
 
@@ -142,6 +143,10 @@ class Checker {
   void evaluate_items(std::size_t k, RoundReport& round_report);
   void check_interval(std::size_t k, RoundReport& round_report);
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
+  void check_joint_limits(std::size_t k, RoundReport& round_report);
+  void check_joint_limits_between(std::size_t k);
+  void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
+                          const Eigen::VectorXd& q, const std::string& detail);
   void check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start);
   void check_exact(const std::vector<Item>& items, std::size_t k);
   double body_margin(int first, int last, int region) const;
@@ -439,7 +444,8 @@ void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
   double* round_min[internal::kNumClearanceClasses] = {
       &round_report.min_clearance.agent_agent,     &round_report.min_clearance.agent_object,
       &round_report.min_clearance.object_object,   &round_report.min_clearance.region_boundary,
-      &round_report.min_clearance.region_containment, &round_report.min_clearance.workspace};
+      &round_report.min_clearance.region_containment, &round_report.min_clearance.workspace,
+      &round_report.min_clearance.self_contact};
   if (reference_bound_.size() != n) {
     // New items: no reference yet (−inf forces a fresh bound below).
     reference_bound_.assign(n, -std::numeric_limits<double>::infinity());
@@ -506,11 +512,70 @@ void Checker::check_continuity(const Item& item, std::size_t k, bool meets_bound
   record_of.step = step;
 }
 
+void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
+                                 const Eigen::VectorXd& q, const std::string& detail) {
+  const internal::UrdfModel& model = model_.agent_model(agent);
+  const internal::UrdfJoint& joint = model.joint_of_position(coordinate);
+  PartsFn parts = [this, agent, &model, &joint, q]() {
+    BodyPart p;
+    p.kind = "agent";
+    p.name = s_.agents[agent].name;
+    p.link = model.links()[joint.child_link].name;
+    p.joint = joint.name;
+    p.q = q;
+    return std::vector<BodyPart>{p};
+  };
+  record({"joint-limit", agent, coordinate, -1, between, ""}, static_cast<long>(k), samples_[k].round, t, margin,
+         -options_.joint_limit_tolerance, "joint limit margin", parts, detail);
+}
+
+void Checker::check_joint_limits(std::size_t k, RoundReport& round_report) {
+  // URDF <limit lower upper> of every prismatic and revolute joint, at every sample.
+  const TrajectorySample& sample = samples_[k];
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const internal::UrdfModel& model = model_.agent_model(static_cast<int>(i));
+    for (int j = 0; j < model.num_positions(); ++j) {
+      const internal::UrdfJoint& joint = model.joint_of_position(j);
+      const double q = sample.q[i][j];
+      const double margin = std::min(q - joint.lower, joint.upper - q);
+      round_report.min_clearance.joint_limit = std::min(round_report.min_clearance.joint_limit, margin);
+      if (margin < -options_.joint_limit_tolerance)
+        record_joint_limit(static_cast<int>(i), j, k, sample.t, margin, false, sample.q[i],
+                           "joint " + joint.name + " at " + full_precision(q) + " is beyond its URDF limits [" +
+                               full_precision(joint.lower) + ", " + full_precision(joint.upper) + "]");
+    }
+  }
+}
+
+void Checker::check_joint_limits_between(std::size_t k) {
+  // With |q̇_j| ≤ ω_j on [t_k, t_k+1], q_j(t) ≤ min(q_j(t_k) + ω_j τ, q_j(t_k+1) + ω_j (h − τ)) ≤
+  // (q_j(t_k) + q_j(t_k+1) + ω_j h)/2, and symmetrically from below.
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  const double h = prover_.interval_length();
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const internal::UrdfModel& model = model_.agent_model(static_cast<int>(i));
+    const Eigen::VectorXd& omega = prover_.joint_speed_bounds(static_cast<int>(i));
+    for (int j = 0; j < model.num_positions(); ++j) {
+      const internal::UrdfJoint& joint = model.joint_of_position(j);
+      const double mid = 0.5 * (s0.q[i][j] + s1.q[i][j]), reach = 0.5 * omega[j] * h;
+      const double margin = std::min(mid - reach - joint.lower, joint.upper - mid - reach);
+      if (margin < -options_.joint_limit_tolerance)
+        record_joint_limit(static_cast<int>(i), j, k, s1.t, margin, true, s1.q[i],
+                           "joint " + joint.name + " may leave its URDF limits [" + full_precision(joint.lower) + ", " +
+                               full_precision(joint.upper) + "] between samples: its speed bound " +
+                               full_precision(omega[j]) + " allows " + full_precision(mid - reach) + " .. " +
+                               full_precision(mid + reach));
+    }
+  }
+}
+
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
   const TrajectorySample& s0 = samples_[k - 1];
   const TrajectorySample& s1 = samples_[k];
   if (!(s1.t > s0.t)) return;  // two samples at one instant: both were checked, nothing lies between
   if (prover_.begin_interval(s0, s1, E_prev_)) ++report_.acceleration_bound_exceeded;
+  check_joint_limits_between(k);
   const std::size_t n = items_.size();
   if (!values_prev_valid_) {
     // The items changed at this sample (round or grasp change): evaluate them at the previous sample.
@@ -611,6 +676,7 @@ Report Checker::run() {
     }
     if (round_start) check_boundary(k, rules, true);
     check_grasp_columns(k, rules);
+    check_joint_limits(k, round_report);
     evaluate_items(k, round_report);
     if (options_.strict && k > 0) check_interval(k, round_report);
     if (round_end) check_boundary(k, rules, false);

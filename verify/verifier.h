@@ -31,6 +31,9 @@ struct Options {
   /// 1e-6 relative is a thousand times the drift of a 1 kHz semi-implicit Euler step at the paper's gains).
   double lyapunov_absolute = 1e-9;
   double lyapunov_relative = 1e-6;
+  /// A coordinate may exceed its URDF limit (lower/upper of a prismatic or revolute joint) by this
+  /// (m or rad): the plant's limit constraint is solved to Bullet's tolerance, not exactly.
+  double joint_limit_tolerance = 1e-6;
   /// Strict mode: bound on every joint acceleration (m/s² or rad/s²) between samples. Together with
   /// the recorded endpoint velocities it bounds the joint speeds over the interval. Intervals whose
   /// recorded mean acceleration |Δq̇|/h exceeds it use that mean acceleration instead (and are counted).
@@ -47,8 +50,9 @@ enum class Mode { kSample, kStrict };
 struct BodyPart {
   std::string kind;        ///< "agent" or "object"
   std::string name;        ///< agent or object name
-  std::string link;        ///< link name of the ellipsoid
-  int ellipsoid = -1;      ///< index of the ellipsoid within its link
+  std::string link;        ///< link name of the ellipsoid (joint limits: the joint's child link)
+  int ellipsoid = -1;      ///< index of the ellipsoid within its link (-1 for a joint limit)
+  std::string joint;       ///< joint-limit violations: the joint's name ("" otherwise)
   std::string carried_by;  ///< for a held object: the carrier's name ("" otherwise)
   Eigen::VectorXd q;       ///< agent: its configuration at the worst time (m, rad); empty for objects
   geometry::Pose X_WO = geometry::Pose::Identity();  ///< object: its pose at the worst time
@@ -68,6 +72,7 @@ struct Violation {
   double threshold = 0;  ///< the value had to be ≥ this (m; Lyapunov: see detail)
   /// What `value` measures: "distance" (signed, FCL), "boundary clearance" (to ∂π, signed),
   /// "containment margin" (r − farthest distance), "phi margin" (1 − φ), "V decrease" (V_min − V),
+  /// "joint limit margin" (min(q − lower, upper − q)), "centre depth" (continuity),
   /// or "" for discrete violations.
   std::string quantity;
   std::string region;    ///< the region (or "workspace") involved, "" if none
@@ -87,6 +92,11 @@ struct ClearanceSummary {
   double region_containment = std::numeric_limits<double>::infinity();
   /// Workspace containment margin r_0 − farthest distance from p_0.
   double workspace = std::numeric_limits<double>::infinity();
+  /// Self-contact pairs: non-adjacent links of one agent, a carried object and its carrier's links
+  /// other than the end-effector's body.
+  double self_contact = std::numeric_limits<double>::infinity();
+  /// Joint limits: min over coordinates of (q − lower, upper − q), in m or rad.
+  double joint_limit = std::numeric_limits<double>::infinity();
 };
 
 struct RoundReport {

@@ -170,6 +170,54 @@ TEST(VerifierTransitions, TeleportIntoAForbiddenRegionIsCaughtByContinuity) {
   }
 }
 
+TEST(VerifierTransitions, JointBeyondItsLimitAndFoldedArmTouchingItsBase) {
+  const Scenario& s = transitions();
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  const Report clean = run(s, trajectory, s.rounds, false);
+  ASSERT_TRUE(clean.pass) << why(clean);
+  EXPECT_GT(clean.rounds[0].min_clearance.self_contact, 0.0);
+  EXPECT_GE(clean.rounds[0].min_clearance.joint_limit, 0.0);
+  // a3 raises its arm to θ = 2.0 rad (URDF upper limit 1.9) for t in [3, 4] s, then folds it back onto
+  // its base (θ = 2.9 rad) for t in [7, 8] s.
+  for (auto& sample : trajectory.samples) {
+    if (sample.t >= 3.0 - 1e-9 && sample.t <= 4.0 + 1e-9) sample.q[2][2] = 2.0;
+    if (sample.t >= 7.0 - 1e-9 && sample.t <= 8.0 + 1e-9) sample.q[2][2] = 2.9;
+  }
+  const Report report = run(s, trajectory, s.rounds, false);
+  const Violation* limit = find(report, "joint-limit", {"a3"}, 3.5);
+  ASSERT_NE(limit, nullptr) << why(report);
+  EXPECT_NEAR(limit->t_first, 3.0, 1e-9);
+  EXPECT_NEAR(limit->t_last, 4.0, 1e-9);
+  EXPECT_NEAR(limit->value, 1.9 - 2.0, 1e-12);
+  EXPECT_EQ(limit->bodies[0].joint, "theta");
+  EXPECT_EQ(find(report, "self-contact", {"a3"}, 3.5), nullptr) << why(report);  // 2.0 rad: not yet folded
+  const Violation* fold = find(report, "self-contact", {"a3"}, 7.5);
+  ASSERT_NE(fold, nullptr) << why(report);
+  ASSERT_EQ(fold->bodies.size(), 2u);
+  EXPECT_EQ(fold->bodies[0].link, "base");
+  EXPECT_EQ(fold->bodies[1].link, "arm");
+  EXPECT_NEAR(fold->t_first, 7.0, 1e-9);
+  EXPECT_NEAR(fold->t_last, 8.0, 1e-9);
+}
+
+TEST(VerifierTransitions, CarriedObjectPressedIntoItsCarriersBase) {
+  const Scenario& s = transitions();
+  SyntheticRound round = transitions_round();
+  Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 20, 0.01));
+  // For t in [12, 13] s the recorded pose of o1 (held by a1) sits on a1's base, 0.2 m above its centre.
+  for (auto& sample : trajectory.samples) {
+    if (sample.t < 12.0 - 1e-9 || sample.t > 13.0 + 1e-9) continue;
+    geometry::Pose X = geometry::Pose::Identity();
+    X.translation() = geometry::Vec3(sample.q[0][0], sample.q[0][1], 0.35);
+    sample.object_pose[0] = X;
+  }
+  const Report report = run(s, trajectory, s.rounds, false);
+  const Violation* v = find(report, "self-contact", {"a1", "o1"}, 12.5);
+  ASSERT_NE(v, nullptr) << why(report);
+  EXPECT_EQ(v->bodies[0].link, "base");
+  EXPECT_EQ(v->bodies[1].carried_by, "a1");
+}
+
 TEST(VerifierTransitions, ObjectDroppedOutsideTheGoalRegion) {
   const Scenario& s = transitions();
   SyntheticRound round = transitions_round();

@@ -40,6 +40,18 @@ BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
                   chain.source().string() + ": the verifier's URDF reader finds " + std::to_string(model.num_positions()) +
                       " coordinates, the scenario's model " + std::to_string(chain.num_positions()));
     end_effector_.push_back(model_link_of(model, chain, chain.end_effector_link()));
+    // The links joined to the end-effector's link by fixed joints only, found by walking both ways.
+    std::vector<char> rigid(model.links().size(), 0);
+    rigid[end_effector_.back()] = 1;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const UrdfJoint& joint : model.joints()) {
+        if (joint.type != UrdfJoint::Type::kFixed || rigid[joint.parent_link] == rigid[joint.child_link]) continue;
+        rigid[joint.parent_link] = rigid[joint.child_link] = 1;
+        grew = true;
+      }
+    }
+    end_effector_body_.push_back(rigid);
     for (const geometry::EllipsoidId& id : chain.ellipsoid_ids()) {
       const Ellipsoid& E_L = chain.links()[id.link].ellipsoids_L[id.index];
       Element element;
@@ -127,6 +139,23 @@ void BodyModel::pose_object(int j, const Pose& X_WO, std::vector<PosedEllipsoid>
   const UrdfModel& model = *object_models_[j];
   model.link_poses(Eigen::VectorXd::Zero(model.num_positions()), X_WL_, X_WO);
   pose_elements(object_first_[j], object_first_[j + 1], X_WL_, out);
+}
+
+bool BodyModel::self_pair_checked(int a, int b) const {
+  const Element &A = elements_[a], &B = elements_[b];
+  if (A.agent < 0 || A.agent != B.agent || A.model_link == B.model_link) return false;
+  const std::vector<UrdfLink>& links = agent_models_[A.agent]->links();
+  const std::vector<UrdfJoint>& joints = agent_models_[A.agent]->joints();
+  auto child_of = [&](int child, int parent) {
+    const int j = links[child].parent_joint;
+    return j >= 0 && joints[j].parent_link == parent;
+  };
+  return !child_of(A.model_link, B.model_link) && !child_of(B.model_link, A.model_link);
+}
+
+bool BodyModel::carried_pair_checked(int agent_element) const {
+  const Element& element = elements_[agent_element];
+  return !end_effector_body_[element.agent][element.model_link];
 }
 
 Ellipsoid BodyModel::ellipsoid(int e, const PosedEllipsoid& pose) const {

@@ -73,6 +73,12 @@ class BodyModel {
   /// The verifier's model of agent i's URDF, and the end-effector's link in it.
   const UrdfModel& agent_model(int i) const { return *agent_models_[i]; }
   int end_effector_model_link(int i) const { return end_effector_[i]; }
+  /// Self-contact rules: two elements of one agent are checked against each other unless their links
+  /// are the same or joined by one joint (adjacent links touch at their joint by design); an element of
+  /// an agent is checked against the object it carries unless its link is rigidly fixed to the
+  /// end-effector (the grasp is made there).
+  bool self_pair_checked(int element_a, int element_b) const;
+  bool carried_pair_checked(int agent_element) const;
 
  private:
   std::vector<LeverTerm> levers_to_link(int agent, int model_link, double tail) const;
@@ -81,6 +87,7 @@ class BodyModel {
   const scenario::Scenario& scenario_;
   std::vector<std::shared_ptr<const UrdfModel>> agent_models_, object_models_;
   std::vector<int> end_effector_;
+  std::vector<std::vector<char>> end_effector_body_;  // per agent, per model link: rigid with the end-effector
   mutable std::vector<geometry::Pose> X_WL_;  // scratch of pose_agent / pose_object
   std::vector<Element> elements_;
   std::vector<geometry::Ellipsoid> reference_;

@@ -101,12 +101,21 @@ std::vector<Item> round_items(const scenario::Scenario& scenario, const BodyMode
   for (int a = 0; a < model.num_elements(); ++a) {
     for (int b = a + 1; b < model.num_elements(); ++b) {
       const Element &A = elements[a], &B = elements[b];
-      if (group(A) == group(B) || grasp_exempt(A, B) || grasp_exempt(B, A)) continue;
       Item item;
       item.kind = ItemKind::kContact;
       item.a = a;
       item.b = b;
       item.threshold = tolerances.clearance_slack;
+      if (group(A) == group(B)) {
+        // One owner: an agent's own links, or an agent and the object it carries (agents come first).
+        const bool checked = B.agent >= 0 ? model.self_pair_checked(a, b) : A.agent >= 0 && model.carried_pair_checked(a);
+        if (!checked) continue;
+        item.clause = "self-contact";
+        item.clearance_class = kSelfContact;
+        items.push_back(item);
+        continue;
+      }
+      if (grasp_exempt(A, B) || grasp_exempt(B, A)) continue;
       std::string clause = contact_role(A, rules, owner);
       if (clause.empty()) clause = contact_role(B, rules, owner);
       item.clause = clause.empty() ? "contact" : clause;

@@ -24,6 +24,7 @@ enum ClearanceClass : int {
   kRegionBoundary,
   kRegionContainment,
   kWorkspace,
+  kSelfContact,
   kNumClearanceClasses
 };
 
@@ -65,7 +66,8 @@ struct ItemTolerances {
 };
 
 /// The items checked at every instant of a round: contacts between bodies of different owners (a held
-/// object belongs to its carrier; the grasper–target pair of a grasp or release is exempt), region
+/// object belongs to its carrier; the grasper–target pair of a grasp or release is exempt), self-contact
+/// within an agent and between a carried object and its carrier (BodyModel's rules), region
 /// boundaries for moving bodies (Def. 3, Def. 5 (i)), containment for grasping, releasing and idle
 /// bodies (Def. 4, frame axioms), and the workspace for everything. `owner[j]` is the agent holding
 /// object j per the recorded grasp columns, or -1.

@@ -44,6 +44,9 @@ class IntervalProver {
   /// The bodies posed at the interpolated time of the last failure (for the report).
   const std::vector<PosedEllipsoid>& failure_pose() const { return scratch_; }
   Eigen::VectorXd interpolated_q(int agent, double tau) const;
+  /// ω of agent i's coordinates on the current interval: |q̇_j(t)| ≤ ω_j throughout (m/s, rad/s).
+  const Eigen::VectorXd& joint_speed_bounds(int agent) const { return omega_[agent]; }
+  double interval_length() const { return h_; }
   geometry::Pose interpolated_object_pose(int object, double tau) const;
 
  private:
