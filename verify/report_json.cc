@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Geometry>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -53,12 +54,27 @@ json clearance_json(const ClearanceSummary& c) {
           {"joint_limit", number_or_null(c.joint_limit)}};
 }
 
+json entry_json(const Violation& v) {
+  json entry = {{"clause", v.clause},       {"round", v.round},   {"t", v.t_worst},
+                {"t_first", v.t_first},     {"t_last", v.t_last}, {"occurrences", v.occurrences},
+                {"between_samples", v.between_samples}, {"detail", v.detail}};
+  if (!v.quantity.empty()) {
+    entry["quantity"] = v.quantity;
+    entry["signed_distance"] = v.value;
+    entry["threshold"] = v.threshold;
+  }
+  if (!v.region.empty()) entry["region"] = v.region;
+  entry["bodies"] = json::array();
+  for (const BodyPart& p : v.bodies) entry["bodies"].push_back(body_json(p));
+  return entry;
+}
+
 }  // namespace
 
 std::string report_json(const Report& report) {
   json out;
   out["format"] = "ferry-verify-1";
-  out["verdict"] = report.pass ? "pass" : "fail";
+  out["verdict"] = verdict_name(report.verdict);
   out["mode"] = mode_name(report.mode);
   out["scenario"] = report.scenario;
   out["epsilon"] = report.epsilon;
@@ -75,9 +91,10 @@ std::string report_json(const Report& report) {
   if (report.mode == Mode::kStrict) out["acceleration_bound_exceeded"] = report.acceleration_bound_exceeded;
   out["rounds"] = json::array();
   for (const RoundReport& r : report.rounds) {
-    json round = {{"index", r.index},       {"actions", r.actions},   {"verdict", r.pass ? "pass" : "fail"},
+    json round = {{"index", r.index},       {"actions", r.actions},   {"verdict", verdict_name(r.verdict)},
                   {"t_start", r.t_start},   {"t_end", r.t_end},       {"samples", r.samples},
-                  {"violations", r.violations}, {"lyapunov", r.lyapunov}, {"min_clearance", clearance_json(r.min_clearance)}};
+                  {"violations", r.violations}, {"unproven", r.unproven}, {"lyapunov", r.lyapunov},
+                  {"min_clearance", clearance_json(r.min_clearance)}};
     if (report.mode == Mode::kStrict)
       round["intervals"] = {{"proven_direct", r.intervals_direct},
                             {"proven_bisected", r.intervals_bisected},
@@ -85,31 +102,24 @@ std::string report_json(const Report& report) {
     out["rounds"].push_back(round);
   }
   out["violations"] = json::array();
-  for (const Violation& v : report.violations) {
-    json entry = {{"clause", v.clause},       {"round", v.round},   {"t", v.t_worst},
-                  {"t_first", v.t_first},     {"t_last", v.t_last}, {"occurrences", v.occurrences},
-                  {"between_samples", v.between_samples}, {"detail", v.detail}};
-    if (!v.quantity.empty()) {
-      entry["quantity"] = v.quantity;
-      entry["signed_distance"] = v.value;
-      entry["threshold"] = v.threshold;
-    }
-    if (!v.region.empty()) entry["region"] = v.region;
-    entry["bodies"] = json::array();
-    for (const BodyPart& p : v.bodies) entry["bodies"].push_back(body_json(p));
-    out["violations"].push_back(entry);
-  }
+  for (const Violation& v : report.violations) out["violations"].push_back(entry_json(v));
+  out["unproven"] = json::array();
+  for (const Violation& v : report.unproven) out["unproven"].push_back(entry_json(v));
+  out["bounds"] = report.bounds;
   // nlohmann prints the shortest decimal that reads back to the same double: poses round-trip exactly.
   return out.dump(2) + "\n";
 }
 
 std::string report_summary(const Report& report) {
   std::ostringstream out;
-  out << "verdict: " << (report.pass ? "PASS" : "FAIL") << " (" << mode_name(report.mode) << " mode, "
-      << report.samples << " samples, " << report.violations.size() << " violation entries)\n";
+  std::string verdict = verdict_name(report.verdict);
+  for (char& c : verdict) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  out << "verdict: " << verdict << " (" << mode_name(report.mode) << " mode, " << report.samples << " samples, "
+      << report.violations.size() << " violation entries, " << report.unproven.size() << " unproven entries)\n";
+  for (const std::string& bound : report.bounds) out << "  relies on: " << bound << "\n";
   auto show = [](double v) { return std::isfinite(v) ? full_precision(v) : std::string("-"); };
   for (const RoundReport& r : report.rounds) {
-    out << "round " << r.index << " [" << (r.pass ? "pass" : "FAIL") << "] t = " << r.t_start << " .. " << r.t_end << " s: "
+    out << "round " << r.index << " [" << verdict_name(r.verdict) << "] t = " << r.t_start << " .. " << r.t_end << " s: "
         << r.actions << "\n";
     out << "  min clearance (m): agent-agent " << show(r.min_clearance.agent_agent) << ", agent-object "
         << show(r.min_clearance.agent_object) << ", object-object " << show(r.min_clearance.object_object)
@@ -122,17 +132,20 @@ std::string report_summary(const Report& report) {
       out << "  intervals: " << r.intervals_direct << " proven directly, " << r.intervals_bisected << " after bisection, "
           << r.intervals_failed << " not proven\n";
   }
-  const std::size_t shown = std::min<std::size_t>(report.violations.size(), 10);
-  for (std::size_t k = 0; k < shown; ++k) {
-    const Violation& v = report.violations[k];
-    out << "  " << v.clause << " round " << v.round << " t = " << v.t_first << " .. " << v.t_last << " s";
-    for (const BodyPart& p : v.bodies) out << " " << p.name << "/" << p.link << "#" << p.ellipsoid;
-    if (!v.region.empty()) out << " region " << v.region;
-    if (!v.quantity.empty()) out << ": " << v.quantity << " " << full_precision(v.value);
-    if (!v.detail.empty()) out << " (" << v.detail << ")";
-    out << "\n";
+  for (const auto* entries : {&report.violations, &report.unproven}) {
+    const char* kind = entries == &report.violations ? "" : "unproven: ";
+    const std::size_t shown = std::min<std::size_t>(entries->size(), 10);
+    for (std::size_t k = 0; k < shown; ++k) {
+      const Violation& v = (*entries)[k];
+      out << "  " << kind << v.clause << " round " << v.round << " t = " << v.t_first << " .. " << v.t_last << " s";
+      for (const BodyPart& p : v.bodies) out << " " << p.name << "/" << (p.joint.empty() ? p.link : p.joint) << "#" << p.ellipsoid;
+      if (!v.region.empty()) out << " region " << v.region;
+      if (!v.quantity.empty()) out << ": " << v.quantity << " " << full_precision(v.value);
+      if (!v.detail.empty()) out << " (" << v.detail << ")";
+      out << "\n";
+    }
+    if (entries->size() > shown) out << "  … " << entries->size() - shown << " more " << kind << "entries in the JSON report\n";
   }
-  if (report.violations.size() > shown) out << "  … " << report.violations.size() - shown << " more in the JSON report\n";
   return out.str();
 }
 

@@ -26,6 +26,15 @@ using scenario::TrajectorySample;
 
 const char* mode_name(Mode mode) { return mode == Mode::kStrict ? "strict" : "sample"; }
 
+const char* verdict_name(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kFail: return "fail";
+    case Verdict::kUnproven: return "unproven";
+  }
+  return "";
+}
+
 namespace {
 
 std::string action_text(const Scenario& s, const scenario::Action& action) {
@@ -103,7 +112,8 @@ class Checker {
         model_(s),
         evaluator_(s, model_),
         prover_(s, model_, evaluator_, options.max_joint_acceleration, options.min_subinterval, options.max_bisection_depth),
-        tolerances_{options.clearance_slack, options.containment_tolerance} {}
+        tolerances_{options.clearance_slack, options.containment_tolerance},
+        potential_scale_(s.control.k * s.workspace.radius) {}
 
   Report run();
 
@@ -113,8 +123,10 @@ class Checker {
     int a, b, region;
     bool between;
     std::string detail;
+    bool unproven = false;  ///< an entry of Report::unproven rather than a violation
     bool operator<(const Key& o) const {
-      return std::tie(clause, a, b, region, between, detail) < std::tie(o.clause, o.a, o.b, o.region, o.between, o.detail);
+      return std::tie(clause, a, b, region, between, detail, unproven) <
+             std::tie(o.clause, o.a, o.b, o.region, o.between, o.detail, o.unproven);
     }
   };
   struct Open {
@@ -144,6 +156,8 @@ class Checker {
   void check_interval(std::size_t k, RoundReport& round_report);
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
   void check_joint_limits(std::size_t k, RoundReport& round_report);
+  void check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report);
+  double kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const;
   void check_joint_limits_between(std::size_t k);
   void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
                           const Eigen::VectorXd& q, const std::string& detail);
@@ -189,13 +203,19 @@ class Checker {
   };
   std::vector<SideRecord> sides_;
   long round_first_step_ = 0;
+  // Lemma 1 in the current round: samples checked, samples of a motion round without φ or V, and the
+  // running minimum of V (J).
+  int lyapunov_samples_ = 0, lyapunov_missing_ = 0;
+  double V_min_ = std::numeric_limits<double>::infinity();
+  double potential_scale_;  // Φ₀ = k·r₀ (J), docs/control.md
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
                      const std::string& quantity, const PartsFn& parts, const std::string& detail, double t_begin) {
+  std::vector<Violation>& entries = key.unproven ? report_.unproven : report_.violations;
   auto it = open_.find(key);
   if (it != open_.end() && it->second.last_step >= step - 1) {
-    Violation& v = report_.violations[it->second.violation];
+    Violation& v = entries[it->second.violation];
     it->second.last_step = step;
     v.t_last = t;
     ++v.occurrences;
@@ -219,8 +239,8 @@ void Checker::record(const Key& key, long step, int round, double t, double valu
   v.region = key.region >= 0 ? s_.regions[key.region].name : (key.region == -2 ? "workspace" : "");
   v.detail = detail;
   if (parts) v.bodies = parts();
-  report_.violations.push_back(std::move(v));
-  open_[key] = {report_.violations.size() - 1, step};
+  entries.push_back(std::move(v));
+  open_[key] = {entries.size() - 1, step};
 }
 
 std::string Checker::quantity_of(const Item& item) const {
@@ -570,6 +590,62 @@ void Checker::check_joint_limits_between(std::size_t k) {
   }
 }
 
+double Checker::kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const {
+  // ½ Σ q̇ᵀ B̄(q) q̇ over the agents the round's navigation function moves, with B̄ the coupled mass
+  // matrix of an agent and the object its grasp column names (docs/control.md: V = Φ₀φ + Σ ½ q̇ᵀB̄q̇).
+  double kinetic = 0;
+  for (const scenario::Action& action : rules.actions) {
+    if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
+    const int i = action.agent, held = sample.grasp[i];
+    const Eigen::MatrixXd B = model_.coupled_mass_matrix(i, sample.q[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
+    kinetic += 0.5 * sample.qd[i].dot(B * sample.qd[i]);
+  }
+  return kinetic;
+}
+
+void Checker::check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report) {
+  // Lemma 1: φ < 1 throughout; V = Φ₀φ + KE with the verifier's own KE; V non-increasing in the round.
+  const TrajectorySample& sample = samples_[k];
+  const long step = static_cast<long>(k);
+  const int r = sample.round;
+  const bool motion_round = std::any_of(rules.actions.begin(), rules.actions.end(), [](const scenario::Action& a) {
+    return a.type == ActionType::kGoto || a.type == ActionType::kTransport;
+  });
+  const bool have_columns = std::isfinite(sample.phi) && std::isfinite(sample.V);
+  if (motion_round && !have_columns) {
+    ++lyapunov_missing_;
+    // Without φ and V the certificate cannot be checked: never a pass in strict mode.
+    if (options_.strict)
+      record({"lyapunov", -1, -1, -1, false, "missing", true}, step, r, sample.t, 0, 0, "", nullptr,
+             "the phi or V column is empty in a motion round: Lemma 1 cannot be checked");
+  }
+  if (have_columns) {
+    ++lyapunov_samples_;
+    if (!(sample.phi < 1.0))
+      record({"lyapunov", -1, -1, -1, false, "phi"}, step, r, sample.t, 1.0 - sample.phi, 0.0, "phi margin", nullptr,
+             "phi >= 1: the safety certificate of Lemma 1 is lost");
+    const double V = potential_scale_ * sample.phi + kinetic_energy(sample, rules);
+    const double energy_tolerance = options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V);
+    if (!(std::abs(sample.V - V) <= energy_tolerance))
+      record({"lyapunov", -1, -1, -1, false, "energy"}, step, r, sample.t, -std::abs(sample.V - V), -energy_tolerance,
+             "V mismatch", nullptr,
+             "recorded V " + full_precision(sample.V) + " J differs from Phi0*phi + KE = " + full_precision(V) +
+                 " J (KE recomputed from the URDF)");
+    const double allowed = V_min_ + options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V_min_);
+    if (std::isfinite(V_min_) && V > allowed)
+      record({"lyapunov", -1, -1, -1, false, "V"}, step, r, sample.t, V_min_ - V, -(allowed - V_min_), "V decrease",
+             nullptr, "V rose above its running minimum in the round (Lemma 1: dV/dt <= 0)");
+    V_min_ = std::min(V_min_, V);
+  }
+  if (lyapunov_missing_ > 0)
+    round_report.lyapunov = "not checked at " + std::to_string(lyapunov_missing_) + " samples of a motion round (phi or V empty)" +
+                            (options_.strict ? ": unproven" : "") +
+                            (lyapunov_samples_ > 0 ? "; checked at " + std::to_string(lyapunov_samples_) : "");
+  else
+    round_report.lyapunov = lyapunov_samples_ > 0 ? "checked (" + std::to_string(lyapunov_samples_) + " samples)"
+                                                  : "skipped: no motion in this round";
+}
+
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
   const TrajectorySample& s0 = samples_[k - 1];
   const TrajectorySample& s1 = samples_[k];
@@ -647,8 +723,6 @@ Report Checker::run() {
     report_.rounds[r].actions = round_text(s_, rules_[r].actions);
     report_.rounds[r].lyapunov = "skipped: the round was not executed";
   }
-  int lyapunov_samples = 0;
-  double V_min = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < samples_.size(); ++k) {
     const TrajectorySample& sample = samples_[k];
     const int r = sample.round;
@@ -663,8 +737,8 @@ Report Checker::run() {
       round_first_step_ = static_cast<long>(k);
       round_report.t_start = sample.t;
       items_stale_ = true;
-      lyapunov_samples = 0;
-      V_min = std::numeric_limits<double>::infinity();
+      lyapunov_samples_ = lyapunov_missing_ = 0;
+      V_min_ = std::numeric_limits<double>::infinity();
     }
     round_report.t_end = sample.t;
     ++round_report.samples;
@@ -681,35 +755,28 @@ Report Checker::run() {
     if (options_.strict && k > 0) check_interval(k, round_report);
     if (round_end) check_boundary(k, rules, false);
 
-    // Lemma 1: φ < 1 throughout, and V non-increasing within the round.
-    if (std::isfinite(sample.phi) || std::isfinite(sample.V)) {
-      ++lyapunov_samples;
-      if (std::isfinite(sample.phi) && !(sample.phi < 1.0))
-        record({"lyapunov", -1, -1, -1, false, "phi"}, static_cast<long>(k), r, sample.t, 1.0 - sample.phi, 0.0,
-               "phi margin", nullptr, "phi >= 1: the safety certificate of Lemma 1 is lost");
-      if (std::isfinite(sample.V)) {
-        const double allowed = V_min + options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V_min);
-        if (std::isfinite(V_min) && sample.V > allowed)
-          record({"lyapunov", -1, -1, -1, false, "V"}, static_cast<long>(k), r, sample.t, V_min - sample.V,
-                 -(allowed - V_min), "V decrease", nullptr, "V rose above its running minimum in the round (Lemma 1: dV/dt <= 0)");
-        V_min = std::min(V_min, sample.V);
-      }
-    }
-    round_report.lyapunov = lyapunov_samples > 0 ? "checked (" + std::to_string(lyapunov_samples) + " samples)"
-                                                 : "skipped: the phi and V columns are empty in this round";
+    check_lyapunov(k, rules, round_report);
     value_prev_.swap(value_);
     exact_prev_.swap(exact_);
     values_prev_valid_ = true;
   }
-  for (const Violation& v : report_.violations) {
+  for (const Violation& v : report_.unproven)
     if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
-      report_.rounds[v.round].pass = false;
+      report_.rounds[v.round].verdict = Verdict::kUnproven;
+      ++report_.rounds[v.round].unproven;
+    }
+  for (const Violation& v : report_.violations)
+    if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
+      report_.rounds[v.round].verdict = Verdict::kFail;
       ++report_.rounds[v.round].violations;
     }
-  }
-  report_.pass = report_.violations.empty();
-  std::stable_sort(report_.violations.begin(), report_.violations.end(),
-                   [](const Violation& a, const Violation& b) { return a.t_first < b.t_first; });
+  for (RoundReport& round : report_.rounds) round.pass = round.verdict == Verdict::kPass;
+  report_.verdict = !report_.violations.empty() ? Verdict::kFail
+                    : !report_.unproven.empty() ? Verdict::kUnproven
+                                                : Verdict::kPass;
+  report_.pass = report_.verdict == Verdict::kPass;
+  for (auto* entries : {&report_.violations, &report_.unproven})
+    std::stable_sort(entries->begin(), entries->end(), [](const Violation& a, const Violation& b) { return a.t_first < b.t_first; });
   return report_;
 }
 

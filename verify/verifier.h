@@ -46,6 +46,11 @@ struct Options {
 
 enum class Mode { kSample, kStrict };
 
+/// pass: every clause proven (sample mode: at every sample; strict: at every instant). fail: a
+/// violation was found, with its witness. unproven: no violation found, but some clause could not be
+/// proven somewhere (the report's `unproven` entries say where and why).
+enum class Verdict { kPass, kFail, kUnproven };
+
 /// One body part named in a violation, with the pose that reproduces it (all in SI units).
 struct BodyPart {
   std::string kind;        ///< "agent" or "object"
@@ -102,24 +107,33 @@ struct ClearanceSummary {
 struct RoundReport {
   int index = 0;
   std::string actions;  ///< human-readable, e.g. "a1: transport o1 pi1->pi2; a2: goto pi2->pi1"
-  bool pass = true;
+  Verdict verdict = Verdict::kPass;
+  bool pass = true;  ///< verdict == kPass
   double t_start = 0, t_end = 0;  ///< s
   int samples = 0;
   ClearanceSummary min_clearance;
   std::string lyapunov;  ///< "checked (n samples)" or "skipped: <why>"
   int violations = 0;
+  int unproven = 0;  ///< entries of Report::unproven in this round
   /// Strict mode: intervals proven at once, proven after bisection, and not proven.
   int intervals_direct = 0, intervals_bisected = 0, intervals_failed = 0;
 };
 
 struct Report {
-  bool pass = true;
+  Verdict verdict = Verdict::kPass;
+  bool pass = true;  ///< verdict == kPass
   Mode mode = Mode::kSample;
   std::string scenario;
   double epsilon = 0;  ///< ε of Defs. 1–2 used (m)
   int samples = 0;
   std::vector<RoundReport> rounds;
   std::vector<Violation> violations;
+  /// What could not be proven (strict mode), in the same form: clause, round, [t_first, t_last], bodies
+  /// and, in `detail`, why.
+  std::vector<Violation> unproven;
+  /// The physical bounds the verdict relies on (strict mode), one sentence each, e.g. the joint
+  /// acceleration bound per agent and what it was derived from.
+  std::vector<std::string> bounds;
   /// Strict mode: intervals whose recorded mean acceleration exceeded Options::max_joint_acceleration.
   int acceleration_bound_exceeded = 0;
   Options options;
@@ -137,5 +151,6 @@ std::string report_json(const Report& report);
 std::string report_summary(const Report& report);
 
 const char* mode_name(Mode mode);
+const char* verdict_name(Verdict verdict);  ///< "pass", "fail", "unproven"
 
 }  // namespace ferry::verify

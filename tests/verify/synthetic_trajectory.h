@@ -93,6 +93,43 @@ inline scenario::Trajectory make_trajectory(const scenario::Scenario& s, const S
   return trajectory;
 }
 
+/// ½ q̇ᵀB̄q̇ of the agents that move in `round` (goto, transport) and the objects they hold, from
+/// geometry's Jacobians (not the verifier's mass matrix): Σ ½ m |v_Cm|² + ½ ωᵀ I_W ω per body.
+inline double kinetic_energy(const scenario::Scenario& s, const scenario::Round& round, const scenario::TrajectorySample& sample) {
+  double kinetic = 0;
+  auto body = [&](const geometry::KinematicChain& chain, const Eigen::VectorXd& q, const std::vector<geometry::Pose>& X_WL,
+                  int link, const geometry::Pose& X_WB, const geometry::Inertial& inertial, const Eigen::VectorXd& qd) {
+    const Eigen::Matrix<double, 6, 1> twist = chain.jacobian(q, X_WL, link, X_WB * inertial.p_LCm) * qd;
+    const Eigen::Matrix3d R = X_WB.linear();
+    return 0.5 * inertial.mass * twist.head<3>().squaredNorm() +
+           0.5 * twist.tail<3>().dot(R * inertial.I_Cm_L * R.transpose() * twist.tail<3>());
+  };
+  for (const scenario::Action& action : round) {
+    if (action.type != scenario::ActionType::kGoto && action.type != scenario::ActionType::kTransport) continue;
+    const int i = action.agent;
+    const geometry::KinematicChain& chain = *s.agents[i].chain;
+    const std::vector<geometry::Pose> X_WL = chain.link_poses(sample.q[i]);
+    for (std::size_t l = 0; l < chain.links().size(); ++l)
+      kinetic += body(chain, sample.q[i], X_WL, static_cast<int>(l), X_WL[l], chain.links()[l].inertial, sample.qd[i]);
+    if (sample.grasp[i] >= 0)
+      kinetic += body(chain, sample.q[i], X_WL, chain.end_effector_link(), sample.object_pose[sample.grasp[i]],
+                      s.objects[sample.grasp[i]].chain->links()[0].inertial, sample.qd[i]);
+  }
+  return kinetic;
+}
+
+/// Fills φ and V as a controller obeying Lemma 1 would: V = Φ₀φ + KE falling by `decay` J/s from
+/// Φ₀·phi0, Φ₀ = k·r₀ (docs/control.md).
+inline void fill_lyapunov_columns(const scenario::Scenario& s, const scenario::Round& round, scenario::Trajectory& trajectory,
+                                  double phi0 = 0.9, double decay = 0.01) {
+  const double potential_scale = s.control.k * s.workspace.radius;
+  for (scenario::TrajectorySample& sample : trajectory.samples) {
+    const double kinetic = kinetic_energy(s, round, sample);
+    sample.V = potential_scale * phi0 - decay * sample.t;
+    sample.phi = (sample.V - kinetic) / potential_scale;
+  }
+}
+
 /// t0, t0 + dt, …, up to and including t1.
 inline std::vector<double> uniform_times(double t0, double t1, double dt) {
   std::vector<double> times;

@@ -98,7 +98,8 @@ std::vector<double> times_outside(double duration, double dt, const Window& w, d
 
 TEST(VerifierTransitions, CleanTrajectoryPassesInBothModes) {
   const Scenario& s = transitions();
-  const Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  testing::fill_lyapunov_columns(s, s.rounds[0], trajectory);
   const Report sample = run(s, trajectory, s.rounds, false);
   EXPECT_TRUE(sample.pass) << why(sample);
   EXPECT_EQ(sample.mode, Mode::kSample);
@@ -107,7 +108,7 @@ TEST(VerifierTransitions, CleanTrajectoryPassesInBothModes) {
   EXPECT_GT(sample.rounds[0].min_clearance.agent_agent, 1.0);
   EXPECT_GT(sample.rounds[0].min_clearance.region_boundary, 0.0);
   EXPECT_GT(sample.rounds[0].min_clearance.workspace, 0.0);
-  EXPECT_NE(sample.rounds[0].lyapunov.find("skipped"), std::string::npos);
+  EXPECT_EQ(sample.rounds[0].lyapunov, "checked (2001 samples)");
   const Report strict = run(s, trajectory, s.rounds, true);
   EXPECT_TRUE(strict.pass) << why(strict);
   EXPECT_EQ(strict.mode, Mode::kStrict);
@@ -271,7 +272,8 @@ SyntheticRound swap_round(double duration, double bulge_a1, double bulge_a2) {
 
 TEST(VerifierLtl, CleanSwapPassesInBothModes) {
   const Scenario& s = ltl();
-  const Trajectory trajectory = testing::make_trajectory(s, swap_round(20, 2.5, -1.0), testing::uniform_times(0, 20, 0.01));
+  Trajectory trajectory = testing::make_trajectory(s, swap_round(20, 2.5, -1.0), testing::uniform_times(0, 20, 0.01));
+  testing::fill_lyapunov_columns(s, swap_rounds()[0], trajectory);
   const Report sample = run(s, trajectory, swap_rounds(), false);
   EXPECT_TRUE(sample.pass) << why(sample);
   const Report strict = run(s, trajectory, swap_rounds(), true);
@@ -405,17 +407,46 @@ TEST(VerifierReport, JsonReproducesTheViolation) {
 TEST(VerifierLyapunov, PhiAndVAreChecked) {
   const Scenario& s = transitions();
   Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
-  for (auto& sample : trajectory.samples) sample.phi = 0.9 - 0.02 * sample.t, sample.V = 30 * sample.phi;
-  const Report clean = run(s, trajectory, s.rounds, false);
+  testing::fill_lyapunov_columns(s, s.rounds[0], trajectory);
+  const Report clean = run(s, trajectory, s.rounds, true);
   EXPECT_TRUE(clean.pass) << why(clean);
   EXPECT_EQ(clean.rounds[0].lyapunov, "checked (2001 samples)");
-  trajectory.samples[500].V += 0.1;  // t = 5 s: V rises (it falls by 6e-3 per sample)
-  trajectory.samples[800].phi = 1.0;  // t = 8 s: φ reaches 1
-  const Report bad = run(s, trajectory, s.rounds, false);
+  // t = 5 s: V and φ rise together (V − KE = Φ₀φ still holds, but V increases).
+  Trajectory rising = trajectory;
+  rising.samples[500].V += 0.1;
+  rising.samples[500].phi += 0.1 / (s.control.k * s.workspace.radius);
+  rising.samples[800].phi = 1.0;  // t = 8 s: φ reaches 1
+  const Report bad = run(s, rising, s.rounds, false);
   const Violation* rise = find(bad, "lyapunov", {}, 5.0);
   ASSERT_NE(rise, nullptr) << why(bad);
+  EXPECT_EQ(rise->quantity, "V decrease");
   EXPECT_EQ(rise->t_last, 5.0);
   EXPECT_NE(find(bad, "lyapunov", {}, 8.0), nullptr) << why(bad);
+  // t = 12 s: the recorded V disagrees with Φ₀φ plus the kinetic energy recomputed from the URDF.
+  Trajectory wrong_energy = trajectory;
+  wrong_energy.samples[1200].V -= 1e-3;
+  const Report mismatch = run(s, wrong_energy, s.rounds, false);
+  const Violation* energy = find(mismatch, "lyapunov", {}, 12.0);
+  ASSERT_NE(energy, nullptr) << why(mismatch);
+  EXPECT_EQ(energy->quantity, "V mismatch");
+}
+
+TEST(VerifierLyapunov, MissingColumnsAreUnprovenInStrictMode) {
+  const Scenario& s = transitions();
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  testing::fill_lyapunov_columns(s, s.rounds[0], trajectory);
+  for (auto& sample : trajectory.samples)
+    if (sample.t >= 6.0 - 1e-9 && sample.t <= 7.0 + 1e-9) sample.phi = sample.V = std::nan("");
+  const Report sample = run(s, trajectory, s.rounds, false);
+  EXPECT_TRUE(sample.pass) << why(sample);  // sample mode states what it did not check
+  EXPECT_NE(sample.rounds[0].lyapunov.find("not checked at 101 samples"), std::string::npos) << sample.rounds[0].lyapunov;
+  const Report strict = run(s, trajectory, s.rounds, true);
+  EXPECT_EQ(strict.verdict, Verdict::kUnproven) << why(strict);
+  EXPECT_TRUE(strict.violations.empty()) << why(strict);
+  ASSERT_EQ(strict.unproven.size(), 1u) << why(strict);
+  EXPECT_EQ(strict.unproven[0].clause, "lyapunov");
+  EXPECT_NEAR(strict.unproven[0].t_first, 6.0, 1e-9);
+  EXPECT_NEAR(strict.unproven[0].t_last, 7.0, 1e-9);
 }
 
 TEST(VerifierDiscrete, RoundsMustMatchThePlanAndTheSidecar) {

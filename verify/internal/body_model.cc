@@ -167,6 +167,22 @@ Pose BodyModel::end_effector_pose(int i, const Eigen::VectorXd& q) const {
   return X_WL_[end_effector_[i]];
 }
 
+Eigen::MatrixXd BodyModel::coupled_mass_matrix(int i, const Eigen::VectorXd& q, int held, const Pose& X_WO) const {
+  std::vector<AttachedInertia> attached;
+  if (held >= 0) {
+    const UrdfModel& object = *object_models_[held];
+    std::vector<Pose> X_OL;
+    object.link_poses(Eigen::VectorXd::Zero(object.num_positions()), X_OL);
+    const Pose X_EO = end_effector_pose(i, q).inverse() * X_WO;
+    for (std::size_t l = 0; l < object.links().size(); ++l) {
+      const UrdfLink& link = object.links()[l];
+      const Pose X_EL = X_EO * X_OL[l];
+      attached.push_back({end_effector_[i], link.mass, X_EL * link.p_LCm, X_EL.linear() * link.I_Cm_L * X_EL.linear().transpose()});
+    }
+  }
+  return agent_models_[i]->mass_matrix(q, attached);
+}
+
 std::vector<LeverTerm> BodyModel::carried_levers(int agent, double reach) const {
   return levers_to_link(agent, end_effector_[agent], reach);
 }

@@ -186,21 +186,20 @@ void UrdfModel::link_poses(const Eigen::VectorXd& q, std::vector<Pose>& X_WL, co
   }
 }
 
-Eigen::MatrixXd UrdfModel::mass_matrix(const Eigen::VectorXd& q) const {
+Eigen::MatrixXd UrdfModel::mass_matrix(const Eigen::VectorXd& q, const std::vector<AttachedInertia>& attached) const {
   std::vector<Pose> X_WL;
   link_poses(q, X_WL);
   const int n = num_positions_;
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd Jv(3, n), Jw(3, n);
-  for (std::size_t l = 0; l < links_.size(); ++l) {
-    const UrdfLink& link = links_[l];
-    if (link.mass == 0 && link.I_Cm_L.isZero()) continue;
-    const Eigen::Vector3d p_WCm = X_WL[l] * link.p_LCm;
+  auto add = [&](double mass, const Eigen::Vector3d& p_LCm, const Eigen::Matrix3d& I_Cm_L, int link) {
+    if (mass == 0 && I_Cm_L.isZero()) return;
+    const Eigen::Vector3d p_WCm = X_WL[link] * p_LCm;
     Jv.setZero();
     Jw.setZero();
     // Every movable joint on the path to the root moves the CoM: prismatic along its axis, revolute
     // about it (ω × r).
-    for (int j = link.parent_joint; j >= 0; j = links_[joints_[j].parent_link].parent_joint) {
+    for (int j = links_[link].parent_joint; j >= 0; j = links_[joints_[j].parent_link].parent_joint) {
       const UrdfJoint& joint = joints_[j];
       if (joint.type == UrdfJoint::Type::kFixed) continue;
       const Pose& X_WC = X_WL[joint.child_link];
@@ -212,9 +211,12 @@ Eigen::MatrixXd UrdfModel::mass_matrix(const Eigen::VectorXd& q) const {
         Jw.col(joint.q_index) = axis_W;
       }
     }
-    const Eigen::Matrix3d R = X_WL[l].linear();
-    B += link.mass * Jv.transpose() * Jv + Jw.transpose() * (R * link.I_Cm_L * R.transpose()) * Jw;
-  }
+    const Eigen::Matrix3d R = X_WL[link].linear();
+    B += mass * Jv.transpose() * Jv + Jw.transpose() * (R * I_Cm_L * R.transpose()) * Jw;
+  };
+  for (std::size_t l = 0; l < links_.size(); ++l)
+    add(links_[l].mass, links_[l].p_LCm, links_[l].I_Cm_L, static_cast<int>(l));
+  for (const AttachedInertia& body : attached) add(body.mass, body.p_LCm, body.I_Cm_L, body.link);
   return B;
 }
 

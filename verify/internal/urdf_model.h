@@ -33,6 +33,14 @@ struct UrdfLink {
   Eigen::Matrix3d I_Cm_L = Eigen::Matrix3d::Zero();  ///< inertia about the CoM, link axes (kg·m²)
 };
 
+/// A rigid body fixed to a link (a held object): its mass properties in that link's frame.
+struct AttachedInertia {
+  int link = -1;
+  double mass = 0;                                  ///< kg
+  Eigen::Vector3d p_LCm = Eigen::Vector3d::Zero();   ///< m, in the link frame
+  Eigen::Matrix3d I_Cm_L = Eigen::Matrix3d::Zero();  ///< kg·m², about the CoM, link axes
+};
+
 class UrdfModel {
  public:
   /// Reads the file (tinyxml2). Throws ferry::InputError naming the file and element on a missing or
@@ -49,9 +57,10 @@ class UrdfModel {
 
   /// X_WL of every link into X_WL (resized), the root at X_WR.
   void link_poses(const Eigen::VectorXd& q, std::vector<Pose>& X_WL, const Pose& X_WR = Pose::Identity()) const;
-  /// Joint-space mass matrix B(q) = Σ_links m J_vᵀJ_v + J_ωᵀ I_W J_ω (Jacobians of the links' centres of
-  /// mass), so that the kinetic energy is ½ q̇ᵀB(q)q̇.
-  Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q) const;
+  /// Joint-space mass matrix B(q) = Σ_bodies m J_vᵀJ_v + J_ωᵀ I_W J_ω (Jacobians of the bodies' centres
+  /// of mass), so that the kinetic energy is ½ q̇ᵀB(q)q̇. The bodies are the links and `attached` ones
+  /// (a held object, rigid with one link: the coupled B̄ of Def. 4).
+  Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q, const std::vector<AttachedInertia>& attached = {}) const;
 
  private:
   std::vector<UrdfLink> links_;
