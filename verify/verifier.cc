@@ -11,6 +11,7 @@
 #include "verify/internal/body_model.h"
 #include "verify/internal/checks.h"
 #include "verify/internal/interval_prover.h"
+#include "verify/internal/urdf_model.h"
 
 namespace ferry::verify {
 
@@ -24,6 +25,15 @@ using scenario::Trajectory;
 using scenario::TrajectorySample;
 
 const char* mode_name(Mode mode) { return mode == Mode::kStrict ? "strict" : "sample"; }
+
+const char* verdict_name(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kFail: return "fail";
+    case Verdict::kUnproven: return "unproven";
+  }
+  return "";
+}
 
 namespace {
 
@@ -102,7 +112,8 @@ class Checker {
         model_(s),
         evaluator_(s, model_),
         prover_(s, model_, evaluator_, options.max_joint_acceleration, options.min_subinterval, options.max_bisection_depth),
-        tolerances_{options.clearance_slack, options.containment_tolerance} {}
+        tolerances_{options.clearance_slack, options.containment_tolerance},
+        potential_scale_(s.control.k * s.workspace.radius) {}
 
   Report run();
 
@@ -112,8 +123,10 @@ class Checker {
     int a, b, region;
     bool between;
     std::string detail;
+    bool unproven = false;  ///< an entry of Report::unproven rather than a violation
     bool operator<(const Key& o) const {
-      return std::tie(clause, a, b, region, between, detail) < std::tie(o.clause, o.a, o.b, o.region, o.between, o.detail);
+      return std::tie(clause, a, b, region, between, detail, unproven) <
+             std::tie(o.clause, o.a, o.b, o.region, o.between, o.detail, o.unproven);
     }
   };
   struct Open {
@@ -122,8 +135,10 @@ class Checker {
   };
   using PartsFn = std::function<std::vector<BodyPart>()>;
 
+  // t_begin: where the entry starts when it is earlier than t (an interval [t_k, t_k+1] inferred
+  // from two samples); NaN means t.
   void record(const Key& key, long step, int round, double t, double value, double threshold, const std::string& quantity,
-              const PartsFn& parts, const std::string& detail);
+              const PartsFn& parts, const std::string& detail, double t_begin = std::numeric_limits<double>::quiet_NaN());
   void record_discrete(long step, int round, double t, const std::string& detail) {
     record({"discrete", -1, -1, -1, false, detail}, step, round, t, 0, 0, "", nullptr, detail);
   }
@@ -139,6 +154,13 @@ class Checker {
   void check_grasp_columns(std::size_t k, const internal::RoundRules& rules);
   void evaluate_items(std::size_t k, RoundReport& round_report);
   void check_interval(std::size_t k, RoundReport& round_report);
+  void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
+  void check_joint_limits(std::size_t k, RoundReport& round_report);
+  void check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report);
+  double kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const;
+  void check_joint_limits_between(std::size_t k);
+  void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
+                          const Eigen::VectorXd& q, const std::string& detail);
   void check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start);
   void check_exact(const std::vector<Item>& items, std::size_t k);
   double body_margin(int first, int last, int region) const;
@@ -170,13 +192,30 @@ class Checker {
   std::vector<std::array<double, 2>> reference_path_;
   std::vector<char> exact_, exact_prev_;
   bool values_prev_valid_ = false;
+  // Continuity (docs/verification.md §3): per element and region, which side of ∂π the element was on
+  // at the last sample it was judged against that region, that sample's index, and whether it was
+  // wholly outside at some sample of the current round.
+  enum class Side : char { kOutside, kInside, kMeeting };
+  struct SideRecord {
+    Side side = Side::kOutside;
+    long step = -2;
+    bool outside_seen = false;
+  };
+  std::vector<SideRecord> sides_;
+  long round_first_step_ = 0;
+  // Lemma 1 in the current round: samples checked, samples of a motion round without φ or V, and the
+  // running minimum of V (J).
+  int lyapunov_samples_ = 0, lyapunov_missing_ = 0;
+  double V_min_ = std::numeric_limits<double>::infinity();
+  double potential_scale_;  // Φ₀ = k·r₀ (J), docs/control.md
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
-                     const std::string& quantity, const PartsFn& parts, const std::string& detail) {
+                     const std::string& quantity, const PartsFn& parts, const std::string& detail, double t_begin) {
+  std::vector<Violation>& entries = key.unproven ? report_.unproven : report_.violations;
   auto it = open_.find(key);
   if (it != open_.end() && it->second.last_step >= step - 1) {
-    Violation& v = report_.violations[it->second.violation];
+    Violation& v = entries[it->second.violation];
     it->second.last_step = step;
     v.t_last = t;
     ++v.occurrences;
@@ -191,6 +230,7 @@ void Checker::record(const Key& key, long step, int round, double t, double valu
   v.clause = key.clause;
   v.round = round;
   v.t_first = v.t_last = v.t_worst = t;
+  if (std::isfinite(t_begin)) v.t_first = t_begin;
   v.occurrences = 1;
   v.value = value;
   v.threshold = threshold;
@@ -199,8 +239,8 @@ void Checker::record(const Key& key, long step, int round, double t, double valu
   v.region = key.region >= 0 ? s_.regions[key.region].name : (key.region == -2 ? "workspace" : "");
   v.detail = detail;
   if (parts) v.bodies = parts();
-  report_.violations.push_back(std::move(v));
-  open_[key] = {report_.violations.size() - 1, step};
+  entries.push_back(std::move(v));
+  open_[key] = {entries.size() - 1, step};
 }
 
 std::string Checker::quantity_of(const Item& item) const {
@@ -424,7 +464,8 @@ void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
   double* round_min[internal::kNumClearanceClasses] = {
       &round_report.min_clearance.agent_agent,     &round_report.min_clearance.agent_object,
       &round_report.min_clearance.object_object,   &round_report.min_clearance.region_boundary,
-      &round_report.min_clearance.region_containment, &round_report.min_clearance.workspace};
+      &round_report.min_clearance.region_containment, &round_report.min_clearance.workspace,
+      &round_report.min_clearance.self_contact};
   if (reference_bound_.size() != n) {
     // New items: no reference yet (−inf forces a fresh bound below).
     reference_bound_.assign(n, -std::numeric_limits<double>::infinity());
@@ -440,13 +481,20 @@ void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
                              (item.b >= 0 ? path_length_[item.b] - reference_path_[m][1] : 0.0);
     double& best = *round_min[item.clearance_class];
     value_[m] = reference_bound_[m] - travelled;
-    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) continue;
+    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) {
+      if (item.kind == ItemKind::kBoundary) check_continuity(item, k, false);
+      continue;
+    }
     value_[m] = evaluator_.lower_bound(item, E_);
     reference_bound_[m] = value_[m];
     reference_path_[m] = {path_length_[item.a], item.b >= 0 ? path_length_[item.b] : 0.0};
     // Exact values only where the bound could be a violation or a new minimum of the round.
-    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) continue;
+    if (value_[m] >= item.threshold && value_[m] - item.reference >= best) {
+      if (item.kind == ItemKind::kBoundary) check_continuity(item, k, false);
+      continue;
+    }
     value_[m] = evaluator_.value(item, E_);
+    if (item.kind == ItemKind::kBoundary) check_continuity(item, k, value_[m] < item.threshold);
     exact_[m] = 1;
     best = std::min(best, value_[m] - item.reference);
     if (value_[m] < item.threshold)
@@ -454,11 +502,156 @@ void Checker::evaluate_items(std::size_t k, RoundReport& round_report) {
   }
 }
 
+void Checker::check_continuity(const Item& item, std::size_t k, bool meets_boundary) {
+  // A moving body must never meet ∂π_m (Def. 3, Def. 5 (i)). Its clearance to ∂π_m is a continuous
+  // function of time, so a body wholly outside π_m at one instant and wholly inside at another met
+  // ∂π_m in between, whatever it did between the samples: certain, no interpolation assumed. With
+  // no contact at a sample, the element's centre tells its side.
+  const TrajectorySample& sample = samples_[k];
+  const geometry::Ball& ball = evaluator_.ball(item);
+  const Side now = meets_boundary ? Side::kMeeting
+                   : (E_[item.a].center - ball.center).norm() < ball.radius ? Side::kInside
+                                                                              : Side::kOutside;
+  SideRecord& record_of = sides_[static_cast<std::size_t>(item.a) * s_.regions.size() + item.region];
+  const long step = static_cast<long>(k);
+  if (record_of.step < round_first_step_) record_of.outside_seen = false;  // a new round
+  const bool judged_before = record_of.step == step - 1 && step > round_first_step_;
+  const bool crossed = judged_before && ((record_of.side == Side::kOutside && now == Side::kInside) ||
+                                         (record_of.side == Side::kInside && now == Side::kOutside));
+  if (crossed || (now == Side::kInside && record_of.outside_seen)) {
+    const double depth = (E_[item.a].center - ball.center).norm() - ball.radius;
+    const double t_begin = crossed ? samples_[k - 1].t : sample.t;
+    record({item.clause, item.a, -1, item.region, false, "continuity"}, step, sample.round, sample.t,
+           now == Side::kInside ? depth : 0.0, 0.0, "centre depth", sample_parts(item, sample, E_),
+           "outside the region at one sample and inside it at another in the same round: by continuity it "
+           "crossed the region's boundary between them",
+           t_begin);
+  }
+  if (now == Side::kOutside) record_of.outside_seen = true;
+  record_of.side = now;
+  record_of.step = step;
+}
+
+void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
+                                 const Eigen::VectorXd& q, const std::string& detail) {
+  const internal::UrdfModel& model = model_.agent_model(agent);
+  const internal::UrdfJoint& joint = model.joint_of_position(coordinate);
+  PartsFn parts = [this, agent, &model, &joint, q]() {
+    BodyPart p;
+    p.kind = "agent";
+    p.name = s_.agents[agent].name;
+    p.link = model.links()[joint.child_link].name;
+    p.joint = joint.name;
+    p.q = q;
+    return std::vector<BodyPart>{p};
+  };
+  record({"joint-limit", agent, coordinate, -1, between, ""}, static_cast<long>(k), samples_[k].round, t, margin,
+         -options_.joint_limit_tolerance, "joint limit margin", parts, detail);
+}
+
+void Checker::check_joint_limits(std::size_t k, RoundReport& round_report) {
+  // URDF <limit lower upper> of every prismatic and revolute joint, at every sample.
+  const TrajectorySample& sample = samples_[k];
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const internal::UrdfModel& model = model_.agent_model(static_cast<int>(i));
+    for (int j = 0; j < model.num_positions(); ++j) {
+      const internal::UrdfJoint& joint = model.joint_of_position(j);
+      const double q = sample.q[i][j];
+      const double margin = std::min(q - joint.lower, joint.upper - q);
+      round_report.min_clearance.joint_limit = std::min(round_report.min_clearance.joint_limit, margin);
+      if (margin < -options_.joint_limit_tolerance)
+        record_joint_limit(static_cast<int>(i), j, k, sample.t, margin, false, sample.q[i],
+                           "joint " + joint.name + " at " + full_precision(q) + " is beyond its URDF limits [" +
+                               full_precision(joint.lower) + ", " + full_precision(joint.upper) + "]");
+    }
+  }
+}
+
+void Checker::check_joint_limits_between(std::size_t k) {
+  // With |q̇_j| ≤ ω_j on [t_k, t_k+1], q_j(t) ≤ min(q_j(t_k) + ω_j τ, q_j(t_k+1) + ω_j (h − τ)) ≤
+  // (q_j(t_k) + q_j(t_k+1) + ω_j h)/2, and symmetrically from below.
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  const double h = prover_.interval_length();
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const internal::UrdfModel& model = model_.agent_model(static_cast<int>(i));
+    const Eigen::VectorXd& omega = prover_.joint_speed_bounds(static_cast<int>(i));
+    for (int j = 0; j < model.num_positions(); ++j) {
+      const internal::UrdfJoint& joint = model.joint_of_position(j);
+      const double mid = 0.5 * (s0.q[i][j] + s1.q[i][j]), reach = 0.5 * omega[j] * h;
+      const double margin = std::min(mid - reach - joint.lower, joint.upper - mid - reach);
+      if (margin < -options_.joint_limit_tolerance)
+        record_joint_limit(static_cast<int>(i), j, k, s1.t, margin, true, s1.q[i],
+                           "joint " + joint.name + " may leave its URDF limits [" + full_precision(joint.lower) + ", " +
+                               full_precision(joint.upper) + "] between samples: its speed bound " +
+                               full_precision(omega[j]) + " allows " + full_precision(mid - reach) + " .. " +
+                               full_precision(mid + reach));
+    }
+  }
+}
+
+double Checker::kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const {
+  // ½ Σ q̇ᵀ B̄(q) q̇ over the agents the round's navigation function moves, with B̄ the coupled mass
+  // matrix of an agent and the object its grasp column names (docs/control.md: V = Φ₀φ + Σ ½ q̇ᵀB̄q̇).
+  double kinetic = 0;
+  for (const scenario::Action& action : rules.actions) {
+    if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
+    const int i = action.agent, held = sample.grasp[i];
+    const Eigen::MatrixXd B = model_.coupled_mass_matrix(i, sample.q[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
+    kinetic += 0.5 * sample.qd[i].dot(B * sample.qd[i]);
+  }
+  return kinetic;
+}
+
+void Checker::check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report) {
+  // Lemma 1: φ < 1 throughout; V = Φ₀φ + KE with the verifier's own KE; V non-increasing in the round.
+  const TrajectorySample& sample = samples_[k];
+  const long step = static_cast<long>(k);
+  const int r = sample.round;
+  const bool motion_round = std::any_of(rules.actions.begin(), rules.actions.end(), [](const scenario::Action& a) {
+    return a.type == ActionType::kGoto || a.type == ActionType::kTransport;
+  });
+  const bool have_columns = std::isfinite(sample.phi) && std::isfinite(sample.V);
+  if (motion_round && !have_columns) {
+    ++lyapunov_missing_;
+    // Without φ and V the certificate cannot be checked: never a pass in strict mode.
+    if (options_.strict)
+      record({"lyapunov", -1, -1, -1, false, "missing", true}, step, r, sample.t, 0, 0, "", nullptr,
+             "the phi or V column is empty in a motion round: Lemma 1 cannot be checked");
+  }
+  if (have_columns) {
+    ++lyapunov_samples_;
+    if (!(sample.phi < 1.0))
+      record({"lyapunov", -1, -1, -1, false, "phi"}, step, r, sample.t, 1.0 - sample.phi, 0.0, "phi margin", nullptr,
+             "phi >= 1: the safety certificate of Lemma 1 is lost");
+    const double V = potential_scale_ * sample.phi + kinetic_energy(sample, rules);
+    const double energy_tolerance = options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V);
+    if (!(std::abs(sample.V - V) <= energy_tolerance))
+      record({"lyapunov", -1, -1, -1, false, "energy"}, step, r, sample.t, -std::abs(sample.V - V), -energy_tolerance,
+             "V mismatch", nullptr,
+             "recorded V " + full_precision(sample.V) + " J differs from Phi0*phi + KE = " + full_precision(V) +
+                 " J (KE recomputed from the URDF)");
+    const double allowed = V_min_ + options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V_min_);
+    if (std::isfinite(V_min_) && V > allowed)
+      record({"lyapunov", -1, -1, -1, false, "V"}, step, r, sample.t, V_min_ - V, -(allowed - V_min_), "V decrease",
+             nullptr, "V rose above its running minimum in the round (Lemma 1: dV/dt <= 0)");
+    V_min_ = std::min(V_min_, V);
+  }
+  if (lyapunov_missing_ > 0)
+    round_report.lyapunov = "not checked at " + std::to_string(lyapunov_missing_) + " samples of a motion round (phi or V empty)" +
+                            (options_.strict ? ": unproven" : "") +
+                            (lyapunov_samples_ > 0 ? "; checked at " + std::to_string(lyapunov_samples_) : "");
+  else
+    round_report.lyapunov = lyapunov_samples_ > 0 ? "checked (" + std::to_string(lyapunov_samples_) + " samples)"
+                                                  : "skipped: no motion in this round";
+}
+
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
   const TrajectorySample& s0 = samples_[k - 1];
   const TrajectorySample& s1 = samples_[k];
   if (!(s1.t > s0.t)) return;  // two samples at one instant: both were checked, nothing lies between
   if (prover_.begin_interval(s0, s1, E_prev_)) ++report_.acceleration_bound_exceeded;
+  check_joint_limits_between(k);
   const std::size_t n = items_.size();
   if (!values_prev_valid_) {
     // The items changed at this sample (round or grasp change): evaluate them at the previous sample.
@@ -521,6 +714,7 @@ Report Checker::run() {
   report_.options = options_;
   prepare_rounds();
   E_.resize(model_.num_elements());
+  sides_.assign(static_cast<std::size_t>(model_.num_elements()) * s_.regions.size(), SideRecord{});
   owner_.assign(s_.objects.size(), -1);
 
   report_.rounds.resize(rules_.size());
@@ -529,8 +723,6 @@ Report Checker::run() {
     report_.rounds[r].actions = round_text(s_, rules_[r].actions);
     report_.rounds[r].lyapunov = "skipped: the round was not executed";
   }
-  int lyapunov_samples = 0;
-  double V_min = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < samples_.size(); ++k) {
     const TrajectorySample& sample = samples_[k];
     const int r = sample.round;
@@ -542,10 +734,11 @@ Report Checker::run() {
     pose_sample(k);
     update_owner(k);
     if (round_start) {
+      round_first_step_ = static_cast<long>(k);
       round_report.t_start = sample.t;
       items_stale_ = true;
-      lyapunov_samples = 0;
-      V_min = std::numeric_limits<double>::infinity();
+      lyapunov_samples_ = lyapunov_missing_ = 0;
+      V_min_ = std::numeric_limits<double>::infinity();
     }
     round_report.t_end = sample.t;
     ++round_report.samples;
@@ -557,39 +750,33 @@ Report Checker::run() {
     }
     if (round_start) check_boundary(k, rules, true);
     check_grasp_columns(k, rules);
+    check_joint_limits(k, round_report);
     evaluate_items(k, round_report);
     if (options_.strict && k > 0) check_interval(k, round_report);
     if (round_end) check_boundary(k, rules, false);
 
-    // Lemma 1: φ < 1 throughout, and V non-increasing within the round.
-    if (std::isfinite(sample.phi) || std::isfinite(sample.V)) {
-      ++lyapunov_samples;
-      if (std::isfinite(sample.phi) && !(sample.phi < 1.0))
-        record({"lyapunov", -1, -1, -1, false, "phi"}, static_cast<long>(k), r, sample.t, 1.0 - sample.phi, 0.0,
-               "phi margin", nullptr, "phi >= 1: the safety certificate of Lemma 1 is lost");
-      if (std::isfinite(sample.V)) {
-        const double allowed = V_min + options_.lyapunov_absolute + options_.lyapunov_relative * std::abs(V_min);
-        if (std::isfinite(V_min) && sample.V > allowed)
-          record({"lyapunov", -1, -1, -1, false, "V"}, static_cast<long>(k), r, sample.t, V_min - sample.V,
-                 -(allowed - V_min), "V decrease", nullptr, "V rose above its running minimum in the round (Lemma 1: dV/dt <= 0)");
-        V_min = std::min(V_min, sample.V);
-      }
-    }
-    round_report.lyapunov = lyapunov_samples > 0 ? "checked (" + std::to_string(lyapunov_samples) + " samples)"
-                                                 : "skipped: the phi and V columns are empty in this round";
+    check_lyapunov(k, rules, round_report);
     value_prev_.swap(value_);
     exact_prev_.swap(exact_);
     values_prev_valid_ = true;
   }
-  for (const Violation& v : report_.violations) {
+  for (const Violation& v : report_.unproven)
     if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
-      report_.rounds[v.round].pass = false;
+      report_.rounds[v.round].verdict = Verdict::kUnproven;
+      ++report_.rounds[v.round].unproven;
+    }
+  for (const Violation& v : report_.violations)
+    if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
+      report_.rounds[v.round].verdict = Verdict::kFail;
       ++report_.rounds[v.round].violations;
     }
-  }
-  report_.pass = report_.violations.empty();
-  std::stable_sort(report_.violations.begin(), report_.violations.end(),
-                   [](const Violation& a, const Violation& b) { return a.t_first < b.t_first; });
+  for (RoundReport& round : report_.rounds) round.pass = round.verdict == Verdict::kPass;
+  report_.verdict = !report_.violations.empty() ? Verdict::kFail
+                    : !report_.unproven.empty() ? Verdict::kUnproven
+                                                : Verdict::kPass;
+  report_.pass = report_.verdict == Verdict::kPass;
+  for (auto* entries : {&report_.violations, &report_.unproven})
+    std::stable_sort(entries->begin(), entries->end(), [](const Violation& a, const Violation& b) { return a.t_first < b.t_first; });
   return report_;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // The referee: an independent check of a recorded trajectory against Defs. 1–5 of the paper, the
 // discrete plan (Def. 7) and the Lyapunov certificate of Lemma 1 (docs/verification.md). It shares no
-// code with the controller it judges: it poses bodies with geometry/ (forward kinematics), measures
-// every body–body distance with FCL, and reads only the recorded trajectory.
+// code with the controller it judges: it reads the URDFs and poses bodies with its own forward
+// kinematics, measures every body–body distance with FCL, and reads only the recorded trajectory.
 #include <Eigen/Core>
 #include <limits>
 #include <string>
@@ -31,6 +31,9 @@ struct Options {
   /// 1e-6 relative is a thousand times the drift of a 1 kHz semi-implicit Euler step at the paper's gains).
   double lyapunov_absolute = 1e-9;
   double lyapunov_relative = 1e-6;
+  /// A coordinate may exceed its URDF limit (lower/upper of a prismatic or revolute joint) by this
+  /// (m or rad): the plant's limit constraint is solved to Bullet's tolerance, not exactly.
+  double joint_limit_tolerance = 1e-6;
   /// Strict mode: bound on every joint acceleration (m/s² or rad/s²) between samples. Together with
   /// the recorded endpoint velocities it bounds the joint speeds over the interval. Intervals whose
   /// recorded mean acceleration |Δq̇|/h exceeds it use that mean acceleration instead (and are counted).
@@ -43,12 +46,18 @@ struct Options {
 
 enum class Mode { kSample, kStrict };
 
+/// pass: every clause proven (sample mode: at every sample; strict: at every instant). fail: a
+/// violation was found, with its witness. unproven: no violation found, but some clause could not be
+/// proven somewhere (the report's `unproven` entries say where and why).
+enum class Verdict { kPass, kFail, kUnproven };
+
 /// One body part named in a violation, with the pose that reproduces it (all in SI units).
 struct BodyPart {
   std::string kind;        ///< "agent" or "object"
   std::string name;        ///< agent or object name
-  std::string link;        ///< link name of the ellipsoid
-  int ellipsoid = -1;      ///< index of the ellipsoid within its link
+  std::string link;        ///< link name of the ellipsoid (joint limits: the joint's child link)
+  int ellipsoid = -1;      ///< index of the ellipsoid within its link (-1 for a joint limit)
+  std::string joint;       ///< joint-limit violations: the joint's name ("" otherwise)
   std::string carried_by;  ///< for a held object: the carrier's name ("" otherwise)
   Eigen::VectorXd q;       ///< agent: its configuration at the worst time (m, rad); empty for objects
   geometry::Pose X_WO = geometry::Pose::Identity();  ///< object: its pose at the worst time
@@ -68,6 +77,7 @@ struct Violation {
   double threshold = 0;  ///< the value had to be ≥ this (m; Lyapunov: see detail)
   /// What `value` measures: "distance" (signed, FCL), "boundary clearance" (to ∂π, signed),
   /// "containment margin" (r − farthest distance), "phi margin" (1 − φ), "V decrease" (V_min − V),
+  /// "joint limit margin" (min(q − lower, upper − q)), "centre depth" (continuity),
   /// or "" for discrete violations.
   std::string quantity;
   std::string region;    ///< the region (or "workspace") involved, "" if none
@@ -87,29 +97,43 @@ struct ClearanceSummary {
   double region_containment = std::numeric_limits<double>::infinity();
   /// Workspace containment margin r_0 − farthest distance from p_0.
   double workspace = std::numeric_limits<double>::infinity();
+  /// Self-contact pairs: non-adjacent links of one agent, a carried object and its carrier's links
+  /// other than the end-effector's body.
+  double self_contact = std::numeric_limits<double>::infinity();
+  /// Joint limits: min over coordinates of (q − lower, upper − q), in m or rad.
+  double joint_limit = std::numeric_limits<double>::infinity();
 };
 
 struct RoundReport {
   int index = 0;
   std::string actions;  ///< human-readable, e.g. "a1: transport o1 pi1->pi2; a2: goto pi2->pi1"
-  bool pass = true;
+  Verdict verdict = Verdict::kPass;
+  bool pass = true;  ///< verdict == kPass
   double t_start = 0, t_end = 0;  ///< s
   int samples = 0;
   ClearanceSummary min_clearance;
   std::string lyapunov;  ///< "checked (n samples)" or "skipped: <why>"
   int violations = 0;
+  int unproven = 0;  ///< entries of Report::unproven in this round
   /// Strict mode: intervals proven at once, proven after bisection, and not proven.
   int intervals_direct = 0, intervals_bisected = 0, intervals_failed = 0;
 };
 
 struct Report {
-  bool pass = true;
+  Verdict verdict = Verdict::kPass;
+  bool pass = true;  ///< verdict == kPass
   Mode mode = Mode::kSample;
   std::string scenario;
   double epsilon = 0;  ///< ε of Defs. 1–2 used (m)
   int samples = 0;
   std::vector<RoundReport> rounds;
   std::vector<Violation> violations;
+  /// What could not be proven (strict mode), in the same form: clause, round, [t_first, t_last], bodies
+  /// and, in `detail`, why.
+  std::vector<Violation> unproven;
+  /// The physical bounds the verdict relies on (strict mode), one sentence each, e.g. the joint
+  /// acceleration bound per agent and what it was derived from.
+  std::vector<std::string> bounds;
   /// Strict mode: intervals whose recorded mean acceleration exceeded Options::max_joint_acceleration.
   int acceleration_bound_exceeded = 0;
   Options options;
@@ -127,5 +151,6 @@ std::string report_json(const Report& report);
 std::string report_summary(const Report& report);
 
 const char* mode_name(Mode mode);
+const char* verdict_name(Verdict verdict);  ///< "pass", "fail", "unproven"
 
 }  // namespace ferry::verify

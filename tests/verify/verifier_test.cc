@@ -98,7 +98,8 @@ std::vector<double> times_outside(double duration, double dt, const Window& w, d
 
 TEST(VerifierTransitions, CleanTrajectoryPassesInBothModes) {
   const Scenario& s = transitions();
-  const Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  testing::fill_lyapunov_columns(s, s.rounds[0], trajectory);
   const Report sample = run(s, trajectory, s.rounds, false);
   EXPECT_TRUE(sample.pass) << why(sample);
   EXPECT_EQ(sample.mode, Mode::kSample);
@@ -107,7 +108,7 @@ TEST(VerifierTransitions, CleanTrajectoryPassesInBothModes) {
   EXPECT_GT(sample.rounds[0].min_clearance.agent_agent, 1.0);
   EXPECT_GT(sample.rounds[0].min_clearance.region_boundary, 0.0);
   EXPECT_GT(sample.rounds[0].min_clearance.workspace, 0.0);
-  EXPECT_NE(sample.rounds[0].lyapunov.find("skipped"), std::string::npos);
+  EXPECT_EQ(sample.rounds[0].lyapunov, "checked (2001 samples)");
   const Report strict = run(s, trajectory, s.rounds, true);
   EXPECT_TRUE(strict.pass) << why(strict);
   EXPECT_EQ(strict.mode, Mode::kStrict);
@@ -148,6 +149,74 @@ TEST(VerifierTransitions, AgentClippingANonGoalRegion) {
   EXPECT_EQ(v->region, "pi4");
   EXPECT_LT(v->value, 0.0);
   for (const Violation& w : report.violations) EXPECT_TRUE(involves(w, "a2")) << why(report);
+}
+
+TEST(VerifierTransitions, TeleportIntoAForbiddenRegionIsCaughtByContinuity) {
+  const Scenario& s = transitions();
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  // a3 (going pi3 -> pi4) sits wholly inside pi1 for t in [5, 6] s: it never touches ∂pi1 at a sample,
+  // yet it was outside at t = 4.99 s and inside at t = 5 s.
+  const Eigen::VectorXd q_in_pi1 = s.agents[2].parking_configuration(s.regions[region(s, "pi1")]);
+  for (auto& sample : trajectory.samples)
+    if (sample.t >= 5.0 - 1e-9 && sample.t <= 6.0 + 1e-9) sample.q[2] = q_in_pi1, sample.qd[2].setZero();
+  for (bool strict : {false, true}) {
+    const Report report = run(s, trajectory, s.rounds, strict);
+    const Violation* v = nullptr;
+    for (const Violation& w : report.violations)
+      if (w.clause == "Def3" && w.region == "pi1" && involves(w, "a3") && !w.between_samples) v = &w;
+    ASSERT_NE(v, nullptr) << why(report);
+    EXPECT_NEAR(v->t_first, 4.99, 1e-9);  // the interval [t_k, t_k+1] of the entry
+    EXPECT_NEAR(v->t_last, 6.01, 1e-9);   // ... and of the exit
+    EXPECT_LT(v->value, 0.0);
+  }
+}
+
+TEST(VerifierTransitions, JointBeyondItsLimitAndFoldedArmTouchingItsBase) {
+  const Scenario& s = transitions();
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  const Report clean = run(s, trajectory, s.rounds, false);
+  ASSERT_TRUE(clean.pass) << why(clean);
+  EXPECT_GT(clean.rounds[0].min_clearance.self_contact, 0.0);
+  EXPECT_GE(clean.rounds[0].min_clearance.joint_limit, 0.0);
+  // a3 raises its arm to θ = 2.0 rad (URDF upper limit 1.9) for t in [3, 4] s, then folds it back onto
+  // its base (θ = 2.9 rad) for t in [7, 8] s.
+  for (auto& sample : trajectory.samples) {
+    if (sample.t >= 3.0 - 1e-9 && sample.t <= 4.0 + 1e-9) sample.q[2][2] = 2.0;
+    if (sample.t >= 7.0 - 1e-9 && sample.t <= 8.0 + 1e-9) sample.q[2][2] = 2.9;
+  }
+  const Report report = run(s, trajectory, s.rounds, false);
+  const Violation* limit = find(report, "joint-limit", {"a3"}, 3.5);
+  ASSERT_NE(limit, nullptr) << why(report);
+  EXPECT_NEAR(limit->t_first, 3.0, 1e-9);
+  EXPECT_NEAR(limit->t_last, 4.0, 1e-9);
+  EXPECT_NEAR(limit->value, 1.9 - 2.0, 1e-12);
+  EXPECT_EQ(limit->bodies[0].joint, "theta");
+  EXPECT_EQ(find(report, "self-contact", {"a3"}, 3.5), nullptr) << why(report);  // 2.0 rad: not yet folded
+  const Violation* fold = find(report, "self-contact", {"a3"}, 7.5);
+  ASSERT_NE(fold, nullptr) << why(report);
+  ASSERT_EQ(fold->bodies.size(), 2u);
+  EXPECT_EQ(fold->bodies[0].link, "base");
+  EXPECT_EQ(fold->bodies[1].link, "arm");
+  EXPECT_NEAR(fold->t_first, 7.0, 1e-9);
+  EXPECT_NEAR(fold->t_last, 8.0, 1e-9);
+}
+
+TEST(VerifierTransitions, CarriedObjectPressedIntoItsCarriersBase) {
+  const Scenario& s = transitions();
+  SyntheticRound round = transitions_round();
+  Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 20, 0.01));
+  // For t in [12, 13] s the recorded pose of o1 (held by a1) sits on a1's base, 0.2 m above its centre.
+  for (auto& sample : trajectory.samples) {
+    if (sample.t < 12.0 - 1e-9 || sample.t > 13.0 + 1e-9) continue;
+    geometry::Pose X = geometry::Pose::Identity();
+    X.translation() = geometry::Vec3(sample.q[0][0], sample.q[0][1], 0.35);
+    sample.object_pose[0] = X;
+  }
+  const Report report = run(s, trajectory, s.rounds, false);
+  const Violation* v = find(report, "self-contact", {"a1", "o1"}, 12.5);
+  ASSERT_NE(v, nullptr) << why(report);
+  EXPECT_EQ(v->bodies[0].link, "base");
+  EXPECT_EQ(v->bodies[1].carried_by, "a1");
 }
 
 TEST(VerifierTransitions, ObjectDroppedOutsideTheGoalRegion) {
@@ -203,7 +272,8 @@ SyntheticRound swap_round(double duration, double bulge_a1, double bulge_a2) {
 
 TEST(VerifierLtl, CleanSwapPassesInBothModes) {
   const Scenario& s = ltl();
-  const Trajectory trajectory = testing::make_trajectory(s, swap_round(20, 2.5, -1.0), testing::uniform_times(0, 20, 0.01));
+  Trajectory trajectory = testing::make_trajectory(s, swap_round(20, 2.5, -1.0), testing::uniform_times(0, 20, 0.01));
+  testing::fill_lyapunov_columns(s, swap_rounds()[0], trajectory);
   const Report sample = run(s, trajectory, swap_rounds(), false);
   EXPECT_TRUE(sample.pass) << why(sample);
   const Report strict = run(s, trajectory, swap_rounds(), true);
@@ -337,17 +407,46 @@ TEST(VerifierReport, JsonReproducesTheViolation) {
 TEST(VerifierLyapunov, PhiAndVAreChecked) {
   const Scenario& s = transitions();
   Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
-  for (auto& sample : trajectory.samples) sample.phi = 0.9 - 0.02 * sample.t, sample.V = 30 * sample.phi;
-  const Report clean = run(s, trajectory, s.rounds, false);
+  testing::fill_lyapunov_columns(s, s.rounds[0], trajectory);
+  const Report clean = run(s, trajectory, s.rounds, true);
   EXPECT_TRUE(clean.pass) << why(clean);
   EXPECT_EQ(clean.rounds[0].lyapunov, "checked (2001 samples)");
-  trajectory.samples[500].V += 0.1;  // t = 5 s: V rises (it falls by 6e-3 per sample)
-  trajectory.samples[800].phi = 1.0;  // t = 8 s: φ reaches 1
-  const Report bad = run(s, trajectory, s.rounds, false);
+  // t = 5 s: V and φ rise together (V − KE = Φ₀φ still holds, but V increases).
+  Trajectory rising = trajectory;
+  rising.samples[500].V += 0.1;
+  rising.samples[500].phi += 0.1 / (s.control.k * s.workspace.radius);
+  rising.samples[800].phi = 1.0;  // t = 8 s: φ reaches 1
+  const Report bad = run(s, rising, s.rounds, false);
   const Violation* rise = find(bad, "lyapunov", {}, 5.0);
   ASSERT_NE(rise, nullptr) << why(bad);
+  EXPECT_EQ(rise->quantity, "V decrease");
   EXPECT_EQ(rise->t_last, 5.0);
   EXPECT_NE(find(bad, "lyapunov", {}, 8.0), nullptr) << why(bad);
+  // t = 12 s: the recorded V disagrees with Φ₀φ plus the kinetic energy recomputed from the URDF.
+  Trajectory wrong_energy = trajectory;
+  wrong_energy.samples[1200].V -= 1e-3;
+  const Report mismatch = run(s, wrong_energy, s.rounds, false);
+  const Violation* energy = find(mismatch, "lyapunov", {}, 12.0);
+  ASSERT_NE(energy, nullptr) << why(mismatch);
+  EXPECT_EQ(energy->quantity, "V mismatch");
+}
+
+TEST(VerifierLyapunov, MissingColumnsAreUnprovenInStrictMode) {
+  const Scenario& s = transitions();
+  Trajectory trajectory = testing::make_trajectory(s, transitions_round(), testing::uniform_times(0, 20, 0.01));
+  testing::fill_lyapunov_columns(s, s.rounds[0], trajectory);
+  for (auto& sample : trajectory.samples)
+    if (sample.t >= 6.0 - 1e-9 && sample.t <= 7.0 + 1e-9) sample.phi = sample.V = std::nan("");
+  const Report sample = run(s, trajectory, s.rounds, false);
+  EXPECT_TRUE(sample.pass) << why(sample);  // sample mode states what it did not check
+  EXPECT_NE(sample.rounds[0].lyapunov.find("not checked at 101 samples"), std::string::npos) << sample.rounds[0].lyapunov;
+  const Report strict = run(s, trajectory, s.rounds, true);
+  EXPECT_EQ(strict.verdict, Verdict::kUnproven) << why(strict);
+  EXPECT_TRUE(strict.violations.empty()) << why(strict);
+  ASSERT_EQ(strict.unproven.size(), 1u) << why(strict);
+  EXPECT_EQ(strict.unproven[0].clause, "lyapunov");
+  EXPECT_NEAR(strict.unproven[0].t_first, 6.0, 1e-9);
+  EXPECT_NEAR(strict.unproven[0].t_last, 7.0, 1e-9);
 }
 
 TEST(VerifierDiscrete, RoundsMustMatchThePlanAndTheSidecar) {
