@@ -316,9 +316,10 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
         escape.t = in.number(in.member(escapes[k], "t", entry), entry + ".t");
         escape.what = in.string(in.member(escapes[k], "what", entry), entry + ".what");
         const json& agents = in.array(in.member(escapes[k], "agents", entry), entry + ".agents");
-        for (const json& name : agents) {
-          const int agent = s.agent_index(in.string(name, entry + ".agents"));
-          if (agent < 0) in.fail(entry + ".agents", "names no agent of the scenario (got '" + echoed(name.get<std::string>()) + "')");
+        for (const json& agent_name : agents) {
+          const std::string text = in.string(agent_name, entry + ".agents");
+          const int agent = s.agent_index(text);
+          if (agent < 0) in.fail(entry + ".agents", "names no agent of the scenario (got '" + echoed(text) + "')");
           escape.agents.push_back(agent);
         }
         round.escapes.push_back(std::move(escape));
