@@ -317,9 +317,9 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
         escape.what = in.string(in.member(escapes[k], "what", entry), entry + ".what");
         const json& agents = in.array(in.member(escapes[k], "agents", entry), entry + ".agents");
         for (const json& agent_name : agents) {
-          const std::string text = in.string(agent_name, entry + ".agents");
-          const int agent = s.agent_index(text);
-          if (agent < 0) in.fail(entry + ".agents", "names no agent of the scenario (got '" + echoed(text) + "')");
+          const std::string listed = in.string(agent_name, entry + ".agents");
+          const int agent = s.agent_index(listed);
+          if (agent < 0) in.fail(entry + ".agents", "names no agent of the scenario (got '" + echoed(listed) + "')");
           escape.agents.push_back(agent);
         }
         round.escapes.push_back(std::move(escape));
