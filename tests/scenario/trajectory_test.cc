@@ -170,7 +170,7 @@ TEST(TrajectoryRejection, EmptyFile) {
 void expect_sidecar_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
   const test::ScratchFolder dir;
   write_trajectory(dir / "t.csv", scenario(), two_samples());
-  std::string text = read_file(dir / "t.csv.json");
+  std::string text = read_input_file(dir / "t.csv.json", "sidecar", kMaxTextInputBytes);
   edit(text);
   Trajectory trajectory;
   try {

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "common/atomic_file.h"
+#include "common/read_file.h"
 #include "common/errors.h"
 
 namespace ferry::verify::internal {
@@ -71,7 +71,7 @@ struct XmlJoint {
 
 UrdfModel UrdfModel::read(const std::filesystem::path& path) {
   Reader reader{path.string()};
-  const std::string text = read_file(path);
+  const std::string text = read_input_file(path, "model", kMaxTextInputBytes);
   tinyxml2::XMLDocument document;
   if (document.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
     throw InputError(reader.file + ": not XML: " + document.ErrorStr());
