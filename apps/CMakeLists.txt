@@ -1,7 +1,7 @@
 # The `ferry` program. Each subcommand is one apps/cmd_*.cc registering itself (command_registry.h).
-# The subcommands and the command line form an object library, so that the command-line fuzzer
-# (tests/fuzz/fuzz_command_line.cc) links the same parser; a static library would drop the
-# registrations, which nothing references by name.
+# The subcommands and the command line form an object library, so that tests/apps/command_line_test
+# links the same parser; a static library would drop the registrations, which nothing references by
+# name.
 add_library(ferry_commands OBJECT command_line.cc command_registry.cc guarded_main.cc option_checks.cc)
 target_include_directories(ferry_commands PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(ferry_commands PUBLIC ferry::common CLI11::CLI11 nlohmann_json::nlohmann_json)

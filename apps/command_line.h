@@ -1,6 +1,6 @@
 #pragma once
 // `ferry`'s command line: every registered subcommand (apps/cmd_*.cc) with its options, parsed by
-// CLI11. Separate from main() so that the parser can be fuzzed without running any command.
+// CLI11. Separate from main() so that the parser can be tested without running any command.
 #include <functional>
 #include <ostream>
 

@@ -11,3 +11,6 @@ endforeach()
 # The error boundary of main(), tested in-process.
 ferry_add_test(guarded_main_test SOURCES guarded_main_test.cc ${PROJECT_SOURCE_DIR}/apps/guarded_main.cc LIBS ferry::common)
 target_include_directories(guarded_main_test PRIVATE "${PROJECT_SOURCE_DIR}")
+
+# The command-line parser with every subcommand, tested in-process (the subcommands are not run).
+ferry_add_test(command_line_test SOURCES command_line_test.cc LIBS ferry_commands)
