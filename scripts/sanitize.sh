@@ -14,7 +14,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 fuzz_seconds="${1:-20}"
-tests=(common/atomic_file_test
+tests=(common/atomic_file_test common/echoed_test
        geometry/point_queries_test geometry/region_queries_test geometry/pair_queries_test
        geometry/pair_property_test geometry/pair_query_io_test
        geometry/kinematic_chain_test geometry/fit_test
@@ -24,7 +24,8 @@ tests=(common/atomic_file_test
        ltl/ltl_planner_automata_test ltl/ltl_plan_io_test
        dynamics/plant_test dynamics/rigid_body_terms_test dynamics/manipulation_test dynamics/ellipsoid_shape_test
        verify/verifier_test verify/body_model_test)
-fuzzers=(fuzz_scenario_yaml fuzz_ltl_parser fuzz_hoa_reader fuzz_trajectory_csv fuzz_query_json fuzz_model_files)
+fuzzers=(fuzz_scenario_yaml fuzz_ltl_parser fuzz_hoa_reader fuzz_trajectory_csv fuzz_query_json fuzz_model_files
+         fuzz_plan_json fuzz_trajectory_sidecar)
 targets=()
 for t in "${tests[@]}"; do targets+=("$(basename "$t")"); done
 cmake --preset asan > /dev/null

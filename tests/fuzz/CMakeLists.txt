@@ -17,3 +17,5 @@ ferry_add_fuzzer(fuzz_trajectory_csv SOURCES fuzz_trajectory_csv.cc LIBS ferry::
 ferry_add_fuzzer(fuzz_scenario_yaml SOURCES fuzz_scenario_yaml.cc LIBS ferry::scenario)
 ferry_add_fuzzer(fuzz_query_json SOURCES fuzz_query_json.cc LIBS ferry::geometry)
 ferry_add_fuzzer(fuzz_model_files SOURCES fuzz_model_files.cc LIBS ferry::geometry)
+ferry_add_fuzzer(fuzz_plan_json SOURCES fuzz_plan_json.cc LIBS ferry::ltl)
+ferry_add_fuzzer(fuzz_trajectory_sidecar SOURCES fuzz_trajectory_sidecar.cc LIBS ferry::scenario)
