@@ -60,8 +60,6 @@ PlannedRounds plan_rounds_for(const scenario::Scenario& s, int cycles, const fs:
   result.from_plan = true;
   result.problem = planning_problem_from(s);
   result.plan = plan_for(result.problem, automaton);
-  // A proposition no label set provides is bad input, as in `ferry plan` (exit 2, nothing written).
-  require_input(result.plan.status != ltl::PlanStatus::kUnknownProposition, result.plan.message);
   if (result.plan.status != ltl::PlanStatus::kSatisfied) return result;
   std::vector<ltl::PlanRound> prefix, suffix;
   ltl::plan_rounds(result.plan, prefix, suffix);
