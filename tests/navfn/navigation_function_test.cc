@@ -46,6 +46,21 @@ class Fig2Scene : public ::testing::Test {
   NavigationScene scene_;
 };
 
+// ∇φ against central differences of φ with step h in every coordinate of every moving agent, within
+// `absolute` + 1e-6 relative.
+void expect_gradient_matches_central_differences(const NavigationScene& scene, const std::vector<VectorXd>& q,
+                                                 const NavigationValue& value, double h, double absolute) {
+  for (size_t a = 0; a < q.size(); ++a) {
+    for (int j = 0; j < q[a].size(); ++j) {
+      std::vector<VectorXd> plus = q, minus = q;
+      plus[a][j] += h;
+      minus[a][j] -= h;
+      const double fd = (evaluate_navigation(scene, plus).phi - evaluate_navigation(scene, minus).phi) / (2 * h);
+      EXPECT_NEAR(value.gradient[a][j], fd, absolute + 1e-6 * std::abs(fd)) << "agent " << a << " coordinate " << j;
+    }
+  }
+}
+
 TEST_F(Fig2Scene, ObstacleListsFollowSection41) {
   ASSERT_EQ(scene_.agents.size(), 3u);
   EXPECT_EQ(scene_.agents[0].carried_name, "o1");  // the transported object is part of a1
@@ -105,16 +120,7 @@ TEST_F(Fig2Scene, AnalyticGradientMatchesCentralDifferences) {
     // h = 1e-6 (m or rad). Truncation h²/6·|φ'''|: with every factor ψ ≥ 0.05, φ''' ≲ (ψ'/ψ)³/r_0³ ≤
     // (3/(u_c·0.05))³/r_0³ ≈ 2e2 m⁻³ for u_c = 0.1, giving ≲ 4e-11; rounding ε·φ/h ≈ 2e-10.
     // Tolerance 5e-9 + 1e-6 relative keeps a factor ≥ 10.
-    const double h = 1e-6;
-    for (size_t a = 0; a < q.size(); ++a) {
-      for (int j = 0; j < q[a].size(); ++j) {
-        std::vector<VectorXd> plus = q, minus = q;
-        plus[a][j] += h;
-        minus[a][j] -= h;
-        const double fd = (evaluate_navigation(scene_, plus).phi - evaluate_navigation(scene_, minus).phi) / (2 * h);
-        EXPECT_NEAR(value.gradient[a][j], fd, 5e-9 + 1e-6 * std::abs(fd)) << "agent " << a << " coordinate " << j;
-      }
-    }
+    expect_gradient_matches_central_differences(scene_, q, value, 1e-6, 5e-9);
   }
   EXPECT_EQ(checked, 300);
   EXPECT_GT(active, 100);  // most checks include active obstacle terms, not only γ
@@ -148,16 +154,7 @@ TEST_F(Fig2Scene, JointLimitFactorsHaveAnalyticGradientsAndVanishAtTheLimits) {
     active += expected_log_factors < 0;
     // h = 1e-6 rad: with every gap ≥ 0.02 rad the factor ψ ≥ 0.27 and the third derivative of log ψ is
     // below ~1e5, so the truncation error of φ's central difference stays below ~1e-8; rounding ≈ 2e-10.
-    const double h = 1e-6;
-    for (size_t a = 0; a < q.size(); ++a) {
-      for (int j = 0; j < q[a].size(); ++j) {
-        std::vector<VectorXd> plus = q, minus = q;
-        plus[a][j] += h;
-        minus[a][j] -= h;
-        const double fd = (evaluate_navigation(scene_, plus).phi - evaluate_navigation(scene_, minus).phi) / (2 * h);
-        EXPECT_NEAR(value.gradient[a][j], fd, 2e-8 + 1e-6 * std::abs(fd)) << "agent " << a << " coordinate " << j;
-      }
-    }
+    expect_gradient_matches_central_differences(scene_, q, value, 1e-6, 2e-8);
   }
   EXPECT_GT(active, 150);
 
