@@ -205,16 +205,7 @@ TEST_F(Fig2Scene, EscapeGoalMetricLeansLeftLowersPhiAndKeepsTheAnalyticGradient)
     ++checked;
     EXPECT_LE(value.gamma, plain.gamma);  // switching the metric on can only lower γ, φ and V
     EXPECT_LE(value.phi, plain.phi);
-    const double h = 1e-6;
-    for (size_t k = 0; k < q.size(); ++k) {
-      for (int j = 0; j < q[k].size(); ++j) {
-        std::vector<VectorXd> plus = q, minus = q;
-        plus[k][j] += h;
-        minus[k][j] -= h;
-        const double fd = (evaluate_navigation(escaped, plus).phi - evaluate_navigation(escaped, minus).phi) / (2 * h);
-        EXPECT_NEAR(value.gradient[k][j], fd, 5e-9 + 1e-6 * std::abs(fd)) << "agent " << k << " coordinate " << j;
-      }
-    }
+    expect_gradient_matches_central_differences(escaped, q, value, 1e-6, 5e-9);
   }
   EXPECT_EQ(checked, 100);
 }
