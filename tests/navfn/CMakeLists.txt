@@ -12,6 +12,7 @@ target_link_libraries(ferry_round_family PUBLIC ferry::common)
 ferry_set_warnings(ferry_round_family)
 add_executable(round_family round_family_main.cc)
 target_link_libraries(round_family PRIVATE ferry_round_family ferry::navfn ferry::scenario ferry::verify)
+target_compile_definitions(round_family PRIVATE FERRY_ASSETS_DIR="${FERRY_ASSETS_DIR}")
 ferry_set_warnings(round_family)
 ferry_add_test(round_family_test SOURCES round_family_test.cc
                LIBS ferry_round_family ferry::navfn ferry::scenario ferry::verify)
