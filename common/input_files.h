@@ -1,7 +1,9 @@
 #pragma once
 // The files a command has read, so that no output of the same command can land on one of them
 // (`ferry plan s.yaml -o s.yaml` must not replace the scenario) and no output folder can swallow one.
-// Every reader records its file through ferry::read_file (common/atomic_file.h) or note_input_file.
+// Every reader records its file through common/read_file.h. The record is per process, which fits
+// one command per process; a process that runs many commands (a campaign in-process) would need it
+// scoped per command.
 #include <filesystem>
 #include <vector>
 

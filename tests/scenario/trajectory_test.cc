@@ -5,13 +5,20 @@
 #include <fstream>
 
 #include "common/atomic_file.h"
-#include "common/read_file.h"
 #include "common/errors.h"
 #include "scenario/trajectory.h"
 #include "support/scratch_folder.h"
 
 namespace ferry::scenario {
 namespace {
+
+// The file's bytes, read directly: ferry::read_input_file would record it as an input of this process,
+// and the tests write some of those files again.
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+}
+
 namespace fs = std::filesystem;
 
 const Scenario& scenario() {
@@ -82,14 +89,14 @@ TEST_F(TrajectoryFile, EffortLimitsRoundTripAndOlderSidecarsHaveNone) {
   Trajectory written = two_samples();
   EXPECT_TRUE(written.effort_limits.empty());
   write_trajectory(dir_ / "old.csv", scenario(), written);  // no limits known: the field is left out
-  EXPECT_EQ(read_input_file(dir_ / "old.csv.json", "sidecar", kMaxTextInputBytes).find("effort_limits"), std::string::npos);
+  EXPECT_EQ(slurp(dir_ / "old.csv.json").find("effort_limits"), std::string::npos);
   EXPECT_TRUE(read_trajectory(dir_ / "old.csv", scenario()).effort_limits.empty());
 
   const double unbounded = std::numeric_limits<double>::infinity();
   written.effort_limits = {Eigen::Vector3d(1000, 1000, 100), Eigen::Vector3d(1000, 1000, 100),
                            Eigen::Vector3d(1000, unbounded, 2.5)};
   write_trajectory(dir_ / "t.csv", scenario(), written);
-  EXPECT_NE(read_input_file(dir_ / "t.csv.json", "sidecar", kMaxTextInputBytes).find("null"), std::string::npos);  // +inf is written as null
+  EXPECT_NE(slurp(dir_ / "t.csv.json").find("null"), std::string::npos);  // +inf is written as null
   const Trajectory read = read_trajectory(dir_ / "t.csv", scenario());
   ASSERT_EQ(read.effort_limits.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(read.effort_limits[i], written.effort_limits[i]);
@@ -99,7 +106,7 @@ TEST_F(TrajectoryFile, MalformedEffortLimitsAreRejectedNamingTheAgent) {
   Trajectory written = two_samples();
   written.effort_limits.assign(3, Eigen::Vector3d(1000, 1000, 100));
   write_trajectory(dir_ / "t.csv", scenario(), written);
-  const std::string sidecar = read_input_file(dir_ / "t.csv.json", "sidecar", kMaxTextInputBytes);
+  const std::string sidecar = slurp(dir_ / "t.csv.json");
   std::string negative = sidecar;
   negative.replace(negative.find("100.0\n"), 5, "-1");  // a1's θ: the first array in the file
   write_file_atomically(dir_ / "t.csv.json", negative);
@@ -107,7 +114,7 @@ TEST_F(TrajectoryFile, MalformedEffortLimitsAreRejectedNamingTheAgent) {
     read_trajectory(dir_ / "t.csv", scenario());
     ADD_FAILURE() << "accepted a negative effort limit";
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("effort_limits.a1[2] must be a positive number or null (got -1)"),
+    EXPECT_NE(std::string(error.what()).find("effort_limits.a1[2]: must be a positive number or null (got -1)"),
               std::string::npos)
         << error.what();
   }
@@ -117,7 +124,7 @@ TEST_F(TrajectoryFile, MalformedEffortLimitsAreRejectedNamingTheAgent) {
 void expect_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
   const test::ScratchFolder dir;
   write_trajectory(dir / "t.csv", scenario(), two_samples(), false);
-  std::string text = read_input_file(dir / "t.csv", "test", kMaxTrajectoryBytes);
+  std::string text = slurp(dir / "t.csv");
   edit(text);
   try {
     parse_trajectory_csv(text, "t.csv", scenario());
@@ -170,7 +177,7 @@ TEST(TrajectoryRejection, EmptyFile) {
 void expect_sidecar_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
   const test::ScratchFolder dir;
   write_trajectory(dir / "t.csv", scenario(), two_samples());
-  std::string text = read_input_file(dir / "t.csv.json", "sidecar", kMaxTextInputBytes);
+  std::string text = slurp(dir / "t.csv.json");
   edit(text);
   Trajectory trajectory;
   try {
