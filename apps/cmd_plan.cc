@@ -71,8 +71,13 @@ int run_plan(const PlanCommandOptions& options) {
   problem.limits.max_memory_bytes = static_cast<std::uint64_t>(options.max_memory_mib * 1024 * 1024);
   const ltl::Plan plan = plan_for(problem, options.automaton_path);
 
+  // Both outputs are checked, and the DOT text made (it may be too large), before either is written.
+  const bool with_dot = !options.dot_path.empty() && plan.status != ltl::PlanStatus::kBudgetExceeded;
+  require_output_path(options.output_path);
+  if (with_dot) require_output_path(options.dot_path);
+  const std::string dot = with_dot ? ltl::transition_system_dot(problem, &plan) : std::string();
   write_plan_json(options.output_path, problem, plan, !options.no_timing);
-  if (!options.dot_path.empty() && plan.status != ltl::PlanStatus::kBudgetExceeded) write_file_atomically(options.dot_path, ltl::transition_system_dot(problem, &plan));
+  if (with_dot) write_file_atomically(options.dot_path, dot);
 
   if (plan.automaton_source.empty())
     std::printf("scenario %s: phi = %s\n", scenario.name.c_str(), plan.formula.c_str());

@@ -23,7 +23,7 @@ const CommandRegistration registration{
       auto no_figures = std::make_shared<bool>(false);
       auto no_video = std::make_shared<bool>(false);
       command.add_option("SCENARIO", *scenario, "scenario YAML file (docs/scenario.md)")->required();
-      command.add_option("--cycles", options->cycles, "executions of the plan's suffix after its prefix (default 2)");
+      command.add_option("--cycles", options->cycles, "executions of the plan's suffix after its prefix (default 2, from 1 to 1000)");
       command.add_option("--automaton", *automaton,
                          "plan against this Buchi automaton (HOA v1, e.g. from Spot) instead of the tasks");
       command.add_option("-o,--output", *output,

@@ -43,10 +43,14 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
   output.commit();
 }
 
+void require_output_path(const fs::path& path) {
+  require_writable_folder(path);
+  require_not_an_input(path);
+}
+
 AtomicOutputPath::AtomicOutputPath(fs::path target)
     : target_(std::move(target)), temporary_(temporary_beside(target_)) {
-  require_writable_folder(target_);
-  require_not_an_input(target_);
+  require_output_path(target_);
 }
 
 AtomicOutputPath::~AtomicOutputPath() {

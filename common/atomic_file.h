@@ -10,6 +10,11 @@ namespace ferry {
 /// Throws InputError naming the path when the folder is missing or not writable.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
+/// The checks every atomic write makes before it writes anything: `path`'s folder exists and `path` is
+/// not an input of this command (common/input_files.h). For commands that write several outputs:
+/// checking them all first means a bad later one leaves no earlier one behind.
+void require_output_path(const std::filesystem::path& path);
+
 /// A temporary path beside `target` for writers that insist on a file name (OpenCV, Graphviz).
 /// commit() renames it over the target; if the object dies uncommitted, the temporary is removed.
 class AtomicOutputPath {

@@ -60,13 +60,16 @@ bool is_ferry_temporary(const std::string& name) {
   return std::regex_match(name, pattern);
 }
 
-// The entries of `folder` that Ferry did not write, by its manifest (all of them without one).
-std::vector<std::string> foreign_entries(const fs::path& folder, const Manifest& manifest) {
+// The entries of `folder` that Ferry did not write, by its manifest (all of them without one). In a
+// staging folder (created exclusively by a Ferry process) the temporaries of atomic writes are Ferry's
+// even before its first manifest exists: a process killed while writing that manifest leaves one.
+std::vector<std::string> foreign_entries(const fs::path& folder, const Manifest& manifest, bool staging = false) {
   std::vector<std::string> foreign;
   std::error_code error;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder, error)) {
     const std::string name = entry.path().filename().string();
-    const bool ours = manifest.valid && (name == kOutputManifestName || manifest.files.count(name) || is_ferry_temporary(name));
+    const bool ours = (staging && is_ferry_temporary(name)) ||
+                      (manifest.valid && (name == kOutputManifestName || manifest.files.count(name) || is_ferry_temporary(name)));
     if (!ours) foreign.push_back(name);
   }
   std::sort(foreign.begin(), foreign.end());
@@ -95,11 +98,11 @@ void warn(const std::string& message) { std::cerr << "ferry: warning: " << messa
 // Removes what Ferry wrote into `folder` (by its manifest) and moves the other entries into
 // `destination` where it has none of that name. An emptied folder is removed; one still holding
 // files is renamed to `keep_as` so that nothing of the user's is lost, and the user is told.
-void dissolve(const fs::path& folder, const std::optional<fs::path>& destination, const fs::path& keep_as) {
+void dissolve(const fs::path& folder, const std::optional<fs::path>& destination, const fs::path& keep_as, bool staging) {
   const Manifest manifest = read_manifest(folder);
   std::error_code error;
   std::vector<std::string> kept;
-  for (const std::string& name : foreign_entries(folder, manifest)) {
+  for (const std::string& name : foreign_entries(folder, manifest, staging)) {
     if (destination && !fs::exists(fs::symlink_status(*destination / name, error))) {
       fs::rename(folder / name, *destination / name, error);
       if (!error) continue;
@@ -108,10 +111,12 @@ void dissolve(const fs::path& folder, const std::optional<fs::path>& destination
   }
   if (manifest.valid) {
     for (const std::string& name : manifest.files) fs::remove(folder / name, error);
+    fs::remove(folder / kOutputManifestName, error);
+  }
+  if (manifest.valid || staging) {
     for (const fs::directory_entry& entry : fs::directory_iterator(folder, error)) {
       if (is_ferry_temporary(entry.path().filename().string())) fs::remove(entry.path(), error);
     }
-    fs::remove(folder / kOutputManifestName, error);
   }
   if (kept.empty() && fs::remove(folder, error)) return;
   fs::rename(folder, keep_as, error);
@@ -210,7 +215,7 @@ OutputFolder::OutputFolder(fs::path target, OutputOwner owner, bool force) : own
       }
       const bool target_is_folder = fs::is_directory(fs::symlink_status(target_, ignored));
       dissolve(entry.path(), target_is_folder ? std::optional<fs::path>(target_) : std::nullopt,
-               parent / ("." + name + ".kept-" + match[3].str()));
+               parent / ("." + name + ".kept-" + match[3].str()), /*staging=*/match[2] == "partial");
     }
     staging_ = parent / ("." + name + ".partial-" + pid);
     require_input(fs::create_directory(staging_, error) && !error,
@@ -295,7 +300,7 @@ void OutputFolder::commit() {
     require_input(!error, target_.string() + ": cannot move the finished run into place");
   }
   committed_ = true;
-  dissolve(old_folder, target_, parent / ("." + name + ".kept-" + pid));
+  dissolve(old_folder, target_, parent / ("." + name + ".kept-" + pid), /*staging=*/false);
 }
 
 }  // namespace ferry

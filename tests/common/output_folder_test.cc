@@ -198,9 +198,15 @@ TEST_F(OutputFolderTest, WhatADeadRunLeftIsCleanedUpAndForeignFilesAreKept) {
   const fs::path other = dir_ / (".run.partial-" + std::to_string(dead_pid()));
   fs::create_directory(other);
   put(other / "mine.txt", "not Ferry's");
+  // Killed while writing its first manifest: only that write's temporary is there.
+  const fs::path unborn = dir_ / (".run.partial-" + std::to_string(dead_pid()));
+  fs::create_directory(unborn);
+  put(unborn / ".~.ferry-run.77.0.json", "{\"ferry_output");
   write_run(target_, "two");
   EXPECT_FALSE(fs::exists(staging));
   EXPECT_FALSE(fs::exists(other));
+  EXPECT_FALSE(fs::exists(unborn));
+  EXPECT_FALSE(fs::exists(target_ / ".~.ferry-run.77.0.json"));  // Ferry's temporary, not moved in as the user's
   EXPECT_EQ(slurp(target_ / "mine.txt"), "not Ferry's");  // moved into the run folder, not deleted
 }
 
