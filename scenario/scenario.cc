@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <cctype>
 #include <sstream>
 
 #include "common/echoed.h"
@@ -534,20 +535,45 @@ void Loader::load_parameters(const YAML::Node& root) {
   if (root["seed"]) s_.simulation.seed = reader_.unsigned_integer(root["seed"], "seed");
 }
 
+// The line (1-based) at which a second YAML document starts in `text`, or 0. yaml-cpp's Load() reads
+// the first document only and would ignore a second without a word; its LoadAll() does not end on
+// some malformed inputs (found by fuzz_scenario_yaml), so the markers are found here: a "---" line
+// after content, or content after a "..." line (YAML 1.2, 9.1: markers stand at the start of a line).
+int second_document_line(const std::string& text) {
+  bool seen_content = false, ended = false;
+  int number = 0;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    ++number;
+    auto marker = [&](const char* m) { return line.rfind(m, 0) == 0 && (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3]))); };
+    if (marker("---")) {
+      if (seen_content || ended) return number;
+      seen_content = true;  // what follows the marker on its line belongs to the document
+      continue;
+    }
+    if (marker("...")) {
+      ended = true;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    const bool content = first != std::string::npos && line[first] != '#' && !(first == 0 && line[0] == '%');
+    if (content && ended) return number;
+    seen_content = seen_content || content;
+  }
+  return 0;
+}
+
 Scenario Loader::load() {
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(content_);
+    root = YAML::Load(content_);
   } catch (const YAML::Exception& error) {
     std::ostringstream out;
     out << path_.string() << ":" << error.mark.line + 1 << ":" << error.mark.column + 1 << ": malformed YAML: " << error.msg;
     throw InputError(out.str());
   }
-  // yaml-cpp's Load() reads the first document only; a second one would be ignored without a word.
-  if (documents.size() > 1)
-    reader_.fail(documents[1], "(document 2)", "a scenario file holds one YAML document (found " +
-                                                   std::to_string(documents.size()) + ", separated by '---')");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  if (const int line = second_document_line(content_))
+    throw InputError(path_.string() + ":" + std::to_string(line) + ":1: a scenario file holds one YAML document (a second one starts here)");
   if (!root.IsMap()) reader_.fail_file("a scenario must be a YAML map (got " + YamlReader::show(root) + ")");
   reader_.require_keys(root, "",
                        {"name", "description", "workspace", "regions", "agents", "objects", "grasped", "rounds", "control",
