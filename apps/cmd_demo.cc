@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "apps/command_registry.h"
+#include "apps/full_program.h"
 #include "apps/run_pipeline.h"
 
 namespace ferry::app {
@@ -13,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const CommandRegistration registration{
-    "demo", "Run both of the paper's Sec. 5 experiments (Fig. 2 and Figs. 3-4) into out/ and summarize", 90,
+    full_program_command("demo"),
     [](CLI::App& command) -> std::function<int()> {
       auto output = std::make_shared<std::string>("out");
       auto quiet = std::make_shared<bool>(false);

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "apps/command_registry.h"
+#include "apps/full_program.h"
 #include "apps/option_checks.h"
 #include "apps/plan_problem.h"
 #include "common/echoed.h"
@@ -130,7 +131,7 @@ int run_render(const RenderArguments& args) {
 }
 
 const CommandRegistration registration{
-    "render", "Draw the paper's figures (Figs. 2-4), time series and videos, headless", 80,
+    full_program_command("render"),
     [](CLI::App& command) -> std::function<int()> {
       auto args = std::make_shared<RenderArguments>();
       command.add_option("SCENARIO", args->scenario_file, "Scenario YAML (docs/scenario.md)")->required();

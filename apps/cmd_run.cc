@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "apps/command_registry.h"
+#include "apps/full_program.h"
 #include "apps/run_pipeline.h"
 
 #include <nlohmann/json.hpp>
@@ -12,7 +13,7 @@ namespace ferry::app {
 namespace {
 
 const CommandRegistration registration{
-    "run", "The whole loop: plan from the LTL tasks, simulate every round, verify it, write figures and a report", 80,
+    full_program_command("run"),
     [](CLI::App& command) -> std::function<int()> {
       auto scenario = std::make_shared<std::string>();
       auto options = std::make_shared<RunOptions>();

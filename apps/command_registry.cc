@@ -1,5 +1,7 @@
 #include "apps/command_registry.h"
 
+#include "apps/full_program.h"
+
 namespace ferry::app {
 
 std::vector<CommandInfo>& command_registry() {
@@ -11,5 +13,8 @@ CommandRegistration::CommandRegistration(std::string name, std::string descripti
                                          CommandSetup setup) {
   command_registry().push_back({std::move(name), std::move(description), order, std::move(setup)});
 }
+
+CommandRegistration::CommandRegistration(const FullProgramCommand& command, CommandSetup setup)
+    : CommandRegistration(command.name, command.description, command.order, std::move(setup)) {}
 
 }  // namespace ferry::app

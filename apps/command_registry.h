@@ -29,8 +29,12 @@ struct CommandInfo {
 /// All registered commands, in registration order.
 std::vector<CommandInfo>& command_registry();
 
+struct FullProgramCommand;
+
 struct CommandRegistration {
   CommandRegistration(std::string name, std::string description, int order, CommandSetup setup);
+  /// A command of `ferry-full` (apps/full_program.h), named and described by its table entry.
+  CommandRegistration(const FullProgramCommand& command, CommandSetup setup);
 };
 
 }  // namespace ferry::app
