@@ -5,8 +5,8 @@
 #
 # Two executables (apps/full_program.h, docs/architecture.md "Two programs"): `ferry-full` has every
 # command; the front program `ferry` has those of ferry_commands and starts `ferry-full` for the
-# commands of ferry_full_program_commands (render, run, demo), so that the others start without
-# loading the rendering libraries.
+# commands of ferry_full_program_commands (simulate, render, run, demo), so that the others start
+# without loading the physics and rendering libraries.
 add_library(ferry_commands OBJECT command_line.cc command_registry.cc full_program.cc guarded_main.cc option_checks.cc)
 target_include_directories(ferry_commands PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(ferry_commands PUBLIC ferry::common CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -39,8 +39,8 @@ target_sources(ferry_commands PRIVATE cmd_query.cc)
 target_link_libraries(ferry_commands PUBLIC ferry::geometry)
 target_sources(ferry_commands PRIVATE cmd_fit.cc)
 target_link_libraries(ferry_commands PUBLIC ferry::geometry)
-target_sources(ferry_commands PRIVATE cmd_simulate.cc)
-target_link_libraries(ferry_commands PUBLIC ferry::navfn ferry::scenario)
+target_sources(ferry_full_program_commands PRIVATE cmd_simulate.cc)
+target_link_libraries(ferry_full_program_commands PUBLIC ferry::navfn ferry::scenario)
 if(FERRY_WITH_RENDERING)
   target_sources(ferry_full_program_commands PRIVATE cmd_render.cc)
   target_link_libraries(ferry_full_program_commands PUBLIC ferry::viz ferry::scenario)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/command_registry.h"
+#include "apps/full_program.h"
 #include "apps/plan_problem.h"
 #include "common/errors.h"
 #include "navfn/round_executor.h"
@@ -63,7 +64,7 @@ int run_simulate(const std::string& scenario_path, const std::string& plan_path,
 }
 
 const CommandRegistration registration(
-    "simulate", "Run a scenario's rounds in the physics plant under the navigation-function controller", 40,
+    full_program_command("simulate"),
     [](CLI::App& command) {
       auto scenario_path = std::make_shared<std::string>();
       auto output_path = std::make_shared<std::string>("trajectory.csv");

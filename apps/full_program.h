@@ -1,7 +1,7 @@
 #pragma once
 // `ferry` is two executables built from the same commands (docs/architecture.md "Two programs"). The
-// front program `ferry` links neither rendering (EGL, OpenGL, OpenCV, Graphviz, FFmpeg) nor anything
-// else only the rendering commands need, so that `ferry ltl`, `check`, `plan`, `query`, `verify` and
+// front program `ferry` links neither rendering (EGL, OpenGL, OpenCV, Graphviz, FFmpeg) nor physics
+// (Bullet, the controller), so that `ferry ltl`, `check`, `plan`, `query`, `verify` and
 // `--help` start in milliseconds instead of loading 244 shared libraries. The commands listed here
 // live in `ferry-full`, which has every command; the front program lists them in its help and, when
 // one is asked for, replaces itself with `ferry-full` (same folder, same arguments).
@@ -16,6 +16,7 @@ struct FullProgramCommand {
 };
 
 inline constexpr FullProgramCommand kFullProgramCommands[] = {
+    {"simulate", "Run a scenario's rounds in the physics plant under the navigation-function controller", 40},
 #ifdef FERRY_WITH_RENDERING
     {"render", "Draw the paper's figures (Figs. 2-4), time series and videos, headless", 80},
 #endif

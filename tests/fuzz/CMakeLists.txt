@@ -19,3 +19,5 @@ ferry_add_fuzzer(fuzz_query_json SOURCES fuzz_query_json.cc LIBS ferry::geometry
 ferry_add_fuzzer(fuzz_model_files SOURCES fuzz_model_files.cc LIBS ferry::geometry)
 ferry_add_fuzzer(fuzz_plan_json SOURCES fuzz_plan_json.cc LIBS ferry::ltl)
 ferry_add_fuzzer(fuzz_trajectory_sidecar SOURCES fuzz_trajectory_sidecar.cc LIBS ferry::scenario)
+# The front program's command line (its commands' options and checks, not their actions).
+ferry_add_fuzzer(fuzz_command_line SOURCES fuzz_command_line.cc LIBS ferry_commands)
