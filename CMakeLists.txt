@@ -23,7 +23,8 @@ include(FerryModule)
 set(FERRY_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 # Module order follows the dependency direction: common <- geometry <- scenario <- dynamics <- navfn;
-# geometry <- verify; ltl depends on nothing physical; viz reads results; apps wires everything.
+# geometry <- verify; ltl depends on nothing physical; pipeline runs the loop over all of them but viz;
+# viz reads results; apps wires everything.
 add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(scenario)
@@ -31,6 +32,7 @@ add_subdirectory(ltl)
 add_subdirectory(dynamics)
 add_subdirectory(navfn)
 add_subdirectory(verify)
+add_subdirectory(pipeline)
 if(FERRY_WITH_RENDERING)
   add_subdirectory(viz)
 endif()

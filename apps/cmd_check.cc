@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "apps/command_registry.h"
-#include "apps/plan_problem.h"
+#include "pipeline/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/formula.h"
@@ -105,7 +105,7 @@ const CommandRegistration registration{
           // system's size limits) is refused here too. A scenario with explicit rounds is not planned.
           if (s.rounds.empty()) {
             try {
-              ltl::transition_system_for(planning_problem_from(s));
+              ltl::transition_system_for(pipeline::planning_problem_from(s));
             } catch (const InputError& error) {
               throw InputError(file + ": " + error.what());
             }

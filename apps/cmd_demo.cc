@@ -6,7 +6,8 @@
 #include <iostream>
 
 #include "apps/command_registry.h"
-#include "apps/run_pipeline.h"
+#include "apps/run_figures.h"
+#include "pipeline/pipeline.h"
 
 namespace ferry::app {
 namespace {
@@ -29,23 +30,26 @@ const CommandRegistration registration{
           "Exit status 0 only if every round of both reached its goals and passed strict verification.");
       return [=]() {
         const fs::path scenarios = fs::path(FERRY_ASSETS_DIR) / "scenarios";
-        std::vector<RunSummary> summaries;
+        const std::unique_ptr<pipeline::FigureDrawer> figures = run_figure_drawer(true);
+        std::vector<pipeline::Report> reports;
         for (const char* file : {"paper_sec5_transitions.yaml", "paper_sec5_ltl.yaml"}) {
-          RunOptions options;
+          pipeline::Options options;
           options.cycles = 2;
-          options.force = *force;
           const std::string name = fs::path(file).stem().string();
           if (!*quiet) options.progress = [name](const std::string& line) { std::cout << "[" << name << "] " << line << std::endl; };
-          options.output_dir = fs::path(*output) / fs::path(file).stem();
-          summaries.push_back(run_scenario(scenarios / file, options));
+          pipeline::FolderOptions folder;
+          folder.force = *force;
+          folder.output_dir = fs::path(*output) / fs::path(file).stem();
+          fs::path output_dir;
+          reports.push_back(pipeline::run_scenario_file(scenarios / file, options, folder, figures.get(), output_dir));
         }
         bool all_pass = true;
         std::printf("\n%-24s %10s %8s %10s %16s %10s  %s\n", "scenario", "plan size", "rounds", "verified", "min clearance/m", "wall/s", "status");
-        for (const RunSummary& r : summaries) {
+        for (const pipeline::Report& r : reports) {
           std::printf("%-24s %10d %4d/%-3d %10s %16.4f %10.1f  %s\n", r.scenario.c_str(), r.plan_states, r.rounds_reached,
-                      r.rounds_planned, r.verified ? "yes" : "no", r.min_clearance, r.wall_time, r.status.c_str());
+                      r.rounds_planned, r.verified ? "yes" : "no", r.min_body_clearance, r.wall.total, pipeline::status_name(r.status));
           if (!r.failure.empty()) std::printf("    %s\n", r.failure.c_str());
-          all_pass = all_pass && r.status == "pass";
+          all_pass = all_pass && r.status == pipeline::RunStatus::kPass;
         }
         std::printf("\nreports: %s/*/report.md\n", output->c_str());
         return all_pass ? kSuccess : kCheckFailed;

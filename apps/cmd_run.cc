@@ -4,7 +4,8 @@
 #include <iostream>
 
 #include "apps/command_registry.h"
-#include "apps/run_pipeline.h"
+#include "apps/run_figures.h"
+#include "pipeline/pipeline.h"
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,8 @@ const CommandRegistration registration{
     "run", "The whole loop: plan from the LTL tasks, simulate every round, verify it, write figures and a report", 80,
     [](CLI::App& command) -> std::function<int()> {
       auto scenario = std::make_shared<std::string>();
-      auto options = std::make_shared<RunOptions>();
+      auto options = std::make_shared<pipeline::Options>();
+      auto folder = std::make_shared<pipeline::FolderOptions>();
       auto output = std::make_shared<std::string>();
       auto automaton = std::make_shared<std::string>();
       auto quiet = std::make_shared<bool>(false);
@@ -29,7 +31,7 @@ const CommandRegistration registration{
       command.add_option("-o,--output", *output,
                          "output folder (default out/<scenario name>): a new or empty folder, or one an earlier run wrote, "
                          "which is replaced");
-      command.add_flag("--force", options->force,
+      command.add_flag("--force", folder->force,
                        "also write into a folder holding other files; they are kept, never deleted (docs/formats.md)");
       command.add_flag("--quiet", *quiet, "no progress display");
       command.add_flag("--json", *as_json, "machine-readable output: one JSON object per progress line and a summary");
@@ -49,25 +51,25 @@ const CommandRegistration registration{
           "Exit status: 0 every round reached and verified, 1 a round failed, verification failed or the\n"
           "tasks are unsatisfiable, 2 bad input (nothing is written).");
       return [=]() {
-        options->output_dir = *output;
+        folder->output_dir = *output;
         options->automaton = *automaton;
-        options->figures = !*no_figures;
-        options->video = !*no_video;
         if (*as_json) {
           options->progress = [](const std::string& line) { std::cout << nlohmann::json{{"progress", line}}.dump() << std::endl; };
         } else if (!*quiet) {
           options->progress = [](const std::string& line) { std::cout << line << std::endl; };
         }
-        const RunSummary summary = run_scenario(*scenario, *options);
+        const std::unique_ptr<pipeline::FigureDrawer> figures = *no_figures ? nullptr : run_figure_drawer(!*no_video);
+        std::filesystem::path output_dir;
+        const pipeline::Report report = pipeline::run_scenario_file(*scenario, *options, *folder, figures.get(), output_dir);
         if (*as_json) {
-          std::cout << summary_json(summary) << std::endl;
+          std::cout << pipeline::summary_json(report, output_dir) << std::endl;
         } else {
-          std::cout << summary.scenario << ": " << summary.status << (summary.failure.empty() ? "" : " — " + summary.failure) << "\n"
-                    << "  " << summary.rounds_reached << " of " << summary.rounds_planned << " rounds reached, verification "
-                    << (summary.verified ? "passed" : "failed") << ", wall " << summary.wall_time << " s\n"
-                    << "  report: " << (summary.output_dir / "report.md").string() << "\n";
+          std::cout << report.scenario << ": " << pipeline::status_name(report.status) << (report.failure.empty() ? "" : " — " + report.failure) << "\n"
+                    << "  " << report.rounds_reached << " of " << report.rounds_planned << " rounds reached, verification "
+                    << (report.verified ? "passed" : "failed") << ", wall " << report.wall.total << " s\n"
+                    << "  report: " << (output_dir / "report.md").string() << "\n";
         }
-        return summary.status == "pass" ? kSuccess : kCheckFailed;
+        return report.status == pipeline::RunStatus::kPass ? kSuccess : kCheckFailed;
       };
     }};
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "apps/command_registry.h"
-#include "apps/plan_problem.h"
+#include "pipeline/plan_problem.h"
 #include "common/errors.h"
 #include "navfn/round_executor.h"
 #include "scenario/plan_actions.h"
@@ -26,10 +26,10 @@ std::vector<scenario::Round> rounds_to_run(const scenario::Scenario& s, const st
     return s.rounds;
   }
   const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
-  require_plan_matches(s, plan, plan_path);
+  pipeline::require_plan_matches(s, plan, plan_path);
   std::vector<scenario::Round> rounds;
-  for (const ltl::PlanRound& round : plan.prefix_rounds) rounds.push_back(to_scenario_round(round));
-  for (const ltl::PlanRound& round : plan.suffix_rounds) rounds.push_back(to_scenario_round(round));
+  for (const ltl::PlanRound& round : plan.prefix_rounds) rounds.push_back(pipeline::to_scenario_round(round));
+  for (const ltl::PlanRound& round : plan.suffix_rounds) rounds.push_back(pipeline::to_scenario_round(round));
   require_input(!rounds.empty(), plan_path + ": the plan has no rounds");
   scenario::DiscreteState state = s.initial_state();
   for (size_t k = 0; k < rounds.size(); ++k) {

@@ -377,20 +377,6 @@ class RoundRunner {
   RoundOutcome outcome_;
 };
 
-}  // namespace
-
-const char* status_name(RoundStatus status) {
-  switch (status) {
-    case RoundStatus::kReached: return "reached";
-    case RoundStatus::kStuck: return "stuck";
-    case RoundStatus::kCollision: return "collision";
-    case RoundStatus::kTimeout: return "timeout";
-    case RoundStatus::kDone: return "done";
-  }
-  return "unknown";
-}
-
-namespace {
 std::vector<double> finite_sorted(const std::vector<double>& values) {
   std::vector<double> finite;
   for (const double v : values) {
@@ -442,7 +428,7 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
     record.escapes = outcome.escapes;
     trajectory.rounds.push_back(std::move(record));
     if (options.on_round_end) options.on_round_end(trajectory.rounds.back());
-    if (outcome.status != RoundStatus::kReached && outcome.status != RoundStatus::kDone) break;
+    if (!round_succeeded(outcome.status)) break;
     state = scenario.apply(state, rounds[k]);
   }
   return trajectory;

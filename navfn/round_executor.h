@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/round_status.h"
 #include "dynamics/plant.h"
 #include "navfn/controller.h"
 #include "navfn/navigation_function.h"
@@ -15,9 +16,8 @@
 
 namespace ferry::navfn {
 
-enum class RoundStatus { kReached, kStuck, kCollision, kTimeout, kDone };
-/// "reached", "stuck", "collision", "timeout", "done" (the sidecar's words).
-const char* status_name(RoundStatus status);
+using ferry::RoundStatus;
+using ferry::status_name;
 
 struct ExecutorOptions {
   NavigationOptions navigation;  ///< κ is taken from the scenario; the rest as documented

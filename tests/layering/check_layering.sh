@@ -16,6 +16,7 @@ declare -A allowed=(
   [navfn]="common geometry scenario dynamics"
   [verify]="common geometry scenario"
   [viz]="common geometry scenario ltl"
+  [pipeline]="common geometry scenario ltl dynamics navfn verify"
 )
 
 violations=0

@@ -1,10 +1,10 @@
-#include "apps/plan_problem.h"
+#include "pipeline/plan_problem.h"
 
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/hoa.h"
 
-namespace ferry::app {
+namespace ferry::pipeline {
 
 ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, const PlanCostOptions& costs) {
   ltl::PlanningProblem problem;
@@ -82,4 +82,4 @@ void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDoc
                 plan_path + ": the plan does not start in the scenario's initial state");
 }
 
-}  // namespace ferry::app
+}  // namespace ferry::pipeline

@@ -1,7 +1,8 @@
 #pragma once
-// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so the app
+// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so this
 // turns the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem, and the
-// planner's rounds back into scenario rounds (used by `ferry plan`, `ferry run`, `ferry demo`).
+// planner's rounds back into scenario rounds (used by the pipeline and by `ferry plan`, `ferry
+// simulate`, `ferry render`, `ferry check`).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,7 +12,7 @@
 #include "ltl/planning_problem.h"
 #include "scenario/scenario.h"
 
-namespace ferry::app {
+namespace ferry::pipeline {
 
 struct PlanCostOptions {
   ltl::MotionCost motion = ltl::MotionCost::kUnit;  ///< kRegionDistance: centre-to-centre distances (m)
@@ -39,4 +40,4 @@ scenario::Round to_scenario_round(const ltl::PlanRound& round);
 void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,
                           const std::string& plan_path);
 
-}  // namespace ferry::app
+}  // namespace ferry::pipeline
