@@ -33,24 +33,11 @@ struct PlanCommandOptions {
   double max_memory_mib = static_cast<double>(limits.max_memory_bytes >> 20);
 };
 
-std::string describe_action(const ltl::PlanningProblem& p, const ltl::AgentAction& a) {
-  switch (a.type) {
-    case ltl::ActionType::kGoto: return "goto " + p.regions[a.from] + "->" + p.regions[a.to];
-    case ltl::ActionType::kTransport:
-      return "transport " + p.objects[a.object].name + " " + p.regions[a.from] + "->" + p.regions[a.to];
-    case ltl::ActionType::kGrasp: return "grasp " + p.objects[a.object].name + " in " + p.regions[a.from];
-    case ltl::ActionType::kRelease: return "release " + p.objects[a.object].name + " in " + p.regions[a.from];
-    case ltl::ActionType::kIdle: break;
-  }
-  return "idle in " + p.regions[a.from];
-}
-
-void print_rounds(const ltl::PlanningProblem& problem, const std::vector<ltl::PlanRound>& rounds, const char* part,
-                  int first_index) {
+void print_rounds(const DiscreteNames& names, const std::vector<Round>& rounds, const char* part, int first_index) {
   for (size_t r = 0; r < rounds.size(); ++r) {
     std::printf("%-5d %-7s", first_index + static_cast<int>(r), part);
     for (size_t i = 0; i < rounds[r].size(); ++i)
-      std::printf("  %s: %-26s", problem.agents[i].name.c_str(), describe_action(problem, rounds[r][i]).c_str());
+      std::printf("  %s: %-26s", names.agents[i].c_str(), describe_action(names, rounds[r][i]).c_str());
     std::printf("\n");
   }
 }
@@ -104,11 +91,11 @@ int run_plan(const PlanCommandOptions& options) {
   }
   std::printf("cost: prefix %.6g + beta %.6g x suffix %.6g = %.6g\n", plan.prefix_cost, plan.beta, plan.suffix_cost,
               plan.total_cost);
-  std::vector<ltl::PlanRound> prefix_rounds, suffix_rounds;
+  std::vector<Round> prefix_rounds, suffix_rounds;
   ltl::plan_rounds(plan, prefix_rounds, suffix_rounds);
   std::printf("%-5s %-7s  actions (the suffix repeats forever)\n", "round", "part");
-  print_rounds(problem, prefix_rounds, "prefix", 0);
-  print_rounds(problem, suffix_rounds, "suffix", static_cast<int>(prefix_rounds.size()));
+  print_rounds(scenario.names(), prefix_rounds, "prefix", 0);
+  print_rounds(scenario.names(), suffix_rounds, "suffix", static_cast<int>(prefix_rounds.size()));
   std::printf("wrote %s%s%s\n", options.output_path.c_str(), options.dot_path.empty() ? "" : " and ",
               options.dot_path.c_str());
   return kSuccess;

@@ -45,8 +45,8 @@ void parse_size(const std::string& text, viz::FigureOptions& options) {
 std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scenario::Trajectory& trajectory) {
   std::vector<int> chosen;
   for (int round : viz::rounds_in(trajectory)) {
-    const std::string what = viz::describe_round(s, trajectory, round);
-    if (what.find("goto") != std::string::npos || what.find("transport") != std::string::npos) chosen.push_back(round);
+    const scenario::Round* actions = viz::round_actions(s, trajectory, round);
+    if (actions && has_motion(*actions)) chosen.push_back(round);
     if (chosen.size() == 2) break;
   }
   if (chosen.empty()) chosen.push_back(viz::rounds_in(trajectory).front());

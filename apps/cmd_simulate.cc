@@ -27,9 +27,8 @@ std::vector<scenario::Round> rounds_to_run(const scenario::Scenario& s, const st
   }
   const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
   pipeline::require_plan_matches(s, plan, plan_path);
-  std::vector<scenario::Round> rounds;
-  for (const ltl::PlanRound& round : plan.prefix_rounds) rounds.push_back(pipeline::to_scenario_round(round));
-  for (const ltl::PlanRound& round : plan.suffix_rounds) rounds.push_back(pipeline::to_scenario_round(round));
+  std::vector<scenario::Round> rounds = plan.prefix_rounds;
+  rounds.insert(rounds.end(), plan.suffix_rounds.begin(), plan.suffix_rounds.end());
   require_input(!rounds.empty(), plan_path + ": the plan has no rounds");
   scenario::DiscreteState state = s.initial_state();
   for (size_t k = 0; k < rounds.size(); ++k) {
@@ -49,10 +48,10 @@ int run_simulate(const std::string& scenario_path, const std::string& plan_path,
   bool all_finished = trajectory.rounds.size() == rounds.size();
   std::printf("%-5s %-9s %10s %10s %9s  %s\n", "round", "status", "t_start/s", "t_end/s", "wall/s", "actions");
   for (const scenario::RoundRecord& record : trajectory.rounds) {
-    std::printf("%-5d %-9s %10.3f %10.3f %9.3f  %s\n", record.index, record.status.c_str(), record.t_start,
+    std::printf("%-5d %-9s %10.3f %10.3f %9.3f  %s\n", record.index, status_name(record.status), record.t_start,
                 record.t_end, record.wall_time, scenario::describe_round(s, record.actions).c_str());
     if (!record.detail.empty()) std::printf("      %s\n", record.detail.c_str());
-    all_finished = all_finished && (record.status == "reached" || record.status == "done");
+    all_finished = all_finished && round_succeeded(record.status);
   }
   if (trajectory.rounds.size() < rounds.size()) {
     std::printf("stopped after round %zu of %zu\n", trajectory.rounds.size(), rounds.size());

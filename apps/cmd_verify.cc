@@ -32,7 +32,7 @@ std::vector<scenario::Round> plan_rounds(const std::string& path, const scenario
     require_input(found >= 0, path + ": " + kind + " '" + names[k] + "' is not in the scenario " + s.source.string());
     return found;
   };
-  auto convert = [&](const ltl::PlanRound& round) {
+  auto convert = [&](const Round& round) {
     require_input(round.size() == s.agents.size(), path + ": a round has " + std::to_string(round.size()) +
                                                        " actions, the scenario " + std::to_string(s.agents.size()) + " agents");
     scenario::Round out;
@@ -49,7 +49,7 @@ std::vector<scenario::Round> plan_rounds(const std::string& path, const scenario
     return out;
   };
   std::vector<scenario::Round> rounds;
-  for (const ltl::PlanRound& round : plan.prefix_rounds) rounds.push_back(convert(round));
+  for (const Round& round : plan.prefix_rounds) rounds.push_back(convert(round));
   const std::size_t wanted = std::max<std::size_t>(executed, plan.prefix_rounds.size() + plan.suffix_rounds.size());
   for (std::size_t k = 0; rounds.size() < wanted && !plan.suffix_rounds.empty(); ++k)
     rounds.push_back(convert(plan.suffix_rounds[k % plan.suffix_rounds.size()]));

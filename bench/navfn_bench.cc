@@ -94,7 +94,7 @@ void measure_rounds(benchmark::State& state, const scenario::Scenario& s) {
     cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     simulated += trajectory.rounds.back().t_end - trajectory.rounds.front().t_start;
-    if (trajectory.rounds.back().status != "reached") state.SkipWithError("the round did not end reached");
+    if (trajectory.rounds.back().status != ferry::RoundStatus::kReached) state.SkipWithError("the round did not end reached");
   }
   const double steps = simulated / s.simulation.dt;
   state.counters["simulated_s"] = simulated / state.iterations();

@@ -1,11 +1,13 @@
 #pragma once
-// Typed access to the fields of a JSON document (nlohmann::json or nlohmann::ordered_json) for
-// Ferry's JSON readers (plan.json, the trajectory sidecar): every error is an InputError of the form
-// "SOURCE: FIELD.PATH: what is wrong (got VALUE)", with VALUE cut by echoed_json().
+// Typed access to the fields of a JSON document (nlohmann::json or nlohmann::ordered_json), the one
+// helper of Ferry's JSON readers (plan.json, the trajectory sidecar and its rounds): every error is an
+// InputError of the form "SOURCE: FIELD.PATH: what is wrong (got VALUE)", with VALUE cut by
+// echoed_json(), and text that is not JSON is "SOURCE: not valid JSON (WHY)".
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <utility>
 
 #include "common/echoed_json.h"
 #include "common/errors.h"
@@ -16,6 +18,15 @@ template <class Json>
 class JsonFields {
  public:
   explicit JsonFields(std::string source) : source_(std::move(source)) {}
+
+  /// The document in `text`; syntax errors, and numbers overflowing a double, throw InputError.
+  Json parse(const std::string& text) const {
+    try {
+      return Json::parse(text);
+    } catch (const typename Json::exception& e) {
+      throw InputError(source_ + ": not valid JSON (" + json_error_text(e) + ")");
+    }
+  }
 
   /// Throws "SOURCE: FIELD: PROBLEM"; the field path holds names from the file, so it is cut too.
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {

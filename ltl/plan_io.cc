@@ -27,7 +27,7 @@ std::vector<std::string> object_names(const PlanningProblem& problem) {
   return names;
 }
 
-Json state_json(const TsState& s, const std::vector<std::string>& regions, const std::vector<std::string>& agents,
+Json state_json(const DiscreteState& s, const std::vector<std::string>& regions, const std::vector<std::string>& agents,
                 const std::vector<std::string>& objects) {
   Json state = Json::object();
   state["agents"] = Json::object();
@@ -40,11 +40,11 @@ Json state_json(const TsState& s, const std::vector<std::string>& regions, const
   return state;
 }
 
-Json round_json(const PlanRound& round, const std::vector<std::string>& regions,
+Json round_json(const Round& round, const std::vector<std::string>& regions,
                 const std::vector<std::string>& agents, const std::vector<std::string>& objects) {
   Json actions = Json::object();
   for (size_t i = 0; i < round.size(); ++i) {
-    const AgentAction& a = round[i];
+    const Action& a = round[i];
     Json action = Json::object();
     action["type"] = action_name(a.type);
     if (a.object >= 0) action["object"] = objects[a.object];
@@ -77,8 +77,8 @@ class Reader : public JsonFields<Json> {
   }
 };
 
-TsState read_state(const Reader& in, const Json& value, const std::string& field, const PlanDocument& doc) {
-  TsState s;
+DiscreteState read_state(const Reader& in, const Json& value, const std::string& field, const PlanDocument& doc) {
+  DiscreteState s;
   const Json& agents = in.member(value, "agents", field);
   const Json& objects = in.member(value, "objects", field);
   const Json& grasps = in.member(value, "grasps", field);
@@ -105,21 +105,17 @@ TsState read_state(const Reader& in, const Json& value, const std::string& field
   return s;
 }
 
-PlanRound read_round(const Reader& in, const Json& value, const std::string& field, const PlanDocument& doc) {
-  PlanRound round(doc.agents.size());
+Round read_round(const Reader& in, const Json& value, const std::string& field, const PlanDocument& doc) {
+  Round round(doc.agents.size());
   for (size_t i = 0; i < doc.agents.size(); ++i) {
     const std::string f = field + "." + doc.agents[i];
     const Json& action = in.member(value, doc.agents[i], field);
-    AgentAction& a = round[i];
+    Action& a = round[i];
+    a.agent = static_cast<int>(i);
     const std::string type = in.string(in.member(action, "type", f), f + ".type");
-    const std::map<std::string, ActionType> types = {{"goto", ActionType::kGoto},
-                                                     {"transport", ActionType::kTransport},
-                                                     {"grasp", ActionType::kGrasp},
-                                                     {"release", ActionType::kRelease},
-                                                     {"idle", ActionType::kIdle}};
-    auto it = types.find(type);
-    if (it == types.end()) in.fail(f + ".type", "unknown action type '" + echoed(type) + "'");
-    a.type = it->second;
+    const std::optional<ActionType> known = action_type_from_name(type);
+    if (!known) in.fail(f + ".type", "unknown action type '" + echoed(type) + "'");
+    a.type = *known;
     a.from = in.index_of(doc.regions, in.string(in.member(action, "from", f), f + ".from"), f + ".from", "region");
     a.to = in.index_of(doc.regions, in.string(in.member(action, "to", f), f + ".to"), f + ".to", "region");
     if (action.contains("object"))
@@ -130,14 +126,14 @@ PlanRound read_round(const Reader& in, const Json& value, const std::string& fie
 
 }  // namespace
 
-void plan_rounds(const Plan& plan, std::vector<PlanRound>& prefix_rounds, std::vector<PlanRound>& suffix_rounds) {
+void plan_rounds(const Plan& plan, std::vector<Round>& prefix_rounds, std::vector<Round>& suffix_rounds) {
   prefix_rounds.clear();
   suffix_rounds.clear();
   if (plan.suffix.empty()) return;
   for (size_t i = 0; i < plan.prefix.size(); ++i)
-    prefix_rounds.push_back(round_actions(plan.prefix[i], i + 1 < plan.prefix.size() ? plan.prefix[i + 1] : plan.suffix[0]));
+    prefix_rounds.push_back(round_between(plan.prefix[i], i + 1 < plan.prefix.size() ? plan.prefix[i + 1] : plan.suffix[0]));
   for (size_t i = 0; i < plan.suffix.size(); ++i)
-    suffix_rounds.push_back(round_actions(plan.suffix[i], plan.suffix[(i + 1) % plan.suffix.size()]));
+    suffix_rounds.push_back(round_between(plan.suffix[i], plan.suffix[(i + 1) % plan.suffix.size()]));
 }
 
 std::string plan_to_json(const PlanningProblem& problem, const Plan& plan, bool include_timing) {
@@ -164,16 +160,16 @@ std::string plan_to_json(const PlanningProblem& problem, const Plan& plan, bool 
   if (!plan.automaton_source.empty()) root["automaton"]["source"] = plan.automaton_source;
   root["product"] = {{"explored", plan.product_states}, {"search_nodes", plan.search_nodes}};
   root["prefix"] = Json::array();
-  for (const TsState& s : plan.prefix) root["prefix"].push_back(state_json(s, regions, agents, objects));
+  for (const DiscreteState& s : plan.prefix) root["prefix"].push_back(state_json(s, regions, agents, objects));
   root["suffix"] = Json::array();
-  for (const TsState& s : plan.suffix) root["suffix"].push_back(state_json(s, regions, agents, objects));
-  std::vector<PlanRound> prefix_rounds, suffix_rounds;
+  for (const DiscreteState& s : plan.suffix) root["suffix"].push_back(state_json(s, regions, agents, objects));
+  std::vector<Round> prefix_rounds, suffix_rounds;
   plan_rounds(plan, prefix_rounds, suffix_rounds);
   root["suffix_start_round"] = prefix_rounds.size();
   root["rounds"] = Json::array();
-  for (const PlanRound& r : prefix_rounds)
+  for (const Round& r : prefix_rounds)
     root["rounds"].push_back({{"part", "prefix"}, {"actions", round_json(r, regions, agents, objects)}});
-  for (const PlanRound& r : suffix_rounds)
+  for (const Round& r : suffix_rounds)
     root["rounds"].push_back({{"part", "suffix"}, {"actions", round_json(r, regions, agents, objects)}});
   if (include_timing)
     root["timing"] = {{"translate", plan.timing.translate},
@@ -190,12 +186,7 @@ void write_plan_json(const std::filesystem::path& path, const PlanningProblem& p
 
 PlanDocument parse_plan_json(const std::string& text, const std::string& source_name) {
   const Reader in(source_name);
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers overflowing a double
-    throw InputError(source_name + ": not valid JSON (" + json_error_text(e) + ")");
-  }
+  const Json root = in.parse(text);
   in.object(root, "(top level)");
   const std::string format = in.string(in.member(root, "format", "(top level)"), "format");
   if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + echoed(format) + "'");
@@ -247,7 +238,7 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
     in.fail("status", "'" + status + "' plan carries states");
 
   // The rounds must be exactly the projection of the states (the file says both; they must agree).
-  std::vector<PlanRound> expected_prefix, expected_suffix;
+  std::vector<Round> expected_prefix, expected_suffix;
   plan_rounds(plan, expected_prefix, expected_suffix);
   const Json& rounds = in.member(root, "rounds", "(top level)");
   in.array(rounds, "rounds");
@@ -264,8 +255,8 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
     const std::string part = in.string(in.member(rounds[r], "part", field), field + ".part");
     if (part != (in_prefix ? "prefix" : "suffix"))
       in.fail(field + ".part", "expected '" + std::string(in_prefix ? "prefix" : "suffix") + "', got '" + echoed(part) + "'");
-    PlanRound round = read_round(in, in.member(rounds[r], "actions", field), field + ".actions", doc);
-    const PlanRound& expected = in_prefix ? expected_prefix[r] : expected_suffix[r - expected_prefix.size()];
+    Round round = read_round(in, in.member(rounds[r], "actions", field), field + ".actions", doc);
+    const Round& expected = in_prefix ? expected_prefix[r] : expected_suffix[r - expected_prefix.size()];
     if (!(round == expected)) in.fail(field, "does not take its state to the next one");
     (in_prefix ? doc.prefix_rounds : doc.suffix_rounds).push_back(std::move(round));
   }
@@ -303,7 +294,7 @@ std::string transition_system_dot(const PlanningProblem& problem, const Plan* pl
                 too_large(std::to_string(counts.reachable) + " states, " + std::to_string(counts.transitions) + " transitions"));
   const int n = static_cast<int>(counts.reachable);
   auto label = [&](int id) {
-    const TsState s = ts.state(id);
+    const DiscreteState s = ts.state(id);
     std::string text = "(";
     for (int r : s.agent_region) text += problem.regions[r] + ", ";
     for (int r : s.object_region) text += problem.regions[r] + ", ";
@@ -323,8 +314,8 @@ std::string transition_system_dot(const PlanningProblem& problem, const Plan* pl
   std::map<std::pair<int, int>, std::string> plan_edges;
   if (plan && plan->status == PlanStatus::kSatisfied) {
     std::vector<int> run;
-    for (const TsState& s : plan->prefix) run.push_back(*ts.find(s));
-    for (const TsState& s : plan->suffix) run.push_back(*ts.find(s));
+    for (const DiscreteState& s : plan->prefix) run.push_back(*ts.find(s));
+    for (const DiscreteState& s : plan->suffix) run.push_back(*ts.find(s));
     run.push_back(*ts.find(plan->suffix.front()));
     for (size_t r = 0; r + 1 < run.size(); ++r) {
       plan_states.insert(run[r]);

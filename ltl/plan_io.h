@@ -11,22 +11,19 @@
 
 namespace ferry::ltl {
 
-/// One synchronized round: one action per agent, in agent order.
-using PlanRound = std::vector<AgentAction>;
-
 /// The content of a plan.json. States and actions index into `regions`, `agents`, `objects`.
 struct PlanDocument {
   std::vector<std::string> regions, agents, objects;
   Plan plan;
   /// Rounds of the prefix: prefix[i] → prefix[i+1], the last one into suffix[0].
-  std::vector<PlanRound> prefix_rounds;
+  std::vector<Round> prefix_rounds;
   /// Rounds of one period of the suffix: suffix[i] → suffix[i+1], the last one back to suffix[0].
-  std::vector<PlanRound> suffix_rounds;
+  std::vector<Round> suffix_rounds;
   bool has_timing = false;
 };
 
 /// The rounds of a plan (see PlanDocument), derived from its states.
-void plan_rounds(const Plan& plan, std::vector<PlanRound>& prefix_rounds, std::vector<PlanRound>& suffix_rounds);
+void plan_rounds(const Plan& plan, std::vector<Round>& prefix_rounds, std::vector<Round>& suffix_rounds);
 
 /// plan.json text. Without `include_timing` the file is a function of the problem only (byte-identical
 /// run to run); with it, a top-level "timing" object holds the measured seconds.

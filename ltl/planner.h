@@ -72,8 +72,8 @@ struct Plan {
   /// Where the automaton came from when it was given rather than translated (plan_with_automaton),
   /// e.g. the HOA file's path; empty otherwise.
   std::string automaton_source;
-  std::vector<TsState> prefix;  ///< prefix[0] is the initial state (unless the prefix is empty)
-  std::vector<TsState> suffix;  ///< one period; after suffix.back() the run continues at suffix[0]
+  std::vector<DiscreteState> prefix;  ///< prefix[0] is the initial state (unless the prefix is empty)
+  std::vector<DiscreteState> suffix;  ///< one period; after suffix.back() the run continues at suffix[0]
   double prefix_cost = 0, suffix_cost = 0, total_cost = 0;  ///< total = prefix + beta · suffix
   double beta = 10;
   TsCounts ts;

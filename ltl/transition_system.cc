@@ -50,26 +50,6 @@ std::uint64_t splitmix(std::uint64_t x) {
 
 }  // namespace
 
-std::vector<AgentAction> round_actions(const TsState& from, const TsState& to) {
-  std::vector<AgentAction> actions(from.agent_region.size());
-  for (size_t i = 0; i < actions.size(); ++i) {
-    AgentAction& a = actions[i];
-    a.from = from.agent_region[i];
-    a.to = to.agent_region[i];
-    if (a.from != a.to) {
-      a.type = from.grasp[i] >= 0 ? ActionType::kTransport : ActionType::kGoto;
-      a.object = from.grasp[i];
-    } else if (from.grasp[i] < 0 && to.grasp[i] >= 0) {
-      a.type = ActionType::kGrasp;
-      a.object = to.grasp[i];
-    } else if (from.grasp[i] >= 0 && to.grasp[i] < 0) {
-      a.type = ActionType::kRelease;
-      a.object = from.grasp[i];
-    }
-  }
-  return actions;
-}
-
 std::uint64_t state_bound(int K, int N, int M) {
   return saturating_mul(power(K, N + M), power(M + 1, N));
 }
@@ -147,7 +127,7 @@ TransitionSystem::TransitionSystem(const PlanningProblem& problem, std::vector<s
     for (int b = 0; b < num_regions_; ++b)
       if (a != b) min_transition_cost_ = std::min(min_transition_cost_, motion_cost(a, b));
 
-  TsState initial;
+  DiscreteState initial;
   for (const AgentSpec& agent : problem.agents) initial.agent_region.push_back(agent.start_region);
   for (const ObjectSpec& object : problem.objects) initial.object_region.push_back(object.start_region);
   initial.grasp = problem.initial_grasp.empty() ? std::vector<int>(num_agents_, -1) : problem.initial_grasp;
@@ -186,7 +166,7 @@ std::uint64_t TransitionSystem::with_grasp(std::uint64_t packed, int i, int obje
   return (packed & ~mask) | (static_cast<std::uint64_t>(object + 1) << shift);
 }
 
-std::uint64_t TransitionSystem::pack(const TsState& state) const {
+std::uint64_t TransitionSystem::pack(const DiscreteState& state) const {
   std::uint64_t packed = 0;
   for (int i = 0; i < num_agents_; ++i) packed = with_agent_region(packed, i, state.agent_region[i]);
   for (int j = 0; j < num_objects_; ++j) packed = with_object_region(packed, j, state.object_region[j]);
@@ -195,9 +175,9 @@ std::uint64_t TransitionSystem::pack(const TsState& state) const {
   return packed;
 }
 
-TsState TransitionSystem::state(int id) const {
+DiscreteState TransitionSystem::state(int id) const {
   const std::uint64_t packed = packed_[id];
-  TsState s;
+  DiscreteState s;
   for (int i = 0; i < num_agents_; ++i) s.agent_region.push_back(agent_region(packed, i));
   for (int j = 0; j < num_objects_; ++j) s.object_region.push_back(object_region(packed, j));
   for (int i = 0; i < num_agents_; ++i) s.grasp.push_back(grasp_of(packed, i));
@@ -212,7 +192,7 @@ std::optional<int> TransitionSystem::lookup(std::uint64_t packed) const {
   }
 }
 
-std::optional<int> TransitionSystem::find(const TsState& state) const {
+std::optional<int> TransitionSystem::find(const DiscreteState& state) const {
   if (static_cast<int>(state.agent_region.size()) != num_agents_ ||
       static_cast<int>(state.object_region.size()) != num_objects_ ||
       static_cast<int>(state.grasp.size()) != num_agents_)

@@ -18,39 +18,19 @@
 #include <string>
 #include <vector>
 
-#include "common/action_type.h"
+#include "common/discrete.h"
 #include "ltl/automaton.h"
 #include "ltl/planning_problem.h"
 
 namespace ferry::ltl {
 
-/// A state of Def. 7 (i), unpacked: region index of every agent and object, and per agent the index
-/// of the object it holds (-1 = AG_{i,0}, free).
-struct TsState {
-  std::vector<int> agent_region, object_region, grasp;
-  bool operator==(const TsState& other) const {
-    return agent_region == other.agent_region && object_region == other.object_region && grasp == other.grasp;
-  }
-  bool operator!=(const TsState& other) const { return !(*this == other); }
-};
-
+// States and rounds are common/discrete.h's DiscreteState and Round (actions in agent order), shared
+// with the scenario's rounds, so that a plan's round is executed as it is.
+using ferry::Action;
 using ferry::ActionType;
+using ferry::DiscreteState;
+using ferry::Round;
 using ferry::action_name;
-
-/// One agent's part of a round, Def. 7 (iii) cases (1)–(4) or idle. Indices into the problem's lists.
-struct AgentAction {
-  ActionType type = ActionType::kIdle;
-  int object = -1;  ///< transport, grasp, release
-  int from = -1;    ///< region at the start of the round
-  int to = -1;      ///< region at the end (== from unless goto or transport)
-  bool operator==(const AgentAction& o) const {
-    return type == o.type && object == o.object && from == o.from && to == o.to;
-  }
-};
-
-/// The per-agent actions that take `from` to `to` (a state determines them uniquely). Does not check
-/// that the round is a transition of the TS; TransitionSystem::find and successors() do.
-std::vector<AgentAction> round_actions(const TsState& from, const TsState& to);
 
 /// The sizes of Remark 2 and Fig. 3.
 struct TsCounts {
@@ -128,7 +108,7 @@ class TransitionSystem {
   /// L(π_s) of Def. 7 (v): union of the agents' and objects' services at their regions.
   PropSet label(int state) const { return labels_[state]; }
 
-  TsState state(int id) const;
+  DiscreteState state(int id) const;
   /// Region of agent i / object j in state `id`, and the agent holding object j (-1 if none).
   int region_of_agent(int id, int i) const { return agent_region(packed_[id], i); }
   int region_of_object(int id, int j) const { return object_region(packed_[id], j); }
@@ -137,7 +117,7 @@ class TransitionSystem {
   double motion_cost_between(int from_region, int to_region) const { return motion_cost(from_region, to_region); }
   double manipulation_cost() const { return cost_model_.manipulation; }
   /// The id of `state` if it has been discovered.
-  std::optional<int> find(const TsState& state) const;
+  std::optional<int> find(const DiscreteState& state) const;
 
   /// Discovers every reachable state (breadth first, ids in the order successors() would give them)
   /// and counts the transitions. Successor lists are not kept: successors() makes them on demand.
@@ -155,7 +135,7 @@ class TransitionSystem {
   void check_budget(std::uint64_t other_bytes = 0) const { budget_.check(memory_bytes() + other_bytes); }
 
  private:
-  std::uint64_t pack(const TsState& state) const;
+  std::uint64_t pack(const DiscreteState& state) const;
   int intern(std::uint64_t packed);  // id of a packed state, discovering it if new
   std::optional<int> lookup(std::uint64_t packed) const;
   void expand(int state);

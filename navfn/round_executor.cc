@@ -418,7 +418,7 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
     scenario::RoundRecord record;
     record.index = static_cast<int>(k);
     record.actions = rounds[k];
-    record.status = status_name(outcome.status);
+    record.status = outcome.status;
     record.detail = outcome.detail;
     record.t_start = outcome.t_start;
     record.t_end = outcome.t_end;

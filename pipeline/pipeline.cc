@@ -74,7 +74,7 @@ Report summarize(const scenario::Scenario& s, const RunResult& run) {
   for (const scenario::RoundRecord& record : trajectory.rounds) {
     RoundResult round;
     round.index = record.index;
-    round.status = round_status_from_name(record.status).value_or(RoundStatus::kStuck);
+    round.status = record.status;
     round.detail = record.detail;
     round.t_start = record.t_start;
     round.t_end = record.t_end;
@@ -103,7 +103,7 @@ Report summarize(const scenario::Scenario& s, const RunResult& run) {
   if (report.rounds_reached < report.rounds_planned) {
     const scenario::RoundRecord& last = trajectory.rounds.back();
     report.status = RunStatus::kFail;
-    report.failure = "round " + std::to_string(last.index) + " (" + scenario::describe_round(s, last.actions) + ") ended " + last.status +
+    report.failure = "round " + std::to_string(last.index) + " (" + scenario::describe_round(s, last.actions) + ") ended " + status_name(last.status) +
                      (last.detail.empty() ? "" : ": " + last.detail) + "; the run stopped there";
   } else if (!report.verified) {
     report.status = RunStatus::kFail;
@@ -139,17 +139,13 @@ PlannedRounds plan_rounds(const scenario::Scenario& s, const Options& options) {
   result.problem = planning_problem_from(s);
   result.plan = plan_for(result.problem, options.automaton);
   if (result.plan.status != ltl::PlanStatus::kSatisfied) return result;
-  std::vector<ltl::PlanRound> prefix, suffix;
+  std::vector<Round> prefix, suffix;
   ltl::plan_rounds(result.plan, prefix, suffix);
-  for (const ltl::PlanRound& round : prefix) {
-    result.rounds.push_back(to_scenario_round(round));
-    result.part.push_back("prefix");
-  }
+  result.rounds = prefix;
+  result.part.assign(prefix.size(), "prefix");
   for (int c = 1; c <= options.cycles; ++c) {
-    for (const ltl::PlanRound& round : suffix) {
-      result.rounds.push_back(to_scenario_round(round));
-      result.part.push_back("cycle " + std::to_string(c));
-    }
+    result.rounds.insert(result.rounds.end(), suffix.begin(), suffix.end());
+    result.part.insert(result.part.end(), suffix.size(), "cycle " + std::to_string(c));
   }
   return result;
 }
@@ -160,7 +156,7 @@ scenario::Trajectory simulate(const scenario::Scenario& s, const PlannedRounds& 
   executor.on_round_end = [&](const scenario::RoundRecord& record) {
     if (!options.progress) return;
     const double wall = seconds_since(start);
-    options.progress("round " + std::to_string(record.index + 1) + " of " + std::to_string(planned.rounds.size()) + ": " + record.status +
+    options.progress("round " + std::to_string(record.index + 1) + " of " + std::to_string(planned.rounds.size()) + ": " + status_name(record.status) +
                      (record.detail.empty() ? "" : " (" + record.detail + ")") + ", simulated " + fixed(record.t_end, 2) +
                      " s, real-time factor " + fixed(wall > 0 ? record.t_end / wall : 0, 1));
   };

@@ -37,27 +37,6 @@ ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::p
   return plan;
 }
 
-scenario::Round to_scenario_round(const ltl::PlanRound& round) {
-  scenario::Round result;
-  for (size_t i = 0; i < round.size(); ++i) {
-    const ltl::AgentAction& a = round[i];
-    scenario::Action action;
-    switch (a.type) {
-      case ltl::ActionType::kGoto: action.type = scenario::ActionType::kGoto; break;
-      case ltl::ActionType::kTransport: action.type = scenario::ActionType::kTransport; break;
-      case ltl::ActionType::kGrasp: action.type = scenario::ActionType::kGrasp; break;
-      case ltl::ActionType::kRelease: action.type = scenario::ActionType::kRelease; break;
-      case ltl::ActionType::kIdle: action.type = scenario::ActionType::kIdle; break;
-    }
-    action.agent = static_cast<int>(i);
-    action.object = a.object;
-    action.from = a.from;
-    action.to = a.to;
-    result.push_back(action);
-  }
-  return result;
-}
-
 void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,
                           const std::string& plan_path) {
   auto check_names = [&](const std::vector<std::string>& in_plan, std::vector<std::string> in_scenario,
@@ -75,11 +54,9 @@ void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDoc
   for (const auto& o : scenario.objects) names.push_back(o.name);
   check_names(plan.objects, names, "objects");
   if (plan.plan.suffix.empty()) return;
-  const ltl::TsState& first = plan.plan.prefix.empty() ? plan.plan.suffix.front() : plan.plan.prefix.front();
+  const DiscreteState& first = plan.plan.prefix.empty() ? plan.plan.suffix.front() : plan.plan.prefix.front();
   const scenario::DiscreteState initial = scenario.initial_state();
-  require_input(first.agent_region == initial.agent_region && first.object_region == initial.object_region &&
-                    first.grasp == initial.grasp,
-                plan_path + ": the plan does not start in the scenario's initial state");
+  require_input(first == initial, plan_path + ": the plan does not start in the scenario's initial state");
 }
 
 }  // namespace ferry::pipeline

@@ -1,8 +1,8 @@
 #pragma once
-// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so this
-// turns the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem, and the
-// planner's rounds back into scenario rounds (used by the pipeline and by `ferry plan`, `ferry
-// simulate`, `ferry render`, `ferry check`).
+// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so this turns
+// the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem. The planner's rounds
+// are scenario rounds as they are (both are common/discrete.h's). Used by the pipeline and by `ferry
+// plan`, `ferry simulate`, `ferry render`, `ferry check`.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,9 +31,6 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 /// (ltl::PlanStatus::kUnknownProposition) throws InputError with the planner's message. Shared by
 /// `ferry plan` and `ferry run`.
 ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path);
-
-/// The scenario round that performs a planned round (same agent order and indices).
-scenario::Round to_scenario_round(const ltl::PlanRound& round);
 
 /// Checks that a plan read from `plan_path` was made for `scenario` (same region, agent and object
 /// names in the same order) and that it starts in the scenario's initial state; throws InputError.

@@ -19,7 +19,7 @@ std::string fixed(double value, int digits) {
 
 namespace {
 
-std::string state_text(const ltl::PlanningProblem& problem, const ltl::TsState& state) {
+std::string state_text(const ltl::PlanningProblem& problem, const DiscreteState& state) {
   std::string text = "(";
   for (int region : state.agent_region) text += problem.regions[region] + ", ";
   for (int region : state.object_region) text += problem.regions[region] + ", ";
@@ -66,9 +66,9 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     if (p.status == ltl::PlanStatus::kSatisfied) {
       md << "Cost: prefix " << p.prefix_cost << " + beta " << p.beta << " x suffix " << p.suffix_cost << " = " << p.total_cost << ".\n\n";
       md << "Prefix: ";
-      for (const ltl::TsState& st : p.prefix) md << state_text(planned.problem, st) << " ";
+      for (const DiscreteState& st : p.prefix) md << state_text(planned.problem, st) << " ";
       md << "\n\nSuffix (repeated): ";
-      for (const ltl::TsState& st : p.suffix) md << state_text(planned.problem, st) << " ";
+      for (const DiscreteState& st : p.suffix) md << state_text(planned.problem, st) << " ";
       md << "\n\nExecuted: the prefix, then the suffix " << cycles << (cycles == 1 ? " time" : " times") << ": "
          << summary.rounds_planned << " rounds in all.\n\n";
     }
@@ -80,7 +80,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << "| " << k << " | " << planned.part[k] << " | " << scenario::describe_round(s, planned.rounds[k]) << " | ";
     if (k < trajectory.rounds.size()) {
       const scenario::RoundRecord& r = trajectory.rounds[k];
-      md << r.status << (r.detail.empty() ? "" : " (" + r.detail + ")") << " | " << fixed(r.t_start, 3) << " | " << fixed(r.t_end, 3) << " | ";
+      md << status_name(r.status) << (r.detail.empty() ? "" : " (" + r.detail + ")") << " | " << fixed(r.t_start, 3) << " | " << fixed(r.t_end, 3) << " | ";
       if (verdict && k < verdict->rounds.size()) {
         const verify::RoundReport& v = verdict->rounds[k];
         md << fixed(v.min_clearance.agent_agent, 4) << " | " << fixed(v.min_clearance.agent_object, 4) << " | "

@@ -6,6 +6,7 @@ ferry_add_module(scenario
     plan_actions.cc
     trajectory.cc
     internal/yaml_reader.cc
+    internal/round_json.cc
   PUBLIC_DEPS
     ferry::geometry
   PRIVATE_DEPS

@@ -637,75 +637,15 @@ Pose Scenario::initial_object_pose(int object) const {
   return o.rest_pose(regions.at(o.start_region));
 }
 
-DiscreteState Scenario::apply(const DiscreteState& state, const Round& round) const {
-  DiscreteState next = state;
-  for (const Action& action : round) {
-    switch (action.type) {
-      case ActionType::kGoto: next.agent_region[action.agent] = action.to; break;
-      case ActionType::kTransport:
-        next.agent_region[action.agent] = action.to;
-        next.object_region[action.object] = action.to;
-        break;
-      case ActionType::kGrasp: next.grasp[action.agent] = action.object; break;
-      case ActionType::kRelease: next.grasp[action.agent] = -1; break;
-      case ActionType::kIdle: break;
-    }
-  }
-  return next;
+DiscreteNames Scenario::names() const {
+  DiscreteNames names;
+  for (const Region& r : regions) names.regions.push_back(r.name);
+  for (const Agent& a : agents) names.agents.push_back(a.name);
+  for (const Object& o : objects) names.objects.push_back(o.name);
+  return names;
 }
 
-std::string check_round(const Scenario& s, const DiscreteState& state, const Round& round) {
-  if (round.size() != s.agents.size())
-    return "a round needs one action per agent (" + std::to_string(s.agents.size()) + "), got " + std::to_string(round.size());
-  std::set<int> grasped_this_round;
-  for (std::size_t i = 0; i < round.size(); ++i) {
-    const Action& a = round[i];
-    const std::string who = s.agents[i].name;
-    if (a.agent != static_cast<int>(i)) return "actions must be in agent order";
-    if (a.from != state.agent_region[i])
-      return who + " is in " + s.regions[state.agent_region[i]].name + ", not in " + s.regions[a.from].name;
-    const bool moves = a.type == ActionType::kGoto || a.type == ActionType::kTransport;
-    if (moves && (a.to < 0 || a.to >= static_cast<int>(s.regions.size()))) return who + ": unknown goal region";
-    if (moves && a.to == a.from) return who + ": " + action_name(a.type) + " to the region it is already in";
-    if (!moves && a.to != a.from) return who + ": " + action_name(a.type) + " cannot change region";
-    const int held = state.grasp[i];
-    switch (a.type) {
-      case ActionType::kGoto:
-        if (held >= 0) return who + " holds " + s.objects[held].name + ": it must transport or release it, not goto (Def. 7 (1))";
-        break;
-      case ActionType::kTransport:
-        if (held != a.object)
-          return who + " does not hold " + s.objects.at(a.object).name + ": transport needs a grasp (Def. 5, Def. 7 (2))";
-        break;
-      case ActionType::kGrasp: {
-        if (held >= 0) return who + " already holds " + s.objects[held].name + " (one object per agent)";
-        if (state.object_region[a.object] != a.from)
-          return who + " (in " + s.regions[a.from].name + ") cannot grasp " + s.objects[a.object].name + " (in " +
-                 s.regions[state.object_region[a.object]].name + "): a grasp needs co-location (Def. 4)";
-        for (std::size_t m = 0; m < state.grasp.size(); ++m)
-          if (state.grasp[m] == a.object) return s.objects[a.object].name + " is already held by " + s.agents[m].name;
-        if (!grasped_this_round.insert(a.object).second) return s.objects[a.object].name + " grasped by two agents in one round";
-        break;
-      }
-      case ActionType::kRelease:
-        if (held != a.object) return who + " does not hold " + s.objects.at(a.object).name + ": nothing to release";
-        break;
-      case ActionType::kIdle: break;
-    }
-  }
-  const DiscreteState next = s.apply(state, round);
-  for (std::size_t i = 0; i < next.agent_region.size(); ++i)
-    for (std::size_t m = 0; m < i; ++m)
-      if (next.agent_region[i] == next.agent_region[m])
-        return s.agents[m].name + " and " + s.agents[i].name + " would both end in " + s.regions[next.agent_region[i]].name +
-               " (at most one agent per region, Def. 7 (i))";
-  for (std::size_t j = 0; j < next.object_region.size(); ++j)
-    for (std::size_t m = 0; m < j; ++m)
-      if (next.object_region[j] == next.object_region[m])
-        return s.objects[m].name + " and " + s.objects[j].name + " would both end in " + s.regions[next.object_region[j]].name +
-               " (at most one object per region, Def. 7 (i))";
-  return "";
-}
+std::string check_round(const Scenario& s, const DiscreteState& state, const Round& round) { return ferry::check_round(s.names(), state, round); }
 
 Scenario load_scenario(const fs::path& path) { return Loader(path, read_input_file(path, "scenario", kMaxScenarioBytes)).load(); }
 

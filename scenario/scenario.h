@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "common/action_type.h"
+#include "common/discrete.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/kinematic_chain.h"
 
@@ -67,28 +67,12 @@ struct Object {
   geometry::Pose rest_pose(const Region& region) const;
 };
 
+// The discrete vocabulary of Def. 7 is common/discrete.h's, shared with the planner.
+using ferry::Action;
 using ferry::ActionType;
+using ferry::DiscreteState;
+using ferry::Round;
 using ferry::action_name;
-
-/// One agent's action in a round. Regions and objects are indices into the scenario's lists.
-struct Action {
-  ActionType type = ActionType::kIdle;
-  int agent = -1;
-  int object = -1;  ///< transport, grasp, release
-  int from = -1;    ///< region at the round's start
-  int to = -1;      ///< region at the round's end (== from for grasp, release, idle)
-};
-
-/// One synchronized round: exactly one action per agent, in agent order (Def. 7 (iii)).
-using Round = std::vector<Action>;
-
-/// The discrete state of Def. 7: region of every agent and object, grasp of every agent (-1 free).
-struct DiscreteState {
-  std::vector<int> agent_region, object_region, grasp;
-  bool operator==(const DiscreteState& other) const {
-    return agent_region == other.agent_region && object_region == other.object_region && grasp == other.grasp;
-  }
-};
 
 /// The most regions a scenario may have: the transition system of Def. 7 keeps the regions in use as
 /// one bit each of a 32-bit word (ltl/transition_system.h). Checked before any other work, so that a
@@ -118,8 +102,10 @@ struct Scenario {
   Eigen::VectorXd initial_configuration(int agent) const;
   /// x_Oj(0): the rest pose in its start region.
   geometry::Pose initial_object_pose(int object) const;
-  /// The discrete state after `round` from `state` (Def. 7 (iii) with the frame axioms).
-  DiscreteState apply(const DiscreteState& state, const Round& round) const;
+  /// The discrete state after `round` from `state` (ferry::apply_round).
+  DiscreteState apply(const DiscreteState& state, const Round& round) const { return apply_round(state, round); }
+  /// Region, agent and object names in scenario order (for ferry::check_round and describe_round).
+  DiscreteNames names() const;
 };
 
 /// Loads and validates a scenario; paths inside are relative to the file. Throws ferry::InputError
@@ -129,8 +115,8 @@ Scenario load_scenario(const std::filesystem::path& path);
 /// against its folder, and messages name it.
 Scenario load_scenario_text(const std::string& yaml, const std::filesystem::path& as_path);
 
-/// Checks a round against a discrete state (actions of every agent, co-location, one agent and one
-/// object per region after the round). Returns "" when valid, else the reason.
+/// Checks a round against a discrete state (ferry::check_round in the scenario's names). Returns ""
+/// when valid, else the reason.
 std::string check_round(const Scenario& scenario, const DiscreteState& state, const Round& round);
 
 }  // namespace ferry::scenario

@@ -12,7 +12,7 @@
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "common/json_fields.h"
-#include "scenario/plan_actions.h"
+#include "scenario/internal/round_json.h"
 
 namespace ferry::scenario {
 namespace fs = std::filesystem;
@@ -120,7 +120,7 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
       escapes.push_back({{"t", escape.t}, {"agents", agents}, {"what", escape.what}});
     }
     rounds.push_back({{"index", record.index},
-                      {"status", record.status},
+                      {"status", status_name(record.status)},
                       {"detail", record.detail},
                       {"t_start", record.t_start},
                       {"t_end", record.t_end},
@@ -128,7 +128,7 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
                       {"saturated_steps", record.saturated_steps},
                       {"time_to_goal", arrivals},
                       {"escapes", escapes},
-                      {"actions", json::parse(round_to_json_text(s, record.actions))}});
+                      {"actions", internal::round_json(s, record.actions)}});
   }
   sidecar["rounds"] = rounds;
   write_file_atomically(fs::path(path.string() + ".json"), sidecar.dump(2) + "\n");
@@ -251,12 +251,7 @@ std::vector<Eigen::VectorXd> read_effort_limits(const JsonFields<json>& in, cons
 // The scenario named must be `s`, so that a sidecar copied from another run is not taken for this one.
 void parse_trajectory_sidecar(const std::string& text, const std::string& source, const Scenario& s, Trajectory& trajectory) {
   const JsonFields<json> in(source);
-  json sidecar;
-  try {
-    sidecar = json::parse(text);
-  } catch (const json::exception& e) {  // syntax errors, and numbers overflowing a double
-    throw InputError(source + ": not valid JSON (" + json_error_text(e) + ")");
-  }
+  const json sidecar = in.parse(text);
   in.require_known_keys(sidecar, "(top level)", {"format", "scenario", "scenario_file", "seed", "dt", "sample_period", "effort_limits", "rounds"});
   const std::string format = in.string(in.member(sidecar, "format", "(top level)"), "format");
   if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + echoed(format) + "'");
@@ -285,10 +280,10 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
     if (!trajectory.rounds.empty() && round.index <= trajectory.rounds.back().index)
       in.fail(field + ".index", "must grow from round to round (got " + std::to_string(round.index) + " after " +
                                     std::to_string(trajectory.rounds.back().index) + ")");
-    round.status = in.string(in.member(record, "status", field), field + ".status");
-    if (round.status != "reached" && round.status != "stuck" && round.status != "collision" && round.status != "timeout" &&
-        round.status != "done")
-      in.fail(field + ".status", "must be reached, stuck, collision, timeout or done (got '" + echoed(round.status) + "')");
+    const std::string status = in.string(in.member(record, "status", field), field + ".status");
+    const std::optional<RoundStatus> known = round_status_from_name(status);
+    if (!known) in.fail(field + ".status", "must be reached, stuck, collision, timeout or done (got '" + echoed(status) + "')");
+    round.status = *known;
     if (record.contains("detail")) round.detail = in.string(record["detail"], field + ".detail");
     round.t_start = in.number(in.member(record, "t_start", field), field + ".t_start");
     round.t_end = in.number(in.member(record, "t_end", field), field + ".t_end");
@@ -325,14 +320,7 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
         round.escapes.push_back(std::move(escape));
       }
     }
-    // Actions are {agent: {key: name}}: checked that flat before they are dumped for the round reader.
-    const json& actions = in.object(in.member(record, "actions", field), field + ".actions");
-    for (auto it = actions.begin(); it != actions.end(); ++it) {
-      const std::string action_field = field + ".actions." + it.key();
-      for (auto entry = in.object(it.value(), action_field).begin(); entry != it.value().end(); ++entry)
-        in.string(entry.value(), action_field + "." + entry.key());
-    }
-    round.actions = round_from_json_text(s, actions.dump(), state, source + ": " + field);
+    round.actions = internal::read_round_json(in, in.member(record, "actions", field), field + ".actions", s, state);
     state = s.apply(state, round.actions);
     trajectory.rounds.push_back(std::move(round));
   }

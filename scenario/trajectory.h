@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/round_status.h"
 #include "geometry/ellipsoid.h"
 #include "scenario/scenario.h"
 
@@ -36,7 +37,7 @@ struct EscapeRecord {
 struct RoundRecord {
   int index = 0;
   Round actions;
-  std::string status;          ///< reached, stuck, collision, timeout, done (grasp/release/idle)
+  RoundStatus status = RoundStatus::kDone;
   std::string detail;          ///< human-readable reason for a non-reached status ("" otherwise)
   double t_start = 0, t_end = 0;  ///< simulated time (s)
   double wall_time = 0;           ///< s of wall-clock time

@@ -37,29 +37,15 @@ const char* verdict_name(Verdict verdict) {
 
 namespace {
 
+// "a1: transport o1 pi1->pi2" (ferry::describe_action after the agent's name).
 std::string action_text(const Scenario& s, const scenario::Action& action) {
-  std::string text = s.agents[action.agent].name + ": " + scenario::action_name(action.type);
-  if (action.object >= 0) text += " " + s.objects[action.object].name;
-  if (action.type == ActionType::kGoto || action.type == ActionType::kTransport)
-    text += " " + s.regions[action.from].name + "->" + s.regions[action.to].name;
-  else if (action.from >= 0)
-    text += " in " + s.regions[action.from].name;
-  return text;
+  return s.agents[action.agent].name + ": " + describe_action(s.names(), action);
 }
 
 std::string round_text(const Scenario& s, const scenario::Round& round) {
   std::string text;
   for (const scenario::Action& action : round) text += (text.empty() ? "" : "; ") + action_text(s, action);
   return text;
-}
-
-bool same_actions(const scenario::Round& a, const scenario::Round& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i].type != b[i].type || a[i].agent != b[i].agent || a[i].object != b[i].object || a[i].from != b[i].from ||
-        a[i].to != b[i].to)
-      return false;
-  return true;
 }
 
 // The checks of docs/verification.md that the CSV reader cannot make without the scenario's meaning.
@@ -325,7 +311,7 @@ void Checker::prepare_rounds() {
       record_discrete(-10 - r, r, samples_.back().t,
                       "expected round " + std::to_string(r) + " (" + round_text(s_, rules.actions) + ") was not executed");
     for (const scenario::RoundRecord& record : trajectory_.rounds)
-      if (record.index == r && r < planned && !same_actions(record.actions, expected_[r]))
+      if (record.index == r && r < planned && record.actions != expected_[r])
         record_discrete(-10 - r, r, record.t_start,
                         "round " + std::to_string(r) + ": the sidecar's actions (" + round_text(s_, record.actions) +
                             ") differ from the expected ones");

@@ -9,6 +9,7 @@
 #include <future>
 
 #include "common/errors.h"
+#include "scenario/plan_actions.h"
 #include "viz/camera.h"
 #include "viz/internal/cv_image.h"
 #include "viz/internal/overlay.h"
@@ -30,21 +31,6 @@ std::string format(const char* pattern, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), pattern, value);
   return buffer;
-}
-
-std::string action_text(const scenario::Scenario& s, const scenario::Action& a) {
-  const std::string agent = s.agents[a.agent].name;
-  const std::string from = a.from >= 0 ? s.regions[a.from].name : "?";
-  const std::string to = a.to >= 0 ? s.regions[a.to].name : "?";
-  const std::string object = a.object >= 0 ? s.objects[a.object].name : "?";
-  switch (a.type) {
-    case scenario::ActionType::kGoto: return agent + " goto " + from + "->" + to;
-    case scenario::ActionType::kTransport: return agent + " transport " + object + " " + from + "->" + to;
-    case scenario::ActionType::kGrasp: return agent + " grasp " + object;
-    case scenario::ActionType::kRelease: return agent + " release " + object;
-    case scenario::ActionType::kIdle: return "";
-  }
-  return "";
 }
 
 /// What a path follows: the end-effector (or base) of every agent, then every object.
@@ -172,19 +158,16 @@ std::vector<int> rounds_in(const Trajectory& trajectory) {
   return rounds;
 }
 
-std::string describe_round(const scenario::Scenario& s, const Trajectory& trajectory, int round) {
-  const scenario::Round* actions = nullptr;
+const scenario::Round* round_actions(const scenario::Scenario& s, const Trajectory& trajectory, int round) {
   for (const scenario::RoundRecord& record : trajectory.rounds) {
-    if (record.index == round) actions = &record.actions;
+    if (record.index == round) return &record.actions;
   }
-  if (actions == nullptr && round >= 0 && round < static_cast<int>(s.rounds.size())) actions = &s.rounds[round];
-  if (actions == nullptr) return "";
-  std::string text;
-  for (const scenario::Action& action : *actions) {
-    const std::string part = action_text(s, action);
-    if (!part.empty()) text += (text.empty() ? "" : ", ") + part;
-  }
-  return text.empty() ? "all idle" : text;
+  return round >= 0 && round < static_cast<int>(s.rounds.size()) ? &s.rounds[round] : nullptr;
+}
+
+std::string describe_round(const scenario::Scenario& s, const Trajectory& trajectory, int round) {
+  const scenario::Round* actions = round_actions(s, trajectory, round);
+  return actions ? scenario::describe_round(s, *actions) : "";
 }
 
 Image render_round_paths(const scenario::Scenario& s, const Trajectory& trajectory, int round,

@@ -25,8 +25,11 @@ struct FigureOptions {
 std::pair<std::size_t, std::size_t> round_samples(const scenario::Trajectory& trajectory, int round);
 /// Distinct round indices present in the trajectory, in order.
 std::vector<int> rounds_in(const scenario::Trajectory& trajectory);
-/// "a1 transport o1 pi1->pi2, a2 goto pi2->pi1" (idle agents left out; "all idle" when nobody acts),
-/// from the sidecar's round record, else from the scenario's explicit rounds; "" when unknown.
+/// The actions of round `round`: from the sidecar's round record, else from the scenario's explicit
+/// rounds; null when unknown.
+const scenario::Round* round_actions(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory, int round);
+/// Those actions in words (scenario::describe_round: "a1 transport o1 pi1->pi2, a2 goto pi2->pi1");
+/// "" when unknown.
 std::string describe_round(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory, int round);
 
 /// Fig. 2: top-down view of the workspace and regions with the path of every agent (end-effector or

@@ -196,9 +196,9 @@ TsGraphSummary render_transition_system_text(const std::string& text, const std:
     };
     agree("reachable states", summary.states - summary.unreachable_states, static_cast<long long>(plan.plan.ts.reachable));
     agree("transitions between distinct states", summary.transitions, static_cast<long long>(plan.plan.ts.transitions));
-    auto distinct = [](const std::vector<ltl::TsState>& states) {
+    auto distinct = [](const std::vector<DiscreteState>& states) {
       std::set<std::vector<int>> keys;
-      for (const ltl::TsState& s : states) {
+      for (const DiscreteState& s : states) {
         std::vector<int> key = s.agent_region;
         key.insert(key.end(), s.object_region.begin(), s.object_region.end());
         key.insert(key.end(), s.grasp.begin(), s.grasp.end());

@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const ferry::ltl::PlanDocument doc =
         ferry::ltl::parse_plan_json(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
-    std::vector<ferry::ltl::PlanRound> prefix, suffix;
+    std::vector<ferry::Round> prefix, suffix;
     ferry::ltl::plan_rounds(doc.plan, prefix, suffix);
     FERRY_CHECK(prefix.size() == doc.prefix_rounds.size() && suffix.size() == doc.suffix_rounds.size());
   } catch (const ferry::InputError&) {

@@ -81,7 +81,7 @@ TEST(PlannerAutomata, LabelOfTheEnteredStateAndInitialStates) {
   ASSERT_EQ(result.status, PlanStatus::kSatisfied) << result.message;
   ASSERT_FALSE(result.prefix.empty());
   EXPECT_EQ(result.prefix[0].agent_region[0], 0);
-  const TsState& second = result.prefix.size() > 1 ? result.prefix[1] : result.suffix[0];
+  const DiscreteState& second = result.prefix.size() > 1 ? result.prefix[1] : result.suffix[0];
   EXPECT_EQ(second.agent_region[0], 1);  // a1 in π2 (blue) after one round: a swap
   // Cheapest: swap (2) then idle forever (self-loop, 1 per round): 2 + 10 · 1.
   EXPECT_DOUBLE_EQ(result.total_cost, 12.0);

@@ -81,8 +81,8 @@ double check_against_brute_force(const PlanningProblem& problem, int max_states)
   if (result.status == PlanStatus::kSatisfied) {
     std::vector<PropSet> labels;
     std::vector<int> ids;
-    for (const TsState& s : result.prefix) ids.push_back(*ts.find(s));
-    for (const TsState& s : result.suffix) ids.push_back(*ts.find(s));
+    for (const DiscreteState& s : result.prefix) ids.push_back(*ts.find(s));
+    for (const DiscreteState& s : result.suffix) ids.push_back(*ts.find(s));
     for (int id : ids) labels.push_back(ts.label(id));
     EXPECT_TRUE(testing::holds_on_lasso(phi, labels, static_cast<int>(result.prefix.size()), ts.propositions()))
         << "the plan's word does not satisfy " << phi->to_string();

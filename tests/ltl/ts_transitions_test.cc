@@ -13,14 +13,14 @@
 namespace ferry::ltl {
 namespace {
 
-TsState make_state(std::vector<int> agents, std::vector<int> objects, std::vector<int> grasp) {
+DiscreteState make_state(std::vector<int> agents, std::vector<int> objects, std::vector<int> grasp) {
   return {std::move(agents), std::move(objects), std::move(grasp)};
 }
 
 // Def. 7 (iii) read per agent, with the resolutions of docs/math.md §6.4, written independently of the
 // backtracking enumerator: every agent does exactly one of idle / goto / transport / grasp / release,
 // objects follow their holders or stay, and the target is a state of Def. 7 (i).
-bool is_round(const TsState& s, const TsState& t, int K) {
+bool is_round(const DiscreteState& s, const DiscreteState& t, int K) {
   const int N = static_cast<int>(s.agent_region.size());
   const int M = static_cast<int>(s.object_region.size());
   std::vector<int> expected_object = s.object_region;
@@ -54,7 +54,7 @@ TEST(TsTransitions, Figure3MatchesTheTableOfMathNote) {
   TransitionSystem ts(testing::fig3_problem(), {});
   ts.explore_all();
   // Numbering A of docs/math.md §6.2: (agent regions, object region, grasps), 0 = π1.
-  const std::vector<TsState> A = {
+  const std::vector<DiscreteState> A = {
       make_state({0, 1}, {0}, {-1, -1}), make_state({0, 1}, {0}, {0, -1}), make_state({0, 1}, {1}, {-1, 0}),
       make_state({0, 1}, {1}, {-1, -1}), make_state({1, 0}, {0}, {-1, -1}), make_state({1, 0}, {0}, {-1, 0}),
       make_state({1, 0}, {1}, {0, -1}),  make_state({1, 0}, {1}, {-1, -1})};
@@ -73,10 +73,10 @@ TEST(TsTransitions, Figure3MatchesTheTableOfMathNote) {
   }
   EXPECT_EQ(found, table);
   // 1 → 5 is a swap: both agents move in one round (no single agent can move when K = N = 2).
-  const auto actions = round_actions(A[0], A[4]);
+  const auto actions = round_between(A[0], A[4]);
   EXPECT_EQ(actions[0].type, ActionType::kGoto);
   EXPECT_EQ(actions[1].type, ActionType::kGoto);
-  const auto transport = round_actions(A[1], A[6]);
+  const auto transport = round_between(A[1], A[6]);
   EXPECT_EQ(transport[0].type, ActionType::kTransport);
   EXPECT_EQ(transport[0].object, 0);
 }
@@ -114,7 +114,7 @@ TEST(TsTransitions, RoundsAreReversibleAtEqualCostAndNeverFree) {
       EXPECT_EQ(ts.cost(s, static_cast<int>(t)), ts.cost(static_cast<int>(t), s));
       EXPECT_GE(ts.cost(s, static_cast<int>(t)), ts.min_transition_cost());
       double expected = 0;  // sum over agents of their action costs
-      for (const AgentAction& a : round_actions(ts.state(s), ts.state(t))) {
+      for (const Action& a : round_between(ts.state(s), ts.state(t))) {
         if (a.type == ActionType::kGoto || a.type == ActionType::kTransport) expected += problem.region_distance[a.from][a.to];
         if (a.type == ActionType::kGrasp || a.type == ActionType::kRelease) expected += 0.25;
       }
@@ -124,6 +124,54 @@ TEST(TsTransitions, RoundsAreReversibleAtEqualCostAndNeverFree) {
       EXPECT_EQ(shares, expected);
     }
   }
+}
+
+// The TS's enumerator against the rules of common/discrete.h: from every reachable state, the rounds
+// that check_round accepts among all per-agent candidates lead exactly to the enumerated successors.
+TEST(TsTransitions, SuccessorsAreTheRoundsCheckRoundAccepts) {
+  const PlanningProblem problem = testing::bare_problem(4, 2, 2);
+  DiscreteNames names;
+  names.regions = problem.regions;
+  for (const AgentSpec& a : problem.agents) names.agents.push_back(a.name);
+  for (const ObjectSpec& o : problem.objects) names.objects.push_back(o.name);
+  const int K = 4, M = 2;
+  TransitionSystem ts(problem, {});
+  const int n = ts.explore_all();
+  using Key = std::tuple<std::vector<int>, std::vector<int>, std::vector<int>>;
+  int accepted = 0;
+  for (int s = 0; s < n; ++s) {
+    const DiscreteState state = ts.state(s);
+    std::vector<std::vector<Action>> candidates(names.agents.size());  // per agent, valid or not
+    for (int i = 0; i < static_cast<int>(names.agents.size()); ++i) {
+      const int from = state.agent_region[i];
+      const int held = state.grasp[i];
+      candidates[i].push_back({ActionType::kIdle, i, -1, from, from});
+      for (int k = 0; k < K; ++k) {
+        if (k == from) continue;
+        candidates[i].push_back({ActionType::kGoto, i, -1, from, k});
+        candidates[i].push_back({ActionType::kTransport, i, held >= 0 ? held : 0, from, k});
+      }
+      for (int j = 0; j < M; ++j) candidates[i].push_back({ActionType::kGrasp, i, j, from, from});
+      candidates[i].push_back({ActionType::kRelease, i, held >= 0 ? held : 0, from, from});
+    }
+    std::set<Key> by_rules;
+    for (const Action& first : candidates[0])
+      for (const Action& second : candidates[1]) {
+        const Round round = {first, second};
+        if (!check_round(names, state, round).empty()) continue;
+        const DiscreteState next = apply_round(state, round);
+        by_rules.insert({next.agent_region, next.object_region, next.grasp});
+        EXPECT_EQ(round_between(state, next), round);  // a state pair determines its round
+        ++accepted;
+      }
+    std::set<Key> enumerated;
+    for (std::uint32_t t : ts.successors(s)) {
+      const DiscreteState next = ts.state(static_cast<int>(t));
+      enumerated.insert({next.agent_region, next.object_region, next.grasp});
+    }
+    EXPECT_EQ(by_rules, enumerated) << "state " << s;
+  }
+  EXPECT_GT(accepted, n);  // more than the idle self-loops
 }
 
 TEST(TsTransitions, LabelIsTheUnionOfServicesAtTheRegions) {

@@ -31,7 +31,7 @@ TEST(RoundExecutor, Fig2RoundReachesAllThreeGoalsSafely) {
   const scenario::Scenario s = fig2();
   const scenario::Trajectory trajectory = run_rounds(s, s.rounds);
   ASSERT_EQ(trajectory.rounds.size(), 1u);
-  EXPECT_EQ(trajectory.rounds[0].status, "reached") << trajectory.rounds[0].detail;
+  EXPECT_EQ(trajectory.rounds[0].status, RoundStatus::kReached) << trajectory.rounds[0].detail;
   EXPECT_LT(trajectory.rounds[0].t_end, s.simulation.max_round_time);
 
   // Every moving body ends in its goal region with margin ε (Defs. 1–2), a1 still holding o1.
@@ -71,8 +71,8 @@ TEST(RoundExecutor, ReleaseThenGraspRoundsAreDone) {
   grasp[0].type = scenario::ActionType::kGrasp;
   const scenario::Trajectory trajectory = run_rounds(s, {release, grasp});
   ASSERT_EQ(trajectory.rounds.size(), 2u);
-  EXPECT_EQ(trajectory.rounds[0].status, "done") << trajectory.rounds[0].detail;
-  EXPECT_EQ(trajectory.rounds[1].status, "done") << trajectory.rounds[1].detail;
+  EXPECT_EQ(trajectory.rounds[0].status, RoundStatus::kDone) << trajectory.rounds[0].detail;
+  EXPECT_EQ(trajectory.rounds[1].status, RoundStatus::kDone) << trajectory.rounds[1].detail;
   // Synchronization: the second round starts when the first has finished.
   EXPECT_EQ(trajectory.rounds[1].t_start, trajectory.rounds[0].t_end);
   EXPECT_EQ(trajectory.samples.back().grasp[0], 0);
@@ -84,7 +84,7 @@ TEST(RoundExecutor, TimeoutNamesTheUnfinishedAgents) {
   s.simulation.max_round_time = 1.0;
   const scenario::Trajectory trajectory = run_rounds(s, s.rounds);
   ASSERT_EQ(trajectory.rounds.size(), 1u);
-  EXPECT_EQ(trajectory.rounds[0].status, "timeout");
+  EXPECT_EQ(trajectory.rounds[0].status, RoundStatus::kTimeout);
   EXPECT_NE(trajectory.rounds[0].detail.find("a1"), std::string::npos) << trajectory.rounds[0].detail;
   EXPECT_NE(trajectory.rounds[0].detail.find("a3"), std::string::npos) << trajectory.rounds[0].detail;
   EXPECT_NEAR(trajectory.rounds[0].t_end, 1.0, 1e-9);
@@ -103,7 +103,7 @@ TEST(RoundExecutor, StallDetectorEscapesThenNamesEveryUnfinishedAgent) {
   const scenario::Trajectory trajectory = run_rounds(s, s.rounds, options);
   ASSERT_EQ(trajectory.rounds.size(), 1u);
   const scenario::RoundRecord& round = trajectory.rounds[0];
-  EXPECT_EQ(round.status, "stuck");
+  EXPECT_EQ(round.status, RoundStatus::kStuck);
   for (const char* agent : {"a1 at", "a2 at", "a3 at"}) {
     EXPECT_NE(round.detail.find(agent), std::string::npos) << round.detail;
   }
@@ -124,7 +124,7 @@ TEST(RoundExecutor, StallDetectorEscapesThenNamesEveryUnfinishedAgent) {
 
   options.max_escapes = 0;  // no escape: stuck at the first stall
   const scenario::Trajectory plain = run_rounds(s, s.rounds, options);
-  EXPECT_EQ(plain.rounds[0].status, "stuck");
+  EXPECT_EQ(plain.rounds[0].status, RoundStatus::kStuck);
   EXPECT_TRUE(plain.rounds[0].escapes.empty());
   EXPECT_NEAR(plain.rounds[0].t_end, 0.5, 0.02);
 }

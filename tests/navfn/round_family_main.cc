@@ -34,7 +34,7 @@ using namespace ferry;
 struct Result {
   navfn::family::Case spec;
   int objects = 0;  // as generated (may be fewer than asked)
-  std::string status;
+  RoundStatus status = RoundStatus::kDone;  // of the last round run
   bool verified = false;
   double round_time = 0;  // simulated s
   double wall_time = 0;   // s
@@ -69,7 +69,7 @@ Result run_case(const navfn::family::Case& spec, const std::string& out_dir) {
   options.strict = true;
   const verify::Report report = verify::verify(s, trajectory, s.rounds, options);
   result.verified = report.pass;
-  const bool good = result.status == "reached" && result.verified;
+  const bool good = result.status == RoundStatus::kReached && result.verified;
   if (!good && !out_dir.empty()) scenario::write_trajectory(fs::path(out_dir) / (spec.name() + ".csv"), s, trajectory);
   if (!good) {
     for (const scenario::RoundRecord& record : trajectory.rounds) {
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     results.push_back(run_case(spec, out_dir));
     const Result& r = results.back();
     std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  splits %d  saturated %ld\n",
-                spec.name().c_str(), r.status.c_str(), r.verified ? "pass" : "FAIL", r.round_time, r.wall_time,
+                spec.name().c_str(), status_name(r.status), r.verified ? "pass" : "FAIL", r.round_time, r.wall_time,
                 r.escapes, r.splits, r.saturated_steps);
     std::fflush(stdout);
   }
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
     int reached = 0, escapes = 0, splits = 0, k_min = 1 << 30, k_max = 0;
     std::vector<double> times;
     for (const Result* r : members) {
-      const bool ok = r->status == "reached" && r->verified;
+      const bool ok = r->status == RoundStatus::kReached && r->verified;
       reached += ok;
       escapes += r->escapes;
       splits += r->splits;

@@ -44,7 +44,7 @@ void expect_reached_and_verified(const Case& c) {
   const scenario::Scenario s = load(c);
   const scenario::Trajectory trajectory = run_rounds(s, s.rounds);
   ASSERT_EQ(trajectory.rounds.size(), 1u);
-  EXPECT_EQ(trajectory.rounds[0].status, "reached") << trajectory.rounds[0].detail;
+  EXPECT_EQ(trajectory.rounds[0].status, RoundStatus::kReached) << trajectory.rounds[0].detail;
   verify::Options options;
   options.strict = true;
   const verify::Report report = verify::verify(s, trajectory, s.rounds, options);

@@ -49,7 +49,7 @@ Trajectory two_samples() {
   }
   RoundRecord record;
   record.actions = s.rounds[0];
-  record.status = "reached";
+  record.status = RoundStatus::kReached;
   record.t_end = 0.1;
   trajectory.rounds.push_back(record);
   return trajectory;
@@ -80,7 +80,7 @@ TEST_F(TrajectoryFile, RoundTripIsExact) {
   EXPECT_EQ(read.samples[0].phi, 0.25);
   EXPECT_TRUE(std::isnan(read.samples[1].phi));
   ASSERT_EQ(read.rounds.size(), 1u);
-  EXPECT_EQ(read.rounds[0].status, "reached");
+  EXPECT_EQ(read.rounds[0].status, RoundStatus::kReached);
   EXPECT_EQ(read.rounds[0].actions[0].type, ActionType::kTransport);
   EXPECT_EQ(read.seed, 7u);
 }

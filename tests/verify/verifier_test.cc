@@ -457,7 +457,7 @@ TEST(VerifierDiscrete, RoundsMustMatchThePlanAndTheSidecar) {
   record.index = 0;
   record.actions = s.rounds[0];
   record.actions[2].to = region(s, "pi1");
-  record.status = "reached";
+  record.status = RoundStatus::kReached;
   trajectory.rounds.push_back(record);
   const Report report = run(s, trajectory, s.rounds, false);
   EXPECT_FALSE(report.pass);

@@ -33,7 +33,7 @@ inline scenario::Trajectory synthetic_trajectory(const scenario::Scenario& s, do
     scenario::RoundRecord record;
     record.index = static_cast<int>(r);
     record.actions = round;
-    record.status = "reached";
+    record.status = RoundStatus::kReached;
     record.t_start = t;
     for (int step = 0; step <= steps; ++step) {
       const double u = static_cast<double>(step) / steps;
