@@ -10,7 +10,7 @@
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/option_checks.h"
-#include "apps/plan_problem.h"
+#include "pipeline/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "scenario/scenario.h"
@@ -46,8 +46,8 @@ void parse_size(const std::string& text, viz::FigureOptions& options) {
 std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scenario::Trajectory& trajectory) {
   std::vector<int> chosen;
   for (int round : viz::rounds_in(trajectory)) {
-    const std::string what = viz::describe_round(s, trajectory, round);
-    if (what.find("goto") != std::string::npos || what.find("transport") != std::string::npos) chosen.push_back(round);
+    const scenario::Round* actions = viz::round_actions(s, trajectory, round);
+    if (actions && has_motion(*actions)) chosen.push_back(round);
     if (chosen.size() == 2) break;
   }
   if (chosen.empty()) chosen.push_back(viz::rounds_in(trajectory).front());
@@ -65,9 +65,9 @@ void render_fig3(const RenderArguments& args) {
     std::optional<ltl::PlanDocument> plan;
     if (!args.plan_file.empty()) {
       plan = ltl::read_plan_json(args.plan_file);
-      require_plan_matches(s, *plan, args.plan_file);
+      pipeline::require_plan_matches(s, *plan, args.plan_file);
     }
-    const std::string dot = ltl::transition_system_dot(planning_problem_from(s), plan ? &plan->plan : nullptr);
+    const std::string dot = ltl::transition_system_dot(pipeline::planning_problem_from(s), plan ? &plan->plan : nullptr);
     summary = viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file,
                                                  output);
   }

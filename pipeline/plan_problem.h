@@ -1,7 +1,8 @@
 #pragma once
-// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so the app
-// turns the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem, and the
-// planner's rounds back into scenario rounds (used by `ferry plan`, `ferry run`, `ferry demo`).
+// The bridge between a scenario and the discrete planner: ltl/ knows nothing physical, so this turns
+// the scenario's regions, labels, tasks and grasps into an ltl::PlanningProblem. The planner's rounds
+// are scenario rounds as they are (both are common/discrete.h's). Used by the pipeline and by `ferry
+// plan`, `ferry simulate`, `ferry render`, `ferry check`.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,7 +12,7 @@
 #include "ltl/planning_problem.h"
 #include "scenario/scenario.h"
 
-namespace ferry::app {
+namespace ferry::pipeline {
 
 struct PlanCostOptions {
   ltl::MotionCost motion = ltl::MotionCost::kUnit;  ///< kRegionDistance: centre-to-centre distances (m)
@@ -31,12 +32,9 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 /// `ferry plan` and `ferry run`.
 ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path);
 
-/// The scenario round that performs a planned round (same agent order and indices).
-scenario::Round to_scenario_round(const ltl::PlanRound& round);
-
 /// Checks that a plan read from `plan_path` was made for `scenario` (same region, agent and object
 /// names in the same order) and that it starts in the scenario's initial state; throws InputError.
 void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,
                           const std::string& plan_path);
 
-}  // namespace ferry::app
+}  // namespace ferry::pipeline
