@@ -9,6 +9,7 @@ ferry_add_module(verify
     internal/fcl_distance.cc
     internal/interval_prover.cc
     internal/urdf_model.cc
+    internal/acceleration_bound.cc
   PUBLIC_DEPS
     ferry::geometry
     ferry::scenario

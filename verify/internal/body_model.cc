@@ -168,6 +168,10 @@ Pose BodyModel::end_effector_pose(int i, const Eigen::VectorXd& q) const {
 }
 
 Eigen::MatrixXd BodyModel::coupled_mass_matrix(int i, const Eigen::VectorXd& q, int held, const Pose& X_WO) const {
+  return agent_models_[i]->mass_matrix(q, held_inertia(i, q, held, X_WO));
+}
+
+std::vector<AttachedInertia> BodyModel::held_inertia(int i, const Eigen::VectorXd& q, int held, const Pose& X_WO) const {
   std::vector<AttachedInertia> attached;
   if (held >= 0) {
     const UrdfModel& object = *object_models_[held];
@@ -180,7 +184,7 @@ Eigen::MatrixXd BodyModel::coupled_mass_matrix(int i, const Eigen::VectorXd& q, 
       attached.push_back({end_effector_[i], link.mass, X_EL * link.p_LCm, X_EL.linear() * link.I_Cm_L * X_EL.linear().transpose()});
     }
   }
-  return agent_models_[i]->mass_matrix(q, attached);
+  return attached;
 }
 
 std::vector<LeverTerm> BodyModel::carried_levers(int agent, double reach) const {

@@ -68,6 +68,8 @@ class BodyModel {
   /// B̄(q) of agent i holding object `held` (−1: none) at X_WO: the object's links are rigid with the
   /// end-effector (Def. 4), mass properties from the object's URDF.
   Eigen::MatrixXd coupled_mass_matrix(int i, const Eigen::VectorXd& q, int held, const geometry::Pose& X_WO) const;
+  /// The links of object `held` at X_WO as inertias rigid with agent i's end-effector at q (none if −1).
+  std::vector<AttachedInertia> held_inertia(int i, const Eigen::VectorXd& q, int held, const geometry::Pose& X_WO) const;
   /// X_WE of agent i's end-effector at q.
   geometry::Pose end_effector_pose(int i, const Eigen::VectorXd& q) const;
   /// Lever arms of object element e while rigidly held by agent i: the ellipsoid is `reach` (m) from

@@ -1,0 +1,41 @@
+#pragma once
+// A true bound on an agent's joint accelerations, from its URDF alone (docs/verification.md §3.1).
+// Eq. (1): B(q) q̈ = τ − C(q, q̇) q̇ − g(q), with every |τ_k| at most the joint's URDF `effort` (the plant
+// saturates its torques there) and no other force on the agent (no contact). Then, per coordinate j,
+//   |q̈_j| ≤ Σ_k |(B(q)⁻¹)_jk| (effort_k + G_k + |C q̇|_max),
+// with G_k a configuration-independent bound on |g_k| and |C q̇|_max a bound from the speed range. B⁻¹ is
+// bounded over every configuration inside the joint limits by a grid over the coordinates B depends on
+// and a Lipschitz bound of B between grid points (a Neumann-series perturbation bound).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "verify/internal/urdf_model.h"
+
+namespace ferry::verify::internal {
+
+class AccelerationBound {
+ public:
+  /// `attached`: a held object rigid with one link (its inertia joins B̄ and its weight g).
+  /// `gravity` in m/s² (world frame).
+  AccelerationBound(const UrdfModel& model, const std::vector<AttachedInertia>& attached, const Eigen::Vector3d& gravity);
+
+  /// sup |q̈_j| (m/s², rad/s²) over every configuration inside the joint limits, every torque within the
+  /// efforts and every velocity with |q̇_k| ≤ speed[k]. +inf where no finite bound exists (an
+  /// infinite effort, an unlimited prismatic joint B depends on, a grid too coarse for the perturbation
+  /// bound).
+  Eigen::VectorXd bound(const Eigen::VectorXd& speed) const;
+  /// The speed-independent part, for the report: what the bound rests on.
+  std::string basis() const;
+
+ private:
+  const UrdfModel& model_;
+  int n_ = 0;
+  Eigen::VectorXd effort_, gravity_bound_;
+  std::vector<int> shape_;             // coordinates B depends on
+  Eigen::VectorXd lipschitz_;          // per coordinate: sup ‖∂B/∂q_r‖₂ (0 off shape_)
+  Eigen::MatrixXd inverse_bound_;      // sup over the joint-limit box of |(B⁻¹)_jk| (+inf if none)
+  int grid_points_ = 0;
+};
+
+}  // namespace ferry::verify::internal
