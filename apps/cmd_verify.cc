@@ -76,7 +76,12 @@ int run_verify(const VerifyArguments& args) {
   const verify::Report report = verify::verify(s, trajectory, expected, options);
   std::cout << "expected rounds from " << source << "\n" << verify::report_summary(report);
   if (!args.report.empty()) write_file_atomically(args.report, verify::report_json(report));
-  return report.pass ? kSuccess : kCheckFailed;
+  switch (report.verdict) {
+    case verify::Verdict::kPass: return kSuccess;
+    case verify::Verdict::kFail: return kCheckFailed;
+    case verify::Verdict::kUnproven: return kUnproven;
+  }
+  return kCheckFailed;
 }
 
 const CommandRegistration registration(
@@ -92,7 +97,8 @@ const CommandRegistration registration(
                        "also prove every clearance between samples (conservative advancement; slower)");
       command.add_option("-o,--output", args->report, "write the JSON report here (atomically)");
       command.add_option("--max-acceleration", args->options.max_joint_acceleration,
-                         "strict mode: bound on every joint acceleration between samples, m/s^2 or rad/s^2 (default 50)")
+                         "strict mode: assume this bound on every joint acceleration between samples, m/s^2 or rad/s^2 "
+                         "(default: derived from each agent's URDF efforts, masses and inertias)")
           ->check(finite_number(0, Bound::kIncluded));
       command.add_option("--clearance-slack", args->options.clearance_slack,
                          "a clearance below this counts as contact, m (default 1e-8)")
@@ -105,10 +111,12 @@ const CommandRegistration registration(
           "ellipsoid inside the workspace, every body in its region at each round's start and every mover in\n"
           "its goal at the end (Defs. 1-2 with margin epsilon), the grasp columns and rounds against the\n"
           "expected rounds (--plan, else the scenario's `rounds`, else the sidecar's), and phi < 1 with V non-increasing\n"
-          "(Lemma 1) where those columns are filled. --strict also proves each clearance over every interval\n"
-          "between samples, from the recorded velocities and the acceleration bound.\n"
+          "(Lemma 1, V recomputed from the URDF) where those columns are filled, joint limits and self-contact.\n"
+          "--strict also proves each clause over every interval between samples, from the recorded velocities\n"
+          "and a joint-acceleration bound derived from the URDF (stated in the report).\n"
           "Prints a summary; -o writes the report (clauses and fields: docs/verification.md).\n"
-          "Exit status: 0 pass, 1 a violation was found, 2 bad input.");
+          "Exit status: 0 pass (every clause proven), 1 fail (a violation was found), 2 bad input,\n"
+          "4 unproven (no violation found, but some interval or clause could not be proven).");
       return [args]() { return run_verify(*args); };
     });
 

@@ -12,8 +12,10 @@ class App;
 namespace ferry::app {
 
 /// Process exit codes shared by every subcommand: 1 an expected bad outcome (a check, plan or
-/// verification failed), 2 bad input or usage, 3 a bug in Ferry (an exception other than InputError).
-enum ExitCode : int { kSuccess = 0, kCheckFailed = 1, kBadInput = 2, kInternalError = 3 };
+/// verification failed), 2 bad input or usage, 3 a bug in Ferry (an exception other than InputError),
+/// 4 `ferry verify` found no violation but could not prove every clause (verdict unproven,
+/// docs/verification.md).
+enum ExitCode : int { kSuccess = 0, kCheckFailed = 1, kBadInput = 2, kInternalError = 3, kUnproven = 4 };
 
 /// Declares the subcommand's options on `command` and returns the action to run after parsing.
 /// The action returns an ExitCode; it may throw ferry::InputError (reported as exit code 2).

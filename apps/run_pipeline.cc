@@ -241,7 +241,7 @@ std::string report_markdown(const scenario::Scenario& s, int cycles, const Plann
     md << "Not run: nothing was simulated.\n\n";
   } else {
     md << "Mode **" << verify::mode_name(verdict->mode) << "** (clearance proven over every interval between samples), "
-       << verdict->samples << " samples: **" << (verdict->pass ? "pass" : "fail") << "**, " << verdict->violations.size()
+       << verdict->samples << " samples: **" << verify::verdict_name(verdict->verdict) << "**, " << verdict->violations.size()
        << " violations.\n\n";
     const std::size_t shown = std::min<std::size_t>(verdict->violations.size(), 10);
     for (std::size_t v = 0; v < shown; ++v) {
@@ -339,7 +339,9 @@ RunSummary run_scenario(const fs::path& scenario_path, const RunOptions& options
                         (last.detail.empty() ? "" : ": " + last.detail) + "; the run stopped there";
     } else if (!verdict->pass) {
       summary.status = "fail";
-      summary.failure = "strict verification found " + std::to_string(verdict->violations.size()) + " violations (see verify.json)";
+      summary.failure = std::string("strict verification: ") + verify::verdict_name(verdict->verdict) + ", " +
+                        std::to_string(verdict->violations.size()) + " violations, " + std::to_string(verdict->unproven.size()) +
+                        " unproven entries (see verify.json)";
     } else {
       summary.status = "pass";
     }

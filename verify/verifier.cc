@@ -5,10 +5,12 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <tuple>
 
 #include "common/errors.h"
 #include "verify/internal/body_model.h"
+#include "verify/internal/acceleration_bound.h"
 #include "verify/internal/checks.h"
 #include "verify/internal/interval_prover.h"
 #include "verify/internal/urdf_model.h"
@@ -111,7 +113,7 @@ class Checker {
         epsilon_(s.simulation.epsilon),
         model_(s),
         evaluator_(s, model_),
-        prover_(s, model_, evaluator_, options.max_joint_acceleration, options.min_subinterval, options.max_bisection_depth),
+        prover_(s, model_, evaluator_, options.min_subinterval, options.max_bisection_depth),
         tolerances_{options.clearance_slack, options.containment_tolerance},
         potential_scale_(s.control.k * s.workspace.radius) {}
 
@@ -143,7 +145,7 @@ class Checker {
     record({"discrete", -1, -1, -1, false, detail}, step, round, t, 0, 0, "", nullptr, detail);
   }
   void record_item(const Item& item, long step, int round, double t, double value, bool between, const PartsFn& parts,
-                   const std::string& detail);
+                   const std::string& detail, bool unproven = false);
   BodyPart part(int element, const Eigen::VectorXd* q, const Pose* X_WO, const internal::PosedEllipsoid& E) const;
   PartsFn sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<internal::PosedEllipsoid>& E) const;
   std::string quantity_of(const Item& item) const;
@@ -154,12 +156,15 @@ class Checker {
   void check_grasp_columns(std::size_t k, const internal::RoundRules& rules);
   void evaluate_items(std::size_t k, RoundReport& round_report);
   void check_interval(std::size_t k, RoundReport& round_report);
+  const Eigen::VectorXd& acceleration_bound(int agent, std::size_t k);
+  void report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted);
+  void state_bounds();
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
   void check_joint_limits(std::size_t k, RoundReport& round_report);
   void check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report);
   double kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const;
   void check_joint_limits_between(std::size_t k);
-  void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
+  void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between, bool unproven,
                           const Eigen::VectorXd& q, const std::string& detail);
   void check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start);
   void check_exact(const std::vector<Item>& items, std::size_t k);
@@ -208,6 +213,10 @@ class Checker {
   int lyapunov_samples_ = 0, lyapunov_missing_ = 0;
   double V_min_ = std::numeric_limits<double>::infinity();
   double potential_scale_;  // Φ₀ = k·r₀ (J), docs/control.md
+  // Strict mode: one AccelerationBound per agent and held object (−1: none), built at first use, and
+  // the largest bound used per agent and coordinate.
+  std::map<std::pair<int, int>, std::unique_ptr<internal::AccelerationBound>> bounds_;
+  std::vector<Eigen::VectorXd> acceleration_, largest_acceleration_;
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
@@ -254,9 +263,9 @@ std::string Checker::quantity_of(const Item& item) const {
 }
 
 void Checker::record_item(const Item& item, long step, int round, double t, double value, bool between,
-                          const PartsFn& parts, const std::string& detail) {
+                          const PartsFn& parts, const std::string& detail, bool unproven) {
   const int region = item.kind == ItemKind::kWorkspace ? -2 : item.region;
-  record({item.clause, item.a, item.b, region, between, ""}, step, round, t, value, item.threshold, quantity_of(item), parts,
+  record({item.clause, item.a, item.b, region, between, "", unproven}, step, round, t, value, item.threshold, quantity_of(item), parts,
          detail);
 }
 
@@ -533,7 +542,7 @@ void Checker::check_continuity(const Item& item, std::size_t k, bool meets_bound
 }
 
 void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
-                                 const Eigen::VectorXd& q, const std::string& detail) {
+                                 bool unproven, const Eigen::VectorXd& q, const std::string& detail) {
   const internal::UrdfModel& model = model_.agent_model(agent);
   const internal::UrdfJoint& joint = model.joint_of_position(coordinate);
   PartsFn parts = [this, agent, &model, &joint, q]() {
@@ -545,7 +554,7 @@ void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, doubl
     p.q = q;
     return std::vector<BodyPart>{p};
   };
-  record({"joint-limit", agent, coordinate, -1, between, ""}, static_cast<long>(k), samples_[k].round, t, margin,
+  record({"joint-limit", agent, coordinate, -1, between, "", unproven}, static_cast<long>(k), samples_[k].round, t, margin,
          -options_.joint_limit_tolerance, "joint limit margin", parts, detail);
 }
 
@@ -560,7 +569,7 @@ void Checker::check_joint_limits(std::size_t k, RoundReport& round_report) {
       const double margin = std::min(q - joint.lower, joint.upper - q);
       round_report.min_clearance.joint_limit = std::min(round_report.min_clearance.joint_limit, margin);
       if (margin < -options_.joint_limit_tolerance)
-        record_joint_limit(static_cast<int>(i), j, k, sample.t, margin, false, sample.q[i],
+        record_joint_limit(static_cast<int>(i), j, k, sample.t, margin, false, false, sample.q[i],
                            "joint " + joint.name + " at " + full_precision(q) + " is beyond its URDF limits [" +
                                full_precision(joint.lower) + ", " + full_precision(joint.upper) + "]");
     }
@@ -581,7 +590,7 @@ void Checker::check_joint_limits_between(std::size_t k) {
       const double mid = 0.5 * (s0.q[i][j] + s1.q[i][j]), reach = 0.5 * omega[j] * h;
       const double margin = std::min(mid - reach - joint.lower, joint.upper - mid - reach);
       if (margin < -options_.joint_limit_tolerance)
-        record_joint_limit(static_cast<int>(i), j, k, s1.t, margin, true, s1.q[i],
+        record_joint_limit(static_cast<int>(i), j, k, s1.t, margin, true, true, s1.q[i],
                            "joint " + joint.name + " may leave its URDF limits [" + full_precision(joint.lower) + ", " +
                                full_precision(joint.upper) + "] between samples: its speed bound " +
                                full_precision(omega[j]) + " allows " + full_precision(mid - reach) + " .. " +
@@ -646,11 +655,94 @@ void Checker::check_lyapunov(std::size_t k, const internal::RoundRules& rules, R
                                                   : "skipped: no motion in this round";
 }
 
+const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
+  // |q̈| ≤ A(v) whenever |q̇| ≤ v (AccelerationBound). Over [t_k, t_k+1], |q̇| ≤ max(|q̇(t_k)|, |q̇(t_k+1)|)
+  // + a h/2 whenever |q̈| ≤ a, so a bound a with A(v_end + a h/2) ≤ a holds on the whole interval (the
+  // first instant where it failed would already have a smaller speed). Found by fixed-point iteration
+  // (A is increasing); +inf when the iteration does not settle.
+  Eigen::VectorXd& a = acceleration_[i];
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  const int n = static_cast<int>(s0.q[i].size());
+  if (options_.max_joint_acceleration > 0) {
+    a = Eigen::VectorXd::Constant(n, options_.max_joint_acceleration);
+    return a;
+  }
+  // Holding at either end: the larger of the two bounds (a grasp or release may happen in between).
+  a = Eigen::VectorXd::Zero(n);
+  for (const TrajectorySample* sample : {&s0, &s1}) {
+    const int held = sample->grasp[i];
+    std::unique_ptr<internal::AccelerationBound>& bound = bounds_[{i, held}];
+    if (!bound)
+      bound = std::make_unique<internal::AccelerationBound>(
+          model_.agent_model(i), model_.held_inertia(i, sample->q[i], held, held >= 0 ? sample->object_pose[held] : Pose::Identity()),
+          options_.gravity);
+    const double h = s1.t - s0.t;
+    const Eigen::VectorXd v_end = s0.qd[i].cwiseAbs().cwiseMax(s1.qd[i].cwiseAbs());
+    Eigen::VectorXd x = bound->bound(v_end);
+    bool settled = false;
+    for (int iteration = 0; iteration < 100 && x.allFinite(); ++iteration) {
+      const Eigen::VectorXd candidate = x * (1 + 1e-9);
+      const Eigen::VectorXd next = bound->bound(v_end + 0.5 * h * candidate);
+      if ((next.array() <= candidate.array()).all()) {
+        x = candidate;
+        settled = true;
+        break;
+      }
+      x = next;
+    }
+    if (!settled) x.setConstant(INFINITY);
+    a = a.cwiseMax(x);
+  }
+  largest_acceleration_[i] = largest_acceleration_[i].cwiseMax(a);
+  return a;
+}
+
+void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted) {
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  for (const auto& agent : untrusted.agents) {
+    const std::string& joint = model_.agent_model(agent.agent).joint_of_position(agent.coordinate).name;
+    const std::string why = std::isfinite(agent.bound)
+                                ? "recorded mean acceleration " + full_precision(agent.mean_acceleration) + " of joint " +
+                                      joint + " exceeds the bound " + full_precision(agent.bound) +
+                                      ": the data contradict the model, nothing between these samples is proven for this agent"
+                                : "no finite acceleration bound for joint " + joint +
+                                      " at this sampling (the speed range the bound allows between samples keeps growing)";
+    const Eigen::VectorXd q = s1.q[agent.agent];
+    PartsFn parts = [this, agent, q]() {
+      BodyPart p;
+      p.kind = "agent";
+      p.name = s_.agents[agent.agent].name;
+      p.joint = model_.agent_model(agent.agent).joint_of_position(agent.coordinate).name;
+      p.q = q;
+      return std::vector<BodyPart>{p};
+    };
+    record({"acceleration-bound", agent.agent, agent.coordinate, -1, true, "", true}, static_cast<long>(k), s1.round, s1.t,
+           -agent.mean_acceleration, -agent.bound, "mean acceleration", parts, why, s0.t);
+  }
+  for (int j : untrusted.moving_free_objects) {
+    PartsFn parts = [this, j, &s1]() {
+      BodyPart p;
+      p.kind = "object";
+      p.name = s_.objects[j].name;
+      p.X_WO = s1.object_pose[j];
+      return std::vector<BodyPart>{p};
+    };
+    record({"free-object", j, -1, -1, true, "", true}, static_cast<long>(k), s1.round, s1.t, 0, 0, "", parts,
+           "a free object moved between these samples: its motion is not bounded, so nothing involving it is proven here",
+           s0.t);
+  }
+}
+
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
   const TrajectorySample& s0 = samples_[k - 1];
   const TrajectorySample& s1 = samples_[k];
   if (!(s1.t > s0.t)) return;  // two samples at one instant: both were checked, nothing lies between
-  if (prover_.begin_interval(s0, s1, E_prev_)) ++report_.acceleration_bound_exceeded;
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) acceleration_bound(static_cast<int>(i), k);
+  const internal::IntervalProver::Untrusted& untrusted = prover_.begin_interval(s0, s1, E_prev_, acceleration_);
+  if (!untrusted.agents.empty()) ++report_.acceleration_bound_exceeded;
+  report_untrusted(k, untrusted);
   check_joint_limits_between(k);
   const std::size_t n = items_.size();
   if (!values_prev_valid_) {
@@ -659,10 +751,12 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     exact_prev_.assign(n, 0);
     for (std::size_t m = 0; m < n; ++m) value_prev_[m] = evaluator_.lower_bound(items_[m], E_prev_);
   }
-  bool bisected = false, failed = false;
+  bool bisected = false;
+  bool failed = !untrusted.agents.empty() || !untrusted.moving_free_objects.empty();
   for (std::size_t m = 0; m < n; ++m) {
     const Item& item = items_[m];
     if (prover_.covered(item, value_prev_[m], value_[m])) continue;
+    if (!prover_.bounded(item.a) || (item.b >= 0 && !prover_.bounded(item.b))) continue;  // reported above
     if (!exact_prev_[m]) value_prev_[m] = evaluator_.value(item, E_prev_), exact_prev_[m] = 1;
     if (!exact_[m]) value_[m] = evaluator_.value(item, E_), exact_[m] = 1;
     const internal::IntervalOutcome outcome = prover_.prove(item, value_prev_[m], value_[m]);
@@ -692,11 +786,12 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     };
     const std::string detail =
         outcome.status == Status::kContact
-            ? "the interpolated configuration violates the clause between two samples"
+            ? "between two samples the clause is violated at every configuration the motion bounds allow"
             : "clearance not provable between samples: " + quantity_of(item) + " " + full_precision(outcome.value) +
                   " at the interpolated configuration, minus the motion allowance, leaves " + full_precision(outcome.margin);
     record_item(item, static_cast<long>(k), s1.round, outcome.t,
-                outcome.status == Status::kContact ? outcome.value : outcome.margin, true, parts, detail);
+                outcome.status == Status::kContact ? outcome.value : outcome.margin, true, parts, detail,
+                outcome.status != Status::kContact);
   }
   if (failed)
     ++round_report.intervals_failed;
@@ -704,6 +799,28 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     ++round_report.intervals_bisected;
   else
     ++round_report.intervals_direct;
+}
+
+void Checker::state_bounds() {
+  auto list = [](const Eigen::VectorXd& v) {
+    std::string text;
+    for (Eigen::Index j = 0; j < v.size(); ++j) text += (j ? ", " : "") + full_precision(v[j]);
+    return "[" + text + "]";
+  };
+  if (options_.max_joint_acceleration > 0) {
+    report_.bounds.push_back("assumed (--max-acceleration): |qdd_j| <= " + full_precision(options_.max_joint_acceleration) +
+                             " m/s^2 or rad/s^2 for every joint");
+  } else {
+    for (const auto& [key, bound] : bounds_)
+      report_.bounds.push_back(s_.agents[key.first].name + (key.second >= 0 ? " holding " + s_.objects[key.second].name : "") +
+                               ": |qdd| <= A(|qd|) from its URDF (" + bound->basis() + "), assuming its joint torques within the " +
+                               "URDF efforts, gravity " + list(options_.gravity) + " m/s^2 and no contact force on it");
+    for (std::size_t i = 0; i < s_.agents.size(); ++i)
+      report_.bounds.push_back(s_.agents[i].name + ": largest acceleration bound used over an interval " +
+                               list(largest_acceleration_[i]) + " (m/s^2, rad/s^2)");
+  }
+  report_.bounds.push_back("free objects: proven only over intervals where their recorded pose does not change and no body "
+                           "comes into contact (gravity balanced by the ground)");
 }
 
 Report Checker::run() {
@@ -715,6 +832,10 @@ Report Checker::run() {
   prepare_rounds();
   E_.resize(model_.num_elements());
   sides_.assign(static_cast<std::size_t>(model_.num_elements()) * s_.regions.size(), SideRecord{});
+  acceleration_.resize(s_.agents.size());
+  largest_acceleration_.clear();
+  for (const scenario::Agent& agent : s_.agents)
+    largest_acceleration_.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
   owner_.assign(s_.objects.size(), -1);
 
   report_.rounds.resize(rules_.size());
@@ -760,6 +881,7 @@ Report Checker::run() {
     exact_prev_.swap(exact_);
     values_prev_valid_ = true;
   }
+  if (options_.strict) state_bounds();
   for (const Violation& v : report_.unproven)
     if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
       report_.rounds[v.round].verdict = Verdict::kUnproven;
@@ -793,6 +915,8 @@ Report verify(const Scenario& scenario, const Trajectory& trajectory, const std:
   require_option(options.max_joint_acceleration >= 0, "max_joint_acceleration", ">= 0", options.max_joint_acceleration);
   require_option(options.min_subinterval > 0, "min_subinterval", "> 0", options.min_subinterval);
   require_option(options.max_bisection_depth >= 0, "max_bisection_depth", ">= 0", options.max_bisection_depth);
+  for (int axis = 0; axis < 3; ++axis)
+    require_option(std::isfinite(options.gravity[axis]), "gravity", "finite", options.gravity[axis]);
   Checker checker(scenario, trajectory, expected_rounds, options);
   return checker.run();
 }

@@ -34,10 +34,14 @@ struct Options {
   /// A coordinate may exceed its URDF limit (lower/upper of a prismatic or revolute joint) by this
   /// (m or rad): the plant's limit constraint is solved to Bullet's tolerance, not exactly.
   double joint_limit_tolerance = 1e-6;
-  /// Strict mode: bound on every joint acceleration (m/s² or rad/s²) between samples. Together with
-  /// the recorded endpoint velocities it bounds the joint speeds over the interval. Intervals whose
-  /// recorded mean acceleration |Δq̇|/h exceeds it use that mean acceleration instead (and are counted).
-  double max_joint_acceleration = 50.0;
+  /// Strict mode: bound on every joint acceleration (m/s² or rad/s²) between samples. 0 (the default):
+  /// derived per agent from its URDF (efforts, masses, inertias, gravity; docs/verification.md §3.1).
+  /// > 0: an assumption stated in the report. Together with the recorded endpoint velocities it bounds
+  /// the joint speeds over an interval; an interval whose recorded mean acceleration |Δq̇|/h exceeds it
+  /// contradicts it and is not proven.
+  double max_joint_acceleration = 0.0;
+  /// Gravity of the plant that produced the trajectory (m/s², world frame), for the derived bound.
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
   /// Strict mode: an interval piece shorter than this (in s) that is still not proven is reported.
   double min_subinterval = 1e-7;
   /// Strict mode: maximal bisection depth per interval.
@@ -115,7 +119,8 @@ struct RoundReport {
   std::string lyapunov;  ///< "checked (n samples)" or "skipped: <why>"
   int violations = 0;
   int unproven = 0;  ///< entries of Report::unproven in this round
-  /// Strict mode: intervals proven at once, proven after bisection, and not proven.
+  /// Strict mode: intervals proven at once, proven after bisection, and not proven (a violation or an
+  /// unproven entry).
   int intervals_direct = 0, intervals_bisected = 0, intervals_failed = 0;
 };
 
@@ -134,7 +139,7 @@ struct Report {
   /// The physical bounds the verdict relies on (strict mode), one sentence each, e.g. the joint
   /// acceleration bound per agent and what it was derived from.
   std::vector<std::string> bounds;
-  /// Strict mode: intervals whose recorded mean acceleration exceeded Options::max_joint_acceleration.
+  /// Strict mode: intervals whose recorded mean acceleration exceeded the acceleration bound.
   int acceleration_bound_exceeded = 0;
   Options options;
 };

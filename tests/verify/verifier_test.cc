@@ -315,8 +315,14 @@ TEST(VerifierLtl, CleanGraspPassesInBothModes) {
   const Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 3, 0.01));
   const Report sample = run(s, trajectory, grasp_rounds(), false);
   EXPECT_TRUE(sample.pass) << why(sample);
-  const Report strict = run(s, trajectory, grasp_rounds(), true);
+  // θ turns 2.47 rad in 2 s: min-jerk peak 5.77·2.47/4 = 3.6 rad/s².
+  const Report strict = run(s, trajectory, grasp_rounds(), true, kFastAcceleration);
   EXPECT_TRUE(strict.pass) << why(strict);
+  // Below the recorded mean acceleration the data contradict the assumption: unproven, not pass.
+  const Report contradicted = run(s, trajectory, grasp_rounds(), true, kSlowAcceleration);
+  EXPECT_EQ(contradicted.verdict, Verdict::kUnproven) << why(contradicted);
+  ASSERT_FALSE(contradicted.unproven.empty());
+  EXPECT_EQ(contradicted.unproven[0].clause, "acceleration-bound");
 }
 
 TEST(VerifierLtl, GraspOfADistantObject) {
@@ -369,7 +375,10 @@ TEST(VerifierLtl, StrictModeIsSoundWhenTheInterpolationMissesTheFault) {
   const Trajectory sparse = testing::make_trajectory(s, round, times_outside(20, 0.01, outside, 0.01));
   EXPECT_TRUE(run(s, sparse, swap_rounds(), false).pass);
   const Report strict = run(s, sparse, swap_rounds(), true);
-  const Violation* v = find(strict, "workspace", {"a1"}, 0.5 * (t_first + t_last), 0.5 * (t_last - t_first));
+  EXPECT_FALSE(strict.pass);  // fail or unproven, never pass
+  const Violation* v = nullptr;
+  for (const Violation& w : strict.unproven)
+    if (w.clause == "workspace" && involves(w, "a1") && w.t_first <= t_last && w.t_last >= t_first) v = &w;
   ASSERT_NE(v, nullptr) << why(strict);
   EXPECT_TRUE(v->between_samples);
 }

@@ -8,45 +8,55 @@ namespace ferry::verify::internal {
 
 using geometry::Pose;
 
+// A free object whose recorded pose changes by at most this (m, and in each rotation-matrix entry)
+// between two samples is at rest: the rounding of a pose computed by two different routes (a release
+// writes the end-effector pose times the grasp transform), not a motion.
+constexpr double kRestTolerance = 1e-9;
+
 IntervalProver::IntervalProver(const scenario::Scenario& scenario, const BodyModel& model,
-                               const ItemEvaluator& evaluator, double max_joint_acceleration,
-                               double min_subinterval, int max_depth)
+                               const ItemEvaluator& evaluator, double min_subinterval, int max_depth)
     : scenario_(scenario),
       model_(model),
       evaluator_(evaluator),
-      max_joint_acceleration_(max_joint_acceleration),
       min_subinterval_(min_subinterval),
       max_depth_(max_depth),
       carrier_(scenario.objects.size(), -1),
       X_EO_(scenario.objects.size(), Pose::Identity()),
       carried_levers_(model.num_elements()),
-      free_speed_lin_(scenario.objects.size(), 0.0),
-      free_speed_ang_(scenario.objects.size(), 0.0),
       scratch_(model.num_elements()) {}
 
-bool IntervalProver::begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
-                                    const std::vector<PosedEllipsoid>& E0) {
+const IntervalProver::Untrusted& IntervalProver::begin_interval(const scenario::TrajectorySample& s0,
+                                                                const scenario::TrajectorySample& s1,
+                                                                const std::vector<PosedEllipsoid>& E0,
+                                                                const std::vector<Eigen::VectorXd>& acceleration) {
   s0_ = &s0;
   s1_ = &s1;
   h_ = s1.t - s0.t;
-  bool exceeded = false;
+  untrusted_ = Untrusted{};
+  agent_untrusted_.assign(scenario_.agents.size(), 0);
+  object_moving_.assign(scenario_.objects.size(), 0);
   omega_.resize(scenario_.agents.size());
   for (std::size_t i = 0; i < scenario_.agents.size(); ++i) {
     const Eigen::Index n = s0.q[i].size();
     omega_[i].resize(n);
     for (Eigen::Index j = 0; j < n; ++j) {
       const double v0 = std::abs(s0.qd[i][j]), v1 = std::abs(s1.qd[i][j]);
+      const double a = acceleration[i][j];
+      // Some instant of the interval has |q̈| ≥ |Δq̇|/h (mean value theorem): above the bound, the data
+      // contradict it and nothing between these samples can be proven for this agent.
       const double mean_acceleration = std::abs(s1.qd[i][j] - s0.qd[i][j]) / h_;
-      exceeded = exceeded || mean_acceleration > max_joint_acceleration_;
-      const double a = std::max(max_joint_acceleration_, mean_acceleration);
+      if (!(mean_acceleration <= a)) {
+        agent_untrusted_[i] = 1;
+        untrusted_.agents.push_back({static_cast<int>(i), static_cast<int>(j), mean_acceleration, a});
+      }
       // |q̇(t)| ≤ min(v0 + a τ, v1 + a (h − τ)) ≤ (v0 + v1 + a h)/2; and the mean value theorem
       // needs some |q̇| ≥ |Δq|/h.
       omega_[i][j] = std::max(0.5 * (v0 + v1 + a * h_), std::abs(s1.q[i][j] - s0.q[i][j]) / h_);
     }
   }
   for (std::size_t j = 0; j < scenario_.objects.size(); ++j) {
-    // Rigid with its carrier only when the same agent holds it at both samples; otherwise (a grasp or
-    // release happens in between) the object is taken to follow its pose interpolation.
+    // Rigid with its carrier only when the same agent holds it at both samples; otherwise (free, or a
+    // grasp or release in between) it is proven only where it did not move.
     int c0 = -1, c1 = -1;
     for (std::size_t i = 0; i < s0.grasp.size(); ++i) {
       if (s0.grasp[i] == static_cast<int>(j)) c0 = static_cast<int>(i);
@@ -62,16 +72,17 @@ bool IntervalProver::begin_interval(const scenario::TrajectorySample& s0, const 
         const double reach = (X_WE.inverse() * E0[e].center).norm() + model_.elements()[e].bound_radius;
         carried_levers_[e] = model_.carried_levers(carrier_[j], reach);
       }
-    } else {
-      free_speed_lin_[j] = (X1.translation() - X0.translation()).norm() / h_;
-      const Eigen::Quaterniond q0(X0.linear()), q1(X1.linear());
-      free_speed_ang_[j] = q0.angularDistance(q1) / h_;
+    } else if ((X0.matrix() - X1.matrix()).cwiseAbs().maxCoeff() > kRestTolerance) {
+      object_moving_[j] = 1;
+      untrusted_.moving_free_objects.push_back(static_cast<int>(j));
     }
   }
   speed_.resize(model_.num_elements());
   for (int e = 0; e < model_.num_elements(); ++e) speed_[e] = speed_bound(e);
-  return exceeded;
+  return untrusted_;
 }
+
+bool IntervalProver::agent_bounded(int agent) const { return !agent_untrusted_[agent]; }
 
 double IntervalProver::deviation_from_interpolation(int agent, int j, double tau) const {
   // The true q_j(τ) lies in [q0 − ωτ, q0 + ωτ] ∩ [q1 − ω(h−τ), q1 + ω(h−τ)]; its largest distance
@@ -86,7 +97,8 @@ double IntervalProver::deviation_from_interpolation(int agent, int j, double tau
 double IntervalProver::speed_bound(int e) const {
   const Element& element = model_.elements()[e];
   const int agent = element.agent >= 0 ? element.agent : carrier_[element.object];
-  if (agent < 0) return free_speed_lin_[element.object] + free_speed_ang_[element.object] * element.reach_from_origin;
+  if (agent < 0) return object_moving_[element.object] ? INFINITY : 0.0;  // a free object at rest
+  if (!agent_bounded(agent)) return INFINITY;
   const std::vector<LeverTerm>& levers = element.agent >= 0 ? element.levers : carried_levers_[e];
   // Speed = displacement over unit time with every coordinate moving at its bound ω; prismatic joints
   // below a revolute one may extend by ω h over the interval.
@@ -98,8 +110,7 @@ double IntervalProver::radius(int e, double a, double b) const {
   const Element& element = model_.elements()[e];
   const int agent = element.agent >= 0 ? element.agent : carrier_[element.object];
   const double half = 0.5 * (b - a);
-  if (agent < 0)
-    return half * (free_speed_lin_[element.object] + free_speed_ang_[element.object] * element.reach_from_origin);
+  if (agent < 0) return object_moving_[element.object] ? INFINITY : 0.0;
   const double m = 0.5 * (a + b);
   Eigen::VectorXd deviation(omega_[agent].size());
   for (Eigen::Index j = 0; j < deviation.size(); ++j)
@@ -115,13 +126,7 @@ Eigen::VectorXd IntervalProver::interpolated_q(int agent, double tau) const {
 Pose IntervalProver::interpolated_object_pose(int object, double tau) const {
   if (carrier_[object] >= 0)
     return model_.end_effector_pose(carrier_[object], interpolated_q(carrier_[object], tau)) * X_EO_[object];
-  const Pose& X0 = s0_->object_pose[object];
-  const Pose& X1 = s1_->object_pose[object];
-  const double s = tau / h_;
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::Quaterniond(X0.linear()).slerp(s, Eigen::Quaterniond(X1.linear())).toRotationMatrix();
-  X.translation() = (1 - s) * X0.translation() + s * X1.translation();
-  return X;
+  return s0_->object_pose[object];  // a free object is only judged where it rests
 }
 
 void IntervalProver::pose_at(const Item& item, double tau) {
@@ -146,6 +151,13 @@ bool IntervalProver::covered(const Item& item, double value0, double value1) con
 IntervalOutcome IntervalProver::prove(const Item& item, double value0, double value1) {
   IntervalOutcome outcome;
   if (covered(item, value0, value1)) return outcome;
+  if (!bounded(item.a) || (item.b >= 0 && !bounded(item.b))) {
+    outcome.status = IntervalOutcome::Status::kUnproven;
+    outcome.t = s0_->t;
+    outcome.value = value0;
+    outcome.margin = -INFINITY;
+    return outcome;
+  }
   outcome = bisect(item, 0.0, h_, 0);
   if (outcome.status == IntervalOutcome::Status::kProvenDirect) outcome.status = IntervalOutcome::Status::kProvenBisected;
   return outcome;
@@ -161,7 +173,12 @@ IntervalOutcome IntervalProver::bisect(const Item& item, double a, double b, int
   outcome.value = value;
   outcome.margin = value - allowance;
   if (value < item.threshold) {
-    outcome.status = IntervalOutcome::Status::kContact;
+    // The true configuration at m lies within the deviation bound of the interpolated one, so the
+    // value there is at most value + that allowance: below the threshold, the violation is certain
+    // (given the motion bounds); otherwise only the proof fails.
+    const double point_allowance = radius(item.a, m, m) + (item.b >= 0 ? radius(item.b, m, m) : 0.0);
+    outcome.status = value + point_allowance < item.threshold ? IntervalOutcome::Status::kContact
+                                                              : IntervalOutcome::Status::kUnproven;
     return outcome;
   }
   if (value - allowance >= item.threshold) return outcome;

@@ -2,15 +2,18 @@
 // Strict mode: proof that an item's clearance holds over a whole interval between two samples
 // (docs/verification.md §3). The motion between samples is not recorded, so it is bounded:
 //   - agents: |q̇_j(t)| ≤ ω_j = max((|q̇_j(t_k)| + |q̇_j(t_k+1)| + a_j h)/2, |Δq_j|/h), with a_j the
-//     joint acceleration bound (Options::max_joint_acceleration, raised to the recorded mean
-//     acceleration |Δq̇_j|/h where that is larger);
+//     joint acceleration bound of the interval (acceleration_bound.h, or a stated assumption); an
+//     interval whose recorded mean acceleration |Δq̇_j|/h exceeds a_j contradicts the bound and is
+//     not proven for that agent;
 //   - held objects move rigidly with their carrier's end-effector;
-//   - free objects follow the interpolation of their recorded poses (linear position, slerp).
+//   - a free object whose recorded pose is the same at both samples is at rest (nothing touches it:
+//     every contact item with it is proven over the interval); one that moved is not proven.
 // A point of an agent element then moves at most Σ_j lever_j |Δq_j| (body_model.h). The prover first
 // tries conservative advancement from both samples; where that does not cover the interval it
 // bisects, posing the bodies at the interpolated configuration of each piece's midpoint and
 // widening by the deviation a true trajectory can have from the interpolation.
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "geometry/ellipsoid.h"
@@ -30,12 +33,25 @@ struct IntervalOutcome {
 class IntervalProver {
  public:
   IntervalProver(const scenario::Scenario& scenario, const BodyModel& model, const ItemEvaluator& evaluator,
-                 double max_joint_acceleration, double min_subinterval, int max_depth);
+                 double min_subinterval, int max_depth);
 
-  /// Sets up the motion bounds between samples s0 and s1 (E0: the bodies posed at s0). Returns true
-  /// when a recorded mean acceleration exceeded the stated bound.
-  bool begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
-                      const std::vector<PosedEllipsoid>& E0);
+  /// What the recorded data allow on the current interval: agents whose recorded mean acceleration
+  /// exceeds the bound (coordinate, mean acceleration, bound), and free objects that moved.
+  struct Untrusted {
+    struct Agent {
+      int agent, coordinate;
+      double mean_acceleration, bound;
+    };
+    std::vector<Agent> agents;
+    std::vector<int> moving_free_objects;
+  };
+  /// Sets up the motion bounds between samples s0 and s1 (E0: the bodies posed at s0), with
+  /// acceleration[i] the bound on agent i's joint accelerations over the interval.
+  const Untrusted& begin_interval(const scenario::TrajectorySample& s0, const scenario::TrajectorySample& s1,
+                                  const std::vector<PosedEllipsoid>& E0, const std::vector<Eigen::VectorXd>& acceleration);
+  /// False when the element's motion on the interval is not bounded (its agent or carrier contradicts
+  /// its acceleration bound, or it belongs to a free object that moved): its items are not proven.
+  bool bounded(int element) const { return std::isfinite(speed_[element]); }
   /// Proves the item on the current interval, given its exact or lower-bound values at both samples.
   IntervalOutcome prove(const Item& item, double value0, double value1);
   /// True when the cheap values (lower bounds at both samples) already prove the item.
@@ -55,11 +71,12 @@ class IntervalProver {
   double deviation_from_interpolation(int agent, int j, double tau) const;
   void pose_at(const Item& item, double tau);
   IntervalOutcome bisect(const Item& item, double a, double b, int depth);
+  bool agent_bounded(int agent) const;
 
   const scenario::Scenario& scenario_;
   const BodyModel& model_;
   const ItemEvaluator& evaluator_;
-  double max_joint_acceleration_, min_subinterval_;
+  double min_subinterval_;
   int max_depth_;
 
   // Current interval.
@@ -71,8 +88,9 @@ class IntervalProver {
   std::vector<geometry::Pose> X_EO_;       ///< per held object: pose in its carrier's end-effector
   std::vector<double> speed_;              ///< per element: speed_bound() of the current interval
   std::vector<std::vector<LeverTerm>> carried_levers_;  ///< per element (objects only)
-  std::vector<double> free_speed_lin_, free_speed_ang_;  ///< per object: m/s and rad/s
   std::vector<PosedEllipsoid> scratch_;
+  std::vector<char> agent_untrusted_, object_moving_;
+  Untrusted untrusted_;
 };
 
 }  // namespace ferry::verify::internal
