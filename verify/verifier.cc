@@ -69,6 +69,15 @@ bool same_actions(const scenario::Round& a, const scenario::Round& b) {
 void validate_input(const Scenario& s, const Trajectory& trajectory) {
   const std::vector<TrajectorySample>& samples = trajectory.samples;
   require_input(!samples.empty(), "trajectory: no samples");
+  if (!trajectory.effort_limits.empty()) {
+    require_input(trajectory.effort_limits.size() == s.agents.size(), "trajectory sidecar: effort_limits has " +
+                                                                          std::to_string(trajectory.effort_limits.size()) +
+                                                                          " agents, the scenario " + std::to_string(s.agents.size()));
+    for (std::size_t i = 0; i < s.agents.size(); ++i)
+      require_input(trajectory.effort_limits[i].size() == s.agents[i].chain->num_positions() &&
+                        !(trajectory.effort_limits[i].array() < 0).any(),
+                    "trajectory sidecar: effort_limits." + s.agents[i].name + " must have one bound >= 0 per coordinate");
+  }
   const int num_objects = static_cast<int>(s.objects.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const TrajectorySample& sample = samples[k];
@@ -157,10 +166,13 @@ class Checker {
   void evaluate_items(std::size_t k, RoundReport& round_report);
   void check_interval(std::size_t k, RoundReport& round_report);
   const Eigen::VectorXd& acceleration_bound(int agent, std::size_t k);
+  Eigen::VectorXd effort_limits(int agent) const;
   void report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted);
   void state_bounds();
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
   void check_joint_limits(std::size_t k, RoundReport& round_report);
+  void check_grasp_rigidity(std::size_t k);
+  void check_repeated_time(std::size_t k);
   void check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report);
   double kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const;
   void check_joint_limits_between(std::size_t k);
@@ -217,6 +229,8 @@ class Checker {
   // the largest bound used per agent and coordinate.
   std::map<std::pair<int, int>, std::unique_ptr<internal::AccelerationBound>> bounds_;
   std::vector<Eigen::VectorXd> acceleration_, largest_acceleration_;
+  // Per agent: X_EO of its held object at the sample its grasp began (Def. 4: rigid from then on).
+  std::vector<Pose> grasp_reference_;
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
@@ -558,6 +572,50 @@ void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, doubl
          -options_.joint_limit_tolerance, "joint limit margin", parts, detail);
 }
 
+void Checker::check_grasp_rigidity(std::size_t k) {
+  const TrajectorySample& sample = samples_[k];
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const int j = sample.grasp[i];
+    if (j < 0) continue;
+    const Pose X_EO = model_.end_effector_pose(static_cast<int>(i), sample.q[i]).inverse() * sample.object_pose[j];
+    if (k == 0 || samples_[k - 1].grasp[i] != j) {
+      grasp_reference_[i] = X_EO;
+      continue;
+    }
+    const double drift = (X_EO.matrix() - grasp_reference_[i].matrix()).cwiseAbs().maxCoeff();
+    if (drift > options_.grasp_tolerance) {
+      PartsFn parts = [this, i, j, &sample]() {
+        BodyPart agent, object;
+        agent.kind = "agent";
+        agent.name = s_.agents[i].name;
+        agent.q = sample.q[i];
+        object.kind = "object";
+        object.name = s_.objects[j].name;
+        object.carried_by = s_.agents[i].name;
+        object.X_WO = sample.object_pose[j];
+        return std::vector<BodyPart>{agent, object};
+      };
+      record({"grasp-rigidity", static_cast<int>(i), j, -1, false, ""}, static_cast<long>(k), sample.round, sample.t, -drift,
+             -options_.grasp_tolerance, "grasp drift", parts,
+             "the held object moved relative to its carrier's end-effector since the grasp began (Def. 4: a rigid grasp)");
+    }
+  }
+}
+
+void Checker::check_repeated_time(std::size_t k) {
+  // Two samples at one instant must record one state: a body cannot be in two places at once.
+  const TrajectorySample& a = samples_[k - 1];
+  const TrajectorySample& b = samples_[k];
+  if (a.t != b.t) return;
+  bool same = a.grasp == b.grasp;
+  for (std::size_t i = 0; same && i < s_.agents.size(); ++i) same = a.q[i] == b.q[i] && a.qd[i] == b.qd[i];
+  for (std::size_t j = 0; same && j < s_.objects.size(); ++j) same = a.object_pose[j].matrix() == b.object_pose[j].matrix();
+  if (!same)
+    record_discrete(static_cast<long>(k), b.round, b.t,
+                    "samples " + std::to_string(k - 1) + " and " + std::to_string(k) + " have the same time t = " +
+                        full_precision(b.t) + " s but different states");
+}
+
 void Checker::check_joint_limits(std::size_t k, RoundReport& round_report) {
   // URDF <limit lower upper> of every prismatic and revolute joint, at every sample.
   const TrajectorySample& sample = samples_[k];
@@ -583,6 +641,7 @@ void Checker::check_joint_limits_between(std::size_t k) {
   const TrajectorySample& s1 = samples_[k];
   const double h = prover_.interval_length();
   for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    if (!prover_.agent_bounded(static_cast<int>(i))) continue;  // already an acceleration-bound entry
     const internal::UrdfModel& model = model_.agent_model(static_cast<int>(i));
     const Eigen::VectorXd& omega = prover_.joint_speed_bounds(static_cast<int>(i));
     for (int j = 0; j < model.num_positions(); ++j) {
@@ -606,8 +665,7 @@ double Checker::kinetic_energy(const TrajectorySample& sample, const internal::R
   for (const scenario::Action& action : rules.actions) {
     if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
     const int i = action.agent, held = sample.grasp[i];
-    const Eigen::MatrixXd B = model_.coupled_mass_matrix(i, sample.q[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
-    kinetic += 0.5 * sample.qd[i].dot(B * sample.qd[i]);
+    kinetic += model_.kinetic_energy(i, sample.q[i], sample.qd[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
   }
   return kinetic;
 }
@@ -676,7 +734,7 @@ const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
     if (!bound)
       bound = std::make_unique<internal::AccelerationBound>(
           model_.agent_model(i), model_.held_inertia(i, sample->q[i], held, held >= 0 ? sample->object_pose[held] : Pose::Identity()),
-          options_.gravity);
+          effort_limits(i), options_.gravity);
     const double h = s1.t - s0.t;
     const Eigen::VectorXd v_end = s0.qd[i].cwiseAbs().cwiseMax(s1.qd[i].cwiseAbs());
     Eigen::VectorXd x = bound->bound(v_end);
@@ -698,6 +756,14 @@ const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
   return a;
 }
 
+Eigen::VectorXd Checker::effort_limits(int i) const {
+  // The torque bound is what the plant clamped to (the sidecar's effort_limits), not what the URDF
+  // says: unknown (+inf, so no finite acceleration bound) when the sidecar does not record it.
+  const int n = model_.agent_model(i).num_positions();
+  if (trajectory_.effort_limits.empty()) return Eigen::VectorXd::Constant(n, INFINITY);
+  return trajectory_.effort_limits[i];
+}
+
 void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted) {
   const TrajectorySample& s0 = samples_[k - 1];
   const TrajectorySample& s1 = samples_[k];
@@ -707,8 +773,11 @@ void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Un
                                 ? "recorded mean acceleration " + full_precision(agent.mean_acceleration) + " of joint " +
                                       joint + " exceeds the bound " + full_precision(agent.bound) +
                                       ": the data contradict the model, nothing between these samples is proven for this agent"
-                                : "no finite acceleration bound for joint " + joint +
-                                      " at this sampling (the speed range the bound allows between samples keeps growing)";
+                                : trajectory_.effort_limits.empty()
+                                      ? "no acceleration bound: the trajectory's sidecar records no effort_limits (the "
+                                        "torques the plant clamped to), and --max-acceleration was not given"
+                                      : "no finite acceleration bound for joint " + joint +
+                                            " at this sampling (the speed range the bound allows between samples keeps growing)";
     const Eigen::VectorXd q = s1.q[agent.agent];
     PartsFn parts = [this, agent, q]() {
       BodyPart p;
@@ -813,8 +882,8 @@ void Checker::state_bounds() {
   } else {
     for (const auto& [key, bound] : bounds_)
       report_.bounds.push_back(s_.agents[key.first].name + (key.second >= 0 ? " holding " + s_.objects[key.second].name : "") +
-                               ": |qdd| <= A(|qd|) from its URDF (" + bound->basis() + "), assuming its joint torques within the " +
-                               "URDF efforts, gravity " + list(options_.gravity) + " m/s^2 and no contact force on it");
+                               ": |qdd| <= A(|qd|) from its URDF (" + bound->basis() + "), assuming its joint torques within " +
+                               "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and no contact force on it");
     for (std::size_t i = 0; i < s_.agents.size(); ++i)
       report_.bounds.push_back(s_.agents[i].name + ": largest acceleration bound used over an interval " +
                                list(largest_acceleration_[i]) + " (m/s^2, rad/s^2)");
@@ -833,6 +902,7 @@ Report Checker::run() {
   E_.resize(model_.num_elements());
   sides_.assign(static_cast<std::size_t>(model_.num_elements()) * s_.regions.size(), SideRecord{});
   acceleration_.resize(s_.agents.size());
+  grasp_reference_.assign(s_.agents.size(), Pose::Identity());
   largest_acceleration_.clear();
   for (const scenario::Agent& agent : s_.agents)
     largest_acceleration_.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
@@ -871,6 +941,8 @@ Report Checker::run() {
     }
     if (round_start) check_boundary(k, rules, true);
     check_grasp_columns(k, rules);
+    check_grasp_rigidity(k);
+    if (k > 0) check_repeated_time(k);
     check_joint_limits(k, round_report);
     evaluate_items(k, round_report);
     if (options_.strict && k > 0) check_interval(k, round_report);

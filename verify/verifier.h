@@ -31,6 +31,10 @@ struct Options {
   /// 1e-6 relative is a thousand times the drift of a 1 kHz semi-implicit Euler step at the paper's gains).
   double lyapunov_absolute = 1e-9;
   double lyapunov_relative = 1e-6;
+  /// Def. 4's grasp is rigid: a held object's pose in its carrier's end-effector frame may change by
+  /// this (m, and per rotation-matrix entry) from the sample where the grasp began (recorded poses are
+  /// exact to ~1e-15; the plant's rigid grasp has no sag).
+  double grasp_tolerance = 1e-6;
   /// A coordinate may exceed its URDF limit (lower/upper of a prismatic or revolute joint) by this
   /// (m or rad): the plant's limit constraint is solved to Bullet's tolerance, not exactly.
   double joint_limit_tolerance = 1e-6;

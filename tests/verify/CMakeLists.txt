@@ -2,5 +2,8 @@
 ferry_add_test(verifier_test SOURCES verifier_test.cc LIBS ferry::verify ferry::scenario ferry::geometry ferry::common nlohmann_json::nlohmann_json)
 ferry_add_test(body_model_test SOURCES body_model_test.cc LIBS ferry::verify ferry::scenario ferry::geometry)
 ferry_add_test(urdf_model_test SOURCES urdf_model_test.cc LIBS ferry::verify ferry::geometry)
-# Uses the plant to check the verifier's bound; only this test links ferry::dynamics.
+# Tests may use the plant and the simulator (dynamics/, navfn/); the verifier library does not.
 ferry_add_test(acceleration_bound_test SOURCES acceleration_bound_test.cc LIBS ferry::verify ferry::dynamics ferry::scenario)
+# The planted-fault suite simulates both bundled scenarios once (navfn) at 2 ms sampling and verifies
+# 16 faulty copies: ~5 s of CPU time (measured on the 2-core machine).
+ferry_add_test(planted_test SOURCES planted/planted_test.cc LIBS ferry::verify ferry::navfn ferry::scenario ferry::common)

@@ -27,8 +27,11 @@ TEST(AccelerationBound, HoldsForBulletOnRandomStates) {
   ASSERT_EQ(plant.grasped_object(holder), 0);
   const std::vector<AttachedInertia> cube = model.held_inertia(holder, plant.q(holder), 0, plant.object_pose(0));
   ASSERT_EQ(cube.size(), 1u);
-  const AccelerationBound free_bound(model.agent_model(free_agent), {}, options.gravity);
-  const AccelerationBound holder_bound(model.agent_model(holder), cube, options.gravity);
+  // The URDF efforts, which the plant clamps the torques to (the sidecar's effort_limits).
+  Eigen::VectorXd effort(3);
+  for (int k = 0; k < 3; ++k) effort[k] = model.agent_model(holder).joint_of_position(k).effort;
+  const AccelerationBound free_bound(model.agent_model(free_agent), {}, effort, options.gravity);
+  const AccelerationBound holder_bound(model.agent_model(holder), cube, effort, options.gravity);
   std::mt19937_64 rng(1313);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   Eigen::Vector3d tightest = Eigen::Vector3d::Zero();  // largest |q̈| / bound per coordinate

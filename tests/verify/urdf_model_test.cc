@@ -96,6 +96,8 @@ TEST(UrdfModel, KineticEnergyMatchesGeometryJacobians) {
       }
       const double ours = 0.5 * qd.dot(model.mass_matrix(q) * qd);
       EXPECT_NEAR(ours, expected, 1e-12 * (1.0 + expected));
+      std::vector<Pose> X_WL_scratch;
+      EXPECT_NEAR(model.kinetic_energy(q, qd, {}, X_WL_scratch), expected, 1e-12 * (1.0 + expected));
     }
   }
 }

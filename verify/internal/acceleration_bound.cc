@@ -37,8 +37,9 @@ double max_abs_position(const UrdfJoint& joint) { return std::max(std::abs(joint
 }  // namespace
 
 AccelerationBound::AccelerationBound(const UrdfModel& model, const std::vector<AttachedInertia>& attached,
-                                     const Eigen::Vector3d& gravity)
-    : model_(model), n_(model.num_positions()) {
+                                     const Eigen::VectorXd& effort, const Eigen::Vector3d& gravity)
+    : model_(model), n_(model.num_positions()), effort_(effort) {
+  FERRY_CHECK(effort.size() == n_);
   std::vector<Body> bodies;
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     const UrdfLink& link = model.links()[l];
@@ -46,8 +47,6 @@ AccelerationBound::AccelerationBound(const UrdfModel& model, const std::vector<A
   }
   for (const AttachedInertia& a : attached) bodies.push_back({a.link, a.mass, a.p_LCm, a.I_Cm_L.operatorNorm()});
 
-  effort_.resize(n_);
-  for (int k = 0; k < n_; ++k) effort_[k] = model.joint_of_position(k).effort;
   // A coordinate is a shape coordinate when B depends on it: every revolute one, and a prismatic one
   // below a revolute joint. A prismatic joint with no revolute joint above it translates its whole
   // subtree rigidly, which changes no Jacobian column.

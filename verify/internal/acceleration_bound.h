@@ -17,8 +17,10 @@ namespace ferry::verify::internal {
 class AccelerationBound {
  public:
   /// `attached`: a held object rigid with one link (its inertia joins B̄ and its weight g).
+  /// `effort`: per coordinate, the bound the plant clamped the joint torque to (N, N·m; +inf unknown).
   /// `gravity` in m/s² (world frame).
-  AccelerationBound(const UrdfModel& model, const std::vector<AttachedInertia>& attached, const Eigen::Vector3d& gravity);
+  AccelerationBound(const UrdfModel& model, const std::vector<AttachedInertia>& attached, const Eigen::VectorXd& effort,
+                    const Eigen::Vector3d& gravity);
 
   /// sup |q̈_j| (m/s², rad/s²) over every configuration inside the joint limits, every torque within the
   /// efforts and every velocity with |q̇_k| ≤ speed[k]. +inf where no finite bound exists (an

@@ -167,8 +167,8 @@ Pose BodyModel::end_effector_pose(int i, const Eigen::VectorXd& q) const {
   return X_WL_[end_effector_[i]];
 }
 
-Eigen::MatrixXd BodyModel::coupled_mass_matrix(int i, const Eigen::VectorXd& q, int held, const Pose& X_WO) const {
-  return agent_models_[i]->mass_matrix(q, held_inertia(i, q, held, X_WO));
+double BodyModel::kinetic_energy(int i, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int held, const Pose& X_WO) const {
+  return agent_models_[i]->kinetic_energy(q, qd, held_inertia(i, q, held, X_WO), X_WL_);
 }
 
 std::vector<AttachedInertia> BodyModel::held_inertia(int i, const Eigen::VectorXd& q, int held, const Pose& X_WO) const {

@@ -65,9 +65,9 @@ class BodyModel {
   void pose_agent(int i, const Eigen::VectorXd& q, std::vector<PosedEllipsoid>& out) const;
   /// Writes object j's posed ellipsoids at X_WO.
   void pose_object(int j, const geometry::Pose& X_WO, std::vector<PosedEllipsoid>& out) const;
-  /// B̄(q) of agent i holding object `held` (−1: none) at X_WO: the object's links are rigid with the
+  /// ½ q̇ᵀB̄(q)q̇ of agent i holding `held` (−1: none) at X_WO: the object's links are rigid with the
   /// end-effector (Def. 4), mass properties from the object's URDF.
-  Eigen::MatrixXd coupled_mass_matrix(int i, const Eigen::VectorXd& q, int held, const geometry::Pose& X_WO) const;
+  double kinetic_energy(int i, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int held, const geometry::Pose& X_WO) const;
   /// The links of object `held` at X_WO as inertias rigid with agent i's end-effector at q (none if −1).
   std::vector<AttachedInertia> held_inertia(int i, const Eigen::VectorXd& q, int held, const geometry::Pose& X_WO) const;
   /// X_WE of agent i's end-effector at q.

@@ -45,7 +45,7 @@ const IntervalProver::Untrusted& IntervalProver::begin_interval(const scenario::
       // Some instant of the interval has |q̈| ≥ |Δq̇|/h (mean value theorem): above the bound, the data
       // contradict it and nothing between these samples can be proven for this agent.
       const double mean_acceleration = std::abs(s1.qd[i][j] - s0.qd[i][j]) / h_;
-      if (!(mean_acceleration <= a)) {
+      if (!(mean_acceleration <= a) || !std::isfinite(a)) {
         agent_untrusted_[i] = 1;
         untrusted_.agents.push_back({static_cast<int>(i), static_cast<int>(j), mean_acceleration, a});
       }

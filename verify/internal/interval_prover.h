@@ -52,6 +52,8 @@ class IntervalProver {
   /// False when the element's motion on the interval is not bounded (its agent or carrier contradicts
   /// its acceleration bound, or it belongs to a free object that moved): its items are not proven.
   bool bounded(int element) const { return std::isfinite(speed_[element]); }
+  /// False when agent i's recorded data contradict its acceleration bound on the interval, or it has none.
+  bool agent_bounded(int agent) const;
   /// Proves the item on the current interval, given its exact or lower-bound values at both samples.
   IntervalOutcome prove(const Item& item, double value0, double value1);
   /// True when the cheap values (lower bounds at both samples) already prove the item.
@@ -71,7 +73,6 @@ class IntervalProver {
   double deviation_from_interpolation(int agent, int j, double tau) const;
   void pose_at(const Item& item, double tau);
   IntervalOutcome bisect(const Item& item, double a, double b, int depth);
-  bool agent_bounded(int agent) const;
 
   const scenario::Scenario& scenario_;
   const BodyModel& model_;

@@ -220,4 +220,30 @@ Eigen::MatrixXd UrdfModel::mass_matrix(const Eigen::VectorXd& q, const std::vect
   return B;
 }
 
+double UrdfModel::kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                 const std::vector<AttachedInertia>& attached, std::vector<Pose>& X_WL) const {
+  link_poses(q, X_WL);
+  // Spatial velocity of every link frame: ω and the velocity of its origin, in world coordinates.
+  const std::size_t n = links_.size();
+  std::vector<Eigen::Vector3d> omega(n, Eigen::Vector3d::Zero()), v(n, Eigen::Vector3d::Zero());
+  for (const UrdfJoint& joint : joints_) {
+    const int p = joint.parent_link, c = joint.child_link;
+    const Eigen::Vector3d axis_W = X_WL[c].linear() * joint.axis_J;
+    omega[c] = omega[p];
+    v[c] = v[p] + omega[p].cross(X_WL[c].translation() - X_WL[p].translation());
+    if (joint.type == UrdfJoint::Type::kRevolute) omega[c] += axis_W * qd[joint.q_index];
+    if (joint.type == UrdfJoint::Type::kPrismatic) v[c] += axis_W * qd[joint.q_index];
+  }
+  double kinetic = 0;
+  auto add = [&](double mass, const Eigen::Vector3d& p_LCm, const Eigen::Matrix3d& I_Cm_L, int link) {
+    const Eigen::Matrix3d& R = X_WL[link].linear();
+    const Eigen::Vector3d v_Cm = v[link] + omega[link].cross(R * p_LCm);
+    const Eigen::Vector3d w_L = R.transpose() * omega[link];
+    kinetic += 0.5 * mass * v_Cm.squaredNorm() + 0.5 * w_L.dot(I_Cm_L * w_L);
+  };
+  for (std::size_t l = 0; l < n; ++l) add(links_[l].mass, links_[l].p_LCm, links_[l].I_Cm_L, static_cast<int>(l));
+  for (const AttachedInertia& body : attached) add(body.mass, body.p_LCm, body.I_Cm_L, body.link);
+  return kinetic;
+}
+
 }  // namespace ferry::verify::internal

@@ -61,6 +61,10 @@ class UrdfModel {
   /// of mass), so that the kinetic energy is ½ q̇ᵀB(q)q̇. The bodies are the links and `attached` ones
   /// (a held object, rigid with one link: the coupled B̄ of Def. 4).
   Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q, const std::vector<AttachedInertia>& attached = {}) const;
+  /// ½ q̇ᵀB(q)q̇ without forming B: link velocities propagated from the root (the per-sample check
+  /// of Lemma 1). X_WL: scratch, the link poses at q on return.
+  double kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const std::vector<AttachedInertia>& attached,
+                        std::vector<Pose>& X_WL) const;
 
  private:
   std::vector<UrdfLink> links_;
