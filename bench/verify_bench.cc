@@ -2,8 +2,9 @@
 // o1 pi1 -> pi2, a2 goes pi2 -> pi1, a3 pi3 -> pi4) as a synthetic 1 kHz trajectory of 20 s, built
 // from the minimum-jerk Bezier paths of tests/verify/synthetic_trajectory.h (clean: no violation).
 // With FERRY_VERIFY_SCENARIO and FERRY_VERIFY_TRAJECTORY set, the trajectory is read from that file
-// instead (e.g. `ferry simulate` output at sample_period 0.001), and `speedup_vs_simulation` compares
-// with the simulation's wall time recorded in its sidecar.
+// instead (e.g. `ferry simulate` output at sample_period 0.002: strict mode's derived acceleration bound
+// needs samples that dense), and `speedup_vs_simulation` compares with the simulation's wall time
+// recorded in its sidecar (wall time of the simulation over CPU time of the verification).
 // Counters: samples per second and the real-time factor (simulated seconds verified per second of
 // CPU time, so that other load on the machine does not count), in sample and strict mode.
 // Deterministic input: no randomness.
@@ -38,7 +39,9 @@ const scenario::Trajectory& fig2_trajectory() {
         {s.initial_configuration(1), s.agents[1].parking_configuration(s.regions[s.region_index("pi1")]), 0, 20, 1.0},
         {s.initial_configuration(2), s.agents[2].parking_configuration(s.regions[s.region_index("pi4")]), 0, 10, 0.0},
     };
-    return verify::testing::make_trajectory(s, round, verify::testing::uniform_times(0, 20, 0.001));
+    scenario::Trajectory synthetic = verify::testing::make_trajectory(s, round, verify::testing::uniform_times(0, 20, 0.001));
+    verify::testing::fill_lyapunov_columns(s, s.rounds[0], synthetic);
+    return synthetic;
   }();
   return trajectory;
 }
@@ -48,13 +51,15 @@ void verify_fig2(benchmark::State& state) {
   const scenario::Trajectory& trajectory = fig2_trajectory();
   verify::Options options;
   options.strict = state.range(0) != 0;
-  options.max_joint_acceleration = 2.0;  // the paths' accelerations stay below 1 m/s²
+  // Synthetic paths have no plant behind them: assume their (known) acceleration bound; a recorded
+  // trajectory gets the bound derived from its URDFs and sidecar effort limits.
+  if (!recorded_trajectory()) options.max_joint_acceleration = 15.0;
   verify::Report report;
   for (auto _ : state) {
     report = verify::verify(s, trajectory, s.rounds, options);
     benchmark::DoNotOptimize(report.pass);
   }
-  if (!report.pass) state.SkipWithError("the clean Fig. 2 trajectory did not pass");
+  if (!report.pass) state.SkipWithError(("the clean trajectory did not pass: " + verify::report_summary(report)).c_str());
   const double samples = static_cast<double>(trajectory.samples.size());
   const double simulated = trajectory.samples.back().t - trajectory.samples.front().t;
   state.counters["samples"] = samples;

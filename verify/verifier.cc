@@ -227,7 +227,12 @@ class Checker {
   double potential_scale_;  // Φ₀ = k·r₀ (J), docs/control.md
   // Strict mode: one AccelerationBound per agent and held object (−1: none), built at first use, and
   // the largest bound used per agent and coordinate.
-  std::map<std::pair<int, int>, std::unique_ptr<internal::AccelerationBound>> bounds_;
+  struct BoundEntry {
+    std::unique_ptr<internal::AccelerationBound> bound;
+    Eigen::VectorXd v, a;  // a certified fixed point: A(v + a h/2) ≤ a
+    double h = 0;
+  };
+  std::map<std::tuple<int, int, const internal::UrdfModel*>, BoundEntry> bounds_;  // (agent or −1, held, model)
   std::vector<Eigen::VectorXd> acceleration_, largest_acceleration_;
   // Per agent: X_EO of its held object at the sample its grasp began (Def. 4: rigid from then on).
   std::vector<Pose> grasp_reference_;
@@ -713,6 +718,18 @@ void Checker::check_lyapunov(std::size_t k, const internal::RoundRules& rules, R
                                                   : "skipped: no motion in this round";
 }
 
+// The smallest a found by fixed-point iteration with A(v + a h/2) ≤ a (A increasing), or +inf.
+Eigen::VectorXd settled_acceleration(const internal::AccelerationBound& bound, const Eigen::VectorXd& v, double h) {
+  Eigen::VectorXd x = bound.bound(v);
+  for (int iteration = 0; iteration < 1000 && x.allFinite(); ++iteration) {
+    const Eigen::VectorXd candidate = x * (1 + 1e-9);
+    const Eigen::VectorXd next = bound.bound(v + 0.5 * h * candidate);
+    if ((next.array() <= candidate.array()).all()) return candidate;
+    x = next;
+  }
+  return Eigen::VectorXd::Constant(v.size(), INFINITY);
+}
+
 const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
   // |q̈| ≤ A(v) whenever |q̇| ≤ v (AccelerationBound). Over [t_k, t_k+1], |q̇| ≤ max(|q̇(t_k)|, |q̇(t_k+1)|)
   // + a h/2 whenever |q̈| ≤ a, so a bound a with A(v_end + a h/2) ≤ a holds on the whole interval (the
@@ -728,29 +745,34 @@ const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
   }
   // Holding at either end: the larger of the two bounds (a grasp or release may happen in between).
   a = Eigen::VectorXd::Zero(n);
+  const double h = s1.t - s0.t;
+  const Eigen::VectorXd v_end = s0.qd[i].cwiseAbs().cwiseMax(s1.qd[i].cwiseAbs());
   for (const TrajectorySample* sample : {&s0, &s1}) {
     const int held = sample->grasp[i];
-    std::unique_ptr<internal::AccelerationBound>& bound = bounds_[{i, held}];
-    if (!bound)
-      bound = std::make_unique<internal::AccelerationBound>(
+    // Agents with one model and nothing held share one bound.
+    BoundEntry& entry = bounds_[{held < 0 ? -1 : i, held, &model_.agent_model(i)}];
+    if (!entry.bound)
+      entry.bound = std::make_unique<internal::AccelerationBound>(
           model_.agent_model(i), model_.held_inertia(i, sample->q[i], held, held >= 0 ? sample->object_pose[held] : Pose::Identity()),
           effort_limits(i), options_.gravity);
-    const double h = s1.t - s0.t;
-    const Eigen::VectorXd v_end = s0.qd[i].cwiseAbs().cwiseMax(s1.qd[i].cwiseAbs());
-    Eigen::VectorXd x = bound->bound(v_end);
-    bool settled = false;
-    for (int iteration = 0; iteration < 100 && x.allFinite(); ++iteration) {
-      const Eigen::VectorXd candidate = x * (1 + 1e-9);
-      const Eigen::VectorXd next = bound->bound(v_end + 0.5 * h * candidate);
-      if ((next.array() <= candidate.array()).all()) {
-        x = candidate;
-        settled = true;
-        break;
+    // A(v + a h/2) grows with v and h: a fixed point found for (v_cert, h_cert) also holds for every
+    // smaller speed and interval. Reuse it; when exceeded, certify a 25 % wider range.
+    if (entry.a.size() != n || !(v_end.array() <= entry.v.array()).all() || h > entry.h) {
+      const Eigen::VectorXd wider = entry.v.size() == n ? entry.v.cwiseMax(1.25 * v_end) : Eigen::VectorXd(1.25 * v_end);
+      entry.a = settled_acceleration(*entry.bound, wider, std::max(entry.h, h));
+      entry.v = wider;
+      entry.h = std::max(entry.h, h);
+      if (!entry.a.allFinite()) {
+        // The wider range does not settle: certify this interval's own range only, and keep no certificate.
+        entry.a = settled_acceleration(*entry.bound, v_end, h);
+        a = a.cwiseMax(entry.a);
+        entry.a.resize(0);
+        entry.v.resize(0);
+        entry.h = 0;
+        continue;
       }
-      x = next;
     }
-    if (!settled) x.setConstant(INFINITY);
-    a = a.cwiseMax(x);
+    a = a.cwiseMax(entry.a);
   }
   largest_acceleration_[i] = largest_acceleration_[i].cwiseMax(a);
   return a;
@@ -880,9 +902,10 @@ void Checker::state_bounds() {
     report_.bounds.push_back("assumed (--max-acceleration): |qdd_j| <= " + full_precision(options_.max_joint_acceleration) +
                              " m/s^2 or rad/s^2 for every joint");
   } else {
-    for (const auto& [key, bound] : bounds_)
-      report_.bounds.push_back(s_.agents[key.first].name + (key.second >= 0 ? " holding " + s_.objects[key.second].name : "") +
-                               ": |qdd| <= A(|qd|) from its URDF (" + bound->basis() + "), assuming its joint torques within " +
+    for (const auto& [key, entry] : bounds_)
+      report_.bounds.push_back((std::get<0>(key) >= 0 ? s_.agents[std::get<0>(key)].name + " holding " + s_.objects[std::get<1>(key)].name
+                                                      : "every agent of model " + std::get<2>(key)->name() + " holding nothing") +
+                               ": |qdd| <= A(|qd|) from its URDF (" + entry.bound->basis() + "), assuming its joint torques within " +
                                "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and no contact force on it");
     for (std::size_t i = 0; i < s_.agents.size(); ++i)
       report_.bounds.push_back(s_.agents[i].name + ": largest acceleration bound used over an interval " +

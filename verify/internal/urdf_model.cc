@@ -101,6 +101,7 @@ UrdfModel UrdfModel::read(const std::filesystem::path& path) {
   if (root.empty()) throw InputError(reader.file + ": no root link (the joints form a cycle)");
 
   UrdfModel model;
+  model.name_ = robot->Attribute("name") ? robot->Attribute("name") : path.stem().string();
   // Depth-first from the root, children in document order.
   std::vector<std::pair<std::string, int>> stack{{root, -1}};
   while (!stack.empty()) {

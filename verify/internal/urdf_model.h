@@ -48,6 +48,7 @@ class UrdfModel {
   /// children in document order (docs/formats.md), as the trajectory's q columns are.
   static UrdfModel read(const std::filesystem::path& path);
 
+  const std::string& name() const { return name_; }  ///< <robot name>
   int num_positions() const { return num_positions_; }
   const std::vector<UrdfLink>& links() const { return links_; }
   /// Topological order: a joint's parent link is the root or the child of an earlier joint.
@@ -67,6 +68,7 @@ class UrdfModel {
                         std::vector<Pose>& X_WL) const;
 
  private:
+  std::string name_;
   std::vector<UrdfLink> links_;
   std::vector<UrdfJoint> joints_;
   std::vector<int> joint_of_position_;
