@@ -99,8 +99,12 @@ TEST(Planted, EveryFaultIsCaughtWithItsClauseBodiesAndWindow) {
       }
       const Report report = check(c, t, e.strict);
       EXPECT_NE(report.verdict, Verdict::kPass) << report_summary(report);
-      if (e.outcome == "fail") EXPECT_EQ(report.verdict, Verdict::kFail) << report_summary(report);
-      if (e.outcome == "unproven") EXPECT_EQ(report.verdict, Verdict::kUnproven) << report_summary(report);
+      if (e.outcome == "fail") {
+        EXPECT_EQ(report.verdict, Verdict::kFail) << report_summary(report);
+      }
+      if (e.outcome == "unproven") {
+        EXPECT_EQ(report.verdict, Verdict::kUnproven) << report_summary(report);
+      }
       std::vector<const Violation*> entries;
       if (e.outcome != "unproven")
         for (const Violation& v : report.violations) entries.push_back(&v);
