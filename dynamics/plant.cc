@@ -162,6 +162,9 @@ struct ObjectBody {
 // Bullet's default pools hold 4096 contact manifolds and collision algorithms, and building their free
 // lists touches ~4 MB per plant (4 % of a simulated Fig. 2 round). A plant of a few agents needs far
 // fewer; beyond the pool Bullet allocates from the heap, so this changes memory use only.
+// Simulated time (s) in which the objects settle onto the ground before a run starts (Plant::Plant).
+constexpr double kObjectSettleTime = 0.1;
+
 btDefaultCollisionConstructionInfo small_pools() {
   btDefaultCollisionConstructionInfo info;
   info.m_defaultMaxPersistentManifoldPoolSize = 256;
@@ -222,14 +225,18 @@ struct Plant::World {
 
   // Re-inserting a body makes the broadphase rebuild its pairs under the current filter (a pair
   // cached before ignore_collisions would otherwise survive it). A held object is its holder's collider.
-  void refresh_pairs(int object) {
-    if (holder_of_object[object] >= 0) {
-      btMultiBodyLinkCollider* collider = agents[holder_of_object[object]].load_collider.get();
+  void refresh_pairs(int agent, int object) {
+    // Re-adding a collider drops its contact manifolds. A free object's are kept (re-adding it would
+    // drop its resting contact with the ground and replay the settling transient): the agent's
+    // colliders are re-added instead (agents never touch the ground).
+    auto re_add = [&](btMultiBodyLinkCollider* collider) {
       world.removeCollisionObject(collider);
       world.addCollisionObject(collider, btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    };
+    if (holder_of_object[object] >= 0) {
+      re_add(agents[holder_of_object[object]].load_collider.get());
     } else {
-      world.removeRigidBody(objects[object].body.get());
-      world.addRigidBody(objects[object].body.get());
+      for (auto& collider : agents[agent].colliders) re_add(collider.get());
     }
   }
 
@@ -532,6 +539,9 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   w.options = options;
   w.world.setGravity(to_bt(options.gravity));
   w.world.getSolverInfo().m_numIterations = options.solver_iterations;
+  // A box on the ground gets its whole contact manifold in its first step (Bullet adds one point per
+  // step by default), so an object placed at rest stays at rest instead of tipping and settling.
+  w.configuration.setPlaneConvexMultipointIterations();
   w.world.getPairCache()->setOverlapFilterCallback(&w.filter);
   w.holder_of_object.assign(scenario_.objects.size(), -1);
 
@@ -542,12 +552,16 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   tag(*w.ground, BodyRef{BodyRef::Kind::kGround, -1, -1});
   w.world.addRigidBody(w.ground.get());
 
-  for (size_t i = 0; i < scenario_.agents.size(); ++i) {
-    w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain);
-  }
   for (size_t j = 0; j < scenario_.objects.size(); ++j) {
     const int object = static_cast<int>(j);
     w.add_object(object, *scenario_.objects[j].chain, scenario_.initial_object_pose(object));
+  }
+  // Objects start at rest: the contact solver's first steps sink a box placed exactly on the ground by a
+  // few nm and lift it back over ~0.05 s. That transient happens here, before the agents exist, so a
+  // run starts with every free object settled and still (its motion before a grasp is none at all).
+  for (long step = 0; step < std::lround(kObjectSettleTime / dt_); ++step) w.world.stepSimulation(dt_, 0, dt_);
+  for (size_t i = 0; i < scenario_.agents.size(); ++i) {
+    w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain);
   }
 
   for (size_t i = 0; i < w.agents.size(); ++i) {
@@ -776,7 +790,7 @@ void Plant::ignore_collisions(int agent, int object, bool ignore) {
   } else {
     w.ignored_pairs.erase({agent, object});
   }
-  w.refresh_pairs(object);
+  w.refresh_pairs(agent, object);
 }
 
 std::vector<Contact> Plant::contacts() const {

@@ -54,8 +54,9 @@ struct Contact {
 
 class Plant {
  public:
-  /// Builds the world from the scenario: agents at initial_configuration(i) at rest, objects at
-  /// initial_object_pose(j) at rest, initial grasps attached. Throws ferry::InputError if a model
+  /// Builds the world from the scenario: agents at initial_configuration(i) at rest, objects placed at
+  /// initial_object_pose(j) and settled onto the ground for 0.1 s of simulated time (within a few nm of
+  /// it, and at rest), then initial grasps attached. Throws ferry::InputError if a model
   /// cannot be simulated (a moving joint carrying no mass, an object without a visual box, dt ≤ 0).
   Plant(const scenario::Scenario& scenario, const PlantOptions& options = {});  // copies the scenario
   ~Plant();

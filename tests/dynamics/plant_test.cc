@@ -65,10 +65,14 @@ TEST(PlantTest, StartsFromTheScenarioInitialState) {
   }
   EXPECT_EQ(plant.grasped_object(kA1), kO1);
   EXPECT_EQ(plant.grasped_object(kA2), -1);
-  EXPECT_TRUE(plant.object_pose(kO1).isApprox(scenario.initial_object_pose(kO1), 1e-12));
+  // The object settled onto the ground before the run (Plant::Plant): within 1e-8 m (and 1e-7 in its
+  // rotation matrix, Frobenius norm) of the pose it was placed at.
+  const Pose X_WO = plant.object_pose(kO1);
+  EXPECT_LT((X_WO.translation() - scenario.initial_object_pose(kO1).translation()).norm(), 1e-8);
+  EXPECT_LT((X_WO.linear() - scenario.initial_object_pose(kO1).linear()).norm(), 1e-7);
   // attach() measures X_EO in Bullet's frames; Ferry's forward kinematics must agree with them up to
   // round-off of a few frame compositions (1e-12 m on lengths of 1–10 m).
-  const Pose X_EO_fk = end_effector_pose(plant, kA1).inverse() * scenario.initial_object_pose(kO1);
+  const Pose X_EO_fk = end_effector_pose(plant, kA1).inverse() * X_WO;
   EXPECT_LT((X_EO_fk.translation() - plant.grasp_transform(kA1).translation()).norm(), 1e-12);
   EXPECT_LT((X_EO_fk.linear() - plant.grasp_transform(kA1).linear()).norm(), 1e-12);
   // The scenario's X_EO describes the same grasp (the carrying configuration holds o1 at its spot).
