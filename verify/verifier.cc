@@ -912,7 +912,9 @@ void Checker::state_bounds() {
                                list(largest_acceleration_[i]) + " (m/s^2, rad/s^2)");
   }
   report_.bounds.push_back("free objects: proven only over intervals where their recorded pose does not change and no body "
-                           "comes into contact (gravity balanced by the ground)");
+                           "comes into contact (gravity balanced by the ground); an object grasped between two samples rests until the "
+                           "grasp (its grasper passes through it until the rigid attach, as in the plant) and then moves "
+                           "rigidly with the grasper's end-effector");
 }
 
 Report Checker::run() {

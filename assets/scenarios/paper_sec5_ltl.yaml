@@ -33,5 +33,7 @@ objects:
     task: "G F (goal1 & F goal2)"
 grasped: {}
 control: {kappa: 7, k: 30, d: 10}
-simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.01, epsilon: 0.01}
+# Samples every 2 ms: strict verification proves each interval between samples from the URDF's joint
+# acceleration bound, which does not settle over 10 ms (docs/verification.md §4).
+simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.002, epsilon: 0.01}
 seed: 1

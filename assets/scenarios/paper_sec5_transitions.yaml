@@ -37,5 +37,7 @@ grasped: {a1: o1}
 rounds:
   - {a1: {transport: o1, to: pi2}, a2: {goto: pi1}, a3: {goto: pi4}}
 control: {kappa: 7, k: 30, d: 10}
-simulation: {dt: 0.001, max_round_time: 120, sample_period: 0.01, epsilon: 0.01}
+# Samples every 2 ms: strict verification proves each interval between samples from the URDF's joint
+# acceleration bound, which does not settle over 10 ms (docs/verification.md §4).
+simulation: {dt: 0.001, max_round_time: 120, sample_period: 0.002, epsilon: 0.01}
 seed: 1

@@ -325,6 +325,17 @@ TEST(VerifierLtl, CleanGraspPassesInBothModes) {
   EXPECT_EQ(contradicted.unproven[0].clause, "acceleration-bound");
 }
 
+TEST(VerifierLtl, GraspBetweenTwoSamplesIsBoundedByTheGrasper) {
+  // The grasp column switches between the samples at 2.00 s (free, at rest) and 2.01 s (held): the
+  // object is bounded by its grasper's motion over that interval, not reported as a free object moving.
+  const Scenario& s = ltl();
+  SyntheticRound round = grasp_round();
+  round.grasp = [](double t, int agent) { return agent == 0 && t >= 2.005 ? 0 : -1; };
+  const Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 3, 0.01));
+  const Report strict = run(s, trajectory, grasp_rounds(), true, kFastAcceleration);
+  EXPECT_EQ(strict.verdict, Verdict::kPass) << why(strict);
+}
+
 TEST(VerifierLtl, GraspOfADistantObject) {
   const Scenario& s = ltl();
   SyntheticRound round = grasp_round();

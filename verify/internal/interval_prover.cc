@@ -21,6 +21,7 @@ IntervalProver::IntervalProver(const scenario::Scenario& scenario, const BodyMod
       min_subinterval_(min_subinterval),
       max_depth_(max_depth),
       carrier_(scenario.objects.size(), -1),
+      grasper_(scenario.objects.size(), -1),
       X_EO_(scenario.objects.size(), Pose::Identity()),
       carried_levers_(model.num_elements()),
       scratch_(model.num_elements()) {}
@@ -63,14 +64,19 @@ const IntervalProver::Untrusted& IntervalProver::begin_interval(const scenario::
       if (s1.grasp[i] == static_cast<int>(j)) c1 = static_cast<int>(i);
     }
     carrier_[j] = c0 == c1 ? c0 : -1;
+    grasper_[j] = c0 < 0 && c1 >= 0 ? c1 : -1;
     const Pose& X0 = s0.object_pose[j];
     const Pose& X1 = s1.object_pose[j];
-    if (carrier_[j] >= 0) {
-      const Pose X_WE = model_.end_effector_pose(carrier_[j], s0.q[carrier_[j]]);
-      X_EO_[j] = X_WE.inverse() * X0;
+    if (carrier_[j] >= 0 || grasper_[j] >= 0) {
+      // Levers from the grasp held from s0 on, or (grasped in between) from the one it has at s1.
+      const int agent = carrier_[j] >= 0 ? carrier_[j] : grasper_[j];
+      const Pose& X_WO = carrier_[j] >= 0 ? X0 : X1;
+      const Pose X_WE = model_.end_effector_pose(agent, carrier_[j] >= 0 ? s0.q[agent] : s1.q[agent]);
+      X_EO_[j] = X_WE.inverse() * X_WO;
       for (int e = model_.object_first(static_cast<int>(j)); e < model_.object_last(static_cast<int>(j)); ++e) {
-        const double reach = (X_WE.inverse() * E0[e].center).norm() + model_.elements()[e].bound_radius;
-        carried_levers_[e] = model_.carried_levers(carrier_[j], reach);
+        const geometry::Vec3 centre_W = X_WO * (X0.inverse() * E0[e].center);
+        const double reach = (X_WE.inverse() * centre_W).norm() + model_.elements()[e].bound_radius;
+        carried_levers_[e] = model_.carried_levers(agent, reach);
       }
     } else if ((X0.matrix() - X1.matrix()).cwiseAbs().maxCoeff() > kRestTolerance) {
       object_moving_[j] = 1;
@@ -96,7 +102,10 @@ double IntervalProver::deviation_from_interpolation(int agent, int j, double tau
 
 double IntervalProver::speed_bound(int e) const {
   const Element& element = model_.elements()[e];
-  const int agent = element.agent >= 0 ? element.agent : carrier_[element.object];
+  // An object grasped in between rests until the grasp, then moves with its grasper: its points are
+  // never faster than if it had been held all along.
+  const int held_by = element.agent < 0 ? carrier_[element.object] : -1;
+  const int agent = element.agent >= 0 ? element.agent : held_by >= 0 ? held_by : grasper_[element.object];
   if (agent < 0) return object_moving_[element.object] ? INFINITY : 0.0;  // a free object at rest
   if (!agent_bounded(agent)) return INFINITY;
   const std::vector<LeverTerm>& levers = element.agent >= 0 ? element.levers : carried_levers_[e];
@@ -110,7 +119,14 @@ double IntervalProver::radius(int e, double a, double b) const {
   const Element& element = model_.elements()[e];
   const int agent = element.agent >= 0 ? element.agent : carrier_[element.object];
   const double half = 0.5 * (b - a);
-  if (agent < 0) return object_moving_[element.object] ? INFINITY : 0.0;
+  if (agent < 0) {
+    if (element.agent < 0 && grasper_[element.object] >= 0) {
+      // Grasped in between: at τ it is within speed·τ of its pose at s0 and speed·(h − τ) of its pose
+      // at s1 (interpolated_object_pose anchors the piece at the nearer sample).
+      return speed_[e] * std::min(b, h_ - a);
+    }
+    return object_moving_[element.object] ? INFINITY : 0.0;
+  }
   const double m = 0.5 * (a + b);
   Eigen::VectorXd deviation(omega_[agent].size());
   for (Eigen::Index j = 0; j < deviation.size(); ++j)
@@ -126,6 +142,7 @@ Eigen::VectorXd IntervalProver::interpolated_q(int agent, double tau) const {
 Pose IntervalProver::interpolated_object_pose(int object, double tau) const {
   if (carrier_[object] >= 0)
     return model_.end_effector_pose(carrier_[object], interpolated_q(carrier_[object], tau)) * X_EO_[object];
+  if (grasper_[object] >= 0) return tau <= 0.5 * h_ ? s0_->object_pose[object] : s1_->object_pose[object];
   return s0_->object_pose[object];  // a free object is only judged where it rests
 }
 

@@ -5,7 +5,9 @@
 //     joint acceleration bound of the interval (acceleration_bound.h, or a stated assumption); an
 //     interval whose recorded mean acceleration |Δq̇_j|/h exceeds a_j contradicts the bound and is
 //     not proven for that agent;
-//   - held objects move rigidly with their carrier's end-effector;
+//   - held objects move rigidly with their carrier's end-effector; an object grasped between the
+//     samples rests until the grasp and then moves with its grasper, so it is never faster than a
+//     held one;
 //   - a free object whose recorded pose is the same at both samples is at rest (nothing touches it:
 //     every contact item with it is proven over the interval); one that moved is not proven.
 // A point of an agent element then moves at most Σ_j lever_j |Δq_j| (body_model.h). The prover first
@@ -86,6 +88,7 @@ class IntervalProver {
   double h_ = 0;
   std::vector<Eigen::VectorXd> omega_;     ///< per agent, per coordinate: speed bound
   std::vector<int> carrier_;               ///< per object: agent holding it at both samples, or -1
+  std::vector<int> grasper_;               ///< per object: agent that grasps it between the samples, or -1
   std::vector<geometry::Pose> X_EO_;       ///< per held object: pose in its carrier's end-effector
   std::vector<double> speed_;              ///< per element: speed_bound() of the current interval
   std::vector<std::vector<LeverTerm>> carried_levers_;  ///< per element (objects only)

@@ -18,25 +18,22 @@ struct Case {
   scenario::Trajectory clean;
 };
 
-// Strict mode needs samples dense enough for the URDF's acceleration bound (docs/verification.md §3.1):
-// at the bundled scenarios' 10 ms the speed range the bound allows between samples does not settle.
-// 2 ms (every second integration step) does.
-scenario::Scenario load_dense(const std::string& file) {
-  scenario::Scenario s = scenario::load_scenario(std::string(FERRY_ASSETS_DIR) + "/scenarios/" + file);
-  s.simulation.sample_period = 2 * s.simulation.dt;
-  return s;
+// The bundled scenarios as shipped: sampled every 2 ms, dense enough for the URDF's acceleration bound
+// in strict mode (docs/verification.md §4).
+scenario::Scenario load_bundled(const std::string& file) {
+  return scenario::load_scenario(std::string(FERRY_ASSETS_DIR) + "/scenarios/" + file);
 }
 
 // Fig. 2 (the scenario's own round) and the swap round of Figs. 3–4, simulated once.
 const Case& simulated(const std::string& name) {
   static const Case transitions = [] {
-    Case c{load_dense("paper_sec5_transitions.yaml"), {}, {}};
+    Case c{load_bundled("paper_sec5_transitions.yaml"), {}, {}};
     c.rounds = c.scenario.rounds;
     c.clean = navfn::run_rounds(c.scenario, c.rounds);
     return c;
   }();
   static const Case ltl = [] {
-    Case c{load_dense("paper_sec5_ltl.yaml"), {}, {}};
+    Case c{load_bundled("paper_sec5_ltl.yaml"), {}, {}};
     const scenario::Scenario& s = c.scenario;
     const int pi1 = s.region_index("pi1"), pi2 = s.region_index("pi2");
     scenario::Round swap(2);
@@ -64,17 +61,8 @@ TEST(Planted, CleanSimulatedTrajectoriesPassInBothModes) {
     EXPECT_EQ(c.clean.rounds[0].status, "reached");
     EXPECT_EQ(check(c, c.clean, false).verdict, Verdict::kPass) << report_summary(check(c, c.clean, false));
     const Report strict = check(c, c.clean, true);
-    if (std::string(name) == "transitions") {
-      EXPECT_EQ(strict.verdict, Verdict::kPass) << report_summary(strict);
-      continue;
-    }
-    // In the swap the simulator lets the resting cube settle onto the ground during the first samples:
-    // a free object that moves, honestly unproven there; everything else is proven.
-    EXPECT_NE(strict.verdict, Verdict::kFail) << report_summary(strict);
-    for (const Violation& v : strict.unproven) {
-      EXPECT_EQ(v.clause, "free-object") << report_summary(strict);
-      EXPECT_LT(v.t_last, 0.2) << report_summary(strict);
-    }
+    // The swap's resting cube included: the plant starts objects at rest, so it never moves.
+    EXPECT_EQ(strict.verdict, Verdict::kPass) << report_summary(strict);
   }
 }
 
