@@ -242,7 +242,12 @@ std::string report_markdown(const scenario::Scenario& s, int cycles, const Plann
   } else {
     md << "Mode **" << verify::mode_name(verdict->mode) << "** (clearance proven over every interval between samples), "
        << verdict->samples << " samples: **" << verify::verdict_name(verdict->verdict) << "**, " << verdict->violations.size()
-       << " violations.\n\n";
+       << " violations, " << verdict->unproven.size() << " unproven entries.\n\n";
+    if (!verdict->bounds.empty()) {
+      md << "The strict verdict relies on these physical bounds:\n\n";
+      for (const std::string& bound : verdict->bounds) md << "- " << bound << "\n";
+      md << "\n";
+    }
     const std::size_t shown = std::min<std::size_t>(verdict->violations.size(), 10);
     for (std::size_t v = 0; v < shown; ++v) {
       const verify::Violation& x = verdict->violations[v];

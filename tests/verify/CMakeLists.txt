@@ -7,3 +7,5 @@ ferry_add_test(acceleration_bound_test SOURCES acceleration_bound_test.cc LIBS f
 # The planted-fault suite simulates both bundled scenarios once (navfn) at 2 ms sampling and verifies
 # 16 faulty copies: ~5 s of CPU time (measured on the 2-core machine).
 ferry_add_test(planted_test SOURCES planted/planted_test.cc LIBS ferry::verify ferry::navfn ferry::scenario ferry::common)
+# FCL's gap near a threshold against geometry/'s certified gap (300 pairs, well under a second).
+ferry_add_test(fcl_distance_test SOURCES fcl_distance_test.cc LIBS ferry::verify ferry::geometry)

@@ -10,6 +10,11 @@ namespace ferry::verify::internal {
 using geometry::Ellipsoid;
 using scenario::ActionType;
 
+// A non-spherical pair whose FCL gap (tolerance 1e-9) is within this of its threshold is measured again
+// at 1e-12 (m): 1e-5 covers the coarse overestimate measured up to axis ratio 100 (2.6e-8 m) and the
+// ~2e-6 m of a needle against a disc (docs/dependencies.md).
+constexpr double kFclRefineBand = 1e-5;
+
 ItemEvaluator::ItemEvaluator(const scenario::Scenario& scenario, const BodyModel& model)
     : scenario_(scenario), model_(model), shapes_(model.reference_ellipsoids()) {}
 
@@ -21,7 +26,9 @@ double ItemEvaluator::value(const Item& item, const std::vector<PosedEllipsoid>&
   const PosedEllipsoid& A = P[item.a];
   if (item.kind == ItemKind::kContact) {
     const PosedEllipsoid& B = P[item.b];
-    return shapes_.signed_distance(item.a, A.center, A.rotation, item.b, B.center, B.rotation);
+    // FCL's coarse gap is refined wherever its overestimate could lift it over the threshold.
+    return shapes_.signed_distance(item.a, A.center, A.rotation, item.b, B.center, B.rotation,
+                                   item.threshold + kFclRefineBand);
   }
   // A sphere's farthest and closest distances from the ball centre are d ± radius: the bounding-sphere
   // bound is the exact value.

@@ -31,7 +31,8 @@ fcl::Transform3d transform_of(const geometry::Vec3& center, const geometry::Mat3
 }  // namespace
 
 double FclElementShapes::signed_distance(int a, const geometry::Vec3& center_a, const geometry::Mat3& rotation_a, int b,
-                                         const geometry::Vec3& center_b, const geometry::Mat3& rotation_b) const {
+                                         const geometry::Vec3& center_b, const geometry::Mat3& rotation_b,
+                                         double refine_below) const {
   const fcl::Transform3d X_a = transform_of(center_a, rotation_a), X_b = transform_of(center_b, rotation_b);
   const fcl::CollisionGeometryd* shape_a = shapes_->geometry[a].get();
   const fcl::CollisionGeometryd* shape_b = shapes_->geometry[b].get();
@@ -40,11 +41,20 @@ double FclElementShapes::signed_distance(int a, const geometry::Vec3& center_a, 
   fcl::DistanceRequestd request(false, false, 1e-9, 1e-9, 1e-9, fcl::GST_INDEP);
   fcl::DistanceResultd result;
   fcl::distance(shape_a, X_a, shape_b, X_b, request, result);
+  const bool spheres = shape_a->getNodeType() == fcl::GEOM_SPHERE && shape_b->getNodeType() == fcl::GEOM_SPHERE;
+  if (result.min_distance > 0 && !spheres && result.min_distance < refine_below) {
+    // Near the threshold: at tolerance 1e-9 GJK overestimates an ellipsoid gap by up to 2.6e-8 m (axis
+    // ratio 100; docs/dependencies.md), more than the clearance slack. At 1e-12 by at most 2.1e-11 m.
+    fcl::DistanceRequestd fine(false, false, 1e-12, 1e-12, 1e-12, fcl::GST_INDEP);
+    fcl::DistanceResultd fine_result;
+    fcl::distance(shape_a, X_a, shape_b, X_b, fine, fine_result);
+    result = fine_result;
+  }
   if (result.min_distance > 0) return result.min_distance;
   // Overlapping. Two spheres: FCL's closed-form sphere–sphere contact gives the depth. Other pairs:
   // libccd's EPA aborts the process on some overlapping ellipsoid pairs (measured by geo-pair on FCL
   // 0.7.0), so the depth is not computed and the overlap is reported as distance 0.
-  if (shape_a->getNodeType() != fcl::GEOM_SPHERE || shape_b->getNodeType() != fcl::GEOM_SPHERE) return 0.0;
+  if (!spheres) return 0.0;
   fcl::CollisionRequestd collision_request(1, true);
   collision_request.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::CollisionResultd collision_result;

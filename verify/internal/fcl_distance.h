@@ -20,10 +20,11 @@ class FclElementShapes {
 
   /// Signed distance (in m) between shape a and shape b, each posed by its centre and principal axes
   /// (the ellipsoid's rotation; columns = axes of its semi-axes): the Euclidean gap
-  /// when separated (GJK, tolerance 1e-9 m); when overlapping, minus the penetration depth for two
-  /// spheres and 0 otherwise (see the .cc).
+  /// when separated (GJK, tolerance 1e-9 m, and 1e-12 m for a non-spherical pair whose gap is below
+  /// `refine_below`); when overlapping, minus the penetration depth for two spheres and 0 otherwise
+  /// (see the .cc).
   double signed_distance(int a, const geometry::Vec3& center_a, const geometry::Mat3& rotation_a, int b,
-                         const geometry::Vec3& center_b, const geometry::Mat3& rotation_b) const;
+                         const geometry::Vec3& center_b, const geometry::Mat3& rotation_b, double refine_below) const;
 
  private:
   struct Shapes;
