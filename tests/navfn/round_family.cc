@@ -202,7 +202,8 @@ std::string scenario_yaml(const Case& c, const std::filesystem::path& assets_dir
   }
   y << "}\n";
   y << "control: {kappa: 7, k: 30, d: 10}\n";
-  y << "simulation: {dt: 0.001, max_round_time: 120, sample_period: 0.01, epsilon: 0.01}\n";
+  // Samples every 2 ms, as the bundled scenarios: strict verification needs them (docs/verification.md §4).
+  y << "simulation: {dt: 0.001, max_round_time: 120, sample_period: 0.002, epsilon: 0.01}\n";
   y << "seed: " << c.seed << "\n";
   return y.str();
 }
