@@ -4,8 +4,8 @@ ferry_add_test(body_model_test SOURCES body_model_test.cc LIBS ferry::verify fer
 ferry_add_test(urdf_model_test SOURCES urdf_model_test.cc LIBS ferry::verify ferry::geometry)
 # Tests may use the plant and the simulator (dynamics/, navfn/); the verifier library does not.
 ferry_add_test(acceleration_bound_test SOURCES acceleration_bound_test.cc LIBS ferry::verify ferry::dynamics ferry::scenario)
-# The planted-fault suite simulates both bundled scenarios once (navfn) at 2 ms sampling and verifies
-# 16 faulty copies: ~5 s of CPU time (measured on the 2-core machine).
+# The planted-fault suite simulates both bundled scenarios (navfn, 2 ms sampling) once per test process
+# and verifies 16 faulty copies: 1.9 s + 4.6 s of CPU time for its two tests (measured, load ~6).
 ferry_add_test(planted_test SOURCES planted/planted_test.cc LIBS ferry::verify ferry::navfn ferry::scenario ferry::common)
 # FCL's gap near a threshold against geometry/'s certified gap (300 pairs, well under a second).
 ferry_add_test(fcl_distance_test SOURCES fcl_distance_test.cc LIBS ferry::verify ferry::geometry)
