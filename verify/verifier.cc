@@ -821,7 +821,8 @@ void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Un
       return std::vector<BodyPart>{p};
     };
     record({"free-object", j, -1, -1, true, "", true}, static_cast<long>(k), s1.round, s1.t, 0, 0, "", parts,
-           "a free object moved between these samples: its motion is not bounded, so nothing involving it is proven here",
+           "a free object moved between these samples (or one grasped between them moved farther than its grasper "
+           "allows): its motion is not bounded, so nothing involving it is proven here",
            s0.t);
   }
 }

@@ -334,6 +334,17 @@ TEST(VerifierLtl, GraspBetweenTwoSamplesIsBoundedByTheGrasper) {
   const Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 3, 0.01));
   const Report strict = run(s, trajectory, grasp_rounds(), true, kFastAcceleration);
   EXPECT_EQ(strict.verdict, Verdict::kPass) << why(strict);
+  // Held from 2.01 s on 5 cm away from where it rested: farther than the grasper moved in 10 ms, so the
+  // data contradict the grasp and that interval is not proven.
+  Trajectory jumped = trajectory;
+  for (scenario::TrajectorySample& sample : jumped.samples)
+    if (sample.t > 2.005) sample.object_pose[0].translation().x() += 0.05;
+  const Report contradicted = run(s, jumped, grasp_rounds(), true, kFastAcceleration);
+  EXPECT_EQ(contradicted.verdict, Verdict::kUnproven) << why(contradicted);
+  const bool reported = std::any_of(contradicted.unproven.begin(), contradicted.unproven.end(), [](const Violation& v) {
+    return v.clause == "free-object" && involves(v, "o1") && v.t_first <= 2.0 + 1e-9 && v.t_last >= 2.01 - 1e-9;
+  });
+  EXPECT_TRUE(reported) << why(contradicted);
 }
 
 TEST(VerifierLtl, GraspOfADistantObject) {

@@ -85,6 +85,22 @@ const IntervalProver::Untrusted& IntervalProver::begin_interval(const scenario::
   }
   speed_.resize(model_.num_elements());
   for (int e = 0; e < model_.num_elements(); ++e) speed_[e] = speed_bound(e);
+  // An object grasped in between cannot have moved farther than its grasper allows: a larger recorded
+  // displacement contradicts the model, and the object is not proven (like a free object that moved).
+  for (std::size_t j = 0; j < scenario_.objects.size(); ++j) {
+    if (grasper_[j] < 0) continue;
+    const int first = model_.object_first(static_cast<int>(j)), last = model_.object_last(static_cast<int>(j));
+    bool consistent = true;
+    for (int e = first; e < last; ++e) {
+      const double moved = (s1.object_pose[j] * (s0.object_pose[j].inverse() * E0[e].center) - E0[e].center).norm();
+      consistent = consistent && moved <= speed_[e] * h_ + kRestTolerance;
+    }
+    if (consistent) continue;
+    grasper_[j] = -1;
+    object_moving_[j] = 1;
+    untrusted_.moving_free_objects.push_back(static_cast<int>(j));
+    for (int e = first; e < last; ++e) speed_[e] = INFINITY;
+  }
   return untrusted_;
 }
 

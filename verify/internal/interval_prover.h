@@ -38,7 +38,8 @@ class IntervalProver {
                  double min_subinterval, int max_depth);
 
   /// What the recorded data allow on the current interval: agents whose recorded mean acceleration
-  /// exceeds the bound (coordinate, mean acceleration, bound), and free objects that moved.
+  /// exceeds the bound (coordinate, mean acceleration, bound), and free objects that moved (or objects
+  /// grasped in between that moved farther than their grasper allows).
   struct Untrusted {
     struct Agent {
       int agent, coordinate;
