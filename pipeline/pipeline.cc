@@ -107,7 +107,9 @@ Report summarize(const scenario::Scenario& s, const RunResult& run) {
                      (last.detail.empty() ? "" : ": " + last.detail) + "; the run stopped there";
   } else if (!report.verified) {
     report.status = RunStatus::kFail;
-    report.failure = "strict verification found " + std::to_string(run.verdict->violations.size()) + " violations (see verify.json)";
+    report.failure = std::string("strict verification: ") + verify::verdict_name(run.verdict->verdict) + ", " +
+                     std::to_string(run.verdict->violations.size()) + " violations, " +
+                     std::to_string(run.verdict->unproven.size()) + " unproven entries (see verify.json)";
   } else {
     report.status = RunStatus::kPass;
   }

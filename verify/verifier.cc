@@ -5,10 +5,12 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <tuple>
 
 #include "common/errors.h"
 #include "verify/internal/body_model.h"
+#include "verify/internal/acceleration_bound.h"
 #include "verify/internal/checks.h"
 #include "verify/internal/interval_prover.h"
 #include "verify/internal/urdf_model.h"
@@ -53,6 +55,15 @@ std::string round_text(const Scenario& s, const scenario::Round& round) {
 void validate_input(const Scenario& s, const Trajectory& trajectory) {
   const std::vector<TrajectorySample>& samples = trajectory.samples;
   require_input(!samples.empty(), "trajectory: no samples");
+  if (!trajectory.effort_limits.empty()) {
+    require_input(trajectory.effort_limits.size() == s.agents.size(), "trajectory sidecar: effort_limits has " +
+                                                                          std::to_string(trajectory.effort_limits.size()) +
+                                                                          " agents, the scenario " + std::to_string(s.agents.size()));
+    for (std::size_t i = 0; i < s.agents.size(); ++i)
+      require_input(trajectory.effort_limits[i].size() == s.agents[i].chain->num_positions() &&
+                        !(trajectory.effort_limits[i].array() < 0).any(),
+                    "trajectory sidecar: effort_limits." + s.agents[i].name + " must have one bound >= 0 per coordinate");
+  }
   const int num_objects = static_cast<int>(s.objects.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const TrajectorySample& sample = samples[k];
@@ -97,7 +108,7 @@ class Checker {
         epsilon_(s.simulation.epsilon),
         model_(s),
         evaluator_(s, model_),
-        prover_(s, model_, evaluator_, options.max_joint_acceleration, options.min_subinterval, options.max_bisection_depth),
+        prover_(s, model_, evaluator_, options.min_subinterval, options.max_bisection_depth),
         tolerances_{options.clearance_slack, options.containment_tolerance},
         potential_scale_(s.control.k * s.workspace.radius) {}
 
@@ -129,7 +140,7 @@ class Checker {
     record({"discrete", -1, -1, -1, false, detail}, step, round, t, 0, 0, "", nullptr, detail);
   }
   void record_item(const Item& item, long step, int round, double t, double value, bool between, const PartsFn& parts,
-                   const std::string& detail);
+                   const std::string& detail, bool unproven = false);
   BodyPart part(int element, const Eigen::VectorXd* q, const Pose* X_WO, const internal::PosedEllipsoid& E) const;
   PartsFn sample_parts(const Item& item, const TrajectorySample& sample, const std::vector<internal::PosedEllipsoid>& E) const;
   std::string quantity_of(const Item& item) const;
@@ -140,12 +151,18 @@ class Checker {
   void check_grasp_columns(std::size_t k, const internal::RoundRules& rules);
   void evaluate_items(std::size_t k, RoundReport& round_report);
   void check_interval(std::size_t k, RoundReport& round_report);
+  const Eigen::VectorXd& acceleration_bound(int agent, std::size_t k);
+  Eigen::VectorXd effort_limits(int agent) const;
+  void report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted);
+  void state_bounds();
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
   void check_joint_limits(std::size_t k, RoundReport& round_report);
+  void check_grasp_rigidity(std::size_t k);
+  void check_repeated_time(std::size_t k);
   void check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report);
   double kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const;
   void check_joint_limits_between(std::size_t k);
-  void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
+  void record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between, bool unproven,
                           const Eigen::VectorXd& q, const std::string& detail);
   void check_boundary(std::size_t k, const internal::RoundRules& rules, bool at_start);
   void check_exact(const std::vector<Item>& items, std::size_t k);
@@ -194,6 +211,17 @@ class Checker {
   int lyapunov_samples_ = 0, lyapunov_missing_ = 0;
   double V_min_ = std::numeric_limits<double>::infinity();
   double potential_scale_;  // Φ₀ = k·r₀ (J), docs/control.md
+  // Strict mode: one AccelerationBound per agent and held object (−1: none), built at first use, and
+  // the largest bound used per agent and coordinate.
+  struct BoundEntry {
+    std::unique_ptr<internal::AccelerationBound> bound;
+    Eigen::VectorXd v, a;  // a certified fixed point: A(v + a h/2) ≤ a
+    double h = 0;
+  };
+  std::map<std::tuple<int, int, const internal::UrdfModel*>, BoundEntry> bounds_;  // (agent or −1, held, model)
+  std::vector<Eigen::VectorXd> acceleration_, largest_acceleration_;
+  // Per agent: X_EO of its held object at the sample its grasp began (Def. 4: rigid from then on).
+  std::vector<Pose> grasp_reference_;
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
@@ -240,9 +268,9 @@ std::string Checker::quantity_of(const Item& item) const {
 }
 
 void Checker::record_item(const Item& item, long step, int round, double t, double value, bool between,
-                          const PartsFn& parts, const std::string& detail) {
+                          const PartsFn& parts, const std::string& detail, bool unproven) {
   const int region = item.kind == ItemKind::kWorkspace ? -2 : item.region;
-  record({item.clause, item.a, item.b, region, between, ""}, step, round, t, value, item.threshold, quantity_of(item), parts,
+  record({item.clause, item.a, item.b, region, between, "", unproven}, step, round, t, value, item.threshold, quantity_of(item), parts,
          detail);
 }
 
@@ -519,7 +547,7 @@ void Checker::check_continuity(const Item& item, std::size_t k, bool meets_bound
 }
 
 void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, double t, double margin, bool between,
-                                 const Eigen::VectorXd& q, const std::string& detail) {
+                                 bool unproven, const Eigen::VectorXd& q, const std::string& detail) {
   const internal::UrdfModel& model = model_.agent_model(agent);
   const internal::UrdfJoint& joint = model.joint_of_position(coordinate);
   PartsFn parts = [this, agent, &model, &joint, q]() {
@@ -531,8 +559,52 @@ void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, doubl
     p.q = q;
     return std::vector<BodyPart>{p};
   };
-  record({"joint-limit", agent, coordinate, -1, between, ""}, static_cast<long>(k), samples_[k].round, t, margin,
+  record({"joint-limit", agent, coordinate, -1, between, "", unproven}, static_cast<long>(k), samples_[k].round, t, margin,
          -options_.joint_limit_tolerance, "joint limit margin", parts, detail);
+}
+
+void Checker::check_grasp_rigidity(std::size_t k) {
+  const TrajectorySample& sample = samples_[k];
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const int j = sample.grasp[i];
+    if (j < 0) continue;
+    const Pose X_EO = model_.end_effector_pose(static_cast<int>(i), sample.q[i]).inverse() * sample.object_pose[j];
+    if (k == 0 || samples_[k - 1].grasp[i] != j) {
+      grasp_reference_[i] = X_EO;
+      continue;
+    }
+    const double drift = (X_EO.matrix() - grasp_reference_[i].matrix()).cwiseAbs().maxCoeff();
+    if (drift > options_.grasp_tolerance) {
+      PartsFn parts = [this, i, j, &sample]() {
+        BodyPart agent, object;
+        agent.kind = "agent";
+        agent.name = s_.agents[i].name;
+        agent.q = sample.q[i];
+        object.kind = "object";
+        object.name = s_.objects[j].name;
+        object.carried_by = s_.agents[i].name;
+        object.X_WO = sample.object_pose[j];
+        return std::vector<BodyPart>{agent, object};
+      };
+      record({"grasp-rigidity", static_cast<int>(i), j, -1, false, ""}, static_cast<long>(k), sample.round, sample.t, -drift,
+             -options_.grasp_tolerance, "grasp drift", parts,
+             "the held object moved relative to its carrier's end-effector since the grasp began (Def. 4: a rigid grasp)");
+    }
+  }
+}
+
+void Checker::check_repeated_time(std::size_t k) {
+  // Two samples at one instant must record one state: a body cannot be in two places at once.
+  const TrajectorySample& a = samples_[k - 1];
+  const TrajectorySample& b = samples_[k];
+  if (a.t != b.t) return;
+  bool same = a.grasp == b.grasp;
+  for (std::size_t i = 0; same && i < s_.agents.size(); ++i) same = a.q[i] == b.q[i] && a.qd[i] == b.qd[i];
+  for (std::size_t j = 0; same && j < s_.objects.size(); ++j) same = a.object_pose[j].matrix() == b.object_pose[j].matrix();
+  if (!same)
+    record_discrete(static_cast<long>(k), b.round, b.t,
+                    "samples " + std::to_string(k - 1) + " and " + std::to_string(k) + " have the same time t = " +
+                        full_precision(b.t) + " s but different states");
 }
 
 void Checker::check_joint_limits(std::size_t k, RoundReport& round_report) {
@@ -546,7 +618,7 @@ void Checker::check_joint_limits(std::size_t k, RoundReport& round_report) {
       const double margin = std::min(q - joint.lower, joint.upper - q);
       round_report.min_clearance.joint_limit = std::min(round_report.min_clearance.joint_limit, margin);
       if (margin < -options_.joint_limit_tolerance)
-        record_joint_limit(static_cast<int>(i), j, k, sample.t, margin, false, sample.q[i],
+        record_joint_limit(static_cast<int>(i), j, k, sample.t, margin, false, false, sample.q[i],
                            "joint " + joint.name + " at " + full_precision(q) + " is beyond its URDF limits [" +
                                full_precision(joint.lower) + ", " + full_precision(joint.upper) + "]");
     }
@@ -560,6 +632,7 @@ void Checker::check_joint_limits_between(std::size_t k) {
   const TrajectorySample& s1 = samples_[k];
   const double h = prover_.interval_length();
   for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    if (!prover_.agent_bounded(static_cast<int>(i))) continue;  // already an acceleration-bound entry
     const internal::UrdfModel& model = model_.agent_model(static_cast<int>(i));
     const Eigen::VectorXd& omega = prover_.joint_speed_bounds(static_cast<int>(i));
     for (int j = 0; j < model.num_positions(); ++j) {
@@ -567,7 +640,7 @@ void Checker::check_joint_limits_between(std::size_t k) {
       const double mid = 0.5 * (s0.q[i][j] + s1.q[i][j]), reach = 0.5 * omega[j] * h;
       const double margin = std::min(mid - reach - joint.lower, joint.upper - mid - reach);
       if (margin < -options_.joint_limit_tolerance)
-        record_joint_limit(static_cast<int>(i), j, k, s1.t, margin, true, s1.q[i],
+        record_joint_limit(static_cast<int>(i), j, k, s1.t, margin, true, true, s1.q[i],
                            "joint " + joint.name + " may leave its URDF limits [" + full_precision(joint.lower) + ", " +
                                full_precision(joint.upper) + "] between samples: its speed bound " +
                                full_precision(omega[j]) + " allows " + full_precision(mid - reach) + " .. " +
@@ -583,8 +656,7 @@ double Checker::kinetic_energy(const TrajectorySample& sample, const internal::R
   for (const scenario::Action& action : rules.actions) {
     if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
     const int i = action.agent, held = sample.grasp[i];
-    const Eigen::MatrixXd B = model_.coupled_mass_matrix(i, sample.q[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
-    kinetic += 0.5 * sample.qd[i].dot(B * sample.qd[i]);
+    kinetic += model_.kinetic_energy(i, sample.q[i], sample.qd[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
   }
   return kinetic;
 }
@@ -632,11 +704,123 @@ void Checker::check_lyapunov(std::size_t k, const internal::RoundRules& rules, R
                                                   : "skipped: no motion in this round";
 }
 
+// The smallest a found by fixed-point iteration with A(v + a h/2) ≤ a (A increasing), or +inf.
+Eigen::VectorXd settled_acceleration(const internal::AccelerationBound& bound, const Eigen::VectorXd& v, double h) {
+  Eigen::VectorXd x = bound.bound(v);
+  for (int iteration = 0; iteration < 1000 && x.allFinite(); ++iteration) {
+    const Eigen::VectorXd candidate = x * (1 + 1e-9);
+    const Eigen::VectorXd next = bound.bound(v + 0.5 * h * candidate);
+    if ((next.array() <= candidate.array()).all()) return candidate;
+    x = next;
+  }
+  return Eigen::VectorXd::Constant(v.size(), INFINITY);
+}
+
+const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
+  // |q̈| ≤ A(v) whenever |q̇| ≤ v (AccelerationBound). Over [t_k, t_k+1], |q̇| ≤ max(|q̇(t_k)|, |q̇(t_k+1)|)
+  // + a h/2 whenever |q̈| ≤ a, so a bound a with A(v_end + a h/2) ≤ a holds on the whole interval (the
+  // first instant where it failed would already have a smaller speed). Found by fixed-point iteration
+  // (A is increasing); +inf when the iteration does not settle.
+  Eigen::VectorXd& a = acceleration_[i];
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  const int n = static_cast<int>(s0.q[i].size());
+  if (options_.max_joint_acceleration > 0) {
+    a = Eigen::VectorXd::Constant(n, options_.max_joint_acceleration);
+    return a;
+  }
+  // Holding at either end: the larger of the two bounds (a grasp or release may happen in between).
+  a = Eigen::VectorXd::Zero(n);
+  const double h = s1.t - s0.t;
+  const Eigen::VectorXd v_end = s0.qd[i].cwiseAbs().cwiseMax(s1.qd[i].cwiseAbs());
+  for (const TrajectorySample* sample : {&s0, &s1}) {
+    const int held = sample->grasp[i];
+    // Agents with one model and nothing held share one bound.
+    BoundEntry& entry = bounds_[{held < 0 ? -1 : i, held, &model_.agent_model(i)}];
+    if (!entry.bound)
+      entry.bound = std::make_unique<internal::AccelerationBound>(
+          model_.agent_model(i), model_.held_inertia(i, sample->q[i], held, held >= 0 ? sample->object_pose[held] : Pose::Identity()),
+          effort_limits(i), options_.gravity);
+    // A(v + a h/2) grows with v and h: a fixed point found for (v_cert, h_cert) also holds for every
+    // smaller speed and interval. Reuse it; when exceeded, certify a 25 % wider range.
+    if (entry.a.size() != n || !(v_end.array() <= entry.v.array()).all() || h > entry.h) {
+      const Eigen::VectorXd wider = entry.v.size() == n ? entry.v.cwiseMax(1.25 * v_end) : Eigen::VectorXd(1.25 * v_end);
+      entry.a = settled_acceleration(*entry.bound, wider, std::max(entry.h, h));
+      entry.v = wider;
+      entry.h = std::max(entry.h, h);
+      if (!entry.a.allFinite()) {
+        // The wider range does not settle: certify this interval's own range only, and keep no certificate.
+        entry.a = settled_acceleration(*entry.bound, v_end, h);
+        a = a.cwiseMax(entry.a);
+        entry.a.resize(0);
+        entry.v.resize(0);
+        entry.h = 0;
+        continue;
+      }
+    }
+    a = a.cwiseMax(entry.a);
+  }
+  largest_acceleration_[i] = largest_acceleration_[i].cwiseMax(a);
+  return a;
+}
+
+Eigen::VectorXd Checker::effort_limits(int i) const {
+  // The torque bound is what the plant clamped to (the sidecar's effort_limits), not what the URDF
+  // says: unknown (+inf, so no finite acceleration bound) when the sidecar does not record it.
+  const int n = model_.agent_model(i).num_positions();
+  if (trajectory_.effort_limits.empty()) return Eigen::VectorXd::Constant(n, INFINITY);
+  return trajectory_.effort_limits[i];
+}
+
+void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted) {
+  const TrajectorySample& s0 = samples_[k - 1];
+  const TrajectorySample& s1 = samples_[k];
+  for (const auto& agent : untrusted.agents) {
+    const std::string& joint = model_.agent_model(agent.agent).joint_of_position(agent.coordinate).name;
+    const std::string why = std::isfinite(agent.bound)
+                                ? "recorded mean acceleration " + full_precision(agent.mean_acceleration) + " of joint " +
+                                      joint + " exceeds the bound " + full_precision(agent.bound) +
+                                      ": the data contradict the model, nothing between these samples is proven for this agent"
+                                : trajectory_.effort_limits.empty()
+                                      ? "no acceleration bound: the trajectory's sidecar records no effort_limits (the "
+                                        "torques the plant clamped to), and --max-acceleration was not given"
+                                      : "no finite acceleration bound for joint " + joint +
+                                            " at this sampling (the speed range the bound allows between samples keeps growing)";
+    const Eigen::VectorXd q = s1.q[agent.agent];
+    PartsFn parts = [this, agent, q]() {
+      BodyPart p;
+      p.kind = "agent";
+      p.name = s_.agents[agent.agent].name;
+      p.joint = model_.agent_model(agent.agent).joint_of_position(agent.coordinate).name;
+      p.q = q;
+      return std::vector<BodyPart>{p};
+    };
+    record({"acceleration-bound", agent.agent, agent.coordinate, -1, true, "", true}, static_cast<long>(k), s1.round, s1.t,
+           -agent.mean_acceleration, -agent.bound, "mean acceleration", parts, why, s0.t);
+  }
+  for (int j : untrusted.moving_free_objects) {
+    PartsFn parts = [this, j, &s1]() {
+      BodyPart p;
+      p.kind = "object";
+      p.name = s_.objects[j].name;
+      p.X_WO = s1.object_pose[j];
+      return std::vector<BodyPart>{p};
+    };
+    record({"free-object", j, -1, -1, true, "", true}, static_cast<long>(k), s1.round, s1.t, 0, 0, "", parts,
+           "a free object moved between these samples (or one grasped between them moved farther than its grasper "
+           "allows): its motion is not bounded, so nothing involving it is proven here",
+           s0.t);
+  }
+}
+
 void Checker::check_interval(std::size_t k, RoundReport& round_report) {
   const TrajectorySample& s0 = samples_[k - 1];
   const TrajectorySample& s1 = samples_[k];
   if (!(s1.t > s0.t)) return;  // two samples at one instant: both were checked, nothing lies between
-  if (prover_.begin_interval(s0, s1, E_prev_)) ++report_.acceleration_bound_exceeded;
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) acceleration_bound(static_cast<int>(i), k);
+  const internal::IntervalProver::Untrusted& untrusted = prover_.begin_interval(s0, s1, E_prev_, acceleration_);
+  if (!untrusted.agents.empty()) ++report_.acceleration_bound_exceeded;
+  report_untrusted(k, untrusted);
   check_joint_limits_between(k);
   const std::size_t n = items_.size();
   if (!values_prev_valid_) {
@@ -645,10 +829,12 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     exact_prev_.assign(n, 0);
     for (std::size_t m = 0; m < n; ++m) value_prev_[m] = evaluator_.lower_bound(items_[m], E_prev_);
   }
-  bool bisected = false, failed = false;
+  bool bisected = false;
+  bool failed = !untrusted.agents.empty() || !untrusted.moving_free_objects.empty();
   for (std::size_t m = 0; m < n; ++m) {
     const Item& item = items_[m];
     if (prover_.covered(item, value_prev_[m], value_[m])) continue;
+    if (!prover_.bounded(item.a) || (item.b >= 0 && !prover_.bounded(item.b))) continue;  // reported above
     if (!exact_prev_[m]) value_prev_[m] = evaluator_.value(item, E_prev_), exact_prev_[m] = 1;
     if (!exact_[m]) value_[m] = evaluator_.value(item, E_), exact_[m] = 1;
     const internal::IntervalOutcome outcome = prover_.prove(item, value_prev_[m], value_[m]);
@@ -678,11 +864,12 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     };
     const std::string detail =
         outcome.status == Status::kContact
-            ? "the interpolated configuration violates the clause between two samples"
+            ? "between two samples the clause is violated at every configuration the motion bounds allow"
             : "clearance not provable between samples: " + quantity_of(item) + " " + full_precision(outcome.value) +
                   " at the interpolated configuration, minus the motion allowance, leaves " + full_precision(outcome.margin);
     record_item(item, static_cast<long>(k), s1.round, outcome.t,
-                outcome.status == Status::kContact ? outcome.value : outcome.margin, true, parts, detail);
+                outcome.status == Status::kContact ? outcome.value : outcome.margin, true, parts, detail,
+                outcome.status != Status::kContact);
   }
   if (failed)
     ++round_report.intervals_failed;
@@ -690,6 +877,31 @@ void Checker::check_interval(std::size_t k, RoundReport& round_report) {
     ++round_report.intervals_bisected;
   else
     ++round_report.intervals_direct;
+}
+
+void Checker::state_bounds() {
+  auto list = [](const Eigen::VectorXd& v) {
+    std::string text;
+    for (Eigen::Index j = 0; j < v.size(); ++j) text += (j ? ", " : "") + full_precision(v[j]);
+    return "[" + text + "]";
+  };
+  if (options_.max_joint_acceleration > 0) {
+    report_.bounds.push_back("assumed (--max-acceleration): |qdd_j| <= " + full_precision(options_.max_joint_acceleration) +
+                             " m/s^2 or rad/s^2 for every joint");
+  } else {
+    for (const auto& [key, entry] : bounds_)
+      report_.bounds.push_back((std::get<0>(key) >= 0 ? s_.agents[std::get<0>(key)].name + " holding " + s_.objects[std::get<1>(key)].name
+                                                      : "every agent of model " + std::get<2>(key)->name() + " holding nothing") +
+                               ": |qdd| <= A(|qd|) from its URDF (" + entry.bound->basis() + "), assuming its joint torques within " +
+                               "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and no contact force on it");
+    for (std::size_t i = 0; i < s_.agents.size(); ++i)
+      report_.bounds.push_back(s_.agents[i].name + ": largest acceleration bound used over an interval " +
+                               list(largest_acceleration_[i]) + " (m/s^2, rad/s^2)");
+  }
+  report_.bounds.push_back("free objects: proven only over intervals where their recorded pose does not change and no body "
+                           "comes into contact (gravity balanced by the ground); an object grasped between two samples rests until the "
+                           "grasp (its grasper passes through it until the rigid attach, as in the plant) and then moves "
+                           "rigidly with the grasper's end-effector");
 }
 
 Report Checker::run() {
@@ -701,6 +913,11 @@ Report Checker::run() {
   prepare_rounds();
   E_.resize(model_.num_elements());
   sides_.assign(static_cast<std::size_t>(model_.num_elements()) * s_.regions.size(), SideRecord{});
+  acceleration_.resize(s_.agents.size());
+  grasp_reference_.assign(s_.agents.size(), Pose::Identity());
+  largest_acceleration_.clear();
+  for (const scenario::Agent& agent : s_.agents)
+    largest_acceleration_.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
   owner_.assign(s_.objects.size(), -1);
 
   report_.rounds.resize(rules_.size());
@@ -736,6 +953,8 @@ Report Checker::run() {
     }
     if (round_start) check_boundary(k, rules, true);
     check_grasp_columns(k, rules);
+    check_grasp_rigidity(k);
+    if (k > 0) check_repeated_time(k);
     check_joint_limits(k, round_report);
     evaluate_items(k, round_report);
     if (options_.strict && k > 0) check_interval(k, round_report);
@@ -746,6 +965,7 @@ Report Checker::run() {
     exact_prev_.swap(exact_);
     values_prev_valid_ = true;
   }
+  if (options_.strict) state_bounds();
   for (const Violation& v : report_.unproven)
     if (v.round >= 0 && v.round < static_cast<int>(report_.rounds.size())) {
       report_.rounds[v.round].verdict = Verdict::kUnproven;
@@ -779,6 +999,8 @@ Report verify(const Scenario& scenario, const Trajectory& trajectory, const std:
   require_option(options.max_joint_acceleration >= 0, "max_joint_acceleration", ">= 0", options.max_joint_acceleration);
   require_option(options.min_subinterval > 0, "min_subinterval", "> 0", options.min_subinterval);
   require_option(options.max_bisection_depth >= 0, "max_bisection_depth", ">= 0", options.max_bisection_depth);
+  for (int axis = 0; axis < 3; ++axis)
+    require_option(std::isfinite(options.gravity[axis]), "gravity", "finite", options.gravity[axis]);
   Checker checker(scenario, trajectory, expected_rounds, options);
   return checker.run();
 }

@@ -315,8 +315,36 @@ TEST(VerifierLtl, CleanGraspPassesInBothModes) {
   const Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 3, 0.01));
   const Report sample = run(s, trajectory, grasp_rounds(), false);
   EXPECT_TRUE(sample.pass) << why(sample);
-  const Report strict = run(s, trajectory, grasp_rounds(), true);
+  // θ turns 2.47 rad in 2 s: min-jerk peak 5.77·2.47/4 = 3.6 rad/s².
+  const Report strict = run(s, trajectory, grasp_rounds(), true, kFastAcceleration);
   EXPECT_TRUE(strict.pass) << why(strict);
+  // Below the recorded mean acceleration the data contradict the assumption: unproven, not pass.
+  const Report contradicted = run(s, trajectory, grasp_rounds(), true, kSlowAcceleration);
+  EXPECT_EQ(contradicted.verdict, Verdict::kUnproven) << why(contradicted);
+  ASSERT_FALSE(contradicted.unproven.empty());
+  EXPECT_EQ(contradicted.unproven[0].clause, "acceleration-bound");
+}
+
+TEST(VerifierLtl, GraspBetweenTwoSamplesIsBoundedByTheGrasper) {
+  // The grasp column switches between the samples at 2.00 s (free, at rest) and 2.01 s (held): the
+  // object is bounded by its grasper's motion over that interval, not reported as a free object moving.
+  const Scenario& s = ltl();
+  SyntheticRound round = grasp_round();
+  round.grasp = [](double t, int agent) { return agent == 0 && t >= 2.005 ? 0 : -1; };
+  const Trajectory trajectory = testing::make_trajectory(s, round, testing::uniform_times(0, 3, 0.01));
+  const Report strict = run(s, trajectory, grasp_rounds(), true, kFastAcceleration);
+  EXPECT_EQ(strict.verdict, Verdict::kPass) << why(strict);
+  // Held from 2.01 s on 5 cm away from where it rested: farther than the grasper moved in 10 ms, so the
+  // data contradict the grasp and that interval is not proven.
+  Trajectory jumped = trajectory;
+  for (scenario::TrajectorySample& sample : jumped.samples)
+    if (sample.t > 2.005) sample.object_pose[0].translation().x() += 0.05;
+  const Report contradicted = run(s, jumped, grasp_rounds(), true, kFastAcceleration);
+  EXPECT_EQ(contradicted.verdict, Verdict::kUnproven) << why(contradicted);
+  const bool reported = std::any_of(contradicted.unproven.begin(), contradicted.unproven.end(), [](const Violation& v) {
+    return v.clause == "free-object" && involves(v, "o1") && v.t_first <= 2.0 + 1e-9 && v.t_last >= 2.01 - 1e-9;
+  });
+  EXPECT_TRUE(reported) << why(contradicted);
 }
 
 TEST(VerifierLtl, GraspOfADistantObject) {
@@ -369,7 +397,10 @@ TEST(VerifierLtl, StrictModeIsSoundWhenTheInterpolationMissesTheFault) {
   const Trajectory sparse = testing::make_trajectory(s, round, times_outside(20, 0.01, outside, 0.01));
   EXPECT_TRUE(run(s, sparse, swap_rounds(), false).pass);
   const Report strict = run(s, sparse, swap_rounds(), true);
-  const Violation* v = find(strict, "workspace", {"a1"}, 0.5 * (t_first + t_last), 0.5 * (t_last - t_first));
+  EXPECT_FALSE(strict.pass);  // fail or unproven, never pass
+  const Violation* v = nullptr;
+  for (const Violation& w : strict.unproven)
+    if (w.clause == "workspace" && involves(w, "a1") && w.t_first <= t_last && w.t_last >= t_first) v = &w;
   ASSERT_NE(v, nullptr) << why(strict);
   EXPECT_TRUE(v->between_samples);
 }

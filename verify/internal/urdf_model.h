@@ -48,6 +48,7 @@ class UrdfModel {
   /// children in document order (docs/formats.md), as the trajectory's q columns are.
   static UrdfModel read(const std::filesystem::path& path);
 
+  const std::string& name() const { return name_; }  ///< <robot name>
   int num_positions() const { return num_positions_; }
   const std::vector<UrdfLink>& links() const { return links_; }
   /// Topological order: a joint's parent link is the root or the child of an earlier joint.
@@ -61,8 +62,13 @@ class UrdfModel {
   /// of mass), so that the kinetic energy is ½ q̇ᵀB(q)q̇. The bodies are the links and `attached` ones
   /// (a held object, rigid with one link: the coupled B̄ of Def. 4).
   Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q, const std::vector<AttachedInertia>& attached = {}) const;
+  /// ½ q̇ᵀB(q)q̇ without forming B: link velocities propagated from the root (the per-sample check
+  /// of Lemma 1). X_WL: scratch, the link poses at q on return.
+  double kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const std::vector<AttachedInertia>& attached,
+                        std::vector<Pose>& X_WL) const;
 
  private:
+  std::string name_;
   std::vector<UrdfLink> links_;
   std::vector<UrdfJoint> joints_;
   std::vector<int> joint_of_position_;
