@@ -10,8 +10,8 @@
 #include "pipeline/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
-#include "ltl/formula.h"
-#include "ltl/planner.h"
+#include "ltl/automata/formula.h"
+#include "ltl/planning/planner.h"
 #include "scenario/scenario.h"
 
 namespace ferry::app {

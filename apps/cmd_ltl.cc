@@ -8,11 +8,11 @@
 #include "apps/command_registry.h"
 #include "common/echoed.h"
 #include "common/errors.h"
-#include "ltl/containment.h"
-#include "ltl/formula.h"
-#include "ltl/hoa.h"
-#include "ltl/rewrite.h"
-#include "ltl/translate.h"
+#include "ltl/automata/containment.h"
+#include "ltl/automata/formula.h"
+#include "ltl/automata/hoa.h"
+#include "ltl/automata/rewrite.h"
+#include "ltl/automata/translate.h"
 
 namespace ferry::app {
 namespace {

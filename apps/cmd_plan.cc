@@ -12,8 +12,8 @@
 #include "pipeline/plan_problem.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
-#include "ltl/plan_io.h"
-#include "ltl/planner.h"
+#include "ltl/planning/plan_io.h"
+#include "ltl/planning/planner.h"
 #include "scenario/scenario.h"
 
 namespace ferry::app {

@@ -9,7 +9,7 @@
 #include "apps/option_checks.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
-#include "ltl/plan_io.h"
+#include "ltl/planning/plan_io.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
 #include "verify/verifier.h"

@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
-#include "ltl/planner.h"
+#include "ltl/planning/planner.h"
 
 namespace {
 

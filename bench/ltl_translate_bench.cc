@@ -1,4 +1,4 @@
-// LTL → Büchi translation (ltl/translate.h): time and automaton sizes for the standard families.
+// LTL → Büchi translation (ltl/automata/translate.h): time and automaton sizes for the standard families.
 // Sizes are reported as counters (tgba_states, tgba_sets, ba_states, ba_edges); they are
 // deterministic, so every run reproduces them. The comparison with Spin's LTL2BA-derived
 // translator is printed by tests/ltl/crosscheck_test.cc (NoPatternFamilyIsLargerThanSpin).
@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "ltl/formula.h"
-#include "ltl/translate.h"
+#include "ltl/automata/formula.h"
+#include "ltl/automata/translate.h"
 
 namespace {
 

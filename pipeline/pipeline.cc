@@ -9,7 +9,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
-#include "ltl/plan_io.h"
+#include "ltl/planning/plan_io.h"
 #include "navfn/round_executor.h"
 #include "pipeline/number_text.h"
 #include "pipeline/plan_problem.h"

@@ -16,8 +16,8 @@
 
 #include "common/output_folder.h"
 #include "common/round_status.h"
-#include "ltl/planner.h"
-#include "ltl/planning_problem.h"
+#include "ltl/planning/planner.h"
+#include "ltl/planning/planning_problem.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
 #include "verify/verifier.h"

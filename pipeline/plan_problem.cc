@@ -2,7 +2,7 @@
 
 #include "common/read_file.h"
 #include "common/errors.h"
-#include "ltl/hoa.h"
+#include "ltl/automata/hoa.h"
 
 namespace ferry::pipeline {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "ltl/plan_io.h"
-#include "ltl/planner.h"
-#include "ltl/planning_problem.h"
+#include "ltl/planning/plan_io.h"
+#include "ltl/planning/planner.h"
+#include "ltl/planning/planning_problem.h"
 #include "scenario/scenario.h"
 
 namespace ferry::pipeline {

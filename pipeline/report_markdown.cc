@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "ltl/planner.h"
+#include "ltl/planning/planner.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 #include "scenario/plan_actions.h"

@@ -75,7 +75,7 @@ using ferry::Round;
 using ferry::action_name;
 
 /// The most regions a scenario may have: the transition system of Def. 7 keeps the regions in use as
-/// one bit each of a 32-bit word (ltl/transition_system.h). Checked before any other work, so that a
+/// one bit each of a 32-bit word (ltl/planning/transition_system.h). Checked before any other work, so that a
 /// hostile count costs nothing; agents and objects are at most one per region, so at most this too.
 inline constexpr int kMaxRegions = 32;
 

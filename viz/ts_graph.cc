@@ -14,7 +14,7 @@
 #include "common/atomic_file.h"
 #include "common/read_file.h"
 #include "common/errors.h"
-#include "ltl/plan_io.h"
+#include "ltl/planning/plan_io.h"
 
 namespace ferry::viz {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // Figure 3: the transition system of Def. 7 as a graph laid out by Graphviz, read from the DOT file
-// the planner writes (`ferry plan --dot`, ltl/plan_io.h), restyled like the paper's figure: states
+// the planner writes (`ferry plan --dot`, ltl/planning/plan_io.h), restyled like the paper's figure: states
 // labelled (π_k1, π_k2, π_ko1, AG_1, AG_2), the initial state green, unreachable states red, the
 // plan's prefix and cycle highlighted. docs/figures.md lists what is read from the DOT:
 //   - node `s0`, or a node with initial="true": the initial state;

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "ltl/formula.h"
-#include "ltl/translate.h"
+#include "ltl/automata/formula.h"
+#include "ltl/automata/translate.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,11 +1,11 @@
-// Any text as a plan.json (ltl/plan_io.h): parsed or rejected with an InputError. An accepted plan's
+// Any text as a plan.json (ltl/planning/plan_io.h): parsed or rejected with an InputError. An accepted plan's
 // rounds are the projection of its states (the reader checks it); here they must also be as many as
 // the states give.
 #include <cstdint>
 #include <string>
 
 #include "common/errors.h"
-#include "ltl/plan_io.h"
+#include "ltl/planning/plan_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -40,9 +40,15 @@ for module in "${!allowed[@]}"; do
       Eigen/*) ;;
       *[./]*) report "$file:$line: public header includes <$include>: third-party types belong in .cc files or internal/" ;;
     esac
-  done < <(find "$module" -maxdepth 1 -name '*.h' -print0 | xargs -0 -r grep -HnoE '^#include <[^>]+>' |
+  done < <(find "$module" -name '*.h' -not -path '*/internal/*' -print0 | xargs -0 -r grep -HnoE '^#include <[^>]+>' |
            sed -E 's/^([^:]+):([0-9]+):#include <([^>]+)>/\1:\2:\3/')
 done
+
+# Inside ltl/, planning/ builds on automata/ and never the reverse.
+while IFS=: read -r file line include; do
+  report "$file:$line: ltl/automata/ must not include $include (planning builds on the automata, not the reverse)"
+done < <(grep -rHnoE --include='*.h' --include='*.cc' '^#include "ltl/planning/[^"]+"' ltl/automata |
+         sed -E 's/^([^:]+):([0-9]+):#include "([^"]+)"/\1:\2:\3/')
 
 if [ "$violations" -gt 0 ]; then
   echo "layering: $violations violations of docs/architecture.md"

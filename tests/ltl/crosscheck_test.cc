@@ -1,4 +1,4 @@
-// ltlcross-style cross-checks of the translator (ltl/translate.h) against two independent
+// ltlcross-style cross-checks of the translator (ltl/automata/translate.h) against two independent
 // translators from Debian (lbt: GPVW tableau; spin -f: LTL2BA-derived) and against the lasso
 // evaluator. For a formula φ with A = ours and B = theirs, both A(φ) × B(¬φ) and B(φ) × A(¬φ)
 // must be empty; A(φ) must accept exactly the sampled lassos that satisfy φ.
@@ -12,7 +12,7 @@
 
 #include "external_translators.h"
 #include "lasso_evaluator.h"
-#include "ltl/translate.h"
+#include "ltl/automata/translate.h"
 #include "omega_oracle.h"
 #include "random_formulas.h"
 

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "ltl/automaton.h"
-#include "ltl/formula.h"
+#include "ltl/automata/automaton.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl::testing {
 

@@ -1,6 +1,6 @@
-// Parser and printer of ltl/formula.h: both syntaxes, Spot's precedences, located diagnostics,
+// Parser and printer of ltl/automata/formula.h: both syntaxes, Spot's precedences, located diagnostics,
 // bounded recursion, printing that parses back to the same formula.
-#include "ltl/formula.h"
+#include "ltl/automata/formula.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
-// HOA v1 writer and reader (ltl/hoa.h).
+// HOA v1 writer and reader (ltl/automata/hoa.h).
 #include <fstream>
 #include <iterator>
-#include "ltl/hoa.h"
+#include "ltl/automata/hoa.h"
 
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
-#include "ltl/translate.h"
+#include "ltl/automata/translate.h"
 #include "omega_oracle.h"
 
 namespace ferry::ltl {

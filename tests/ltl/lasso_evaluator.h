@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ltl/formula.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl::testing {
 

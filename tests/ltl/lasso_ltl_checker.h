@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "ltl/automaton.h"
-#include "ltl/formula.h"
+#include "ltl/automata/automaton.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl::testing {
 

@@ -3,7 +3,7 @@
 // written independently of ltl/reduce.* and ltl/translate.* (its own product construction and its
 // own strongly-connected-component search), so that it can judge them.
 #include "lasso_evaluator.h"
-#include "ltl/automaton.h"
+#include "ltl/automata/automaton.h"
 
 namespace ferry::ltl::testing {
 

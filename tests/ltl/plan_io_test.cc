@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
-#include "ltl/formula.h"
-#include "ltl/plan_io.h"
-#include "ltl/translate.h"
+#include "ltl/automata/formula.h"
+#include "ltl/planning/plan_io.h"
+#include "ltl/automata/translate.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {

@@ -4,9 +4,10 @@
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
-#include "ltl/formula.h"
-#include "ltl/planner.h"
-#include "ltl/translate.h"
+#include "ltl/automata/formula.h"
+#include "ltl/planning/internal/lasso_search.h"
+#include "ltl/planning/planner.h"
+#include "ltl/automata/translate.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "lasso_ltl_checker.h"
-#include "ltl/formula.h"
-#include "ltl/planner.h"
+#include "ltl/automata/formula.h"
+#include "ltl/planning/planner.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {

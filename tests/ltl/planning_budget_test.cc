@@ -2,8 +2,8 @@
 // budget_exceeded, naming the limit and the TS size reached, before the machine's memory runs out.
 #include <gtest/gtest.h>
 
-#include "ltl/hoa.h"
-#include "ltl/planner.h"
+#include "ltl/automata/hoa.h"
+#include "ltl/planning/planner.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {

@@ -1,6 +1,6 @@
 #pragma once
 // Planning problems shared by the ltl planning tests.
-#include "ltl/planning_problem.h"
+#include "ltl/planning/planning_problem.h"
 
 namespace ferry::ltl::testing {
 

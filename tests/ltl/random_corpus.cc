@@ -12,7 +12,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "ltl/translate.h"
+#include "ltl/automata/translate.h"
 #include "random_formulas.h"
 
 int main(int argc, char** argv) {

@@ -3,7 +3,7 @@
 // operator of the Spot syntax, a chosen size, propositions p0 … p(n-1).
 #include <random>
 
-#include "ltl/formula.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl::testing {
 

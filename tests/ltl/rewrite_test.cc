@@ -1,13 +1,13 @@
-// Rewriting (ltl/rewrite.h): the rules named in the header, and equivalence of every rewritten
+// Rewriting (ltl/automata/rewrite.h): the rules named in the header, and equivalence of every rewritten
 // formula with its original on random lassos judged by the independent evaluator.
-#include "ltl/rewrite.h"
+#include "ltl/automata/rewrite.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "lasso_evaluator.h"
-#include "ltl/containment.h"
+#include "ltl/automata/containment.h"
 #include "random_formulas.h"
 
 namespace ferry::ltl {

@@ -4,7 +4,7 @@
 // ltl_random_corpus, see random_corpus.cc). Language correctness is crosscheck_test's business.
 #include <gtest/gtest.h>
 
-#include "ltl/translate.h"
+#include "ltl/automata/translate.h"
 #include "size_corpus.h"
 
 namespace ferry::ltl {

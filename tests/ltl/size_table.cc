@@ -14,8 +14,8 @@
 #include <string>
 
 #include "common/errors.h"
-#include "ltl/formula.h"
-#include "ltl/translate.h"
+#include "ltl/automata/formula.h"
+#include "ltl/automata/translate.h"
 #include "size_corpus.h"
 
 namespace {

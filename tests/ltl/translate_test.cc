@@ -1,17 +1,17 @@
-// Translator sizes and input checks (ltl/translate.h). Language correctness is the business of
+// Translator sizes and input checks (ltl/automata/translate.h). Language correctness is the business of
 // crosscheck_test.cc; here: the size targets of the brief, the error paths and the guard algebra.
-#include "ltl/translate.h"
+#include "ltl/automata/translate.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "common/errors.h"
-#include "ltl/guard_algebra.h"
+#include "ltl/automata/guard_algebra.h"
 #include "lasso_evaluator.h"
-#include "ltl/reduce.h"
-#include "ltl/rewrite.h"
-#include "ltl/wdba.h"
+#include "ltl/automata/reduce.h"
+#include "ltl/automata/rewrite.h"
+#include "ltl/automata/wdba.h"
 #include "omega_oracle.h"
 #include "random_formulas.h"
 

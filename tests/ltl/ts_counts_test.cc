@@ -4,7 +4,7 @@
 
 #include <tuple>
 
-#include "ltl/transition_system.h"
+#include "ltl/planning/transition_system.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {

@@ -7,7 +7,7 @@
 #include <tuple>
 
 #include "common/errors.h"
-#include "ltl/transition_system.h"
+#include "ltl/planning/transition_system.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {

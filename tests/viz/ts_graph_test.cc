@@ -12,8 +12,8 @@
 #include "common/atomic_file.h"
 #include "common/read_file.h"
 #include "common/errors.h"
-#include "ltl/plan_io.h"
-#include "ltl/planner.h"
+#include "ltl/planning/plan_io.h"
+#include "ltl/planning/planner.h"
 #include "support/scratch_folder.h"
 #include "viz/image.h"
 #include "viz_test_support.h"
@@ -83,7 +83,7 @@ TEST_F(TsGraph, PngIsAPictureOfTheGraph) {
   EXPECT_GT(testing::distinct_colours(image), 20);
 }
 
-// The paper's Sec. 5 problem planned by ltl/, its DOT and plan.json written by ltl/plan_io.h: the
+// The paper's Sec. 5 problem planned by ltl/, its DOT and plan.json written by ltl/planning/plan_io.h: the
 // figure must have the 8 reachable states and 16 transitions of Fig. 3 (docs/math.md §6.2) and agree with
 // the plan file.
 ltl::PlanningProblem paper_fig3_problem() {

@@ -7,8 +7,8 @@
 // on every finite continuation (DFA minimization) then gives a small, often minimal, WDBA.
 #include <optional>
 
-#include "ltl/automaton.h"
-#include "ltl/formula.h"
+#include "ltl/automata/automaton.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl {
 

@@ -5,8 +5,8 @@
 
 #include "common/echoed.h"
 #include "common/errors.h"
-#include "ltl/formula.h"
-#include "ltl/internal/text_cursor.h"
+#include "ltl/automata/formula.h"
+#include "ltl/automata/internal/text_cursor.h"
 
 namespace ferry::ltl {
 namespace {

@@ -1,4 +1,4 @@
-#include "ltl/planner.h"
+#include "ltl/planning/planner.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,10 +11,11 @@
 
 #include "common/echoed.h"
 #include "common/errors.h"
-#include "ltl/formula.h"
-#include "ltl/internal/pair_key_table.h"
-#include "ltl/region_relaxation.h"
-#include "ltl/translate.h"
+#include "ltl/automata/formula.h"
+#include "ltl/planning/internal/lasso_search.h"
+#include "ltl/planning/internal/pair_key_table.h"
+#include "ltl/planning/internal/region_relaxation.h"
+#include "ltl/automata/translate.h"
 
 namespace ferry::ltl {
 namespace {
@@ -339,47 +340,68 @@ std::vector<double> agent_distances_to(TransitionSystem& ts, const std::vector<i
 // more round unless it is at x already. A prefix node must still pay for a cycle and for reaching
 // every mark (prefix_bound below). Each bound is the optimum of a relaxation, so it drops by at most
 // the cost of a round; nodes are reopened anyway if a cheaper path turns up.
-Lasso find_cheapest_lasso(Product& product, double beta) {
-  TransitionSystem& ts = product.ts();
-  ts.explore_all();
-  Lasso result;
-  LapRelations laps(product);
-  constexpr std::uint32_t kMoved = 1u << 31;
-  // A node and its slot in the table's index (at most half full: two slots of a key pair and id).
-  constexpr std::uint64_t kBytesPerNode = sizeof(Node) + 2 * (2 * sizeof(std::uint64_t) + sizeof(std::uint32_t));
-  const int num_states = ts.num_discovered();
-  const double min_round = ts.min_transition_cost();
+namespace {
 
-  std::vector<int> letter(num_states);
-  for (int s = 0; s < num_states; ++s) letter[s] = laps.letter_id(ts.label(s));
-  // collecting[k]: the states whose label lets the automaton collect mark k.
-  const int m = product.num_marks();
-  std::vector<std::vector<int>> collecting(m);
-  for (int s = 0; s < num_states; ++s)
-    for (std::uint32_t bits = laps.letter_marks(letter[s]); bits != 0; bits &= bits - 1)
-      collecting[__builtin_ctz(bits)].push_back(s);
-  bool every_mark_reachable = true;
-  for (int k = 0; k < m; ++k) every_mark_reachable = every_mark_reachable && !collecting[k].empty();
+constexpr std::uint32_t kMoved = 1u << 31;  // cycle layer: the walk has made at least one round
 
-  // Marks of the form "entity in region" are bounded by the region relaxation; for the others,
-  // D[i][k][s] is agent i's share of the least cost from s to a state that collects mark k. A
-  // round's cost is the sum of the agents' shares, so these bounds of the agents add up: agent i
-  // must itself pay D[i][k] to help reach T_k, whoever else moves.
-  RegionRelaxation relaxation(ts, collecting);
-  const std::uint32_t other_marks = relaxation.unclassified_marks();
-  const int num_agents = ts.num_agents();
-  std::vector<std::vector<std::vector<double>>> D(num_agents, std::vector<std::vector<double>>(m));
-  for (int k = 0; k < m; ++k)
-    if ((other_marks >> k & 1) && !collecting[k].empty())
-      for (int i = 0; i < num_agents; ++i) D[i][k] = agent_distances_to(ts, collecting[k], i);
-  auto other_marks_cycle = [&](int x, int y, std::uint32_t unseen) {
+// The lower bounds of the search (the comment above): per TS state its letter and, per mark, the
+// states that collect it; the region relaxation for marks of the form "entity in region" and the
+// agents' shares D[i][k] of the cost to reach the others.
+class LassoBounds {
+ public:
+  LassoBounds(Product& product, LapRelations& laps, double beta)
+      : ts_(product.ts()), beta_(beta), num_states_(ts_.num_discovered()),
+        min_round_(ts_.min_transition_cost()), letter_(num_states_), collecting_(product.num_marks()),
+        relaxation_(ts_, collect_marks(laps)), other_marks_(relaxation_.unclassified_marks()),
+        prefix_bound_of_(num_states_, std::numeric_limits<double>::quiet_NaN()) {
+    const int m = product.num_marks();
+    for (int k = 0; k < m; ++k) every_mark_reachable_ = every_mark_reachable_ && !collecting_[k].empty();
+    // A round's cost is the sum of the agents' shares, so these bounds of the agents add up: agent
+    // i must itself pay D[i][k] to help reach T_k, whoever else moves.
+    D_.assign(ts_.num_agents(), std::vector<std::vector<double>>(m));
+    for (int k = 0; k < m; ++k)
+      if ((other_marks_ >> k & 1) && !collecting_[k].empty())
+        for (int i = 0; i < ts_.num_agents(); ++i) D_[i][k] = agent_distances_to(ts_, collecting_[k], i);
+    // Every cycle costs at least `least_cycle_` (the bound at its own start); a prefix node s must
+    // still pay for one: d(s, x) + β·C(x) ≥ [d(s, x) + C(x)] + (β − 1)·C(x), where the bracket is a
+    // run from s that collects every mark (≥ future_cost(s)) and C(x) ≥ least_cycle_.
+    if (every_mark_reachable_)
+      for (int x = 0; x < num_states_; ++x)
+        least_cycle_ = std::min(least_cycle_, cycle_bound(x, x, product.all_marks(), false) / beta_);
+  }
+
+  int letter(int state) const { return letter_[state]; }
+
+  // A cycle at anchor x, now at y, still missing the marks `unseen`; `moved`: it made a round.
+  double cycle_bound(int x, int y, std::uint32_t unseen, bool moved) {
+    const double walk = std::max(other_marks_cycle(x, y, unseen), relaxation_.cycle_cost(x, y, unseen));
+    return beta_ * std::max(walk, (moved && y == x) ? 0.0 : min_round_);
+  }
+
+  // A prefix node at TS state s: it must still reach every mark and pay for a cycle (cached).
+  double prefix_bound(int s) {
+    if (std::isnan(prefix_bound_of_[s])) prefix_bound_of_[s] = prefix_bound_uncached(s);
+    return prefix_bound_of_[s];
+  }
+
+ private:
+  // Fills letter_ and collecting_[k], the states whose label lets the automaton collect mark k.
+  const std::vector<std::vector<int>>& collect_marks(LapRelations& laps) {
+    for (int s = 0; s < num_states_; ++s) letter_[s] = laps.letter_id(ts_.label(s));
+    for (int s = 0; s < num_states_; ++s)
+      for (std::uint32_t bits = laps.letter_marks(letter_[s]); bits != 0; bits &= bits - 1)
+        collecting_[__builtin_ctz(bits)].push_back(s);
+    return collecting_;
+  }
+
+  double other_marks_cycle(int x, int y, std::uint32_t unseen) const {
     double agents = 0;
-    for (int i = 0; i < num_agents; ++i) {
+    for (int i = 0; i < ts_.num_agents(); ++i) {
       double share = 0;
-      for (std::uint32_t bits = other_marks; bits != 0; bits &= bits - 1) {
+      for (std::uint32_t bits = other_marks_; bits != 0; bits &= bits - 1) {
         const int k = __builtin_ctz(bits);
-        if (collecting[k].empty()) continue;
-        const double dy = D[i][k][y], dx = D[i][k][x];
+        if (collecting_[k].empty()) continue;
+        const double dy = D_[i][k][y], dx = D_[i][k][x];
         if (unseen >> k & 1) share = std::max(share, dy + dx);  // reach T_k, then back to x
         // landmarks: the walk must get back to x
         if (std::isfinite(dy) && std::isfinite(dx)) share = std::max(share, std::abs(dy - dx));
@@ -387,142 +409,155 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
       agents += share;
     }
     return agents;
-  };
-  auto cycle_bound = [&](int x, int y, std::uint32_t unseen, bool moved) {
-    const double walk = std::max(other_marks_cycle(x, y, unseen), relaxation.cycle_cost(x, y, unseen));
-    return beta * std::max(walk, (moved && y == x) ? 0.0 : min_round);
-  };
-  // Every cycle costs at least `least_cycle` (the bound at its own start); a prefix node s must
-  // still pay for one: d(s, x) + β·C(x) ≥ [d(s, x) + C(x)] + (β − 1)·C(x), where the bracket is a
-  // run from s that collects every mark (≥ future_cost(s)) and C(x) ≥ least_cycle.
-  double least_cycle = std::numeric_limits<double>::infinity();
-  if (every_mark_reachable)
-    for (int x = 0; x < num_states; ++x)
-      least_cycle = std::min(least_cycle, cycle_bound(x, x, product.all_marks(), false) / beta);
-  auto prefix_bound_uncached = [&](int s) {
-    if (!every_mark_reachable) return std::numeric_limits<double>::infinity();
+  }
+
+  double prefix_bound_uncached(int s) {
+    if (!every_mark_reachable_) return std::numeric_limits<double>::infinity();
     double agents = 0;
-    for (int i = 0; i < num_agents; ++i) {
+    for (int i = 0; i < ts_.num_agents(); ++i) {
       double farthest = 0;
-      for (std::uint32_t bits = other_marks; bits != 0; bits &= bits - 1) farthest = std::max(farthest, D[i][__builtin_ctz(bits)][s]);
+      for (std::uint32_t bits = other_marks_; bits != 0; bits &= bits - 1) farthest = std::max(farthest, D_[i][__builtin_ctz(bits)][s]);
       agents += farthest;
     }
-    const double future = std::min(1.0, beta) * relaxation.future_cost(s) + std::max(0.0, beta - 1) * least_cycle;
-    return std::max({std::min(1.0, 2 * beta) * agents, beta * least_cycle, future});
-  };
-  std::vector<double> prefix_bound_of(num_states, std::numeric_limits<double>::quiet_NaN());
-  auto prefix_bound = [&](int s) {
-    if (std::isnan(prefix_bound_of[s])) prefix_bound_of[s] = prefix_bound_uncached(s);
-    return prefix_bound_of[s];
-  };
+    const double future = std::min(1.0, beta_) * relaxation_.future_cost(s) + std::max(0.0, beta_ - 1) * least_cycle_;
+    return std::max({std::min(1.0, 2 * beta_) * agents, beta_ * least_cycle_, future});
+  }
 
-  // One best-first search. f = g + weight · h: weight 1 is exact A*, a larger weight finds a good
-  // lasso fast. Nodes whose admissible estimate g + h reaches `bound` are never created, since they
-  // cannot beat a lasso already known to cost `bound`. Returns the lasso (canonical) and its cost.
-  struct Found {
-    std::vector<int> prefix, cycle;
-    double cost = std::numeric_limits<double>::infinity();
-  };
-  auto search = [&](double weight, double bound) {
-    NodeTable nodes;
-    EstimateCache pruned(4 * static_cast<std::size_t>(num_states));
-    std::priority_queue<QueueEntry> queue;
-    // `estimate()` gives the node's lower bound; it is called only for keys never estimated before.
-    auto relax = [&](std::uint64_t a, std::uint64_t b, double g, auto&& estimate, std::uint32_t parent) {
-      std::uint32_t id = nodes.find(a, b);
-      if (id == kNoNode) {
-        const double* known = pruned.find(a, b);
-        const double h = known != nullptr ? *known : estimate();
-        if (!(g + h < bound)) {  // also drops h = inf: some mark is out of reach this way
-          if (known == nullptr) pruned.put(a, b, h);
-          return;
-        }
-        id = nodes.add(a, b, h);
-        if (b == kPrefixLayer) ++result.product_states;
-      }
-      Node& n = nodes[id];
-      if (g < n.g && g + n.h < bound) {
-        n.g = g;
-        n.parent = parent;
-        queue.push({g + weight * n.h, g, id});
-      }
-    };
-    for (ProductState p : product.initial_states())
-      relax(p, kPrefixLayer, 0.0, [&] { return prefix_bound(product.ts_state(p)); }, kNoNode);
+  TransitionSystem& ts_;
+  double beta_;
+  int num_states_;
+  double min_round_;
+  std::vector<int> letter_;
+  std::vector<std::vector<int>> collecting_;
+  bool every_mark_reachable_ = true;
+  RegionRelaxation relaxation_;
+  std::uint32_t other_marks_;
+  std::vector<std::vector<std::vector<double>>> D_;
+  double least_cycle_ = std::numeric_limits<double>::infinity();
+  std::vector<double> prefix_bound_of_;
+};
 
-    std::uint32_t goal = kNoNode;
-    while (!queue.empty()) {
-      const QueueEntry top = queue.top();
-      queue.pop();
-      Node& node = nodes[top.node];
-      if (top.g > node.g) continue;  // a stale entry
-      if ((++result.search_nodes & 1023) == 0)
-        ts.check_budget(laps.bytes() + nodes.size() * kBytesPerNode + queue.size() * sizeof(QueueEntry));
-      const double g = node.g;
-      const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
+// A lasso found by one search, canonical, with its cost.
+struct FoundLasso {
+  std::vector<int> prefix, cycle;
+  double cost = std::numeric_limits<double>::infinity();
+};
 
-      if (key_b == kPrefixLayer) {
-        // Product successors (label of the entered state), one per distinct (s', q') whatever the
-        // number of parallel automaton edges.
-        const ProductState at = key_a;
-        const int s = product.ts_state(at), q = product.automaton_state(at);
-        for (std::uint32_t next : ts.successors(s)) {
-          const double cost = ts.cost(s, static_cast<int>(next));
-          const auto h = [&] { return prefix_bound(static_cast<int>(next)); };
-          for (int q_next = 0; q_next < laps.num_automaton_states(); ++q_next)
-            if (laps.letter_entry(letter[next], q, q_next))
-              relax(product.make(static_cast<int>(next), q_next), kPrefixLayer, g + cost, h, top.node);
-        }
-        if (product.may_reach_acceptance(q))
-          relax(at, static_cast<std::uint64_t>(s) << 32 | laps.identity(), g,
-                [&] { return cycle_bound(s, s, product.all_marks() & ~laps.marks_seen(laps.identity()), false); },
-                top.node);
-        continue;
+// One best-first search. f = g + weight · h: weight 1 is exact A*, a larger weight finds a good
+// lasso fast. Nodes whose admissible estimate g + h reaches `bound` are never created, since they
+// cannot beat a lasso already known to cost `bound`. Counts into `stats` (product states, nodes).
+FoundLasso search_lasso(Product& product, LapRelations& laps, LassoBounds& bounds, double beta, double weight, double bound,
+                        Lasso& stats) {
+  TransitionSystem& ts = product.ts();
+  // A node and its slot in the table's index (at most half full: two slots of a key pair and id).
+  constexpr std::uint64_t kBytesPerNode = sizeof(Node) + 2 * (2 * sizeof(std::uint64_t) + sizeof(std::uint32_t));
+  NodeTable nodes;
+  EstimateCache pruned(4 * static_cast<std::size_t>(ts.num_discovered()));
+  std::priority_queue<QueueEntry> queue;
+  // `estimate()` gives the node's lower bound; it is called only for keys never estimated before.
+  auto relax = [&](std::uint64_t a, std::uint64_t b, double g, auto&& estimate, std::uint32_t parent) {
+    std::uint32_t id = nodes.find(a, b);
+    if (id == kNoNode) {
+      const double* known = pruned.find(a, b);
+      const double h = known != nullptr ? *known : estimate();
+      if (!(g + h < bound)) {  // also drops h = inf: some mark is out of reach this way
+        if (known == nullptr) pruned.put(a, b, h);
+        return;
       }
-
-      const ProductState anchor = key_a;
-      const int x = product.ts_state(anchor);
-      const int at = static_cast<int>(key_b >> 32);
-      const auto word = static_cast<std::uint32_t>(key_b & 0xffffffffu);
-      const int relation = static_cast<int>(word & ~kMoved);
-      if ((word & kMoved) && at == x && laps.accepts_from(relation, product.automaton_state(anchor))) {
-        goal = top.node;
-        break;
-      }
-      for (std::uint32_t next : ts.successors(at)) {
-        const int next_relation = laps.step(relation, letter[next]);
-        const std::uint32_t unseen = product.all_marks() & ~laps.marks_seen(next_relation);
-        relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
-              g + beta * ts.cost(at, static_cast<int>(next)),
-              [&] { return cycle_bound(x, static_cast<int>(next), unseen, true); }, top.node);
-      }
+      id = nodes.add(a, b, h);
+      if (b == kPrefixLayer) ++stats.product_states;
     }
-    Found found;
-    if (goal == kNoNode) return found;
-    // Walk back: cycle-layer nodes down to the anchor's entry node, then the prefix layer.
-    std::vector<int> cycle_reversed, prefix_reversed;
-    std::uint32_t id = nodes[goal].parent;
-    for (; nodes[id].key_b != kPrefixLayer; id = nodes[id].parent)
-      cycle_reversed.push_back(static_cast<int>(nodes[id].key_b >> 32));
-    // `id` is the prefix node of the anchor itself: the cycle starts there, the prefix ends before.
-    for (id = nodes[id].parent; id != kNoNode; id = nodes[id].parent)
-      prefix_reversed.push_back(product.ts_state(nodes[id].key_a));
-    found.cycle.assign(cycle_reversed.rbegin(), cycle_reversed.rend());
-    found.prefix.assign(prefix_reversed.rbegin(), prefix_reversed.rend());
-    canonicalize(found.prefix, found.cycle);
-    found.cost = lasso_prefix_cost(ts, found.prefix, found.cycle) + beta * lasso_cycle_cost(ts, found.cycle);
-    // The canonical form is the same run, never dearer than the product lasso it came from.
-    FERRY_CHECK(found.cost <= nodes[goal].g + 1e-9 * (1 + nodes[goal].g));
-    return found;
+    Node& n = nodes[id];
+    if (g < n.g && g + n.h < bound) {
+      n.g = g;
+      n.parent = parent;
+      queue.push({g + weight * n.h, g, id});
+    }
   };
+  for (ProductState p : product.initial_states())
+    relax(p, kPrefixLayer, 0.0, [&] { return bounds.prefix_bound(product.ts_state(p)); }, kNoNode);
 
+  std::uint32_t goal = kNoNode;
+  while (!queue.empty()) {
+    const QueueEntry top = queue.top();
+    queue.pop();
+    Node& node = nodes[top.node];
+    if (top.g > node.g) continue;  // a stale entry
+    if ((++stats.search_nodes & 1023) == 0)
+      ts.check_budget(laps.bytes() + nodes.size() * kBytesPerNode + queue.size() * sizeof(QueueEntry));
+    const double g = node.g;
+    const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
+
+    if (key_b == kPrefixLayer) {
+      // Product successors (label of the entered state), one per distinct (s', q') whatever the
+      // number of parallel automaton edges.
+      const ProductState at = key_a;
+      const int s = product.ts_state(at), q = product.automaton_state(at);
+      for (std::uint32_t next : ts.successors(s)) {
+        const double cost = ts.cost(s, static_cast<int>(next));
+        const auto h = [&] { return bounds.prefix_bound(static_cast<int>(next)); };
+        for (int q_next = 0; q_next < laps.num_automaton_states(); ++q_next)
+          if (laps.letter_entry(bounds.letter(static_cast<int>(next)), q, q_next))
+            relax(product.make(static_cast<int>(next), q_next), kPrefixLayer, g + cost, h, top.node);
+      }
+      if (product.may_reach_acceptance(q))
+        relax(at, static_cast<std::uint64_t>(s) << 32 | laps.identity(), g,
+              [&] { return bounds.cycle_bound(s, s, product.all_marks() & ~laps.marks_seen(laps.identity()), false); },
+              top.node);
+      continue;
+    }
+
+    const ProductState anchor = key_a;
+    const int x = product.ts_state(anchor);
+    const int at = static_cast<int>(key_b >> 32);
+    const auto word = static_cast<std::uint32_t>(key_b & 0xffffffffu);
+    const int relation = static_cast<int>(word & ~kMoved);
+    if ((word & kMoved) && at == x && laps.accepts_from(relation, product.automaton_state(anchor))) {
+      goal = top.node;
+      break;
+    }
+    for (std::uint32_t next : ts.successors(at)) {
+      const int next_relation = laps.step(relation, bounds.letter(static_cast<int>(next)));
+      const std::uint32_t unseen = product.all_marks() & ~laps.marks_seen(next_relation);
+      relax(anchor, static_cast<std::uint64_t>(next) << 32 | kMoved | static_cast<std::uint32_t>(next_relation),
+            g + beta * ts.cost(at, static_cast<int>(next)),
+            [&] { return bounds.cycle_bound(x, static_cast<int>(next), unseen, true); }, top.node);
+    }
+  }
+  FoundLasso found;
+  if (goal == kNoNode) return found;
+  // Walk back: cycle-layer nodes down to the anchor's entry node, then the prefix layer.
+  std::vector<int> cycle_reversed, prefix_reversed;
+  std::uint32_t id = nodes[goal].parent;
+  for (; nodes[id].key_b != kPrefixLayer; id = nodes[id].parent)
+    cycle_reversed.push_back(static_cast<int>(nodes[id].key_b >> 32));
+  // `id` is the prefix node of the anchor itself: the cycle starts there, the prefix ends before.
+  for (id = nodes[id].parent; id != kNoNode; id = nodes[id].parent)
+    prefix_reversed.push_back(product.ts_state(nodes[id].key_a));
+  found.cycle.assign(cycle_reversed.rbegin(), cycle_reversed.rend());
+  found.prefix.assign(prefix_reversed.rbegin(), prefix_reversed.rend());
+  canonicalize(found.prefix, found.cycle);
+  found.cost = lasso_prefix_cost(ts, found.prefix, found.cycle) + beta * lasso_cycle_cost(ts, found.cycle);
+  // The canonical form is the same run, never dearer than the product lasso it came from.
+  FERRY_CHECK(found.cost <= nodes[goal].g + 1e-9 * (1 + nodes[goal].g));
+  return found;
+}
+
+}  // namespace
+
+Lasso find_cheapest_lasso(Product& product, double beta) {
+  TransitionSystem& ts = product.ts();
+  ts.explore_all();
+  Lasso result;
+  LapRelations laps(product);
+  LassoBounds bounds(product, laps, beta);
   // A quick weighted search gives an upper bound; the exact search then only creates nodes that
   // could beat it. If it finds nothing cheaper, the first lasso was optimal.
   constexpr double kQuickWeight = 1.5;
-  Found best = search(kQuickWeight, std::numeric_limits<double>::infinity());
+  FoundLasso best = search_lasso(product, laps, bounds, beta, kQuickWeight, std::numeric_limits<double>::infinity(), result);
   if (!best.cycle.empty()) {
     // Strictly cheaper by more than summation noise (1e-9 relative).
-    Found better = search(1.0, best.cost - 1e-9 * (1 + best.cost));
+    FoundLasso better = search_lasso(product, laps, bounds, beta, 1.0, best.cost - 1e-9 * (1 + best.cost), result);
     if (!better.cycle.empty()) best = std::move(better);
   }
   if (best.cycle.empty()) return result;

@@ -1,4 +1,4 @@
-#include "ltl/planning_problem.h"
+#include "ltl/planning/planning_problem.h"
 
 #include <cmath>
 #include <set>

@@ -1,11 +1,11 @@
-#include "ltl/reduce.h"
+#include "ltl/automata/reduce.h"
 
 #include <algorithm>
 #include <deque>
 #include <map>
 
 #include "common/errors.h"
-#include "ltl/guard_algebra.h"
+#include "ltl/automata/guard_algebra.h"
 
 namespace ferry::ltl {
 namespace {

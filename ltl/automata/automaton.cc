@@ -1,4 +1,4 @@
-#include "ltl/automaton.h"
+#include "ltl/automata/automaton.h"
 
 namespace ferry::ltl {
 

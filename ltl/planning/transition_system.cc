@@ -1,4 +1,4 @@
-#include "ltl/transition_system.h"
+#include "ltl/planning/transition_system.h"
 
 #include <algorithm>
 #include <type_traits>

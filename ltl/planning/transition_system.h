@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "common/discrete.h"
-#include "ltl/automaton.h"
-#include "ltl/planning_problem.h"
+#include "ltl/automata/automaton.h"
+#include "ltl/planning/planning_problem.h"
 
 namespace ferry::ltl {
 

@@ -1,4 +1,4 @@
-#include "ltl/region_relaxation.h"
+#include "ltl/planning/internal/region_relaxation.h"
 
 #include <algorithm>
 #include <limits>

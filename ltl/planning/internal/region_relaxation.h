@@ -14,8 +14,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "ltl/internal/pair_key_table.h"
-#include "ltl/transition_system.h"
+#include "ltl/planning/internal/pair_key_table.h"
+#include "ltl/planning/transition_system.h"
 
 namespace ferry::ltl {
 

@@ -1,4 +1,4 @@
-#include "ltl/hoa.h"
+#include "ltl/automata/hoa.h"
 
 #include <map>
 #include <memory>
@@ -7,8 +7,8 @@
 
 #include "common/echoed.h"
 #include "common/errors.h"
-#include "ltl/guard_algebra.h"
-#include "ltl/internal/text_cursor.h"
+#include "ltl/automata/guard_algebra.h"
+#include "ltl/automata/internal/text_cursor.h"
 
 namespace ferry::ltl {
 namespace {

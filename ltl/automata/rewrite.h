@@ -4,7 +4,7 @@
 // translation: fast and more deterministic"), plus a cheap syntactic implication test.
 #include <memory>
 
-#include "ltl/formula.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl {
 

@@ -1,4 +1,4 @@
-#include "ltl/rewrite.h"
+#include "ltl/automata/rewrite.h"
 
 #include <memory>
 #include <unordered_map>

@@ -4,7 +4,7 @@
 // propositions), and a cheap canonicalization that keeps guards short and printable.
 #include <optional>
 
-#include "ltl/automaton.h"
+#include "ltl/automata/automaton.h"
 
 namespace ferry::ltl {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "ltl/automaton.h"
+#include "ltl/automata/automaton.h"
 
 namespace ferry::ltl {
 

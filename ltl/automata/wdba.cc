@@ -1,12 +1,12 @@
-#include "ltl/wdba.h"
+#include "ltl/automata/wdba.h"
 
 #include <algorithm>
 #include <deque>
 #include <map>
 
 #include "common/errors.h"
-#include "ltl/guard_algebra.h"
-#include "ltl/reduce.h"
+#include "ltl/automata/guard_algebra.h"
+#include "ltl/automata/reduce.h"
 
 namespace ferry::ltl {
 namespace {

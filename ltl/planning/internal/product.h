@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "ltl/automaton.h"
-#include "ltl/transition_system.h"
+#include "ltl/automata/automaton.h"
+#include "ltl/planning/transition_system.h"
 
 namespace ferry::ltl {
 

@@ -1,4 +1,4 @@
-#include "ltl/formula.h"
+#include "ltl/automata/formula.h"
 
 #include <algorithm>
 #include <set>

@@ -1,4 +1,4 @@
-#include "ltl/product.h"
+#include "ltl/planning/internal/product.h"
 
 #include <algorithm>
 #include <functional>

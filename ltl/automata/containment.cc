@@ -1,12 +1,12 @@
-#include "ltl/containment.h"
+#include "ltl/automata/containment.h"
 
 #include <algorithm>
 #include <iterator>
 
 #include "common/errors.h"
-#include "ltl/reduce.h"
-#include "ltl/rewrite.h"
-#include "ltl/translate.h"
+#include "ltl/automata/reduce.h"
+#include "ltl/automata/rewrite.h"
+#include "ltl/automata/translate.h"
 
 namespace ferry::ltl {
 

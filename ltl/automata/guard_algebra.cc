@@ -1,4 +1,4 @@
-#include "ltl/guard_algebra.h"
+#include "ltl/automata/guard_algebra.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "ltl/plan_io.h"
+#include "ltl/planning/plan_io.h"
 
 #include <map>
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "ltl/translate.h"
+#include "ltl/automata/translate.h"
 
 #include <algorithm>
 #include <deque>
@@ -7,11 +7,11 @@
 #include <unordered_set>
 
 #include "common/errors.h"
-#include "ltl/containment.h"
-#include "ltl/guard_algebra.h"
-#include "ltl/reduce.h"
-#include "ltl/rewrite.h"
-#include "ltl/wdba.h"
+#include "ltl/automata/containment.h"
+#include "ltl/automata/guard_algebra.h"
+#include "ltl/automata/reduce.h"
+#include "ltl/automata/rewrite.h"
+#include "ltl/automata/wdba.h"
 
 namespace ferry::ltl {
 namespace {

@@ -5,8 +5,8 @@
 // eventuality (b of a U b or F b) owns an acceptance set that an edge misses exactly when it
 // postpones b. The result is a transition-based generalized Büchi automaton (TGBA); degeneralize
 // turns it into a state-based Büchi automaton (BA).
-#include "ltl/automaton.h"
-#include "ltl/formula.h"
+#include "ltl/automata/automaton.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl {
 

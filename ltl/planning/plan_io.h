@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "ltl/planner.h"
-#include "ltl/planning_problem.h"
-#include "ltl/transition_system.h"
+#include "ltl/planning/planner.h"
+#include "ltl/planning/planning_problem.h"
+#include "ltl/planning/transition_system.h"
 
 namespace ferry::ltl {
 

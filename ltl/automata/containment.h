@@ -7,7 +7,7 @@
 // operands that the syntactic rules of rewrite.h miss. docs/ltl_translator.md lists the rules.
 #include <unordered_map>
 
-#include "ltl/formula.h"
+#include "ltl/automata/formula.h"
 
 namespace ferry::ltl {
 

@@ -2,7 +2,7 @@
 // Language-preserving reductions of (generalized) Büchi automata, for either acceptance style.
 #include <vector>
 
-#include "ltl/automaton.h"
+#include "ltl/automata/automaton.h"
 
 namespace ferry::ltl {
 
