@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/echoed_json.h"
+#include "common/json_fields.h"
 #include "common/errors.h"
 #include "geometry/pair_queries.h"
 #include "geometry/region_queries.h"
@@ -16,40 +17,32 @@ namespace {
 
 using nlohmann::json;
 
-// Validates the fields of one query; every message names the source, the query and the field path.
+// Validates the fields of one query with JsonFields; every message names the source, the query (by
+// index, and by id once known) and the field path: "FILE: queries[0] (id "q1"): a.ball.radius: …".
 class QueryReader {
  public:
-  QueryReader(const std::string& source_name, std::size_t index) : source_(source_name), index_(index) {}
+  QueryReader(const std::string& source_name, std::size_t index)
+      : source_(source_name), index_(index), fields_(label("")) {}
 
-  void set_id(const std::string& id) { id_ = id; }
+  void set_id(const std::string& id) {
+    id_ = id;
+    fields_ = JsonFields<json>(label(id));
+  }
 
+  /// `field` "" names the query itself.
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    std::string query = "queries[" + std::to_string(index_) + "]";
-    if (!id_.empty()) query += " (id \"" + echoed(id_) + "\")";
-    throw InputError(source_ + ": " + query + ": " + (field.empty() ? "" : "field \"" + field + "\" ") + problem);
+    if (field.empty()) throw InputError(label_of_fields() + ": " + problem);
+    fields_.fail(field, problem);
   }
 
   void require_object(const json& value, const std::string& field, std::initializer_list<const char*> allowed) const {
     if (!value.is_object()) fail(field, "must be an object (got " + echoed_json(value) + ")");
-    for (const auto& [key, unused] : value.items()) {
-      bool known = false;
-      for (const char* name : allowed) known = known || key == name;
-      if (!known) fail(join(field, echoed(key)), "is not a known field");
-    }
+    fields_.require_known_keys(value, field, allowed);
   }
 
-  const json& member(const json& object, const std::string& field, const char* key) const {
-    const auto it = object.find(key);
-    if (it == object.end()) fail(join(field, key), "is missing");
-    return *it;
-  }
+  const json& member(const json& object, const std::string& field, const char* key) const { return fields_.member(object, key, field); }
 
-  double number(const json& value, const std::string& field) const {
-    if (!value.is_number()) fail(field, "must be a number (got " + echoed_json(value) + ")");
-    const double x = value.get<double>();
-    if (!std::isfinite(x)) fail(field, "must be finite (got " + echoed_json(value) + ")");
-    return x;
-  }
+  double number(const json& value, const std::string& field) const { return fields_.number(value, field); }
 
   double length(const json& value, const std::string& field) const {
     const double x = number(value, field);
@@ -107,13 +100,17 @@ class QueryReader {
   }
 
  private:
-  static std::string join(const std::string& field, const std::string& key) {
-    return field.empty() ? key : field + "." + key;
+  static std::string join(const std::string& field, const std::string& key) { return JsonFields<json>::path(field, key); }
+
+  std::string label(const std::string& id) const {
+    return source_ + ": queries[" + std::to_string(index_) + "]" + (id.empty() ? "" : " (id \"" + echoed(id) + "\")");
   }
+  std::string label_of_fields() const { return label(id_); }
 
   std::string source_;
   std::size_t index_;
   std::string id_;
+  JsonFields<json> fields_;
 };
 
 QueryOp parse_op(const QueryReader& reader, const json& value) {
@@ -134,12 +131,7 @@ Ellipsoid as_ellipsoid(const Shape& shape) {
 }  // namespace
 
 std::vector<Query> parse_queries(std::string_view text, const std::string& source_name) {
-  json document;
-  try {
-    document = json::parse(text.begin(), text.end());
-  } catch (const json::exception& error) {  // syntax errors, and numbers overflowing a double
-    throw InputError(source_name + ": not valid JSON: " + json_error_text(error));
-  }
+  const json document = JsonFields<json>(source_name).parse(std::string(text));
   if (!document.is_array()) throw InputError(source_name + ": must be a JSON array of queries");
 
   std::vector<Query> queries;

@@ -97,15 +97,15 @@ TEST(QueryIoTest, RejectionsNameTheQueryAndTheField) {
       {"[" + query("distance", kEllipsoid, short_center) + "]", "b.ball.center"},
       {"[" + query("distance", kEllipsoid, string_radius) + "]", "b.ball.radius"},
       {"[" + query("distance", kEllipsoid, zero_radius) + "]", "b.ball.radius"},
-      {"[" + query("distance", kEllipsoid, two_shapes) + "]", "field \"b\""},
+      {"[" + query("distance", kEllipsoid, two_shapes) + "]", "): b: "},
       {"[" + query("distance", kEllipsoid, typo) + "]", "b.ball.centre"},
-      {"[" + query("volume", kEllipsoid, kBall) + "]", "field \"op\""},
-      {"[" + query("inside", kBall, kEllipsoid) + "]", "field \"b\""},
-      {"[" + query("distance", kEllipsoid, kBall, R"(, "margin": 0.1)") + "]", "field \"margin\""},
-      {"[" + query("separated", kEllipsoid, kBall, R"(, "margin": -0.1)") + "]", "field \"margin\""},
-      {"[" + query("separated", kEllipsoid, kBall, R"(, "margin": null)") + "]", "field \"margin\""},
-      {"[" + query("separated", kEllipsoid, kBall, R"(, "extra": 1)") + "]", "field \"extra\""},
-      {R"([{"id": "q1", "op": "distance", "a": )" + std::string(kBall) + "}]", "field \"b\" is missing"},
+      {"[" + query("volume", kEllipsoid, kBall) + "]", "): op: "},
+      {"[" + query("inside", kBall, kEllipsoid) + "]", "): b: "},
+      {"[" + query("distance", kEllipsoid, kBall, R"(, "margin": 0.1)") + "]", "): margin: "},
+      {"[" + query("separated", kEllipsoid, kBall, R"(, "margin": -0.1)") + "]", "): margin: "},
+      {"[" + query("separated", kEllipsoid, kBall, R"(, "margin": null)") + "]", "): margin: "},
+      {"[" + query("separated", kEllipsoid, kBall, R"(, "extra": 1)") + "]", "): extra: "},
+      {R"([{"id": "q1", "op": "distance", "a": )" + std::string(kBall) + "}]", "b: missing"},
       {"[" + query("distance", kEllipsoid, kBall) + "," + query("distance", kEllipsoid, kBall) + "]", "earlier query"},
   };
   for (const Case& c : cases) {
@@ -113,8 +113,8 @@ TEST(QueryIoTest, RejectionsNameTheQueryAndTheField) {
     EXPECT_THAT(message, AllOf(HasSubstr("batch.json"), HasSubstr("(id \"q1\")"), HasSubstr(c.field))) << c.json;
   }
   // Before the id is known, the index locates the query.
-  EXPECT_THAT(error_of(R"([{"op": "distance"}])"), AllOf(HasSubstr("queries[0]"), HasSubstr("field \"id\" is missing")));
-  EXPECT_THAT(error_of(R"([{"id": 7}])"), HasSubstr("field \"id\" must be a non-empty string"));
+  EXPECT_THAT(error_of(R"([{"op": "distance"}])"), AllOf(HasSubstr("queries[0]"), HasSubstr("id: missing")));
+  EXPECT_THAT(error_of(R"([{"id": 7}])"), HasSubstr("id: must be a non-empty string"));
   EXPECT_THAT(error_of("[1, 2]"), HasSubstr("queries[0]: must be an object"));
   EXPECT_THAT(error_of(R"({"id": "q1"})"), HasSubstr("must be a JSON array"));
   EXPECT_THAT(error_of(R"([{"id": "q1", "op": "distance", "a": NaN}])"), HasSubstr("not valid JSON"));
@@ -127,7 +127,7 @@ TEST(QueryIoTest, RejectionsNameTheQueryAndTheField) {
 TEST(QueryIoTest, LengthsBeyondTheBoundAreRejected) {
   const std::string far_ball = R"({"ball": {"center": [1e308, 0, 0], "radius": 1}})";
   EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, far_ball) + "]"),
-              HasSubstr("field \"b.ball.center[0]\" must be within ±1e9 m (got 1e+308)"));
+              HasSubstr("b.ball.center[0]: must be within ±1e9 m (got 1e+308)"));
   const std::string tiny_ball = R"({"ball": {"center": [0, 0, 0], "radius": 1e-12}})";
   EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, tiny_ball) + "]"), HasSubstr("must be >= 1e-9 m (got 9.9999999999999998e-13)"));
 }
