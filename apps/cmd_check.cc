@@ -10,8 +10,10 @@
 #include "apps/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
+#include "dynamics/rigid_body_terms.h"
 #include "ltl/formula.h"
 #include "ltl/planner.h"
+#include "scenario/derived_configurations.h"
 #include "scenario/scenario.h"
 
 namespace ferry::app {
@@ -23,27 +25,90 @@ std::string point(const Eigen::Vector3d& p) {
   return out.str();
 }
 
+std::string number(double value) {
+  std::ostringstream out;
+  out << std::setprecision(4) << value;
+  return out.str();
+}
+
 std::string joined(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
   return out;
 }
 
-// A task must parse and may name only the owner's own services (Sec. 3: phi_i is over Psi_i).
-// Returns the problem, "" if none; syntax errors are bad input and throw.
-std::string check_task(const std::string& file, const std::string& field, const std::string& task,
-                       const std::vector<std::vector<std::string>>& labels) {
-  if (task.empty()) return "";
+// A task must parse and may name only the owner's own services (Sec. 3: phi_i is over Psi_i). Both
+// are bad input, as in `plan` and `run` (exit 2).
+void check_task(const std::string& file, const std::string& field, const std::string& task,
+                const std::vector<std::vector<std::string>>& labels) {
+  if (task.empty()) return;
   const ltl::ParseResult parsed = ltl::parse_formula(task);
   if (!parsed.formula) throw InputError(file + ": " + field + ": \"" + echoed(task) + "\" : " + parsed.diagnostics.front().to_string());
   std::set<std::string> services;
   for (const auto& region_services : labels) services.insert(region_services.begin(), region_services.end());
   for (const std::string& proposition : ltl::atomic_propositions(*parsed.formula)) {
     if (!services.count(proposition))
-      return field + ": proposition '" + proposition + "' is not among the services of its labels (" +
-             joined({services.begin(), services.end()}) + ")";
+      throw InputError(file + ": " + field + ": proposition '" + echoed(proposition) + "' is not among the services of its labels (" +
+                       (services.empty() ? std::string("none") : joined({services.begin(), services.end()})) + ")");
   }
-  return "";
+}
+
+// The actuators must at least hold every agent still against gravity in its parking configuration,
+// and holding each object in its carrying configuration: the plant clamps each torque to the URDF
+// effort limit (docs/dynamics.md), so a load beyond it could never settle and its round would end in a
+// timeout. Gravity alone is a necessary condition (the control law (6) adds -k grad(phi) - d qdot on
+// top of it).
+void check_effort_limits(const std::string& file, const scenario::Scenario& s) {
+  const scenario::Region& region = s.regions.front();  // gravity torques translate with the region centre
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const scenario::Agent& agent = s.agents[i];
+    auto require_within = [&](const Eigen::VectorXd& torque, const std::string& field, const std::string& what) {
+      for (int k = 0; k < torque.size(); ++k) {
+        const geometry::Joint& joint = agent.chain->joint_of_position(k);
+        const char* unit = joint.type == geometry::JointType::kPrismatic ? " N" : " N m";
+        if (joint.effort > 0 && std::abs(torque[k]) > joint.effort)
+          throw InputError(file + ": " + field + ": " + what + " joint '" + joint.name + "' of agent " + agent.name + " needs " +
+                           number(std::abs(torque[k])) + unit + " against gravity alone, beyond its URDF effort limit of " +
+                           number(joint.effort) + unit +
+                           " (the actuators saturate there: the agent could not hold still)");
+      }
+    };
+    require_within(dynamics::gravity_vector(*agent.chain, agent.parking_configuration(region)),
+                   "agents[" + std::to_string(i) + "].model", "in the parking configuration");
+    for (std::size_t j = 0; j < s.objects.size(); ++j) {
+      const dynamics::HeldLoad load{s.objects[j].chain->links().front().inertial, s.grasp_transform[i][j]};
+      require_within(dynamics::gravity_vector(*agent.chain, agent.carrying_configuration(region), dynamics::standard_gravity(), load),
+                     "objects[" + std::to_string(j) + "].model",
+                     "object " + s.objects[j].name + " (" + number(load.inertial.mass) + " kg) is too heavy: holding it in the carrying configuration,");
+    }
+  }
+}
+
+std::string configuration(const Eigen::VectorXd& q, bool derived) {
+  std::ostringstream out;
+  out << "[";
+  for (Eigen::Index k = 0; k < q.size(); ++k) out << (k ? ", " : "") << std::setprecision(6) << q[k];
+  out << "]" << (derived ? " (derived)" : " (given)");
+  return out.str();
+}
+
+// `check --explain`: the configurations used, given or derived, and how each agent's end-effector
+// meets each object in the carrying configuration (docs/scenario.md, "Derived configurations").
+void print_explanation(const scenario::Scenario& s) {
+  const scenario::Region& region = s.regions.front();
+  std::cout << "  configurations (relative to a region centre; reach shown in region " << region.name << ")\n";
+  for (const scenario::Agent& a : s.agents) {
+    std::cout << "    " << a.name << "  park " << configuration(a.park_offset, a.park_derived) << ", carry "
+              << configuration(a.carry_offset, a.carry_derived) << "\n      " << scenario::end_effector_phrase(*a.chain) << "\n";
+    for (const scenario::Object& o : s.objects) {
+      const scenario::GraspReach reach = scenario::grasp_reach(a, a.carry_offset, o, region);
+      std::cout << "      carrying " << o.name << ": end-effector origin at " << point(reach.p_WE) << ", " << number(reach.to_origin)
+                << " m from the object's frame origin (grasp point) " << point(reach.p_WO) << ", " << number(reach.to_volume)
+                << " m from its collision volume (at most " << scenario::kGraspReach << " m)\n";
+    }
+  }
+  for (const scenario::Object& o : s.objects)
+    std::cout << "    " << o.name << "  spot " << configuration(o.spot, o.spot_derived) << "\n";
 }
 
 void print_summary(const scenario::Scenario& s) {
@@ -84,23 +149,23 @@ const CommandRegistration registration{
     "check", "Load and validate scenarios; print their bodies, regions and formulas", 10,
     [](CLI::App& command) -> std::function<int()> {
       auto files = std::make_shared<std::vector<std::string>>();
+      auto explain = std::make_shared<bool>(false);
       command.add_option("SCENARIO", *files, "Scenario YAML files (docs/scenario.md)")->required();
-      command.footer("Exit code 0 when every scenario is valid, 1 when a task cannot be planned as written\n"
-                     "(a proposition its labels do not provide), 2 on a file that is not a valid scenario.");
-      return [files]() {
-        int exit_code = kSuccess;
+      command.add_flag("--explain", *explain,
+                       "Also print the configurations used (given or derived), each agent's end-effector link and its "
+                       "distance to each object's grasp point");
+      command.footer("Exit code 0 when every scenario is valid, 2 on the first that is not (the same rules as plan,\n"
+                     "simulate and run, which would refuse it as bad input; docs/scenario.md lists every rule).");
+      return [files, explain]() {
         for (const std::string& file : *files) {
           const scenario::Scenario s = scenario::load_scenario(file);
           print_summary(s);
-          std::vector<std::string> problems;
-          for (std::size_t i = 0; i < s.agents.size(); ++i) {
-            const std::string p = check_task(file, "agents[" + std::to_string(i) + "].task", s.agents[i].task, s.agents[i].labels);
-            if (!p.empty()) problems.push_back(p);
-          }
-          for (std::size_t j = 0; j < s.objects.size(); ++j) {
-            const std::string p = check_task(file, "objects[" + std::to_string(j) + "].task", s.objects[j].task, s.objects[j].labels);
-            if (!p.empty()) problems.push_back(p);
-          }
+          if (*explain) print_explanation(s);
+          for (std::size_t i = 0; i < s.agents.size(); ++i)
+            check_task(file, "agents[" + std::to_string(i) + "].task", s.agents[i].task, s.agents[i].labels);
+          for (std::size_t j = 0; j < s.objects.size(); ++j)
+            check_task(file, "objects[" + std::to_string(j) + "].task", s.objects[j].task, s.objects[j].labels);
+          check_effort_limits(file, s);
           // What `plan` and `run` refuse before they plan (the planning problem's rules, the transition
           // system's size limits) is refused here too. A scenario with explicit rounds is not planned.
           if (s.rounds.empty()) {
@@ -110,11 +175,9 @@ const CommandRegistration registration{
               throw InputError(file + ": " + error.what());
             }
           }
-          for (const std::string& p : problems) std::cout << "  problem    " << p << "\n";
-          std::cout << (problems.empty() ? "  OK\n" : "  FAILED\n");
-          if (!problems.empty()) exit_code = kCheckFailed;
+          std::cout << "  OK\n";
         }
-        return exit_code;
+        return static_cast<int>(kSuccess);
       };
     }};
 

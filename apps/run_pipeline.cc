@@ -103,9 +103,18 @@ void draw_figure(FigureList& figures, const std::string& what, const std::functi
 FigureList make_figures(OutputFolder& out, const scenario::Scenario& s, const scenario::Trajectory& trajectory,
                         const PlannedRounds& planned, const RunOptions& options) {
   FigureList figures;
-  if (planned.ts_dot_written) {
-    const ltl::TsCounts& ts = planned.plan.ts;
-    if (ts.reachable > static_cast<std::uint64_t>(viz::kMaxDrawnStates) || ts.transitions > static_cast<std::uint64_t>(viz::kMaxDrawnEdges)) {
+  const ltl::TsCounts& ts = planned.plan.ts;
+  const bool drawable_whole = ts.reachable <= static_cast<std::uint64_t>(viz::kMaxDrawnStates) && ts.transitions <= static_cast<std::uint64_t>(viz::kMaxDrawnEdges);
+  if (!(planned.ts_dot_written && drawable_whole) && planned.plan.status == ltl::PlanStatus::kSatisfied) {
+    draw_figure(figures, "Fig. 3", [&] {
+      const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(planned.problem, planned.plan, out.file("fig3.png"));
+      figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + std::to_string(n.plan_states) +
+                                               " states and " + std::to_string(n.successors_drawn) + " of their direct successors; the TS has " +
+                                               std::to_string(n.reachable) + " reachable states and " + std::to_string(n.transitions) +
+                                               " transitions, too many to draw whole (" + std::to_string(n.successors_left_out) + " rounds from plan states not drawn)"});
+    });
+  } else if (planned.ts_dot_written) {
+    if (!drawable_whole) {
       figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
                               std::to_string(ts.transitions) + " transitions, more than Graphviz draws readably (" +
                               std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
@@ -179,6 +188,37 @@ std::string state_text(const ltl::PlanningProblem& problem, const ltl::TsState& 
 
 std::string plural(std::size_t n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
+// Advice for each outcome that is not a pass, so that every report says what to try next.
+std::string what_to_try(const PlannedRounds& planned, const scenario::Trajectory& trajectory, const RunSummary& summary) {
+  if (summary.status == "unsatisfiable") {
+    if (planned.plan.status == ltl::PlanStatus::kBudgetExceeded)
+      return "The planner stopped at its time or memory budget before it could decide (see Plan). The transition system grows "
+             "as K^(N+M)(M+1)^N: try fewer regions, agents or objects, or plan against a smaller automaton with `--automaton`.";
+    return "No run of the transition system satisfies all tasks together. Read each task against its labels (a service holds only "
+           "where its owner is), remember that after each round at most one agent and one object are in a region (Def. 7 (i)) and "
+           "that an object moves only when an agent carries it; plan with one task at a time to find the conflict "
+           "(`ferry ltl 'FORMULA'` shows one task's automaton).";
+  }
+  if (summary.status != "fail") return "";
+  if (summary.rounds_reached < summary.rounds_planned && !trajectory.rounds.empty()) {
+    const std::string& status = trajectory.rounds.back().status;
+    if (status == "timeout")
+      return "The round did not reach its goals within simulation.max_round_time: raise it or the gain control.k, and run "
+             "`ferry check` on the scenario, which also checks that the joints' URDF effort limits hold each load against gravity.";
+    if (status == "stuck")
+      return "The agents stopped short of their goals (a local minimum of the navigation function, or agents blocking each "
+             "other): try a larger control.kappa, regions farther apart or other start regions; the round's figure shows where "
+             "they stopped.";
+    if (status == "collision")
+      return "Two bodies touched: try a smaller simulation.dt, a larger simulation.epsilon or more room between the regions; the "
+             "Rounds table gives each round's clearances.";
+    return "See the failed round's detail in the Rounds table.";
+  }
+  return "The verifier's violations are listed under Verification (all of them in verify.json); `ferry verify SCENARIO "
+         "trajectory.csv` checks them again. A smaller simulation.sample_period gives denser samples, between which clearance "
+         "is easier to prove.";
+}
+
 std::string report_markdown(const scenario::Scenario& s, int cycles, const PlannedRounds& planned, const scenario::Trajectory& trajectory,
                             const std::vector<std::string>& files,
                             const verify::Report* verdict, const FigureList& figures, const RunSummary& summary) {
@@ -189,6 +229,7 @@ std::string report_markdown(const scenario::Scenario& s, int cycles, const Plann
     md << "every round reached its goals and passed strict verification.\n\n";
   else
     md << summary.failure << "\n\n";
+  if (const std::string advice = what_to_try(planned, trajectory, summary); !advice.empty()) md << "**What to try:** " << advice << "\n\n";
   md << "Scenario `" << s.source.filename().string() << "` (seed " << s.simulation.seed << "): " << plural(s.agents.size(), "agent") << ", "
      << plural(s.objects.size(), "object") << ", " << plural(s.regions.size(), "region") << "; kappa " << s.control.kappa << ", k " << s.control.k
      << ", d " << s.control.d << "; dt " << s.simulation.dt << " s, epsilon " << s.simulation.epsilon << " m.\n\n";

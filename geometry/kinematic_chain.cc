@@ -501,6 +501,7 @@ KinematicChain KinematicChain::load_urdf(const std::filesystem::path& urdf_path)
 
   if (!xml.end_effector.empty()) {
     chain.end_effector_link_ = chain.link_index(xml.end_effector);
+    chain.end_effector_declared_ = true;
   } else {
     std::vector<bool> has_child(chain.links_.size(), false);
     for (const Joint& joint : chain.joints_) has_child[joint.parent_link] = true;

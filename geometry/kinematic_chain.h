@@ -77,6 +77,8 @@ class KinematicChain {
   int link_index(const std::string& link_name) const;  ///< -1 if absent
   /// The end-effector: the link named by `<ferry_end_effector link="…"/>`, else the last leaf link.
   int end_effector_link() const { return end_effector_link_; }
+  /// True when the URDF names the end-effector with `<ferry_end_effector>` (false: the default was taken).
+  bool end_effector_declared() const { return end_effector_declared_; }
   /// Joint of coordinate q[i].
   const Joint& joint_of_position(int i) const;
   /// Total number of ellipsoids over all links.
@@ -106,6 +108,7 @@ class KinematicChain {
   std::vector<int> joint_of_position_;
   int num_positions_ = 0;
   int end_effector_link_ = -1;
+  bool end_effector_declared_ = false;
 };
 
 }  // namespace ferry::geometry

@@ -4,6 +4,8 @@ ferry_add_module(scenario
   SOURCES
     scenario.cc
     plan_actions.cc
+    self_contact.cc
+    derived_configurations.cc
     trajectory.cc
     internal/yaml_reader.cc
   PUBLIC_DEPS

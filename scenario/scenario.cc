@@ -13,7 +13,9 @@
 #include "geometry/pair_queries.h"
 #include "geometry/point_queries.h"
 #include "geometry/region_queries.h"
+#include "scenario/derived_configurations.h"
 #include "scenario/internal/yaml_reader.h"
+#include "scenario/self_contact.h"
 
 namespace ferry::scenario {
 namespace fs = std::filesystem;
@@ -75,6 +77,7 @@ class Loader {
   void load_objects(const YAML::Node& root);
   void check_services(const YAML::Node& root) const;
   void load_grasps(const YAML::Node& root);
+  void derive_configurations(const YAML::Node& root);
   void compute_grasp_transforms();
   void check_assumption_1(const YAML::Node& root) const;
   YAML::Node agent_key(const YAML::Node& root, std::size_t i, const char* key) const;
@@ -211,8 +214,7 @@ void Loader::load_agents(const YAML::Node& root) {
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const std::string field = "agents[" + std::to_string(i) + "]";
     const YAML::Node node = agents[i];
-    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "park", "carry"},
-                         {"name", "model", "start", "park"});
+    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "park", "carry"}, {"name", "model", "start"});
     Agent agent;
     agent.name = reader_.name(node["name"], field + ".name");
     if (s_.agent_index(agent.name) >= 0) reader_.fail(node["name"], field + ".name", "duplicate agent name '" + agent.name + "'");
@@ -246,17 +248,17 @@ void Loader::load_agents(const YAML::Node& root) {
     agent.labels = labels(node["labels"], field + ".labels");
     if (node["task"]) agent.task = reader_.string(node["task"], field + ".task");
     const int n = agent.chain->num_positions();
-    agent.park_offset = reader_.vector(node["park"], field + ".park");
-    if (agent.park_offset.size() != n)
-      reader_.fail(node["park"], field + ".park", "must have " + std::to_string(n) + " entries, one per joint (got " +
-                                                      std::to_string(agent.park_offset.size()) + ")");
-    agent.carry_offset = agent.park_offset;
-    if (node["carry"]) {
-      agent.carry_offset = reader_.vector(node["carry"], field + ".carry");
-      if (agent.carry_offset.size() != n)
-        reader_.fail(node["carry"], field + ".carry", "must have " + std::to_string(n) + " entries, one per joint (got " +
-                                                          std::to_string(agent.carry_offset.size()) + ")");
-    }
+    // Omitted configurations are derived once every body is known (derive_configurations()).
+    const auto read_offset = [&](const char* key, Eigen::VectorXd& offset) {
+      if (!node[key]) return false;
+      offset = reader_.vector(node[key], field + "." + key);
+      if (offset.size() != n)
+        reader_.fail(node[key], field + "." + key, "must have " + std::to_string(n) + " entries, one per joint (got " +
+                                                       std::to_string(offset.size()) + ")");
+      return true;
+    };
+    agent.park_derived = !read_offset("park", agent.park_offset);
+    agent.carry_derived = !read_offset("carry", agent.carry_offset);
     s_.agents.push_back(std::move(agent));
   }
   require_distinct_starts(s_.agents, agents, "agents", "agent");
@@ -269,7 +271,7 @@ void Loader::load_objects(const YAML::Node& root) {
   for (std::size_t j = 0; j < objects.size(); ++j) {
     const std::string field = "objects[" + std::to_string(j) + "]";
     const YAML::Node node = objects[j];
-    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "spot"}, {"name", "model", "start", "spot"});
+    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "spot"}, {"name", "model", "start"});
     Object object;
     object.name = reader_.name(node["name"], field + ".name");
     if (s_.object_index(object.name) >= 0 || s_.agent_index(object.name) >= 0)
@@ -299,7 +301,8 @@ void Loader::load_objects(const YAML::Node& root) {
     object.start_region = region(node["start"], field + ".start");
     object.labels = labels(node["labels"], field + ".labels");
     if (node["task"]) object.task = reader_.string(node["task"], field + ".task");
-    object.spot = reader_.vec3(node["spot"], field + ".spot");
+    object.spot_derived = !node["spot"];
+    if (node["spot"]) object.spot = reader_.vec3(node["spot"], field + ".spot");
     s_.objects.push_back(std::move(object));
   }
   require_distinct_starts(s_.objects, objects, "objects", "object");
@@ -349,6 +352,56 @@ void Loader::load_grasps(const YAML::Node& root) {
   }
 }
 
+// park, carry and spot where the scenario leaves them out (docs/scenario.md, "Derived
+// configurations"): parks first (avoiding the objects whose spots are given), then the first object's
+// spot together with the carries, which are solved against it, then the other objects' spots, which
+// every agent's carry must reach. Derived values then pass the same checks as given ones.
+void Loader::derive_configurations(const YAML::Node& root) {
+  const DerivationContext context{&s_.regions, s_.simulation.epsilon};
+  const auto field_of = [](const char* kind, std::size_t index, const char* key) {
+    return std::string(kind) + "[" + std::to_string(index) + "]." + key;
+  };
+  std::vector<const Object*> placed;
+  for (const Object& object : s_.objects)
+    if (!object.spot_derived) placed.push_back(&object);
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    Agent& agent = s_.agents[i];
+    if (!agent.park_derived) continue;
+    Derived park = derive_park(agent, placed, context);
+    if (!park.problem.empty())
+      reader_.fail(agent_key(root, i, "park"), field_of("agents", i, "park"), "not given, and " + park.problem + "; give it explicitly");
+    agent.park_offset = std::move(park.value);
+  }
+  std::vector<const Agent*> all, carrying, to_derive;
+  for (Agent& agent : s_.agents) {
+    all.push_back(&agent);
+    (agent.carry_derived ? to_derive : carrying).push_back(&agent);
+    if (s_.objects.empty() && agent.carry_derived) agent.carry_offset = agent.park_offset;  // nothing to carry
+  }
+  for (std::size_t j = 0; j < s_.objects.size(); ++j) {
+    Object& object = s_.objects[j];
+    const YAML::Node node = root["objects"][j];
+    std::vector<Eigen::VectorXd> carries;
+    if (object.spot_derived) {
+      SpotResult spot = derive_spot(object, j == 0 ? carrying : all, j == 0 ? to_derive : std::vector<const Agent*>{}, all, context);
+      if (!spot.problem.empty())
+        reader_.fail(node, field_of("objects", j, "spot"), "not given, and " + spot.problem + "; give it explicitly");
+      object.spot = spot.spot;
+      carries = std::move(spot.carry_out);
+    } else if (j == 0) {
+      for (const Agent* agent : to_derive) {
+        Derived carry = derive_carry(*agent, object, context);
+        if (!carry.problem.empty()) {
+          const std::size_t i = static_cast<std::size_t>(agent - s_.agents.data());
+          reader_.fail(agent_key(root, i, "carry"), field_of("agents", i, "carry"), "not given, and " + carry.problem + "; give it explicitly");
+        }
+        carries.push_back(std::move(carry.value));
+      }
+    }
+    for (std::size_t k = 0; k < carries.size(); ++k) s_.agents[static_cast<std::size_t>(to_derive[k] - s_.agents.data())].carry_offset = carries[k];
+  }
+}
+
 // X_EO is the same in every region: the carrying configuration translates with the region centre
 // in x and y only, and the object's rest height is absolute.
 void Loader::compute_grasp_transforms() {
@@ -390,6 +443,13 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
                              ", outside its URDF limits [" + full_precision(joint.lower) + ", " +
                              full_precision(joint.upper) + "] (Assumption 1 configurations must be reachable)");
         }
+        if (&region == &s_.regions.front()) {  // self-contact does not depend on the region
+          const std::string contact = self_contact(*agent.chain, q);
+          if (!contact.empty())
+            reader_.fail(agent_key(root, i, carrying ? "carry" : "park"), field + (carrying ? ".carry" : ".park"),
+                         std::string("in the ") + (carrying ? "carrying" : "parking") + " configuration " + contact +
+                             " (self-contact: links not joined by one joint must stay apart, Sec. 3)");
+        }
         const double margin = geometry::containment_margin(agent.chain->posed_ellipsoids(agent.chain->link_poses(q)), region.ball);
         if (margin < epsilon)
           reader_.fail(agent_key(root, i, carrying ? "carry" : "park"), field + (carrying ? ".carry" : ".park"),
@@ -421,19 +481,27 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
                            " at its spot (Assumption 1 needs them collision-free)");
       }
     }
-    // A grasp needs the end-effector at the object: within 2 cm of its collision volume when the
-    // agent is in its carrying configuration (what a gripper can close on).
+    // A grasp needs the end-effector at the object (kGraspReach), and the held object may touch
+    // only the end-effector's links (self-contact, Sec. 3). Both translate with the region centre,
+    // so the first region decides them.
     for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+      const Agent& agent = s_.agents[i];
       const Region& region = s_.regions.front();
-      const std::vector<Pose> X_WL = s_.agents[i].chain->link_poses(s_.agents[i].carrying_configuration(region));
-      const Vec3 p_WE = X_WL[s_.agents[i].chain->end_effector_link()].translation();
-      const double gap = geometry::distance_to_point(
-          object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), object.rest_pose(region))), p_WE);
-      constexpr double kGraspReach = 0.02;  // m
-      if (gap > kGraspReach)
+      const GraspReach reach = grasp_reach(agent, agent.carry_offset, object, region);
+      if (reach.to_volume > kGraspReach)
         reader_.fail(agent_key(root, i, "carry"), "agents[" + std::to_string(i) + "].carry",
-                     "in the carrying configuration the end-effector is " + full_precision(gap) + " m from object " +
-                         object.name + " at " + text(object.rest_pose(region).translation()) + " (must be within 0.02 m to grasp it)");
+                     "in the carrying configuration the frame origin of the " + end_effector_phrase(*agent.chain) + " is " +
+                         full_precision(reach.to_volume) + " m from the collision volume of object " + object.name +
+                         " resting at its spot (object frame at " + text(reach.p_WO) + " in region " + region.name +
+                         "); a grasp needs at most " + full_precision(kGraspReach) + " m");
+      const std::string contact =
+          self_contact(*agent.chain, agent.carrying_configuration(region),
+                       object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), object.rest_pose(region))), object.name);
+      if (!contact.empty())
+        reader_.fail(agent_key(root, i, "carry"), "agents[" + std::to_string(i) + "].carry",
+                     "in the carrying configuration holding " + object.name + ", " + contact +
+                         " (self-contact: a held object may touch only the links rigidly fixed to the " +
+                         end_effector_phrase(*agent.chain) + ", Sec. 3)");
     }
   }
 }
@@ -595,6 +663,7 @@ Scenario Loader::load() {
   load_objects(root);
   check_services(root);
   load_grasps(root);
+  derive_configurations(root);
   compute_grasp_transforms();
   check_assumption_1(root);
   load_rounds(root);

@@ -46,6 +46,8 @@ struct Agent {
   /// q relative to a region centre (base joints offset by the centre's x, y) in which the agent is
   /// parked empty-handed, and in which it holds an object resting at that object's spot.
   Eigen::VectorXd park_offset, carry_offset;
+  /// True when the scenario left `park` / `carry` out and they were derived (scenario/derived_configurations.h).
+  bool park_derived = false, carry_derived = false;
 
   /// The parking configuration q_i^k of Assumption 1 in `region`.
   Eigen::VectorXd parking_configuration(const Region& region) const;
@@ -62,6 +64,7 @@ struct Object {
   std::string task;
   /// Rest position of the object frame: (dx, dy) from the region centre, z absolute height (m).
   geometry::Vec3 spot = geometry::Vec3::Zero();
+  bool spot_derived = false;  ///< the scenario left `spot` out and it was derived
 
   /// The object's rest pose x_Oj^k of Assumption 1 in `region` (axis-aligned).
   geometry::Pose rest_pose(const Region& region) const;

@@ -19,9 +19,9 @@ ferry_add_module(viz
     ferry::common
     ferry::geometry
     ferry::scenario
+    ferry::ltl
     Eigen3::Eigen
   PRIVATE_DEPS
-    ferry::ltl
     OpenGL::OpenGL
     OpenGL::EGL
     opencv_core

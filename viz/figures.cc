@@ -128,9 +128,16 @@ std::vector<LegendEntry> path_legend(const scenario::Scenario& s, bool base_path
   return legend;
 }
 
-/// What Fig. 4 frames: every region (its ball's rim and top) and everything that moves in the rounds.
+/// What Fig. 4 frames: the whole floor disc of the workspace (which the region labels, drawn below
+/// the regions' footprints, lie within), every region (its ball's rim and top) and everything that
+/// moves in the rounds.
 std::vector<Vec3> snapshot_points(const scenario::Scenario& s, const PathPoints& paths) {
   std::vector<Vec3> points;
+  const Vec3 floor_centre(s.workspace.center.x(), s.workspace.center.y(), 0);
+  for (int k = 0; k < 32; ++k) {
+    const double angle = 2 * M_PI * k / 32;
+    points.push_back(floor_centre + s.workspace.radius * Vec3(std::cos(angle), std::sin(angle), 0));
+  }
   for (const scenario::Region& region : s.regions) {
     const geometry::Ball& ball = region.ball;
     for (int k = 0; k < 16; ++k) {

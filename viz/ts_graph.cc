@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/plan_io.h"
+#include "ltl/transition_system.h"
 
 namespace ferry::viz {
 namespace {
@@ -105,15 +108,10 @@ Agraph_t* parse_dot(const std::string& text, const std::string& dot_name) {
 const char* kPrefixColor = "#1f5fbf";
 const char* kCycleColor = "#e07b00";
 
-}  // namespace
-
-TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
-                                        const std::filesystem::path& output) {
-  return render_transition_system_text(read_input_file(dot_path, "DOT graph", kMaxTextInputBytes), dot_path.string(), plan_path, output);
-}
-
-TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
-                                             const std::filesystem::path& plan_path, const std::filesystem::path& output) {
+// Styles and lays out a DOT graph of TS states (see the header for what is read from it) under
+// `title`, checks it against `plan_path` when given, and writes `output`.
+TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, const std::filesystem::path& plan_path,
+                          const std::filesystem::path& output, const std::string& title) {
   std::string format = output.extension().string();
   if (!format.empty()) format.erase(0, 1);
   std::transform(format.begin(), format.end(), format.begin(), ::tolower);
@@ -134,8 +132,7 @@ TsGraphSummary render_transition_system_text(const std::string& text, const std:
   set(g, "ranksep", "0.6");
   set(g, "fontname", "DejaVu Sans");
   set(g, "labelloc", "t");
-  set(g, "label",
-      "Transition system: green = initial state, red = unreachable, blue = plan prefix, orange = plan cycle");
+  set(g, "label", title);
   // Plan membership of the states comes from the plan rounds leaving them.
   std::set<Agnode_t*> prefix_nodes, cycle_nodes;
   for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
@@ -187,6 +184,11 @@ TsGraphSummary render_transition_system_text(const std::string& text, const std:
       set(node, "fillcolor", "#f4a6a6");
     }
     if (get(node, "initial") == "true" || std::string(agnameof(node)) == "s0") set(node, "fillcolor", "#9fdf9f");
+    if (get(node, "left_out") == "true") {  // a count of states not drawn, not a state
+      --summary.states;
+      set(node, "style", "dashed");
+      set(node, "fontcolor", "#555555");
+    }
   }
   if (!plan_path.empty()) {
     const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
@@ -222,6 +224,100 @@ TsGraphSummary render_transition_system_text(const std::string& text, const std:
   gvFreeLayout(context.get(), g);
   require_input(rendered == 0, output.string() + ": Graphviz could not render " + format);
   file.commit();
+  return summary;
+}
+
+// "(pi1, pi2, pi1, AG1,0, AG2,0)", as ltl::transition_system_dot labels its nodes.
+std::string state_label(const ltl::PlanningProblem& problem, const ltl::TsState& state) {
+  std::vector<std::string> parts;
+  for (int r : state.agent_region) parts.push_back(problem.regions[r]);
+  for (int r : state.object_region) parts.push_back(problem.regions[r]);
+  for (std::size_t i = 0; i < state.grasp.size(); ++i) parts.push_back("AG" + std::to_string(i + 1) + "," + std::to_string(state.grasp[i] + 1));
+  std::string text = "(";
+  for (std::size_t k = 0; k < parts.size(); ++k) text += (k ? ", " : "") + parts[k];
+  return text + ")";
+}
+
+}  // namespace
+
+TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
+                                             const std::filesystem::path& plan_path, const std::filesystem::path& output) {
+  return render_dot(text, dot_name, plan_path, output,
+                    "Transition system (Def. 7)\\ngreen = initial state, red = unreachable, blue = plan prefix, orange = plan cycle");
+}
+
+TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
+                                        const std::filesystem::path& output) {
+  return render_transition_system_text(read_input_file(dot_path, "DOT graph", kMaxTextInputBytes), dot_path.string(), plan_path, output);
+}
+
+NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& problem, const ltl::Plan& plan,
+                                               const std::filesystem::path& output) {
+  FERRY_CHECK(plan.status == ltl::PlanStatus::kSatisfied && !plan.suffix.empty());
+  ltl::TransitionSystem ts = ltl::transition_system_for(problem);
+  const ltl::TsCounts counts = ts.counts();  // explores every state, so find() knows the plan's
+  NeighbourhoodSummary summary;
+  summary.reachable = counts.reachable;
+  summary.transitions = counts.transitions;
+  // The plan's run of state ids: prefix, one cycle, and back to the cycle's start.
+  std::vector<int> run;
+  for (const ltl::TsState& state : plan.prefix) run.push_back(*ts.find(state));
+  for (const ltl::TsState& state : plan.suffix) run.push_back(*ts.find(state));
+  run.push_back(run[plan.prefix.size()]);
+  std::vector<int> plan_states;  // in order of first appearance
+  std::map<int, bool> on_cycle;
+  for (std::size_t r = 0; r + 1 < run.size(); ++r) {
+    if (!on_cycle.count(run[r])) plan_states.push_back(run[r]);
+    on_cycle[run[r]] = on_cycle[run[r]] || r >= plan.prefix.size();
+  }
+  summary.plan_states = static_cast<int>(plan_states.size());
+  require_input(summary.plan_states <= kMaxDrawnStates, output.string() + ": the plan has " + std::to_string(summary.plan_states) +
+                                                            " states, too many to draw (at most " + std::to_string(kMaxDrawnStates) + ")");
+  std::ostringstream dot;
+  const auto node = [&](int id, const std::string& attributes) {
+    dot << "  s" << id << " [label=\"" << state_label(problem, ts.state(id)) << "\"" << attributes << "];\n";
+  };
+  dot << "digraph plan_neighbourhood {\n";
+  for (const int id : plan_states)
+    node(id, std::string(" plan=\"") + (on_cycle[id] ? "cycle" : "prefix") + "\"" + (id == ts.initial_state() ? " initial=\"true\"" : ""));
+  std::set<std::pair<int, int>> plan_edges;
+  for (std::size_t r = 0; r + 1 < run.size(); ++r) {
+    const bool cycle = r >= plan.prefix.size();
+    if (!plan_edges.insert({run[r], run[r + 1]}).second) continue;
+    dot << "  s" << run[r] << " -> s" << run[r + 1] << " [plan=\"" << (cycle ? "cycle" : "prefix") << "\" label=\""
+        << (cycle ? "s" + std::to_string(r - plan.prefix.size()) : "p" + std::to_string(r)) << "\"];\n";
+  }
+  std::set<int> drawn(plan_states.begin(), plan_states.end());
+  for (const int id : plan_states) {
+    int shown = 0;
+    std::uint64_t left_out = 0;
+    for (const std::uint32_t next : ts.successors(id)) {
+      const int to = static_cast<int>(next);
+      if (to == id || plan_edges.count({id, to})) continue;
+      if (!drawn.count(to) && shown < kNeighbourhoodSuccessors && static_cast<int>(drawn.size()) < kMaxDrawnStates) {
+        node(to, " fontsize=10");
+        drawn.insert(to);
+        ++shown;
+        ++summary.successors_drawn;
+      }
+      if (drawn.count(to)) {
+        dot << "  s" << id << " -> s" << to << ";\n";
+      } else {
+        ++left_out;
+      }
+    }
+    summary.successors_left_out += left_out;
+    if (left_out > 0) {
+      dot << "  more" << id << " [label=\"+" << left_out << " more successor" << (left_out == 1 ? "" : "s") << "\" left_out=\"true\" fontsize=10];\n";
+      dot << "  s" << id << " -> more" << id << " [style=dashed];\n";
+    }
+  }
+  dot << "}\n";
+  std::ostringstream title;
+  title << "Plan neighbourhood of a transition system of " << summary.reachable << " states and " << summary.transitions
+        << " transitions, too large to draw whole\\nplan states (blue prefix, orange cycle, green initial) and up to "
+        << kNeighbourhoodSuccessors << " direct successors of each; " << summary.successors_left_out << " further rounds from plan states not drawn";
+  render_dot(dot.str(), "the plan's neighbourhood", "", output, title.str());
   return summary;
 }
 

@@ -7,8 +7,11 @@
 //   - a node with reachable="false": an unreachable state;
 //   - an edge labelled with planner round names "p<i>" (prefix) and/or "s<i>" (suffix), or with an
 //     attribute plan="prefix" / "cycle": a plan round; its tail state is on the prefix / cycle.
+#include <cstdint>
 #include <filesystem>
 #include <string>
+
+#include "ltl/planner.h"
 
 namespace ferry::viz {
 
@@ -40,5 +43,21 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
 /// it in messages.
 TsGraphSummary render_transition_system_text(const std::string& dot_text, const std::string& dot_name,
                                              const std::filesystem::path& plan_path, const std::filesystem::path& output);
+
+/// Fig. 3 for a transition system too large to draw whole (docs/figures.md): the plan's
+/// neighbourhood. Drawn are the states of the plan's prefix and cycle with their rounds (blue, orange),
+/// and of each plan state up to kNeighbourhoodSuccessors direct successors outside the plan (grey, in
+/// the TS's deterministic successor order), then one dashed node saying how many successors are left
+/// out. At most kMaxDrawnStates states are drawn (a plan with more is refused, as a whole graph would
+/// be). `plan` must be satisfied and from `problem`.
+inline constexpr int kNeighbourhoodSuccessors = 3;
+struct NeighbourhoodSummary {
+  int plan_states = 0;               ///< distinct states of the prefix and cycle
+  int successors_drawn = 0;          ///< successor states outside the plan that are drawn
+  std::uint64_t successors_left_out = 0;  ///< direct successors of plan states not drawn
+  std::uint64_t reachable = 0, transitions = 0;  ///< the whole TS's counts (Remark 2)
+};
+NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& problem, const ltl::Plan& plan,
+                                               const std::filesystem::path& output);
 
 }  // namespace ferry::viz

@@ -155,5 +155,43 @@ TEST_F(TsGraph, RefusesGraphsBeyondTheDrawingLimit) {
   EXPECT_FALSE(fs::exists(folder_ / "ring.svg"));
 }
 
+// A small TS is laid out as a readable picture, not a strip under a one-line title.
+TEST_F(TsGraph, SmallSystemIsNotAStrip) {
+  const ltl::PlanningProblem problem = paper_fig3_problem();
+  const ltl::Plan plan = ltl::plan(problem);
+  write_file_atomically(folder_ / "planned.dot", ltl::transition_system_dot(problem, &plan));
+  render_transition_system(folder_ / "planned.dot", "", folder_ / "fig3.png");
+  const Image image = read_image(folder_ / "fig3.png");
+  EXPECT_LT(image.width, 3 * image.height) << image.width << "x" << image.height;
+}
+
+// Beyond the drawing limits the plan's neighbourhood is drawn: the scaling family's 5 regions, 3
+// agents and 2 objects (the size issue 16 reports hanging Graphviz) give a bounded figure whose
+// nodes are the plan's states, the successors drawn and one "+N more" node per plan state with
+// successors left out.
+TEST_F(TsGraph, LargeSystemGetsThePlansNeighbourhood) {
+  const ltl::PlanningProblem problem = ltl::scaling_family_problem(5, 3, 2);
+  const ltl::Plan plan = ltl::plan(problem);
+  ASSERT_EQ(plan.status, ltl::PlanStatus::kSatisfied) << plan.message;
+  ASSERT_GT(plan.ts.reachable, static_cast<std::uint64_t>(kMaxDrawnStates));
+  const NeighbourhoodSummary summary = render_plan_neighbourhood(problem, plan, folder_ / "fig3.svg");
+  EXPECT_EQ(summary.reachable, plan.ts.reachable);
+  EXPECT_EQ(summary.transitions, plan.ts.transitions);
+  EXPECT_GE(summary.plan_states, 2);
+  EXPECT_LE(summary.successors_drawn, kNeighbourhoodSuccessors * summary.plan_states);
+  EXPECT_GT(summary.successors_left_out, 0u);
+  const std::string svg = read_input_file(folder_ / "fig3.svg", "test", kMaxTextInputBytes);
+  auto count = [&](const std::string& pattern) {
+    const std::regex re(pattern);
+    return static_cast<int>(std::distance(std::sregex_iterator(svg.begin(), svg.end(), re), std::sregex_iterator()));
+  };
+  const int more_nodes = count(R"(more successors?</text>)");
+  EXPECT_GT(more_nodes, 0);
+  EXPECT_EQ(count(R"(class="node")"), summary.plan_states + summary.successors_drawn + more_nodes);
+  EXPECT_NE(svg.find(std::to_string(plan.ts.reachable) + " states"), std::string::npos);
+  render_plan_neighbourhood(problem, plan, folder_ / "fig3_neighbourhood.png");
+  testing::save_for_inspection(read_image(folder_ / "fig3_neighbourhood.png"), "fig3_neighbourhood");
+}
+
 }  // namespace
 }  // namespace ferry::viz

@@ -1,5 +1,5 @@
-# Found by fuzz_scenario_yaml: a2 dropped, a1's park angle changed, no 'carry' key, so the default
-# carrying configuration is used and its end-effector misses the cube. The error must point at the agent.
+# a1 gives no 'carry', so it is derived, but the cube's spot floats 0.9 m above the floor, beyond the
+# arm's reach: the error must point at the agent and name the end-effector and the object's frame.
 # Verginis & Dimarogonas (IFAC 2017), Sec. 5, first experiment (Fig. 2): three simultaneous actions
 # under the control law (6): a1 transports o1 from pi1 to pi2 while a2 goes from pi2 to pi1 and a3
 # from pi3 to pi4. All three paths cross near the origin.
@@ -28,7 +28,7 @@ objects:
   - name: o1
     model: ../../assets/models/cube_0.1.urdf
     start: pi1
-    spot: [0.3465063509461096, 0.0, 0.05]
+    spot: [0.0, 0.0, 0.9]
 grasped: {a1: o1}
 rounds:
   - {a1: {transport: o1, to: pi2}, a2: {goto: pi1}, a3: {goto: pi4}}
