@@ -111,7 +111,7 @@ const char* kCycleColor = "#e07b00";
 // Styles and lays out a DOT graph of TS states (see the header for what is read from it) under
 // `title`, checks it against `plan_path` when given, and writes `output`.
 TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, const std::filesystem::path& plan_path,
-                          const std::filesystem::path& output, const std::string& title) {
+                          const std::filesystem::path& output, const std::string& title, bool layered) {
   std::string format = output.extension().string();
   if (!format.empty()) format.erase(0, 1);
   std::transform(format.begin(), format.end(), format.begin(), ::tolower);
@@ -216,8 +216,9 @@ TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, 
 
   std::unique_ptr<GVC_t, int (*)(GVC_t*)> context(gvContext(), gvFreeContext);
   // A small TS is a few cycles of rounds: a circular layout shows them as rings, like the paper's
-  // figure. Large ones are unreadable in a circle and get the layered layout.
-  const char* engine = summary.states <= 40 ? "circo" : "dot";
+  // figure. Large ones are unreadable in a circle and get the layered layout, as does a neighbourhood
+  // (the plan read from left to right, successors fanning out).
+  const char* engine = !layered && summary.states <= 40 ? "circo" : "dot";
   require_input(gvLayout(context.get(), g, engine) == 0, dot_name + ": Graphviz layout failed");
   AtomicOutputPath file(output);
   const int rendered = gvRenderFilename(context.get(), g, format.c_str(), file.temporary().string().c_str());
@@ -243,7 +244,7 @@ std::string state_label(const ltl::PlanningProblem& problem, const ltl::TsState&
 TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
                                              const std::filesystem::path& plan_path, const std::filesystem::path& output) {
   return render_dot(text, dot_name, plan_path, output,
-                    "Transition system (Def. 7)\\ngreen = initial state, red = unreachable, blue = plan prefix, orange = plan cycle");
+                    "Transition system (Def. 7)\\ngreen = initial state, red = unreachable, blue = plan prefix, orange = plan cycle", false);
 }
 
 TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,
@@ -271,8 +272,11 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
     on_cycle[run[r]] = on_cycle[run[r]] || r >= plan.prefix.size();
   }
   summary.plan_states = static_cast<int>(plan_states.size());
-  require_input(summary.plan_states <= kMaxDrawnStates, output.string() + ": the plan has " + std::to_string(summary.plan_states) +
-                                                            " states, too many to draw (at most " + std::to_string(kMaxDrawnStates) + ")");
+  // Every plan state may need its "+N more" node and edge: those are reserved first.
+  require_input(2 * summary.plan_states <= kMaxDrawnStates && plan.prefix.size() + plan.suffix.size() + summary.plan_states <= kMaxDrawnEdges,
+                output.string() + ": the plan has " + std::to_string(summary.plan_states) + " states and " +
+                    std::to_string(plan.prefix.size() + plan.suffix.size()) + " rounds, too many to draw (at most " +
+                    std::to_string(kMaxDrawnStates / 2) + " states)");
   std::ostringstream dot;
   const auto node = [&](int id, const std::string& attributes) {
     dot << "  s" << id << " [label=\"" << state_label(problem, ts.state(id)) << "\"" << attributes << "];\n";
@@ -288,20 +292,23 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
         << (cycle ? "s" + std::to_string(r - plan.prefix.size()) : "p" + std::to_string(r)) << "\"];\n";
   }
   std::set<int> drawn(plan_states.begin(), plan_states.end());
+  const std::size_t max_nodes = static_cast<std::size_t>(kMaxDrawnStates - summary.plan_states);
+  std::size_t edges_left = static_cast<std::size_t>(kMaxDrawnEdges) - plan_edges.size() - plan_states.size();
   for (const int id : plan_states) {
     int shown = 0;
     std::uint64_t left_out = 0;
     for (const std::uint32_t next : ts.successors(id)) {
       const int to = static_cast<int>(next);
       if (to == id || plan_edges.count({id, to})) continue;
-      if (!drawn.count(to) && shown < kNeighbourhoodSuccessors && static_cast<int>(drawn.size()) < kMaxDrawnStates) {
+      if (!drawn.count(to) && shown < kNeighbourhoodSuccessors && drawn.size() < max_nodes && edges_left > 0) {
         node(to, " fontsize=10");
         drawn.insert(to);
         ++shown;
         ++summary.successors_drawn;
       }
-      if (drawn.count(to)) {
+      if (drawn.count(to) && edges_left > 0) {
         dot << "  s" << id << " -> s" << to << ";\n";
+        --edges_left;
       } else {
         ++left_out;
       }
@@ -317,7 +324,7 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
   title << "Plan neighbourhood of a transition system of " << summary.reachable << " states and " << summary.transitions
         << " transitions, too large to draw whole\\nplan states (blue prefix, orange cycle, green initial) and up to "
         << kNeighbourhoodSuccessors << " direct successors of each; " << summary.successors_left_out << " further rounds from plan states not drawn";
-  render_dot(dot.str(), "the plan's neighbourhood", "", output, title.str());
+  render_dot(dot.str(), "the plan's neighbourhood", "", output, title.str(), true);
   return summary;
 }
 

@@ -15,10 +15,11 @@
 
 namespace ferry::viz {
 
-/// The largest graph drawn: beyond it Graphviz takes minutes (or overflows its stack) for a figure
-/// nobody can read.
-inline constexpr int kMaxDrawnStates = 500;
-inline constexpr int kMaxDrawnEdges = 5000;
+/// The largest graph drawn: beyond it Graphviz's layout takes minutes for a figure nobody can read
+/// (measured with `dot` on random graphs on a busy 2-core machine: 64 states with 160 edges 10 s, 60
+/// with 400 edges 80 s, the 168 states and 4,728 transitions of issue 16 over 120 s; edges dominate).
+inline constexpr int kMaxDrawnStates = 100;
+inline constexpr int kMaxDrawnEdges = 150;
 
 struct TsGraphSummary {
   int states = 0;              ///< nodes of the graph
@@ -48,8 +49,8 @@ TsGraphSummary render_transition_system_text(const std::string& dot_text, const 
 /// neighbourhood. Drawn are the states of the plan's prefix and cycle with their rounds (blue, orange),
 /// and of each plan state up to kNeighbourhoodSuccessors direct successors outside the plan (grey, in
 /// the TS's deterministic successor order), then one dashed node saying how many successors are left
-/// out. At most kMaxDrawnStates states are drawn (a plan with more is refused, as a whole graph would
-/// be). `plan` must be satisfied and from `problem`.
+/// out; within kMaxDrawnStates nodes and kMaxDrawnEdges edges (a plan of more than half as many
+/// states is refused, as a whole graph would be). `plan` must be satisfied and from `problem`.
 inline constexpr int kNeighbourhoodSuccessors = 3;
 struct NeighbourhoodSummary {
   int plan_states = 0;               ///< distinct states of the prefix and cycle
