@@ -18,7 +18,14 @@ using geometry::Pose;
 using geometry::Vec3;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kLimitMargin = 0.05;  // fraction of a joint's range kept free at each of its limits
+// Fractions of a joint's range kept free at each of its limits: a parked agent starts every goto
+// from its park, and the controller treats a joint limit as an obstacle (a park 5 % from a limit let
+// the arm swing into it on a long goto); a carry must often reach far (down to the floor).
+constexpr double kParkLimitMargin = 0.25;
+// Room (m) a derived spot leaves around every parked agent: an agent leaving a region must steer its
+// arm around the object (with only epsilon = 1 cm the bundled arm grazed it on the way out).
+constexpr double kSpotClearance = 0.1;
+constexpr double kCarryLimitMargin = 0.05;
 
 // The agent's q in `region` for an offset relative to the region centre (base joints shifted by the
 // centre's x and y), as Agent::parking_configuration does for the stored offset.
@@ -53,11 +60,12 @@ double worst_margin(const std::vector<Region>& regions, BodyInRegion body_in) {
 }
 
 // Bounds of the region-relative offsets: every coordinate within its URDF limits in every region
-// (the base joints carry the region centre) and kept kLimitMargin of its range away from them (a
-// configuration on a limit leaves the plant no room to settle and the verifier none to prove the limit
-// between samples), the base within the largest region radius of the centre, other unbounded
-// coordinates within one turn or one region radius.
-void offset_bounds(const Agent& agent, const std::vector<Region>& regions, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
+// (the base joints carry the region centre) and, for the other joints, `limit_margin` of its range
+// away from them (a configuration on a limit leaves the plant no room to settle and the verifier none
+// to prove the limit between samples), the base within the largest region radius of the centre,
+// other unbounded coordinates within one turn or one region radius.
+void offset_bounds(const Agent& agent, const std::vector<Region>& regions, double limit_margin, Eigen::VectorXd& lower,
+                   Eigen::VectorXd& upper) {
   const int n = agent.chain->num_positions();
   double max_radius = 0, min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
   for (const Region& r : regions) {
@@ -75,7 +83,7 @@ void offset_bounds(const Agent& agent, const std::vector<Region>& regions, Eigen
     lower[j] = std::max(joint.lower, -reach);
     upper[j] = std::min(joint.upper, reach);
     if (joint.lower > -1e300 && joint.upper < 1e300) {
-      const double keep = kLimitMargin * (joint.upper - joint.lower);
+      const double keep = limit_margin * (joint.upper - joint.lower);
       lower[j] = std::max(lower[j], joint.lower + keep);
       upper[j] = std::min(upper[j], joint.upper - keep);
     }
@@ -176,7 +184,7 @@ double floor_rest_height(const Object& object) {
 Derived derive_park(const Agent& agent, const std::vector<const Object*>& placed, const DerivationContext& context) {
   const std::vector<Region>& regions = *context.regions;
   Eigen::VectorXd lower, upper;
-  offset_bounds(agent, regions, lower, upper);
+  offset_bounds(agent, regions, kParkLimitMargin, lower, upper);
   // Self-contact and contact with an object at its spot do not depend on the region (both translate
   // with its centre), so the first region decides them.
   const Region& reference = regions.front();
@@ -219,7 +227,7 @@ Derived derive_park(const Agent& agent, const std::vector<const Object*>& placed
 Derived derive_carry(const Agent& agent, const Object& object, const DerivationContext& context) {
   const std::vector<Region>& regions = *context.regions;
   Eigen::VectorXd lower, upper;
-  offset_bounds(agent, regions, lower, upper);
+  offset_bounds(agent, regions, kCarryLimitMargin, lower, upper);
   const Region& reference = regions.front();
   // Held, the object stays where it rests: X_EO is taken at this configuration (Def. 4).
   const std::vector<Ellipsoid> held = object_body(object, reference);
@@ -228,8 +236,10 @@ Derived derive_carry(const Agent& agent, const Object& object, const DerivationC
     Score s;
     const Eigen::VectorXd q = in_region(agent, offset, reference);
     s.violations = self_contact(*agent.chain, q, held, object.name).empty() ? 0 : 1;
+    // Twice epsilon: a carry on the boundary of Defs. 1-2 leaves the verifier no room to prove the
+    // margin between samples while the arm settles there.
     const double margin = worst_margin(regions, [&](const Region& r) { return agent_body(agent, offset, r); });
-    if (margin < context.epsilon) ++s.violations;
+    if (margin < 2 * context.epsilon) ++s.violations;
     s.value = (agent.chain->link_poses(q)[agent.chain->end_effector_link()].translation() - p_WO).norm();
     return s;
   };
@@ -271,7 +281,7 @@ SpotResult derive_spot(const Object& object, const std::vector<const Agent*>& ca
       ++inside;
       const std::vector<Ellipsoid> body = object_body(candidate, reference);
       if (std::any_of(parked.begin(), parked.end(), [&](const Agent* a) {
-            return body_distance(body, agent_body(*a, a->park_offset, reference)) < context.epsilon;
+            return body_distance(body, agent_body(*a, a->park_offset, reference)) < std::max(kSpotClearance, context.epsilon);
           }))
         continue;
       ++clear;
@@ -296,7 +306,7 @@ SpotResult derive_spot(const Object& object, const std::vector<const Agent*>& ca
   std::ostringstream out;
   out << "no rest position was found: of " << candidates << " candidates on the floor (object frame at z = " << metres(z)
       << ", within " << metres(max_radius) << " of the region centre), " << inside << " lie in every region with margin epsilon = "
-      << metres(context.epsilon) << ", " << clear << " of those keep epsilon from every parked agent, and none can be grasped by every agent";
+      << metres(context.epsilon) << ", " << clear << " of those keep " << metres(std::max(kSpotClearance, context.epsilon)) << " from every parked agent, and none can be grasped by every agent";
   if (!last_reach_problem.empty()) out << " (last try: " << last_reach_problem << ")";
   result.problem = out.str();
   return result;

@@ -54,15 +54,15 @@ Derived derive_park(const Agent& agent, const std::vector<const Object*>& placed
 
 /// Carrying configuration offset for holding `object` at its spot: from the parking configuration the
 /// search minimizes the distance from the end-effector frame origin to the object's frame origin,
-/// keeping joint limits, containment with margin ε in every region and no self-contact (the object,
+/// keeping joint limits, containment with margin 2ε in every region and no self-contact (the object,
 /// held, may touch only the end-effector's rigid group). Fails when the end-effector ends farther
 /// than kGraspReach from the object's collision volume.
 Derived derive_carry(const Agent& agent, const Object& object, const DerivationContext& context);
 
 /// The object's spot, [dx, dy, z]: z = floor_rest_height(object); (dx, dy) is the first candidate, in
 /// order of distance from the region centre (steps of 1 cm; at each distance the directions +x, +y,
-/// −x, −y, then the diagonals), at which the object lies in every region with margin ε, keeps ε from
-/// every agent parked there, and every agent can grasp it: agents in `carrying` by their carrying
+/// −x, −y, then the diagonals), at which the object lies in every region with margin ε, keeps 0.1 m
+/// (or ε if larger) from every agent parked there, and every agent can grasp it: agents in `carrying` by their carrying
 /// configuration (kGraspReach), the others by derive_carry, whose results are written to `carry_out`
 /// (one entry per agent of `to_derive`, in order).
 struct SpotResult {

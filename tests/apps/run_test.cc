@@ -126,6 +126,19 @@ TEST(RunUnsatisfiable, ReportsTheFormulasAndExitsOne) {
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("unsatisfiable"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("G red & F blue"), std::string::npos) << "the message must name the formula: " << r.out;
+  const std::string report = slurp(scratch.path() / "out" / "report.md");
+  EXPECT_NE(report.find("**What to try:** No run of the transition system satisfies all tasks together"), std::string::npos) << report;
+}
+
+// A scenario with only names, regions, models, starts, labels and tasks (docs/scenario.md, "Derived
+// configurations") runs end to end and verifies (about 10 s: one cycle, no figures).
+TEST(RunDerivedConfigurations, RunsAndVerifies) {
+  ScratchFolder scratch;
+  const fs::path scenario = fs::path(FERRY_ASSETS_DIR) / "scenarios" / "derived_configurations.yaml";
+  const ProcessResult r = run_ferry({"run", scenario.string(), "--cycles", "1", "--no-figures", "--quiet", "-o",
+                                     (scratch.path() / "out").string()}, scratch.path());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(slurp(scratch.path() / "out" / "report.md").find("**Verdict: PASS**"), std::string::npos);
 }
 
 // A round that cannot finish in time stops the run: everything produced so far is written, the
@@ -143,6 +156,7 @@ TEST(RunTimeout, StopsCleanlyWritesWhatItHasAndExitsOne) {
   EXPECT_NE(report.find("**Verdict: FAILED**"), std::string::npos) << report;
   EXPECT_NE(report.find("ended timeout"), std::string::npos) << report;
   EXPECT_NE(report.find("the run stopped there"), std::string::npos) << report;
+  EXPECT_NE(report.find("**What to try:** The round did not reach its goals within simulation.max_round_time"), std::string::npos) << report;
 }
 
 }  // namespace

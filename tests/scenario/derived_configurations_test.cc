@@ -39,10 +39,13 @@ TEST(DerivedConfigurations, ScenarioWithoutParkCarrySpotLoads) {
   for (const Agent& a : s.agents) {
     EXPECT_TRUE(a.park_derived);
     EXPECT_TRUE(a.carry_derived);
-    // Containment is what the park search maximizes: at least as good as the hand-made park.
-    const Eigen::Vector3d hand_made(-0.17, 0.0, 1.5707963267948966);
-    EXPECT_GE(worst_margin(a, a.park_offset, s.regions), worst_margin(a, hand_made, s.regions) - 1e-9);
+    // Containment is what the park search maximizes, with the arm joint a quarter of its range from
+    // its limits [-1.3, 1.9]: better than the bundled scenarios' hand-made base offset at that angle.
     EXPECT_GE(worst_margin(a, a.park_offset, s.regions), s.simulation.epsilon);
+    EXPECT_GE(a.park_offset[2], -1.3 + 0.8 - 1e-9);
+    EXPECT_LE(a.park_offset[2], 1.9 - 0.8 + 1e-9);
+    const Eigen::Vector3d hand_made_base(-0.17, 0.0, a.park_offset[2]);
+    EXPECT_GE(worst_margin(a, a.park_offset, s.regions), worst_margin(a, hand_made_base, s.regions) - 1e-9);
     for (const Region& r : s.regions) {
       const GraspReach reach = grasp_reach(a, a.carry_offset, o, r);
       EXPECT_LE(reach.to_volume, kGraspReach);
