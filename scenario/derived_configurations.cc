@@ -106,6 +106,11 @@ struct Score {
   }
 };
 
+// Bounds on the searches' work, so that a scenario whose configurations cannot be derived fails in
+// seconds: sweeps of one compass search, and spot candidates tried for a grasp (each a carry search).
+constexpr int kMaxSweeps = 2000;
+constexpr int kMaxGraspCandidates = 20;
+
 // Compass (coordinate pattern) search: try ±step along each coordinate in order, move to the first
 // point that scores better, halve the steps when none does; stop when every step is below 1e-7.
 // Deterministic, needs no derivatives, and keeps every iterate inside [lower, upper].
@@ -113,7 +118,7 @@ template <typename ScoreOf>
 Eigen::VectorXd compass_search(Eigen::VectorXd x, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, ScoreOf score_of) {
   Eigen::VectorXd step = (upper - lower) / 4;
   Score best = score_of(x);
-  for (int sweep = 0; sweep < 20000 && step.maxCoeff() > 1e-7; ++sweep) {
+  for (int sweep = 0; sweep < kMaxSweeps && step.maxCoeff() > 1e-7; ++sweep) {
     bool moved = false;
     for (int j = 0; j < x.size() && !moved; ++j) {
       for (const double sign : {1.0, -1.0}) {
@@ -272,7 +277,8 @@ SpotResult derive_spot(const Object& object, const std::vector<const Agent*>& ca
   std::string last_reach_problem;
   Object candidate = object;
   SpotResult result;
-  for (int step = 0; step * kStep < max_radius; ++step) {
+  bool exhausted = false;  // kMaxGraspCandidates tried
+  for (int step = 0; step * kStep < max_radius && !exhausted; ++step) {
     for (const Vec3& direction : directions) {
       if (step == 0 && direction.x() != 1) continue;  // the centre is one candidate
       ++candidates;
@@ -284,6 +290,10 @@ SpotResult derive_spot(const Object& object, const std::vector<const Agent*>& ca
             return body_distance(body, agent_body(*a, a->park_offset, reference)) < std::max(kSpotClearance, context.epsilon);
           }))
         continue;
+      if (clear == kMaxGraspCandidates) {
+        exhausted = true;
+        break;
+      }
       ++clear;
       if (std::any_of(carrying.begin(), carrying.end(), [&](const Agent* a) {
             return grasp_reach(*a, a->carry_offset, candidate, reference).to_volume > kGraspReach;
@@ -304,9 +314,11 @@ SpotResult derive_spot(const Object& object, const std::vector<const Agent*>& ca
     }
   }
   std::ostringstream out;
-  out << "no rest position was found: of " << candidates << " candidates on the floor (object frame at z = " << metres(z)
-      << ", within " << metres(max_radius) << " of the region centre), " << inside << " lie in every region with margin epsilon = "
-      << metres(context.epsilon) << ", " << clear << " of those keep " << metres(std::max(kSpotClearance, context.epsilon)) << " from every parked agent, and none can be grasped by every agent";
+  out << "no rest position was found: of the " << candidates << " candidates tried on the floor (object frame at z = " << metres(z)
+      << ", within " << metres(max_radius) << " of the region centre, nearest first), " << inside
+      << " lie in every region with margin epsilon = " << metres(context.epsilon) << ", " << clear << " of those keep "
+      << metres(std::max(kSpotClearance, context.epsilon)) << " from every parked agent (at most " << kMaxGraspCandidates
+      << " are tried), and none can be grasped by every agent";
   if (!last_reach_problem.empty()) out << " (last try: " << last_reach_problem << ")";
   result.problem = out.str();
   return result;
