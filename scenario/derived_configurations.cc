@@ -241,8 +241,8 @@ Derived derive_carry(const Agent& agent, const Object& object, const DerivationC
     Score s;
     const Eigen::VectorXd q = in_region(agent, offset, reference);
     s.violations = self_contact(*agent.chain, q, held, object.name).empty() ? 0 : 1;
-    // Twice epsilon: a carry on the boundary of Defs. 1-2 leaves the verifier no room to prove the
-    // margin between samples while the arm settles there.
+    // Twice epsilon: room to spare, since the search would otherwise stop on the boundary of Defs. 1-2,
+    // where the verifier cannot prove the margin between samples.
     const double margin = worst_margin(regions, [&](const Region& r) { return agent_body(agent, offset, r); });
     if (margin < 2 * context.epsilon) ++s.violations;
     s.value = (agent.chain->link_poses(q)[agent.chain->end_effector_link()].translation() - p_WO).norm();
