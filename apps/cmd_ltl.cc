@@ -58,7 +58,6 @@ const CommandRegistration registration{
       auto formula_text = std::make_shared<std::string>();
       auto hoa = std::make_shared<bool>(false);
       auto tgba = std::make_shared<bool>(false);
-      auto ba = std::make_shared<bool>(false);
       auto no_simplify = std::make_shared<bool>(false);
       auto no_reduce = std::make_shared<bool>(false);
       command.add_option("FORMULA", *formula_text,
@@ -68,7 +67,9 @@ const CommandRegistration registration{
       command.add_flag("--hoa", *hoa, "Print the automaton in HOA v1 format (for ltlcross, Spot)");
       auto* tgba_flag = command.add_flag(
           "--tgba", *tgba, "Transition-based generalized Büchi automaton (one set per eventuality)");
-      command.add_flag("--ba", *ba, "State-based Büchi automaton (the default)")->excludes(tgba_flag);
+      // --ba names the default, so it needs no variable (one the returned action did not capture
+      // would be written after it is freed).
+      command.add_flag("--ba", "State-based Büchi automaton (the default)")->excludes(tgba_flag);
       command.add_flag("--no-simplify", *no_simplify, "Translate the formula without rewriting it");
       command.add_flag("--no-reduce", *no_reduce, "Skip the automaton state reductions");
       command.footer(

@@ -40,7 +40,7 @@ class VizFigures : public pipeline::FigureDrawer {
 
   pipeline::FigureList draw(const scenario::Scenario& s, const pipeline::RunResult& run, const std::string& ts_dot, OutputFolder& out) override {
     pipeline::FigureList figures;
-    if (!ts_dot.empty()) draw_transition_system(figures, run.planned, ts_dot, out);
+    if (run.planned.from_plan) draw_transition_system(figures, run.planned, ts_dot, out);
     const scenario::Trajectory& trajectory = run.trajectory;
     if (trajectory.samples.empty()) return figures;
     try {
@@ -84,14 +84,31 @@ class VizFigures : public pipeline::FigureDrawer {
   }
 
  private:
-  // Fig. 3 from the DOT text of ts.dot, checked against the plan.json already written beside it.
+  // Fig. 3: the whole TS from the DOT text of ts.dot (empty when the TS was beyond the DOT limits),
+  // checked against the plan.json already written beside it; a TS too large to draw whole gives the
+  // plan's neighbourhood instead (its states and some of their direct successors).
   static void draw_transition_system(pipeline::FigureList& figures, const pipeline::PlannedRounds& planned, const std::string& ts_dot,
                                      OutputFolder& out) {
     const ltl::TsCounts& ts = planned.plan.ts;
-    if (ts.reachable > static_cast<std::uint64_t>(viz::kMaxDrawnStates) || ts.transitions > static_cast<std::uint64_t>(viz::kMaxDrawnEdges)) {
-      figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
-                              std::to_string(ts.transitions) + " transitions, more than Graphviz draws readably (" +
-                              std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
+    const bool drawable_whole = !ts_dot.empty() && ts.reachable <= static_cast<std::uint64_t>(viz::kMaxDrawnStates) &&
+                                ts.transitions <= static_cast<std::uint64_t>(viz::kMaxDrawnEdges);
+    const bool satisfied = planned.plan.status == ltl::PlanStatus::kSatisfied;
+    if (!drawable_whole && satisfied) {
+      draw_figure(figures, "Fig. 3", [&] {
+        const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(planned.problem, planned.plan, out.file("fig3.png"));
+        figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + std::to_string(n.plan_states) +
+                                                 " states and " + std::to_string(n.successors_drawn) + " of their direct successors; the TS has " +
+                                                 std::to_string(n.reachable) + " reachable states and " + std::to_string(n.transitions) +
+                                                 " transitions, too many to draw whole (" + std::to_string(n.successors_left_out) +
+                                                 " rounds from plan states not drawn)"});
+      });
+      return;
+    }
+    if (!drawable_whole) {
+      if (!ts_dot.empty())
+        figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
+                                std::to_string(ts.transitions) + " transitions, more than Graphviz draws readably (" +
+                                std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
       return;
     }
     draw_figure(figures, "Fig. 3", [&] {

@@ -30,6 +30,39 @@ std::string state_text(const ltl::PlanningProblem& problem, const DiscreteState&
 
 std::string plural(std::size_t n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
+// Advice for each outcome that is not a pass, so that every report says what to try next.
+std::string what_to_try(const PlannedRounds& planned, const scenario::Trajectory& trajectory, const Report& summary) {
+  if (summary.status == RunStatus::kUnsatisfiable) {
+    if (planned.plan.status == ltl::PlanStatus::kBudgetExceeded)
+      return "The planner stopped at its time or memory budget before it could decide (see Plan). The transition system grows "
+             "as K^(N+M)(M+1)^N: try fewer regions, agents or objects, or plan against a smaller automaton with `--automaton`.";
+    return "No run of the transition system satisfies all tasks together. Read each task against its labels (a service holds only "
+           "where its owner is), remember that after each round at most one agent and one object are in a region (Def. 7 (i)) and "
+           "that an object moves only when an agent carries it; plan with one task at a time to find the conflict "
+           "(`ferry ltl 'FORMULA'` shows one task's automaton).";
+  }
+  if (summary.status != RunStatus::kFail) return "";
+  if (summary.rounds_reached < summary.rounds_planned && !trajectory.rounds.empty()) {
+    switch (trajectory.rounds.back().status) {
+      case RoundStatus::kTimeout:
+        return "The round did not reach its goals within simulation.max_round_time: raise it or the gain control.k, and run "
+               "`ferry check` on the scenario, which also checks that the joints' URDF effort limits hold each load against gravity.";
+      case RoundStatus::kStuck:
+        return "The agents stopped short of their goals (a local minimum of the navigation function, or agents blocking each "
+               "other): try a larger control.kappa, regions farther apart or other start regions; the round's figure shows where "
+               "they stopped.";
+      case RoundStatus::kCollision:
+        return "Two bodies touched: try a smaller simulation.dt, a larger simulation.epsilon or more room between the regions; the "
+               "Rounds table gives each round's clearances.";
+      default:
+        return "See the failed round's detail in the Rounds table.";
+    }
+  }
+  return "The verifier's violations are listed under Verification (all of them in verify.json); `ferry verify SCENARIO "
+         "trajectory.csv` checks them again. A smaller simulation.sample_period gives denser samples, between which clearance "
+         "is easier to prove.";
+}
+
 }  // namespace
 
 std::string report_markdown(const scenario::Scenario& s, const Options& options, const RunResult& run, const std::vector<std::string>& files,
@@ -46,6 +79,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << "every round reached its goals and passed strict verification.\n\n";
   else
     md << summary.failure << "\n\n";
+  if (const std::string advice = what_to_try(planned, trajectory, summary); !advice.empty()) md << "**What to try:** " << advice << "\n\n";
   md << "Scenario `" << s.source.filename().string() << "` (seed " << s.simulation.seed << "): " << plural(s.agents.size(), "agent") << ", "
      << plural(s.objects.size(), "object") << ", " << plural(s.regions.size(), "region") << "; kappa " << s.control.kappa << ", k " << s.control.k
      << ", d " << s.control.d << "; dt " << s.simulation.dt << " s, epsilon " << s.simulation.epsilon << " m.\n\n";

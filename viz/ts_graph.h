@@ -7,15 +7,19 @@
 //   - a node with reachable="false": an unreachable state;
 //   - an edge labelled with planner round names "p<i>" (prefix) and/or "s<i>" (suffix), or with an
 //     attribute plan="prefix" / "cycle": a plan round; its tail state is on the prefix / cycle.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
+#include "ltl/planning/planner.h"
+
 namespace ferry::viz {
 
-/// The largest graph drawn: beyond it Graphviz takes minutes (or overflows its stack) for a figure
-/// nobody can read.
-inline constexpr int kMaxDrawnStates = 500;
-inline constexpr int kMaxDrawnEdges = 5000;
+/// The largest graph drawn: beyond it Graphviz's layout takes minutes for a figure nobody can read
+/// (measured with `dot` on random graphs on a busy 2-core machine: 64 states with 160 edges 10 s, 60
+/// with 400 edges 80 s, the 168 states and 4,728 transitions of issue 16 over 120 s; edges dominate).
+inline constexpr int kMaxDrawnStates = 100;
+inline constexpr int kMaxDrawnEdges = 150;
 
 struct TsGraphSummary {
   int states = 0;              ///< nodes of the graph
@@ -40,5 +44,21 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
 /// it in messages.
 TsGraphSummary render_transition_system_text(const std::string& dot_text, const std::string& dot_name,
                                              const std::filesystem::path& plan_path, const std::filesystem::path& output);
+
+/// Fig. 3 for a transition system too large to draw whole (docs/figures.md): the plan's
+/// neighbourhood. Drawn are the states of the plan's prefix and cycle with their rounds (blue, orange),
+/// and of each plan state up to kNeighbourhoodSuccessors direct successors outside the plan (grey, in
+/// the TS's deterministic successor order), then one dashed node saying how many successors are left
+/// out; within kMaxDrawnStates nodes and kMaxDrawnEdges edges (a plan of more than half as many
+/// states is refused, as a whole graph would be). `plan` must be satisfied and from `problem`.
+inline constexpr int kNeighbourhoodSuccessors = 3;
+struct NeighbourhoodSummary {
+  int plan_states = 0;               ///< distinct states of the prefix and cycle
+  int successors_drawn = 0;          ///< successor states outside the plan that are drawn
+  std::uint64_t successors_left_out = 0;  ///< direct successors of plan states not drawn
+  std::uint64_t reachable = 0, transitions = 0;  ///< the whole TS's counts (Remark 2)
+};
+NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& problem, const ltl::Plan& plan,
+                                               const std::filesystem::path& output);
 
 }  // namespace ferry::viz
