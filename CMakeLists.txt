@@ -34,6 +34,7 @@ add_subdirectory(verify)
 if(FERRY_WITH_RENDERING)
   add_subdirectory(viz)
 endif()
+add_subdirectory(campaign)
 add_subdirectory(apps)
 
 if(FERRY_BUILD_TESTS)

@@ -19,6 +19,9 @@ if(FERRY_WITH_RENDERING)
   # FFmpeg's libraries encode the videos (viz/video.cc: libx264 presets that OpenCV cannot set).
   pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 endif()
+# MPI for `ferry campaign --mpi` (Debian's OpenMPI): optional; without it the MPI code is not built.
+find_package(MPI COMPONENTS CXX QUIET)
+set(FERRY_WITH_MPI ${MPI_CXX_FOUND})
 if(FERRY_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -1,0 +1,213 @@
+#include "campaign/execute.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <map>
+
+#include "campaign/report.h"
+#include "campaign/worker.h"
+#include "common/atomic_file.h"
+#include "common/errors.h"
+
+namespace ferry::campaign {
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::string duration_text(double seconds) {
+  char buffer[32];
+  const long s = std::lround(seconds);
+  if (s >= 3600) std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60) std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(buffer, sizeof buffer, "%lds", s);
+  return buffer;
+}
+
+}  // namespace
+
+std::string shard_name(const ExecuteOptions& options) { return std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count); }
+
+std::vector<const Instance*> shard_instances(const Campaign& campaign, int shard_index, int shard_count) {
+  std::vector<const Instance*> mine;
+  for (const Instance& instance : campaign.instances)
+    if (instance.index % shard_count == shard_index - 1) mine.push_back(&instance);
+  return mine;
+}
+
+std::vector<const Instance*> unfinished_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options,
+                                                  int& mine) {
+  std::vector<const Instance*> pending;
+  const std::vector<const Instance*> shard = shard_instances(campaign, options.shard_index, options.shard_count);
+  for (const Instance* instance : shard)
+    if (!folder.finished().count(instance->index)) pending.push_back(instance);
+  mine = static_cast<int>(shard.size());
+  return pending;
+}
+
+InstanceTask prepare_instance(const CampaignFolder& folder, const Spec& spec, const Instance& instance) {
+  write_file_atomically(folder.scenario_file(instance), instance.scenario_yaml);
+  // A process killed after keeping an instance's folder but before recording it left the folder
+  // kept: it is Ferry's, and the instance runs again from its working folder.
+  std::error_code ignored;
+  const fs::path work = folder.work_dir(instance);
+  for (bool failed : {true, false}) {
+    const fs::path kept = folder.kept_dir(instance, failed);
+    if (!fs::exists(kept, ignored)) continue;
+    if (!fs::exists(work, ignored)) fs::rename(kept, work, ignored);
+    else remove_instance_folder(kept);
+  }
+  fs::create_directories(work, ignored);
+  require_input(fs::is_directory(work, ignored), work.string() + ": cannot create the instance's working folder");
+  return {folder.scenario_file(instance), work / "run", spec.cycles, spec.figures};
+}
+
+void record_instance(CampaignFolder& folder, const Spec& spec, const Instance& instance, InstanceResult result) {
+  result.id = instance.id;
+  result.index = instance.index;
+  result.seed = instance.seed;
+  result.values = instance.values;
+  result.agents = instance.agents;
+  result.objects = instance.objects;
+  result.regions = instance.regions;
+  const bool failed = result.status != "pass";
+  const fs::path work = folder.work_dir(instance);
+  if (spec.keep == Keep::kSummaries || (!failed && spec.keep == Keep::kFailures)) {
+    remove_instance_folder(work);
+  } else {
+    const fs::path kept = folder.kept_dir(instance, failed);
+    write_file_atomically(work / "scenario.yaml", instance.scenario_yaml);
+    write_file_atomically(work / "repro.txt", "ferry run " + (kept / "scenario.yaml").string() + " --cycles " + std::to_string(spec.cycles) +
+                                                  (spec.figures ? "" : " --no-figures") + " -o out/" + spec.name + "-" + instance.id + "\n");
+    std::error_code error;
+    fs::rename(work, kept, error);
+    require_input(!error, kept.string() + ": cannot keep the instance's folder (" + error.message() + ")");
+  }
+  folder.append(result);
+}
+
+CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options) {
+  std::vector<InstanceResult> results;
+  CampaignCounts counts;
+  for (const Instance* instance : shard_instances(campaign, options.shard_index, options.shard_count)) {
+    ++counts.total;
+    const auto it = folder.finished().find(instance->index);
+    if (it == folder.finished().end()) continue;
+    results.push_back(it->second);
+    const std::string& s = it->second.status;
+    ++(s == "pass" ? counts.pass : s == "fail" ? counts.fail : s == "unsatisfiable" ? counts.unsatisfiable : s == "invalid" ? counts.invalid : counts.error);
+  }
+  write_reports(folder.root(), campaign, results, this_environment(options.ferry_version, shard_name(options), options.jobs));
+  folder.set_complete(static_cast<int>(results.size()) == counts.total);
+  return counts;
+}
+
+CampaignCounts run_local(const Campaign& campaign, const ExecuteOptions& options, const InstanceRunner& runner) {
+  require_input(options.jobs >= 1 && options.jobs <= 1024, "-j must be from 1 to 1024 (got " + std::to_string(options.jobs) + ")");
+  CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
+  int mine = 0;
+  const std::vector<const Instance*> unfinished = unfinished_instances(folder, campaign, options, mine);
+  std::deque<const Instance*> pending(unfinished.begin(), unfinished.end());
+  const int skipped = mine - static_cast<int>(pending.size());
+  {
+    Progress progress(mine, skipped, options.quiet);
+    WorkerPool pool(runner, campaign.spec.limits);
+    while (!pending.empty() || pool.running() > 0) {
+      while (!pending.empty() && pool.running() < options.jobs) {
+        const Instance* instance = pending.front();
+        pending.pop_front();
+        const InstanceTask task = prepare_instance(folder, campaign.spec, *instance);
+        pool.start(instance->index, task, folder.work_dir(*instance) / "worker.log");
+      }
+      const auto [index, result] = pool.wait_one();
+      const Instance& instance = campaign.instances[static_cast<std::size_t>(index)];
+      record_instance(folder, campaign.spec, instance, result);
+      progress.instance_done(folder.finished().at(index));
+    }
+  }
+  CampaignCounts counts = finish_campaign(folder, campaign, options);
+  counts.skipped = skipped;
+  return counts;
+}
+
+CampaignCounts merge_folders(const std::vector<fs::path>& folders, const ExecuteOptions& options, std::vector<std::string>& missing) {
+  require_input(!folders.empty(), "merge: give the shard folders to merge");
+  std::vector<CampaignFolderInfo> infos;
+  for (const fs::path& folder : folders) {
+    infos.push_back(read_campaign_folder(folder));
+    const CampaignFolderInfo& first = infos.front();
+    require_input(infos.back().fingerprint == first.fingerprint,
+                  folder.string() + ": comes from another spec than " + folders.front().string() + " (fingerprint " +
+                      infos.back().fingerprint + ", not " + first.fingerprint + ")");
+  }
+  const Campaign campaign = load_campaign(infos.front().spec);
+  require_input(campaign.fingerprint == infos.front().fingerprint,
+                infos.front().spec + ": the spec has changed since the shards ran (fingerprint " + campaign.fingerprint + ", shards " +
+                    infos.front().fingerprint + ")");
+  std::map<int, std::size_t> source;  // instance index → folder
+  for (std::size_t f = 0; f < infos.size(); ++f) {
+    for (const InstanceResult& r : infos[f].results) {
+      const auto [it, inserted] = source.emplace(r.index, f);
+      require_input(inserted || it->second == f, "merge: instance " + r.id + " is in both " + folders[it->second].string() + " and " +
+                                                     folders[f].string() + "; merge shards that do not overlap");
+    }
+  }
+  ExecuteOptions whole = options;
+  whole.shard_index = whole.shard_count = 1;
+  CampaignFolder out(options.output_dir, campaign, shard_name(whole), options.force);
+  for (std::size_t f = 0; f < infos.size(); ++f) {
+    for (const InstanceResult& r : infos[f].results) {
+      if (out.finished().count(r.index)) continue;
+      const Instance& instance = campaign.instances[static_cast<std::size_t>(r.index)];
+      write_file_atomically(out.scenario_file(instance), instance.scenario_yaml);
+      // The instance's kept folder (a failure, or a pass with keep: everything) comes along.
+      for (bool failed : {true, false}) {
+        const fs::path from = folders[f] / (failed ? "failures" : "instances") / instance.id;
+        std::error_code error;
+        if (!fs::exists(from, error) || fs::exists(out.kept_dir(instance, failed), error)) continue;
+        fs::copy(from, out.kept_dir(instance, failed), fs::copy_options::recursive, error);
+        require_input(!error, from.string() + ": cannot copy into " + out.kept_dir(instance, failed).string() + " (" + error.message() + ")");
+      }
+      out.append(r);
+    }
+  }
+  for (const Instance& instance : campaign.instances)
+    if (!out.finished().count(instance.index)) missing.push_back(instance.id);
+  return finish_campaign(out, campaign, whole);
+}
+
+Progress::Progress(int total, int already_done, bool quiet)
+    : total_(total), done_(already_done), started_with_(already_done), quiet_(quiet), terminal_(::isatty(STDERR_FILENO) == 1), start_(now_seconds()) {
+  if (!quiet_ && already_done > 0)
+    std::cout << "campaign: resuming, " << already_done << " of " << total << " instances already finished" << std::endl;
+}
+
+void Progress::instance_done(const InstanceResult& result) {
+  ++done_;
+  ++(result.status == "pass" ? pass_ : other_);
+  if (quiet_) return;
+  const double elapsed = now_seconds() - start_;
+  const int ran = done_ - started_with_;
+  const double eta = ran > 0 ? elapsed / ran * (total_ - done_) : 0;
+  if (terminal_) {
+    std::cerr << "\rcampaign: " << done_ << "/" << total_ << " done, " << pass_ << " pass, " << other_ << " not, ETA "
+              << duration_text(eta) << "   " << std::flush;
+  } else {
+    char wall[32];
+    std::snprintf(wall, sizeof wall, "%.2f", result.wall.total);
+    std::cout << "campaign: [" << done_ << "/" << total_ << "] " << result.id << " " << result.status << " (" << wall << " s)"
+              << (result.failure.empty() ? "" : ": " + result.failure) << std::endl;
+  }
+}
+
+Progress::~Progress() {
+  if (!quiet_ && terminal_) std::cerr << std::endl;
+}
+
+}  // namespace ferry::campaign

@@ -1,0 +1,120 @@
+#include "campaign/mpi.h"
+
+#include <mpi.h>
+
+#include <deque>
+#include <exception>
+#include <iostream>
+
+#include "campaign/results.h"
+#include "campaign/worker.h"
+#include "common/errors.h"
+
+namespace ferry::campaign {
+namespace {
+
+// Messages: a worker sends kReady (empty) or kResult (index, then the result line); rank 0 answers
+// with kTask (an instance index) or kStop.
+enum Tag : int { kReady = 1, kResult = 2, kTask = 3, kStop = 4 };
+
+void send_text(const std::string& text, int to, int tag) {
+  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
+}
+
+std::string receive_text(int from, int tag, MPI_Status& status) {
+  MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+  int size = 0;
+  MPI_Get_count(&status, MPI_CHAR, &size);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  MPI_Recv(text.data(), size, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return text;
+}
+
+// Rank 0: claims the folder, answers every request with the next unfinished instance, records
+// each result as it arrives, and stops each worker when nothing is left.
+CampaignCounts coordinate(const Campaign& campaign, const ExecuteOptions& options, int ranks) {
+  CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
+  int mine = 0;
+  const std::vector<const Instance*> unfinished = unfinished_instances(folder, campaign, options, mine);
+  std::deque<const Instance*> pending(unfinished.begin(), unfinished.end());
+  const int skipped = mine - static_cast<int>(pending.size());
+  {
+    Progress progress(mine, skipped, options.quiet);
+    int working = ranks - 1;
+    while (working > 0) {
+      MPI_Status status;
+      MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+      const int from = status.MPI_SOURCE;
+      const std::string message = receive_text(from, status.MPI_TAG, status);
+      if (status.MPI_TAG == kResult) {
+        const std::size_t space = message.find(' ');
+        const int index = std::stoi(message.substr(0, space));
+        const Instance& instance = campaign.instances[static_cast<std::size_t>(index)];
+        record_instance(folder, campaign.spec, instance, parse_result_line(message.substr(space + 1), "rank " + std::to_string(from)));
+        progress.instance_done(folder.finished().at(index));
+      }
+      if (pending.empty()) {
+        send_text("", from, kStop);
+        --working;
+        continue;
+      }
+      const Instance* next = pending.front();
+      pending.pop_front();
+      prepare_instance(folder, campaign.spec, *next);
+      send_text(std::to_string(next->index), from, kTask);
+    }
+  }
+  ExecuteOptions reported = options;
+  reported.jobs = ranks - 1;
+  CampaignCounts counts = finish_campaign(folder, campaign, reported);
+  counts.skipped = skipped;
+  return counts;
+}
+
+// Ranks 1 … P−1: ask, run the instance in a worker process, send the result, ask again.
+void work(const Campaign& campaign, const InstanceRunner& runner, const ExecuteOptions& options) {
+  const std::filesystem::path root = std::filesystem::absolute(options.output_dir).lexically_normal();
+  WorkerPool pool(runner, campaign.spec.limits);
+  send_text("", 0, kReady);
+  for (;;) {
+    MPI_Status status;
+    MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    const std::string message = receive_text(0, status.MPI_TAG, status);
+    if (status.MPI_TAG == kStop) return;
+    const Instance& instance = campaign.instances[static_cast<std::size_t>(std::stoi(message))];
+    // The same paths as CampaignFolder's (scenarios/ID.yaml, work/ID), which rank 0 prepared.
+    const std::filesystem::path work_dir = root / "work" / instance.id;
+    const InstanceTask task{root / "scenarios" / (instance.id + ".yaml"), work_dir / "run", campaign.spec.cycles, campaign.spec.figures};
+    pool.start(instance.index, task, work_dir / "worker.log");
+    const InstanceResult result = pool.wait_one().second;
+    send_text(std::to_string(instance.index) + " " + result_line(result), 0, kResult);
+  }
+}
+
+}  // namespace
+
+bool run_mpi(const Campaign& campaign, const ExecuteOptions& options, const InstanceRunner& runner, CampaignCounts& counts) {
+  MPI_Init(nullptr, nullptr);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (ranks == 1) {
+    MPI_Finalize();
+    ExecuteOptions single = options;
+    single.jobs = 1;
+    counts = run_local(campaign, single, runner);
+    return true;
+  }
+  try {
+    if (rank == 0) counts = coordinate(campaign, options, ranks);
+    else work(campaign, runner, options);
+  } catch (const std::exception& error) {
+    // A bad folder on rank 0 (exit 2 on its own) must not leave the other ranks waiting forever.
+    std::cerr << "ferry: error: " << error.what() << std::endl;
+    MPI_Abort(MPI_COMM_WORLD, dynamic_cast<const InputError*>(&error) ? 2 : 3);
+  }
+  MPI_Finalize();
+  return rank == 0;
+}
+
+}  // namespace ferry::campaign
