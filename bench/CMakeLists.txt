@@ -12,3 +12,4 @@ if(TARGET ferry_round_family)  # the 8-agent round comes from the generated roun
   target_compile_definitions(navfn_bench PRIVATE FERRY_HAVE_ROUND_FAMILY)
 endif()
 ferry_add_bench(ltl_translate_bench SOURCES ltl_translate_bench.cc LIBS ferry::ltl)
+ferry_add_bench(campaign_bench SOURCES campaign_bench.cc LIBS ferry::campaign)

@@ -223,7 +223,7 @@ Campaign load_campaign(const fs::path& spec_path) {
   for (const Parameter& p : swept) total *= static_cast<double>(p.values.size());
   if (total > kMaxInstances)
     r.fail(root["sweep"] ? root["sweep"] : root["seeds"], root["sweep"] ? "sweep" : "seeds",
-           "expands to " + shortest_text(total) + " instances, more than " + std::to_string(kMaxInstances));
+           "expands to " + std::to_string(static_cast<long long>(total)) + " instances, more than " + std::to_string(kMaxInstances));
 
   YAML::Node base;
   fs::path base_path;
@@ -245,9 +245,8 @@ Campaign load_campaign(const fs::path& spec_path) {
     // Mixed radix: the first sweep varies slowest, the seed fastest.
     Instance instance;
     instance.index = index;
-    char id[32];
-    std::snprintf(id, sizeof id, "%0*d", width, index);
-    instance.id = id;
+    const std::string digits = std::to_string(index);
+    instance.id = std::string(static_cast<std::size_t>(width) - std::min<std::size_t>(digits.size(), width), '0') + digits;
     int rest = index;
     instance.seed = spec.seeds[static_cast<std::size_t>(rest % static_cast<int>(spec.seeds.size()))];
     rest /= static_cast<int>(spec.seeds.size());

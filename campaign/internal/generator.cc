@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "common/errors.h"
@@ -13,10 +14,12 @@ namespace ferry::campaign::internal {
 namespace fs = std::filesystem;
 
 std::string shortest_text(double value) {
+  // Plain decimals in the everyday range (10, not 1e+01); exponents only for very large or small values.
+  const bool plain = value == 0 || (std::abs(value) >= 1e-4 && std::abs(value) < 1e15);
   char buffer[40];
   for (int digits = 1; digits <= 17; ++digits) {
     std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-    if (std::strtod(buffer, nullptr) == value) break;
+    if (std::strtod(buffer, nullptr) == value && (!plain || !std::strchr(buffer, 'e'))) break;
   }
   return buffer;
 }
@@ -248,8 +251,9 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
   if (grasped > 0) s["grasped"].SetStyle(YAML::EmitterStyle::Flow);
 
   if (goals) {
-    // One round: every agent to a distinct goal region; an agent holding an object carries it there,
-    // so its goal must hold no resting object (one object per region after the round, Def. 7 (i)).
+    // One round: every agent to a distinct goal region (at least one of them elsewhere); an agent
+    // holding an object carries it there, so its goal must hold no resting object (one object per
+    // region after the round, Def. 7 (i)).
     std::vector<int> goal(static_cast<std::size_t>(agents.count));
     auto resting_object_in = [&](int k) {
       for (int j = grasped; j < objects.count; ++j)
@@ -257,6 +261,7 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
       return false;
     };
     auto feasible = [&]() {
+      if (goal_kind == "permutation" && goal == agent_start) return false;  // nobody would move
       for (int i = 0; i < grasped; ++i)
         if (goal[static_cast<std::size_t>(i)] != agent_start[static_cast<std::size_t>(i)] && resting_object_in(goal[static_cast<std::size_t>(i)])) return false;
       return true;

@@ -16,6 +16,7 @@ declare -A allowed=(
   [navfn]="common geometry scenario dynamics"
   [verify]="common geometry scenario"
   [viz]="common geometry scenario ltl"
+  [campaign]="common scenario viz"
 )
 
 violations=0

@@ -1,0 +1,48 @@
+// The campaign's own cost per instance: fork a worker, write the scenario file, collect the record,
+// append it, remove the working folder — with a runner that does no work, so that what is measured
+// is the overhead beyond the instance's own work (target: ≤ 50 ms; docs/campaigns.md).
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "campaign/execute.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+class NoWork : public ferry::campaign::InstanceRunner {
+ public:
+  ferry::campaign::InstanceResult run(const ferry::campaign::InstanceTask&) const override {
+    ferry::campaign::InstanceResult r;
+    r.status = "pass";
+    return r;
+  }
+};
+
+void BM_CampaignOverheadPerInstance(benchmark::State& state) {
+  const fs::path dir = fs::temp_directory_path() / ("ferry_campaign_bench_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "spec.yaml") << "name: bench\ngenerator:\n  layout: {shape: ring, regions: 3}\n  agents: {count: 1, model: "
+                                   << FERRY_ASSETS_DIR << "/models/paper_agent.urdf, park: [-0.17, 0.0, 1.5707963267948966]}\n"
+                                   << "  goals: permutation\nseeds: {from: 1, to: 20}\nkeep: summaries\n";
+  const ferry::campaign::Campaign campaign = ferry::campaign::load_campaign(dir / "spec.yaml");
+  const NoWork runner;
+  int run = 0;
+  for (auto _ : state) {
+    ferry::campaign::ExecuteOptions options;
+    options.output_dir = dir / ("run" + std::to_string(run++));
+    options.jobs = static_cast<int>(state.range(0));
+    options.quiet = true;
+    ferry::campaign::run_local(campaign, options, runner);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(campaign.instances.size()));
+  state.counters["ms_per_instance"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * campaign.instances.size()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ms_per_instance"] = state.counters["ms_per_instance"] * 1000;
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_CampaignOverheadPerInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
