@@ -37,10 +37,8 @@ void BM_CampaignOverheadPerInstance(benchmark::State& state) {
     options.quiet = true;
     ferry::campaign::run_local(campaign, options, runner);
   }
+  // items_per_second: instances per second; its inverse is the overhead per instance.
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(campaign.instances.size()));
-  state.counters["ms_per_instance"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * campaign.instances.size()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["ms_per_instance"] = state.counters["ms_per_instance"] * 1000;
   fs::remove_all(dir);
 }
 BENCHMARK(BM_CampaignOverheadPerInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -109,7 +109,7 @@ CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign,
 }
 
 CampaignCounts run_local(const Campaign& campaign, const ExecuteOptions& options, const InstanceRunner& runner) {
-  require_input(options.jobs >= 1 && options.jobs <= 1024, "-j must be from 1 to 1024 (got " + std::to_string(options.jobs) + ")");
+  require_input(options.jobs >= 1 && options.jobs <= 1024, "-j: must be from 1 to 1024 (got " + std::to_string(options.jobs) + ")");
   CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
   int mine = 0;
   const std::vector<const Instance*> unfinished = unfinished_instances(folder, campaign, options, mine);

@@ -13,6 +13,7 @@
 #include <new>
 #include <vector>
 
+#include "campaign/internal/generator.h"
 #include "campaign/results.h"
 #include "common/errors.h"
 
@@ -156,7 +157,7 @@ InstanceResult WorkerPool::finish(Worker& worker, int wait_status) const {
     result = InstanceResult{};
     result.status = "error";
     if (worker.timed_out)
-      result.failure = "exceeded the time limit of " + std::to_string(static_cast<long long>(limits_.time)) + " s (limits.time); killed";
+      result.failure = "exceeded the time limit of " + internal::shortest_text(limits_.time) + " s (limits.time); killed";
     else if (WIFSIGNALED(wait_status))
       result.failure = "the worker was " + signal_text(WTERMSIG(wait_status));
     else if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) != 0)
