@@ -42,7 +42,7 @@ ExitCode report(const campaign::CampaignCounts& counts, const std::string& folde
 }
 
 const CommandRegistration registration{
-    "campaign", "Many verified runs of one experiment (seeds, sweeps, generated scenarios) with statistics", 90,
+    "campaign", "Many verified runs of one experiment (seeds, sweeps, generated scenarios) with statistics", 95,
     [](CLI::App& command) -> std::function<int()> {
       auto spec = std::make_shared<std::string>();
       auto output = std::make_shared<std::string>();

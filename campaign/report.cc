@@ -119,8 +119,6 @@ std::string summary_markdown(const Campaign& campaign, const std::vector<Instanc
                              const std::vector<std::string>& plots, const std::string& plot_note) {
   const Spec& spec = campaign.spec;
   std::ostringstream md;
-  int pass = 0;
-  for (const InstanceResult& r : results) pass += r.status == "pass";
   md << "# Campaign " << spec.name << "\n\n";
   md << "Spec `" << spec.source.filename().string() << "` (fingerprint " << campaign.fingerprint << "), shard " << environment.shard << ": "
      << results.size() << " instances reported of " << campaign.instances.size() << "; " << spec.seeds.size() << " seeds, cycles "
@@ -158,6 +156,7 @@ std::string summary_markdown(const Campaign& campaign, const std::vector<Instanc
   md << quantile_row("agent–agent", column([](const InstanceResult& r) { return r.clearance.agent_agent; }), 4);
   md << quantile_row("agent–object", column([](const InstanceResult& r) { return r.clearance.agent_object; }), 4);
   md << quantile_row("object–object", column([](const InstanceResult& r) { return r.clearance.object_object; }), 4);
+  md << quantile_row("body–body (the smallest of the three)", column([](const InstanceResult& r) { return body_clearance(r); }), 4);
   md << quantile_row("region boundary", column([](const InstanceResult& r) { return r.clearance.region_boundary; }), 4);
   md << "\n## Times (s)\n\nWall-clock times vary from run to run; the simulated time does not.\n\n"
         "| time | instances | min | 5 % | 25 % | median | 75 % | 95 % | max |\n|---|---|---|---|---|---|---|---|---|\n";
