@@ -102,13 +102,22 @@ CampaignFolder::CampaignFolder(fs::path target, const Campaign& campaign, const 
   require_input(fs::is_directory(parent, error) && ::access(parent.c_str(), W_OK) == 0, shown + ": cannot write into the folder '" + parent.string() + "'");
 
   // The lock beside the folder, the same one `ferry run -o` takes (common/output_folder.h).
+  // A finishing writer unlinks the lock file, so a lock taken on a file no longer at that path
+  // excludes nobody: it is retaken until the path names the locked file.
   lock_path_ = parent / ("." + root_.filename().string() + ".lock");
-  lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  require_input(lock_fd_ >= 0, shown + ": cannot create the lock " + lock_path_.string() + " (" + std::strerror(errno) + ")");
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_fd_);
-    throw InputError(shown + ": another ferry process is writing this folder; wait until it has finished or choose another folder");
+  for (int attempt = 0; attempt < 100 && lock_fd_ < 0; ++attempt) {
+    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    require_input(fd >= 0, shown + ": cannot create the lock " + lock_path_.string() + " (" + std::strerror(errno) + ")");
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      throw InputError(shown + ": another ferry process is writing this folder; wait until it has finished or choose another folder");
+    }
+    struct stat held {}, named {};
+    const bool same = ::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 && held.st_ino == named.st_ino && held.st_dev == named.st_dev;
+    if (same) lock_fd_ = fd;
+    else ::close(fd);
   }
+  require_input(lock_fd_ >= 0, shown + ": could not take the lock " + lock_path_.string());
   try {
     if (exists) {
       const json manifest = read_json_file(root_ / kOutputManifestName);
