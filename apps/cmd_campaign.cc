@@ -9,6 +9,7 @@
 
 #include "apps/campaign_runner.h"
 #include "apps/command_registry.h"
+#include "apps/option_checks.h"
 #include "campaign/execute.h"
 #include "campaign/spec.h"
 #include "common/errors.h"
@@ -53,7 +54,8 @@ const CommandRegistration registration{
       options->jobs = std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
       command.add_option("SPEC", *spec, "campaign spec YAML (docs/campaigns.md)");
       command.add_option("-o,--output", *output, "campaign folder (default out/<campaign name>); rerunning into it resumes");
-      command.add_option("-j,--jobs", options->jobs, "worker processes at a time (default: all cores)");
+      command.add_option("-j,--jobs", options->jobs, "worker processes at a time (default: all cores, from 1 to 1024)")
+          ->check(finite_number(1, Bound::kIncluded, 1024));
       command.add_option("--shard", *shard, "run only shard I of N (instances i with i mod N = I - 1), e.g. 3/10");
       command.add_flag("--mpi", *mpi, "under mpirun: rank 0 hands out instances to the other ranks and writes the folder");
       command.add_flag("--quiet", options->quiet, "no progress display");
