@@ -30,6 +30,12 @@ std::string duration_text(double seconds) {
   return buffer;
 }
 
+// The one-line command that reruns an instance from its kept folder.
+std::string repro_command(const Spec& spec, const Instance& instance, const fs::path& kept) {
+  return "ferry run " + (kept / "scenario.yaml").string() + " --cycles " + std::to_string(spec.cycles) + (spec.figures ? "" : " --no-figures") +
+         " -o out/" + spec.name + "-" + instance.id + "\n";
+}
+
 }  // namespace
 
 std::string shard_name(const ExecuteOptions& options) { return std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count); }
@@ -83,8 +89,7 @@ void record_instance(CampaignFolder& folder, const Spec& spec, const Instance& i
   } else {
     const fs::path kept = folder.kept_dir(instance, failed);
     write_file_atomically(work / "scenario.yaml", instance.scenario_yaml);
-    write_file_atomically(work / "repro.txt", "ferry run " + (kept / "scenario.yaml").string() + " --cycles " + std::to_string(spec.cycles) +
-                                                  (spec.figures ? "" : " --no-figures") + " -o out/" + spec.name + "-" + instance.id + "\n");
+    write_file_atomically(work / "repro.txt", repro_command(spec, instance, kept));
     std::error_code error;
     fs::rename(work, kept, error);
     require_input(!error, kept.string() + ": cannot keep the instance's folder (" + error.message() + ")");
@@ -173,6 +178,7 @@ CampaignCounts merge_folders(const std::vector<fs::path>& folders, const Execute
         if (!fs::exists(from, error) || fs::exists(out.kept_dir(instance, failed), error)) continue;
         fs::copy(from, out.kept_dir(instance, failed), fs::copy_options::recursive, error);
         require_input(!error, from.string() + ": cannot copy into " + out.kept_dir(instance, failed).string() + " (" + error.message() + ")");
+        write_file_atomically(out.kept_dir(instance, failed) / "repro.txt", repro_command(campaign.spec, instance, out.kept_dir(instance, failed)));
       }
       out.append(r);
     }

@@ -157,7 +157,9 @@ TEST(CampaignRun, ShardsMergeIntoTheWholeCampaignAndMismatchesAreRefused) {
   ferry::campaign::merge_folders({dir / "s1", dir / "s2", dir / "s3"}, options, missing);
   EXPECT_TRUE(missing.empty());
   EXPECT_EQ(deterministic_csv(dir / "merged"), deterministic_csv(dir / "whole"));
-  EXPECT_TRUE(fs::exists(dir / "merged" / "failures" / "0003" / "repro.txt"));
+  EXPECT_NE(slurp(dir / "merged" / "failures" / "0003" / "repro.txt").find((dir / "merged" / "failures" / "0003" / "scenario.yaml").string()),
+            std::string::npos)
+      << "the merged folder's repro command names its own copy";
 
   options.output_dir = dir / "twice";
   EXPECT_THROW(ferry::campaign::merge_folders({dir / "s1", dir / "s1"}, options, missing), InputError);
