@@ -80,6 +80,16 @@ TEST(CampaignRun, RecordsAreTheSameWhateverTheNumberOfWorkers) {
   }
   EXPECT_FALSE(fs::exists(dir / "j1" / "work" / "0001")) << "a passing instance's folder is removed with keep: failures";
   EXPECT_TRUE(fs::exists(dir / "j1" / "scenarios" / "0007.yaml"));
+
+  // The summary's statistics, computed by hand: 5 of 8 pass (2 of 4 with kappa 5, 3 of 4 with 7);
+  // Wilson (p̂ + z²/2n ± z √(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n) with z = 1.959964.
+  const std::string summary = slurp(dir / "j1" / "summary.md");
+  EXPECT_NE(summary.find("| all | 8 | 5 | 62.5 % | 30.6 % – 86.3 % |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| 5 | 4 | 2 | 50.0 % | 15.0 % – 85.0 % |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| 7 | 4 | 3 | 75.0 % | 30.1 % – 95.4 % |"), std::string::npos) << summary;
+  // Simulated times seed × kappa: 5 7 10 14 15 20 21 28; type-7 quantiles h = 7 q: 5 % → 5 + 0.35 · 2,
+  // 25 % → 7 + 0.75 · 3, median → (14 + 15) / 2, 75 % → 20 + 0.25 · 1, 95 % → 21 + 0.65 · 7.
+  EXPECT_NE(summary.find("| simulated | 8 | 5.000 | 5.700 | 9.250 | 14.500 | 20.250 | 25.550 | 28.000 |"), std::string::npos) << summary;
 }
 
 TEST(CampaignRun, ACrashingHangingOrMemoryHungryInstanceIsAnErrorAndTheCampaignGoesOn) {
