@@ -1,7 +1,7 @@
 # The ring-swap family: N = 2 … 8 agents at random distinct regions of a ring of eight, each moving
 # to the next region along the ring in one round (with N = 8 every region changes hands at once);
-# the first two agents carry a cube each. Five seeds per team size: 35 instances, the larger ones
-# minutes each (not run by the tests).
+# the first two agents carry a cube each. Five seeds per team size: 35 instances, about 80 s on two
+# cores (not run by the tests).
 name: ring-swaps
 generator:
   layout: {shape: ring, regions: 8, radius: 1.0, spacing: 1.3}
