@@ -8,6 +8,9 @@ rm -rf "$scratch"
 mkdir -p "$scratch"
 cd "$scratch"
 "$ferry" campaign "$spec" -o local -j 1 --quiet || [ $? -eq 1 ]
+# In containers (CI) OpenMPI's shared-memory single-copy path (CMA) is often not permitted; copying
+# through the shared segment works everywhere.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
 # --oversubscribe: three ranks on a machine that may have fewer cores; as root (CI containers),
 # OpenMPI refuses to start without --allow-run-as-root.
 "$mpiexec" --oversubscribe --allow-run-as-root -n 3 "$ferry" campaign "$spec" -o mpi --mpi --quiet || [ $? -eq 1 ]
