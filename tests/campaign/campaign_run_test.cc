@@ -117,6 +117,15 @@ TEST(CampaignRun, ACrashingHangingOrMemoryHungryInstanceIsAnErrorAndTheCampaignG
   }
 }
 
+TEST(CampaignRun, AnInstanceWhoseRunRefusesItsInputIsInvalid) {
+  ferry::test::ScratchFolder dir;
+  const Campaign c = ferry::campaign::load_campaign(write_spec(dir.path()));
+  const auto counts = run(c, dir / "out", 2, StandInRunner(Misbehaviour::kRefuse));
+  EXPECT_EQ(counts.invalid, 2);
+  EXPECT_EQ(counts.error, 0);
+  EXPECT_NE(slurp(dir / "out" / "campaign.csv").find("stand-in: this scenario is refused"), std::string::npos);
+}
+
 TEST(CampaignRun, AKilledCampaignResumesAndSkipsWhatItFinished) {
   ferry::test::ScratchFolder dir;
   const Campaign c = ferry::campaign::load_campaign(write_spec(dir.path()));

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "campaign/instance_runner.h"
+#include "common/errors.h"
 
 namespace ferry::test {
 
@@ -28,7 +29,7 @@ inline double scenario_number(const std::filesystem::path& scenario, const std::
   return std::stod(match[1]);
 }
 
-enum class Misbehaviour { kNone, kCrash, kHang, kMemory, kSlow };
+enum class Misbehaviour { kNone, kCrash, kHang, kMemory, kSlow, kRefuse };
 
 /// Seed 2 misbehaves as told; every instance otherwise "passes" unless (seed + kappa) is a multiple of 3.
 class StandInRunner : public campaign::InstanceRunner {
@@ -40,6 +41,7 @@ class StandInRunner : public campaign::InstanceRunner {
     if (seed == 2) {
       std::cerr << "stand-in: misbehaving now" << std::endl;
       if (misbehaviour_ == Misbehaviour::kCrash) std::abort();
+      if (misbehaviour_ == Misbehaviour::kRefuse) throw InputError("stand-in: this scenario is refused");
       if (misbehaviour_ == Misbehaviour::kHang) std::this_thread::sleep_for(std::chrono::seconds(60));
       if (misbehaviour_ == Misbehaviour::kMemory) {
         std::vector<char> huge(std::size_t{8} << 30, 1);
