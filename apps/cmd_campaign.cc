@@ -9,6 +9,7 @@
 
 #include "apps/campaign_runner.h"
 #include "apps/command_registry.h"
+#include "apps/full_program.h"
 #include "apps/option_checks.h"
 #include "campaign/execute.h"
 #include "campaign/spec.h"
@@ -43,7 +44,7 @@ ExitCode report(const campaign::CampaignCounts& counts, const std::string& folde
 }
 
 const CommandRegistration registration{
-    "campaign", "Many verified runs of one experiment (seeds, sweeps, generated scenarios) with statistics", 95,
+    full_program_command("campaign"),
     [](CLI::App& command) -> std::function<int()> {
       auto spec = std::make_shared<std::string>();
       auto output = std::make_shared<std::string>();
