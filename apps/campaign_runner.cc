@@ -1,95 +1,46 @@
 #include "apps/campaign_runner.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
-#include <cmath>
-#include <fstream>
-#include <limits>
-#include <set>
+#include <memory>
 
-#include "apps/run_pipeline.h"
+#include "apps/run_figures.h"
+#include "ltl/planner.h"
+#include "pipeline/pipeline.h"
+#include "verify/verifier.h"
 
 namespace ferry::app {
-namespace fs = std::filesystem;
-using nlohmann::json;
-
-namespace {
-
-// The run folder's JSON outputs (its own files, just written); null when absent.
-json read_output(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return json();
-  return json::parse(in, nullptr, /*allow_exceptions=*/false);
-}
-
-// verify.json writes +∞ (no pair of that kind) as null.
-double clearance(const json& round, const char* kind) {
-  const json& value = round["min_clearance"][kind];
-  return value.is_number() ? value.get<double>() : std::numeric_limits<double>::infinity();
-}
-
-}  // namespace
 
 campaign::InstanceResult RunPipelineInstanceRunner::run(const campaign::InstanceTask& task) const {
-  RunOptions options;
+  pipeline::Options options;
   options.cycles = task.cycles;
-  options.output_dir = task.output_dir;
-  options.figures = task.figures;
-  options.video = false;  // a campaign's figures are stills; videos cost seconds each
-  const RunSummary summary = run_scenario(task.scenario, options);
+  // A campaign's figures are stills; videos cost seconds each.
+  const std::unique_ptr<pipeline::FigureDrawer> figures = task.figures ? run_figure_drawer(false) : nullptr;
+  std::filesystem::path written;
+  const pipeline::Report report = pipeline::run_scenario_file(task.scenario, options, {task.output_dir, false}, figures.get(), written);
 
   campaign::InstanceResult r;
-  r.status = summary.status;
-  r.failure = summary.failure;
-  r.rounds_planned = summary.rounds_planned;
-  r.rounds_run = summary.rounds_run;
-  r.rounds_reached = summary.rounds_reached;
-  r.simulated_time = summary.simulated_time;
-
-  // run_scenario's summary lacks the plan's cost and TS size, round statuses, the verdict's clauses,
-  // clearances per kind and stage times: they are read from plan.json, the trajectory's sidecar,
-  // verify.json and timing.json (docs/formats.md).
-  const json plan = read_output(task.output_dir / "plan.json");
-  if (plan.is_object()) {
-    r.plan_status = plan.value("status", "");
-    if (plan["cost"]["total"].is_number()) r.plan_cost = plan["cost"]["total"].get<double>();
-    r.ts_states = plan["ts"].value("reachable", std::uint64_t{0});
-    r.ts_transitions = plan["ts"].value("transitions", std::uint64_t{0});
-  } else {
-    r.plan_status = "explicit";
+  r.status = pipeline::status_name(report.status);
+  r.failure = report.failure;
+  r.plan_status = report.planned ? ltl::status_name(report.plan_status) : "explicit";
+  if (report.planned && report.plan_status == ltl::PlanStatus::kSatisfied) r.plan_cost = report.plan_cost;
+  r.ts_states = report.ts_states;
+  r.ts_transitions = report.ts_transitions;
+  r.rounds_planned = report.rounds_planned;
+  r.rounds_run = report.rounds_run;
+  r.rounds_reached = report.rounds_reached;
+  for (const pipeline::RoundResult& round : report.rounds) {
+    r.rounds_stuck += round.status == RoundStatus::kStuck;
+    r.rounds_timeout += round.status == RoundStatus::kTimeout;
   }
-  const json sidecar = read_output(task.output_dir / "trajectory.csv.json");
-  if (sidecar.is_object() && sidecar["rounds"].is_array()) {
-    for (const json& round : sidecar["rounds"]) {
-      const std::string status = round.value("status", "");
-      r.rounds_stuck += status == "stuck";
-      r.rounds_timeout += status == "timeout";
-    }
+  if (report.verification_run) {
+    r.verdict = verify::verdict_name(report.verdict);
+    r.violated_clauses = report.violated_clauses;
+    std::sort(r.violated_clauses.begin(), r.violated_clauses.end());
+    const verify::ClearanceSummary& c = report.min_clearance;
+    r.clearance = {c.agent_agent, c.agent_object, c.object_object, c.region_boundary};
   }
-  const json verdict = read_output(task.output_dir / "verify.json");
-  if (verdict.is_object()) {
-    r.verdict = verdict.value("verdict", "");
-    std::set<std::string> clauses;
-    for (const json& v : verdict["violations"]) clauses.insert(v.value("clause", ""));
-    r.violated_clauses.assign(clauses.begin(), clauses.end());
-    r.clearance = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-    for (const json& round : verdict["rounds"]) {
-      r.clearance.agent_agent = std::min(r.clearance.agent_agent, clearance(round, "agent_agent"));
-      r.clearance.agent_object = std::min(r.clearance.agent_object, clearance(round, "agent_object"));
-      r.clearance.object_object = std::min(r.clearance.object_object, clearance(round, "object_object"));
-      r.clearance.region_boundary = std::min(r.clearance.region_boundary, clearance(round, "region_boundary"));
-    }
-  }
-  const json timing = read_output(task.output_dir / "timing.json");
-  if (timing.is_object()) {
-    r.wall.plan = timing.value("plan", 0.0);
-    r.wall.simulate = timing.value("simulate", 0.0);
-    r.wall.verify = timing.value("verify", 0.0);
-    r.wall.figures = timing.value("figures", 0.0);
-  }
-  r.wall.total = summary.wall_time;
+  r.simulated_time = report.simulated_time;
+  r.wall = {report.wall.plan, report.wall.simulate, report.wall.verify, report.wall.figures, report.wall.total};
   return r;
 }
 

@@ -1,7 +1,6 @@
 #pragma once
-// The campaign's InstanceRunner for this build: the whole loop of `ferry run` (apps/run_pipeline.h)
-// into the instance's folder, then the record's fields read back from the files that run wrote.
-// It is the one place to change when the loop is available as a library returning its report.
+// The campaign's InstanceRunner: the whole loop of `ferry run` (pipeline::run_scenario_file) into the
+// instance's folder, its record taken from the run's Report.
 #include "campaign/instance_runner.h"
 
 namespace ferry::app {

@@ -17,6 +17,7 @@ declare -A allowed=(
   [verify]="common geometry scenario"
   [viz]="common geometry scenario ltl"
   [campaign]="common scenario viz"
+  [pipeline]="common geometry scenario ltl dynamics navfn verify"
 )
 
 violations=0
