@@ -36,6 +36,7 @@ add_subdirectory(pipeline)
 if(FERRY_WITH_RENDERING)
   add_subdirectory(viz)
 endif()
+add_subdirectory(campaign)
 add_subdirectory(apps)
 
 if(FERRY_BUILD_TESTS)

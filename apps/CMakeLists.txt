@@ -55,3 +55,9 @@ target_link_libraries(ferry_commands PUBLIC ferry::ltl ferry::scenario ferry::pi
 target_sources(ferry_full_program_commands PRIVATE cmd_run.cc cmd_demo.cc run_figures.cc)
 target_link_libraries(ferry_full_program_commands PUBLIC ferry::pipeline)
 target_compile_definitions(ferry_full_program_commands PRIVATE FERRY_ASSETS_DIR="${FERRY_ASSETS_DIR}")
+# `ferry campaign` runs the loop of `ferry run` in its workers, so it lives in the full program too.
+target_sources(ferry_full_program_commands PRIVATE cmd_campaign.cc campaign_runner.cc)
+target_link_libraries(ferry_full_program_commands PUBLIC ferry::campaign)
+if(FERRY_WITH_MPI)
+  target_compile_definitions(ferry_full_program_commands PRIVATE FERRY_WITH_MPI)
+endif()

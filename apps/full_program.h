@@ -22,6 +22,7 @@ inline constexpr FullProgramCommand kFullProgramCommands[] = {
 #endif
     {"run", "The whole loop: plan from the LTL tasks, simulate every round, verify it, write figures and a report", 80},
     {"demo", "Run both of the paper's Sec. 5 experiments (Fig. 2 and Figs. 3-4) into out/ and summarize", 90},
+    {"campaign", "Many verified runs of one experiment (seeds, sweeps, generated scenarios) with statistics", 95},
 };
 
 /// The entry of kFullProgramCommands named `name` (a name not in the table is a bug: std::logic_error).
