@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,7 +35,16 @@ void write_all(int fd, const std::string& text) {
 
 // The worker's side: limits, redirected output, the run, the result line down the pipe. It leaves
 // with _exit, so that nothing of the parent's (buffers, atexit handlers, locks) runs twice.
-[[noreturn]] void run_worker(const InstanceRunner& runner, const InstanceTask& task, const Limits& limits, const fs::path& log, int result_fd) {
+[[noreturn]] void run_worker(const InstanceRunner& runner, const InstanceTask& task, const Limits& limits, const fs::path& log, int result_fd,
+                             pid_t campaign) {
+  // A worker dies with its campaign (a killed campaign loses only the instances in flight, and
+  // nothing of it keeps running), and it keeps no descriptor of the campaign's but its result pipe:
+  // an inherited copy of the folder's lock would hold it after the campaign died, and a rerun
+  // would be refused as a second writer.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != campaign) ::_exit(1);
+  if (result_fd > STDERR_FILENO + 1) ::close_range(STDERR_FILENO + 1, static_cast<unsigned>(result_fd) - 1, 0);
+  ::close_range(static_cast<unsigned>(result_fd) + 1, ~0U, 0);
   const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd >= 0) {
     ::dup2(log_fd, STDOUT_FILENO);
@@ -97,13 +107,10 @@ void WorkerPool::start(int key, const InstanceTask& task, const fs::path& log) {
   int pipe_fds[2];
   FERRY_CHECK(::pipe2(pipe_fds, O_CLOEXEC) == 0);
   std::fflush(nullptr);  // the worker must not inherit and flush the parent's buffered output
+  const pid_t campaign = ::getpid();
   const pid_t pid = ::fork();
   FERRY_CHECK(pid >= 0);
-  if (pid == 0) {
-    ::close(pipe_fds[0]);
-    for (auto& [other, worker] : workers_) ::close(worker.result_fd);
-    run_worker(runner_, task, limits_, log, pipe_fds[1]);
-  }
+  if (pid == 0) run_worker(runner_, task, limits_, log, pipe_fds[1], campaign);
   ::close(pipe_fds[1]);
   ::fcntl(pipe_fds[0], F_SETFL, O_NONBLOCK);
   workers_[key] = Worker{pid, pipe_fds[0], "", log, std::chrono::steady_clock::now(), false};
