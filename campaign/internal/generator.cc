@@ -298,7 +298,10 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
     s["rounds"].push_back(flow(round));
   }
   s["control"] = flow(YAML::Load("{kappa: 7, k: 30, d: 10}"));
-  s["simulation"] = flow(YAML::Load("{dt: 0.001, max_round_time: 60, sample_period: 0.01, epsilon: 0.01}"));
+  // Sampled every 2 ms like the bundled scenarios: strict verification proves the intervals between
+  // samples from the URDF's joint-acceleration bound, which does not settle over 10 ms
+  // (docs/verification.md §4).
+  s["simulation"] = flow(YAML::Load("{dt: 0.001, max_round_time: 60, sample_period: 0.002, epsilon: 0.01}"));
   s["seed"] = std::to_string(seed);
   return s;
 }
