@@ -23,7 +23,12 @@ class NoWork : public ferry::campaign::InstanceRunner {
 
 void BM_CampaignOverheadPerInstance(benchmark::State& state) {
   const fs::path dir = fs::temp_directory_path() / ("ferry_campaign_bench_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  // A folder of this run's own: one already there is somebody else's, and the removal at the end
+  // must not reach it.
+  if (!fs::create_directory(dir)) {
+    state.SkipWithError(("the scratch folder " + dir.string() + " already exists").c_str());
+    return;
+  }
   std::ofstream(dir / "spec.yaml") << "name: bench\ngenerator:\n  layout: {shape: ring, regions: 3}\n  agents: {count: 1, model: "
                                    << FERRY_ASSETS_DIR << "/models/paper_agent.urdf, park: [-0.17, 0.0, 1.5707963267948966]}\n"
                                    << "  goals: permutation\nseeds: {from: 1, to: 20}\nkeep: summaries\n";

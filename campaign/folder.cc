@@ -221,7 +221,10 @@ void remove_instance_folder(const fs::path& folder) {
   const json manifest = read_json_file(run / kOutputManifestName);
   if (manifest.is_object() && manifest.value("ferry_output_folder", 0) == 1 && manifest.contains("files") && manifest["files"].is_array()) {
     for (const json& name : manifest["files"])
-      if (name.is_string() && name.get<std::string>().find('/') == std::string::npos) fs::remove(run / name.get<std::string>(), ignored);
+      // Plain file names only: never a path, and never "." or ".." (which would name a folder).
+      if (name.is_string() && name.get<std::string>().find('/') == std::string::npos && name.get<std::string>() != "." &&
+          name.get<std::string>() != "..")
+        fs::remove(run / name.get<std::string>(), ignored);
     fs::remove(run / kOutputManifestName, ignored);
   }
   fs::remove(run, ignored);  // only when empty
