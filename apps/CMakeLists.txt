@@ -22,8 +22,8 @@ if(FERRY_WITH_RENDERING)
 endif()
 
 add_executable(ferry main.cc forward_to_full_program.cc)
-# --as-needed: ferry::pipeline, for cmd_plan's scenario -> planning-problem bridge, names Bullet among its
-# link dependencies, which the front program never calls.
+# --as-needed: ferry::dynamics, for check's payload rule (the gravity torques of rigid_body_terms, no
+# Bullet call), names Bullet among its link dependencies, which the front program never calls.
 target_link_libraries(ferry PRIVATE ferry_commands)
 target_link_options(ferry PRIVATE "LINKER:--as-needed")
 ferry_set_warnings(ferry)
@@ -35,7 +35,7 @@ add_dependencies(ferry ferry-full)
 
 # Subcommands (one line each: sources, then the modules they use).
 target_sources(ferry_commands PRIVATE cmd_check.cc)
-target_link_libraries(ferry_commands PUBLIC ferry::scenario ferry::ltl)
+target_link_libraries(ferry_commands PUBLIC ferry::scenario ferry::ltl ferry::planning_bridge ferry::dynamics)
 target_sources(ferry_commands PRIVATE cmd_ltl.cc)
 target_link_libraries(ferry_commands PUBLIC ferry::ltl)
 target_sources(ferry_commands PRIVATE cmd_query.cc)
@@ -51,7 +51,7 @@ endif()
 target_sources(ferry_commands PRIVATE cmd_verify.cc)
 target_link_libraries(ferry_commands PUBLIC ferry::verify ferry::scenario ferry::ltl)
 target_sources(ferry_commands PRIVATE cmd_plan.cc)
-target_link_libraries(ferry_commands PUBLIC ferry::ltl ferry::scenario ferry::pipeline)
+target_link_libraries(ferry_commands PUBLIC ferry::ltl ferry::scenario ferry::planning_bridge)
 target_sources(ferry_full_program_commands PRIVATE cmd_run.cc cmd_demo.cc run_figures.cc)
 target_link_libraries(ferry_full_program_commands PUBLIC ferry::pipeline)
 target_compile_definitions(ferry_full_program_commands PRIVATE FERRY_ASSETS_DIR="${FERRY_ASSETS_DIR}")

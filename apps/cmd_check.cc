@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "apps/command_registry.h"
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "dynamics/rigid_body_terms.h"
@@ -170,7 +170,7 @@ const CommandRegistration registration{
           // system's size limits) is refused here too. A scenario with explicit rounds is not planned.
           if (s.rounds.empty()) {
             try {
-              ltl::transition_system_for(pipeline::planning_problem_from(s));
+              ltl::transition_system_for(planning_bridge::planning_problem_from(s));
             } catch (const InputError& error) {
               throw InputError(file + ": " + error.what());
             }

@@ -9,7 +9,7 @@
 
 #include "apps/command_registry.h"
 #include "apps/option_checks.h"
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "ltl/planning/plan_io.h"
@@ -44,19 +44,19 @@ void print_rounds(const DiscreteNames& names, const std::vector<Round>& rounds, 
 
 int run_plan(const PlanCommandOptions& options) {
   const scenario::Scenario scenario = scenario::load_scenario(options.scenario_path);
-  pipeline::PlanCostOptions costs;
+  planning_bridge::PlanCostOptions costs;
   costs.motion = options.cost == "unit" ? ltl::MotionCost::kUnit : ltl::MotionCost::kRegionDistance;
   costs.beta = options.beta;
   costs.manipulation = options.manipulation;
   costs.idle_round = options.idle_round;
-  ltl::PlanningProblem problem = pipeline::planning_problem_from(scenario, costs);
+  ltl::PlanningProblem problem = planning_bridge::planning_problem_from(scenario, costs);
   require_input(options.max_memory_mib >= 1 && options.max_memory_mib <= 1 << 30,
                 "--max-memory must be between 1 and 2^30 MiB (got " + full_precision(options.max_memory_mib) + ")");
   require_input(options.limits.max_seconds > 0 && options.limits.max_seconds <= 1e7,
                 "--max-seconds must be > 0 and at most 1e7 (got " + full_precision(options.limits.max_seconds) + ")");
   problem.limits = options.limits;
   problem.limits.max_memory_bytes = static_cast<std::uint64_t>(options.max_memory_mib * 1024 * 1024);
-  const ltl::Plan plan = pipeline::plan_for(problem, options.automaton_path);
+  const ltl::Plan plan = planning_bridge::plan_for(problem, options.automaton_path);
 
   // Both outputs are checked, and the DOT text made (it may be too large), before either is written.
   const bool with_dot = !options.dot_path.empty() && plan.status != ltl::PlanStatus::kBudgetExceeded;

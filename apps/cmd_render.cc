@@ -10,7 +10,7 @@
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/option_checks.h"
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "scenario/scenario.h"
@@ -65,9 +65,9 @@ void render_fig3(const RenderArguments& args) {
     std::optional<ltl::PlanDocument> plan;
     if (!args.plan_file.empty()) {
       plan = ltl::read_plan_json(args.plan_file);
-      pipeline::require_plan_matches(s, *plan, args.plan_file);
+      planning_bridge::require_plan_matches(s, *plan, args.plan_file);
     }
-    const std::string dot = ltl::transition_system_dot(pipeline::planning_problem_from(s), plan ? &plan->plan : nullptr);
+    const std::string dot = ltl::transition_system_dot(planning_bridge::planning_problem_from(s), plan ? &plan->plan : nullptr);
     summary = viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file,
                                                  output);
   }

@@ -9,7 +9,7 @@
 
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 #include "common/errors.h"
 #include "navfn/round_executor.h"
 #include "scenario/plan_actions.h"
@@ -27,7 +27,7 @@ std::vector<scenario::Round> rounds_to_run(const scenario::Scenario& s, const st
     return s.rounds;
   }
   const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
-  pipeline::require_plan_matches(s, plan, plan_path);
+  planning_bridge::require_plan_matches(s, plan, plan_path);
   std::vector<scenario::Round> rounds = plan.prefix_rounds;
   rounds.insert(rounds.end(), plan.suffix_rounds.begin(), plan.suffix_rounds.end());
   require_input(!rounds.empty(), plan_path + ": the plan has no rounds");

@@ -1,15 +1,15 @@
-# Module pipeline: plan -> simulate -> verify -> figures -> report as a library (pipeline/pipeline.h),
-# and the bridge from a scenario to the planner (pipeline/plan_problem.h). It links no rendering:
-# figures come through pipeline::FigureDrawer, implemented by the caller. One source per line.
+# Module pipeline: plan -> simulate -> verify -> figures -> report as a library (pipeline/pipeline.h).
+# It links no rendering: figures come through pipeline::FigureDrawer, implemented by the caller.
+# One source per line.
 ferry_add_module(pipeline
   SOURCES
-    plan_problem.cc
     pipeline.cc
     report_markdown.cc
   PUBLIC_DEPS
     ferry::common
     ferry::scenario
     ferry::ltl
+    ferry::planning_bridge
     ferry::verify
   PRIVATE_DEPS
     ferry::navfn

@@ -12,7 +12,7 @@
 #include "ltl/planning/plan_io.h"
 #include "navfn/round_executor.h"
 #include "pipeline/number_text.h"
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 #include "scenario/plan_actions.h"
 
 namespace ferry::pipeline {
@@ -138,8 +138,8 @@ PlannedRounds plan_rounds(const scenario::Scenario& s, const Options& options) {
     return result;
   }
   result.from_plan = true;
-  result.problem = planning_problem_from(s);
-  result.plan = plan_for(result.problem, options.automaton);
+  result.problem = planning_bridge::planning_problem_from(s);
+  result.plan = planning_bridge::plan_for(result.problem, options.automaton);
   if (result.plan.status != ltl::PlanStatus::kSatisfied) return result;
   std::vector<Round> prefix, suffix;
   ltl::plan_rounds(result.plan, prefix, suffix);

@@ -1,7 +1,7 @@
 #pragma once
 // The discrete planning problem of Sec. 4.2, free of physics: K regions, N agents and M objects with
 // their service labels and LTL tasks, the initial grasps, and the cost model. The app builds it from a
-// scenario (pipeline/plan_problem.h); tests and benchmarks build it in code.
+// scenario (planning_bridge/plan_problem.h); tests and benchmarks build it in code.
 #include <cstdint>
 #include <string>
 #include <vector>

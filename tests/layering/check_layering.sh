@@ -17,7 +17,8 @@ declare -A allowed=(
   [verify]="common geometry scenario"
   [viz]="common geometry scenario ltl"
   [campaign]="common scenario viz"
-  [pipeline]="common geometry scenario ltl dynamics navfn verify"
+  [planning_bridge]="common scenario ltl"
+  [pipeline]="common geometry scenario ltl planning_bridge dynamics navfn verify"
 )
 
 violations=0

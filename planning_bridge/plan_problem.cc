@@ -1,10 +1,10 @@
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/automata/hoa.h"
 
-namespace ferry::pipeline {
+namespace ferry::planning_bridge {
 
 ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, const PlanCostOptions& costs) {
   ltl::PlanningProblem problem;
@@ -59,4 +59,4 @@ void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDoc
   require_input(first == initial, plan_path + ": the plan does not start in the scenario's initial state");
 }
 
-}  // namespace ferry::pipeline
+}  // namespace ferry::planning_bridge

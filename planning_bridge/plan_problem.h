@@ -12,7 +12,7 @@
 #include "ltl/planning/planning_problem.h"
 #include "scenario/scenario.h"
 
-namespace ferry::pipeline {
+namespace ferry::planning_bridge {
 
 struct PlanCostOptions {
   ltl::MotionCost motion = ltl::MotionCost::kUnit;  ///< kRegionDistance: centre-to-centre distances (m)
@@ -37,4 +37,4 @@ ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::p
 void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,
                           const std::string& plan_path);
 
-}  // namespace ferry::pipeline
+}  // namespace ferry::planning_bridge
