@@ -47,13 +47,13 @@ std::vector<const Instance*> shard_instances(const Campaign& campaign, int shard
   return mine;
 }
 
-std::vector<const Instance*> unfinished_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options,
-                                                  int& mine) {
-  std::vector<const Instance*> pending;
+PendingInstances pending_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options) {
+  PendingInstances pending;
   const std::vector<const Instance*> shard = shard_instances(campaign, options.shard_index, options.shard_count);
   for (const Instance* instance : shard)
-    if (!folder.finished().count(instance->index)) pending.push_back(instance);
-  mine = static_cast<int>(shard.size());
+    if (!folder.finished().count(instance->index)) pending.queue.push_back(instance);
+  pending.mine = static_cast<int>(shard.size());
+  pending.skipped = pending.mine - static_cast<int>(pending.queue.size());
   return pending;
 }
 
@@ -116,17 +116,14 @@ CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign,
 CampaignCounts run_local(const Campaign& campaign, const ExecuteOptions& options, const InstanceRunner& runner) {
   require_input(options.jobs >= 1 && options.jobs <= 1024, "-j: must be from 1 to 1024 (got " + std::to_string(options.jobs) + ")");
   CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
-  int mine = 0;
-  const std::vector<const Instance*> unfinished = unfinished_instances(folder, campaign, options, mine);
-  std::deque<const Instance*> pending(unfinished.begin(), unfinished.end());
-  const int skipped = mine - static_cast<int>(pending.size());
+  PendingInstances pending = pending_instances(folder, campaign, options);
   {
-    Progress progress(mine, skipped, options.quiet);
+    Progress progress(pending.mine, pending.skipped, options.quiet);
     WorkerPool pool(runner, campaign.spec.limits);
-    while (!pending.empty() || pool.running() > 0) {
-      while (!pending.empty() && pool.running() < options.jobs) {
-        const Instance* instance = pending.front();
-        pending.pop_front();
+    while (!pending.queue.empty() || pool.running() > 0) {
+      while (!pending.queue.empty() && pool.running() < options.jobs) {
+        const Instance* instance = pending.queue.front();
+        pending.queue.pop_front();
         const InstanceTask task = prepare_instance(folder, campaign.spec, *instance);
         pool.start(instance->index, task, folder.work_dir(*instance) / "worker.log");
       }
@@ -137,7 +134,7 @@ CampaignCounts run_local(const Campaign& campaign, const ExecuteOptions& options
     }
   }
   CampaignCounts counts = finish_campaign(folder, campaign, options);
-  counts.skipped = skipped;
+  counts.skipped = pending.skipped;
   return counts;
 }
 

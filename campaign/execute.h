@@ -2,6 +2,7 @@
 // Running a campaign's instances: locally with -j N worker processes, a deterministic shard of them
 // (--shard I/N), or handed out by MPI rank 0 (campaign/mpi.h). Whatever the way, each instance's
 // record depends only on the spec: results are stored in any order and reported by instance.
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -46,10 +47,14 @@ CampaignCounts merge_folders(const std::vector<std::filesystem::path>& folders, 
 
 // The steps every way of running shares (local and MPI).
 
-/// The instances of the options' shard that `folder` has not finished, in index order; `mine` gets
-/// the number of the shard's instances.
-std::vector<const Instance*> unfinished_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options,
-                                                  int& mine);
+/// The instances of this shard that `folder` has not finished (in order): the work of a run, which
+/// skips what an earlier run of the same campaign recorded.
+struct PendingInstances {
+  std::deque<const Instance*> queue;
+  int mine = 0;     ///< instances of this shard
+  int skipped = 0;  ///< of those, finished by an earlier run
+};
+PendingInstances pending_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options);
 /// Writes the instance's scenario file, clears what an interrupted attempt left and returns the task.
 InstanceTask prepare_instance(const CampaignFolder& folder, const Spec& spec, const Instance& instance);
 /// Keeps, moves or removes the instance's working folder as the spec's `keep` says, then appends

@@ -9,9 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -20,6 +18,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/input_files.h"
+#include "common/utc_time.h"
 #include "common/output_folder.h"
 
 namespace ferry::campaign {
@@ -33,26 +32,10 @@ const std::set<std::string> kFiles = {kOutputManifestName, kResultsName, "campai
                                       "success_rate.png", "clearance_histogram.png", "wall_time_vs_ts.png"};
 const std::set<std::string> kFolders = {"scenarios", "work", "instances", "failures"};
 
-bool is_within(const fs::path& inner, const fs::path& outer) {
-  auto o = outer.begin(), i = inner.begin();
-  for (; o != outer.end(); ++o, ++i)
-    if (i == inner.end() || *o != *i) return false;
-  return true;
-}
-
 json read_json_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return json();
   return json::parse(in, nullptr, /*allow_exceptions=*/false);
-}
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  ::gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
 }
 
 // The result lines of `path`: complete lines only. A last line without its newline is what a
@@ -92,10 +75,10 @@ CampaignFolder::CampaignFolder(fs::path target, const Campaign& campaign, const 
   require_input(!exists || fs::is_directory(status), shown + ": exists and is not a folder (nothing was changed)");
   if (exists) {
     const fs::path real = fs::canonical(root_, error);
-    require_input(!is_within(fs::canonical(fs::current_path(), error), real),
+    require_input(!path_is_within(fs::canonical(fs::current_path(), error), real),
                   shown + ": is the current folder or one above it; choose a folder of its own for the campaign");
     for (const fs::path& input : input_files())
-      require_input(!is_within(input, real), shown + ": holds " + input.string() + ", an input of this campaign; choose a folder of its own");
+      require_input(!path_is_within(input, real), shown + ": holds " + input.string() + ", an input of this campaign; choose a folder of its own");
   }
   const fs::path parent = root_.parent_path();
   fs::create_directories(parent, error);

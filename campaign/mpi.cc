@@ -34,12 +34,9 @@ std::string receive_text(int from, int tag, MPI_Status& status) {
 // each result as it arrives, and stops each worker when nothing is left.
 CampaignCounts coordinate(const Campaign& campaign, const ExecuteOptions& options, int ranks) {
   CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
-  int mine = 0;
-  const std::vector<const Instance*> unfinished = unfinished_instances(folder, campaign, options, mine);
-  std::deque<const Instance*> pending(unfinished.begin(), unfinished.end());
-  const int skipped = mine - static_cast<int>(pending.size());
+  PendingInstances pending = pending_instances(folder, campaign, options);
   {
-    Progress progress(mine, skipped, options.quiet);
+    Progress progress(pending.mine, pending.skipped, options.quiet);
     int working = ranks - 1;
     while (working > 0) {
       MPI_Status status;
@@ -53,13 +50,13 @@ CampaignCounts coordinate(const Campaign& campaign, const ExecuteOptions& option
         record_instance(folder, campaign.spec, instance, parse_result_line(message.substr(space + 1), "rank " + std::to_string(from)));
         progress.instance_done(folder.finished().at(index));
       }
-      if (pending.empty()) {
+      if (pending.queue.empty()) {
         send_text("", from, kStop);
         --working;
         continue;
       }
-      const Instance* next = pending.front();
-      pending.pop_front();
+      const Instance* next = pending.queue.front();
+      pending.queue.pop_front();
       prepare_instance(folder, campaign.spec, *next);
       send_text(std::to_string(next->index), from, kTask);
     }
@@ -67,7 +64,7 @@ CampaignCounts coordinate(const Campaign& campaign, const ExecuteOptions& option
   ExecuteOptions reported = options;
   reported.jobs = ranks - 1;
   CampaignCounts counts = finish_campaign(folder, campaign, reported);
-  counts.skipped = skipped;
+  counts.skipped = pending.skipped;
   return counts;
 }
 

@@ -5,10 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <map>
 #include <set>
 #include <sstream>
@@ -18,6 +16,7 @@
 #endif
 #include "campaign/results.h"
 #include "common/atomic_file.h"
+#include "common/utc_time.h"
 
 namespace ferry::campaign {
 namespace fs = std::filesystem;
@@ -28,12 +27,7 @@ Environment this_environment(const std::string& ferry_version, const std::string
   e.ferry_version = ferry_version;
   char host[256] = {0};
   if (::gethostname(host, sizeof host - 1) == 0) e.host = host;
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  ::gmtime_r(&now, &utc);
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  e.date_utc = date;
+  e.date_utc = utc_now();
   e.cores = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
   e.shard = shard;
   e.jobs = jobs;

@@ -43,4 +43,12 @@ void require_not_an_input(const fs::path& output) {
   }
 }
 
+bool path_is_within(const fs::path& inner, const fs::path& outer) {
+  auto o = outer.begin(), i = inner.begin();
+  for (; o != outer.end(); ++o, ++i) {
+    if (i == inner.end() || *o != *i) return false;
+  }
+  return true;
+}
+
 }  // namespace ferry

@@ -15,6 +15,10 @@ void note_input_file(const std::filesystem::path& path);
 /// The inputs recorded so far, canonical, in the order first read.
 std::vector<std::filesystem::path> input_files();
 
+/// True when `inner` is `outer` or lies below it (both absolute and normal, e.g. canonical): an output
+/// folder `outer` would swallow `inner`.
+bool path_is_within(const std::filesystem::path& inner, const std::filesystem::path& outer);
+
 /// Throws InputError if `output` names an existing file that this process read as an input.
 void require_not_an_input(const std::filesystem::path& output);
 

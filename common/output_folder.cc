@@ -11,9 +11,7 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -24,6 +22,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/input_files.h"
+#include "common/utc_time.h"
 
 namespace ferry {
 namespace fs = std::filesystem;
@@ -83,14 +82,6 @@ std::string some_names(const std::vector<std::string>& names) {
   return text;
 }
 
-bool is_within(const fs::path& inner, const fs::path& outer) {
-  auto o = outer.begin(), i = inner.begin();
-  for (; o != outer.end(); ++o, ++i) {
-    if (i == inner.end() || *o != *i) return false;
-  }
-  return true;
-}
-
 bool process_alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
 
 void warn(const std::string& message) { std::cerr << "ferry: warning: " << message << std::endl; }
@@ -124,16 +115,6 @@ void dissolve(const fs::path& folder, const std::optional<fs::path>& destination
        (error ? folder : keep_as).string());
 }
 
-// "2026-12-17T07:55:00Z"
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  ::gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
-}
-
 }  // namespace
 
 OutputFolder::OutputFolder(fs::path target, OutputOwner owner, bool force) : owner_(std::move(owner)) {
@@ -156,9 +137,9 @@ OutputFolder::OutputFolder(fs::path target, OutputOwner owner, bool force) : own
     require_input(fs::is_directory(status),
                   shown + ": exists and is not a folder; Ferry writes a run only into a new folder, an empty one or one it wrote (nothing was changed)");
     const fs::path real = fs::canonical(target_, error);
-    require_input(!is_within(here, real), shown + ": is the current folder or one above it; choose a folder of its own for the run");
+    require_input(!path_is_within(here, real), shown + ": is the current folder or one above it; choose a folder of its own for the run");
     for (const fs::path& input : input_files()) {
-      require_input(!is_within(input, real), shown + ": holds " + input.string() +
+      require_input(!path_is_within(input, real), shown + ": holds " + input.string() +
                                                  ", an input of this run; choose a folder of its own for the run");
     }
     const std::vector<std::string> foreign = foreign_entries(target_, read_manifest(target_));
