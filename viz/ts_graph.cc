@@ -40,8 +40,15 @@ std::string get(void* object, const std::string& name) {
   return value == nullptr ? std::string() : std::string(value);
 }
 
+// Whether `word` is one of the words of `value` separated by spaces, commas or semicolons.
 bool has_flag(const std::string& value, const std::string& word) {
-  return std::regex_search(value, std::regex("(^|[ ,;])" + word + "($|[ ,;])"));
+  std::size_t start = 0;
+  while (start <= value.size()) {
+    const std::size_t end = std::min(value.find_first_of(" ,;", start), value.size());
+    if (value.compare(start, end - start, word) == 0) return true;
+    start = end + 1;
+  }
+  return false;
 }
 
 // Which part of the plan an edge is a round of: planner round names p<i> / s<i> in its label, or
@@ -53,9 +60,10 @@ PlanRole plan_role(Agedge_t* edge) {
   const std::string plan = get(edge, "plan");
   const std::string label = get(edge, "label");
   PlanRole role{has_flag(plan, "prefix"), has_flag(plan, "cycle")};
-  if (std::regex_match(label, std::regex(R"([ps]\d+(,[ps]\d+)*)"))) {
-    role.prefix = role.prefix || std::regex_search(label, std::regex(R"((^|,)p\d)"));
-    role.cycle = role.cycle || std::regex_search(label, std::regex(R"((^|,)s\d)"));
+  static const std::regex round_names(R"([ps]\d+(,[ps]\d+)*)"), prefix_round(R"((^|,)p\d)"), cycle_round(R"((^|,)s\d)");
+  if (std::regex_match(label, round_names)) {
+    role.prefix = role.prefix || std::regex_search(label, prefix_round);
+    role.cycle = role.cycle || std::regex_search(label, cycle_round);
   }
   return role;
 }
@@ -63,12 +71,12 @@ PlanRole plan_role(Agedge_t* edge) {
 // "(pi1, pi2, pi1, AG1,0, AG2,0)" → "(π1, π2, π1, AG₁,₀, AG₂,₀)": the paper's notation, when the
 // label uses the plain spelling. Other labels pass unchanged.
 std::string paper_notation(std::string label) {
-  label = std::regex_replace(label, std::regex(R"(\bpi(\d+))"), "\xCF\x80$1");
+  static const std::regex region(R"(\bpi(\d+))"), grasp(R"(\bAG_?(\d+),(\d+))");
+  label = std::regex_replace(label, region, "\xCF\x80$1");
   static const char* subscripts[] = {"\xE2\x82\x80", "\xE2\x82\x81", "\xE2\x82\x82", "\xE2\x82\x83", "\xE2\x82\x84",
                                      "\xE2\x82\x85", "\xE2\x82\x86", "\xE2\x82\x87", "\xE2\x82\x88", "\xE2\x82\x89"};
   std::smatch match;
   std::string out;
-  const std::regex grasp(R"(\bAG_?(\d+),(\d+))");
   while (std::regex_search(label, match, grasp)) {
     out += match.prefix().str() + "AG";
     for (char c : match[1].str()) out += subscripts[c - '0'];
@@ -105,19 +113,22 @@ Agraph_t* parse_dot(const std::string& text, const std::string& dot_name) {
   throw InputError(dot_name + ": not a DOT graph (Graphviz: " + (error.empty() ? "no graph found" : error) + ")");
 }
 
+const char* const kTransitionSystemTitle =
+    "Transition system (Def. 7)\\ngreen = initial state, red = unreachable, blue = plan prefix, orange = plan cycle";
+
 const char* kPrefixColor = "#1f5fbf";
 const char* kCycleColor = "#e07b00";
 
-// Styles and lays out a DOT graph of TS states (see the header for what is read from it) under
-// `title`, checks it against `plan_path` when given, and writes `output`.
-TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, const std::filesystem::path& plan_path,
-                          const std::filesystem::path& output, const std::string& title, bool layered) {
-  std::string format = output.extension().string();
-  if (!format.empty()) format.erase(0, 1);
-  std::transform(format.begin(), format.end(), format.begin(), ::tolower);
-  require_input(format == "png" || format == "svg" || format == "pdf",
-                output.string() + ": fig3 output must end in .png, .svg or .pdf");
+// A parsed DOT graph of TS states, styled for Fig. 3 and ready for layout.
+struct StyledGraph {
+  std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph;
+  TsGraphSummary summary;
+};
 
+// Parses and styles a DOT graph of TS states (see the header for what is read from it) under
+// `title`, and checks it against `plan_path` when given; everything but the layout.
+StyledGraph style_dot(const std::string& text, const std::string& dot_name, const std::filesystem::path& plan_path,
+                      const std::string& title) {
   std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(parse_dot(text, dot_name), agclose);
   Agraph_t* g = graph.get();
   // Graphviz's layout is superlinear and recursive: bound the graph before it runs.
@@ -213,6 +224,20 @@ TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, 
   }
   // Every state has its all-idle self-loop; drawing them would only clutter the figure.
   for (Agedge_t* loop : idle_loops) agdelete(g, loop);
+  return {std::move(graph), summary};
+}
+
+// Styles and lays out a DOT graph of TS states under `title` (style_dot) and writes `output`.
+TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, const std::filesystem::path& plan_path,
+                          const std::filesystem::path& output, const std::string& title, bool layered) {
+  std::string format = output.extension().string();
+  if (!format.empty()) format.erase(0, 1);
+  std::transform(format.begin(), format.end(), format.begin(), ::tolower);
+  require_input(format == "png" || format == "svg" || format == "pdf",
+                output.string() + ": fig3 output must end in .png, .svg or .pdf");
+  const StyledGraph styled = style_dot(text, dot_name, plan_path, title);
+  Agraph_t* g = styled.graph.get();
+  const TsGraphSummary& summary = styled.summary;
 
   std::unique_ptr<GVC_t, int (*)(GVC_t*)> context(gvContext(), gvFreeContext);
   // A small TS is a few cycles of rounds: a circular layout shows them as rings, like the paper's
@@ -243,8 +268,12 @@ std::string state_label(const ltl::PlanningProblem& problem, const DiscreteState
 
 TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
                                              const std::filesystem::path& plan_path, const std::filesystem::path& output) {
-  return render_dot(text, dot_name, plan_path, output,
-                    "Transition system (Def. 7)\\ngreen = initial state, red = unreachable, blue = plan prefix, orange = plan cycle", false);
+  return render_dot(text, dot_name, plan_path, output, kTransitionSystemTitle, false);
+}
+
+TsGraphSummary read_transition_system_text(const std::string& text, const std::string& dot_name,
+                                           const std::filesystem::path& plan_path) {
+  return style_dot(text, dot_name, plan_path, kTransitionSystemTitle).summary;
 }
 
 TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, const std::filesystem::path& plan_path,

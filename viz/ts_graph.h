@@ -45,6 +45,12 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
 TsGraphSummary render_transition_system_text(const std::string& dot_text, const std::string& dot_name,
                                              const std::filesystem::path& plan_path, const std::filesystem::path& output);
 
+/// Everything render_transition_system_text does but the layout and the file: parse, size bounds,
+/// styling and the check against `plan_path`; the same summary and the same errors. The DOT fuzzer
+/// (tests/fuzz/fuzz_dot_graph.cc) drives the reading of a user's DOT file through it.
+TsGraphSummary read_transition_system_text(const std::string& dot_text, const std::string& dot_name,
+                                           const std::filesystem::path& plan_path);
+
 /// Fig. 3 for a transition system too large to draw whole (docs/figures.md): the plan's
 /// neighbourhood. Drawn are the states of the plan's prefix and cycle with their rounds (blue, orange),
 /// and of each plan state up to kNeighbourhoodSuccessors direct successors outside the plan (grey, in

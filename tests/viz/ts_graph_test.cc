@@ -58,6 +58,19 @@ TEST_F(TsGraph, CountsMatchTheDotFile) {
   EXPECT_EQ(summary.cycle_states, 8);
 }
 
+TEST_F(TsGraph, ReadingWithoutLayoutGivesTheSameCountsAndWritesNothing) {
+  const TsGraphSummary read = read_transition_system_text(kPaperTs, "paper", "");
+  const TsGraphSummary drawn = render_transition_system(dot_, "", folder_ / "fig3.svg");
+  EXPECT_EQ(read.states, drawn.states);
+  EXPECT_EQ(read.unreachable_states, drawn.unreachable_states);
+  EXPECT_EQ(read.transitions, drawn.transitions);
+  EXPECT_EQ(read.self_loops, drawn.self_loops);
+  EXPECT_EQ(read.prefix_states, drawn.prefix_states);
+  EXPECT_EQ(read.cycle_states, drawn.cycle_states);
+  EXPECT_THROW(read_transition_system_text("digraph { a -> ", "broken", ""), InputError);
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder_), fs::directory_iterator()), 2);  // ts.dot, fig3.svg
+}
+
 TEST_F(TsGraph, SvgHasOneNodePerStateAndNoSelfLoops) {
   render_transition_system(dot_, "", folder_ / "fig3.svg");
   const std::string svg = read_input_file(folder_ / "fig3.svg", "test", kMaxTextInputBytes);
