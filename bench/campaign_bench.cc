@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "campaign/execute.h"
 
@@ -21,17 +22,38 @@ class NoWork : public ferry::campaign::InstanceRunner {
   }
 };
 
-void BM_CampaignOverheadPerInstance(benchmark::State& state) {
-  const fs::path dir = fs::temp_directory_path() / ("ferry_campaign_bench_" + std::to_string(::getpid()));
-  // A folder of this run's own: one already there is somebody else's, and the removal at the end
-  // must not reach it.
+// A scratch folder of this benchmark run's own, with a spec of `instances` one-agent instances. A
+// folder already there is somebody else's, and the removal at the end must not reach it: empty then.
+fs::path make_scratch_spec(benchmark::State& state, int instances) {
+  const fs::path dir = fs::temp_directory_path() / ("ferry_campaign_bench_" + std::to_string(::getpid()) + "_" +
+                                                    std::to_string(instances));
   if (!fs::create_directory(dir)) {
     state.SkipWithError(("the scratch folder " + dir.string() + " already exists").c_str());
-    return;
+    return {};
   }
   std::ofstream(dir / "spec.yaml") << "name: bench\ngenerator:\n  layout: {shape: ring, regions: 3}\n  agents: {count: 1, model: "
                                    << FERRY_ASSETS_DIR << "/models/paper_agent.urdf, park: [-0.17, 0.0, 1.5707963267948966]}\n"
-                                   << "  goals: permutation\nseeds: {from: 1, to: 20}\nkeep: summaries\n";
+                                   << "  goals: permutation\nseeds: {from: 1, to: " << instances << "}\nkeep: summaries\n";
+  return dir;
+}
+
+// The resident set of this process now (VmRSS), in bytes.
+double resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  double kib = 0;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      status >> kib;
+      break;
+    }
+  }
+  return kib * 1024.0;
+}
+
+void BM_CampaignOverheadPerInstance(benchmark::State& state) {
+  const fs::path dir = make_scratch_spec(state, 20);
+  if (dir.empty()) return;
   const ferry::campaign::Campaign campaign = ferry::campaign::load_campaign(dir / "spec.yaml");
   const NoWork runner;
   int run = 0;
@@ -47,5 +69,30 @@ void BM_CampaignOverheadPerInstance(benchmark::State& state) {
   fs::remove_all(dir);
 }
 BENCHMARK(BM_CampaignOverheadPerInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The campaign process's memory against the campaign's size (issue: no growth with campaign size):
+// the resident set it gains by expanding the spec and running every instance (with a runner that
+// does no work, so the workers' own memory is not in it), per instance.
+void BM_CampaignMemoryPerInstance(benchmark::State& state) {
+  const int instances = static_cast<int>(state.range(0));
+  const fs::path dir = make_scratch_spec(state, instances);
+  if (dir.empty()) return;
+  const NoWork runner;
+  double growth = 0;
+  for (auto _ : state) {
+    const double before = resident_bytes();
+    const ferry::campaign::Campaign campaign = ferry::campaign::load_campaign(dir / "spec.yaml");
+    ferry::campaign::ExecuteOptions options;
+    options.output_dir = dir / "run";
+    options.jobs = 2;
+    options.quiet = true;
+    ferry::campaign::run_local(campaign, options, runner);
+    growth = resident_bytes() - before;
+  }
+  state.counters["resident_growth_MB"] = growth / 1e6;
+  state.counters["bytes_per_instance"] = growth / instances;
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_CampaignMemoryPerInstance)->Arg(200)->Arg(2000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
