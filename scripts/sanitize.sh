@@ -10,7 +10,9 @@
 # (docs/accuracy.md) are measured on the Release build with GCC and are meant to move with the code,
 # not with the compiler: clang's code generation shifts the last bits. Left out here (they run in the Release suite): navfn/
 # (whole simulated rounds, minutes under ASan), viz/ (Mesa's llvmpipe under ASan) and apps/ (the
-# end-to-end runs of the whole program).
+# end-to-end runs of the whole program). The planner's brute-force cross-checks (`*AgreeWithBruteForce`)
+# run in the Release suite only: they repeat the planner's code paths of the other optimality tests
+# thousands of times, and took 80 of the 89 s of that program under ASan.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 fuzz_seconds="${1:-20}"
@@ -26,6 +28,7 @@ tests=(common/atomic_file_test common/output_folder_test common/echoed_test comm
        verify/verifier_test verify/body_model_test)
 fuzzers=(fuzz_scenario_yaml fuzz_ltl_parser fuzz_hoa_reader fuzz_trajectory_csv fuzz_query_json fuzz_model_files
          fuzz_plan_json fuzz_trajectory_sidecar fuzz_command_line fuzz_dot_graph)
+declare -A test_arguments=([ltl/ltl_planner_optimality_test]="--gtest_filter=-*AgreeWithBruteForce")
 targets=()
 for t in "${tests[@]}"; do targets+=("$(basename "$t")"); done
 cmake --preset asan > /dev/null
@@ -36,7 +39,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 passed=0
 for t in "${tests[@]}"; do
   echo "sanitize: $t"
-  build/asan/tests/"$t" --gtest_brief=1
+  build/asan/tests/"$t" --gtest_brief=1 ${test_arguments[$t]:-}
   passed=$((passed + 1))
 done
 echo "sanitize: ${passed} test programs passed under ASan+UBSan"
