@@ -78,10 +78,11 @@ void BM_CampaignMemoryPerInstance(benchmark::State& state) {
   const fs::path dir = make_scratch_spec(state, instances);
   if (dir.empty()) return;
   const NoWork runner;
-  double growth = 0;
+  double expansion = 0, growth = 0;
   for (auto _ : state) {
     const double before = resident_bytes();
     const ferry::campaign::Campaign campaign = ferry::campaign::load_campaign(dir / "spec.yaml");
+    expansion = resident_bytes() - before;
     ferry::campaign::ExecuteOptions options;
     options.output_dir = dir / "run";
     options.jobs = 2;
@@ -89,6 +90,7 @@ void BM_CampaignMemoryPerInstance(benchmark::State& state) {
     ferry::campaign::run_local(campaign, options, runner);
     growth = resident_bytes() - before;
   }
+  state.counters["expansion_growth_MB"] = expansion / 1e6;
   state.counters["resident_growth_MB"] = growth / 1e6;
   state.counters["bytes_per_instance"] = growth / instances;
   fs::remove_all(dir);
