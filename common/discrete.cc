@@ -59,12 +59,46 @@ DiscreteState apply_round(const DiscreteState& state, const Round& round) {
   return next;
 }
 
+std::string check_state(const DiscreteNames& names, const DiscreteState& state) {
+  const auto region = [&](int k) { return name_of(names.regions, k); };
+  const int K = static_cast<int>(names.regions.size());
+  std::vector<int> agents_in(K, 0);
+  for (std::size_t i = 0; i < state.agent_region.size(); ++i) {
+    const int k = state.agent_region[i];
+    if (k < 0 || k >= K) return names.agents[i] + " is in no known region";
+    if (++agents_in[k] > names.capacity(k))
+      return region(k) + " holds more agents than its capacity " + std::to_string(names.capacity(k)) + " (capacity rule, Def. 7 (i))";
+  }
+  std::vector<int> objects_in(K, 0);
+  for (std::size_t j = 0; j < state.object_region.size(); ++j) {
+    const int k = state.object_region[j];
+    if (k < 0 || k >= K) return names.objects[j] + " is in no known region";
+    if (++objects_in[k] > 1) return region(k) + " holds two objects (at most one object per region, Def. 7 (i))";
+  }
+  std::vector<int> holders(state.object_region.size(), 0);
+  for (std::size_t i = 0; i < state.grasp.size(); ++i) {
+    const int j = state.grasp[i];
+    if (j < 0) continue;
+    if (j >= static_cast<int>(state.object_region.size())) return names.agents[i] + " holds an unknown object";
+    if (state.agent_region[i] != state.object_region[j])
+      return names.agents[i] + " (in " + region(state.agent_region[i]) + ") holds " + names.objects[j] + " (in " +
+             region(state.object_region[j]) + "): a grasp needs co-location (Def. 4)";
+    ++holders[j];
+  }
+  for (std::size_t j = 0; j < holders.size(); ++j)
+    if (holders[j] != 0 && holders[j] != names.carriers(static_cast<int>(j)))
+      return names.objects[j] + " is held by " + std::to_string(holders[j]) + " agents, it takes " +
+             std::to_string(names.carriers(static_cast<int>(j))) + " carriers (held by all of them or by none)";
+  return "";
+}
+
 std::string check_round(const DiscreteNames& names, const DiscreteState& state, const Round& round) {
   const auto region = [&](int k) { return name_of(names.regions, k); };
   const auto object = [&](int j) { return name_of(names.objects, j); };
   if (round.size() != names.agents.size())
     return "a round needs one action per agent (" + std::to_string(names.agents.size()) + "), got " + std::to_string(round.size());
-  std::set<int> grasped_this_round;
+  std::vector<int> grasping(names.objects.size(), 0);  // agents grasping each object in this round
+  std::vector<int> first_holder(names.objects.size(), -1);
   for (std::size_t i = 0; i < round.size(); ++i) {
     const Action& a = round[i];
     const std::string& who = names.agents[i];
@@ -91,7 +125,10 @@ std::string check_round(const DiscreteNames& names, const DiscreteState& state, 
                  "): a grasp needs co-location (Def. 4)";
         for (std::size_t m = 0; m < state.grasp.size(); ++m)
           if (state.grasp[m] == a.object) return object(a.object) + " is already held by " + names.agents[m];
-        if (!grasped_this_round.insert(a.object).second) return object(a.object) + " grasped by two agents in one round";
+        if (++grasping[a.object] > names.carriers(a.object))
+          return names.carriers(a.object) == 1 ? object(a.object) + " grasped by two agents in one round"
+                                               : object(a.object) + " grasped by more than its " +
+                                                     std::to_string(names.carriers(a.object)) + " carriers in one round";
         break;
       }
       case ActionType::kRelease:
@@ -99,13 +136,34 @@ std::string check_round(const DiscreteNames& names, const DiscreteState& state, 
         break;
       case ActionType::kIdle: break;
     }
+    // The holders of one object act as one: the same action, to the same region.
+    if (held >= 0) {
+      int& first = first_holder[held];
+      if (first < 0) {
+        first = static_cast<int>(i);
+      } else if (round[first].type != a.type || round[first].to != a.to) {
+        return names.agents[first] + " and " + who + " hold " + object(held) +
+               " together: they transport it to one region, release it or idle together (" + describe_action(names, round[first]) +
+               " vs " + describe_action(names, a) + ")";
+      }
+    }
   }
+  for (std::size_t j = 0; j < grasping.size(); ++j)
+    if (grasping[j] != 0 && grasping[j] != names.carriers(static_cast<int>(j)))
+      return object(static_cast<int>(j)) + " takes " + std::to_string(names.carriers(static_cast<int>(j))) + " carriers, " +
+             std::to_string(grasping[j]) + " grasp it in this round (its carriers grasp it together)";
   const DiscreteState next = apply_round(state, round);
-  for (std::size_t i = 0; i < next.agent_region.size(); ++i)
-    for (std::size_t m = 0; m < i; ++m)
-      if (next.agent_region[i] == next.agent_region[m])
-        return names.agents[m] + " and " + names.agents[i] + " would both end in " + region(next.agent_region[i]) +
-               " (at most one agent per region, Def. 7 (i))";
+  std::vector<int> first_in(names.regions.size(), -1), agents_in(names.regions.size(), 0);
+  for (std::size_t i = 0; i < next.agent_region.size(); ++i) {
+    const int k = next.agent_region[i];
+    if (first_in[k] < 0) first_in[k] = static_cast<int>(i);
+    if (++agents_in[k] <= names.capacity(k)) continue;
+    if (names.capacity(k) == 1)
+      return names.agents[first_in[k]] + " and " + names.agents[i] + " would both end in " + region(k) +
+             " (at most one agent per region, Def. 7 (i))";
+    return std::to_string(agents_in[k]) + " agents would end in " + region(k) + ", its capacity is " +
+           std::to_string(names.capacity(k)) + " (capacity rule)";
+  }
   for (std::size_t j = 0; j < next.object_region.size(); ++j)
     for (std::size_t m = 0; m < j; ++m)
       if (next.object_region[j] == next.object_region[m])

@@ -4,6 +4,11 @@
 // actions (iii) cases (1)–(4) plus idling, the synchronized round, the rules a round must follow from
 // a state and the state it leads to, and the words rounds are written in. Adding an action type
 // starts here (docs/architecture.md, "Adding an action type").
+//
+// Beyond the paper (cooperative transportation, docs/planning.md "Cooperative objects"): an object
+// may need several carriers, who grasp, transport and release it together, and a region may hold
+// several agents (its capacity). With every capacity and every carrier count 1 the rules are exactly
+// Def. 7's.
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,19 +54,35 @@ using Round = std::vector<Action>;
 /// Somebody changes region in `round` (a motion round, executed under the navigation function).
 bool has_motion(const Round& round);
 
-/// The names that states and rounds index into, for messages and descriptions.
+/// The names that states and rounds index into, for messages and descriptions, and the two numbers
+/// of the capacity rule that states and rounds obey.
 struct DiscreteNames {
   std::vector<std::string> regions, agents, objects;
+  /// region_capacity[k]: how many agents may stand in region k at once; empty means 1 everywhere
+  /// (Def. 7 (i): one agent per region). Objects stay at most one per region.
+  std::vector<int> region_capacity;
+  /// object_carriers[j]: how many agents hold object j together; empty means 1 for every object.
+  std::vector<int> object_carriers;
+
+  int capacity(int region) const { return region_capacity.empty() ? 1 : region_capacity[region]; }
+  int carriers(int object) const { return object_carriers.empty() ? 1 : object_carriers[object]; }
 };
 
 /// The state after `round` from `state` (Def. 7 (iii) with the frame axioms: whoever does not act
 /// keeps its region and grasp, objects nobody carries stay put). `round` must be valid (check_round).
 DiscreteState apply_round(const DiscreteState& state, const Round& round);
 
+/// Checks that `state` is a state of the TS (Def. 7 (i) with the capacity rule): every region holds
+/// at most its capacity of agents and at most one object, and every object is either free or held by
+/// exactly its number of carriers, all in its region. Returns "" when it is, else the reason.
+std::string check_state(const DiscreteNames& names, const DiscreteState& state);
+
 /// Checks `round` against `state` (the TS rules of docs/planning.md): one action per agent in agent
 /// order, each starting where its agent is; goto only empty-handed, transport only of the object
-/// held, grasp of a free co-located object by a free agent, release of the object held; at most one
-/// agent and one object per region afterwards. Returns "" when valid, else the reason in `names`' words.
+/// held, grasp of a free co-located object by free agents, release of the object held; the carriers
+/// of one object grasp it in the same round, and its holders transport it to one region, release it
+/// or idle all together; afterwards every region holds at most its capacity of agents and at most one
+/// object. Returns "" when valid, else the reason in `names`' words.
 std::string check_round(const DiscreteNames& names, const DiscreteState& state, const Round& round);
 
 /// The per-agent actions that take `from` to `to` (a state pair determines them uniquely). Does not

@@ -1,5 +1,6 @@
 #include "ltl/planning/planning_problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -13,7 +14,6 @@ const std::string kWhere = "planning problem: ";
 template <class Spec>
 void validate_entities(const std::vector<Spec>& entities, const char* field, int num_regions) {
   std::set<std::string> names;
-  std::set<int> occupied;
   for (size_t e = 0; e < entities.size(); ++e) {
     const Spec& entity = entities[e];
     const std::string where = kWhere + field + "[" + std::to_string(e) + "]";
@@ -22,13 +22,22 @@ void validate_entities(const std::vector<Spec>& entities, const char* field, int
     require_input(entity.start_region >= 0 && entity.start_region < num_regions,
                   where + ".start_region " + std::to_string(entity.start_region) +
                       " is out of range (K = " + std::to_string(num_regions) + ")");
-    // Def. 7 (i): at most one agent and at most one object per region.
-    require_input(occupied.insert(entity.start_region).second,
-                  where + ".start_region " + std::to_string(entity.start_region) +
-                      " is already taken by another entry of " + field);
     require_input(static_cast<int>(entity.services.size()) == num_regions,
                   where + ".services has " + std::to_string(entity.services.size()) +
                       " entries, expected one per region (" + std::to_string(num_regions) + ")");
+  }
+}
+
+// Def. 7 (i) at the start, with the capacity rule: at most capacity(k) agents and one object in π_k.
+template <class Spec>
+void validate_start_occupancy(const std::vector<Spec>& entities, const char* field, const std::vector<int>& capacity) {
+  std::vector<int> count(capacity.size(), 0);
+  for (size_t e = 0; e < entities.size(); ++e) {
+    const int k = entities[e].start_region;
+    require_input(++count[k] <= capacity[k], kWhere + field + "[" + std::to_string(e) + "].start_region " + std::to_string(k) +
+                                                 " is already taken by " +
+                                                 (capacity[k] == 1 ? std::string("another entry") : std::to_string(capacity[k]) + " other entries") +
+                                                 " of " + field);
   }
 }
 
@@ -45,28 +54,56 @@ void validate(const PlanningProblem& problem) {
   }
   validate_entities(problem.agents, "agents", K);
   validate_entities(problem.objects, "objects", K);
-  require_input(static_cast<int>(problem.agents.size()) <= K,
-                kWhere + "more agents than regions cannot satisfy one agent per region (Def. 7 (i))");
-
   const int N = static_cast<int>(problem.agents.size());
   const int M = static_cast<int>(problem.objects.size());
+  require_input(problem.region_capacity.empty() || static_cast<int>(problem.region_capacity.size()) == K,
+                kWhere + "region_capacity has " + std::to_string(problem.region_capacity.size()) +
+                    " entries, expected one per region (" + std::to_string(K) + ") or none");
+  std::vector<int> capacity = problem.region_capacity;
+  capacity.resize(K, 1);
+  int total_capacity = 0, largest_capacity = 0;
+  for (int k = 0; k < K; ++k) {
+    require_input(capacity[k] >= 1 && capacity[k] <= kMaxRegionCapacity,
+                  kWhere + "region_capacity[" + std::to_string(k) + "] must be from 1 to " + std::to_string(kMaxRegionCapacity) +
+                      " (got " + std::to_string(capacity[k]) + ")");
+    total_capacity += capacity[k];
+    largest_capacity = std::max(largest_capacity, capacity[k]);
+  }
+  require_input(N <= total_capacity, kWhere + "more agents (" + std::to_string(N) + ") than the regions' capacities add up to (" +
+                                         std::to_string(total_capacity) + ", Def. 7 (i) with the capacity rule)");
+  for (int j = 0; j < M; ++j) {
+    const int n = problem.objects[j].carriers;
+    const std::string where = kWhere + "objects[" + std::to_string(j) + "].carriers";
+    require_input(n >= 1 && n <= std::max(N, 1), where + " must be from 1 to the number of agents (" + std::to_string(N) +
+                                                     "), got " + std::to_string(n));
+    require_input(n <= largest_capacity, where + " " + std::to_string(n) + " exceeds every region's capacity (largest " +
+                                             std::to_string(largest_capacity) + "): its carriers could never stand with it");
+  }
+  validate_start_occupancy(problem.agents, "agents", capacity);
+  validate_start_occupancy(problem.objects, "objects", std::vector<int>(K, 1));
+
   if (!problem.initial_grasp.empty()) {
     require_input(static_cast<int>(problem.initial_grasp.size()) == N,
                   kWhere + "initial_grasp has " + std::to_string(problem.initial_grasp.size()) +
                       " entries, expected one per agent (" + std::to_string(N) + ")");
-    std::set<int> held;
+    std::vector<int> holders(M, 0);
     for (int i = 0; i < N; ++i) {
       const int j = problem.initial_grasp[i];
       if (j < 0) continue;
       const std::string where = kWhere + "initial_grasp[" + std::to_string(i) + "]";
       require_input(j < M, where + " = " + std::to_string(j) + " is not an object index (M = " +
                                std::to_string(M) + ")");
-      require_input(held.insert(j).second, where + ": object '" + problem.objects[j].name +
-                                               "' is held by two agents");
+      require_input(++holders[j] <= problem.objects[j].carriers,
+                    where + ": object '" + problem.objects[j].name + "' is held by more than its " +
+                        std::to_string(problem.objects[j].carriers) + " carrier" + (problem.objects[j].carriers == 1 ? "" : "s"));
       require_input(problem.agents[i].start_region == problem.objects[j].start_region,
                     where + ": agent '" + problem.agents[i].name + "' and object '" +
                         problem.objects[j].name + "' do not start in the same region");
     }
+    for (int j = 0; j < M; ++j)
+      require_input(holders[j] == 0 || holders[j] == problem.objects[j].carriers,
+                    kWhere + "initial_grasp: object '" + problem.objects[j].name + "' is held by " + std::to_string(holders[j]) +
+                        " agents, it takes " + std::to_string(problem.objects[j].carriers) + " carriers (all of them or none)");
   }
 
   require_input(problem.beta >= 0 && problem.beta <= kMaxCostWeight,

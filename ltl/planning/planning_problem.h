@@ -18,12 +18,15 @@ struct AgentSpec {
   std::string task;
 };
 
-/// An object (Sec. 3): start region, services L_Oj(π_k) and task φ_Oj.
+/// An object (Sec. 3): start region, services L_Oj(π_k) and task φ_Oj, and how many agents carry it
+/// together (cooperative transportation, beyond the paper: docs/planning.md "Cooperative objects").
 struct ObjectSpec {
   std::string name;
   int start_region = 0;
   std::vector<std::vector<std::string>> services;
   std::string task;
+  /// Its carriers grasp it in one round, transport it together and release it together; 1 is Def. 7.
+  int carriers = 1;
 };
 
 /// How a motion (goto or transport) between two regions is charged.
@@ -57,8 +60,14 @@ struct PlanningLimits {
 /// every lasso was infinite and a satisfiable problem came out "unsatisfiable".
 inline constexpr double kMaxCostWeight = 1e6;
 
+/// Largest region capacity: agents per region are counted in small fields of the search.
+inline constexpr int kMaxRegionCapacity = 64;
+
 struct PlanningProblem {
   std::vector<std::string> regions;  ///< π_1 … π_K, names unique
+  /// The capacity rule: region_capacity[k] agents may stand in π_k at once (objects stay one per
+  /// region). Empty means 1 everywhere, Def. 7 (i)'s "one agent per region".
+  std::vector<int> region_capacity;
   /// K×K distances between region centres (m): symmetric, zero diagonal, positive elsewhere.
   /// Required for MotionCost::kRegionDistance, may be empty for kUnit.
   std::vector<std::vector<double>> region_distance;
@@ -72,9 +81,10 @@ struct PlanningProblem {
   PlanningLimits limits;
 };
 
-/// Checks the problem: names unique and non-empty, label tables K long, start regions valid and
-/// distinct for agents and for objects (Def. 7 (i)), grasps co-located and exclusive, costs positive,
-/// distances symmetric. Throws ferry::InputError naming the field and value, e.g.
+/// Checks the problem: names unique and non-empty, label tables K long, capacities ≥ 1, carriers from
+/// 1 to N and within some region's capacity, start regions valid and within the capacity rule for
+/// agents, distinct for objects (Def. 7 (i)), every initially held object held by exactly its
+/// carriers, all co-located with it, costs positive, distances symmetric. Throws ferry::InputError naming the field and value, e.g.
 /// "planning problem: agents[1].start_region 3 is out of range (K = 2)".
 void validate(const PlanningProblem& problem);
 

@@ -132,16 +132,15 @@ RegionRelaxation::Needs RegionRelaxation::needs(int x, int y, std::uint32_t need
       add_visit(j, ts_.region_of_object(x, j));
       moving |= std::uint64_t{1} << j;
     }
-    const int holder = ts_.holder_of_object(y, j);
-    if (holder >= 0) {
-      result.held[holder] |= std::uint64_t{1} << j;
+    const std::uint64_t holders = ts_.holders_of_object(y, j);
+    for (std::uint64_t bits = holders; bits != 0; bits &= bits - 1) {
+      result.held[__builtin_ctzll(bits)] |= std::uint64_t{1} << j;
       ++result.credit;  // it needs no grasp
-    } else if (moving >> j & 1) {
-      add_visit(j, at);  // someone comes to grasp it
     }
-    const int holder_at_end = x >= 0 ? ts_.holder_of_object(x, j) : -1;
-    if (holder_at_end >= 0) {
-      result.held[holder_at_end] |= std::uint64_t{1} << j;
+    if (holders == 0 && (moving >> j & 1)) add_visit(j, at);  // its carriers come to grasp it
+    const std::uint64_t holders_at_end = x >= 0 ? ts_.holders_of_object(x, j) : 0;
+    for (std::uint64_t bits = holders_at_end; bits != 0; bits &= bits - 1) {
+      result.held[__builtin_ctzll(bits)] |= std::uint64_t{1} << j;
       ++result.credit;  // it needs no release
     }
   }
@@ -185,14 +184,28 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
   if (memoizable)
     if (const double* cached = memo_.find(key[0], key[1])) return *cached - needs.credit * ts_.manipulation_cost();
 
-  // cover[S]: least cost of the agents so far that make the visits S. An agent that holds objects
-  // H (for the visits it makes, or at y or x) grasps and releases each: 2 |H| manipulations in a
-  // cycle, |H| grasps for an open end; `credit` takes off those that were not needed.
+  // A cover state counts, per visit v, the agents so far that made it (0 … need[v], mixed radix);
+  // cover[S]: least cost of the agents so far that reach S. Each agent makes a set T of visits, at
+  // most one share of each. An agent that holds objects H (for the visits it makes, or at y or x)
+  // grasps and releases each: 2 |H| manipulations in a cycle, |H| grasps for an open end; `credit`
+  // takes off those that were not needed. With one carrier per object, S is the set of visits made.
   const double per_holding = (x < 0 ? 1 : 2) * ts_.manipulation_cost();
   const int subsets = 1 << n;
-  std::array<double, 1 << kMaxVisits> cover, next, agent_cost;
-  std::fill(cover.begin(), cover.begin() + subsets, kInfinity);
-  cover[0] = 0;
+  std::array<int, kMaxVisits> need{}, stride{};
+  int states = 1;
+  for (int v = 0; v < n; ++v) need[v] = ts_.carriers(needs.visit_object[v]);
+  for (int v = 0; v < n; ++v) states *= need[v] + 1;
+  if (states > kMaxCoverStates) {
+    states = subsets;
+    need.fill(1);
+  }
+  for (int v = 0, s = 1; v < n; s *= need[v] + 1, ++v) stride[v] = s;
+  std::array<int, 1 << kMaxVisits> step{};  // step[T]: the cover state of one share of each visit of T
+  std::array<double, 1 << kMaxVisits> agent_cost;
+  for (int T = 1; T < subsets; ++T) step[T] = step[T & (T - 1)] + stride[__builtin_ctz(T)];
+  cover_.assign(states, kInfinity);
+  next_cover_.resize(states);
+  cover_[0] = 0;
   for (int i = 0; i < num_agents_; ++i) {
     const int from = ts_.region_of_agent(y, i), to = x < 0 ? -1 : ts_.region_of_agent(x, i);
     for (int T = 0; T < subsets; ++T) {
@@ -205,17 +218,20 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
         }
       agent_cost[T] = walk(from, to, regions) + per_holding * __builtin_popcountll(holds);
     }
-    for (int S = 0; S < subsets; ++S) {
+    for (int S = 0; S < states; ++S) {
+      int made = 0;  // visits with at least one share in S: the ones agent i may have made
+      for (int v = 0; v < n; ++v)
+        if (S / stride[v] % (need[v] + 1) > 0) made |= 1 << v;
       double least = kInfinity;
-      for (int T = S;; T = (T - 1) & S) {  // T: the visits agent i makes
-        least = std::min(least, cover[S ^ T] + agent_cost[T]);
+      for (int T = made;; T = (T - 1) & made) {  // T: the visits agent i makes
+        least = std::min(least, cover_[S - step[T]] + agent_cost[T]);
         if (T == 0) break;
       }
-      next[S] = least;
+      next_cover_[S] = least;
     }
-    std::swap(cover, next);
+    std::swap(cover_, next_cover_);
   }
-  const double result = cover[subsets - 1];
+  const double result = cover_[states - 1];
   bool created;
   if (memoizable) memo_.find_or_add(key[0], key[1], result, created);
   return result - needs.credit * ts_.manipulation_cost();

@@ -32,9 +32,11 @@ std::uint64_t falling(int n, int k) {
 }
 std::uint64_t binomial(int n, int k) {
   if (k < 0 || n < 0 || k > n) return 0;
-  std::uint64_t result = 1;
-  for (int i = 1; i <= k; ++i) result = result * static_cast<std::uint64_t>(n - k + i) / i;  // exact at each step
-  return result;
+  std::vector<std::uint64_t> row(k + 1, 0);  // Pascal's triangle, row by row: exact, saturating
+  row[0] = 1;
+  for (int r = 1; r <= n; ++r)
+    for (int c = std::min(r, k); c >= 1; --c) row[c] = saturating_add(row[c], row[c - 1]);
+  return row[k];
 }
 int bits_for(int values) {  // bits to store 0 … values−1
   int bits = 0;
@@ -54,8 +56,22 @@ std::uint64_t state_bound(int K, int N, int M) {
   return saturating_mul(power(K, N + M), power(M + 1, N));
 }
 
-std::uint64_t occupancy_state_count(int K, int N, int M) {
-  return saturating_mul(saturating_mul(falling(K, N), falling(K, M)), power(M + 1, N));
+std::uint64_t occupancy_state_count(int K, int N, int M) { return occupancy_state_count(std::vector<int>(K, 1), N, M); }
+
+std::uint64_t occupancy_state_count(const std::vector<int>& region_capacity, int N, int M) {
+  // placed[n]: ways to put n of the (labelled) agents into the regions seen so far; region k takes m
+  // more of them, chosen among the n + m in C(n + m, m) ways.
+  std::vector<std::uint64_t> placed(N + 1, 0);
+  placed[0] = 1;
+  for (int capacity : region_capacity) {
+    std::vector<std::uint64_t> next(N + 1, 0);
+    for (int n = 0; n <= N; ++n)
+      for (int m = 0; m <= capacity && n + m <= N; ++m)
+        next[n + m] = saturating_add(next[n + m], saturating_mul(placed[n], binomial(n + m, m)));
+    placed.swap(next);
+  }
+  const int K = static_cast<int>(region_capacity.size());
+  return saturating_mul(saturating_mul(placed[N], falling(K, M)), power(M + 1, N));
 }
 
 std::uint64_t grasp_consistent_state_count(int K, int N, int M) {
@@ -91,6 +107,7 @@ TransitionSystem::TransitionSystem(const PlanningProblem& problem, std::vector<s
       num_agents_(static_cast<int>(problem.agents.size())),
       num_objects_(static_cast<int>(problem.objects.size())),
       cost_model_(problem.cost),
+      capacity_(problem.region_capacity),
       distance_(problem.region_distance),
       propositions_(std::move(propositions)) {
   validate(problem);
@@ -99,6 +116,8 @@ TransitionSystem::TransitionSystem(const PlanningProblem& problem, std::vector<s
                     " propositions, at most " + std::to_string(kMaxPropositions) + " are supported");
   require_input(num_regions_ <= 32, "planning problem: at most 32 regions are supported (got " +
                                         std::to_string(num_regions_) + ")");
+  capacity_.resize(num_regions_, 1);
+  for (const ObjectSpec& object : problem.objects) carriers_.push_back(object.carriers);
   region_bits_ = std::max(1, bits_for(num_regions_));
   grasp_bits_ = bits_for(num_objects_ + 1);
   const int total_bits = (num_agents_ + num_objects_) * region_bits_ + num_agents_ * grasp_bits_;
@@ -251,68 +270,104 @@ int TransitionSystem::intern(std::uint64_t packed) {
   return id;
 }
 
+struct TransitionSystem::RoundScratch {
+  int region[64], grasp[64];        // of the state being expanded, per agent
+  int resting_at[32];               // the object nobody holds in each region, −1 if none
+  int leader[64];                   // per object: its lowest-numbered holder, −1 when free
+  std::uint64_t holders[64];        // per object: its holders (bit i = agent i)
+  int agents_at[32];                // agents at the end of the round chosen so far, per region
+  int grasping[64];                 // agents grasping each object in the round so far
+};
+
 // Def. 7 (iii) by backtracking over agents: each agent picks one action compatible with the rounds
-// chosen so far. `agent_used` / `object_used` are the regions already taken at the end of the round
-// (objects nobody holds are in object_used from the start, since they cannot move).
-void TransitionSystem::enumerate_rounds(int i, std::uint64_t next, std::uint32_t agent_used,
-                                        std::uint32_t object_used, const int* region, const int* grasp,
+// chosen so far; the holders of one object act as one group, decided by its lowest-numbered holder
+// (the others follow). `agents_at` counts the agents at the end of the round against the capacities;
+// `object_used` marks the regions that hold an object at the end of the round (objects nobody holds
+// are in it from the start, since they cannot move).
+void TransitionSystem::enumerate_rounds(int i, std::uint64_t next, std::uint32_t object_used, RoundScratch& scratch,
                                         std::vector<std::uint64_t>& out) const {
   if (i == num_agents_) {
+    for (int j = 0; j < num_objects_; ++j)  // a joint grasp takes all the object's carriers
+      if (scratch.grasping[j] != 0 && scratch.grasping[j] != carriers_[j]) return;
     out.push_back(next);
     // One state of many agents may have billions of rounds (about K^N): bound them as they come.
     if ((out.size() & 0xffff) == 0) check_budget();
     return;
   }
-  const int here = region[i];
-  const int held = grasp[i];
+  const int here = scratch.region[i];
+  const int held = scratch.grasp[i];
   const std::uint32_t here_bit = 1u << here;
+  int* agents_at = scratch.agents_at;
   if (held < 0) {
-    if (!(agent_used & here_bit)) {
-      enumerate_rounds(i + 1, next, agent_used | here_bit, object_used, region, grasp, out);  // idle
-      // (3) grasp: the object resting here, if any (nobody else can hold it: only one agent per region).
-      for (int j = 0; j < num_objects_; ++j) {
-        if (object_region(next, j) != here) continue;
-        bool free = true;
-        for (int other = 0; other < num_agents_; ++other) free = free && grasp[other] != j;
-        if (free) enumerate_rounds(i + 1, with_grasp(next, i, j), agent_used | here_bit, object_used, region, grasp, out);
+    if (agents_at[here] < capacity_[here]) {
+      ++agents_at[here];
+      enumerate_rounds(i + 1, next, object_used, scratch, out);  // idle
+      // (3) grasp: the object resting here, if any, with as many others as it takes carriers.
+      const int j = scratch.resting_at[here];
+      if (j >= 0 && scratch.grasping[j] < carriers_[j]) {
+        ++scratch.grasping[j];
+        enumerate_rounds(i + 1, with_grasp(next, i, j), object_used, scratch, out);
+        --scratch.grasping[j];
       }
+      --agents_at[here];
     }
     for (int to = 0; to < num_regions_; ++to) {  // (1) transition π_k →_i π_k'
-      if (to == here || (agent_used & (1u << to))) continue;
-      enumerate_rounds(i + 1, with_agent_region(next, i, to), agent_used | (1u << to), object_used, region,
-                       grasp, out);
+      if (to == here || agents_at[to] >= capacity_[to]) continue;
+      ++agents_at[to];
+      enumerate_rounds(i + 1, with_agent_region(next, i, to), object_used, scratch, out);
+      --agents_at[to];
     }
-  } else {
-    if (!(agent_used & here_bit) && !(object_used & here_bit)) {
-      // idle holding, then (4) release: both keep the object where it is.
-      enumerate_rounds(i + 1, next, agent_used | here_bit, object_used | here_bit, region, grasp, out);
-      enumerate_rounds(i + 1, with_grasp(next, i, -1), agent_used | here_bit, object_used | here_bit, region,
-                       grasp, out);
-    }
-    for (int to = 0; to < num_regions_; ++to) {  // (2) transportation π_k →T_{i,j} π_k'
-      const std::uint32_t to_bit = 1u << to;
-      if (to == here || (agent_used & to_bit) || (object_used & to_bit)) continue;
-      enumerate_rounds(i + 1, with_object_region(with_agent_region(next, i, to), held, to), agent_used | to_bit,
-                       object_used | to_bit, region, grasp, out);
-    }
+    return;
+  }
+  if (scratch.leader[held] != i) {  // a fellow holder decided for the group
+    enumerate_rounds(i + 1, next, object_used, scratch, out);
+    return;
+  }
+  const int group = carriers_[held];
+  const std::uint64_t holders = scratch.holders[held];
+  if (agents_at[here] + group <= capacity_[here] && !(object_used & here_bit)) {
+    agents_at[here] += group;
+    // idle holding, then (4) release: both keep the object where it is.
+    enumerate_rounds(i + 1, next, object_used | here_bit, scratch, out);
+    std::uint64_t released = next;
+    for (std::uint64_t bits = holders; bits != 0; bits &= bits - 1) released = with_grasp(released, __builtin_ctzll(bits), -1);
+    enumerate_rounds(i + 1, released, object_used | here_bit, scratch, out);
+    agents_at[here] -= group;
+  }
+  for (int to = 0; to < num_regions_; ++to) {  // (2) transportation π_k →T_{i,j} π_k', by the whole group
+    const std::uint32_t to_bit = 1u << to;
+    if (to == here || agents_at[to] + group > capacity_[to] || (object_used & to_bit)) continue;
+    std::uint64_t moved = with_object_region(next, held, to);
+    for (std::uint64_t bits = holders; bits != 0; bits &= bits - 1) moved = with_agent_region(moved, __builtin_ctzll(bits), to);
+    agents_at[to] += group;
+    enumerate_rounds(i + 1, moved, object_used | to_bit, scratch, out);
+    agents_at[to] -= group;
   }
 }
 
 void TransitionSystem::enumerate_successors(int state) {
   const std::uint64_t packed = packed_[state];
-  int region[64], grasp[64];
-  std::uint32_t resting = 0;  // regions of objects nobody holds
+  RoundScratch scratch;
+  std::fill(std::begin(scratch.resting_at), std::end(scratch.resting_at), -1);
+  std::fill(std::begin(scratch.leader), std::end(scratch.leader), -1);
+  std::fill(std::begin(scratch.holders), std::end(scratch.holders), 0);
+  std::fill(std::begin(scratch.agents_at), std::end(scratch.agents_at), 0);
+  std::fill(std::begin(scratch.grasping), std::end(scratch.grasping), 0);
   for (int i = 0; i < num_agents_; ++i) {
-    region[i] = agent_region(packed, i);
-    grasp[i] = grasp_of(packed, i);
+    scratch.region[i] = agent_region(packed, i);
+    const int j = scratch.grasp[i] = grasp_of(packed, i);
+    if (j < 0) continue;
+    if (scratch.leader[j] < 0) scratch.leader[j] = i;
+    scratch.holders[j] |= std::uint64_t{1} << i;
   }
+  std::uint32_t resting = 0;  // regions of objects nobody holds
   for (int j = 0; j < num_objects_; ++j) {
-    bool held = false;
-    for (int i = 0; i < num_agents_; ++i) held = held || grasp[i] == j;
-    if (!held) resting |= 1u << object_region(packed, j);
+    if (scratch.leader[j] >= 0) continue;
+    resting |= 1u << object_region(packed, j);
+    scratch.resting_at[object_region(packed, j)] = j;
   }
   rounds_.clear();
-  enumerate_rounds(0, packed, 0, resting, region, grasp, rounds_);
+  enumerate_rounds(0, packed, resting, scratch, rounds_);
 }
 
 void TransitionSystem::expand(int state) {
@@ -341,9 +396,15 @@ TransitionSystem::Successors TransitionSystem::successors(int state) {
 }
 
 int TransitionSystem::holder_of_object(int id, int j) const {
+  const std::uint64_t holders = holders_of_object(id, j);
+  return holders == 0 ? -1 : __builtin_ctzll(holders);
+}
+
+std::uint64_t TransitionSystem::holders_of_object(int id, int j) const {
+  std::uint64_t holders = 0;
   for (int i = 0; i < num_agents_; ++i)
-    if (grasp_of(packed_[id], i) == j) return i;
-  return -1;
+    if (grasp_of(packed_[id], i) == j) holders |= std::uint64_t{1} << i;
+  return holders;
 }
 
 double TransitionSystem::agent_cost(int from, int to, int agent) const {
@@ -391,7 +452,7 @@ std::uint64_t TransitionSystem::memory_bytes() const {
 TsCounts TransitionSystem::counts() {
   TsCounts counts;
   counts.bound = state_bound(num_regions_, num_agents_, num_objects_);
-  counts.occupancy = occupancy_state_count(num_regions_, num_agents_, num_objects_);
+  counts.occupancy = occupancy_state_count(capacity_, num_agents_, num_objects_);
   counts.reachable = static_cast<std::uint64_t>(explore_all());
   counts.transitions = transitions_;
   counts.self_loops = self_loops_;

@@ -10,6 +10,12 @@
 // actions, so swaps (an agent entering a region another agent leaves) are allowed; an agent may idle
 // while holding; the all-idle round is a self-loop with positive cost (CostModel::idle_round).
 // Grasp consistency (a held object shares its holder's region) is a state invariant.
+//
+// Cooperative objects and region capacities (beyond the paper, docs/planning.md "Cooperative
+// objects"): "one agent per region" becomes "at most capacity(k) agents in π_k"; an object with n
+// carriers is free or held by exactly n agents (an invariant); its n carriers grasp it in one round
+// (joint grasp), and its holders act as one: they idle, release it (joint release) or transport it
+// to one region (cooperative transport), which must have room for all n.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -35,7 +41,7 @@ using ferry::action_name;
 /// The sizes of Remark 2 and Fig. 3.
 struct TsCounts {
   std::uint64_t bound = 0;        ///< K^{N+M} (M+1)^N (saturates at UINT64_MAX)
-  std::uint64_t occupancy = 0;    ///< states with at most one agent and one object per region
+  std::uint64_t occupancy = 0;    ///< states within the capacity rule (capacity(k) agents, one object per region)
   std::uint64_t reachable = 0;    ///< states reachable from the initial state
   std::uint64_t transitions = 0;  ///< transitions between reachable states, self-loops excluded
   std::uint64_t self_loops = 0;   ///< all-idle rounds (one per reachable state)
@@ -45,6 +51,9 @@ struct TsCounts {
 std::uint64_t state_bound(int K, int N, int M);
 /// K!/(K−N)! · K!/(K−M)! · (M+1)^N: Def. 7 (i) without grasp consistency (saturating).
 std::uint64_t occupancy_state_count(int K, int N, int M);
+/// The same under the capacity rule: (ways to place N agents with at most region_capacity[k] in
+/// region k) · K!/(K−M)! · (M+1)^N, saturating. With every capacity 1 it is the count above.
+std::uint64_t occupancy_state_count(const std::vector<int>& region_capacity, int N, int M);
 /// N! M! Σ_c C(K,c) C(K−c,N−c) C(K−N,M−c) 2^c (docs/math.md §6.1): states that also satisfy grasp
 /// consistency (c = regions holding both an agent and an object; each such agent may hold its
 /// object or not), saturating. All of them are reachable when N ≥ 1 and K > M (tested up to K = 5).
@@ -113,6 +122,11 @@ class TransitionSystem {
   int region_of_agent(int id, int i) const { return agent_region(packed_[id], i); }
   int region_of_object(int id, int j) const { return object_region(packed_[id], j); }
   int holder_of_object(int id, int j) const;
+  /// Every holder of object j in state `id` (bit i = agent i); 0 when it is free.
+  std::uint64_t holders_of_object(int id, int j) const;
+  /// How many agents carry object j together, and how many agents region k takes.
+  int carriers(int j) const { return carriers_[j]; }
+  int capacity(int k) const { return capacity_[k]; }
   /// Cost of one agent's motion between two regions, and of one grasp or release (CostModel).
   double motion_cost_between(int from_region, int to_region) const { return motion_cost(from_region, to_region); }
   double manipulation_cost() const { return cost_model_.manipulation; }
@@ -141,8 +155,9 @@ class TransitionSystem {
   void expand(int state);
   void enumerate_successors(int state);  // packed successors of `state` into rounds_
   bool known(std::uint64_t packed) const;
-  void enumerate_rounds(int agent, std::uint64_t next, std::uint32_t agent_used, std::uint32_t object_used,
-                        const int* agent_region, const int* grasp, std::vector<std::uint64_t>& out) const;
+  struct RoundScratch;  // the state being expanded and the round chosen so far (transition_system.cc)
+  void enumerate_rounds(int agent, std::uint64_t next, std::uint32_t object_used, RoundScratch& scratch,
+                        std::vector<std::uint64_t>& out) const;
   int agent_region(std::uint64_t packed, int i) const;
   int object_region(std::uint64_t packed, int j) const;
   int grasp_of(std::uint64_t packed, int i) const;  // -1 when free
@@ -156,6 +171,7 @@ class TransitionSystem {
   int num_regions_, num_agents_, num_objects_;
   int region_bits_, grasp_bits_;
   CostModel cost_model_;
+  std::vector<int> carriers_, capacity_;  // per object, per region
   std::vector<std::vector<double>> distance_;
   std::vector<std::string> propositions_;
   std::vector<std::vector<PropSet>> agent_labels_, object_labels_;  // [entity][region]

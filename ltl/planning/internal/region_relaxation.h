@@ -10,6 +10,11 @@
 // shared out among the agents so that the sum of the walks is least, and every grasp or release
 // that cannot be avoided is added. Its optimum never exceeds the cost of a real TS run that does the
 // same, so it is an admissible and consistent A* estimate (docs/planning.md, "Lower bounds").
+//
+// A cooperative object with n carriers (docs/planning.md, "Cooperative objects") is brought into a
+// region, or grasped where it lies, by n agents at once: each of its visits must lie on the walks of
+// n different agents, each of whom grasps and releases it, and every one of its holders at y or x
+// counts as holding it.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -27,6 +32,9 @@ class RegionRelaxation {
   /// At most this many object visits are shared out per estimate (3^n work); the rest are left
   /// out, which only weakens the bound.
   static constexpr int kMaxVisits = 6;
+  /// At most this many cover states (the product over visits of carriers + 1) per estimate; beyond
+  /// it, visits of cooperative objects count as needing one agent, which only weakens the bound.
+  static constexpr int kMaxCoverStates = 4096;
 
   /// `collecting[k]`: the TS states whose label lets the automaton collect mark k. The TS must be
   /// fully explored.
@@ -76,6 +84,7 @@ class RegionRelaxation {
   std::vector<double> closed_, open_;
   int region_bits_ = 0, object_bits_ = 0;
   internal::PairKeyTable<double> memo_;  // share_out() by its inputs, when they fit in 128 bits
+  std::vector<double> cover_, next_cover_;  // share_out()'s tables, kept to spare allocations
 };
 
 }  // namespace ferry::ltl
