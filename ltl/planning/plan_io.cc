@@ -14,7 +14,16 @@ namespace ferry::ltl {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr const char* kFormat = "ferry-plan-1";
+constexpr const char* kFormat = "ferry-plan-1";             // Def. 7 as in the paper
+constexpr const char* kCooperativeFormat = "ferry-plan-2";  // with region capacities and carriers
+
+bool is_cooperative(const PlanningProblem& problem) {
+  for (int capacity : problem.region_capacity)
+    if (capacity != 1) return true;
+  for (const ObjectSpec& object : problem.objects)
+    if (object.carriers != 1) return true;
+  return false;
+}
 
 std::vector<std::string> agent_names(const PlanningProblem& problem) {
   std::vector<std::string> names;
@@ -140,13 +149,21 @@ std::string plan_to_json(const PlanningProblem& problem, const Plan& plan, bool 
   const std::vector<std::string> agents = agent_names(problem), objects = object_names(problem);
   const std::vector<std::string>& regions = problem.regions;
   Json root = Json::object();
-  root["format"] = kFormat;
+  const bool cooperative = is_cooperative(problem);
+  root["format"] = cooperative ? kCooperativeFormat : kFormat;
   root["status"] = status_name(plan.status);
   root["message"] = plan.message;
   root["formula"] = plan.formula;
   root["regions"] = regions;
   root["agents"] = agents;
   root["objects"] = objects;
+  if (cooperative) {
+    std::vector<int> capacity = problem.region_capacity, carriers;
+    capacity.resize(regions.size(), 1);
+    for (const ObjectSpec& object : problem.objects) carriers.push_back(object.carriers);
+    root["region_capacity"] = capacity;
+    root["carriers"] = carriers;
+  }
   root["beta"] = plan.beta;
   root["cost"] = {{"prefix", plan.prefix_cost}, {"suffix", plan.suffix_cost}, {"total", plan.total_cost}};
   root["ts"] = {{"bound", plan.ts.bound},
@@ -189,11 +206,37 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   const Json root = in.parse(text);
   in.object(root, "(top level)");
   const std::string format = in.string(in.member(root, "format", "(top level)"), "format");
-  if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + echoed(format) + "'");
+  const bool cooperative = format == kCooperativeFormat;
+  if (format != kFormat && !cooperative)
+    in.fail("format", "expected '" + std::string(kFormat) + "' or '" + kCooperativeFormat + "', got '" + echoed(format) + "'");
   PlanDocument doc;
   doc.regions = in.names(in.member(root, "regions", "(top level)"), "regions");
   doc.agents = in.names(in.member(root, "agents", "(top level)"), "agents");
   doc.objects = in.names(in.member(root, "objects", "(top level)"), "objects");
+  // The capacity rule: in a ferry-plan-2 file one positive count per region and per object; a
+  // ferry-plan-1 file has neither and means 1 everywhere (Def. 7).
+  const auto counts = [&](const char* field, std::size_t size, const char* per) {
+    std::vector<int> values(size, 1);
+    if (!cooperative) {
+      if (root.contains(field)) in.fail(field, "is a field of " + std::string(kCooperativeFormat) + ", not of " + kFormat);
+      return values;
+    }
+    const Json& list = in.member(root, field, "(top level)");
+    in.array(list, field);
+    if (list.size() != size)
+      in.fail(field, "has " + std::to_string(list.size()) + " entries, expected one per " + per + " (" + std::to_string(size) + ")");
+    for (std::size_t k = 0; k < size; ++k) {
+      const std::string f = std::string(field) + "[" + std::to_string(k) + "]";
+      const std::uint64_t value = in.count(list[k], f);
+      if (value < 1 || value > static_cast<std::uint64_t>(kMaxRegionCapacity))
+        in.fail(f, "must be from 1 to " + std::to_string(kMaxRegionCapacity) + " (got " + std::to_string(value) + ")");
+      values[k] = static_cast<int>(value);
+    }
+    return values;
+  };
+  doc.region_capacity = counts("region_capacity", doc.regions.size(), "region");
+  doc.object_carriers = counts("carriers", doc.objects.size(), "object");
+  const DiscreteNames rules{doc.regions, doc.agents, doc.objects, doc.region_capacity, doc.object_carriers};
   Plan& plan = doc.plan;
   const std::string status = in.string(in.member(root, "status", "(top level)"), "status");
   bool known = false;
@@ -229,9 +272,13 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
   for (const char* part : {"prefix", "suffix"}) {
     const Json& states = in.member(root, part, "(top level)");
     in.array(states, part);
-    for (size_t i = 0; i < states.size(); ++i)
-      (std::string(part) == "prefix" ? plan.prefix : plan.suffix)
-          .push_back(read_state(in, states[i], std::string(part) + "[" + std::to_string(i) + "]", doc));
+    for (size_t i = 0; i < states.size(); ++i) {
+      const std::string field = std::string(part) + "[" + std::to_string(i) + "]";
+      const DiscreteState state = read_state(in, states[i], field, doc);
+      const std::string problem = check_state(rules, state);
+      if (!problem.empty()) in.fail(field, problem);
+      (std::string(part) == "prefix" ? plan.prefix : plan.suffix).push_back(state);
+    }
   }
   if (plan.status == PlanStatus::kSatisfied && plan.suffix.empty()) in.fail("suffix", "a satisfied plan needs a suffix");
   if (plan.status != PlanStatus::kSatisfied && (!plan.prefix.empty() || !plan.suffix.empty()))
@@ -258,6 +305,9 @@ PlanDocument parse_plan_json(const std::string& text, const std::string& source_
     Round round = read_round(in, in.member(rounds[r], "actions", field), field + ".actions", doc);
     const Round& expected = in_prefix ? expected_prefix[r] : expected_suffix[r - expected_prefix.size()];
     if (!(round == expected)) in.fail(field, "does not take its state to the next one");
+    const DiscreteState& before = in_prefix ? plan.prefix[r] : plan.suffix[r - expected_prefix.size()];
+    const std::string problem = check_round(rules, before, round);
+    if (!problem.empty()) in.fail(field, problem);
     (in_prefix ? doc.prefix_rounds : doc.suffix_rounds).push_back(std::move(round));
   }
   if (root.contains("timing")) {

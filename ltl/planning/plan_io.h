@@ -14,6 +14,9 @@ namespace ferry::ltl {
 /// The content of a plan.json. States and actions index into `regions`, `agents`, `objects`.
 struct PlanDocument {
   std::vector<std::string> regions, agents, objects;
+  /// The capacity rule the plan obeys, per region and per object (all 1 in a ferry-plan-1 file,
+  /// which predates cooperative objects).
+  std::vector<int> region_capacity, object_carriers;
   Plan plan;
   /// Rounds of the prefix: prefix[i] → prefix[i+1], the last one into suffix[0].
   std::vector<Round> prefix_rounds;
@@ -26,14 +29,18 @@ struct PlanDocument {
 void plan_rounds(const Plan& plan, std::vector<Round>& prefix_rounds, std::vector<Round>& suffix_rounds);
 
 /// plan.json text. Without `include_timing` the file is a function of the problem only (byte-identical
-/// run to run); with it, a top-level "timing" object holds the measured seconds.
+/// run to run); with it, a top-level "timing" object holds the measured seconds. A problem with a
+/// region capacity or an object's carriers above 1 is written as ferry-plan-2 (with
+/// "region_capacity" and "carriers"), any other as ferry-plan-1, the format before cooperative
+/// objects (docs/planning.md), so that a reader that knows only the latter refuses joint rounds.
 std::string plan_to_json(const PlanningProblem& problem, const Plan& plan, bool include_timing);
 /// Writes plan_to_json atomically.
 void write_plan_json(const std::filesystem::path& path, const PlanningProblem& problem, const Plan& plan,
                      bool include_timing);
 
-/// Parses plan.json text; throws ferry::InputError "source_name: field: problem" on malformed
-/// content, unknown names, or rounds that do not match the states.
+/// Parses plan.json text (ferry-plan-1 or ferry-plan-2); throws ferry::InputError "source_name: field:
+/// problem" on malformed content, unknown names, states outside the capacity rule (check_state), or
+/// rounds that do not match the states.
 PlanDocument parse_plan_json(const std::string& text, const std::string& source_name);
 PlanDocument read_plan_json(const std::filesystem::path& path);
 

@@ -1,6 +1,9 @@
 // plan.json round trip, determinism without timing, located errors, and the DOT picture of Fig. 3.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "common/errors.h"
 #include "ltl/automata/formula.h"
 #include "ltl/planning/plan_io.h"
@@ -92,6 +95,87 @@ TEST(PlanIo, ReaderNamesTheFieldOfABadValue) {
   expect_error(replaced("\"type\": \"grasp\"", "\"type\": \"jump\""), "unknown action type 'jump'");
   expect_error(replaced("\"type\": \"grasp\"", "\"type\": \"idle\""), "rounds[0]: does not take its state");
   expect_error(replaced("\"part\": \"prefix\"", "\"part\": \"suffix\""), "rounds[0].part");
+}
+
+// Cooperative objects (docs/planning.md "Cooperative objects"): two agents carry a bar between r0
+// and r1, both regions take two agents; r2 takes one.
+PlanningProblem cooperative_problem() {
+  PlanningProblem problem = testing::bare_problem(3, 2, 1);
+  problem.region_capacity = {2, 2, 1};
+  problem.agents[1].start_region = 0;
+  problem.agents[0].start_region = 2;
+  problem.objects[0].carriers = 2;
+  problem.objects[0].services = {{"bar_a"}, {"bar_b"}, {}};
+  problem.objects[0].task = "G F (bar_a & F bar_b)";
+  return problem;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(PlanIo, CooperativePlansAreFerryPlan2AndRoundTrip) {
+  const PlanningProblem problem = cooperative_problem();
+  const Plan planned = plan(problem);
+  ASSERT_EQ(planned.status, PlanStatus::kSatisfied) << planned.message;
+  const std::string text = plan_to_json(problem, planned, false);
+  EXPECT_NE(text.find("\"format\": \"ferry-plan-2\""), std::string::npos);
+  const PlanDocument doc = parse_plan_json(text, "plan.json");
+  EXPECT_EQ(doc.region_capacity, (std::vector<int>{2, 2, 1}));
+  EXPECT_EQ(doc.object_carriers, (std::vector<int>{2}));
+  EXPECT_EQ(doc.plan.prefix, planned.prefix);
+  EXPECT_EQ(doc.plan.suffix, planned.suffix);
+  EXPECT_EQ(plan_to_json(problem, doc.plan, false), text);
+  // The plan holds the bar with both agents at some point, and moves them together.
+  bool joint_transport = false;
+  for (const Round& round : doc.suffix_rounds)
+    joint_transport = joint_transport || (round[0].type == ActionType::kTransport && round[1].type == ActionType::kTransport &&
+                                          round[0].to == round[1].to);
+  EXPECT_TRUE(joint_transport);
+}
+
+TEST(PlanIo, FerryPlan1FilesOfEarlierVersionsAreStillRead) {
+  // Written by `ferry plan assets/scenarios/paper_sec5_ltl.yaml --no-timing` before cooperative
+  // objects existed.
+  const std::string old = read_text(std::string(FERRY_SOURCE_DIR) + "/tests/ltl/data/plan_ferry_plan_1_paper_sec5.json");
+  ASSERT_FALSE(old.empty());
+  const PlanDocument doc = parse_plan_json(old, "old.json");
+  EXPECT_EQ(doc.region_capacity, (std::vector<int>{1, 1}));
+  EXPECT_EQ(doc.object_carriers, (std::vector<int>{1}));
+  EXPECT_EQ(doc.prefix_rounds.size() + doc.suffix_rounds.size(), 3u);
+  EXPECT_EQ(doc.plan.total_cost, 41.0);
+}
+
+TEST(PlanIo, TheCapacityRuleOfAFileIsChecked) {
+  const PlanningProblem problem = cooperative_problem();
+  const std::string good = plan_to_json(problem, plan(problem), false);
+  auto expect_error = [&](const std::string& text, const std::string& needle) {
+    try {
+      parse_plan_json(text, "p.json");
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what() << " | wanted: " << needle;
+    }
+  };
+  auto replaced = [&](std::string text, const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  const std::string capacities = "\"region_capacity\": [\n    2,\n    2,\n    1\n  ],\n";
+  ASSERT_NE(good.find(capacities), std::string::npos);
+  expect_error(replaced(good, capacities, ""), "p.json: (top level).region_capacity: missing");
+  expect_error(replaced(good, "\"carriers\": [\n    2\n  ]", "\"carriers\": [\n    0\n  ]"),
+               "p.json: carriers[0]: must be from 1 to 64 (got 0)");
+  expect_error(replaced(good, "\"carriers\": [\n    2\n  ]", "\"carriers\": [2, 1]"),
+               "p.json: carriers: has 2 entries, expected one per object (1)");
+  // Read as Def. 7 itself (ferry-plan-1), the joint grasp is no state of the TS.
+  std::string as_old = replaced(good, "ferry-plan-2", "ferry-plan-1");
+  expect_error(as_old, "p.json: region_capacity: is a field of ferry-plan-2, not of ferry-plan-1");
+  as_old = replaced(as_old, capacities, "");
+  as_old = replaced(as_old, "\"carriers\": [\n    2\n  ],\n", "");
+  expect_error(as_old, "]: r0 holds more agents than its capacity 1 (capacity rule, Def. 7 (i))");
 }
 
 TEST(PlanIo, DotShowsFigure3WithInitialStateAndPlan) {

@@ -247,6 +247,70 @@ TEST(PlannerOptimality, RegionTasksWithObjectsAgreeWithBruteForce) {
   EXPECT_GE(satisfied, 16);  // the sample must exercise the search, not only unsatisfiable cases
 }
 
+// Cooperative objects and region capacities (docs/planning.md "Cooperative objects"): region tasks
+// for objects that need one or two carriers, in regions that take one to three agents, so that the
+// region relaxation shares visits of a cooperative object among several agents; each against brute
+// force.
+TEST(PlannerOptimality, CooperativeObjectsAgreeWithBruteForce) {
+  std::mt19937_64 rng(20261217);  // fixed seed: the cases are reproducible
+  const std::vector<std::string> templates = {"G F x & G F y", "G F (x & F y)", "F x & G F y", "G F x", "F (x & F y)"};
+  int satisfied = 0, cooperative = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    // Three agents make the brute force ~20 times slower: one trial in four, with shorter lassos.
+    const int K = 3, N = trial % 4 == 3 ? 3 : 2, M = 1 + static_cast<int>(rng() % 2);
+    PlanningProblem problem = testing::bare_problem(K, N, M);
+    problem.region_capacity = {2 + static_cast<int>(rng() % 2), 1 + static_cast<int>(rng() % 2), 1 + static_cast<int>(rng() % 3)};
+    // The agents fill the regions in order, up to their capacities.
+    for (int i = 0, k = 0, used = 0; i < N; ++i, ++used) {
+      while (used == problem.region_capacity[k]) ++k, used = 0;
+      problem.agents[i].start_region = k;
+    }
+    problem.objects[0].carriers = 2;
+    if (M == 2) problem.objects[1].carriers = 1 + static_cast<int>(rng() % 2);
+    auto name = [](const std::string& entity, int k) { return entity + "_at_r" + std::to_string(k); };
+    for (auto& a : problem.agents)
+      for (int k = 0; k < K; ++k) a.services[k] = {name(a.name, k)};
+    for (auto& o : problem.objects)
+      for (int k = 0; k < K; ++k) o.services[k] = {name(o.name, k)};
+    auto instantiate = [&](const std::string& entity) {
+      const std::string text = templates[rng() % templates.size()];
+      const std::string x = name(entity, static_cast<int>(rng() % K)), y = name(entity, static_cast<int>(rng() % K));
+      std::string out;
+      for (char c : text) out += c == 'x' ? x : c == 'y' ? y : std::string(1, c);
+      return out;
+    };
+    for (auto& o : problem.objects) o.task = instantiate(o.name);
+    if (rng() % 2 == 0) problem.agents[N - 1].task = instantiate(problem.agents[N - 1].name);
+    if (rng() % 3 == 0) {  // a0 and a1 start holding o0 (all in region 0, which takes two)
+      problem.initial_grasp.assign(N, -1);
+      problem.initial_grasp[0] = problem.initial_grasp[1] = 0;
+    }
+    problem.beta = 1 + static_cast<double>(rng() % 10);
+    problem.cost.manipulation = 0.2 + static_cast<double>(rng() % 20) / 10;
+    if (trial % 2 == 1) {
+      problem.cost.motion = MotionCost::kRegionDistance;
+      problem.region_distance.assign(K, std::vector<double>(K, 0.0));
+      for (int a = 0; a < K; ++a)
+        for (int b = a + 1; b < K; ++b)
+          problem.region_distance[a][b] = problem.region_distance[b][a] = 0.5 + static_cast<double>(rng() % 40) / 10;
+    }
+    std::string tasks;
+    for (const auto& a : problem.agents) tasks += a.task + " ; ";
+    for (const auto& o : problem.objects) tasks += o.task + " ; ";
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": N = " + std::to_string(N) + ", M = " + std::to_string(M) + ": " + tasks);
+    const Plan result = plan(problem);
+    bool moves_together = false;  // the optimum uses a joint action
+    std::vector<DiscreteState> run = result.prefix;
+    run.insert(run.end(), result.suffix.begin(), result.suffix.end());
+    for (const DiscreteState& s : run) moves_together = moves_together || std::count(s.grasp.begin(), s.grasp.end(), 0) == 2;
+    cooperative += moves_together;
+    satisfied += std::isfinite(check_against_brute_force(problem, N == 2 ? 6 : 4));
+  }
+  // Some tasks are unsatisfiable: a cooperative object never enters a region that takes one agent.
+  EXPECT_GE(satisfied, 8);    // the sample must exercise the search, not only unsatisfiable cases
+  EXPECT_GE(cooperative, 4);  // and plans in which two agents hold one object
+}
+
 // The scaling family's optima, as the search found them with its per-agent bounds alone (before the
 // region relaxation existed; docs/planning.md): a stronger bound must not change them.
 TEST(PlannerOptimality, ScalingFamilyOptimaDoNotDependOnTheBounds) {
