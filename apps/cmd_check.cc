@@ -76,6 +76,9 @@ void check_effort_limits(const std::string& file, const scenario::Scenario& s) {
     require_within(dynamics::gravity_vector(*agent.chain, agent.parking_configuration(region)),
                    "agents[" + std::to_string(i) + "].model", "in the parking configuration");
     for (std::size_t j = 0; j < s.objects.size(); ++j) {
+      // A cooperative object is held at its grasp points by its group, not by one carry: its
+      // load share comes with the cooperative execution (docs/scenario.md, "Cooperative objects").
+      if (s.objects[j].carriers > 1) continue;
       const dynamics::HeldLoad load{s.objects[j].chain->links().front().inertial, s.grasp_transform[i][j]};
       require_within(dynamics::gravity_vector(*agent.chain, agent.carrying_configuration(region), dynamics::standard_gravity(), load),
                      "objects[" + std::to_string(j) + "].model",
@@ -115,7 +118,8 @@ void print_summary(const scenario::Scenario& s) {
   std::cout << s.name << "  (" << s.source.string() << ")\n";
   std::cout << "  workspace  centre " << point(s.workspace.center) << " m, radius " << s.workspace.radius << " m\n";
   std::cout << "  regions    " << s.regions.size() << ":";
-  for (const scenario::Region& r : s.regions) std::cout << "  " << r.name << " " << point(r.ball.center) << " r " << r.ball.radius;
+  for (const scenario::Region& r : s.regions)
+    std::cout << "  " << r.name << " " << point(r.ball.center) << " r " << r.ball.radius << (r.capacity > 1 ? " capacity " + std::to_string(r.capacity) : "");
   std::cout << "\n  agents     " << s.agents.size() << "\n";
   for (const scenario::Agent& a : s.agents) {
     std::vector<std::string> joints;
@@ -131,6 +135,11 @@ void print_summary(const scenario::Scenario& s) {
               << (o.chain->num_ellipsoids() == 1 ? " ellipsoid, " : " ellipsoids, ")
               << o.chain->total_mass() << " kg, start " << s.regions[o.start_region].name << ", task "
               << (o.task.empty() ? "(none)" : o.task) << "\n";
+    if (o.carriers > 1) {
+      std::cout << "      " << o.carriers << " carriers, grasp points " << (o.grasps_derived ? "(derived)" : "(given)");
+      for (const geometry::Pose& X_OG : o.grasps) std::cout << " " << point(X_OG.translation());
+      std::cout << "\n";
+    }
   }
   std::vector<std::string> grasps;
   for (std::size_t i = 0; i < s.agents.size(); ++i)
@@ -175,7 +184,8 @@ const CommandRegistration registration{
               throw InputError(file + ": " + error.what());
             }
           }
-          std::cout << "  OK\n";
+          const std::string cooperative = scenario::cooperative_feature(s);
+          std::cout << (cooperative.empty() ? "  OK\n" : "  OK (plan only: " + cooperative + ", cooperative execution is not yet supported)\n");
         }
         return static_cast<int>(kSuccess);
       };

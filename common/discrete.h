@@ -15,6 +15,9 @@
 
 namespace ferry {
 
+/// Largest region capacity (agents per region) anywhere in Ferry.
+inline constexpr int kMaxRegionCapacity = 64;
+
 enum class ActionType { kGoto, kTransport, kGrasp, kRelease, kIdle };
 
 /// "goto", "transport", "grasp", "release", "idle": the names used in scenario files and plan.json.

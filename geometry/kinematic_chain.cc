@@ -63,13 +63,6 @@ Vec3 parse_triplet(const std::string& text, const Place& where, const std::strin
   return v;
 }
 
-// URDF's roll-pitch-yaw convention: R = Rz(yaw) Ry(pitch) Rx(roll).
-Mat3 rotation_from_rpy(const Vec3& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-      .toRotationMatrix();
-}
-
 Pose to_pose(const urdf::Pose& pose) {
   Pose X = Pose::Identity();
   X.translation() = Vec3(pose.position.x, pose.position.y, pose.position.z);
@@ -410,6 +403,12 @@ Inertial to_inertial(const urdf::Inertial& inertial, const Place& where) {
 }
 
 }  // namespace
+
+Mat3 rotation_from_rpy(const Vec3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
 
 KinematicChain KinematicChain::load_urdf(const std::filesystem::path& urdf_path) {
   const std::string file = urdf_path.string();

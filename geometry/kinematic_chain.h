@@ -12,6 +12,10 @@
 
 namespace ferry::geometry {
 
+/// URDF's roll-pitch-yaw convention: R = Rz(yaw) Ry(pitch) Rx(roll) (also used for the scenario's
+/// grasp frames).
+Mat3 rotation_from_rpy(const Vec3& rpy);
+
 enum class JointType { kFixed, kPrismatic, kRevolute };
 
 struct Joint {

@@ -8,7 +8,10 @@ namespace ferry::pipeline {
 
 ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, const PlanCostOptions& costs) {
   ltl::PlanningProblem problem;
-  for (const scenario::Region& region : scenario.regions) problem.regions.push_back(region.name);
+  for (const scenario::Region& region : scenario.regions) {
+    problem.regions.push_back(region.name);
+    problem.region_capacity.push_back(region.capacity);
+  }
   const size_t K = scenario.regions.size();
   problem.region_distance.assign(K, std::vector<double>(K, 0.0));
   for (size_t a = 0; a < K; ++a)
@@ -17,7 +20,7 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
   for (const scenario::Agent& agent : scenario.agents)
     problem.agents.push_back({agent.name, agent.start_region, agent.labels, agent.task});
   for (const scenario::Object& object : scenario.objects)
-    problem.objects.push_back({object.name, object.start_region, object.labels, object.task});
+    problem.objects.push_back({object.name, object.start_region, object.labels, object.task, object.carriers});
   problem.initial_grasp = scenario.initial_grasp;
   problem.cost.motion = costs.motion;
   problem.cost.manipulation = costs.manipulation;
@@ -53,6 +56,9 @@ void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDoc
   names.clear();
   for (const auto& o : scenario.objects) names.push_back(o.name);
   check_names(plan.objects, names, "objects");
+  const DiscreteNames rules = scenario.names();
+  require_input(plan.region_capacity == rules.region_capacity && plan.object_carriers == rules.object_carriers,
+                plan_path + ": the region capacities or object carriers do not match the scenario " + scenario.source.string());
   if (plan.plan.suffix.empty()) return;
   const DiscreteState& first = plan.plan.prefix.empty() ? plan.plan.suffix.front() : plan.plan.prefix.front();
   const scenario::DiscreteState initial = scenario.initial_state();

@@ -71,6 +71,8 @@ class Loader {
   fs::path model_path(const YAML::Node& node, const std::string& field) const;
   std::vector<std::vector<std::string>> labels(const YAML::Node& node, const std::string& field) const;
   int region(const YAML::Node& node, const std::string& field) const;
+  int count_from_1(const YAML::Node& node, const std::string& field, int largest, const std::string& of_what) const;
+  std::vector<geometry::Pose> grasp_frames(const YAML::Node& node, const std::string& field, const Object& object) const;
   void check_counts(const YAML::Node& root) const;
   void load_workspace_and_regions(const YAML::Node& root);
   void load_agents(const YAML::Node& root);
@@ -80,6 +82,7 @@ class Loader {
   void derive_configurations(const YAML::Node& root);
   void compute_grasp_transforms();
   void check_assumption_1(const YAML::Node& root) const;
+  void check_shared_regions(const YAML::Node& root) const;
   YAML::Node agent_key(const YAML::Node& root, std::size_t i, const char* key) const;
   void load_rounds(const YAML::Node& root);
   void load_parameters(const YAML::Node& root);
@@ -120,6 +123,14 @@ int Loader::region(const YAML::Node& node, const std::string& field) const {
   return k;
 }
 
+// An integer from 1 to `largest`; "(the scenario has N agents)"-style context in `of_what`.
+int Loader::count_from_1(const YAML::Node& node, const std::string& field, int largest, const std::string& of_what) const {
+  const std::uint64_t value = reader_.unsigned_integer(node, field);
+  if (value < 1 || value > static_cast<std::uint64_t>(largest))
+    reader_.fail(node, field, "must be from 1 to " + std::to_string(largest) + " " + of_what + " (got " + std::to_string(value) + ")");
+  return static_cast<int>(value);
+}
+
 std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, const std::string& field) const {
   std::vector<std::vector<std::string>> result(s_.regions.size());
   if (!node.IsDefined() || node.IsNull()) return result;
@@ -150,11 +161,14 @@ void Loader::check_counts(const YAML::Node& root) const {
   if (regions.size() > static_cast<std::size_t>(kMaxRegions))
     reader_.fail(regions, "regions", "at most " + std::to_string(kMaxRegions) + " regions are supported (got " +
                                          std::to_string(regions.size()) + ")");
-  // Def. 7 (i): at most one agent and one object per region.
-  for (const auto& [entities, field] : {std::pair{agents, "agents"}, std::pair{objects, "objects"}})
-    if (entities.IsDefined() && entities.IsSequence() && entities.size() > regions.size())
-      reader_.fail(entities, field, std::to_string(entities.size()) + " " + field + " cannot fit in " +
-                                        std::to_string(regions.size()) + " regions (at most one per region, Def. 7 (i))");
+  // Def. 7 (i): at most one object per region; agents up to the regions' capacities (checked
+  // exactly once the regions are read, here only against the largest capacity there can be).
+  if (objects.IsDefined() && objects.IsSequence() && objects.size() > regions.size())
+    reader_.fail(objects, "objects", std::to_string(objects.size()) + " objects cannot fit in " + std::to_string(regions.size()) +
+                                         " regions (at most one per region, Def. 7 (i))");
+  if (agents.IsDefined() && agents.IsSequence() && agents.size() > regions.size() * kMaxRegionCapacity)
+    reader_.fail(agents, "agents", std::to_string(agents.size()) + " agents cannot fit in " + std::to_string(regions.size()) +
+                                       " regions (at most " + std::to_string(kMaxRegionCapacity) + " per region)");
 }
 
 void Loader::load_workspace_and_regions(const YAML::Node& root) {
@@ -169,11 +183,12 @@ void Loader::load_workspace_and_regions(const YAML::Node& root) {
   for (std::size_t k = 0; k < regions.size(); ++k) {
     const std::string field = "regions[" + std::to_string(k) + "]";
     const YAML::Node node = regions[k];
-    reader_.require_keys(node, field, {"name", "center", "radius"}, {"name", "center", "radius"});
+    reader_.require_keys(node, field, {"name", "center", "radius", "capacity"}, {"name", "center", "radius"});
     Region region;
     region.name = reader_.name(node["name"], field + ".name");
     if (s_.region_index(region.name) >= 0) reader_.fail(node["name"], field + ".name", "duplicate region name '" + region.name + "'");
     region.ball = geometry::Ball(reader_.vec3(node["center"], field + ".center"), reader_.positive(node["radius"], field + ".radius"));
+    if (node["capacity"]) region.capacity = count_from_1(node["capacity"], field + ".capacity", kMaxRegionCapacity, "agents");
     const double from_centre = (region.ball.center - s_.workspace.center).norm();
     if (from_centre + region.ball.radius >= s_.workspace.radius)
       reader_.fail(node, field, "region must lie inside the workspace: |p_k - p_0| + r_k = " +
@@ -261,7 +276,68 @@ void Loader::load_agents(const YAML::Node& root) {
     agent.carry_derived = !read_offset("carry", agent.carry_offset);
     s_.agents.push_back(std::move(agent));
   }
-  require_distinct_starts(s_.agents, agents, "agents", "agent");
+  // Def. 7 (i) with the capacity rule, at the start.
+  std::vector<int> starting(s_.regions.size(), 0);
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const Region& start = s_.regions[s_.agents[i].start_region];
+    if (++starting[s_.agents[i].start_region] <= start.capacity) continue;
+    if (start.capacity == 1) require_distinct_starts(s_.agents, agents, "agents", "agent");
+    reader_.fail(agents[i]["start"], "agents[" + std::to_string(i) + "].start",
+                 "more agents start in region " + start.name + " than its capacity " + std::to_string(start.capacity) +
+                     " (capacity rule, Def. 7 (i))");
+  }
+}
+
+// The grasp frames X_OG of a cooperative object, one per carrier: given as [{xyz, rpy}], each origin
+// within kGraspReach of the object's collision volume; or derived from its first <visual> box
+// (docs/scenario.md, "Cooperative objects"): two carriers at the ends of its longer horizontal axis,
+// three or four at the centres of its four side faces; each frame's x axis points into the object.
+std::vector<geometry::Pose> Loader::grasp_frames(const YAML::Node& node, const std::string& field, const Object& object) const {
+  std::vector<geometry::Pose> frames;
+  const std::vector<geometry::Ellipsoid> body = object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0)));
+  if (node.IsDefined()) {
+    reader_.require_sequence(node, field);
+    if (static_cast<int>(node.size()) != object.carriers)
+      reader_.fail(node, field, "has " + std::to_string(node.size()) + " grasp frames, expected one per carrier (carriers: " +
+                                    std::to_string(object.carriers) + ")");
+    for (std::size_t g = 0; g < node.size(); ++g) {
+      const std::string entry = field + "[" + std::to_string(g) + "]";
+      reader_.require_keys(node[g], entry, {"xyz", "rpy"}, {"xyz"});
+      Pose X_OG = Pose::Identity();
+      X_OG.translation() = reader_.vec3(node[g]["xyz"], entry + ".xyz");
+      if (node[g]["rpy"]) X_OG.linear() = geometry::rotation_from_rpy(reader_.vec3(node[g]["rpy"], entry + ".rpy"));
+      const double gap = geometry::distance_to_point(body, X_OG.translation());
+      if (gap > kGraspReach)
+        reader_.fail(node[g]["xyz"], entry + ".xyz", "the grasp point " + text(X_OG.translation()) + " is " + full_precision(gap) +
+                                                         " m from the object's collision volume; a grasp needs at most " +
+                                                         full_precision(kGraspReach) + " m");
+      frames.push_back(X_OG);
+    }
+    return frames;
+  }
+  const geometry::Link& link = object.chain->links().front();
+  const auto box = std::find_if(link.visuals.begin(), link.visuals.end(),
+                                [](const geometry::Visual& v) { return v.shape == geometry::Visual::Shape::kBox; });
+  if (object.carriers > 4)
+    reader_.fail(node, field, "not given, and only up to 4 grasp points are derived from the box (carriers: " +
+                                  std::to_string(object.carriers) + "); give them explicitly");
+  // Side-face centres of the box in its own frame, the longer horizontal axis first, with the yaw
+  // that turns a frame's x axis towards the centre.
+  const Vec3 half = box->size / 2;
+  const int along = half.x() >= half.y() ? 0 : 1, across = 1 - along;
+  struct Face {
+    int axis;
+    double sign;
+  };
+  const Face faces[] = {{along, -1}, {along, 1}, {across, -1}, {across, 1}};
+  for (int g = 0; g < object.carriers; ++g) {
+    Pose X_VG = Pose::Identity();
+    X_VG.translation()[faces[g].axis] = faces[g].sign * half[faces[g].axis];
+    const double yaw = std::atan2(-faces[g].sign * (faces[g].axis == 1), -faces[g].sign * (faces[g].axis == 0));
+    X_VG.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+    frames.push_back(box->X_LV * X_VG);
+  }
+  return frames;
 }
 
 void Loader::load_objects(const YAML::Node& root) {
@@ -271,7 +347,8 @@ void Loader::load_objects(const YAML::Node& root) {
   for (std::size_t j = 0; j < objects.size(); ++j) {
     const std::string field = "objects[" + std::to_string(j) + "]";
     const YAML::Node node = objects[j];
-    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "spot"}, {"name", "model", "start"});
+    reader_.require_keys(node, field, {"name", "model", "start", "labels", "task", "spot", "carriers", "grasps"},
+                         {"name", "model", "start"});
     Object object;
     object.name = reader_.name(node["name"], field + ".name");
     if (s_.object_index(object.name) >= 0 || s_.agent_index(object.name) >= 0)
@@ -303,6 +380,23 @@ void Loader::load_objects(const YAML::Node& root) {
     if (node["task"]) object.task = reader_.string(node["task"], field + ".task");
     object.spot_derived = !node["spot"];
     if (node["spot"]) object.spot = reader_.vec3(node["spot"], field + ".spot");
+    if (node["carriers"]) {
+      object.carriers = count_from_1(node["carriers"], field + ".carriers", static_cast<int>(s_.agents.size()),
+                                     "(the scenario has " + std::to_string(s_.agents.size()) + " agents)");
+      int largest = 0;
+      for (const Region& r : s_.regions) largest = std::max(largest, r.capacity);
+      if (object.carriers > largest)
+        reader_.fail(node["carriers"], field + ".carriers", std::to_string(object.carriers) + " carriers exceed every region's capacity (largest " +
+                                                            std::to_string(largest) + "): they could never stand with the object; give some region a capacity of " +
+                                                            std::to_string(object.carriers));
+    }
+    if (node["grasps"] && object.carriers == 1)
+      reader_.fail(node["grasps"], field + ".grasps",
+                   "grasp points are for objects with carriers >= 2; a single carrier holds the object as its agent's carry configuration puts it");
+    if (object.carriers > 1) {
+      object.grasps_derived = !node["grasps"];
+      object.grasps = grasp_frames(node["grasps"], field + ".grasps", object);
+    }
     s_.objects.push_back(std::move(object));
   }
   require_distinct_starts(s_.objects, objects, "objects", "object");
@@ -333,7 +427,7 @@ void Loader::load_grasps(const YAML::Node& root) {
   const YAML::Node grasped = root["grasped"];
   if (!grasped.IsDefined() || grasped.IsNull()) return;
   reader_.require_map(grasped, "grasped");
-  std::set<int> held;
+  std::vector<int> holders(s_.objects.size(), 0);
   for (const auto& entry : grasped) {
     const std::string agent_name = reader_.string(entry.first, "grasped");
     const std::string field = "grasped." + agent_name;
@@ -343,13 +437,20 @@ void Loader::load_grasps(const YAML::Node& root) {
     const std::string object_name = reader_.string(entry.second, field);
     const int j = s_.object_index(object_name);
     if (j < 0) reader_.fail(entry.second, field, "unknown object '" + echoed(object_name) + "'");
-    if (!held.insert(j).second) reader_.fail(entry.second, field, "object " + object_name + " is held by two agents");
+    if (++holders[j] > s_.objects[j].carriers)
+      reader_.fail(entry.second, field, s_.objects[j].carriers == 1 ? "object " + object_name + " is held by two agents"
+                                                                    : "object " + object_name + " is held by more than its " +
+                                                                          std::to_string(s_.objects[j].carriers) + " carriers");
     if (s_.objects[j].start_region != s_.agents[i].start_region)
       reader_.fail(entry.second, field, "agent " + agent_name + " (in " + s_.regions[s_.agents[i].start_region].name +
                                             ") cannot hold object " + object_name + " (in " +
                                             s_.regions[s_.objects[j].start_region].name + "): a grasp needs co-location (Def. 4)");
     s_.initial_grasp[i] = j;
   }
+  for (std::size_t j = 0; j < s_.objects.size(); ++j)
+    if (holders[j] != 0 && holders[j] != s_.objects[j].carriers)
+      reader_.fail(grasped, "grasped", "object " + s_.objects[j].name + " is held by " + std::to_string(holders[j]) + " agents, it takes " +
+                                           std::to_string(s_.objects[j].carriers) + " carriers (all of them or none)");
 }
 
 // park, carry and spot where the scenario leaves them out (docs/scenario.md, "Derived
@@ -376,19 +477,27 @@ void Loader::derive_configurations(const YAML::Node& root) {
   for (Agent& agent : s_.agents) {
     all.push_back(&agent);
     (agent.carry_derived ? to_derive : carrying).push_back(&agent);
-    if (s_.objects.empty() && agent.carry_derived) agent.carry_offset = agent.park_offset;  // nothing to carry
+    if (agent.carry_derived && std::all_of(s_.objects.begin(), s_.objects.end(), [](const Object& o) { return o.carriers > 1; }))
+      agent.carry_offset = agent.park_offset;  // nothing one agent carries
   }
+  // Carries are solved against the first object one agent carries; a cooperative object is held at
+  // its grasp points instead, so its spot only keeps clear of the parked agents.
+  std::size_t first_single = s_.objects.size();
+  for (std::size_t j = s_.objects.size(); j-- > 0;)
+    if (s_.objects[j].carriers == 1) first_single = j;
   for (std::size_t j = 0; j < s_.objects.size(); ++j) {
     Object& object = s_.objects[j];
     const YAML::Node node = root["objects"][j];
     std::vector<Eigen::VectorXd> carries;
+    const bool cooperative = object.carriers > 1;
     if (object.spot_derived) {
-      SpotResult spot = derive_spot(object, j == 0 ? carrying : all, j == 0 ? to_derive : std::vector<const Agent*>{}, all, context);
+      SpotResult spot = derive_spot(object, cooperative ? std::vector<const Agent*>{} : j == first_single ? carrying : all,
+                                    j == first_single ? to_derive : std::vector<const Agent*>{}, all, context);
       if (!spot.problem.empty())
         reader_.fail(node, field_of("objects", j, "spot"), "not given, and " + spot.problem + "; give it explicitly");
       object.spot = spot.spot;
       carries = std::move(spot.carry_out);
-    } else if (j == 0) {
+    } else if (j == first_single) {
       for (const Agent* agent : to_derive) {
         Derived carry = derive_carry(*agent, object, context);
         if (!carry.problem.empty()) {
@@ -483,8 +592,10 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
     }
     // A grasp needs the end-effector at the object (kGraspReach), and the held object may touch
     // only the end-effector's links (self-contact, Sec. 3). Both translate with the region centre,
-    // so the first region decides them.
-    for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    // so the first region decides them. A cooperative object is held at its grasp points, by
+    // carrying configurations of the cooperative execution, which does not exist yet
+    // (require_single_carrier_execution): its own checks come with it.
+    for (std::size_t i = 0; i < s_.agents.size() && object.carriers == 1; ++i) {
       const Agent& agent = s_.agents[i];
       const Region& region = s_.regions.front();
       const GraspReach reach = grasp_reach(agent, agent.carry_offset, object, region);
@@ -503,6 +614,24 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
                          " (self-contact: a held object may touch only the links rigidly fixed to the " +
                          end_effector_phrase(*agent.chain) + ", Sec. 3)");
     }
+  }
+}
+
+// The capacity rule in the continuous world: a region that takes several agents must fit any two of
+// them parked side by side without contact (Problem 1 (i) among the agents sharing it).
+void Loader::check_shared_regions(const YAML::Node& root) const {
+  for (const Region& region : s_.regions) {
+    if (region.capacity < 2) continue;
+    for (std::size_t i = 0; i < s_.agents.size(); ++i)
+      for (std::size_t m = 0; m < i; ++m) {
+        const Agent& a = s_.agents[i];
+        const Agent& b = s_.agents[m];
+        if (!bodies_disjoint(a.chain->posed_ellipsoids(a.chain->link_poses(a.parking_configuration(region))),
+                             b.chain->posed_ellipsoids(b.chain->link_poses(b.parking_configuration(region)))))
+          reader_.fail(agent_key(root, i, "park"), "agents[" + std::to_string(i) + "].park",
+                       "parked in region " + region.name + " (capacity " + std::to_string(region.capacity) + ") the agent touches agent " +
+                           b.name + " parked there: a region that takes several agents must fit them side by side (capacity rule)");
+      }
   }
 }
 
@@ -666,6 +795,7 @@ Scenario Loader::load() {
   derive_configurations(root);
   compute_grasp_transforms();
   check_assumption_1(root);
+  check_shared_regions(root);
   load_rounds(root);
   return std::move(s_);
 }
@@ -711,10 +841,27 @@ DiscreteNames Scenario::names() const {
   for (const Region& r : regions) names.regions.push_back(r.name);
   for (const Agent& a : agents) names.agents.push_back(a.name);
   for (const Object& o : objects) names.objects.push_back(o.name);
+  for (const Region& r : regions) names.region_capacity.push_back(r.capacity);
+  for (const Object& o : objects) names.object_carriers.push_back(o.carriers);
   return names;
 }
 
 std::string check_round(const Scenario& s, const DiscreteState& state, const Round& round) { return ferry::check_round(s.names(), state, round); }
+
+std::string cooperative_feature(const Scenario& s) {
+  for (std::size_t j = 0; j < s.objects.size(); ++j)
+    if (s.objects[j].carriers > 1) return "objects[" + std::to_string(j) + "].carriers is " + std::to_string(s.objects[j].carriers);
+  for (std::size_t k = 0; k < s.regions.size(); ++k)
+    if (s.regions[k].capacity > 1) return "regions[" + std::to_string(k) + "].capacity is " + std::to_string(s.regions[k].capacity);
+  return "";
+}
+
+void require_single_carrier_execution(const Scenario& s, const std::string& what) {
+  const std::string feature = cooperative_feature(s);
+  require_input(feature.empty(), s.source.string() + ": " + feature + ": cooperative execution is not yet supported: " + what +
+                                     " executes only scenarios in which every object has one carrier and every region capacity 1; "
+                                     "`ferry plan` plans this one");
+}
 
 Scenario load_scenario(const fs::path& path) { return Loader(path, read_input_file(path, "scenario", kMaxScenarioBytes)).load(); }
 

@@ -18,6 +18,8 @@ namespace ferry::scenario {
 struct Region {
   std::string name;
   geometry::Ball ball;  ///< π_k = B(p_πk, r_k) (m)
+  /// The capacity rule: how many agents may stand in the region at once (Def. 7 (i) has 1).
+  int capacity = 1;
 };
 
 /// Gains of the control law (6) and the navigation function (5).
@@ -65,6 +67,13 @@ struct Object {
   /// Rest position of the object frame: (dx, dy) from the region centre, z absolute height (m).
   geometry::Vec3 spot = geometry::Vec3::Zero();
   bool spot_derived = false;  ///< the scenario left `spot` out and it was derived
+  /// How many agents carry it together (cooperative transportation, beyond the paper): they grasp
+  /// it in one round, transport it together and release it together. 1 is the paper's object.
+  int carriers = 1;
+  /// With carriers ≥ 2: X_OG, one grasp frame per carrier in the object frame (given, or derived
+  /// from the object's box); empty for a single carrier, whose grasp is its `carry` configuration.
+  std::vector<geometry::Pose> grasps;
+  bool grasps_derived = false;
 
   /// The object's rest pose x_Oj^k of Assumption 1 in `region` (axis-aligned).
   geometry::Pose rest_pose(const Region& region) const;
@@ -121,5 +130,13 @@ Scenario load_scenario_text(const std::string& yaml, const std::filesystem::path
 /// Checks a round against a discrete state (ferry::check_round in the scenario's names). Returns ""
 /// when valid, else the reason.
 std::string check_round(const Scenario& scenario, const DiscreteState& state, const Round& round);
+
+/// The first cooperative feature of the scenario, as "objects[1].carriers is 2" or
+/// "regions[0].capacity is 3", or "" when every object has one carrier and every region capacity 1.
+std::string cooperative_feature(const Scenario& scenario);
+/// Refuses (ferry::InputError, exit 2) a scenario with a cooperative feature for `what` (e.g.
+/// "ferry run"): the plant and the navigation function execute single-carrier rounds with one agent
+/// per region only; such scenarios can be planned, not yet executed.
+void require_single_carrier_execution(const Scenario& scenario, const std::string& what);
 
 }  // namespace ferry::scenario

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/discrete.h"
+
 namespace ferry::ltl {
 
 /// An agent (Sec. 3): where it starts, which services L_i(π_k) each region offers it, and its task φ_i.
@@ -59,9 +61,6 @@ struct PlanningLimits {
 /// rounds of costs this large times beta, ~1e18, far from overflow; with beta = 1e308 the cost of
 /// every lasso was infinite and a satisfiable problem came out "unsatisfiable".
 inline constexpr double kMaxCostWeight = 1e6;
-
-/// Largest region capacity: agents per region are counted in small fields of the search.
-inline constexpr int kMaxRegionCapacity = 64;
 
 struct PlanningProblem {
   std::vector<std::string> regions;  ///< π_1 … π_K, names unique

@@ -199,6 +199,26 @@ TEST(PlannerOptimality, RandomSmallProblemsAgreeWithBruteForce) {
   EXPECT_GE(satisfied, 12);  // the sample must exercise the search, not only unsatisfiable cases
 }
 
+// The service "e_at_rk" of entity e in region k, the only service there, as in the scaling family.
+std::string at_region(const std::string& entity, int k) { return entity + "_at_r" + std::to_string(k); }
+
+void give_region_services(PlanningProblem& problem) {
+  const int K = static_cast<int>(problem.regions.size());
+  for (auto& a : problem.agents)
+    for (int k = 0; k < K; ++k) a.services[k] = {at_region(a.name, k)};
+  for (auto& o : problem.objects)
+    for (int k = 0; k < K; ++k) o.services[k] = {at_region(o.name, k)};
+}
+
+// A random template of `templates` with x and y replaced by random regions of `entity`.
+std::string region_task(const std::vector<std::string>& templates, const std::string& entity, int K, std::mt19937_64& rng) {
+  const std::string text = templates[rng() % templates.size()];
+  const std::string x = at_region(entity, static_cast<int>(rng() % K)), y = at_region(entity, static_cast<int>(rng() % K));
+  std::string out;
+  for (char c : text) out += c == 'x' ? x : c == 'y' ? y : std::string(1, c);
+  return out;
+}
+
 // The region relaxation (region_relaxation.h) bounds marks of the form "entity in region": tasks on
 // such propositions only, with objects to carry, grasps held at the start, uneven manipulation
 // costs and distances that break the triangle inequality, each against brute force.
@@ -210,19 +230,8 @@ TEST(PlannerOptimality, RegionTasksWithObjectsAgreeWithBruteForce) {
   for (int trial = 0; trial < 24; ++trial) {
     const int K = 3, N = 1 + static_cast<int>(rng() % 2), M = 1 + static_cast<int>(rng() % 2);
     PlanningProblem problem = testing::bare_problem(K, N, M);
-    // One proposition per entity and region ("o1@r2"), as in the scaling family.
-    auto name = [](const std::string& entity, int k) { return entity + "_at_r" + std::to_string(k); };
-    for (auto& a : problem.agents)
-      for (int k = 0; k < K; ++k) a.services[k] = {name(a.name, k)};
-    for (auto& o : problem.objects)
-      for (int k = 0; k < K; ++k) o.services[k] = {name(o.name, k)};
-    auto instantiate = [&](const std::string& entity) {
-      const std::string text = templates[rng() % templates.size()];
-      const std::string x = name(entity, static_cast<int>(rng() % K)), y = name(entity, static_cast<int>(rng() % K));
-      std::string out;
-      for (char c : text) out += c == 'x' ? x : c == 'y' ? y : std::string(1, c);
-      return out;
-    };
+    give_region_services(problem);
+    auto instantiate = [&](const std::string& entity) { return region_task(templates, entity, K, rng); };
     for (auto& o : problem.objects) o.task = instantiate(o.name);
     if (rng() % 2 == 0) problem.agents[0].task = instantiate(problem.agents[0].name);
     if (rng() % 2 == 0) {  // a0 starts holding o0, which shares its start region
@@ -267,18 +276,8 @@ TEST(PlannerOptimality, CooperativeObjectsAgreeWithBruteForce) {
     }
     problem.objects[0].carriers = 2;
     if (M == 2) problem.objects[1].carriers = 1 + static_cast<int>(rng() % 2);
-    auto name = [](const std::string& entity, int k) { return entity + "_at_r" + std::to_string(k); };
-    for (auto& a : problem.agents)
-      for (int k = 0; k < K; ++k) a.services[k] = {name(a.name, k)};
-    for (auto& o : problem.objects)
-      for (int k = 0; k < K; ++k) o.services[k] = {name(o.name, k)};
-    auto instantiate = [&](const std::string& entity) {
-      const std::string text = templates[rng() % templates.size()];
-      const std::string x = name(entity, static_cast<int>(rng() % K)), y = name(entity, static_cast<int>(rng() % K));
-      std::string out;
-      for (char c : text) out += c == 'x' ? x : c == 'y' ? y : std::string(1, c);
-      return out;
-    };
+    give_region_services(problem);
+    auto instantiate = [&](const std::string& entity) { return region_task(templates, entity, K, rng); };
     for (auto& o : problem.objects) o.task = instantiate(o.name);
     if (rng() % 2 == 0) problem.agents[N - 1].task = instantiate(problem.agents[N - 1].name);
     if (rng() % 3 == 0) {  // a0 and a1 start holding o0 (all in region 0, which takes two)
