@@ -161,14 +161,21 @@ void Loader::check_counts(const YAML::Node& root) const {
   if (regions.size() > static_cast<std::size_t>(kMaxRegions))
     reader_.fail(regions, "regions", "at most " + std::to_string(kMaxRegions) + " regions are supported (got " +
                                          std::to_string(regions.size()) + ")");
-  // Def. 7 (i): at most one object per region; agents up to the regions' capacities (checked
-  // exactly once the regions are read, here only against the largest capacity there can be).
+  // Def. 7 (i) with the capacity rule: at most one object per region, agents up to the sum of the
+  // capacities (a capacity beyond the largest allowed counts as that; load_workspace_and_regions()
+  // reports it).
   if (objects.IsDefined() && objects.IsSequence() && objects.size() > regions.size())
     reader_.fail(objects, "objects", std::to_string(objects.size()) + " objects cannot fit in " + std::to_string(regions.size()) +
                                          " regions (at most one per region, Def. 7 (i))");
-  if (agents.IsDefined() && agents.IsSequence() && agents.size() > regions.size() * kMaxRegionCapacity)
-    reader_.fail(agents, "agents", std::to_string(agents.size()) + " agents cannot fit in " + std::to_string(regions.size()) +
-                                       " regions (at most " + std::to_string(kMaxRegionCapacity) + " per region)");
+  std::uint64_t capacity = 0;
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const YAML::Node given = regions[k].IsMap() ? regions[k]["capacity"] : YAML::Node();
+    capacity += given ? std::min<std::uint64_t>(reader_.unsigned_integer(given, "regions[" + std::to_string(k) + "].capacity"), kMaxRegionCapacity) : 1;
+  }
+  if (agents.IsDefined() && agents.IsSequence() && agents.size() > capacity)
+    reader_.fail(agents, "agents", std::to_string(agents.size()) + " agents cannot fit in " + std::to_string(regions.size()) + " regions " +
+                                       (capacity == regions.size() ? std::string("(at most one per region, Def. 7 (i))")
+                                                                   : "of total capacity " + std::to_string(capacity) + " (capacity rule)"));
 }
 
 void Loader::load_workspace_and_regions(const YAML::Node& root) {

@@ -1,0 +1,157 @@
+// The scenario fields of cooperative transportation (docs/scenario.md, "Cooperative objects"):
+// region capacities, object carriers and grasp frames, the capacity rule at the start and in
+// `grasped` and `rounds`, parked agents side by side, and the refusal to execute such a scenario.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/errors.h"
+#include "scenario/scenario.h"
+#include "support/scratch_folder.h"
+
+namespace ferry::scenario {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kBundled = fs::path(FERRY_ASSETS_DIR) / "scenarios" / "coop_transport.yaml";
+
+// The bundled cooperative scenario with absolute model paths, which each test edits in one place.
+std::string bundled_yaml() {
+  std::ifstream in(kBundled);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string relative = "../models/", absolute = (fs::path(FERRY_ASSETS_DIR) / "models").string() + "/";
+  for (std::size_t at = yaml.find(relative); at != std::string::npos; at = yaml.find(relative, at + absolute.size()))
+    yaml.replace(at, relative.size(), absolute);
+  return yaml;
+}
+
+class Cooperative : public ::testing::Test {
+ protected:
+  test::ScratchFolder scratch_;
+
+  fs::path write(const std::string& text) const {
+    const fs::path path = scratch_.path() / "scenario.yaml";
+    std::ofstream(path) << text;
+    return path;
+  }
+  static std::string edit(const std::string& from, const std::string& to) {
+    std::string text = bundled_yaml();
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  }
+  void expect_rejected(const std::string& text, const std::vector<std::string>& fragments) const {
+    try {
+      load_scenario(write(text));
+      ADD_FAILURE() << "accepted a bad scenario";
+    } catch (const InputError& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find("scenario.yaml:"), std::string::npos) << message;
+      for (const std::string& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
+    }
+  }
+};
+
+TEST_F(Cooperative, BundledScenarioLoadsWithItsCapacitiesCarriersAndGrasps) {
+  const Scenario s = load_scenario(kBundled);
+  ASSERT_EQ(s.regions.size(), 4u);
+  EXPECT_EQ(s.regions[0].capacity, 2);
+  EXPECT_EQ(s.regions[2].capacity, 1);
+  ASSERT_EQ(s.objects.size(), 2u);
+  const Object& bar = s.objects[0];
+  EXPECT_EQ(bar.carriers, 2);
+  EXPECT_TRUE(bar.grasps_derived);
+  ASSERT_EQ(bar.grasps.size(), 2u);
+  // Derived at the centres of the end faces of the 1 m bar, each frame's x axis into the bar.
+  EXPECT_LT((bar.grasps[0].translation() - geometry::Vec3(-0.5, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0.5, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[0].linear().col(0) - geometry::Vec3(1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(-1, 0, 0)).norm(), 1e-12);
+  EXPECT_EQ(s.objects[1].carriers, 1);
+  EXPECT_TRUE(s.objects[1].grasps.empty());
+  // The discrete rules carry them, so every check_round of the scenario applies the capacity rule.
+  const DiscreteNames names = s.names();
+  EXPECT_EQ(names.region_capacity, (std::vector<int>{2, 2, 1, 1}));
+  EXPECT_EQ(names.object_carriers, (std::vector<int>{2, 1}));
+  EXPECT_EQ(s.initial_state().agent_region, (std::vector<int>{0, 0, 2}));
+}
+
+TEST_F(Cooperative, ExecutionIsRefusedUntilItExists) {
+  const Scenario s = load_scenario(kBundled);
+  EXPECT_EQ(cooperative_feature(s), "objects[0].carriers is 2");
+  try {
+    require_single_carrier_execution(s, "ferry run");
+    FAIL() << "a cooperative scenario was accepted for execution";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              kBundled.string() + ": objects[0].carriers is 2: cooperative execution is not yet supported: ferry run executes only "
+                                  "scenarios in which every object has one carrier and every region capacity 1; `ferry plan` plans this one");
+  }
+  // A capacity alone is a cooperative feature too: two agents in one region are not executed.
+  std::string without_bar = bundled_yaml();
+  without_bar.erase(without_bar.find("  - name: bar"), without_bar.find("  - name: box") - without_bar.find("  - name: bar"));
+  const Scenario capacity_only = load_scenario(write(without_bar));
+  EXPECT_EQ(cooperative_feature(capacity_only), "regions[0].capacity is 2");
+  const Scenario paper = load_scenario(fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_ltl.yaml");
+  EXPECT_EQ(cooperative_feature(paper), "");
+  EXPECT_NO_THROW(require_single_carrier_execution(paper, "ferry run"));
+}
+
+TEST_F(Cooperative, GivenGraspFramesAreReadInTheObjectFrame) {
+  const Scenario s = load_scenario(write(edit("    carriers: 2\n", "    carriers: 2\n    grasps:\n      - {xyz: [-0.45, 0, 0]}\n"
+                                                                  "      - {xyz: [0.45, 0, 0.04], rpy: [0, 0, 3.141592653589793]}\n")));
+  const Object& bar = s.objects[0];
+  EXPECT_FALSE(bar.grasps_derived);
+  ASSERT_EQ(bar.grasps.size(), 2u);
+  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0.45, 0, 0.04)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(-1, 0, 0)).norm(), 1e-12);
+}
+
+TEST_F(Cooperative, BadValuesNameTheFieldAndTheValue) {
+  expect_rejected(edit("carriers: 2", "carriers: 0"), {"objects[0].carriers", "must be from 1 to 3 (the scenario has 3 agents) (got 0)"});
+  expect_rejected(edit("carriers: 2", "carriers: 4"), {"objects[0].carriers", "must be from 1 to 3 (the scenario has 3 agents) (got 4)"});
+  expect_rejected(edit("carriers: 2", "carriers: 3"),
+                  {"objects[0].carriers", "3 carriers exceed every region's capacity (largest 2)", "give some region a capacity of 3"});
+  expect_rejected(edit("carriers: 2", "carriers: two"), {"objects[0].carriers", "two"});
+  expect_rejected(edit("capacity: 2}", "capacity: 0}"), {"regions[0].capacity", "must be from 1 to 64 agents (got 0)"});
+  expect_rejected(edit("capacity: 2}", "capacity: 65}"), {"regions[0].capacity", "must be from 1 to 64 agents (got 65)"});
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}]\n"),
+                  {"objects[0].grasps", "has 1 grasp frames, expected one per carrier (carriers: 2)"});
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}, {xyz: [0.5, 0.3, 0]}]\n"),
+                  {"objects[0].grasps[1].xyz", "from the object's collision volume; a grasp needs at most 0.02 m"});
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}, {at: [0.5, 0, 0]}]\n"),
+                  {"objects[0].grasps[1]", "at"});
+  expect_rejected(edit("    spot: [0.3465063509461096, 0.0, 0.05]\n", "    spot: [0.3465063509461096, 0.0, 0.05]\n    grasps: [{xyz: [0, 0, 0]}]\n"),
+                  {"objects[1].grasps", "grasp points are for objects with carriers >= 2"});
+}
+
+TEST_F(Cooperative, TheCapacityRuleHoldsAtTheStartAndInGrasped) {
+  expect_rejected(edit("start: cell_c\n    park", "start: bay_a\n    park"),
+                  {"agents[2].start", "more agents start in region bay_a than its capacity 2 (capacity rule, Def. 7 (i))"});
+  expect_rejected(edit("grasped: {}", "grasped: {a1: bar}"), {"grasped", "object bar is held by 1 agents, it takes 2 carriers (all of them or none)"});
+  const Scenario held = load_scenario(write(edit("grasped: {}", "grasped: {a1: bar, a2: bar}")));
+  EXPECT_EQ(held.initial_state().grasp, (std::vector<int>{0, 0, -1}));
+  // Two agents parked at the same offset cannot share a region of capacity 2.
+  expect_rejected(edit("park: [-0.9, -0.7, 1.5707963267948966]", "park: [-0.9, 0.7, 1.5707963267948966]"),
+                  {"agents[1].park", "parked in region bay_a (capacity 2) the agent touches agent a1 parked there"});
+}
+
+TEST_F(Cooperative, ExplicitRoundsFollowTheJointRules) {
+  const Scenario s = load_scenario(write(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}, a2: {grasp: bar}}\n"
+                                                             "  - {a1: {transport: bar, to: bay_b}, a2: {transport: bar, to: bay_b}}\n"
+                                                             "  - {a1: {release: bar}, a2: {release: bar}}\n")));
+  ASSERT_EQ(s.rounds.size(), 3u);
+  EXPECT_EQ(describe_round(s.names(), s.rounds[1]), "a1 transport bar bay_a->bay_b, a2 transport bar bay_a->bay_b");
+  expect_rejected(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}}\n"),
+                  {"rounds[0]", "bar takes 2 carriers, 1 grasp it in this round"});
+  expect_rejected(edit("grasped: {}", "grasped: {a1: bar, a2: bar}\nrounds:\n  - {a1: {transport: bar, to: bay_b}}\n"),
+                  {"rounds[0]", "a1 and a2 hold bar together: they transport it to one region, release it or idle together"});
+}
+
+}  // namespace
+}  // namespace ferry::scenario
