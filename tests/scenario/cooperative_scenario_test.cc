@@ -10,7 +10,7 @@
 
 #include "common/errors.h"
 #include "scenario/scenario.h"
-#include "support/scratch_folder.h"
+#include "rejection_fixture.h"
 
 namespace ferry::scenario {
 namespace {
@@ -30,31 +30,9 @@ std::string bundled_yaml() {
   return yaml;
 }
 
-class Cooperative : public ::testing::Test {
+class Cooperative : public testing::RejectionFixture {
  protected:
-  test::ScratchFolder scratch_;
-
-  fs::path write(const std::string& text) const {
-    const fs::path path = scratch_.path() / "scenario.yaml";
-    std::ofstream(path) << text;
-    return path;
-  }
-  static std::string edit(const std::string& from, const std::string& to) {
-    std::string text = bundled_yaml();
-    const std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
-  }
-  void expect_rejected(const std::string& text, const std::vector<std::string>& fragments) const {
-    try {
-      load_scenario(write(text));
-      ADD_FAILURE() << "accepted a bad scenario";
-    } catch (const InputError& error) {
-      const std::string message = error.what();
-      EXPECT_NE(message.find("scenario.yaml:"), std::string::npos) << message;
-      for (const std::string& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
-    }
-  }
+  static std::string edit(const std::string& from, const std::string& to) { return edited(bundled_yaml(), from, to); }
 };
 
 TEST_F(Cooperative, BundledScenarioLoadsWithItsCapacitiesCarriersAndGrasps) {

@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "geometry/region_queries.h"
 #include "scenario/scenario.h"
+#include "rejection_fixture.h"
 #include "support/scratch_folder.h"
 
 namespace ferry::scenario {
@@ -98,34 +99,10 @@ std::string base_yaml() {
          "simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.01, epsilon: 0.01}\n";
 }
 
-class Rejection : public ::testing::Test {
+class Rejection : public testing::RejectionFixture {
  protected:
-  test::ScratchFolder scratch_;
-  const fs::path& dir_ = scratch_.path();
-
-  fs::path write(const std::string& text) const {
-    const fs::path path = dir_ / "scenario.yaml";
-    std::ofstream(path) << text;
-    return path;
-  }
   // Replaces the first occurrence of `from` (which must exist) in the base scenario.
-  static std::string edit(const std::string& from, const std::string& to) {
-    std::string text = base_yaml();
-    const std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
-  }
-  // Loading must fail with a message that contains every fragment.
-  void expect_rejected(const std::string& text, const std::vector<std::string>& fragments) const {
-    try {
-      load_scenario(write(text));
-      ADD_FAILURE() << "accepted a bad scenario";
-    } catch (const InputError& error) {
-      const std::string message = error.what();
-      EXPECT_NE(message.find("scenario.yaml"), std::string::npos) << message;
-      for (const std::string& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
-    }
-  }
+  static std::string edit(const std::string& from, const std::string& to) { return edited(base_yaml(), from, to); }
 };
 
 TEST_F(Rejection, BaseScenarioIsValid) { EXPECT_NO_THROW(load_scenario(write(base_yaml()))); }
