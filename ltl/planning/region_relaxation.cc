@@ -193,13 +193,12 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
   const int subsets = 1 << n;
   std::array<int, kMaxVisits> need{}, stride{};
   int states = 1;
-  for (int v = 0; v < n; ++v) need[v] = ts_.carriers(needs.visit_object[v]);
-  for (int v = 0; v < n; ++v) states *= need[v] + 1;
-  if (states > kMaxCoverStates) {
-    states = subsets;
-    need.fill(1);
+  for (int v = 0; v < n; ++v) {  // visits past kMaxCoverStates count as needing one agent
+    const int carriers = ts_.carriers(needs.visit_object[v]);
+    need[v] = states * (carriers + 1) * (1 << (n - v - 1)) <= kMaxCoverStates ? carriers : 1;
+    stride[v] = states;
+    states *= need[v] + 1;
   }
-  for (int v = 0, s = 1; v < n; s *= need[v] + 1, ++v) stride[v] = s;
   std::array<int, 1 << kMaxVisits> step{};  // step[T]: the cover state of one share of each visit of T
   std::array<double, 1 << kMaxVisits> agent_cost;
   for (int T = 1; T < subsets; ++T) step[T] = step[T & (T - 1)] + stride[__builtin_ctz(T)];
@@ -218,16 +217,35 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
         }
       agent_cost[T] = walk(from, to, regions) + per_holding * __builtin_popcountll(holds);
     }
-    for (int S = 0; S < states; ++S) {
-      int made = 0;  // visits with at least one share in S: the ones agent i may have made
-      for (int v = 0; v < n; ++v)
-        if (S / stride[v] % (need[v] + 1) > 0) made |= 1 << v;
+    // The least cost of T ⊆ `made` for agent i on top of the agents before it, at cover state S.
+    const auto least_at = [&](int S, int made) {
       double least = kInfinity;
       for (int T = made;; T = (T - 1) & made) {  // T: the visits agent i makes
         least = std::min(least, cover_[S - step[T]] + agent_cost[T]);
         if (T == 0) break;
       }
-      next_cover_[S] = least;
+      return least;
+    };
+    if (i + 1 == num_agents_) {  // the last agent: only the state with every visit made matters
+      cover_[states - 1] = least_at(states - 1, subsets - 1);
+      break;
+    }
+    std::array<int, kMaxVisits> digit{};  // S in mixed radix, counted up with S
+    int made = 0;   // visits with at least one share in S: those agent i may have made
+    int beyond = 0; // visits with more shares in S than the i + 1 agents so far can make
+    for (int S = 0; S < states; ++S) {
+      if (S > 0)
+        for (int v = 0; v < n; ++v) {
+          if (++digit[v] <= need[v]) {
+            made |= 1 << v;
+            beyond += digit[v] == i + 2;
+            break;
+          }
+          beyond -= need[v] >= i + 2;
+          digit[v] = 0;
+          made &= ~(1 << v);
+        }
+      next_cover_[S] = beyond > 0 ? kInfinity : least_at(S, made);
     }
     std::swap(cover_, next_cover_);
   }

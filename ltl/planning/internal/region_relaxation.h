@@ -32,9 +32,10 @@ class RegionRelaxation {
   /// At most this many object visits are shared out per estimate (3^n work); the rest are left
   /// out, which only weakens the bound.
   static constexpr int kMaxVisits = 6;
-  /// At most this many cover states (the product over visits of carriers + 1) per estimate; beyond
-  /// it, visits of cooperative objects count as needing one agent, which only weakens the bound.
-  static constexpr int kMaxCoverStates = 4096;
+  /// At most this many cover states (the product over visits of carriers + 1) per estimate: the
+  /// first visits keep their carrier counts while the product stays within it, later ones count as
+  /// needing one agent, which only weakens the bound (the work is ~5^n for n two-carrier visits).
+  static constexpr int kMaxCoverStates = 1024;
 
   /// `collecting[k]`: the TS states whose label lets the automaton collect mark k. The TS must be
   /// fully explored.
