@@ -105,5 +105,34 @@ TEST(RenderFig3, FromThePlanAloneMatchesTheDotFile) {
 }
 #endif
 
+// The bundled cooperative scenario is plan-only (docs/scenario.md, "Cooperative objects"): `ferry
+// plan` writes a ferry-plan-2 file whose rounds move the bar with both carriers, and `ferry simulate`
+// refuses that plan (exit 2, nothing written) until cooperative execution exists.
+TEST(PlanCooperative, TheBundledScenarioPlansJointRoundsAndIsNotExecuted) {
+  const ScratchFolder scratch("plan_cooperative");
+  const std::string scenario = (fs::path(FERRY_ASSETS_DIR) / "scenarios" / "coop_transport.yaml").string();
+  const ProcessResult planned = run_ferry({"plan", scenario, "--no-timing", "-o", "plan.json"}, scratch.path());
+  ASSERT_EQ(planned.exit_code, 0) << planned.out << planned.err;
+  const auto plan = nlohmann::json::parse(slurp(scratch.path() / "plan.json"));
+  EXPECT_EQ(plan["format"], "ferry-plan-2");
+  EXPECT_EQ(plan["region_capacity"], nlohmann::json::parse("[2, 2, 1, 1]"));
+  EXPECT_EQ(plan["carriers"], nlohmann::json::parse("[2, 1]"));
+  EXPECT_EQ(plan["status"], "satisfied");
+  bool joint_transport = false;
+  for (const auto& round : plan["rounds"]) {
+    const auto& a1 = round["actions"]["a1"];
+    const auto& a2 = round["actions"]["a2"];
+    if (a1["type"] == "transport" && a1.value("object", "") == "bar") {
+      EXPECT_EQ(a1, a2) << "the bar's carriers act together";
+      joint_transport = true;
+    }
+  }
+  EXPECT_TRUE(joint_transport);
+  const ProcessResult simulated = run_ferry({"simulate", scenario, "--plan", "plan.json", "-o", "t.csv"}, scratch.path());
+  EXPECT_EQ(simulated.exit_code, 2) << simulated.out << simulated.err;
+  EXPECT_NE(simulated.err.find("cooperative execution is not yet supported"), std::string::npos) << simulated.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "t.csv"));
+}
+
 }  // namespace
 }  // namespace ferry::test
