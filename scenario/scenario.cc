@@ -866,7 +866,7 @@ std::string cooperative_feature(const Scenario& s) {
 void require_single_carrier_execution(const Scenario& s, const std::string& what) {
   const std::string feature = cooperative_feature(s);
   require_input(feature.empty(), s.source.string() + ": " + feature + ": cooperative execution is not yet supported: " + what +
-                                     " executes only scenarios in which every object has one carrier and every region capacity 1; "
+                                     " supports only scenarios in which every object has one carrier and every region capacity 1; "
                                      "`ferry plan` plans this one");
 }
 

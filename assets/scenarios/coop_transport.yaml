@@ -2,7 +2,7 @@
 # agents, a 1 m bar that takes two carriers and a 0.1 m cube that takes one, four regions. The bar
 # must shuttle between bay_a and bay_b forever, which only a1 and a2 together can do (the two bays
 # take two agents each), while a third agent shuttles the cube between cell_c and cell_d.
-# PLAN ONLY: `ferry plan` and `ferry check` accept it; `ferry run` and `ferry simulate` refuse it
+# PLAN ONLY: `ferry plan` and `ferry check` accept it; `ferry run`, `simulate` and `verify` refuse it
 # (exit 2) until cooperative execution exists.
 name: coop-transport
 workspace: {center: [0, 0, 0], radius: 11.0}

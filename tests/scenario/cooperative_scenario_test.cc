@@ -67,7 +67,7 @@ TEST_F(Cooperative, ExecutionIsRefusedUntilItExists) {
     FAIL() << "a cooperative scenario was accepted for execution";
   } catch (const InputError& error) {
     EXPECT_EQ(std::string(error.what()),
-              kBundled.string() + ": objects[0].carriers is 2: cooperative execution is not yet supported: ferry run executes only "
+              kBundled.string() + ": objects[0].carriers is 2: cooperative execution is not yet supported: ferry run supports only "
                                   "scenarios in which every object has one carrier and every region capacity 1; `ferry plan` plans this one");
   }
   // A capacity alone is a cooperative feature too: two agents in one region are not executed.
