@@ -12,6 +12,7 @@
 #include <set>
 
 #include "common/errors.h"
+#include "ltl/planning/internal/region_relaxation.h"
 #include "ltl/planning/transition_system.h"
 #include "planning_fixtures.h"
 
@@ -292,6 +293,25 @@ TEST(TsCooperative, RoundsAreReversibleAtEqualCost) {
         EXPECT_GE(ts.cost(s, static_cast<int>(t)), ts.min_transition_cost());
       }
   }
+}
+
+// The region relaxation counts a visit of a two-carrier object on two agents' walks: bringing the
+// bar from r0 into r1 costs both carriers a grasp and a motion, 4 with unit costs, which is also
+// the cost of the cheapest real run (joint grasp, then cooperative transport). Counted on one
+// agent's walk, as for a single carrier, the bound would be 2.
+TEST(TsCooperative, TheRegionRelaxationPutsACooperativeVisitOnEveryCarrier) {
+  TransitionSystem ts(problem_of({3, 2, 1, {2, 2, 1}, {2}, {}}), {});
+  const int n = ts.explore_all();
+  std::vector<std::vector<int>> collecting(1);  // one mark: "o0 in r1"
+  for (int s = 0; s < n; ++s)
+    if (ts.region_of_object(s, 0) == 1) collecting[0].push_back(s);
+  RegionRelaxation relaxation(ts, collecting);
+  EXPECT_EQ(relaxation.unclassified_marks(), 0u);
+  EXPECT_EQ(relaxation.future_cost(ts.initial_state()), 4.0);
+  // From a state in which the pair holds the bar in r0, only the transport remains: 2.
+  const std::optional<int> held = ts.find({{0, 0}, {0}, {0, 0}});
+  ASSERT_TRUE(held.has_value());
+  EXPECT_EQ(relaxation.future_cost(*held), 2.0);
 }
 
 TEST(TsCooperative, InvalidCooperativeProblemsNameTheField) {
