@@ -10,9 +10,10 @@
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/option_checks.h"
-#include "pipeline/plan_problem.h"
 #include "common/echoed.h"
 #include "common/errors.h"
+#include "ltl/planning/transition_system.h"
+#include "pipeline/plan_problem.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
 #include "viz/figures.h"
@@ -54,26 +55,47 @@ std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scen
   return chosen;
 }
 
-// Fig. 3: the transition system from --dot, or else the scenario's reachable TS, with the plan marked.
-void render_fig3(const RenderArguments& args) {
-  const std::string output = args.output.empty() ? "fig3.png" : args.output;
-  viz::TsGraphSummary summary;
-  if (!args.dot_file.empty()) {
-    summary = viz::render_transition_system(args.dot_file, args.plan_file, output);
-  } else {
-    const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
-    std::optional<ltl::PlanDocument> plan;
-    if (!args.plan_file.empty()) {
-      plan = ltl::read_plan_json(args.plan_file);
-      pipeline::require_plan_matches(s, *plan, args.plan_file);
-    }
-    const std::string dot = ltl::transition_system_dot(pipeline::planning_problem_from(s), plan ? &plan->plan : nullptr);
-    summary = viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file,
-                                                 output);
-  }
+void print_graph_summary(const std::string& output, const viz::TsGraphSummary& summary) {
   std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
             << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
             << " and cycle " << summary.cycle_states << " states marked\n";
+}
+
+// Fig. 3: the transition system from --dot, or else the scenario's reachable TS, with the plan marked;
+// a TS too large for Graphviz (viz::drawable_whole) gives the plan's neighbourhood, as `ferry run` does.
+void render_fig3(const RenderArguments& args) {
+  const std::string output = args.output.empty() ? "fig3.png" : args.output;
+  if (!args.dot_file.empty()) {
+    print_graph_summary(output, viz::render_transition_system(args.dot_file, args.plan_file, output));
+    return;
+  }
+  const scenario::Scenario s = scenario::load_scenario(args.scenario_file);
+  std::optional<ltl::PlanDocument> plan;
+  if (!args.plan_file.empty()) {
+    plan = ltl::read_plan_json(args.plan_file);
+    pipeline::require_plan_matches(s, *plan, args.plan_file);
+  }
+  const ltl::PlanningProblem problem = pipeline::planning_problem_from(s);
+  ltl::TsCounts counts;
+  try {
+    counts = ltl::transition_system_for(problem).counts();
+  } catch (const ltl::BudgetExceeded& exceeded) {
+    throw InputError(args.scenario_file + ": the transition system is too large to explore for Fig. 3 (" + exceeded.what() + ")");
+  }
+  if (viz::drawable_whole(counts)) {
+    const std::string dot = ltl::transition_system_dot(problem, plan ? &plan->plan : nullptr);
+    print_graph_summary(output, viz::render_transition_system_text(dot, "the transition system of " + args.scenario_file, args.plan_file, output));
+    return;
+  }
+  require_input(plan && plan->plan.status == ltl::PlanStatus::kSatisfied,
+                args.scenario_file + ": the transition system has " + std::to_string(counts.reachable) + " reachable states and " +
+                    std::to_string(counts.transitions) + " transitions, more than Graphviz draws readably (" +
+                    std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) +
+                    " transitions): give --plan PLAN.json (a satisfied plan from `ferry plan`) to draw the plan's neighbourhood");
+  const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(problem, plan->plan, output);
+  std::cout << "wrote " << output << ": the plan's neighbourhood, " << n.plan_states << " plan states and " << n.successors_drawn
+            << " of their direct successors (" << n.successors_left_out << " rounds from plan states not drawn); the TS has "
+            << n.reachable << " reachable states and " << n.transitions << " transitions, too many to draw whole\n";
 }
 
 int run_render(const RenderArguments& args) {
@@ -146,7 +168,8 @@ const CommandRegistration registration{
                          "two rounds with motion; --video: only this round)");
       command.add_option("--plan", args->plan_file,
                          "fig3: plan.json (`ferry plan`) whose states and rounds are marked; the graph must agree\n"
-                         "with its TS counts");
+                         "with its TS counts. Beyond Graphviz's limits (100 states, 150 transitions) the plan's\n"
+                         "neighbourhood is drawn instead, which needs this plan");
       command.add_option("--dot", args->dot_file,
                          "fig3: draw this DOT file (`ferry plan --dot`) instead of the scenario's reachable TS");
       command.add_option("--video", args->video, "Also write an animation of the trajectory (.mp4)");

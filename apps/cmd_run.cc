@@ -6,6 +6,7 @@
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/run_figures.h"
+#include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 
 #include <nlohmann/json.hpp>
@@ -67,7 +68,8 @@ const CommandRegistration registration{
         } else {
           std::cout << report.scenario << ": " << pipeline::status_name(report.status) << (report.failure.empty() ? "" : " — " + report.failure) << "\n"
                     << "  " << report.rounds_reached << " of " << report.rounds_planned << " rounds reached, verification "
-                    << (report.verified ? "passed" : "failed") << ", wall " << report.wall.total << " s\n"
+                    << (!report.verification_run ? "not run" : report.verified ? "passed" : "failed") << ", wall "
+                    << pipeline::fixed(report.wall.total, 1) << " s\n"
                     << "  report: " << (output_dir / "report.md").string() << "\n";
         }
         return report.status == pipeline::RunStatus::kPass ? kSuccess : kCheckFailed;

@@ -1,6 +1,7 @@
 #include "apps/run_figures.h"
 
 #include <algorithm>
+#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -24,13 +25,49 @@ bool moves(const scenario::Round& round) {
   });
 }
 
+using Progress = std::function<void(const std::string&)>;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// The figure stage's progress lines: one per figure, "figure 3 of 9: fig2_round1.png in 1.2 s, ETA
+// 10 s" (the ETA from the mean time per figure so far), and the video's frames.
+class FigureProgress {
+ public:
+  FigureProgress(const Progress& say, int total) : say_(say), total_(total), start_(Clock::now()) {}
+  void started() { item_start_ = Clock::now(); }
+  void finished(const std::string& what) {
+    ++done_;
+    if (!say_) return;
+    const double elapsed = seconds_since(start_);
+    say_("figure " + std::to_string(done_) + " of " + std::to_string(total_) + ": " + what + " in " +
+         pipeline::fixed(seconds_since(item_start_), 1) + " s" +
+         (done_ < total_ ? ", " + pipeline::eta_text(elapsed / done_ * (total_ - done_)) : ""));
+  }
+  // About ten lines over a video: "video: frame 270 of 900, ETA 8 s".
+  void frame(int done, int frames) {
+    if (!say_ || done == frames || done % std::max(1, frames / 10) != 0) return;
+    const double elapsed = seconds_since(item_start_);
+    say_("video: frame " + std::to_string(done) + " of " + std::to_string(frames) + ", " +
+         pipeline::eta_text(elapsed / done * (frames - done)));
+  }
+
+ private:
+  const Progress& say_;
+  int total_, done_ = 0;
+  Clock::time_point start_, item_start_;
+};
+
 // Figures are drawn from this run's own outputs. One that cannot be drawn (a round without samples,
 // a graph past viz's limits) becomes a note in the report.
-void draw_figure(pipeline::FigureList& figures, const std::string& what, const std::function<void()>& draw) {
+void draw_figure(pipeline::FigureList& figures, FigureProgress& progress, const std::string& what, const std::function<void()>& draw) {
+  progress.started();
   try {
     draw();
+    progress.finished(what);
   } catch (const InputError& error) {
     figures.notes.push_back(what + " skipped: " + error.what());
+    progress.finished(what + " skipped");
   }
 }
 
@@ -38,41 +75,50 @@ class VizFigures : public pipeline::FigureDrawer {
  public:
   explicit VizFigures(bool video) : video_(video) {}
 
-  pipeline::FigureList draw(const scenario::Scenario& s, const pipeline::RunResult& run, const std::string& ts_dot, OutputFolder& out) override {
+  pipeline::FigureList draw(const scenario::Scenario& s, const pipeline::RunResult& run, const std::string& ts_dot, OutputFolder& out,
+                            const Progress& say) override {
     pipeline::FigureList figures;
-    if (run.planned.from_plan) draw_transition_system(figures, run.planned, ts_dot, out);
     const scenario::Trajectory& trajectory = run.trajectory;
-    if (trajectory.samples.empty()) return figures;
+    std::vector<std::size_t> motion_rounds;
+    for (std::size_t k = 0; k < trajectory.rounds.size(); ++k)
+      if (moves(trajectory.rounds[k].actions)) motion_rounds.push_back(k);
+    // Fig. 3, a Fig. 2 per motion round, Fig. 4, the time series and the video.
+    const bool drawn_from_trajectory = !trajectory.samples.empty();
+    const int total = run.planned.from_plan + (drawn_from_trajectory ? static_cast<int>(motion_rounds.size()) + !motion_rounds.empty() + 1 + video_ : 0);
+    FigureProgress progress(say, total);
+    if (run.planned.from_plan) draw_transition_system(figures, progress, run.planned, ts_dot, out);
+    if (!drawn_from_trajectory) return figures;
     try {
       viz::FigureOptions figure;
       std::vector<int> snapshot_rounds;
-      for (std::size_t k = 0; k < trajectory.rounds.size(); ++k) {
-        if (!moves(trajectory.rounds[k].actions)) continue;
+      for (const std::size_t k : motion_rounds) {
         const std::string name = "fig2_round" + std::to_string(k) + ".png";
-        draw_figure(figures, "Fig. 2 of round " + std::to_string(k), [&] {
+        draw_figure(figures, progress, name, [&] {
           viz::write_image(out.file(name), viz::render_round_paths(s, trajectory, static_cast<int>(k), figure));
           figures.files.push_back({name, "Round " + std::to_string(k) + " (Fig. 2 style): " + scenario::describe_round(s, trajectory.rounds[k].actions)});
           if (snapshot_rounds.size() < 2) snapshot_rounds.push_back(static_cast<int>(k));
         });
       }
-      if (!snapshot_rounds.empty()) {
-        draw_figure(figures, "Fig. 4", [&] {
+      if (!motion_rounds.empty()) {
+        draw_figure(figures, progress, "fig4.png", [&] {
+          require_input(!snapshot_rounds.empty(), "no Fig. 2 round could be drawn");
           viz::write_image(out.file("fig4.png"), viz::render_round_snapshots(s, trajectory, snapshot_rounds, figure));
           figures.files.push_back({"fig4.png", "Snapshots (start, middle, end) of the first motion rounds (Fig. 4 style)"});
         });
       }
-      draw_figure(figures, "The time series", [&] {
+      draw_figure(figures, progress, "timeseries.png", [&] {
         viz::write_image(out.file("timeseries.png"), viz::render_timeseries(s, trajectory, figure));
-        figures.files.push_back({"timeseries.png", "phi(t), V(t) and the minimum clearance per round"});
+        figures.files.push_back({"timeseries.png", viz::kTimeseriesCaption});
       });
       if (video_) {
         viz::VideoOptions video;
         // At most 30 s of video (900 frames at 30 fps): long runs play faster than real time. Frames
-        // are anti-aliased like the still figures (about 8 ms a frame, docs/figures.md).
+        // are anti-aliased like the still figures (docs/figures.md).
         const double duration = trajectory.samples.back().t - trajectory.samples.front().t;
         video.speed = std::max(1.0, duration / 30.0);
-        draw_figure(figures, "The video", [&] {
-          const viz::VideoReport report = viz::write_trajectory_video(out.file("video.mp4"), s, trajectory, figure, video);
+        draw_figure(figures, progress, "video.mp4", [&] {
+          viz::TrajectoryVideo writer(out.file("video.mp4"), s, trajectory, figure, video);
+          const viz::VideoReport report = writer.write([&](int done, int frames) { progress.frame(done, frames); });
           figures.files.push_back({"video.mp4", "Animation of the whole run (" + std::to_string(report.frames) + " frames, " + report.codec +
                                                     ", " + pipeline::fixed(video.speed, 1) + "x real time)"});
         });
@@ -87,14 +133,13 @@ class VizFigures : public pipeline::FigureDrawer {
   // Fig. 3: the whole TS from the DOT text of ts.dot (empty when the TS was beyond the DOT limits),
   // checked against the plan.json already written beside it; a TS too large to draw whole gives the
   // plan's neighbourhood instead (its states and some of their direct successors).
-  static void draw_transition_system(pipeline::FigureList& figures, const pipeline::PlannedRounds& planned, const std::string& ts_dot,
-                                     OutputFolder& out) {
+  static void draw_transition_system(pipeline::FigureList& figures, FigureProgress& progress, const pipeline::PlannedRounds& planned,
+                                     const std::string& ts_dot, OutputFolder& out) {
     const ltl::TsCounts& ts = planned.plan.ts;
-    const bool drawable_whole = !ts_dot.empty() && ts.reachable <= static_cast<std::uint64_t>(viz::kMaxDrawnStates) &&
-                                ts.transitions <= static_cast<std::uint64_t>(viz::kMaxDrawnEdges);
+    const bool drawable_whole = !ts_dot.empty() && viz::drawable_whole(ts);
     const bool satisfied = planned.plan.status == ltl::PlanStatus::kSatisfied;
     if (!drawable_whole && satisfied) {
-      draw_figure(figures, "Fig. 3", [&] {
+      draw_figure(figures, progress, "fig3.png", [&] {
         const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(planned.problem, planned.plan, out.file("fig3.png"));
         figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + std::to_string(n.plan_states) +
                                                  " states and " + std::to_string(n.successors_drawn) + " of their direct successors; the TS has " +
@@ -105,13 +150,14 @@ class VizFigures : public pipeline::FigureDrawer {
       return;
     }
     if (!drawable_whole) {
+      progress.finished("fig3.png skipped");
       if (!ts_dot.empty())
         figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
                                 std::to_string(ts.transitions) + " transitions, more than Graphviz draws readably (" +
                                 std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
       return;
     }
-    draw_figure(figures, "Fig. 3", [&] {
+    draw_figure(figures, progress, "fig3.png", [&] {
       // Without a plan (unsatisfiable) the graph is drawn unmarked.
       const bool marked = planned.plan.status == ltl::PlanStatus::kSatisfied;
       const viz::TsGraphSummary graph = viz::render_transition_system_text(ts_dot, out.file("ts.dot").string(),
@@ -128,7 +174,8 @@ class VizFigures : public pipeline::FigureDrawer {
 #else
 class NoFigures : public pipeline::FigureDrawer {
  public:
-  pipeline::FigureList draw(const scenario::Scenario&, const pipeline::RunResult&, const std::string&, OutputFolder&) override {
+  pipeline::FigureList draw(const scenario::Scenario&, const pipeline::RunResult&, const std::string&, OutputFolder&,
+                            const std::function<void(const std::string&)>&) override {
     return {{}, {"figures skipped: this build has rendering switched off (FERRY_WITH_RENDERING=OFF)"}};
   }
 };

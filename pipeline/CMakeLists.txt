@@ -3,6 +3,7 @@
 # figures come through pipeline::FigureDrawer, implemented by the caller. One source per line.
 ferry_add_module(pipeline
   SOURCES
+    number_text.cc
     plan_problem.cc
     pipeline.cc
     report_markdown.cc

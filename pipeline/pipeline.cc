@@ -116,6 +116,19 @@ Report summarize(const scenario::Scenario& s, const RunResult& run) {
   return report;
 }
 
+// The progress line after planning: what will run and how large the system was.
+std::string plan_progress(const PlannedRounds& planned, double seconds) {
+  if (!planned.from_plan) return "plan: the scenario lists " + plural(planned.rounds.size(), "round") + "; nothing to plan";
+  const ltl::Plan& p = planned.plan;
+  std::string line = std::string("plan: ") + ltl::status_name(p.status) + " in " + fixed(seconds, 1) + " s";
+  if (p.status == ltl::PlanStatus::kSatisfied) {
+    const std::size_t cycles = p.suffix.empty() ? 0 : (planned.rounds.size() - p.prefix.size()) / p.suffix.size();
+    line += ": " + plural(planned.rounds.size(), "round") + " to run (prefix " + std::to_string(p.prefix.size()) + ", then " +
+            std::to_string(p.suffix.size()) + " x " + plural(cycles, "cycle") + ")";
+  }
+  return line + "; transition system " + grouped(p.ts.reachable) + " states, " + grouped(p.ts.transitions) + " transitions";
+}
+
 }  // namespace
 
 const char* status_name(RunStatus status) {
@@ -155,12 +168,17 @@ PlannedRounds plan_rounds(const scenario::Scenario& s, const Options& options) {
 scenario::Trajectory simulate(const scenario::Scenario& s, const PlannedRounds& planned, const Options& options) {
   navfn::ExecutorOptions executor;
   const auto start = Clock::now();
+  const std::size_t total = planned.rounds.size();
   executor.on_round_end = [&](const scenario::RoundRecord& record) {
     if (!options.progress) return;
     const double wall = seconds_since(start);
-    options.progress("round " + std::to_string(record.index + 1) + " of " + std::to_string(planned.rounds.size()) + ": " + status_name(record.status) +
-                     (record.detail.empty() ? "" : " (" + record.detail + ")") + ", simulated " + fixed(record.t_end, 2) +
-                     " s, real-time factor " + fixed(wall > 0 ? record.t_end / wall : 0, 1));
+    // Rounds are numbered from 0 as in report.md's table; "k of n" counts them.
+    const std::size_t done = static_cast<std::size_t>(record.index) + 1;
+    const bool last = done == total || !round_succeeded(record.status);
+    options.progress("round " + std::to_string(record.index) + " (" + std::to_string(done) + " of " + std::to_string(total) + ", " +
+                     planned.part[record.index] + "): " + status_name(record.status) + (record.detail.empty() ? "" : " (" + record.detail + ")") +
+                     ", simulated " + fixed(record.t_end, 2) + " s, real-time factor " + fixed(wall > 0 ? record.t_end / wall : 0, 1) +
+                     (last ? "" : ", " + eta_text(wall / done * (total - done))));
   };
   return navfn::run_rounds(s, planned.rounds, executor);
 }
@@ -174,18 +192,28 @@ verify::Report verify_rounds(const scenario::Scenario& s, const PlannedRounds& p
 
 RunResult run(const scenario::Scenario& s, const Options& options) {
   require_valid(options);
+  const auto say = [&](const std::string& line) {
+    if (options.progress) options.progress(line);
+  };
   const auto start = Clock::now();
   RunResult result;
   StageTimes wall;
+  if (s.rounds.empty()) say("plan: building the transition system and searching the product with the tasks' automaton");
   result.planned = plan_rounds(s, options);
   wall.plan = seconds_since(start);
+  say(plan_progress(result.planned, wall.plan));
   if (!result.planned.from_plan || result.planned.plan.status == ltl::PlanStatus::kSatisfied) {
     auto t0 = Clock::now();
     result.trajectory = simulate(s, result.planned, options);
     wall.simulate = seconds_since(t0);
+    say("verify: strict verification of " + plural(result.trajectory.rounds.size(), "round") + ", " +
+        grouped(result.trajectory.samples.size()) + " samples");
     t0 = Clock::now();
     result.verdict = verify_rounds(s, result.planned, result.trajectory);
     wall.verify = seconds_since(t0);
+    const verify::Report& verdict = *result.verdict;
+    say(std::string("verify: ") + verify::verdict_name(verdict.verdict) + ", " + plural(verdict.violations.size(), "violation") + ", " +
+        std::to_string(verdict.unproven.size()) + " unproven, in " + fixed(wall.verify, 1) + " s");
   }
   result.report = summarize(s, result);
   wall.total = seconds_since(start);
@@ -218,8 +246,11 @@ void write_run(OutputFolder& out, const scenario::Scenario& s, const Options& op
     write_file_atomically(out.file("verify.json"), verify::report_json(*run.verdict));
   }
   const auto figures_start = Clock::now();
-  const FigureList drawn = figures ? figures->draw(s, run, ts_dot, out) : FigureList{};
+  const FigureList drawn = figures ? figures->draw(s, run, ts_dot, out, options.progress) : FigureList{};
   run.report.wall.figures = seconds_since(figures_start);
+  if (figures && options.progress)
+    options.progress("figures: " + plural(drawn.files.size(), "file") + " in " + fixed(run.report.wall.figures, 1) + " s" +
+                     (drawn.notes.empty() ? "" : ", " + plural(drawn.notes.size(), "note") + " in report.md"));
   timing["figures"] = run.report.wall.figures;
   run.report.wall.total += seconds_since(start);
   timing["total"] = run.report.wall.total;

@@ -28,7 +28,9 @@ struct Options {
   int cycles = 2;  ///< executions of the plan's suffix after its prefix (1 to 1000)
   /// Plan against this HOA v1 automaton instead of translating the tasks (empty: translate them).
   std::filesystem::path automaton;
-  /// Progress lines (round i of n, simulated time, real-time factor); empty = silent.
+  /// Progress lines, one per event of every stage: planning (start, outcome), each round (its index
+  /// as in report.md, k of n, simulated time, real-time factor, ETA), verification (start, verdict),
+  /// each figure and the video's frames (with ETAs), and the figures' total; empty = silent.
   std::function<void(const std::string&)> progress;
 };
 
@@ -122,7 +124,9 @@ struct FigureList {
 class FigureDrawer {
  public:
   virtual ~FigureDrawer() = default;
-  virtual FigureList draw(const scenario::Scenario& scenario, const RunResult& run, const std::string& ts_dot, OutputFolder& out) = 0;
+  /// `progress` (may be empty) takes a line per figure and for the video's frames, with an ETA.
+  virtual FigureList draw(const scenario::Scenario& scenario, const RunResult& run, const std::string& ts_dot, OutputFolder& out,
+                          const std::function<void(const std::string&)>& progress) = 0;
 };
 
 /// The edge: writes plan.json and ts.dot (planned runs), trajectory.csv with its sidecar and

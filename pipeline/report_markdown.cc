@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ltl/planning/plan_io.h"
 #include "ltl/planning/planner.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
@@ -10,25 +11,7 @@
 
 namespace ferry::pipeline {
 
-std::string fixed(double value, int digits) {
-  if (!std::isfinite(value)) return "–";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
-
 namespace {
-
-std::string state_text(const ltl::PlanningProblem& problem, const DiscreteState& state) {
-  std::string text = "(";
-  for (int region : state.agent_region) text += problem.regions[region] + ", ";
-  for (int region : state.object_region) text += problem.regions[region] + ", ";
-  for (std::size_t i = 0; i < state.grasp.size(); ++i)
-    text += "AG" + std::to_string(i + 1) + "," + std::to_string(state.grasp[i] + 1) + (i + 1 < state.grasp.size() ? ", " : "");
-  return text + ")";
-}
-
-std::string plural(std::size_t n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
 // Advice for each outcome that is not a pass, so that every report says what to try next.
 std::string what_to_try(const PlannedRounds& planned, const scenario::Trajectory& trajectory, const Report& summary) {
@@ -81,8 +64,9 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << summary.failure << "\n\n";
   if (const std::string advice = what_to_try(planned, trajectory, summary); !advice.empty()) md << "**What to try:** " << advice << "\n\n";
   md << "Scenario `" << s.source.filename().string() << "` (seed " << s.simulation.seed << "): " << plural(s.agents.size(), "agent") << ", "
-     << plural(s.objects.size(), "object") << ", " << plural(s.regions.size(), "region") << "; kappa " << s.control.kappa << ", k " << s.control.k
-     << ", d " << s.control.d << "; dt " << s.simulation.dt << " s, epsilon " << s.simulation.epsilon << " m.\n\n";
+     << plural(s.objects.size(), "object") << ", " << plural(s.regions.size(), "region") << "; kappa " << short_number(s.control.kappa) << ", k "
+     << short_number(s.control.k) << ", d " << short_number(s.control.d) << "; dt " << short_number(s.simulation.dt) << " s, epsilon "
+     << short_number(s.simulation.epsilon) << " m.\n\n";
   for (const scenario::Agent& a : s.agents) md << "- agent " << a.name << " starts in " << s.regions[a.start_region].name << (a.task.empty() ? "" : ", task `" + a.task + "`") << "\n";
   for (const scenario::Object& o : s.objects) md << "- object " << o.name << " starts in " << s.regions[o.start_region].name << (o.task.empty() ? "" : ", task `" + o.task + "`") << "\n";
   md << "\n## Plan\n\n";
@@ -93,18 +77,22 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     if (!p.automaton_source.empty())
       md << "Specification: the automaton `" << p.automaton_source << "` (`--automaton`); the tasks above are not used.\n\n";
     md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + p.message) << ".\n\n";
-    md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << p.ts.bound << ", one agent and one object per region "
-       << p.ts.occupancy << ", reachable " << p.ts.reachable << ", transitions " << p.ts.transitions << ". Büchi automaton: "
-       << p.automaton_states << " states, " << p.acceptance_sets << " acceptance sets; product states explored "
-       << p.product_states << ".\n\n";
+    md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region "
+       << grouped(p.ts.occupancy) << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions)
+       << ". Büchi automaton: " << p.automaton_states << " states, " << p.acceptance_sets << " acceptance sets; product states explored "
+       << grouped(p.product_states) << ".\n\n";
     if (p.status == ltl::PlanStatus::kSatisfied) {
-      md << "Cost: prefix " << p.prefix_cost << " + beta " << p.beta << " x suffix " << p.suffix_cost << " = " << p.total_cost << ".\n\n";
-      md << "Prefix: ";
-      for (const DiscreteState& st : p.prefix) md << state_text(planned.problem, st) << " ";
-      md << "\n\nSuffix (repeated): ";
-      for (const DiscreteState& st : p.suffix) md << state_text(planned.problem, st) << " ";
-      md << "\n\nExecuted: the prefix, then the suffix " << cycles << (cycles == 1 ? " time" : " times") << ": "
-         << summary.rounds_planned << " rounds in all.\n\n";
+      md << "Cost: prefix " << short_number(p.prefix_cost) << " + beta " << short_number(p.beta) << " x suffix " << short_number(p.suffix_cost)
+         << " = " << short_number(p.total_cost) << ".\n\n";
+      // The plan as rounds of actions, named as the planner names them (p<i>, s<i>; plan.json, Fig. 3).
+      std::vector<Round> prefix, suffix;
+      ltl::plan_rounds(p, prefix, suffix);
+      md << "Prefix, " << plural(prefix.size(), "round") << (prefix.empty() ? "." : ":") << "\n\n";
+      for (std::size_t r = 0; r < prefix.size(); ++r) md << "- p" << r << ": " << scenario::describe_round(s, prefix[r]) << "\n";
+      md << (prefix.empty() ? "" : "\n") << "Suffix, " << plural(suffix.size(), "round") << ", repeated:\n\n";
+      for (std::size_t r = 0; r < suffix.size(); ++r) md << "- s" << r << ": " << scenario::describe_round(s, suffix[r]) << "\n";
+      md << "\nExecuted: the prefix, then the suffix " << cycles << (cycles == 1 ? " time" : " times") << ": "
+         << summary.rounds_planned << " rounds in all (numbered from 0 below, as in the progress display).\n\n";
     }
   }
   md << "## Rounds\n\n";
@@ -143,7 +131,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     for (std::size_t v = 0; v < shown; ++v) {
       const verify::Violation& x = verdict->violations[v];
       md << "- " << x.clause << " in round " << x.round << " at t = " << fixed(x.t_worst, 3) << " s: " << x.quantity << " "
-         << x.value << " (needs >= " << x.threshold << ") " << x.detail << "\n";
+         << short_number(x.value) << " (needs >= " << short_number(x.threshold) << ") " << x.detail << "\n";
     }
     if (shown < verdict->violations.size()) md << "- … see verify.json for all\n";
     md << "\n";

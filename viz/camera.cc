@@ -54,15 +54,25 @@ Eigen::Vector3d Camera::project(const Vec3& p_W, int width, int height) const {
 }
 
 Camera Camera::top_down(const geometry::Ball& region, double aspect, double margin) {
-  FERRY_CHECK(aspect > 0 && margin >= 0);
+  FERRY_CHECK(aspect > 0);
+  return top_down_within(region, aspect, 1, {0, 0, aspect, 1}, margin);
+}
+
+Camera Camera::top_down_within(const geometry::Ball& region, double width, double height, const PixelRect& within,
+                               double margin) {
+  FERRY_CHECK(width > 0 && height > 0 && within.width > 0 && within.height > 0 && margin >= 0);
   const double r = region.radius * (1 + margin);
+  // The ball must fit both vertically and horizontally in `within`: pixels per metre.
+  const double scale = std::min(within.width, within.height) / (2 * r);
+  // The ball's centre goes to the centre of `within`: the picture's centre (the target) is that far
+  // off it, y flipped (pixels grow downwards, the world's y upwards).
+  const double dx = within.x + within.width / 2 - width / 2, dy = within.y + within.height / 2 - height / 2;
   Camera camera;
   camera.projection = Projection::kOrthographic;
-  camera.target = region.center;
-  camera.eye = region.center + Vec3(0, 0, 4 * r);
+  camera.target = region.center + Vec3(-dx / scale, dy / scale, 0);
+  camera.eye = camera.target + Vec3(0, 0, 4 * r);
   camera.up = Vec3::UnitY();
-  // The ball must fit both vertically and horizontally.
-  camera.half_height = aspect >= 1 ? r : r / aspect;
+  camera.half_height = height / (2 * scale);
   camera.near_plane = r;
   camera.far_plane = 7 * r;
   return camera;

@@ -36,6 +36,14 @@ struct Camera {
   /// Orthographic view straight down the −z axis onto `region` (x to the right, y up), with the whole
   /// ball plus `margin` (a fraction of its radius) visible at the given aspect ratio.
   static Camera top_down(const geometry::Ball& region, double aspect, double margin = 0.08);
+  /// A part of a picture in pixels (x to the right, y down from the top-left corner).
+  struct PixelRect {
+    double x = 0, y = 0, width = 0, height = 0;
+  };
+  /// The same view for a `width` × `height` picture with the ball (plus `margin`) fitted into and
+  /// centred in the part `within`, which leaves the rest of the picture free (for a title or legend).
+  static Camera top_down_within(const geometry::Ball& region, double width, double height, const PixelRect& within,
+                                double margin = 0.08);
   /// Perspective view of `region` from the direction given by `azimuth` (rad, from +x towards +y) and
   /// `elevation` (rad above the x–y plane), at the distance where the ball just fits, plus `margin`.
   static Camera perspective(const geometry::Ball& region, double aspect, double azimuth = -1.9,

@@ -137,6 +137,18 @@ std::vector<Vec3> snapshot_points(const scenario::Scenario& s, const PathPoints&
   return points;
 }
 
+// Top-down over the workspace, fitted into the part of the picture that the scene's title (above)
+// and legend (at the right) leave free, so that neither covers the workspace's rim. A picture too
+// small for that gets the whole of it.
+Camera clear_top_down(const scenario::Scenario& s, const DrawScene& scene, int width, int height) {
+  const internal::OverlayLayout layout = internal::overlay_layout(scene, height);
+  double right = layout.legend.width > 0 ? width - layout.legend.width - 2.0 * layout.margin : width;
+  double top = layout.title_bottom;
+  if (right < width / 2.0) right = width;
+  if (top > height / 4.0) top = 0;
+  return Camera::top_down_within(s.workspace, width, height, {0, top, right, height - top});
+}
+
 std::string round_title(const scenario::Scenario& s, const Trajectory& trajectory, int round) {
   const std::string what = describe_round(s, trajectory, round);
   return "Round " + std::to_string(round) + (what.empty() ? "" : ": " + what);
@@ -194,7 +206,14 @@ Image render_round_paths(const scenario::Scenario& s, const Trajectory& trajecto
                 " to " + format("%.2f s)", trajectory.samples[end - 1].t);
   scene.legend = path_legend(s, options.base_paths);
   Renderer renderer(options.width, options.height, options.supersample);
-  return renderer.render(scene, Camera::top_down(s.workspace, double(options.width) / options.height));
+  return renderer.render(scene, clear_top_down(s, scene, options.width, options.height));
+}
+
+Camera round_paths_camera(const scenario::Scenario& s, const FigureOptions& options) {
+  DrawScene layout;
+  layout.title = "Round";  // only whether there is one matters
+  layout.legend = path_legend(s, options.base_paths);
+  return clear_top_down(s, layout, options.width, options.height);
 }
 
 Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& trajectory, const std::vector<int>& rounds,
@@ -258,8 +277,9 @@ struct TrajectoryAnimation::Impl {
 
   Impl(const scenario::Scenario& scenario, const Trajectory& t, const FigureOptions& o, const VideoOptions& v)
       : s(scenario), trajectory(t), video(v), options(o), world(scenario), renderer(o.width, o.height, o.supersample) {
-    const double aspect = double(o.width) / o.height;
-    camera = v.top_down ? Camera::top_down(s.workspace, aspect) : Camera::perspective(s.workspace, aspect);
+    DrawScene titled;
+    titled.title = "t";  // every frame has one
+    camera = v.top_down ? clear_top_down(s, titled, o.width, o.height) : Camera::perspective(s.workspace, double(o.width) / o.height);
     SceneOptions look;
     look.ellipsoids = o.ellipsoids;
     world.add_environment(environment, look);
@@ -345,7 +365,7 @@ TrajectoryVideo::TrajectoryVideo(const std::filesystem::path& path, const scenar
 
 TrajectoryVideo::~TrajectoryVideo() = default;
 
-VideoReport TrajectoryVideo::write() {
+VideoReport TrajectoryVideo::write(const std::function<void(int, int)>& on_frame) {
   TrajectoryAnimation& animation = impl_->animation;
   VideoFile& file = impl_->file;
   // Frame f is converted and handed to the encoder on a second thread while frame f + 1 renders:
@@ -357,6 +377,7 @@ VideoReport TrajectoryVideo::write() {
     if (encoded.valid()) encoded.get();  // rethrows the encoder's error, if any
     encoding = std::move(rendered);
     encoded = std::async(std::launch::async, [&file, &encoding] { file.add(encoding); });
+    if (on_frame) on_frame(f + 1, animation.frames());
   }
   if (encoded.valid()) encoded.get();
   file.finish();

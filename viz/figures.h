@@ -3,12 +3,14 @@
 // workspace (Fig. 2), snapshots of chosen rounds (Fig. 4), time series of φ, V and the clearance,
 // and an animation of the whole run. Figure 3 (the transition system) is in viz/ts_graph.h.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
+#include "viz/camera.h"
 #include "viz/image.h"
 
 namespace ferry::viz {
@@ -37,17 +39,27 @@ std::string describe_round(const scenario::Scenario& scenario, const scenario::T
 /// faintly at its start), a legend and a title.
 Image render_round_paths(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory, int round,
                          const FigureOptions& options);
+/// Fig. 2's camera: top-down, with the workspace fitted into the part of the picture that the title
+/// (above) and the legend (at the right) leave free.
+Camera round_paths_camera(const scenario::Scenario& scenario, const FigureOptions& options);
 
 /// Fig. 4: one row per round, three perspective panels each (start, middle and end of the round),
 /// with the paths travelled so far.
 Image render_round_snapshots(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
                              const std::vector<int>& rounds, const FigureOptions& options);
 
-/// φ(t), V(t) and the minimum clearance between bodies (viz/clearance.h) over the whole trajectory,
+/// φ(t), V(t) and the clearances (viz/clearance.h: the smallest gap between two bodies, and to the
+/// workspace boundary, with a red line at 0 for contact and a legend) over the whole trajectory,
 /// three stacked plots with axes, ticks and labels; rounds are marked by alternating bands.
 /// Drawn in 2-D only (no OpenGL needed).
 Image render_timeseries(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
                         const FigureOptions& options);
+/// The time series' caption for a report: what each plot and line shows.
+inline constexpr const char* kTimeseriesCaption =
+    "phi(t) and V(t) of each round (undefined, so not drawn, in grasp and release rounds), and the clearances: green the "
+    "smallest gap between two bodies (an agent and the object it holds count as one body), brown the smallest margin of "
+    "any body inside the workspace, the red line at 0 contact (reached when a grasper touches its object); rounds as "
+    "alternating bands";
 
 /// The most frames one video may have: 30 min of video at 30 fps.
 inline constexpr int kMaxVideoFrames = 54000;
@@ -101,7 +113,8 @@ class TrajectoryVideo {
   TrajectoryVideo(const TrajectoryVideo&) = delete;
   TrajectoryVideo& operator=(const TrajectoryVideo&) = delete;
 
-  VideoReport write();
+  /// `on_frame(done, frames)`, when given, is called after each frame is rendered.
+  VideoReport write(const std::function<void(int, int)>& on_frame = {});
 
  private:
   struct Impl;

@@ -21,6 +21,8 @@ const cv::Scalar kAxis(60, 60, 60);
 const cv::Scalar kGrid(225, 225, 225);
 const cv::Scalar kBand(244, 240, 236);
 constexpr int kShift = 4;  // sub-pixel precision of the curves (1/16 px)
+const Color kBoundaryColor{0.55, 0.42, 0.25};
+const Color kContactColor{0.82, 0.16, 0.16};
 
 struct Range {
   double lo = 0, hi = 1;
@@ -124,21 +126,20 @@ Image render_timeseries(const scenario::Scenario& s, const scenario::Trajectory&
   // More samples than pixel columns add nothing to a line plot; the clearance is costly per sample.
   const std::size_t n = trajectory.samples.size();
   const std::size_t stride = std::max<std::size_t>(1, n / (2 * static_cast<std::size_t>(W)));
-  std::vector<double> t, phi, V, clearance;
-  for (std::size_t k = 0; k < n; k += stride) {
-    const scenario::TrajectorySample& sample = trajectory.samples[k];
+  std::vector<double> t, phi, V, between_bodies, to_boundary;
+  auto add = [&](const scenario::TrajectorySample& sample) {
     t.push_back(sample.t);
     phi.push_back(sample.phi);
     V.push_back(sample.V);
-    clearance.push_back(min_body_clearance(s, sample));
-  }
-  if ((n - 1) % stride != 0) {
-    const scenario::TrajectorySample& last = trajectory.samples.back();
-    t.push_back(last.t);
-    phi.push_back(last.phi);
-    V.push_back(last.V);
-    clearance.push_back(min_body_clearance(s, last));
-  }
+    const Clearances c = clearances(s, sample);
+    between_bodies.push_back(c.between_bodies);
+    to_boundary.push_back(c.to_workspace_boundary);
+  };
+  for (std::size_t k = 0; k < n; k += stride) add(trajectory.samples[k]);
+  if ((n - 1) % stride != 0) add(trajectory.samples.back());
+  // The clearance plot's range covers both of its curves.
+  std::vector<double> clearance = between_bodies;
+  clearance.insert(clearance.end(), to_boundary.begin(), to_boundary.end());
 
   cv::Mat canvas(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const double text_px = std::max(11.0, H / 60.0);
@@ -152,11 +153,27 @@ Image render_timeseries(const scenario::Scenario& s, const scenario::Trajectory&
   std::vector<Axes> axes;
   const std::vector<const std::vector<double>*> series = {&phi, &V, &clearance};
   const char* names[] = {"phi(t)  (navigation function, eq. 5)", "V(t)  (Lyapunov function of Lemma 1, J: k r0 phi + kinetic energy)",
-                         "minimum clearance between bodies (m)"};
+                         "clearance (m): the smallest gap between two bodies, and to the workspace boundary"};
   const Color colors[] = {{0.12, 0.39, 0.80}, {0.58, 0.30, 0.74}, {0.17, 0.55, 0.17}};
   for (int p = 0; p < 3; ++p) {
     axes.push_back({cv::Rect(left, top + p * (plot_height + gap), W - left - right, plot_height), time,
                     data_range(*series[p], p == 2)});
+  }
+  // What the clearance plot's lines are; with a single body (one agent, perhaps holding its object)
+  // there is no pair, and the legend says so instead of leaving the plot unexplained. The plot's
+  // range grows upwards so that the legend, at its top right, covers no curve.
+  const bool pairs = std::any_of(between_bodies.begin(), between_bodies.end(), [](double v) { return std::isfinite(v); });
+  const std::vector<LegendEntry> legend = {
+      {pairs ? "between two bodies (a held object is part of its agent)" : "between two bodies: none, there is only one body",
+       colors[2], LegendEntry::Kind::kLine, MarkerShape::kCircle},
+      {"to the workspace boundary", kBoundaryColor, LegendEntry::Kind::kLine, MarkerShape::kCircle},
+      {"0: contact (a grasp touches its object)", kContactColor, LegendEntry::Kind::kLine, MarkerShape::kCircle}};
+  const double legend_text_px = text_px * 0.85;
+  const int legend_room = internal::legend_size(legend, legend_text_px).height + 8;
+  Axes& clearance_axes = axes[2];
+  if (legend_room < plot_height / 2) {
+    const Range& y = clearance_axes.y;
+    clearance_axes.y.hi = y.lo + (y.hi - y.lo) * plot_height / (plot_height - legend_room);
   }
 
   // Alternate rounds get a band behind every plot; the round index sits above the first plot.
@@ -179,8 +196,11 @@ Image render_timeseries(const scenario::Scenario& s, const scenario::Trajectory&
   for (int p = 0; p < 3; ++p) draw_frame(canvas, axes[p], names[p], text_px, p == 2);
   // Clearance 0 is contact: a red line marks it.
   const cv::Point2d zero0 = axes[2].to_pixel(time.lo, 0), zero1 = axes[2].to_pixel(time.hi, 0);
-  cv::line(canvas, fixed(zero0), fixed(zero1), cv::Scalar(40, 40, 210), 1, cv::LINE_AA, kShift);
-  for (int p = 0; p < 3; ++p) draw_curve(canvas, axes[p], t, *series[p], colors[p], 2);
+  cv::line(canvas, fixed(zero0), fixed(zero1), internal::to_scalar(kContactColor), 1, cv::LINE_AA, kShift);
+  for (int p = 0; p < 2; ++p) draw_curve(canvas, axes[p], t, *series[p], colors[p], 2);
+  draw_curve(canvas, axes[2], t, to_boundary, kBoundaryColor, 2);
+  draw_curve(canvas, axes[2], t, between_bodies, colors[2], 2);
+  internal::draw_legend(canvas, legend, {clearance_axes.box.x + clearance_axes.box.width - 4, clearance_axes.box.y + 4}, legend_text_px);
 
   internal::draw_text(canvas, "t (s)", {W / 2.0, H - text_px * 1.2}, text_px, kText, true);
   internal::draw_text(canvas, s.name + ": phi, V and clearance over time (bands: rounds)", {W / 2.0, text_px * 1.7},

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -241,6 +242,10 @@ std::string state_label(const ltl::PlanningProblem& problem, const DiscreteState
 
 }  // namespace
 
+bool drawable_whole(const ltl::TsCounts& ts) {
+  return ts.reachable <= static_cast<std::uint64_t>(kMaxDrawnStates) && ts.transitions <= static_cast<std::uint64_t>(kMaxDrawnEdges);
+}
+
 TsGraphSummary render_transition_system_text(const std::string& text, const std::string& dot_name,
                                              const std::filesystem::path& plan_path, const std::filesystem::path& output) {
   return render_dot(text, dot_name, plan_path, output,
@@ -254,16 +259,31 @@ TsGraphSummary render_transition_system(const std::filesystem::path& dot_path, c
 
 NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& problem, const ltl::Plan& plan,
                                                const std::filesystem::path& output) {
-  FERRY_CHECK(plan.status == ltl::PlanStatus::kSatisfied && !plan.suffix.empty());
+  require_input(plan.status == ltl::PlanStatus::kSatisfied && !plan.suffix.empty(),
+                output.string() + ": the plan's neighbourhood needs a satisfied plan (got status " + ltl::status_name(plan.status) + ")");
   ltl::TransitionSystem ts = ltl::transition_system_for(problem);
-  const ltl::TsCounts counts = ts.counts();  // explores every state, so find() knows the plan's
+  ltl::TsCounts counts;
+  try {
+    counts = ts.counts();  // explores every state, so find() knows the plan's
+  } catch (const ltl::BudgetExceeded& exceeded) {
+    throw InputError(output.string() + ": the transition system is too large to explore (" + exceeded.what() + ")");
+  }
+  require_input(plan.ts.reachable == counts.reachable && plan.ts.transitions == counts.transitions,
+                output.string() + ": the plan was made for a transition system of " + std::to_string(plan.ts.reachable) + " states and " +
+                    std::to_string(plan.ts.transitions) + " transitions, this one has " + std::to_string(counts.reachable) + " and " +
+                    std::to_string(counts.transitions));
   NeighbourhoodSummary summary;
   summary.reachable = counts.reachable;
   summary.transitions = counts.transitions;
   // The plan's run of state ids: prefix, one cycle, and back to the cycle's start.
   std::vector<int> run;
-  for (const DiscreteState& state : plan.prefix) run.push_back(*ts.find(state));
-  for (const DiscreteState& state : plan.suffix) run.push_back(*ts.find(state));
+  const auto id_of = [&](const DiscreteState& state) {
+    const std::optional<int> id = ts.find(state);
+    require_input(id.has_value(), output.string() + ": the plan's state " + state_label(problem, state) + " is not a reachable state of the transition system");
+    return *id;
+  };
+  for (const DiscreteState& state : plan.prefix) run.push_back(id_of(state));
+  for (const DiscreteState& state : plan.suffix) run.push_back(id_of(state));
   run.push_back(run[plan.prefix.size()]);
   std::vector<int> plan_states;  // in order of first appearance
   std::map<int, bool> on_cycle;

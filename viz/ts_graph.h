@@ -21,6 +21,10 @@ namespace ferry::viz {
 inline constexpr int kMaxDrawnStates = 100;
 inline constexpr int kMaxDrawnEdges = 150;
 
+/// True when Graphviz may draw the whole reachable TS of these counts (self-loops are not drawn);
+/// beyond kMaxDrawnStates or kMaxDrawnEdges, Fig. 3 is the plan's neighbourhood instead.
+bool drawable_whole(const ltl::TsCounts& ts);
+
 struct TsGraphSummary {
   int states = 0;              ///< nodes of the graph
   int transitions = 0;         ///< edges between distinct states
@@ -50,7 +54,9 @@ TsGraphSummary render_transition_system_text(const std::string& dot_text, const 
 /// and of each plan state up to kNeighbourhoodSuccessors direct successors outside the plan (grey, in
 /// the TS's deterministic successor order), then one dashed node saying how many successors are left
 /// out; within kMaxDrawnStates nodes and kMaxDrawnEdges edges (a plan of more than half as many
-/// states is refused, as a whole graph would be). `plan` must be satisfied and from `problem`.
+/// states is refused, as a whole graph would be). `plan` must be satisfied; a plan whose TS counts
+/// or states are not those of `problem`'s TS (a plan.json made for another scenario) throws
+/// ferry::InputError naming `output`.
 inline constexpr int kNeighbourhoodSuccessors = 3;
 struct NeighbourhoodSummary {
   int plan_states = 0;               ///< distinct states of the prefix and cycle

@@ -103,6 +103,43 @@ TEST(RenderFig3, FromThePlanAloneMatchesTheDotFile) {
   EXPECT_NE(other.err.find("plan.json: regions do not match the scenario"), std::string::npos) << other.err;
   EXPECT_FALSE(fs::exists(scratch.path() / "x.svg"));
 }
+
+// Beyond Graphviz's limits (168 reachable states and 4,728 transitions here, the size of issue 16's
+// 3-agent scenario) `render --figure fig3` draws the plan's neighbourhood, as `ferry run` does; without
+// a plan it says what to give instead of failing in Graphviz.
+TEST(RenderFig3, LargeSystemDrawsThePlansNeighbourhood) {
+  const ScratchFolder scratch("render_fig3_large");
+  const std::string models = (fs::path(FERRY_ASSETS_DIR) / "models").string();
+  std::ofstream(scratch.path() / "three.yaml")
+      << "name: three-agents\n"
+         "workspace: {center: [0, 0, 0], radius: 7.0}\n"
+         "regions:\n"
+         "  - {name: pi1, center: [3.5, 0, 0.2], radius: 1.0}\n"
+         "  - {name: pi2, center: [0, 3.5, 0.2], radius: 1.0}\n"
+         "  - {name: pi3, center: [-3.5, 0, 0.2], radius: 1.0}\n"
+         "  - {name: pi4, center: [0, -3.5, 0.2], radius: 1.0}\n"
+         "agents:\n"
+         "  - {name: a1, model: " << models << "/paper_agent.urdf, start: pi1, labels: {pi3: [far]}, task: \"F far\"}\n"
+         "  - {name: a2, model: " << models << "/paper_agent.urdf, start: pi2}\n"
+         "  - {name: a3, model: " << models << "/paper_agent.urdf, start: pi3}\n"
+         "objects:\n"
+         "  - {name: o1, model: " << models << "/cube_0.1.urdf, start: pi4, labels: {pi2: [goal]}, task: \"F goal\"}\n";
+  const ProcessResult planned = run_ferry({"plan", "three.yaml", "--no-timing", "-o", "plan.json"}, scratch.path());
+  ASSERT_EQ(planned.exit_code, 0) << planned.out << planned.err;
+  const ProcessResult drawn = run_ferry({"render", "three.yaml", "--plan", "plan.json", "--figure", "fig3", "-o", "fig3.svg"}, scratch.path());
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.out << drawn.err;
+  EXPECT_NE(drawn.out.find("wrote fig3.svg: the plan's neighbourhood"), std::string::npos) << drawn.out;
+  EXPECT_NE(drawn.out.find("the TS has 168 reachable states and 4728 transitions"), std::string::npos) << drawn.out;
+  EXPECT_NE(slurp(scratch.path() / "fig3.svg").find("more successors"), std::string::npos);
+
+  const ProcessResult unplanned = run_ferry({"render", "three.yaml", "--figure", "fig3", "-o", "bare.svg"}, scratch.path());
+  EXPECT_EQ(unplanned.exit_code, 2) << unplanned.out << unplanned.err;
+  EXPECT_NE(unplanned.err.find("three.yaml: the transition system has 168 reachable states and 4728 transitions, more than Graphviz "
+                               "draws readably (100 states, 150 transitions): give --plan PLAN.json"),
+            std::string::npos)
+      << unplanned.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "bare.svg"));
+}
 #endif
 
 }  // namespace

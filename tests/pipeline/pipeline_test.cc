@@ -10,6 +10,7 @@
 
 #include "common/errors.h"
 #include "common/output_folder.h"
+#include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 #include "scenario/scenario.h"
 #include "support/scratch_folder.h"
@@ -43,7 +44,9 @@ scenario::Scenario hurried() { return variant("paper_sec5_ltl.yaml", "max_round_
 // Stands in for the viz glue: writes one file and records what it was given.
 class RecordingDrawer : public FigureDrawer {
  public:
-  FigureList draw(const scenario::Scenario&, const RunResult& run, const std::string& ts_dot, OutputFolder& out) override {
+  FigureList draw(const scenario::Scenario&, const RunResult& run, const std::string& ts_dot, OutputFolder& out,
+                  const std::function<void(const std::string&)>& progress) override {
+    if (progress) progress("test figure");
     ++calls;
     dot = ts_dot;
     rounds_seen = static_cast<int>(run.trajectory.rounds.size());
@@ -135,9 +138,14 @@ TEST(Pipeline, WriteRunPutsEveryOutputAtTheEdgeAndCallsTheDrawer) {
   std::vector<std::string> progress;
   options.progress = [&](const std::string& line) { progress.push_back(line); };
   RunResult result = run(s, options);
-  ASSERT_EQ(progress.size(), 1u);
-  EXPECT_NE(progress[0].find("round 1 of"), std::string::npos) << progress[0];
-  EXPECT_NE(progress[0].find("timeout"), std::string::npos) << progress[0];
+  // Every stage says what it does; rounds are numbered from 0 as in report.md, with "k of n".
+  ASSERT_EQ(progress.size(), 5u);
+  EXPECT_EQ(progress[0].rfind("plan: building the transition system", 0), 0u) << progress[0];
+  EXPECT_EQ(progress[1].rfind("plan: satisfied in ", 0), 0u) << progress[1];
+  EXPECT_NE(progress[1].find("transition system 8 states, 16 transitions"), std::string::npos) << progress[1];
+  EXPECT_EQ(progress[2].rfind("round 0 (1 of " + std::to_string(result.planned.rounds.size()) + ", prefix): timeout", 0), 0u) << progress[2];
+  EXPECT_EQ(progress[3], "verify: strict verification of 1 round, " + grouped(result.trajectory.samples.size()) + " samples");
+  EXPECT_EQ(progress[4].rfind("verify: ", 0), 0u) << progress[4];
   EXPECT_TRUE(fs::is_empty(scratch.path()));  // nothing written by the run itself
 
   RecordingDrawer drawer;
@@ -148,6 +156,9 @@ TEST(Pipeline, WriteRunPutsEveryOutputAtTheEdgeAndCallsTheDrawer) {
     out.commit();
   }
   EXPECT_EQ(drawer.calls, 1);
+  ASSERT_EQ(progress.size(), 7u);
+  EXPECT_EQ(progress[5], "test figure");  // the drawer's own lines, then the stage's total
+  EXPECT_EQ(progress[6].rfind("figures: 1 file in ", 0), 0u) << progress[6];
   EXPECT_EQ(drawer.rounds_seen, 1);
   EXPECT_EQ(drawer.dot, slurp(target / "ts.dot"));
   EXPECT_NE(drawer.dot.find("digraph"), std::string::npos);

@@ -16,6 +16,7 @@
 #include "support/scratch_folder.h"
 #include "synthetic_trajectory.h"
 #include "viz/camera.h"
+#include "viz/internal/overlay.h"
 #include "viz/renderer.h"
 #include "viz/scenario_scene.h"
 #include "viz_test_support.h"
@@ -56,7 +57,7 @@ TEST_F(Figures, RoundPathsShowRegionsPathsAndBackground) {
   ASSERT_EQ(image.height, 720);
   EXPECT_GT(testing::distinct_colours(image), 200);
 
-  const Camera camera = Camera::top_down(scenario_->workspace, 1280.0 / 720.0);
+  const Camera camera = round_paths_camera(*scenario_, options);
   auto pixel = [&](const Vec3& p_W) {
     const Eigen::Vector3d p = camera.project(p_W, image.width, image.height);
     return image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
@@ -85,6 +86,61 @@ TEST_F(Figures, RoundPathsShowRegionsPathsAndBackground) {
   const Vec3 on_path = scene.end_effector_position(2, trajectory_->samples[quarter].q[2]);
   const auto path_pixel = pixel(on_path);
   EXPECT_LE(colour_distance(path_pixel, agent_color(2)), kColourTolerance) << describe(path_pixel);
+}
+
+// Neither the title nor the legend covers the workspace (issue 16): the workspace's disc lies below
+// the title's line and left of the legend box, whose left edge is its grey frame on its top row.
+TEST_F(Figures, RoundPathsKeepTitleAndLegendOffTheWorkspace) {
+  FigureOptions options;
+  const Image image = render_round_paths(*scenario_, *trajectory_, 0, options);
+  const Camera camera = round_paths_camera(*scenario_, options);
+  const geometry::Ball& w = scenario_->workspace;
+  const Eigen::Vector3d top = camera.project(w.center + Vec3(0, w.radius, 0), image.width, image.height);
+  const Eigen::Vector3d right = camera.project(w.center + Vec3(w.radius, 0, 0), image.width, image.height);
+  DrawScene titled;
+  titled.title = "Round 0";
+  const internal::OverlayLayout layout = internal::overlay_layout(titled, image.height);
+  EXPECT_GT(top.y(), layout.title_bottom);
+  int legend_left = -1;
+  for (int x = image.width / 2; x < image.width && legend_left < 0; ++x) {
+    bool frame = true;
+    for (int k = 0; k < 20 && frame; ++k)
+      frame = x + k < image.width && colour_distance(image.pixel(x + k, layout.margin), Color{90 / 255.0, 90 / 255.0, 90 / 255.0}) <= 25;
+    if (frame) legend_left = x;
+  }
+  ASSERT_GT(legend_left, 0) << "no legend frame found on row " << layout.margin;
+  EXPECT_LT(right.x(), legend_left);
+}
+
+// One agent holding its object is a single body: the clearance plot still shows the margin to the
+// workspace boundary (brown) instead of being empty (issue 16).
+TEST_F(Figures, TimeseriesOfASingleBodyShowsTheWorkspaceMargin) {
+  const std::filesystem::path models = std::filesystem::path(FERRY_ASSETS_DIR) / "models";
+  const scenario::Scenario alone = scenario::load_scenario_text(
+      "name: alone\n"
+      "workspace: {center: [0, 0, 0], radius: 10.0}\n"
+      "regions:\n"
+      "  - {name: pi1, center: [-4, -4.5, 0.2], radius: 1.0}\n"
+      "  - {name: pi2, center: [4, 4.5, 0.2], radius: 1.0}\n"
+      "checks: {region_workspace_clearance: false}\n"
+      "agents:\n"
+      "  - {name: a1, model: " + (models / "paper_agent.urdf").string() + ", start: pi1}\n"
+      "objects:\n"
+      "  - {name: o1, model: " + (models / "cube_0.1.urdf").string() + ", start: pi1}\n"
+      "grasped: {a1: o1}\n"
+      "rounds:\n"
+      "  - {a1: {transport: o1, to: pi2}}\n",
+      std::filesystem::path(FERRY_ASSETS_DIR) / "scenarios" / "alone.yaml");
+  FigureOptions options;
+  options.width = 900;
+  options.height = 700;
+  const Image image = render_timeseries(alone, testing::synthetic_trajectory(alone), options);
+  testing::save_for_inspection(image, "timeseries_one_body");
+  const Color boundary{0.55, 0.42, 0.25};  // timeseries.cc's colour of the workspace margin
+  int brown = 0;
+  for (int y = 2 * image.height / 3; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) brown += colour_distance(image.pixel(x, y), boundary) <= kColourTolerance;
+  EXPECT_GT(brown, 300) << "the clearance plot has no workspace-margin curve";
 }
 
 TEST_F(Figures, EllipsoidSwitchChangesTheBodiesOnly) {

@@ -193,5 +193,32 @@ TEST_F(TsGraph, LargeSystemGetsThePlansNeighbourhood) {
   testing::save_for_inspection(read_image(folder_ / "fig3_neighbourhood.png"), "fig3_neighbourhood");
 }
 
+// A plan made for another transition system (a plan.json given to `ferry render`) is refused by
+// name, never drawn from states the TS does not have.
+TEST_F(TsGraph, NeighbourhoodRefusesAPlanOfAnotherSystem) {
+  const ltl::PlanningProblem problem = ltl::scaling_family_problem(5, 3, 2);
+  const ltl::Plan plan = ltl::plan(problem);
+  ASSERT_EQ(plan.status, ltl::PlanStatus::kSatisfied) << plan.message;
+  ltl::Plan other_counts = plan;
+  other_counts.ts.transitions += 1;
+  try {
+    render_plan_neighbourhood(problem, other_counts, folder_ / "counts.svg");
+    ADD_FAILURE() << "a plan of other TS counts was drawn";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("counts.svg: the plan was made for a transition system of"), std::string::npos) << error.what();
+  }
+  ltl::Plan other_state = plan;
+  DiscreteState& first = other_state.prefix.empty() ? other_state.suffix.front() : other_state.prefix.front();
+  first.agent_region[1] = first.agent_region[0];  // two agents in one region: no state of Def. 7 (i)
+  try {
+    render_plan_neighbourhood(problem, other_state, folder_ / "state.svg");
+    ADD_FAILURE() << "a plan with an unreachable state was drawn";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("is not a reachable state of the transition system"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(fs::exists(folder_ / "counts.svg"));
+  EXPECT_FALSE(fs::exists(folder_ / "state.svg"));
+}
+
 }  // namespace
 }  // namespace ferry::viz

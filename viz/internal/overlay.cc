@@ -80,16 +80,46 @@ void draw_marker(cv::Mat& bgr, const cv::Point2d& centre, MarkerShape shape, dou
   cv::polylines(bgr, std::vector<std::vector<cv::Point>>{polygon}, true, edge, 1, cv::LINE_AA, kShift);
 }
 
-int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px) {
-  if (entries.empty()) return 0;
-  const int row = static_cast<int>(std::lround(height_px * 1.8));
-  const int sample = static_cast<int>(std::lround(height_px * 2.2));
-  const int pad = static_cast<int>(std::lround(height_px * 0.7));
+namespace {
+
+// The legend's proportions, in units of its text height.
+struct LegendMetrics {
+  int row, sample, pad;
+  explicit LegendMetrics(double height_px)
+      : row(static_cast<int>(std::lround(height_px * 1.8))),
+        sample(static_cast<int>(std::lround(height_px * 2.2))),
+        pad(static_cast<int>(std::lround(height_px * 0.7))) {}
+};
+
+// The title's largest cap height for a legend text height.
+double title_height(double text_height) { return text_height * 1.2; }
+
+}  // namespace
+
+cv::Size legend_size(const std::vector<LegendEntry>& entries, double height_px) {
+  if (entries.empty()) return {0, 0};
+  const LegendMetrics m(height_px);
   int text_width = 0;
   for (const LegendEntry& entry : entries) text_width = std::max(text_width, text_size(entry.text, height_px).width);
-  const int box_width = pad + sample + pad + text_width + pad;
-  const int box_height = pad + row * static_cast<int>(entries.size()) + pad / 2;
-  const cv::Rect box(top_right.x - box_width, top_right.y, box_width, box_height);
+  return {m.pad + m.sample + m.pad + text_width + m.pad, m.pad + m.row * static_cast<int>(entries.size()) + m.pad / 2};
+}
+
+OverlayLayout overlay_layout(const DrawScene& scene, int rows) {
+  OverlayLayout layout;
+  layout.text_height = std::max(11.0, rows / 52.0);
+  layout.margin = static_cast<int>(std::lround(layout.text_height));
+  layout.legend = legend_size(scene.legend, layout.text_height);
+  // Descenders reach about a third of the cap height below the baseline.
+  if (!scene.title.empty()) layout.title_bottom = static_cast<int>(std::ceil(layout.margin + title_height(layout.text_height) * 1.4));
+  return layout;
+}
+
+int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px) {
+  if (entries.empty()) return 0;
+  const LegendMetrics m(height_px);
+  const int row = m.row, sample = m.sample, pad = m.pad;
+  const cv::Size size = legend_size(entries, height_px);
+  const cv::Rect box(top_right.x - size.width, top_right.y, size.width, size.height);
   // A translucent white box keeps the legend readable over any background.
   cv::Mat roi = bgr(box & cv::Rect(0, 0, bgr.cols, bgr.rows));
   const cv::Mat white(roi.size(), roi.type(), cv::Scalar::all(255));
@@ -115,7 +145,7 @@ int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv:
     }
     draw_text(bgr, entry.text, {x1 + pad, y + height_px / 2}, height_px, Color{0.1, 0.1, 0.1});
   }
-  return box_width;
+  return size.width;
 }
 
 void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project) {
@@ -129,13 +159,14 @@ void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project
     draw_text(bgr, label.text, {p.x() + label.offset_px.x(), p.y() + label.offset_px.y()}, label.height_px,
               label.color, label.centered);
   }
-  const double text_height = std::max(11.0, bgr.rows / 52.0);
-  const int margin = static_cast<int>(std::lround(text_height));
+  const OverlayLayout layout = overlay_layout(scene, bgr.rows);
+  const double text_height = layout.text_height;
+  const int margin = layout.margin;
   const int legend_width = draw_legend(bgr, scene.legend, {bgr.cols - margin, margin}, text_height);
   if (!scene.title.empty()) {
     // Left-aligned beside the legend, shrunk until it fits the width left to it.
     const double room = bgr.cols - legend_width - 3.0 * margin;
-    double height = text_height * 1.2;
+    double height = title_height(text_height);
     const double width = text_size(scene.title, height, true).width;
     if (width > room) height = std::max(8.0, height * room / width);
     draw_text(bgr, scene.title, {double(margin), margin + height}, height, Color{0.05, 0.05, 0.05}, false, true);

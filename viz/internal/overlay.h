@@ -28,5 +28,17 @@ cv::Size text_size(const std::string& text, double height_px, bool bold = false)
 
 /// The legend box, its top-right corner at `top_right`. Returns its width in pixels (0 when empty).
 int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv::Point& top_right, double height_px);
+/// The size of that box in pixels (0 × 0 when empty).
+cv::Size legend_size(const std::vector<LegendEntry>& entries, double height_px);
+
+/// Where draw_overlay puts the title and the legend in a picture of `rows` pixel rows: the legend
+/// box at the top right, `margin` from the edges, the title left of it on one line.
+struct OverlayLayout {
+  double text_height = 0;  ///< cap height of legend text (px)
+  int margin = 0;          ///< from the picture's edges (px)
+  cv::Size legend;         ///< the legend box (0 × 0 without entries)
+  int title_bottom = 0;    ///< the lowest row the title reaches, its descenders included (0 without a title)
+};
+OverlayLayout overlay_layout(const DrawScene& scene, int rows);
 
 }  // namespace ferry::viz::internal
