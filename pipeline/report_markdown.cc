@@ -79,7 +79,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + p.message) << ".\n\n";
     md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region "
        << grouped(p.ts.occupancy) << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions)
-       << ". Büchi automaton: " << p.automaton_states << " states, " << p.acceptance_sets << " acceptance sets; product states explored "
+       << ". Büchi automaton: " << plural(p.automaton_states, "state") << ", " << plural(p.acceptance_sets, "acceptance set") << "; product states explored "
        << grouped(p.product_states) << ".\n\n";
     if (p.status == ltl::PlanStatus::kSatisfied) {
       md << "Cost: prefix " << short_number(p.prefix_cost) << " + beta " << short_number(p.beta) << " x suffix " << short_number(p.suffix_cost)
@@ -120,7 +120,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << "Not run: nothing was simulated.\n\n";
   } else {
     md << "Mode **" << verify::mode_name(verdict->mode) << "** (clearance proven over every interval between samples), "
-       << verdict->samples << " samples: **" << verify::verdict_name(verdict->verdict) << "**, " << verdict->violations.size()
+       << grouped(verdict->samples) << " samples: **" << verify::verdict_name(verdict->verdict) << "**, " << verdict->violations.size()
        << " violations, " << verdict->unproven.size() << " unproven entries.\n\n";
     if (!verdict->bounds.empty()) {
       md << "The strict verdict relies on these physical bounds:\n\n";

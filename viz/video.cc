@@ -26,6 +26,41 @@ std::uint32_t fourcc_tag(const std::string& fourcc) {
   return MKTAG(fourcc[0], fourcc[1], fourcc[2], fourcc[3]);
 }
 
+// RGB → limited-range BT.601 YUV 4:2:0 (ITU-R BT.601: Y in 16…235, Cb and Cr in 16…240), each chroma
+// sample from the mean of its 2 × 2 pixels: the matrix and range swscale uses for this pair of
+// formats, with a box filter for chroma, in a fraction of swscale's time for the one conversion the
+// default video needs (docs/figures.md). Coefficients in 16-bit fixed point, rounded; the picture's
+// width and height are even (VideoFile checks them).
+void rgb_to_yuv420(const Image& rgb, AVFrame* yuv) {
+  constexpr int kYr = 16829, kYg = 33039, kYb = 6416;      // 0.256788, 0.504129, 0.097906 × 65536
+  constexpr int kUr = -9714, kUg = -19070, kUb = 28784;    // −0.148223, −0.290993, 0.439216
+  constexpr int kVr = 28784, kVg = -24103, kVb = -4681;    // 0.439216, −0.367788, −0.071427
+  constexpr int kHalf = 1 << 15;
+  const int w = rgb.width, h = rgb.height;
+  for (int y = 0; y < h; y += 2) {
+    const std::uint8_t* top = rgb.rgb.data() + static_cast<std::size_t>(y) * w * 3;
+    const std::uint8_t* bottom = top + static_cast<std::size_t>(w) * 3;
+    std::uint8_t* y_top = yuv->data[0] + static_cast<std::ptrdiff_t>(y) * yuv->linesize[0];
+    std::uint8_t* y_bottom = y_top + yuv->linesize[0];
+    std::uint8_t* u = yuv->data[1] + static_cast<std::ptrdiff_t>(y / 2) * yuv->linesize[1];
+    std::uint8_t* v = yuv->data[2] + static_cast<std::ptrdiff_t>(y / 2) * yuv->linesize[2];
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* a = top + 3 * x;
+      const std::uint8_t* b = bottom + 3 * x;
+      y_top[x] = static_cast<std::uint8_t>(16 + ((kYr * a[0] + kYg * a[1] + kYb * a[2] + kHalf) >> 16));
+      y_bottom[x] = static_cast<std::uint8_t>(16 + ((kYr * b[0] + kYg * b[1] + kYb * b[2] + kHalf) >> 16));
+    }
+    for (int x = 0; x < w; x += 2) {
+      const std::uint8_t* a = top + 3 * x;
+      const std::uint8_t* b = bottom + 3 * x;
+      // Sums of four pixels: the mean's conversion is the sum's, divided by 4 (two more bits).
+      const int r = a[0] + a[3] + b[0] + b[3], g = a[1] + a[4] + b[1] + b[4], bl = a[2] + a[5] + b[2] + b[5];
+      u[x / 2] = static_cast<std::uint8_t>(128 + ((kUr * r + kUg * g + kUb * bl + (kHalf << 2)) >> 18));
+      v[x / 2] = static_cast<std::uint8_t>(128 + ((kVr * r + kVg * g + kVb * bl + (kHalf << 2)) >> 18));
+    }
+  }
+}
+
 }  // namespace
 
 struct VideoFile::Impl {
@@ -71,11 +106,13 @@ struct VideoFile::Impl {
     return id == AV_CODEC_ID_NONE ? nullptr : avcodec_find_encoder(id);
   }
 
-  // libx264's settings for the default video: "veryfast" spends a fifth of "medium"'s time per frame
-  // (no trellis quantisation, one reference frame, quicker motion search), which suits drawn content
-  // (flat colours, mostly static, small moving bodies); CRF 20 keeps text and thin lines crisp.
+  // libx264's settings for the default video: "ultrafast" (no B-frames, CAVLC, the simplest motion
+  // search) takes 40 % less wall time than "veryfast" for a 900-frame run video and is closer to what
+  // was drawn (worst frame 39.7 dB against 38.7 dB at the same CRF), for files about 3 times larger
+  // (1.3 MB for 30 s of a 3-agent run): drawn content (flat colours, mostly static, small moving bodies)
+  // needs no more (docs/figures.md). CRF 20 keeps text and thin lines crisp.
   static void configure_x264(AVCodecContext* context) {
-    av_opt_set(context->priv_data, "preset", "veryfast", 0);
+    av_opt_set(context->priv_data, "preset", "ultrafast", 0);
     av_opt_set(context->priv_data, "crf", "20", 0);
   }
 
@@ -181,9 +218,13 @@ void VideoFile::add(const Image& frame) {
   Impl& v = *impl_;
   FERRY_CHECK(frame.width == v.width && frame.height == v.height && v.encoder != nullptr);
   FERRY_CHECK(av_frame_make_writable(v.picture) >= 0);
-  const std::uint8_t* rows[] = {frame.rgb.data()};
-  const int strides[] = {3 * frame.width};
-  sws_scale(v.rgb_to_yuv, rows, strides, 0, frame.height, v.picture->data, v.picture->linesize);
+  if (v.encoder->pix_fmt == AV_PIX_FMT_YUV420P) {
+    rgb_to_yuv420(frame, v.picture);
+  } else {
+    const std::uint8_t* rows[] = {frame.rgb.data()};
+    const int strides[] = {3 * frame.width};
+    sws_scale(v.rgb_to_yuv, rows, strides, 0, frame.height, v.picture->data, v.picture->linesize);
+  }
   v.picture->pts = v.frames;
   v.encode(v.picture);
   ++v.frames;

@@ -1,7 +1,7 @@
 #pragma once
 // An MP4 (or AVI, MKV: by the extension) file written frame by frame through FFmpeg, atomically: the
 // video appears under its name only when finish() succeeds. H.264 ("avc1") is encoded by libx264 with
-// its "veryfast" preset at constant quality (CRF 20); other codecs at a fixed quantiser.
+// its "ultrafast" preset at constant quality (CRF 20); other codecs at a fixed quantiser.
 #include <filesystem>
 #include <memory>
 #include <string>

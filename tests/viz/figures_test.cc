@@ -245,9 +245,10 @@ TEST_F(Figures, DefaultVideoReproducesTheRenderedFrames) {
     worst_psnr = std::min(worst_psnr, cv::PSNR(drawn_rgb, decoded_rgb));
   }
   EXPECT_EQ(frames, 31);
-  // Measured on these frames: 4:2:0 chroma alone (libx264 lossless, CRF 0) limits the worst frame to
-  // 39.3 dB; libx264 veryfast CRF 20 gives 38.1 dB (cv::VideoWriter's old medium CRF 23: 38.1 dB),
-  // MPEG-4 at quantiser 3 38.8 dB. Red and blue swapped gives at most 35.0 dB, chroma taken from one
+  // Measured on these frames: 4:2:0 chroma alone (libx264 lossless, CRF 0) limited the worst frame to
+  // 39.3 dB with swscale's chroma; libx264 veryfast CRF 20 gave 38.1 dB (cv::VideoWriter's old medium
+  // CRF 23: 38.1 dB), MPEG-4 at quantiser 3 38.8 dB. With chroma as the mean of 2 x 2 pixels
+  // (video.cc), veryfast CRF 20 gives 38.7 dB, superfast 39.4 dB and ultrafast (the default) 39.7 dB. Red and blue swapped gives at most 35.0 dB, chroma taken from one
   // pixel of four (swscale's fast BGR24 path) 35.2 dB, the picture shifted by one pixel at most
   // 26.6 dB: 36.5 dB separates the two groups.
   EXPECT_GT(worst_psnr, 36.5) << "codec " << report.codec << " (" << report.encoder << ")";
