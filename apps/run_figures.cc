@@ -150,6 +150,7 @@ class VizFigures : public pipeline::FigureDrawer {
       return;
     }
     if (!drawable_whole) {
+      progress.started();
       progress.finished("fig3.png skipped");
       if (!ts_dot.empty())
         figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
