@@ -143,8 +143,8 @@ class VizFigures : public pipeline::FigureDrawer {
         const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(planned.problem, planned.plan, out.file("fig3.png"));
         figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + std::to_string(n.plan_states) +
                                                  " states and " + std::to_string(n.successors_drawn) + " of their direct successors; the TS has " +
-                                                 std::to_string(n.reachable) + " reachable states and " + std::to_string(n.transitions) +
-                                                 " transitions, too many to draw whole (" + std::to_string(n.successors_left_out) +
+                                                 pipeline::grouped(n.reachable) + " reachable states and " + pipeline::grouped(n.transitions) +
+                                                 " transitions, too many to draw whole (" + pipeline::grouped(n.successors_left_out) +
                                                  " rounds from plan states not drawn)"});
       });
       return;
@@ -153,8 +153,8 @@ class VizFigures : public pipeline::FigureDrawer {
       progress.started();
       progress.finished("fig3.png skipped");
       if (!ts_dot.empty())
-        figures.notes.push_back("Fig. 3 skipped: the transition system has " + std::to_string(ts.reachable) + " reachable states and " +
-                                std::to_string(ts.transitions) + " transitions, more than Graphviz draws readably (" +
+        figures.notes.push_back("Fig. 3 skipped: the transition system has " + pipeline::grouped(ts.reachable) + " reachable states and " +
+                                pipeline::grouped(ts.transitions) + " transitions, more than Graphviz draws readably (" +
                                 std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
       return;
     }

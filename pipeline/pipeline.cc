@@ -108,8 +108,8 @@ Report summarize(const scenario::Scenario& s, const RunResult& run) {
   } else if (!report.verified) {
     report.status = RunStatus::kFail;
     report.failure = std::string("strict verification: ") + verify::verdict_name(run.verdict->verdict) + ", " +
-                     std::to_string(run.verdict->violations.size()) + " violations, " +
-                     std::to_string(run.verdict->unproven.size()) + " unproven entries (see verify.json)";
+                     plural(run.verdict->violations.size(), "violation") + ", " + std::to_string(run.verdict->unproven.size()) +
+                     " unproven (see verify.json)";
   } else {
     report.status = RunStatus::kPass;
   }
@@ -244,6 +244,11 @@ void write_run(OutputFolder& out, const scenario::Scenario& s, const Options& op
     scenario::write_trajectory(out.file("trajectory.csv"), s, run.trajectory);
     timing["verify"] = run.report.wall.verify;
     write_file_atomically(out.file("verify.json"), verify::report_json(*run.verdict));
+  }
+  if (options.progress) {
+    std::string written;
+    for (const std::string& file : out.written_files()) written += (written.empty() ? "" : ", ") + file;
+    options.progress("write: " + written + " in " + fixed(seconds_since(start), 1) + " s");
   }
   const auto figures_start = Clock::now();
   const FigureList drawn = figures ? figures->draw(s, run, ts_dot, out, options.progress) : FigureList{};

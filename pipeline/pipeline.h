@@ -30,7 +30,8 @@ struct Options {
   std::filesystem::path automaton;
   /// Progress lines, one per event of every stage: planning (start, outcome), each round (its index
   /// as in report.md, k of n, simulated time, real-time factor, ETA), verification (start, verdict),
-  /// each figure and the video's frames (with ETAs), and the figures' total; empty = silent.
+  /// the files written, each figure and the video's frames (with ETAs), and the figures' total;
+  /// empty = silent.
   std::function<void(const std::string&)> progress;
 };
 

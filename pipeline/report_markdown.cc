@@ -120,8 +120,8 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << "Not run: nothing was simulated.\n\n";
   } else {
     md << "Mode **" << verify::mode_name(verdict->mode) << "** (clearance proven over every interval between samples), "
-       << grouped(verdict->samples) << " samples: **" << verify::verdict_name(verdict->verdict) << "**, " << verdict->violations.size()
-       << " violations, " << verdict->unproven.size() << " unproven entries.\n\n";
+       << grouped(verdict->samples) << " samples: **" << verify::verdict_name(verdict->verdict) << "**, " << plural(verdict->violations.size(), "violation")
+       << ", " << verdict->unproven.size() << " unproven.\n\n";
     if (!verdict->bounds.empty()) {
       md << "The strict verdict relies on these physical bounds:\n\n";
       for (const std::string& bound : verdict->bounds) md << "- " << bound << "\n";

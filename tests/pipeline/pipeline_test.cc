@@ -156,9 +156,10 @@ TEST(Pipeline, WriteRunPutsEveryOutputAtTheEdgeAndCallsTheDrawer) {
     out.commit();
   }
   EXPECT_EQ(drawer.calls, 1);
-  ASSERT_EQ(progress.size(), 7u);
-  EXPECT_EQ(progress[5], "test figure");  // the drawer's own lines, then the stage's total
-  EXPECT_EQ(progress[6].rfind("figures: 1 file in ", 0), 0u) << progress[6];
+  ASSERT_EQ(progress.size(), 8u);
+  EXPECT_EQ(progress[5].rfind("write: plan.json, ts.dot, trajectory.csv.json, trajectory.csv, verify.json in ", 0), 0u) << progress[5];
+  EXPECT_EQ(progress[6], "test figure");  // the drawer's own lines, then the stage's total
+  EXPECT_EQ(progress[7].rfind("figures: 1 file in ", 0), 0u) << progress[7];
   EXPECT_EQ(drawer.rounds_seen, 1);
   EXPECT_EQ(drawer.dot, slurp(target / "ts.dot"));
   EXPECT_NE(drawer.dot.find("digraph"), std::string::npos);
