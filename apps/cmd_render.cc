@@ -13,7 +13,7 @@
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/planning/transition_system.h"
-#include "pipeline/plan_problem.h"
+#include "planning_bridge/plan_problem.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
 #include "viz/figures.h"
@@ -73,9 +73,9 @@ void render_fig3(const RenderArguments& args) {
   std::optional<ltl::PlanDocument> plan;
   if (!args.plan_file.empty()) {
     plan = ltl::read_plan_json(args.plan_file);
-    pipeline::require_plan_matches(s, *plan, args.plan_file);
+    planning_bridge::require_plan_matches(s, *plan, args.plan_file);
   }
-  const ltl::PlanningProblem problem = pipeline::planning_problem_from(s);
+  const ltl::PlanningProblem problem = planning_bridge::planning_problem_from(s);
   ltl::TsCounts counts;
   try {
     counts = ltl::transition_system_for(problem).counts();
