@@ -3,6 +3,7 @@
 # One source per line.
 ferry_add_module(pipeline
   SOURCES
+    number_text.cc
     pipeline.cc
     report_markdown.cc
   PUBLIC_DEPS
