@@ -152,12 +152,19 @@ FormulaPtr make_globally(bool conservative, const FormulaPtr& a) {
       if (b->op() == Op::kNext) return make_globally(conservative, make_finally(conservative, b->child(0)));  // GFX c = GF c
       if (b->op() == Op::kAnd) {
         // G F(c & e) = G F c & G e for eventual e (G e = G F e): the paper's
-        // G F(red & F blue) becomes G F red & G F blue.
+        // G F(red & F blue) becomes G F red & G F blue. Dually G F(c & u) = G F c & F u for
+        // universal u (F u = F G u).
         std::vector<FormulaPtr> kept, moved_out;
-        for (const FormulaPtr& child : b->children())
-          (is_eventual(child) ? moved_out : kept).push_back(child);
+        for (const FormulaPtr& child : b->children()) {
+          if (is_eventual(child)) {
+            moved_out.push_back(make_globally(conservative, child));
+          } else if (is_universal(child)) {
+            moved_out.push_back(make_finally(conservative, child));
+          } else {
+            kept.push_back(child);
+          }
+        }
         if (moved_out.empty() || kept.empty()) break;
-        for (FormulaPtr& e : moved_out) e = make_globally(conservative, e);
         moved_out.push_back(make_globally(conservative, make_finally(conservative, make_and(std::move(kept)))));
         return make_conjunction(conservative, std::move(moved_out));
       }
@@ -173,6 +180,9 @@ FormulaPtr make_until(bool conservative, const FormulaPtr& a, const FormulaPtr& 
   if (a->op() == Op::kFalse) return b;
   if (a->op() == Op::kTrue) return make_finally(conservative, b);
   if (syntactically_implies(a, b)) return b;  // covers a U a = a
+  // e U b = F b for eventual e implied by b: where b holds, e holds, and so at every earlier step
+  // (e = F e); e.g. a M F c = F c U (a & F c) = F(a & F c).
+  if (is_eventual(a) && syntactically_implies(b, a)) return make_finally(conservative, b);
   if (a->op() == Op::kNext && b->op() == Op::kNext)
     return make_next(make_until(conservative, a->child(0), b->child(0)));
   return make_binary(Op::kUntil, a, b);
@@ -183,6 +193,9 @@ FormulaPtr make_release(bool conservative, const FormulaPtr& a, const FormulaPtr
   if (a->op() == Op::kTrue) return b;
   if (a->op() == Op::kFalse) return make_globally(conservative, b);
   if (syntactically_implies(b, a)) return b;  // covers a R a = a
+  // u R b = G b for universal u implying b (the dual of e U b = F b above): once u holds it holds
+  // forever, and b with it.
+  if (is_universal(a) && syntactically_implies(a, b)) return make_globally(conservative, b);
   if (a->op() == Op::kNext && b->op() == Op::kNext)
     return make_next(make_release(conservative, a->child(0), b->child(0)));
   return make_binary(Op::kRelease, a, b);

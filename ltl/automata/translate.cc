@@ -280,16 +280,29 @@ class Translator {
   std::unordered_map<FormulaPtr, std::vector<Term>, FormulaHash, FormulaEqual> expansion_;
 };
 
-// The tableau's TGBA, reduced when options.reduce: the automaton both modes start from, and
-// whether the (rewritten) formula is a syntactic obligation.
+// The tableau's TGBA, reduced when options.reduce: the automaton both modes start from, the
+// formula, and whether the (rewritten) formula is a syntactic obligation.
 struct Tableau {
   Automaton tgba;
+  FormulaPtr formula;
   bool obligation = false;
 };
 Tableau tableau(const FormulaPtr& f, const TranslateOptions& options) {
   Translator translator(f, options);
   Automaton tgba = translator.run();
-  return Tableau{options.reduce ? reduce(tgba) : tgba, is_syntactic_obligation(translator.root())};
+  return Tableau{options.reduce ? reduce(tgba) : tgba, f, is_syntactic_obligation(translator.root())};
+}
+
+// For a formula outside the syntactic obligation class, whose language may still be an
+// obligation: the minimized WDBA of its tableau accepts at least the formula's words, so it is
+// equivalent iff it accepts none of the negation's (Dax et al. 2007). A negation over the budget
+// proves nothing.
+bool accepts_only_words_of(const Automaton& wdba, const FormulaPtr& f, const TranslateOptions& options) {
+  try {
+    return intersection_is_empty(wdba, tableau(negated_normal_form(f), options).tgba);
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 // The BA read as a TGBA with one acceptance set: an edge is in the set iff it leaves an accepting
@@ -309,17 +322,17 @@ bool smaller(const Automaton& a, const Automaton& b) {
                                           : a.num_edges() < b.num_edges();
 }
 
-// The degeneralized tableau or, for an obligation formula, its minimized weak deterministic
-// automaton when that is smaller.
+// The degeneralized tableau or, when the formula's language is an obligation (syntactically, or
+// as checked against the negation), its minimized weak deterministic automaton when that is smaller.
 Automaton ba_of(const Tableau& t, const TranslateOptions& options) {
   Automaton ba = degeneralize(t.tgba);
   if (!options.reduce) return ba;
   ba = reduce(ba);
-  if (t.obligation)
-    if (std::optional<Automaton> wdba = minimize_obligation(t.tgba)) {
-      Automaton reduced = reduce(*wdba);
-      if (smaller(reduced, ba)) ba = std::move(reduced);
-    }
+  if (std::optional<Automaton> wdba = minimize_obligation(t.tgba)) {
+    Automaton reduced = reduce(*wdba);
+    if (smaller(reduced, ba) && (t.obligation || accepts_only_words_of(reduced, t.formula, options)))
+      ba = std::move(reduced);
+  }
   return ba;
 }
 

@@ -96,24 +96,34 @@ std::optional<Powerset> powerset(const Automaton& a, const std::vector<int>& bit
   return result;
 }
 
+// The states of a product automaton, numbered by the pairs of states they stand for in the order
+// they are found; a new pair adds a state (without edges) to the product.
+struct PairNumbering {
+  explicit PairNumbering(Automaton& product) : product(product) {}
+  int state_for(int p, int q) {
+    auto [it, inserted] = id.emplace(std::make_pair(p, q), static_cast<int>(pair_of.size()));
+    if (inserted) {
+      pair_of.emplace_back(p, q);
+      product.out.emplace_back();
+    }
+    return it->second;
+  }
+  Automaton& product;
+  std::map<std::pair<int, int>, int> id;
+  std::vector<std::pair<int, int>> pair_of;
+};
+
 // accepting[c] for each component c of the powerset: some word looping forever in c is accepted
 // by `a` (Dax et al.'s acceptance of a component). One product of the powerset with `a`, states
 // (subset S, state q ∈ S): a component is accepting iff a product component with an accepting
 // cycle projects into it.
 std::vector<bool> accepting_subset_components(const Automaton& a, const Powerset& p,
                                               const SccDecomposition& subset_scc) {
-  std::map<std::pair<int, int>, int> id;
-  std::vector<std::pair<int, int>> pair_of;
   Automaton product;
   product.num_acceptance_sets = a.num_acceptance_sets;
-  auto state_for = [&](int subset, int q) {
-    auto [it, inserted] = id.emplace(std::make_pair(subset, q), static_cast<int>(pair_of.size()));
-    if (inserted) {
-      pair_of.emplace_back(subset, q);
-      product.out.emplace_back();
-    }
-    return it->second;
-  };
+  PairNumbering numbering(product);
+  const auto& pair_of = numbering.pair_of;
+  const auto state_for = [&](int subset, int q) { return numbering.state_for(subset, q); };
   state_for(0, a.initial_state);
   for (size_t i = 0; i < pair_of.size(); ++i) {
     const auto [subset, q] = pair_of[i];
@@ -237,6 +247,36 @@ std::optional<Automaton> minimize_obligation(const Automaton& a, const WdbaLimit
   }
   result.initial_state = class_of[0];
   return remove_useless_states(result);
+}
+
+bool intersection_is_empty(const Automaton& a, const Automaton& b) {
+  FERRY_CHECK(a.propositions == b.propositions);
+  // Each factor's acceptance as edge marks: a state-based automaton marks the edges leaving its
+  // accepting states. The product's marks are a's sets followed by b's.
+  const auto sets = [](const Automaton& x) { return x.state_based_acceptance ? 1 : x.num_acceptance_sets; };
+  const auto marks = [](const Automaton& x, int state, const Transition& e) {
+    return x.state_based_acceptance ? (x.accepting[state] ? 1U : 0U) : e.marks;
+  };
+  FERRY_CHECK(sets(a) + sets(b) <= 32);
+  Automaton product;
+  product.propositions = a.propositions;
+  product.num_acceptance_sets = sets(a) + sets(b);
+  if (a.num_states() == 0 || b.num_states() == 0) return true;
+  PairNumbering numbering(product);
+  numbering.state_for(a.initial_state, b.initial_state);
+  for (size_t i = 0; i < numbering.pair_of.size(); ++i) {
+    const auto [p, q] = numbering.pair_of[i];
+    for (const Transition& e : a.out[p])
+      for (const Transition& f : b.out[q]) {
+        if (!intersects(e.guard, f.guard)) continue;
+        const int target = numbering.state_for(e.target, f.target);
+        product.out[i].push_back(
+            Transition{target, Guard::always(), marks(a, p, e) | marks(b, q, f) << sets(a)});
+      }
+  }
+  const SccDecomposition scc = strongly_connected_components(product);
+  const std::vector<bool> accepting = accepting_components(product, scc);
+  return std::none_of(accepting.begin(), accepting.end(), [](bool x) { return x; });
 }
 
 }  // namespace ferry::ltl

@@ -30,4 +30,11 @@ struct WdbaLimits {
 /// the result is not equivalent: call it only on automata of obligation formulas.
 std::optional<Automaton> minimize_obligation(const Automaton& automaton, const WdbaLimits& limits = {});
 
+/// No word is accepted by both automata (one generalized Büchi condition over the product's edges;
+/// both over the same propositions). With `negation` an automaton of ¬φ, this decides whether the
+/// minimized WDBA of an automaton of φ is equivalent to it for a φ that is not a syntactic
+/// obligation: that WDBA accepts every word the automaton accepts (a run's last subset component
+/// is accepting), so it is equivalent iff it accepts no word of ¬φ (Dax et al. 2007).
+bool intersection_is_empty(const Automaton& a, const Automaton& b);
+
 }  // namespace ferry::ltl

@@ -1,12 +1,14 @@
 // Automaton sizes of ferry's translator next to a reference translator's, over a corpus of formulas.
 //
-//   ltl_size_table CORPUS.csv [--each]
+//   ltl_size_table CORPUS.csv [--each | --csv]
 //
 // CORPUS.csv: see size_corpus.h. tests/ltl/data/spot29_pattern_sizes.csv holds Spot 2.9 ltl2tgba,
 // measured (ltl2tgba for the TGBA columns, ltl2tgba -B for the BA columns), for 320 pattern
 // formulas. Prints, for the TGBA and the BA, the sums of states and edges of both translators and
 // their ratio, how many formulas each translator gives the smaller automaton for, and how many
 // formulas get a ferry TGBA with more states than ferry's BA. --each adds one line per formula.
+// --csv prints instead the corpus in its own format with ferry's sizes in place of the reference's
+// (how tests/ltl/data/randltl_ferry_sizes.csv, the upper bounds of size_corpus_test, is written).
 // The sizes are deterministic; only the printed times vary.
 #include <chrono>
 #include <cstdio>
@@ -43,16 +45,18 @@ struct Totals {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || argc > 3 || (argc == 3 && std::string(argv[2]) != "--each")) {
-    std::cerr << "usage: ltl_size_table CORPUS.csv [--each]\n";
+  const std::string mode = argc == 3 ? argv[2] : "";
+  if (argc < 2 || argc > 3 || (argc == 3 && mode != "--each" && mode != "--csv")) {
+    std::cerr << "usage: ltl_size_table CORPUS.csv [--each | --csv]\n";
     return 2;
   }
-  const bool each = argc == 3;
+  const bool each = mode == "--each", csv = mode == "--csv";
   try {
     const auto rows = ferry::ltl::testing::read_size_corpus(argv[1]);
     Totals tgba, ba;
     int tgba_larger_than_ba = 0;
     double seconds = 0;
+    if (csv) std::printf("formula,tgba_states,tgba_edges,tgba_sets,ba_states,ba_edges\n");
     for (const auto& row : rows) {
       const ferry::ltl::ParseResult parsed = ferry::ltl::parse_formula(row.formula);
       ferry::require_input(parsed.formula.has_value(),
@@ -64,12 +68,16 @@ int main(int argc, char** argv) {
       tgba.add(t.num_states(), t.num_edges(), row.tgba_states, row.tgba_edges);
       ba.add(b.num_states(), b.num_edges(), row.ba_states, row.ba_edges);
       if (t.num_states() > b.num_states()) ++tgba_larger_than_ba;
+      if (csv)
+        std::printf("%s,%d,%d,%d,%d,%d\n", row.formula.c_str(), t.num_states(), t.num_edges(),
+                    t.num_acceptance_sets, b.num_states(), b.num_edges());
       if (each)
         std::printf("tgba %3d/%4d/%2d ref %3d/%4d/%2d   ba %3d/%4d ref %3d/%4d   %7.1f ms   %s\n",
                     t.num_states(), t.num_edges(), t.num_acceptance_sets, row.tgba_states,
                     row.tgba_edges, row.tgba_sets, b.num_states(), b.num_edges(), row.ba_states,
                     row.ba_edges, 1000 * elapsed, row.formula.c_str());
     }
+    if (csv) return 0;
     std::printf("%zu formulas from %s (ferry vs reference)\n", rows.size(), argv[1]);
     tgba.print("TGBA");
     ba.print("BA");
