@@ -127,7 +127,7 @@ FormulaPtr simplify_by_language(const FormulaPtr& f, EmptinessOracle& oracle) {
 FormulaPtr simplify_by_language(const FormulaPtr& f) {
   // Checks on formulas of at most 24 nodes, 256 tableau states each: a few milliseconds per
   // formula of the pattern and random sets (bench/ltl_size_table prints the total).
-  EmptinessOracle oracle(32, 256);
+  EmptinessOracle oracle(64, 256);
   return simplify_by_language(f, oracle);
 }
 

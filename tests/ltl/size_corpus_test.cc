@@ -1,8 +1,12 @@
-// Automaton sizes over two corpora (size_corpus.h): the 320 pattern formulas with Spot 2.9's sizes
-// (tests/ltl/data/spot29_pattern_sizes.csv: Spot 2.9 ltl2tgba, measured) and 300 seeded random
-// formulas with upper bounds (tests/ltl/data/random_formula_sizes.csv, written by
-// ltl_random_corpus, see random_corpus.cc). Language correctness is crosscheck_test's business.
+// Automaton sizes over the corpora of size_corpus.h: the 320 pattern formulas with Spot 2.9's sizes
+// (tests/ltl/data/spot29_pattern_sizes.csv: Spot 2.9 ltl2tgba, measured), 999 randltl formulas with
+// Spot 2.9's sizes (randltl_spot29_sizes.csv) and ferry's as upper bounds (randltl_ferry_sizes.csv,
+// written by ltl_size_table --csv), and 300 seeded random formulas with upper bounds
+// (random_formula_sizes.csv, written by ltl_random_corpus, see random_corpus.cc). How the Spot
+// files were measured: docs/ltl_translator.md. Language correctness is crosscheck_test's business.
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "ltl/automata/translate.h"
 #include "size_corpus.h"
@@ -32,18 +36,42 @@ TEST(SizeCorpusTest, PatternFormulasAreWithinTenPercentOfSpot) {
   EXPECT_LE(10 * ba_states, 11 * spot_ba_states) << ba_states << " vs Spot's " << spot_ba_states;
 }
 
+// The translation of row.formula is no larger than the sizes recorded in `row`, and its TGBA has
+// no more states than its BA.
+Translation expect_within_recorded_sizes(const testing::SizedFormula& row) {
+  Translation t = translate(parse(row.formula));
+  EXPECT_LE(t.tgba.num_states(), row.tgba_states) << row.formula;
+  EXPECT_LE(t.tgba.num_edges(), row.tgba_edges) << row.formula;
+  EXPECT_LE(t.ba.num_states(), row.ba_states) << row.formula;
+  EXPECT_LE(t.ba.num_edges(), row.ba_edges) << row.formula;
+  EXPECT_LE(t.tgba.num_states(), t.ba.num_states()) << row.formula;
+  return t;
+}
+
 TEST(SizeCorpusTest, RandomFormulasStayWithinTheirRecordedSizes) {
   const auto rows = corpus("random_formula_sizes.csv");
   EXPECT_EQ(rows.size(), 300u);
-  for (const testing::SizedFormula& row : rows) {
-    const FormulaPtr f = parse(row.formula);
-    const auto [tgba, ba] = translate(f);
-    EXPECT_LE(tgba.num_states(), row.tgba_states) << row.formula;
-    EXPECT_LE(tgba.num_edges(), row.tgba_edges) << row.formula;
-    EXPECT_LE(ba.num_states(), row.ba_states) << row.formula;
-    EXPECT_LE(ba.num_edges(), row.ba_edges) << row.formula;
-    EXPECT_LE(tgba.num_states(), ba.num_states()) << row.formula;
+  for (const testing::SizedFormula& row : rows) expect_within_recorded_sizes(row);
+}
+
+TEST(SizeCorpusTest, RandltlFormulasStayWithinTheirRecordedSizes) {
+  const auto spot = corpus("randltl_spot29_sizes.csv");
+  const auto bounds = corpus("randltl_ferry_sizes.csv");
+  ASSERT_EQ(spot.size(), 999u);
+  ASSERT_EQ(bounds.size(), spot.size());
+  long tgba_states = 0, ba_states = 0, spot_tgba_states = 0, spot_ba_states = 0;
+  for (size_t i = 0; i < spot.size(); ++i) {
+    ASSERT_EQ(bounds[i].formula, spot[i].formula) << "line " << i + 2;
+    const Translation t = expect_within_recorded_sizes(bounds[i]);
+    tgba_states += t.tgba.num_states();
+    ba_states += t.ba.num_states();
+    spot_tgba_states += spot[i].tgba_states;
+    spot_ba_states += spot[i].ba_states;
   }
+  EXPECT_EQ(spot_tgba_states, 6291);  // the corpus is the one measured
+  // Informative: the per-formula bounds above are what can fail; the ratios are in the docs.
+  std::printf("randltl set: TGBA %ld states vs Spot's %ld, BA %ld vs %ld\n", tgba_states,
+              spot_tgba_states, ba_states, spot_ba_states);
 }
 
 }  // namespace
