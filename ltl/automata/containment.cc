@@ -125,8 +125,9 @@ FormulaPtr simplify_by_language(const FormulaPtr& f, EmptinessOracle& oracle) {
 }
 
 FormulaPtr simplify_by_language(const FormulaPtr& f) {
-  // Checks on formulas of at most 24 nodes, 256 tableau states each: a few milliseconds per
-  // formula of the pattern and random sets (bench/ltl_size_table prints the total).
+  // Checks on formulas of at most 64 nodes, 256 tableau states each: a few milliseconds per
+  // formula of the pattern and random sets (tests/ltl/ltl_size_table prints the total). 32 nodes
+  // gave 44 more TGBA states over the randltl set; 96 nodes and 512 states gave none fewer.
   EmptinessOracle oracle(64, 256);
   return simplify_by_language(f, oracle);
 }
