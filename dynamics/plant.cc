@@ -560,6 +560,9 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   // few nm and lift it back over ~0.05 s. That transient happens here, before the agents exist, so a
   // run starts with every free object settled and still (its motion before a grasp is none at all).
   for (long step = 0; step < std::lround(kObjectSettleTime / dt_); ++step) w.world.stepSimulation(dt_, 0, dt_);
+  // From here on contacts are velocity-level only (PlantOptions::contact_erp): no push-out energy.
+  w.world.getSolverInfo().m_erp = options.contact_erp;
+  w.world.getSolverInfo().m_erp2 = options.contact_erp;
   for (size_t i = 0; i < scenario_.agents.size(); ++i) {
     w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain);
   }

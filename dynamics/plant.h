@@ -32,6 +32,14 @@ struct PlantOptions {
   /// Clamp every joint torque to ±(its URDF effort limit) in step(), as real actuators do; a joint
   /// whose URDF gives no effort (0) is never clamped.
   bool saturate_torques = true;
+  /// Bullet's error reduction (Baumgarte factor) of contacts once the objects have settled. Bullet
+  /// removes a penetration by adding a push-out velocity, i.e. kinetic energy that Lemma 1 does not
+  /// have: a carried cube that touches the ground in its carrying configuration (the bundled models)
+  /// and is pressed into it by the arm's swing bounced back with 1e-3 J, and V rose (docs/control.md).
+  /// 0 keeps contacts velocity-level only (no approach, no push-out): a penetration then stays the
+  /// overshoot of one step (≤ 0.1 mm in the small campaign). Bullet's split impulse, which would
+  /// remove it without energy, is not implemented for multibody contacts.
+  double contact_erp = 0;
 };
 
 /// A body of the plant, as named in contacts.

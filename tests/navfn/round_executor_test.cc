@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "common/errors.h"
 #include "dynamics/plant.h"
 #include "geometry/region_queries.h"
@@ -60,6 +62,48 @@ TEST(RoundExecutor, Fig2RoundReachesAllThreeGoalsSafely) {
   }
   EXPECT_LE(max_increase, 1e-4);
   EXPECT_LT(trajectory.samples.front().V, control_gains(s.control, s.workspace).potential_scale);  // V(0) < Φ₀
+}
+
+// A transport whose carried cube touches the ground in its carrying configuration (the bundled
+// models) and is pressed into it by the arm's swing: with Bullet's default contact error reduction the
+// ground pushed the cube back out with 1e-3 J and V rose (instance 0002 of the small campaign, t =
+// 6.418 s). With velocity-level contacts (PlantOptions::contact_erp = 0) the strict verifier passes.
+TEST(RoundExecutor, CarriedCubeDraggedOnTheGroundKeepsVNonIncreasing) {
+  const std::string models = std::string(FERRY_ASSETS_DIR) + "/models/";
+  const std::string yaml =
+      "name: ground-drag\n"
+      "workspace: {center: [0, 0, 0], radius: 7.6}\n"
+      "regions:\n"
+      "  - {name: r1, center: [3.394112549695428, 0, 0.2], radius: 1}\n"
+      "  - {name: r2, center: [2.078294534965184e-16, 3.394112549695428, 0.2], radius: 1}\n"
+      "  - {name: r3, center: [-3.394112549695428, 4.156589069930368e-16, 0.2], radius: 1}\n"
+      "  - {name: r4, center: [-6.234883604895551e-16, -3.394112549695428, 0.2], radius: 1}\n"
+      "agents:\n"
+      "  - {name: a1, model: " + models + "paper_agent.urdf, start: r1, park: [-0.17, 0, 1.5707963267948966],"
+      " carry: [-0.17, 0, -0.9038499822912326]}\n"
+      "objects:\n"
+      "  - {name: o1, model: " + models + "cube_0.1.urdf, start: r1, spot: [0.3465063509461096, 0, 0.05]}\n"
+      "grasped: {a1: o1}\n"
+      "rounds:\n"
+      "  - {a1: {transport: o1, to: r2}}\n"
+      "control: {kappa: 7, k: 30, d: 10}\n"
+      "simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.002, epsilon: 0.01}\n"
+      "seed: 3\n";
+  const scenario::Scenario s = scenario::load_scenario_text(yaml, "/nonexistent/ground-drag.yaml");
+  const scenario::Trajectory trajectory = run_rounds(s, s.rounds);
+  ASSERT_EQ(trajectory.rounds.size(), 1u);
+  EXPECT_EQ(trajectory.rounds[0].status, RoundStatus::kReached) << trajectory.rounds[0].detail;
+  // The cube did touch the ground while carried (its lowest height is its half size, 0.05 m).
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const scenario::TrajectorySample& sample : trajectory.samples) {
+    lowest = std::min(lowest, sample.object_pose[0].translation().z());
+  }
+  EXPECT_LT(lowest, 0.05 + 1e-6);
+  EXPECT_GT(lowest, 0.05 - 1e-3);  // and never sank more than a step's overshoot into it
+  verify::Options options;
+  options.strict = true;
+  const verify::Report report = verify::verify(s, trajectory, s.rounds, options);
+  EXPECT_TRUE(report.pass) << verify::report_summary(report);
 }
 
 TEST(RoundExecutor, ReleaseThenGraspRoundsAreDone) {
