@@ -10,7 +10,7 @@ ControlGains control_gains(const scenario::ControlParams& params, const geometry
 
 Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
                                   const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd) {
-  return navigation_torque(gains, gravity, grad_phi, qd, gains.damping);
+  return damped_navigation_torque(gains, gravity, grad_phi, gains.damping * qd);
 }
 
 double proximity_damping(const ControlGains& gains, double min_factor, double proximity_gain) {
@@ -18,9 +18,18 @@ double proximity_damping(const ControlGains& gains, double min_factor, double pr
   return gains.damping * (1.0 + proximity_gain * (1.0 - psi) / psi);
 }
 
-Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
-                                  const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd, double damping) {
-  return gravity - gains.potential_scale * grad_phi - damping * qd;
+Eigen::VectorXd proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
+                                        const Eigen::VectorXd& qd) {
+  const double extra = damping - gains.damping;
+  const double norm = away.norm();
+  if (!(norm > 0)) return damping * qd;
+  const Eigen::VectorXd n = away / norm;
+  return gains.damping * qd + extra * n.dot(qd) * n;
+}
+
+Eigen::VectorXd damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
+                                         const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& damping_force) {
+  return gravity - gains.potential_scale * grad_phi - damping_force;
 }
 
 Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd) {

@@ -34,9 +34,17 @@ Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::Vector
 /// before the barrier would need more torque than the actuators' effort limits give.
 double proximity_damping(const ControlGains& gains, double min_factor, double proximity_gain);
 
-/// Eq. (6) with the damping D given: τ = ḡ − Φ₀ ∇φ − D q̇.
-Eigen::VectorXd navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
-                                  const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& qd, double damping);
+/// The damping force of a mover near obstacles: f = d q̇ + (D − d)(n·q̇) n, with D = proximity_damping(…)
+/// and n the unit vector along `away` (∇_{q_i} log of the factors near the agent, which points away from
+/// them). The extra damping brakes the motion towards (and away from) what is near, not the motion
+/// past it: an agent sliding by an avoided region keeps its speed. Its power q̇ᵀf = d|q̇|² + (D − d)(n·q̇)²
+/// ≥ 0, so Lemma 1 holds (dV/dt = −q̇ᵀf). With `away` = 0 the extra damping acts on all of q̇.
+Eigen::VectorXd proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
+                                        const Eigen::VectorXd& qd);
+
+/// Eq. (6) with the damping force f given: τ = ḡ − Φ₀ ∇φ − f.
+Eigen::VectorXd damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
+                                         const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& damping_force);
 
 /// Holding still (idle agents, and agents between actions): τ = ḡ − d q̇.
 Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd);

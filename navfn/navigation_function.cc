@@ -125,8 +125,10 @@ class FactorSum {
         cutoff_(scene.options.cutoff) {
     value_.min_factor_of_agent.assign(scene.agents.size(), 1.0);
     value_.gradient_log_beta.resize(scene.agents.size());
+    value_.gradient_log_beta_external.resize(scene.agents.size());
     for (size_t a = 0; a < scene.agents.size(); ++a) {
       value_.gradient_log_beta[a].setZero(scene.agents[a].chain->num_positions());
+      value_.gradient_log_beta_external[a].setZero(scene.agents[a].chain->num_positions());
     }
   }
 
@@ -139,8 +141,9 @@ class FactorSum {
     const Saturated psi = saturate(pair.separation / r0_, cutoff_);
     if (!record(psi.value, pair.separation, {kind, a, i, b, j}) || psi.derivative == 0.0) return;
     const double weight = psi.derivative / (psi.value * r0_);
-    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A);
-    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B);
+    const bool external = kind != FactorId::Kind::kSelfPair;
+    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A, external);
+    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B, external);
   }
 
   // Pair term of body i of moving agent a and a fixed body (a static obstacle or a region ball).
@@ -150,7 +153,7 @@ class FactorSum {
     if (!evaluate_pair(A, B, pair)) return;
     const Saturated psi = saturate(pair.separation / r0_, cutoff_);
     if (!record(psi.value, pair.separation, {kind, a, i, index, -1}) || psi.derivative == 0.0) return;
-    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A);
+    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A, true);
   }
 
   // The paper's workspace term δ = (r_0 − a_max)² − |c − p_0|², normalized and divided by 2(1 − â) so
@@ -167,6 +170,7 @@ class FactorSum {
     Eigen::VectorXd& dq = scratch(a);
     dq.noalias() = posed_[a].jacobian(i).topRows<3>().transpose() * ddelta_dc;
     value_.gradient_log_beta[a] += (psi.derivative / psi.value) * dq;
+    value_.gradient_log_beta_external[a] += (psi.derivative / psi.value) * dq;
   }
 
   // The joint-limit factors of agent a: for each finite URDF position limit of each coordinate q_j,
@@ -213,12 +217,14 @@ class FactorSum {
     return true;
   }
 
-  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw) {
+  // `external`: a factor between agent a and something outside itself (see record).
+  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw, bool external) {
     const Jacobian& J = posed_[a].jacobian(i);
     Eigen::VectorXd& dq = scratch(a);  // Jᵀ [∂s/∂c; ∂s/∂ω], without a heap temporary per factor
     dq.noalias() = J.topRows<3>().transpose() * ds_dc;
     dq.noalias() += J.bottomRows<3>().transpose() * ds_dw;
     value_.gradient_log_beta[a] += weight * dq;
+    if (external) value_.gradient_log_beta_external[a] += weight * dq;
   }
 
   // Adds log(factor); returns false when the factor means contact.
@@ -318,13 +324,15 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   NavigationValue& value = w.value;
   {
     std::vector<Eigen::VectorXd> gradient = std::move(value.gradient), gradient_gamma = std::move(value.gradient_gamma),
-                                 gradient_log_beta = std::move(value.gradient_log_beta);
+                                 gradient_log_beta = std::move(value.gradient_log_beta),
+                                 gradient_log_beta_external = std::move(value.gradient_log_beta_external);
     std::string min_factor_pair = std::move(value.min_factor_pair);
     std::vector<double> min_factor_of_agent = std::move(value.min_factor_of_agent);
     value = NavigationValue();
     value.gradient = std::move(gradient);
     value.gradient_gamma = std::move(gradient_gamma);
     value.gradient_log_beta = std::move(gradient_log_beta);
+    value.gradient_log_beta_external = std::move(gradient_log_beta_external);
     min_factor_pair.clear();
     value.min_factor_pair = std::move(min_factor_pair);
     value.min_factor_of_agent = std::move(min_factor_of_agent);

@@ -110,6 +110,9 @@ struct NavigationValue {
   /// regions, the boundary; not its self pairs or joint limits), 1 when none is within the cutoff.
   /// The executor's proximity damping reads it.
   std::vector<double> min_factor_of_agent;
+  /// Per moving agent: Σ ∇_{q_i} log of the factors that min_factor_of_agent ranges over (in 1/m, 1/rad).
+  /// It points away from what is near the agent; the proximity damping acts along it.
+  std::vector<Eigen::VectorXd> gradient_log_beta_external;
 };
 
 /// Evaluates (5) at q (one vector per moving agent, in scene order). Never throws for a contact: it

@@ -36,6 +36,9 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
   return out;
 }
 
+// Largest margin beyond ε that arrival asks for (m), when the goal configuration has it to spare.
+constexpr double kArrivalSpare = 1e-3;
+
 bool is_motion(ActionType type) { return type == ActionType::kGoto || type == ActionType::kTransport; }
 bool is_manipulation(ActionType type) { return type == ActionType::kGrasp || type == ActionType::kRelease; }
 
@@ -129,6 +132,15 @@ class RoundRunner {
     }
     normalize_gamma_at(scene_, moving_q());
     evaluator_ = std::make_unique<NavigationEvaluator>(scene_);
+    // Arrival asks for margin ε plus half the spare margin of the goal configuration (at most
+    // kArrivalSpare): an agent declared arrived at margin exactly ε left the next round (a grasp,
+    // holding still) no room, and Def. 4's region test failed by 4e-8 m after the hand-over.
+    const double epsilon = scenario_.simulation.epsilon;
+    for (const MovingAgent& agent : scene_.agents) {
+      const double goal_margin = geometry::containment_margin(moving_bodies(agent, agent.q_goal),
+                                                              scenario_.regions[agent.goal_region].ball);
+      arrival_margin_.push_back(epsilon + std::clamp(0.5 * (goal_margin - epsilon), 0.0, kArrivalSpare));
+    }
     stuck_anchor_.assign(scene_.agents.size(), geometry::Vec3::Zero());
     stuck_since_.assign(scene_.agents.size(), -1);  // no observation yet
   }
@@ -186,11 +198,13 @@ class RoundRunner {
     outcome_.detail = std::move(detail);
   }
 
-  // Defs. 1–2 with margin ε for the agent (and its carried object at its simulated pose), at rest.
-  bool arrived(const MovingAgent& agent) const {
+  // Defs. 1–2 with margin ε (and the spare of arrival_margin_) for scene agent a (and its carried
+  // object at its simulated pose), at rest.
+  bool arrived(size_t a) const {
+    const MovingAgent& agent = scene_.agents[a];
     if (qd_[agent.agent].norm() >= options_.rest_speed) return false;  // cheap test first
     const geometry::Ball& goal = scenario_.regions[agent.goal_region].ball;
-    const double epsilon = scenario_.simulation.epsilon;
+    const double epsilon = arrival_margin_[a];
     const geometry::KinematicChain& chain = *agent.chain;
     if (!geometry::inside_ball(chain.posed_ellipsoids(chain.link_poses(q_[agent.agent])), goal, epsilon)) return false;
     if (agent.carried_object >= 0) {
@@ -216,7 +230,7 @@ class RoundRunner {
     bool all_arrived = true;
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const MovingAgent& agent = scene_.agents[a];
-      const bool here = arrived(agent);
+      const bool here = arrived(a);
       all_arrived = all_arrived && here;
       if (here && std::isnan(outcome_.time_to_goal[agent.agent])) {
         outcome_.time_to_goal[agent.agent] = plant_.time() - outcome_.t_start;
@@ -240,8 +254,9 @@ class RoundRunner {
     if (has_motion_ && check_stuck(value)) return true;
     if (step >= max_steps_) {
       std::vector<std::string> unfinished;
-      for (const MovingAgent& agent : scene_.agents) {
-        if (arrived(agent)) continue;
+      for (size_t a = 0; a < scene_.agents.size(); ++a) {
+        if (arrived(a)) continue;
+        const MovingAgent& agent = scene_.agents[a];
         const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
         std::ostringstream item;
         item << agent.name << " at " << format_point(p) << ", " << (p - agent.goal_point_W).norm() << " m from its goal";
@@ -270,7 +285,7 @@ class RoundRunner {
     std::vector<bool> unfinished(scene_.agents.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const MovingAgent& agent = scene_.agents[a];
-      if (arrived(agent)) continue;
+      if (arrived(a)) continue;
       unfinished[a] = any_unfinished = true;
       const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
       if (stuck_since_[a] < 0 || qd_[agent.agent].norm() >= options_.rest_speed ||
@@ -340,7 +355,9 @@ class RoundRunner {
       // ḡ from the link poses φ was just evaluated at (this step's q): computed once, not twice.
       const Eigen::VectorXd gravity = plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
       const double damping = proximity_damping(gains_, value.min_factor_of_agent[a], options_.proximity_gain);
-      plant_.set_torques(i, navigation_torque(gains_, gravity, value.gradient[a], qd_[i], damping));
+      const Eigen::VectorXd damping_force =
+          proximity_damping_force(gains_, damping, value.gradient_log_beta_external[a], qd_[i]);
+      plant_.set_torques(i, damped_navigation_torque(gains_, gravity, value.gradient[a], damping_force));
       commanded[i] = true;
     }
     for (size_t i = 0; i < round_.size(); ++i) {
@@ -371,6 +388,7 @@ class RoundRunner {
   std::vector<bool> commanded_;  // apply_torques: agents already given a torque this step
   std::vector<Eigen::VectorXd> q_, qd_;
   std::vector<geometry::Pose> object_poses_;
+  std::vector<double> arrival_margin_;  // per scene agent: the containment margin `arrived` asks for (m)
   std::vector<geometry::Vec3> stuck_anchor_;
   std::vector<long> stuck_since_;
   std::vector<dynamics::ManipulationController> manipulation_;

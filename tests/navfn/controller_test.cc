@@ -33,7 +33,24 @@ TEST(Controller, ProximityDampingIsTheScenarioDampingFarAwayAndGrowsTowardsConta
   EXPECT_DOUBLE_EQ(proximity_damping(gains, 0.1, 0.0), 10.0);  // c = 0: the plain law (6)
   EXPECT_TRUE(std::isfinite(proximity_damping(gains, 0.0, 2.0)));  // at contact: large, finite
   const Eigen::Vector3d g(1.0, -2.0, 0.5), grad(0.01, 0.0, -0.002), qd(0.1, 0.2, -0.3);
-  EXPECT_TRUE(navigation_torque(gains, g, grad, qd, 30.0).isApprox(g - 300.0 * grad - 30.0 * qd, 1e-15));
+  EXPECT_TRUE(damped_navigation_torque(gains, g, grad, 30.0 * qd).isApprox(g - 300.0 * grad - 30.0 * qd, 1e-15));
+}
+
+TEST(Controller, ProximityDampingBrakesOnlyTheMotionTowardsWhatIsNearAndNeverAddsEnergy) {
+  const ControlGains gains{300.0, 10.0};
+  const Eigen::Vector3d away(0.0, 2.0, 0.0);  // the obstacle lies along −y
+  // Motion past it (along x) feels only d; motion towards it (along y) feels D.
+  EXPECT_TRUE(proximity_damping_force(gains, 30.0, away, Eigen::Vector3d(0.5, 0, 0)).isApprox(Eigen::Vector3d(5, 0, 0), 1e-15));
+  EXPECT_TRUE(proximity_damping_force(gains, 30.0, away, Eigen::Vector3d(0, -0.5, 0)).isApprox(Eigen::Vector3d(0, -15, 0), 1e-15));
+  // D = d is the plain damping of (6), and without a direction the extra acts on all of q̇.
+  const Eigen::Vector3d qd(0.1, 0.2, -0.3);
+  EXPECT_TRUE(proximity_damping_force(gains, 10.0, away, qd).isApprox(10.0 * qd, 1e-15));
+  EXPECT_TRUE(proximity_damping_force(gains, 30.0, Eigen::Vector3d::Zero(), qd).isApprox(30.0 * qd, 1e-15));
+  // Lemma 1: its power q̇ᵀf is at least d|q̇|² for any direction and velocity.
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::Vector3d n = Eigen::Vector3d::Random(), v = Eigen::Vector3d::Random();
+    EXPECT_GE(v.dot(proximity_damping_force(gains, 190.0, n, v)), 10.0 * v.squaredNorm() - 1e-12);
+  }
 }
 
 // Lemma 1 for a unit mass driven by (6) in the potential φ(q) = 1 − exp(−|q|²) (values in [0, 1)),

@@ -38,7 +38,7 @@ struct Result {
   bool verified = false;
   double round_time = 0;  // simulated s
   double wall_time = 0;   // s
-  int escapes = 0, splits = 0;
+  int escapes = 0;  // stall escapes used
   long saturated_steps = 0;
 };
 
@@ -64,6 +64,7 @@ Result run_case(const navfn::family::Case& spec, const std::string& out_dir) {
     result.round_time += record.t_end - record.t_start;
     result.wall_time += record.wall_time;
     result.saturated_steps += record.saturated_steps;
+    result.escapes += static_cast<int>(record.escapes.size());
   }
   verify::Options options;
   options.strict = true;
@@ -99,38 +100,46 @@ int main(int argc, char** argv) {
     if (spec.name().find(only) == std::string::npos) continue;
     results.push_back(run_case(spec, out_dir));
     const Result& r = results.back();
-    std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  splits %d  saturated %ld\n",
+    std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  saturated %ld\n",
                 spec.name().c_str(), status_name(r.status), r.verified ? "pass" : "FAIL", r.round_time, r.wall_time,
-                r.escapes, r.splits, r.saturated_steps);
+                r.escapes, r.saturated_steps);
     std::fflush(stdout);
   }
 
-  // The table of docs/control.md: one row per (pattern, N, objects).
-  std::map<std::tuple<std::string, int, int>, std::vector<const Result*>> groups;
+  // The table of docs/control.md: one row per (pattern, N).
+  std::map<std::pair<std::string, int>, std::vector<const Result*>> groups;
   for (const Result& r : results) {
     const std::string kind = r.spec.name().substr(0, r.spec.name().find("-n"));
-    groups[{kind, r.spec.agents, r.objects}].push_back(&r);
+    groups[{kind, r.spec.agents}].push_back(&r);
   }
-  std::printf("\n| layout | N | K | objects | rounds | reached + verified | escapes | splits | median / worst round time (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("\n| layout | N | K | objects | rounds | reached + strict pass | timeout / stuck / collision | escapes | "
+              "rounds with a clamped torque | median / worst round time (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   int good = 0;
+  const auto range = [](int low, int high) {
+    return low == high ? std::to_string(low) : std::to_string(low) + "–" + std::to_string(high);
+  };
   for (const auto& [key, members] : groups) {
-    int reached = 0, escapes = 0, splits = 0, k_min = 1 << 30, k_max = 0;
+    int reached = 0, escapes = 0, clamped = 0, timeouts = 0, stuck = 0, collisions = 0;
+    int k_min = 1 << 30, k_max = 0, o_min = 1 << 30, o_max = 0;
     std::vector<double> times;
     for (const Result* r : members) {
-      const bool ok = r->status == RoundStatus::kReached && r->verified;
-      reached += ok;
+      reached += r->status == RoundStatus::kReached && r->verified;
+      timeouts += r->status == RoundStatus::kTimeout;
+      stuck += r->status == RoundStatus::kStuck;
+      collisions += r->status == RoundStatus::kCollision;
       escapes += r->escapes;
-      splits += r->splits;
+      clamped += r->saturated_steps > 0;
       times.push_back(r->round_time);
       k_min = std::min(k_min, r->spec.regions);
       k_max = std::max(k_max, r->spec.regions);
+      o_min = std::min(o_min, r->objects);
+      o_max = std::max(o_max, r->objects);
     }
     good += reached;
-    const std::string k = k_min == k_max ? std::to_string(k_min) : std::to_string(k_min) + "–" + std::to_string(k_max);
-    std::printf("| %s | %d | %s | %d | %zu | %d | %d | %d | %.1f / %.1f |\n", std::get<0>(key).c_str(), std::get<1>(key),
-                k.c_str(), std::get<2>(key), members.size(), reached, escapes, splits, median(times),
-                *std::max_element(times.begin(), times.end()));
+    std::printf("| %s | %d | %s | %s | %zu | %d | %d / %d / %d | %d | %d | %.1f / %.1f |\n", key.first.c_str(),
+                key.second, range(k_min, k_max).c_str(), range(o_min, o_max).c_str(), members.size(), reached, timeouts,
+                stuck, collisions, escapes, clamped, median(times), *std::max_element(times.begin(), times.end()));
   }
   std::printf("\n%d of %zu rounds reached and verified (strict)\n", good, results.size());
   return good == static_cast<int>(results.size()) ? 0 : 1;
