@@ -6,7 +6,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <set>
 
 #include "navfn/point_world.h"
 #include "scenario/scenario.h"
@@ -76,6 +78,38 @@ TEST_F(Fig2Scene, ObstacleListsFollowSection41) {
   // cube must avoid the base sphere and the two boom spheres.
   EXPECT_TRUE(scene_.agents[1].self_pairs.empty());
   EXPECT_EQ(scene_.agents[0].self_pairs.size(), 3u);
+}
+
+// The strict verifier checks every pair of an agent's ellipsoids on distinct links not joined by one
+// joint (docs/verification.md); (5) has no pair inside one rigid group or between groups joined by one
+// movable joint. For the bundled agent the pairs the verifier adds are base–arm (the arm hangs from the
+// boom, which is fixed to the base): the joint-limit factors keep θ inside [lower, upper], and over that
+// whole range those pairs stay disjoint, so every trajectory (5) allows passes the verifier's rule.
+TEST_F(Fig2Scene, PairsOnlyTheVerifierChecksStayDisjointWithinTheJointLimits) {
+  const geometry::KinematicChain& chain = *scene_.agents[1].chain;
+  const std::vector<geometry::EllipsoidId> ids = chain.ellipsoid_ids();
+  std::set<std::pair<int, int>> adjacent;  // the verifier's exemption: links joined by one joint
+  for (const geometry::Joint& joint : chain.joints()) adjacent.insert({joint.parent_link, joint.child_link});
+  std::set<std::pair<int, int>> navfn_pairs(scene_.agents[1].self_pairs.begin(), scene_.agents[1].self_pairs.end());
+  std::vector<std::pair<int, int>> verifier_only;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    for (size_t j = i + 1; j < ids.size(); ++j) {
+      const int a = ids[i].link, b = ids[j].link;
+      if (a == b || adjacent.count({a, b}) || adjacent.count({b, a})) continue;
+      if (!navfn_pairs.count({static_cast<int>(i), static_cast<int>(j)})) verifier_only.push_back({static_cast<int>(i), static_cast<int>(j)});
+    }
+  }
+  ASSERT_FALSE(verifier_only.empty());  // base–arm
+  const int theta = chain.num_positions() - 1;
+  const geometry::Joint& joint = chain.joint_of_position(theta);
+  double closest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 1000; ++k) {
+    VectorXd q = q0_[1];
+    q[theta] = joint.lower + (joint.upper - joint.lower) * k / 1000.0;
+    const std::vector<geometry::Ellipsoid> bodies = chain.posed_ellipsoids(chain.link_poses(q));
+    for (const auto& [i, j] : verifier_only) closest = std::min(closest, point_world_pair(bodies[i], bodies[j]).separation);
+  }
+  EXPECT_GT(closest, 0.0);
 }
 
 TEST_F(Fig2Scene, PhiIsZeroExactlyAtTheGoalAndInUnitIntervalElsewhere) {
