@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target for a bounded, seeded time on its seed corpus (asan preset build).
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60)
-# Fails on any crash, sanitizer report, or input that takes more than 1 s; a crashing input is left
+# Fails on any crash, sanitizer report, or input that takes more than 5 s (a valid scenario whose carry
+# is derived, a compass search over the arm's self-contact, takes 2.4 s under ASan and 0.1 s in
+# Release, so 1 s would fail on correct inputs); a crashing input is left
 # in build/asan/fuzz-artifacts/ to be added to tests/fuzz/regressions/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -19,7 +21,7 @@ for corpus in tests/fuzz/corpus/*/; do
   [ -d "tests/fuzz/regressions/$target" ] && cp "tests/fuzz/regressions/$target"/* "$work"/ 2>/dev/null || true
   echo "fuzz: $target for ${seconds}s"
   log="$work.log"
-  if ! "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
+  if ! "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
       -max_len=65536 -artifact_prefix="$artifacts/$target-" -print_final_stats=1 > "$log" 2>&1; then
     tail -n 60 "$log"  # the sanitizer's or libFuzzer's report
     echo "fuzz: $target failed; the input is in $artifacts/ (add it to tests/fuzz/regressions/$target/)"
