@@ -99,7 +99,7 @@ std::optional<Powerset> powerset(const Automaton& a, const std::vector<int>& bit
 // The states of a product automaton, numbered by the pairs of states they stand for in the order
 // they are found; a new pair adds a state (without edges) to the product.
 struct PairNumbering {
-  explicit PairNumbering(Automaton& product) : product(product) {}
+  explicit PairNumbering(Automaton& numbered) : product(numbered) {}
   int state_for(int p, int q) {
     auto [it, inserted] = id.emplace(std::make_pair(p, q), static_cast<int>(pair_of.size()));
     if (inserted) {

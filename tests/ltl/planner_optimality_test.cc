@@ -222,6 +222,28 @@ std::string region_task(const std::vector<std::string>& templates, const std::st
 // The region relaxation (region_relaxation.h) bounds marks of the form "entity in region": tasks on
 // such propositions only, with objects to carry, grasps held at the start, uneven manipulation
 // costs and distances that break the triangle inequality, each against brute force.
+// Random β, manipulation cost and (when asked) centre-to-centre region distances for the
+// brute-force comparisons.
+void randomize_costs(PlanningProblem& problem, std::mt19937_64& rng, bool region_distances) {
+  problem.beta = 1 + static_cast<double>(rng() % 10);
+  problem.cost.manipulation = 0.2 + static_cast<double>(rng() % 20) / 10;
+  if (!region_distances) return;
+  const int K = static_cast<int>(problem.regions.size());
+  problem.cost.motion = MotionCost::kRegionDistance;
+  problem.region_distance.assign(K, std::vector<double>(K, 0.0));
+  for (int a = 0; a < K; ++a)
+    for (int b = a + 1; b < K; ++b)
+      problem.region_distance[a][b] = problem.region_distance[b][a] = 0.5 + static_cast<double>(rng() % 40) / 10;
+}
+
+// The tasks of a problem on one line, for the failure message.
+std::string tasks_text(const PlanningProblem& problem) {
+  std::string tasks;
+  for (const auto& a : problem.agents) tasks += a.task + " ; ";
+  for (const auto& o : problem.objects) tasks += o.task + " ; ";
+  return tasks;
+}
+
 TEST(PlannerOptimality, RegionTasksWithObjectsAgreeWithBruteForce) {
   std::mt19937_64 rng(20261213);  // fixed seed: the cases are reproducible
   const std::vector<std::string> templates = {"G F x & G F y", "G F (x & F y)", "F x & G F y", "G F x",
@@ -238,19 +260,8 @@ TEST(PlannerOptimality, RegionTasksWithObjectsAgreeWithBruteForce) {
       problem.initial_grasp.assign(N, -1);
       problem.initial_grasp[0] = 0;
     }
-    problem.beta = 1 + static_cast<double>(rng() % 10);
-    problem.cost.manipulation = 0.2 + static_cast<double>(rng() % 20) / 10;
-    if (trial % 2 == 1) {
-      problem.cost.motion = MotionCost::kRegionDistance;
-      problem.region_distance.assign(K, std::vector<double>(K, 0.0));
-      for (int a = 0; a < K; ++a)
-        for (int b = a + 1; b < K; ++b)
-          problem.region_distance[a][b] = problem.region_distance[b][a] = 0.5 + static_cast<double>(rng() % 40) / 10;
-    }
-    std::string tasks;
-    for (const auto& a : problem.agents) tasks += a.task + " ; ";
-    for (const auto& o : problem.objects) tasks += o.task + " ; ";
-    SCOPED_TRACE("trial " + std::to_string(trial) + ": N = " + std::to_string(N) + ", M = " + std::to_string(M) + ": " + tasks);
+    randomize_costs(problem, rng, /*region_distances=*/trial % 2 == 1);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": N = " + std::to_string(N) + ", M = " + std::to_string(M) + ": " + tasks_text(problem));
     satisfied += std::isfinite(check_against_brute_force(problem, 6));
   }
   EXPECT_GE(satisfied, 16);  // the sample must exercise the search, not only unsatisfiable cases
@@ -284,19 +295,8 @@ TEST(PlannerOptimality, CooperativeObjectsAgreeWithBruteForce) {
       problem.initial_grasp.assign(N, -1);
       problem.initial_grasp[0] = problem.initial_grasp[1] = 0;
     }
-    problem.beta = 1 + static_cast<double>(rng() % 10);
-    problem.cost.manipulation = 0.2 + static_cast<double>(rng() % 20) / 10;
-    if (trial % 2 == 1) {
-      problem.cost.motion = MotionCost::kRegionDistance;
-      problem.region_distance.assign(K, std::vector<double>(K, 0.0));
-      for (int a = 0; a < K; ++a)
-        for (int b = a + 1; b < K; ++b)
-          problem.region_distance[a][b] = problem.region_distance[b][a] = 0.5 + static_cast<double>(rng() % 40) / 10;
-    }
-    std::string tasks;
-    for (const auto& a : problem.agents) tasks += a.task + " ; ";
-    for (const auto& o : problem.objects) tasks += o.task + " ; ";
-    SCOPED_TRACE("trial " + std::to_string(trial) + ": N = " + std::to_string(N) + ", M = " + std::to_string(M) + ": " + tasks);
+    randomize_costs(problem, rng, /*region_distances=*/trial % 2 == 1);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": N = " + std::to_string(N) + ", M = " + std::to_string(M) + ": " + tasks_text(problem));
     const Plan result = plan(problem);
     bool moves_together = false;  // the optimum uses a joint action
     std::vector<DiscreteState> run = result.prefix;
