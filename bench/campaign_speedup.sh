@@ -15,7 +15,11 @@ seeds: {from: 1, to: 40}
 keep: summaries
 SPEC
 cd "$scratch"
-rm -rf j1 j2
+# The two campaign folders are this script's own: existing ones may be somebody else's, so they are
+# refused rather than removed.
+for folder in j1 j2; do
+  if [ -e "$folder" ]; then echo "campaign_speedup: $scratch/$folder exists; give an empty SCRATCH folder" >&2; exit 2; fi
+done
 for jobs in 1 2; do
   start=$(date +%s.%N)
   "$ferry" campaign fig2x40.yaml -o "j$jobs" -j "$jobs" --quiet
