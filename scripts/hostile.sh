@@ -127,7 +127,7 @@ run_case plan-k32-n6            1 "budget_exceeded"       plan "$inputs/k32n6.ya
 run_case plan-k32-n6-deadline   1 "time limit of 2 s"     plan "$inputs/k32n6.yaml" --max-memory 100000 --max-seconds 2
 run_case check-2000-regions     2 "at most 32 regions"    check "$inputs/k2000.yaml"
 run_case check-100000-regions   2 "is larger than 1 MiB"  check "$inputs/k100000.yaml"
-run_case render-fig3-k32        2 "too large for a DOT"   render "$inputs/k32n2.yaml" --figure fig3 -o fig3.svg
+run_case render-fig3-k32        2 "more than Graphviz draws" render "$inputs/k32n2.yaml" --figure fig3 -o fig3.svg
 run_case render-dot-200k-nodes  2 "too many to draw"      render "$paper" --figure fig3 --dot "$inputs/chain200k.dot" -o fig3.svg
 run_case render-dot-syntax      2 "syntax error"          render "$paper" --figure fig3 --dot "$inputs/syntax_error.dot" -o fig3.svg
 run_case fit-ply-billion        2 "more than a file of"   fit "$inputs/billion.ply"
