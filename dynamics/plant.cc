@@ -1,5 +1,6 @@
 #include "dynamics/plant.h"
 
+#include <BulletCollision/CollisionDispatch/btConvexPlaneCollisionAlgorithm.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -185,11 +186,31 @@ class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
   }
 };
 
+// Box–ground contacts get their whole manifold (up to four points) in the first step instead of one
+// point per step, so a box placed at rest on the ground stays at rest instead of tipping and settling.
+// Only boxes: for the agents' spheres and ellipsoids the perturbed points add solver rows to every step
+// (Bullet's step 2.6x slower in the Fig. 2 scene) and nothing physical.
+struct BoxOnGroundCollision {
+  btConvexPlaneCollisionAlgorithm::CreateFunc box_first;
+  btConvexPlaneCollisionAlgorithm::CreateFunc plane_first;
+
+  explicit BoxOnGroundCollision(btCollisionDispatcher& dispatcher) {
+    for (btConvexPlaneCollisionAlgorithm::CreateFunc* create : {&box_first, &plane_first}) {
+      create->m_numPerturbationIterations = 3;
+      create->m_minimumPointsPerturbationThreshold = 3;
+    }
+    plane_first.m_swapped = true;
+    dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE, &box_first);
+    dispatcher.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &plane_first);
+  }
+};
+
 }  // namespace
 
 struct Plant::World {
   btDefaultCollisionConfiguration configuration{small_pools()};
   btCollisionDispatcher dispatcher{&configuration};
+  BoxOnGroundCollision box_on_ground{dispatcher};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   DiscreteMultiBodyWorld world{&dispatcher, &broadphase, &solver, &configuration};
@@ -539,9 +560,6 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   w.options = options;
   w.world.setGravity(to_bt(options.gravity));
   w.world.getSolverInfo().m_numIterations = options.solver_iterations;
-  // A box on the ground gets its whole contact manifold in its first step (Bullet adds one point per
-  // step by default), so an object placed at rest stays at rest instead of tipping and settling.
-  w.configuration.setPlaneConvexMultipointIterations();
   w.world.getPairCache()->setOverlapFilterCallback(&w.filter);
   w.holder_of_object.assign(scenario_.objects.size(), -1);
 
