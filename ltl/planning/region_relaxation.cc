@@ -151,8 +151,17 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
   const int n = needs.visits;
   if (num_agents_ == 0) return n == 0 ? 0.0 : kInfinity;
 
-  // Memo key: per agent both ends of its walk, its own regions and the objects it holds; then the
-  // visits and whether the walk's end is open; when all of it fits in two words.
+  // The relaxed cost is a sum over the agents' walks and does not depend on which agent is which:
+  // the agents enter the DP as records (both ends of the walk, own regions, objects held) sorted, so
+  // states that differ by a permutation of the agents share one memo entry (with interchangeable
+  // carriers most states have such twins) and one sum, added in the same order.
+  std::array<Walker, 64> walkers;
+  for (int i = 0; i < num_agents_; ++i)
+    walkers[i] = {ts_.region_of_agent(y, i), x < 0 ? 0 : ts_.region_of_agent(x, i), needs.own[i], needs.held[i]};
+  std::sort(walkers.begin(), walkers.begin() + num_agents_);
+
+  // Memo key: per walker its record; then the visits and whether the walk's end is open; when all
+  // of it fits in two words.
   std::uint64_t key[2] = {0, 0};
   int bit = 0;
   auto put = [&](std::uint64_t value, int width) {
@@ -169,10 +178,10 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
     }
   };
   for (int i = 0; i < num_agents_; ++i) {
-    put(static_cast<std::uint64_t>(ts_.region_of_agent(y, i)), region_bits_);
-    put(x < 0 ? 0 : static_cast<std::uint64_t>(ts_.region_of_agent(x, i)), region_bits_);
-    put(needs.own[i], num_regions_);
-    put(needs.held[i], num_objects_);
+    put(static_cast<std::uint64_t>(walkers[i].from), region_bits_);
+    put(static_cast<std::uint64_t>(walkers[i].to), region_bits_);
+    put(walkers[i].own, num_regions_);
+    put(walkers[i].held, num_objects_);
   }
   put(static_cast<std::uint64_t>(n), 3);
   for (int v = 0; v < n; ++v) {
@@ -206,10 +215,10 @@ double RegionRelaxation::share_out(int x, int y, const Needs& needs) {
   next_cover_.resize(states);
   cover_[0] = 0;
   for (int i = 0; i < num_agents_; ++i) {
-    const int from = ts_.region_of_agent(y, i), to = x < 0 ? -1 : ts_.region_of_agent(x, i);
+    const int from = walkers[i].from, to = x < 0 ? -1 : walkers[i].to;
     for (int T = 0; T < subsets; ++T) {
-      std::uint32_t regions = needs.own[i];
-      std::uint64_t holds = needs.held[i];
+      std::uint32_t regions = walkers[i].own;
+      std::uint64_t holds = walkers[i].held;
       for (int v = 0; v < n; ++v)
         if (T >> v & 1) {
           regions |= 1u << needs.visit_region[v];

@@ -70,6 +70,19 @@ class RegionRelaxation {
     int credit = 0;  // holdings that need no grasp or no release
   };
   Needs needs(int x, int y, std::uint32_t needed) const;
+  // One agent as share_out() sees it: where its walk starts (y) and ends (x; 0 for an open end),
+  // the regions it must visit itself and the objects it holds at y or x.
+  struct Walker {
+    int from, to;
+    std::uint32_t own;
+    std::uint64_t held;
+    bool operator<(const Walker& o) const {
+      if (from != o.from) return from < o.from;
+      if (to != o.to) return to < o.to;
+      if (own != o.own) return own < o.own;
+      return held < o.held;
+    }
+  };
   // Least sum over the agents of walk + manipulations that makes every visit (DP over agents and
   // subsets of visits), for walks from y's regions, back to x's when x ≥ 0.
   double share_out(int x, int y, const Needs& needs);
