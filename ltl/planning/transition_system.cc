@@ -271,108 +271,131 @@ int TransitionSystem::intern(std::uint64_t packed) {
 }
 
 struct TransitionSystem::RoundScratch {
-  int region[64], grasp[64];        // of the state being expanded, per agent
-  int resting_at[32];               // the object nobody holds in each region, −1 if none
-  int leader[64];                   // per object: its lowest-numbered holder, −1 when free
-  std::uint64_t holders[64];        // per object: its holders (bit i = agent i)
-  int agents_at[32];                // agents at the end of the round chosen so far, per region
-  int grasping[64];                 // agents grasping each object in the round so far
+  int first_option[65];  // actor a's options are options_[first_option[a] … first_option[a + 1])
+  int actors = 0;
+  int agents_at[32];     // agents at the end of the round chosen so far, per region
+  int grasping[64];      // agents grasping each object in the round so far
+  int partial_grasps = 0;  // objects that some but not all of their carriers grasp so far
+  std::size_t rounds = 0;  // rounds written to the output so far
 };
 
-// Def. 7 (iii) by backtracking over agents: each agent picks one action compatible with the rounds
-// chosen so far; the holders of one object act as one group, decided by its lowest-numbered holder
-// (the others follow). `agents_at` counts the agents at the end of the round against the capacities;
-// `object_used` marks the regions that hold an object at the end of the round (objects nobody holds
-// are in it from the start, since they cannot move).
-void TransitionSystem::enumerate_rounds(int i, std::uint64_t next, std::uint32_t object_used, RoundScratch& scratch,
+// Def. 7 (iii) by backtracking over actors: each picks one option compatible with the choices so
+// far. `agents_at` counts the agents at the end of the round against the capacities; `object_used`
+// marks the regions that hold an object at the end of the round (objects nobody holds are in it
+// from the start, since they cannot move); a joint grasp takes all the object's carriers.
+void TransitionSystem::enumerate_rounds(int actor, std::uint64_t next, std::uint32_t object_used, RoundScratch& scratch,
                                         std::vector<std::uint64_t>& out) const {
-  if (i == num_agents_) {
-    for (int j = 0; j < num_objects_; ++j)  // a joint grasp takes all the object's carriers
-      if (scratch.grasping[j] != 0 && scratch.grasping[j] != carriers_[j]) return;
-    out.push_back(next);
-    // One state of many agents may have billions of rounds (about K^N): bound them as they come.
-    if ((out.size() & 0xffff) == 0) check_budget();
-    return;
-  }
-  const int here = scratch.region[i];
-  const int held = scratch.grasp[i];
-  const std::uint32_t here_bit = 1u << here;
   int* agents_at = scratch.agents_at;
-  if (held < 0) {
-    if (agents_at[here] < capacity_[here]) {
-      ++agents_at[here];
-      enumerate_rounds(i + 1, next, object_used, scratch, out);  // idle
-      // (3) grasp: the object resting here, if any, with as many others as it takes carriers.
-      const int j = scratch.resting_at[here];
-      if (j >= 0 && scratch.grasping[j] < carriers_[j]) {
-        ++scratch.grasping[j];
-        enumerate_rounds(i + 1, with_grasp(next, i, j), object_used, scratch, out);
-        --scratch.grasping[j];
+  const int first = scratch.first_option[actor], end = scratch.first_option[actor + 1];
+  if (actor + 1 == scratch.actors) {
+    // The last actor completes each round: every option is written and kept when it fits (without
+    // a branch per option, which mispredicts often here and was most of the enumeration's time).
+    std::size_t count = scratch.rounds;
+    const std::size_t before = count, most = count + static_cast<std::size_t>(end - first);
+    if (most > out.size()) out.resize(std::max(most, 2 * out.size()));  // `out` only grows: no refill per state
+    std::uint64_t* rounds = out.data();
+    for (int o = first; o < end; ++o) {
+      const ActorOption& option = options_[o];
+      const int j = option.grasped;
+      int partial = scratch.partial_grasps;
+      bool fits = (agents_at[option.region] + option.agents <= capacity_[option.region]) & !(object_used & option.object_bit);
+      if (j >= 0) {
+        fits = fits && scratch.grasping[j] < carriers_[j];
+        partial += (scratch.grasping[j] == 0) - (scratch.grasping[j] + 1 == carriers_[j]);
       }
-      --agents_at[here];
+      rounds[count] = next ^ option.change;
+      count += fits & (partial == 0);
     }
-    for (int to = 0; to < num_regions_; ++to) {  // (1) transition π_k →_i π_k'
-      if (to == here || agents_at[to] >= capacity_[to]) continue;
-      ++agents_at[to];
-      enumerate_rounds(i + 1, with_agent_region(next, i, to), object_used, scratch, out);
-      --agents_at[to];
-    }
+    // One state of many agents may have billions of rounds (about K^N): bound them as they come.
+    if ((count >> 16) != (before >> 16)) check_budget();
+    scratch.rounds = count;
     return;
   }
-  if (scratch.leader[held] != i) {  // a fellow holder decided for the group
-    enumerate_rounds(i + 1, next, object_used, scratch, out);
-    return;
-  }
-  const int group = carriers_[held];
-  const std::uint64_t holders = scratch.holders[held];
-  if (agents_at[here] + group <= capacity_[here] && !(object_used & here_bit)) {
-    agents_at[here] += group;
-    // idle holding, then (4) release: both keep the object where it is.
-    enumerate_rounds(i + 1, next, object_used | here_bit, scratch, out);
-    std::uint64_t released = next;
-    for (std::uint64_t bits = holders; bits != 0; bits &= bits - 1) released = with_grasp(released, __builtin_ctzll(bits), -1);
-    enumerate_rounds(i + 1, released, object_used | here_bit, scratch, out);
-    agents_at[here] -= group;
-  }
-  for (int to = 0; to < num_regions_; ++to) {  // (2) transportation π_k →T_{i,j} π_k', by the whole group
-    const std::uint32_t to_bit = 1u << to;
-    if (to == here || agents_at[to] + group > capacity_[to] || (object_used & to_bit)) continue;
-    std::uint64_t moved = with_object_region(next, held, to);
-    for (std::uint64_t bits = holders; bits != 0; bits &= bits - 1) moved = with_agent_region(moved, __builtin_ctzll(bits), to);
-    agents_at[to] += group;
-    enumerate_rounds(i + 1, moved, object_used | to_bit, scratch, out);
-    agents_at[to] -= group;
+  for (int o = first; o < end; ++o) {
+    const ActorOption& option = options_[o];
+    if (agents_at[option.region] + option.agents > capacity_[option.region] || (object_used & option.object_bit)) continue;
+    const int j = option.grasped;
+    if (j >= 0 && scratch.grasping[j] == carriers_[j]) continue;
+    agents_at[option.region] += option.agents;
+    int grasp_change = 0;  // on the number of objects that some but not all of their carriers grasp
+    if (j >= 0) {
+      grasp_change = (scratch.grasping[j] == 0) - (scratch.grasping[j] + 1 == carriers_[j]);
+      ++scratch.grasping[j];
+      scratch.partial_grasps += grasp_change;
+    }
+    enumerate_rounds(actor + 1, next ^ option.change, object_used | option.object_bit, scratch, out);
+    if (j >= 0) {
+      --scratch.grasping[j];
+      scratch.partial_grasps -= grasp_change;
+    }
+    agents_at[option.region] -= option.agents;
   }
 }
 
 void TransitionSystem::enumerate_successors(int state) {
   const std::uint64_t packed = packed_[state];
-  RoundScratch scratch;
-  std::fill(std::begin(scratch.resting_at), std::end(scratch.resting_at), -1);
-  std::fill(std::begin(scratch.leader), std::end(scratch.leader), -1);
-  std::fill(std::begin(scratch.holders), std::end(scratch.holders), 0);
-  std::fill(std::begin(scratch.agents_at), std::end(scratch.agents_at), 0);
-  std::fill(std::begin(scratch.grasping), std::end(scratch.grasping), 0);
+  int leader[64];             // per object: its lowest-numbered holder, −1 when free
+  std::uint64_t holders[64];  // per object: its holders (bit i = agent i)
+  int resting_at[32];         // the object nobody holds in each region, −1 if none
+  std::fill(leader, leader + num_objects_, -1);
+  std::fill(holders, holders + num_objects_, 0);
+  std::fill(resting_at, resting_at + num_regions_, -1);
   for (int i = 0; i < num_agents_; ++i) {
-    scratch.region[i] = agent_region(packed, i);
-    const int j = scratch.grasp[i] = grasp_of(packed, i);
+    const int j = grasp_of(packed, i);
     if (j < 0) continue;
-    if (scratch.leader[j] < 0) scratch.leader[j] = i;
-    scratch.holders[j] |= std::uint64_t{1} << i;
+    if (leader[j] < 0) leader[j] = i;
+    holders[j] |= std::uint64_t{1} << i;
   }
   std::uint32_t resting = 0;  // regions of objects nobody holds
   for (int j = 0; j < num_objects_; ++j) {
-    if (scratch.leader[j] >= 0) continue;
+    if (leader[j] >= 0) continue;
     resting |= 1u << object_region(packed, j);
-    scratch.resting_at[object_region(packed, j)] = j;
+    resting_at[object_region(packed, j)] = j;
   }
-  rounds_.clear();
-  enumerate_rounds(0, packed, resting, scratch, rounds_);
+  // The options of every actor, in the order of the rounds' listing: a free agent idles, grasps the
+  // object resting in its region (if any), or goes to another region (1); the holders of one object
+  // act as one group, decided by its lowest-numbered holder: idle holding, (4) release, or (2)
+  // transport to another region.
+  options_.clear();
+  RoundScratch scratch;
+  for (int i = 0; i < num_agents_; ++i) {
+    const int here = agent_region(packed, i), held = grasp_of(packed, i);
+    if (held >= 0 && leader[held] != i) continue;  // a fellow holder decided for the group
+    scratch.first_option[scratch.actors++] = static_cast<int>(options_.size());
+    if (held < 0) {
+      options_.push_back({0, here, 1, 0, -1});
+      if (resting_at[here] >= 0) options_.push_back({with_grasp(packed, i, resting_at[here]) ^ packed, here, 1, 0, resting_at[here]});
+      for (int to = 0; to < num_regions_; ++to)
+        if (to != here) options_.push_back({with_agent_region(packed, i, to) ^ packed, to, 1, 0, -1});
+      continue;
+    }
+    const int group = carriers_[held];
+    std::uint64_t released = packed;
+    for (std::uint64_t bits = holders[held]; bits != 0; bits &= bits - 1) released = with_grasp(released, __builtin_ctzll(bits), -1);
+    options_.push_back({0, here, group, 1u << here, -1});
+    options_.push_back({released ^ packed, here, group, 1u << here, -1});
+    for (int to = 0; to < num_regions_; ++to) {
+      if (to == here) continue;
+      std::uint64_t moved = with_object_region(packed, held, to);
+      for (std::uint64_t bits = holders[held]; bits != 0; bits &= bits - 1) moved = with_agent_region(moved, __builtin_ctzll(bits), to);
+      options_.push_back({moved ^ packed, to, group, 1u << to, -1});
+    }
+  }
+  scratch.first_option[scratch.actors] = static_cast<int>(options_.size());
+  std::fill(scratch.agents_at, scratch.agents_at + num_regions_, 0);
+  std::fill(scratch.grasping, scratch.grasping + num_objects_, 0);
+  if (scratch.actors == 0) {  // no agents: the all-idle round only
+    if (rounds_.empty()) rounds_.resize(1);
+    rounds_[scratch.rounds++] = packed;
+  } else {
+    enumerate_rounds(0, packed, resting, scratch, rounds_);
+  }
+  num_rounds_ = scratch.rounds;
 }
 
 void TransitionSystem::expand(int state) {
   enumerate_successors(state);
-  const std::size_t count = rounds_.size();
+  const std::size_t count = num_rounds_;
   if (edge_blocks_.empty() || block_used_ + count > block_size_) {
     // A fresh block, twice the last one up to kMaxEdgeBlock (small systems stay small); old blocks
     // never move. Left uninitialized: every entry is written before it is read.
@@ -429,7 +452,8 @@ int TransitionSystem::explore_all() {
   for (int s = 0; s < num_discovered(); ++s) {
     if ((s & 255) == 0) check_budget();
     enumerate_successors(s);
-    for (std::uint64_t successor : rounds_) {
+    for (std::size_t e = 0; e < num_rounds_; ++e) {
+      const std::uint64_t successor = rounds_[e];
       if (successor == packed_[s])
         ++self_loops_;
       else
@@ -445,7 +469,7 @@ std::uint64_t TransitionSystem::memory_bytes() const {
   auto bytes = [](const auto& vector) {
     return static_cast<std::uint64_t>(vector.capacity()) * sizeof(typename std::decay_t<decltype(vector)>::value_type);
   };
-  return bytes(packed_) + bytes(labels_) + bytes(edges_first_) + bytes(edges_count_) + bytes(rounds_) + bytes(seen_) +
+  return bytes(packed_) + bytes(labels_) + bytes(edges_first_) + bytes(edges_count_) + bytes(rounds_) + bytes(options_) + bytes(seen_) +
          bytes(slot_key_) + bytes(slot_id_) + edge_block_bytes_;
 }
 

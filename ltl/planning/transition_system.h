@@ -153,10 +153,20 @@ class TransitionSystem {
   int intern(std::uint64_t packed);  // id of a packed state, discovering it if new
   std::optional<int> lookup(std::uint64_t packed) const;
   void expand(int state);
-  void enumerate_successors(int state);  // packed successors of `state` into rounds_
+  void enumerate_successors(int state);  // packed successors of `state` into rounds_[0 … num_rounds_)
   bool known(std::uint64_t packed) const;
-  struct RoundScratch;  // the state being expanded and the round chosen so far (transition_system.cc)
-  void enumerate_rounds(int agent, std::uint64_t next, std::uint32_t object_used, RoundScratch& scratch,
+  // One choice of one actor (a free agent, or the group of an object's holders) for a round, as the
+  // change it makes to the packed state: actors own disjoint fields, so a round is the XOR of its
+  // actors' changes.
+  struct ActorOption {
+    std::uint64_t change;       // packed before XOR packed after, on this actor's fields
+    int region;                 // where the actor's agents end the round
+    int agents;                 // how many agents they are (1, or the group's carriers)
+    std::uint32_t object_bit;   // the region its object ends in (a group), 0 for a free agent
+    int grasped;                // the object a free agent grasps (joint grasp), −1 otherwise
+  };
+  struct RoundScratch;  // the round chosen so far (transition_system.cc)
+  void enumerate_rounds(int actor, std::uint64_t next, std::uint32_t object_used, RoundScratch& scratch,
                         std::vector<std::uint64_t>& out) const;
   int agent_region(std::uint64_t packed, int i) const;
   int object_region(std::uint64_t packed, int j) const;
@@ -187,7 +197,9 @@ class TransitionSystem {
   static constexpr std::size_t kMinEdgeBlock = 1024, kMaxEdgeBlock = std::size_t{1} << 20;
   std::vector<std::unique_ptr<std::uint32_t[]>> edge_blocks_;
   std::size_t block_used_ = 0, block_size_ = 0;
-  std::vector<std::uint64_t> rounds_;  // scratch of enumerate_successors()
+  std::vector<std::uint64_t> rounds_;  // scratch of enumerate_successors(), grown as needed, never shrunk
+  std::size_t num_rounds_ = 0;         // the rounds it holds for the last state enumerated
+  std::vector<ActorOption> options_;   // scratch of enumerate_successors(): every actor's options
   bool explored_ = false;
   std::uint64_t transitions_ = 0, self_loops_ = 0;  // counted by explore_all()
   // Bit set over packed states, when they have at most kMaxBitmapBits bits (32 MiB): a faster
