@@ -6,6 +6,7 @@ ferry_add_module(dynamics
     rigid_body_terms.cc
     internal/ellipsoid_shape.cc
     manipulation.cc
+    cooperative_group.cc
   PUBLIC_DEPS
     ferry::geometry
     ferry::scenario

@@ -3,6 +3,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -203,9 +204,15 @@ struct Plant::World {
   std::vector<ObjectBody> objects;
   btAlignedObjectArray<btQuaternion> scratch_rotations;
   btAlignedObjectArray<btVector3> scratch_positions;
+  // Cooperative groups (close_grasp): per agent, the constraint that fixes its end-effector to an
+  // object another agent holds, and that object (−1: none).
+  std::vector<std::unique_ptr<btMultiBodyFixedConstraint>> closing;
+  std::vector<int> closed_object;
 
   ~World() {
     // Bullet's world destructor walks its bodies: take them out while they still exist.
+    for (auto& constraint : closing)
+      if (constraint) world.removeMultiBodyConstraint(constraint.get());
     for (AgentBody& agent : agents) {
       if (agent.load_collider) world.removeCollisionObject(agent.load_collider.get());
       for (auto& collider : agent.colliders) world.removeCollisionObject(collider.get());
@@ -567,6 +574,8 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
     w.add_agent(static_cast<int>(i), *scenario_.agents[i].chain);
   }
 
+  w.closing.resize(w.agents.size());
+  w.closed_object.assign(w.agents.size(), -1);
   for (size_t i = 0; i < w.agents.size(); ++i) {
     const Eigen::VectorXd q0 = scenario_.initial_configuration(static_cast<int>(i));
     set_agent_state(static_cast<int>(i), q0, Eigen::VectorXd::Zero(q0.size()));
@@ -735,6 +744,7 @@ void Plant::attach(int agent, int object) {
   World& w = *world_;
   AgentBody& a = w.agents[agent];
   FERRY_CHECK(a.held_object < 0 && w.holder_of_object[object] < 0);
+  FERRY_CHECK(w.closed_object[agent] < 0);  // attach may rebuild the multibody a closing constraint uses
   ObjectBody& o = w.objects[object];
   const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
   const int ee = chain.end_effector_link();
@@ -765,6 +775,7 @@ void Plant::detach(int agent) {
   AgentBody& a = w.agents[agent];
   if (a.held_object < 0) return;
   const int object = a.held_object;
+  for (int closed : w.closed_object) FERRY_CHECK(closed != object);  // open the group's grasps first
   ObjectBody& o = w.objects[object];
   // The free body starts where the load link is, with its rigid velocity (J q̇ at the CoM).
   const Pose X_WB = w.bullet_frame(a, a.load_link);
@@ -842,6 +853,88 @@ std::vector<Contact> Plant::contacts() const {
     return body_less(x.b, y.b);
   });
   return found;
+}
+
+// ---- Cooperative groups (dynamics/cooperative_group.h): closing the kinematic chain ----------
+// The object is a load link of its first holder's multibody (attach); every other holder's
+// end-effector is fixed to that load link by a btMultiBodyFixedConstraint at their relative pose
+// when the grasp closes, pivot at the end-effector frame's origin (the grasp point).
+
+namespace {
+
+// Bullet's fixed constraint is velocity-level; the drift it leaves (the solver's residual) is pulled
+// back by an error reduction term, which the world's contacts do not have (PlantOptions::contact_erp
+// is 0 after settling): this constraint uses its own, Bullet's default 0.2 (a 2 mm error without it
+// after 0.5 s of carrying half a 4 kg bar, docs/dynamics.md "Cooperative groups").
+class ClosingConstraint : public btMultiBodyFixedConstraint {
+ public:
+  using btMultiBodyFixedConstraint::btMultiBodyFixedConstraint;
+  static constexpr double kErrorReduction = 0.2;
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    btContactSolverInfo own = info;
+    own.m_erp = own.m_erp2 = kErrorReduction;
+    btMultiBodyFixedConstraint::createConstraintRows(rows, data, own);
+  }
+};
+
+}  // namespace
+
+void Plant::close_grasp(int agent, int object) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents() && object >= 0 && object < num_objects());
+  World& w = *world_;
+  const int holder = w.holder_of_object[object];
+  FERRY_CHECK(holder >= 0 && holder != agent && w.agents[agent].held_object < 0 && w.closed_object[agent] < 0);
+  AgentBody& a = w.agents[agent];
+  AgentBody& h = w.agents[holder];
+  const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
+  const int ee = chain.end_effector_link();
+  const int ee_bullet = a.bullet_link_of_link[ee];
+  const Pose X_WBe = w.bullet_frame(a, ee_bullet);
+  const Pose X_WBl = w.bullet_frame(h, h.load_link);
+  const Vec3 p_W = X_WBe * Vec3(a.X_LB[ee].inverse().translation());  // the end-effector frame's origin
+  // Both constraint frames are the world axes at closing time, so the constraint holds the
+  // end-effector's orientation relative to the object as it is now.
+  auto constraint = std::make_unique<ClosingConstraint>(
+      a.multibody.get(), ee_bullet, h.multibody.get(), h.load_link, to_bt(Vec3(X_WBe.inverse() * p_W)),
+      to_bt(Vec3(X_WBl.inverse() * p_W)), to_bt(Mat3(X_WBe.linear().transpose())), to_bt(Mat3(X_WBl.linear().transpose())));
+  constraint->setMaxAppliedImpulse(std::numeric_limits<double>::max());  // Bullet's default caps at 100 N·s
+  w.world.addMultiBodyConstraint(constraint.get());
+  w.closing[agent] = std::move(constraint);
+  w.closed_object[agent] = object;
+  ignore_collisions(agent, object, true);
+}
+
+void Plant::open_grasp(int agent) {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  World& w = *world_;
+  if (w.closed_object[agent] < 0) return;
+  w.world.removeMultiBodyConstraint(w.closing[agent].get());
+  w.closing[agent].reset();
+  ignore_collisions(agent, w.closed_object[agent], false);
+  w.closed_object[agent] = -1;
+}
+
+int Plant::closed_grasp_object(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  return world_->closed_object[agent];
+}
+
+ClosingLoad Plant::closing_load(int agent) const {
+  FERRY_CHECK(agent >= 0 && agent < num_agents());
+  const World& w = *world_;
+  ClosingLoad load;
+  if (w.closed_object[agent] < 0) return load;
+  btMultiBodyFixedConstraint& constraint = *w.closing[agent];
+  Vec3 impulse, angular_impulse;  // Bullet's rows: three translational, then three rotational
+  for (int row = 0; row < 3; ++row) {
+    impulse[row] = constraint.getAppliedImpulse(row);
+    angular_impulse[row] = constraint.getAppliedImpulse(row + 3);
+  }
+  load.force = impulse.norm() / dt_;
+  load.torque = angular_impulse.norm() / dt_;
+  return load;
 }
 
 }  // namespace ferry::dynamics

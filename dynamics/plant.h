@@ -60,6 +60,12 @@ struct Contact {
   double penetration = 0;       ///< penetration depth, > 0 (m)
 };
 
+/// What the constraint that closes a cooperative grasp transmitted in the last step (Plant::close_grasp).
+struct ClosingLoad {
+  double force = 0;   ///< |f| (N), the force between the end-effector and the object
+  double torque = 0;  ///< |m| (N·m), the moment between them
+};
+
 class Plant {
  public:
   /// Builds the world from the scenario: agents at initial_configuration(i) at rest, objects placed at
@@ -134,6 +140,19 @@ class Plant {
   /// controller closing on an object needs it: the paper's collision volumes of the arm overlap the
   /// object in the carrying configuration, where a real gripper would close around it.
   void ignore_collisions(int agent, int object, bool ignore);
+
+  /// Cooperative groups (dynamics/cooperative_group.h, docs/dynamics.md "Cooperative groups"): fixes
+  /// agent i's end-effector to object j, which another agent holds (attach), at their current
+  /// relative pose, closing the kinematic chain, and turns off collisions between them. A velocity-
+  /// level Bullet constraint (6 rows), unlike attach's exact fixed link. Requires agent i free and
+  /// not closed on another object; agent i must not attach, nor j's holder detach, until opened.
+  void close_grasp(int agent, int object);
+  /// Removes agent i's closing constraint (no-op without one); collisions with the object resume.
+  void open_grasp(int agent);
+  /// The object agent i's grasp is closed on, −1 when none.
+  int closed_grasp_object(int agent) const;
+  /// The load on agent i's closing constraint in the last step (zero without one).
+  ClosingLoad closing_load(int agent) const;
 
   /// Penetrating contacts between distinct bodies, excluding object–ground, holder–held-object and
   /// ignored pairs (agents never touch the ground: they do not collide with it). Sorted by (a, b)
