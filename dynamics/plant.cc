@@ -708,6 +708,10 @@ Eigen::MatrixXd Plant::mass_matrix(int agent) const {
   return dynamics::mass_matrix(*scenario_.agents.at(agent).chain, q(agent), held_load(agent));
 }
 
+double Plant::kinetic_energy(int agent, const std::vector<geometry::Pose>& X_WL) const {
+  return dynamics::kinetic_energy(*scenario_.agents.at(agent).chain, q(agent), X_WL, qd(agent), held_load(agent));
+}
+
 void Plant::set_torques(int agent, const Eigen::VectorXd& tau) {
   FERRY_CHECK(agent >= 0 && agent < num_agents());
   AgentBody& a = world_->agents[agent];

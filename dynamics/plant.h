@@ -110,6 +110,9 @@ class Plant {
   Eigen::VectorXd gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL) const;
   /// B_i(q_i), or B̄_{i,j} of eq. (6b) when holding object j, at the current state.
   Eigen::MatrixXd mass_matrix(int agent) const;
+  /// ½ q̇ᵀ B q̇ (J) at the current state, B as in mass_matrix, from agent i's link poses at its
+  /// current q (X_WL = chain.link_poses(q(i))).
+  double kinetic_energy(int agent, const std::vector<geometry::Pose>& X_WL) const;
 
   /// Joint torques τ_i (N, N·m) applied during every following step until set again.
   void set_torques(int agent, const Eigen::VectorXd& tau);

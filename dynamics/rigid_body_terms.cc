@@ -96,4 +96,44 @@ Eigen::MatrixXd mass_matrix(const geometry::KinematicChain& chain, const Eigen::
   return B;
 }
 
+double kinetic_energy(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                      const std::vector<Pose>& X_WL, const Eigen::VectorXd& qd, const std::optional<HeldLoad>& load) {
+  FERRY_CHECK(q.size() == chain.num_positions() && qd.size() == q.size());
+  FERRY_CHECK(X_WL.size() == chain.links().size());
+  // ½ q̇ᵀ B q̇ = Σ_b ½ (m_b |v_b|² + ω_bᵀ I_W ω_b) over the massive bodies of mass_matrix, with each
+  // link's twist propagated from the root in O(n) (the columns of its Jacobian times q̇, summed joint by
+  // joint) instead of one Jacobian per body and B's n² entries. A joint's child frame has the joint's
+  // origin and axis, as in KinematicChain::jacobian.
+  const auto& links = chain.links();
+  std::vector<Vec3> v_origin(links.size(), Vec3::Zero()), omega(links.size(), Vec3::Zero());  // per link frame
+  for (const geometry::Joint& joint : chain.joints()) {  // parents before children
+    const int p = joint.parent_link, c = joint.child_link;
+    omega[c] = omega[p];
+    v_origin[c] = v_origin[p] + omega[p].cross(X_WL[c].translation() - X_WL[p].translation());
+    if (joint.type == geometry::JointType::kFixed) continue;
+    const Vec3 axis_qd = X_WL[c].linear() * joint.axis_J * qd[joint.q_index];
+    if (joint.type == geometry::JointType::kPrismatic) {
+      v_origin[c] += axis_qd;
+    } else {
+      omega[c] += axis_qd;
+    }
+  }
+  const auto body_energy = [&](int link, const Pose& X_WB, const geometry::Inertial& inertial) {
+    const Vec3 p_WCm = X_WB * inertial.p_LCm;
+    const Vec3 v = v_origin[link] + omega[link].cross(p_WCm - X_WL[link].translation());
+    const geometry::Mat3 R_WB = X_WB.linear();
+    const Vec3 w_B = R_WB.transpose() * omega[link];
+    return 0.5 * (inertial.mass * v.squaredNorm() + w_B.dot(inertial.I_Cm_L * w_B));
+  };
+  double energy = 0;
+  for (size_t l = 0; l < links.size(); ++l) {
+    if (links[l].inertial.mass > 0) energy += body_energy(static_cast<int>(l), X_WL[l], links[l].inertial);
+  }
+  if (load && load->inertial.mass > 0) {
+    const int ee = chain.end_effector_link();
+    energy += body_energy(ee, X_WL[ee] * load->X_EO, load->inertial);
+  }
+  return energy;
+}
+
 }  // namespace ferry::dynamics

@@ -37,4 +37,11 @@ Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std:
 Eigen::MatrixXd mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                             const std::optional<HeldLoad>& load = std::nullopt);
 
+/// The kinetic energy ½ q̇ᵀ B q̇ (J) with B = B_i or B̄_{i,j} as in mass_matrix, from the link poses
+/// X_WL = chain.link_poses(q), summed over the bodies' twists (propagated from the root) without
+/// forming B: V of Lemma 1 is evaluated at every sample of a round.
+double kinetic_energy(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                      const std::vector<geometry::Pose>& X_WL, const Eigen::VectorXd& qd,
+                      const std::optional<HeldLoad>& load = std::nullopt);
+
 }  // namespace ferry::dynamics

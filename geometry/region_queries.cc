@@ -10,9 +10,10 @@
 namespace ferry::geometry {
 namespace {
 
+// The message is built only on failure: inside_ball runs at every sample of every round.
 void require_margin(double margin) {
-  require_input(std::isfinite(margin) && margin >= 0,
-                "inside_ball: margin must be finite and >= 0 (got " + full_precision(margin) + ")");
+  if (std::isfinite(margin) && margin >= 0) return;
+  throw InputError("inside_ball: margin must be finite and >= 0 (got " + full_precision(margin) + ")");
 }
 
 void require_nonempty(const std::vector<Ellipsoid>& body, const char* query) {

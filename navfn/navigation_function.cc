@@ -289,9 +289,13 @@ std::string describe(const NavigationScene& scene, const FactorId& id) {
 }  // namespace
 
 geometry::Vec3 tracked_point(const MovingAgent& agent, const Eigen::VectorXd& q) {
+  return tracked_point(agent, agent.chain->link_poses(q));
+}
+
+geometry::Vec3 tracked_point(const MovingAgent& agent, const std::vector<geometry::Pose>& X_WL) {
   // What pose_agent computes as `tracked`, without posing the bodies (the executor asks every sample).
-  const geometry::KinematicChain& chain = *agent.chain;
-  const Pose X_WE = chain.link_poses(q)[chain.end_effector_link()];
+  FERRY_CHECK(X_WL.size() == agent.chain->links().size());
+  const Pose& X_WE = X_WL[agent.chain->end_effector_link()];
   return agent.carried_object >= 0 ? Vec3((X_WE * agent.X_EO).translation()) : Vec3(X_WE.translation());
 }
 

@@ -172,6 +172,8 @@ std::vector<Eigen::VectorXd> moving_configurations(const NavigationScene& scene,
 
 /// Where the goal term's point is at q (end-effector origin or carried object origin, in m).
 geometry::Vec3 tracked_point(const MovingAgent& agent, const Eigen::VectorXd& q);
+/// The same from the agent's link poses at q (X_WL = chain.link_poses(q)).
+geometry::Vec3 tracked_point(const MovingAgent& agent, const std::vector<geometry::Pose>& X_WL);
 
 /// Posed bodies of a moving agent at q: the chain's ellipsoids, then the carried object's (world frame).
 std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const Eigen::VectorXd& q);

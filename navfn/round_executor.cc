@@ -72,8 +72,6 @@ class RoundRunner {
     start_manipulation();
 
     bool finished = outcome_.status == RoundStatus::kCollision;  // contact at the start
-    double previous_V = 0;
-    bool have_previous_V = false;
     while (!finished) {
       const long step = plant_.step_count() - start_step_;
       read_state();
@@ -84,9 +82,9 @@ class RoundRunner {
       const double V = has_motion_ && sample_now ? lyapunov(value) : std::nan("");
       if (step == 0) outcome_.V_start = V;
       if (has_motion_ && sample_now) {
-        if (have_previous_V) outcome_.max_V_increase = std::max(outcome_.max_V_increase, V - previous_V);
-        previous_V = V;
-        have_previous_V = true;
+        if (have_previous_V_) outcome_.max_V_increase = std::max(outcome_.max_V_increase, V - previous_V_);
+        previous_V_ = V;
+        have_previous_V_ = true;
       }
       if (sample_now) record_sample(value, V);
 
@@ -131,6 +129,7 @@ class RoundRunner {
       return;
     }
     normalize_gamma_at(scene_, moving_q());
+    start_pull_ = largest_pull(evaluate_navigation(scene_, moving_q()));
     evaluator_ = std::make_unique<NavigationEvaluator>(scene_);
     // Arrival asks for margin ε plus half the spare margin of the goal configuration (at most
     // kArrivalSpare): an agent declared arrived at margin exactly ε left the next round (a grasp,
@@ -171,9 +170,10 @@ class RoundRunner {
   }
 
   double lyapunov(const NavigationValue& value) const {
+    // From the link poses φ was just evaluated at (this step's q).
     double kinetic = 0;
-    for (const MovingAgent& agent : scene_.agents) {
-      kinetic += kinetic_energy(plant_.mass_matrix(agent.agent), qd_[agent.agent]);
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      kinetic += plant_.kinetic_energy(scene_.agents[a].agent, evaluator_->link_poses(static_cast<int>(a)));
     }
     return lyapunov_value(gains_, value.phi, kinetic);
   }
@@ -199,14 +199,16 @@ class RoundRunner {
   }
 
   // Defs. 1–2 with margin ε (and the spare of arrival_margin_) for scene agent a (and its carried
-  // object at its simulated pose), at rest.
+  // object at its simulated pose), at rest; at the q of this step's evaluation of φ.
   bool arrived(size_t a) const {
     const MovingAgent& agent = scene_.agents[a];
     if (qd_[agent.agent].norm() >= options_.rest_speed) return false;  // cheap test first
     const geometry::Ball& goal = scenario_.regions[agent.goal_region].ball;
     const double epsilon = arrival_margin_[a];
     const geometry::KinematicChain& chain = *agent.chain;
-    if (!geometry::inside_ball(chain.posed_ellipsoids(chain.link_poses(q_[agent.agent])), goal, epsilon)) return false;
+    if (!geometry::inside_ball(chain.posed_ellipsoids(evaluator_->link_poses(static_cast<int>(a))), goal, epsilon)) {
+      return false;
+    }
     if (agent.carried_object >= 0) {
       std::vector<geometry::Ellipsoid> object;
       for (const geometry::Ellipsoid& e : agent.carried_ellipsoids_O) {
@@ -228,9 +230,10 @@ class RoundRunner {
 
   bool check_termination(const NavigationValue& value, long step) {
     bool all_arrived = true;
+    arrived_.resize(scene_.agents.size());  // once per sample: the stuck and timeout tests read it too
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const MovingAgent& agent = scene_.agents[a];
-      const bool here = arrived(a);
+      const bool here = arrived_[a] = arrived(a);
       all_arrived = all_arrived && here;
       if (here && std::isnan(outcome_.time_to_goal[agent.agent])) {
         outcome_.time_to_goal[agent.agent] = plant_.time() - outcome_.t_start;
@@ -248,14 +251,15 @@ class RoundRunner {
       manipulation_complete = manipulation_complete && status == dynamics::ManipulationStatus::kSucceeded;
     }
     if (all_arrived && manipulation_complete) {
-      finish(has_motion_ ? RoundStatus::kReached : RoundStatus::kDone, "");
+      finish(has_motion_ ? RoundStatus::kReached : RoundStatus::kDone, sub_round_summary());
       return true;
     }
     if (has_motion_ && check_stuck(value)) return true;
-    if (step >= max_steps_) {
+    if (step - sub_round_start_step_ >= max_steps_) {
+      if (split("timeout after " + format_time(scenario_.simulation.max_round_time) + " s")) return false;
       std::vector<std::string> unfinished;
       for (size_t a = 0; a < scene_.agents.size(); ++a) {
-        if (arrived(a)) continue;
+        if (arrived_[a]) continue;
         const MovingAgent& agent = scene_.agents[a];
         const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
         std::ostringstream item;
@@ -285,9 +289,9 @@ class RoundRunner {
     std::vector<bool> unfinished(scene_.agents.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const MovingAgent& agent = scene_.agents[a];
-      if (arrived(a)) continue;
+      if (arrived_[a]) continue;
       unfinished[a] = any_unfinished = true;
-      const geometry::Vec3 p = tracked_point(agent, q_[agent.agent]);
+      const geometry::Vec3 p = tracked_point(agent, evaluator_->link_poses(static_cast<int>(a)));
       if (stuck_since_[a] < 0 || qd_[agent.agent].norm() >= options_.rest_speed ||
           (p - stuck_anchor_[a]).norm() > options_.stuck_distance) {
         stuck_anchor_[a] = p;
@@ -296,10 +300,11 @@ class RoundRunner {
       all_stuck = all_stuck && now - stuck_since_[a] >= stuck_steps;
     }
     if (!any_unfinished || !all_stuck) return false;
-    if (static_cast<int>(outcome_.escapes.size()) < options_.max_escapes) {
+    if (escapes_in_sub_round_ < options_.max_escapes) {
       escape(unfinished);
       return false;
     }
+    if (split("stalled after " + std::to_string(escapes_in_sub_round_) + " escapes")) return false;
     // The report is written only when it is needed: formatting it at every sample cost ~5 % of a round.
     std::vector<std::string> items;
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
@@ -345,6 +350,68 @@ class RoundRunner {
          << "direction, anisotropy " << anisotropy;
     record.what = what.str();
     outcome_.escapes.push_back(std::move(record));
+    ++escapes_in_sub_round_;
+  }
+
+  // The largest potential torque Φ₀|∂φ/∂q_j| of any mover's coordinate, relative to its effort limit.
+  double largest_pull(const NavigationValue& value) const {
+    double pull = 0;
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      const Eigen::VectorXd relative = gains_.potential_scale * value.gradient[a].cwiseAbs().array() /
+                                       plant_.effort_limits(scene_.agents[a].agent).array();
+      pull = std::max(pull, relative.maxCoeff());
+    }
+    return pull;
+  }
+
+  // "" for a round run in one piece; otherwise its splits, for the round's detail (report.md shows it).
+  std::string sub_round_summary() const {
+    if (outcome_.sub_rounds.empty()) return "";
+    std::vector<std::string> items;
+    for (const scenario::SubRoundRecord& split : outcome_.sub_rounds) {
+      std::vector<std::string> names;
+      for (const int agent : split.agents) names.push_back(scenario_.agents[agent].name);
+      items.push_back("at t = " + format_time(split.t) + " s " + join(names, ", ") + " continued (" + split.why + ")");
+    }
+    return "in " + std::to_string(items.size() + 1) + " sub-rounds: " + join(items, "; ");
+  }
+
+  // Round splitting (docs/control.md): the movers that have not arrived continue as a sub-round of the
+  // same round when more movers have arrived than at the previous split. The sub-round keeps the scene
+  // (the arrived agents stay movers whose goal terms are ≈ 0, so φ holds them at their goals, and V
+  // keeps the kinetic energy of every mover of the round) and renormalizes γ at the current q: φ and V
+  // jump up once, to a V below Φ₀ again, and Lemma 1 holds from there (a new segment of the
+  // certificate, recorded so that the verifier restarts its V check after it). Returns false when
+  // the round cannot be split.
+  bool split(const std::string& why) {
+    if (!options_.split_rounds) return false;
+    std::vector<int> unfinished;
+    int arrived_count = 0;
+    for (size_t a = 0; a < scene_.agents.size(); ++a) {
+      if (arrived_[a]) {
+        ++arrived_count;
+      } else {
+        unfinished.push_back(scene_.agents[a].agent);
+      }
+    }
+    if (unfinished.empty() || arrived_count <= arrived_at_last_split_) return false;
+    arrived_at_last_split_ = arrived_count;
+    outcome_.sub_rounds.push_back({plant_.time(), unfinished, why});
+    // γ = 1 at q gives the remaining agents the whole budget back, but near their goals the pull
+    // grows like 1/γ_scale: renormalized fully, it saturated the base joints (1 kN) and the clamp
+    // added 2.9 J to V. The scale is doubled back (towards the old one) until the pull is at most
+    // the one the round started with.
+    const double old_scale = scene_.options.gamma_scale;
+    normalize_gamma_at(scene_, moving_q());
+    while (scene_.options.gamma_scale < old_scale &&
+           largest_pull(evaluate_navigation(scene_, moving_q())) > start_pull_) {
+      scene_.options.gamma_scale = std::min(old_scale, 2.0 * scene_.options.gamma_scale);
+    }
+    sub_round_start_step_ = plant_.step_count() - start_step_;
+    escapes_in_sub_round_ = 0;
+    stuck_since_.assign(scene_.agents.size(), -1);
+    have_previous_V_ = false;  // max_V_increase is within a segment of the certificate
+    return true;
   }
 
   void apply_torques(const NavigationValue& value) {
@@ -389,6 +456,13 @@ class RoundRunner {
   std::vector<Eigen::VectorXd> q_, qd_;
   std::vector<geometry::Pose> object_poses_;
   std::vector<double> arrival_margin_;  // per scene agent: the containment margin `arrived` asks for (m)
+  std::vector<bool> arrived_;           // per scene agent: `arrived` at the current sample
+  double previous_V_ = 0;                // V at the previous sample of this sub-round
+  bool have_previous_V_ = false;
+  long sub_round_start_step_ = 0;        // steps from the round start to the current sub-round's start
+  int escapes_in_sub_round_ = 0;
+  int arrived_at_last_split_ = 0;        // movers arrived at the last split (0: none yet)
+  double start_pull_ = 0;                // largest_pull at the round start
   std::vector<geometry::Vec3> stuck_anchor_;
   std::vector<long> stuck_since_;
   std::vector<dynamics::ManipulationController> manipulation_;
@@ -444,6 +518,7 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
     record.saturated_steps = outcome.saturated_steps;
     record.time_to_goal = outcome.time_to_goal;
     record.escapes = outcome.escapes;
+    record.sub_rounds = outcome.sub_rounds;
     trajectory.rounds.push_back(std::move(record));
     if (options.on_round_end) options.on_round_end(trajectory.rounds.back());
     if (!round_succeeded(outcome.status)) break;

@@ -31,6 +31,13 @@ struct ExecutorOptions {
   /// agents' goal terms get a seeded anisotropic metric that leans their pull to one side. Up to this
   /// many escapes per round; a stall after the last one ends the round as `stuck`.
   int max_escapes = 3;
+  /// Round splitting, the last resort (docs/control.md): when a round would end as `timeout` or as
+  /// `stuck` after its escapes while some movers have arrived and the others have not, the others
+  /// continue as a sub-round of the same round — γ renormalized at the current configuration (a fresh
+  /// Lyapunov budget), a fresh max_round_time and max_escapes — with the arrived agents held at their
+  /// goals by the same navigation function. A split needs more arrived agents than the previous one,
+  /// so a round has at most (movers − 1) of them. false: a timeout or stall ends the round.
+  bool split_rounds = true;
   /// c of the proximity damping d·(1 + c·(1 − ψ_i)/ψ_i) applied to each mover (navfn/controller.h);
   /// 0 gives the plain damping d of (6).
   double proximity_gain = 2.0;
@@ -40,7 +47,9 @@ struct ExecutorOptions {
 
 struct RoundOutcome {
   RoundStatus status = RoundStatus::kDone;
-  std::string detail;  ///< which agent, pair or bodies, and where; "" when reached/done
+  /// Which agent, pair or bodies, and where; "" when reached/done in one piece; for a round reached in
+  /// sub-rounds, its splits ("in 2 sub-rounds: at t = 120 s a3 continued (timeout after 120 s)").
+  std::string detail;
   double t_start = 0, t_end = 0;  ///< simulated time (s)
   double wall_time = 0;           ///< s
   double V_start = 0;             ///< V of Lemma 1 at the round start (J)
@@ -56,6 +65,8 @@ struct RoundOutcome {
   std::vector<double> time_to_goal;
   /// The stall escapes used (when, which agents, what), in order.
   std::vector<scenario::EscapeRecord> escapes;
+  /// The splits of the round into sub-rounds (when, who continued, why), in order.
+  std::vector<scenario::SubRoundRecord> sub_rounds;
 };
 
 /// Median and largest of the finite entries of a round's time_to_goal (s); NaN if there are none.

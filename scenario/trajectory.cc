@@ -119,6 +119,12 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
       for (const int agent : escape.agents) agents.push_back(s.agents.at(agent).name);
       escapes.push_back({{"t", escape.t}, {"agents", agents}, {"what", escape.what}});
     }
+    json sub_rounds = json::array();
+    for (const SubRoundRecord& split : record.sub_rounds) {
+      json agents = json::array();
+      for (const int agent : split.agents) agents.push_back(s.agents.at(agent).name);
+      sub_rounds.push_back({{"t", split.t}, {"agents", agents}, {"why", split.why}});
+    }
     rounds.push_back({{"index", record.index},
                       {"status", status_name(record.status)},
                       {"detail", record.detail},
@@ -128,6 +134,7 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
                       {"saturated_steps", record.saturated_steps},
                       {"time_to_goal", arrivals},
                       {"escapes", escapes},
+                      {"sub_rounds", sub_rounds},
                       {"actions", internal::round_json(s, record.actions)}});
   }
   sidecar["rounds"] = rounds;
@@ -270,11 +277,22 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
   }
   if (sidecar.contains("effort_limits")) trajectory.effort_limits = read_effort_limits(in, sidecar["effort_limits"], s);
   const json& rounds = in.array(in.member(sidecar, "rounds", "(top level)"), "rounds");
+  // The `agents` list of an escape or a sub-round entry: names of the scenario's agents.
+  const auto agent_list = [&](const json& entry_node, const std::string& entry) {
+    std::vector<int> agents;
+    for (const json& agent_name : in.array(in.member(entry_node, "agents", entry), entry + ".agents")) {
+      const std::string listed = in.string(agent_name, entry + ".agents");
+      const int agent = s.agent_index(listed);
+      if (agent < 0) in.fail(entry + ".agents", "names no agent of the scenario (got '" + echoed(listed) + "')");
+      agents.push_back(agent);
+    }
+    return agents;
+  };
   DiscreteState state = s.initial_state();
   for (std::size_t r = 0; r < rounds.size(); ++r) {
     const std::string field = "rounds[" + std::to_string(r) + "]";
     const json& record = rounds[r];
-    in.require_known_keys(record, field, {"index", "status", "detail", "t_start", "t_end", "wall_time", "saturated_steps", "time_to_goal", "escapes", "actions"});
+    in.require_known_keys(record, field, {"index", "status", "detail", "t_start", "t_end", "wall_time", "saturated_steps", "time_to_goal", "escapes", "sub_rounds", "actions"});
     RoundRecord round;
     round.index = in.small_count(in.member(record, "index", field), field + ".index");
     if (!trajectory.rounds.empty() && round.index <= trajectory.rounds.back().index)
@@ -310,14 +328,21 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
         EscapeRecord escape;
         escape.t = in.number(in.member(escapes[k], "t", entry), entry + ".t");
         escape.what = in.string(in.member(escapes[k], "what", entry), entry + ".what");
-        const json& agents = in.array(in.member(escapes[k], "agents", entry), entry + ".agents");
-        for (const json& agent_name : agents) {
-          const std::string listed = in.string(agent_name, entry + ".agents");
-          const int agent = s.agent_index(listed);
-          if (agent < 0) in.fail(entry + ".agents", "names no agent of the scenario (got '" + echoed(listed) + "')");
-          escape.agents.push_back(agent);
-        }
+        escape.agents = agent_list(escapes[k], entry);
         round.escapes.push_back(std::move(escape));
+      }
+    }
+    if (record.contains("sub_rounds")) {  // absent in sidecars written before round splitting
+      const json& splits = in.array(record["sub_rounds"], field + ".sub_rounds");
+      for (std::size_t k = 0; k < splits.size(); ++k) {
+        const std::string entry = field + ".sub_rounds[" + std::to_string(k) + "]";
+        SubRoundRecord split;
+        split.t = in.number(in.member(splits[k], "t", entry), entry + ".t");
+        if (!(split.t >= round.t_start && split.t <= round.t_end))
+          in.fail(entry + ".t", "must lie within the round's [t_start, t_end] (got " + full_precision(split.t) + ")");
+        split.why = in.string(in.member(splits[k], "why", entry), entry + ".why");
+        split.agents = agent_list(splits[k], entry);
+        round.sub_rounds.push_back(std::move(split));
       }
     }
     round.actions = internal::read_round_json(in, in.member(record, "actions", field), field + ".actions", s, state);

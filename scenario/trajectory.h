@@ -33,12 +33,23 @@ struct EscapeRecord {
   std::string what;         ///< what was changed, with its seeded parameters
 };
 
+/// A split of a round the simulator could not finish in one piece (docs/control.md, round splitting):
+/// from time t the agents that had not arrived continued as a sub-round with a fresh normalization of
+/// the navigation function, hence a fresh Lyapunov budget: V of Lemma 1 restarts after t.
+struct SubRoundRecord {
+  double t = 0;             ///< s: the last sample of the previous sub-round
+  std::vector<int> agents;  ///< scenario indices of the agents that had not arrived
+  std::string why;          ///< what ended the previous sub-round (timeout or stall)
+};
+
 /// Outcome of one round, in the sidecar.
 struct RoundRecord {
   int index = 0;
   Round actions;
   RoundStatus status = RoundStatus::kDone;
-  std::string detail;          ///< human-readable reason for a non-reached status ("" otherwise)
+  /// Human-readable reason for a non-reached status; for a round reached in sub-rounds, its splits;
+  /// "" otherwise.
+  std::string detail;
   double t_start = 0, t_end = 0;  ///< simulated time (s)
   double wall_time = 0;           ///< s of wall-clock time
   /// Steps in which the simulator clamped a moving agent's torque to its effort limit (0 if unknown).
@@ -47,6 +58,7 @@ struct RoundRecord {
   /// rest (s); NaN for agents that did not move or did not arrive, or when unknown.
   std::vector<double> time_to_goal;
   std::vector<EscapeRecord> escapes;  ///< in order; empty when none was needed (or unknown)
+  std::vector<SubRoundRecord> sub_rounds;  ///< splits, in order; empty when the round ran in one piece
 };
 
 struct Trajectory {

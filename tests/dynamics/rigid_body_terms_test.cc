@@ -90,5 +90,29 @@ TEST_F(RigidBodyTermsTest, CoupledMassMatrixIsPositiveDefiniteAndLarger) {
   EXPECT_NEAR(B_bar(0, 0) - B(0, 0), 0.5, kRoundOff);  // the whole object moves with x
 }
 
+// The executor's V takes the kinetic energy from the bodies' twists: it equals ½ q̇ᵀ B q̇ of the mass
+// matrix, free and holding, for the paper agent and for a general chain with rotated joint frames.
+TEST_F(RigidBodyTermsTest, KineticEnergyFromTwistsEqualsTheMassMatrixQuadraticForm) {
+  HeldLoad load{cube.links()[0].inertial, geometry::Pose::Identity()};
+  load.X_EO.translation() << 0.03, 0.01, -0.04;
+  for (double theta : {-0.9038, 0.4, 1.2}) {
+    const Eigen::Vector3d q(1.5, -2.0, theta), qd(0.7, -1.1, 2.3);
+    for (const std::optional<HeldLoad>& held : {std::optional<HeldLoad>(), std::optional<HeldLoad>(load)}) {
+      const double expected = 0.5 * qd.dot(mass_matrix(agent, q, held) * qd);
+      EXPECT_NEAR(kinetic_energy(agent, q, agent.link_poses(q), qd, held), expected, kRoundOff * expected);
+    }
+  }
+  const geometry::KinematicChain skew =
+      geometry::KinematicChain::load_urdf(FERRY_SOURCE_DIR "/tests/dynamics/data/skew_arm.urdf");
+  Eigen::VectorXd q(skew.num_positions()), qd(skew.num_positions());
+  for (int k = 0; k < q.size(); ++k) {
+    q[k] = 0.3 + 0.4 * k;
+    qd[k] = 1.0 - 0.7 * k;
+  }
+  const double expected = 0.5 * qd.dot(mass_matrix(skew, q) * qd);
+  EXPECT_GT(expected, 0.0);
+  EXPECT_NEAR(kinetic_energy(skew, q, skew.link_poses(q), qd), expected, kRoundOff * expected);
+}
+
 }  // namespace
 }  // namespace ferry::dynamics

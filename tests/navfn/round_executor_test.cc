@@ -173,6 +173,58 @@ TEST(RoundExecutor, StallDetectorEscapesThenNamesEveryUnfinishedAgent) {
   EXPECT_NEAR(plain.rounds[0].t_end, 0.5, 0.02);
 }
 
+// Round splitting: with a time budget that a2 meets (it arrives at 36.2 s) and a1 and a3 do not, the
+// round is split at the timeout: a1 and a3 continue as a sub-round with γ renormalized and a fresh
+// budget, and the round ends reached, its transition unchanged. V is non-increasing within each
+// segment of the certificate, restarts below Φ₀ at the split, and the verifier finds nothing else.
+TEST(RoundExecutor, TimeoutWithSomeAgentsArrivedSplitsTheRoundAndTheRestReach) {
+  scenario::Scenario s = fig2();
+  s.simulation.max_round_time = 37.0;
+  const scenario::Trajectory trajectory = run_rounds(s, s.rounds);
+  ASSERT_EQ(trajectory.rounds.size(), 1u);
+  const scenario::RoundRecord& round = trajectory.rounds[0];
+  EXPECT_EQ(round.status, RoundStatus::kReached) << round.detail;
+  ASSERT_EQ(round.sub_rounds.size(), 1u);
+  const scenario::SubRoundRecord& split = round.sub_rounds[0];
+  EXPECT_NEAR(split.t, 37.0, 1e-9);
+  EXPECT_EQ(split.agents, (std::vector<int>{0, 2}));  // a1 and a3 had not arrived
+  EXPECT_NE(split.why.find("timeout"), std::string::npos) << split.why;
+  EXPECT_NE(round.detail.find("in 2 sub-rounds"), std::string::npos) << round.detail;
+  EXPECT_LT(round.time_to_goal[1], 37.0);
+  EXPECT_GT(round.time_to_goal[0], 37.0);
+  EXPECT_GT(round.time_to_goal[2], 37.0);
+
+  const double potential_scale = control_gains(s.control, s.workspace).potential_scale;
+  bool restarted = false;
+  for (size_t k = 1; k < trajectory.samples.size(); ++k) {
+    const scenario::TrajectorySample& previous = trajectory.samples[k - 1];
+    const scenario::TrajectorySample& sample = trajectory.samples[k];
+    if (previous.t <= split.t && split.t < sample.t) {  // the first sample of the sub-round
+      restarted = true;
+      EXPECT_GT(sample.V, previous.V);  // the fresh budget
+      EXPECT_LT(sample.V, potential_scale);
+      continue;
+    }
+    EXPECT_LE(sample.V - previous.V, 1e-4) << "t = " << sample.t;
+  }
+  EXPECT_TRUE(restarted);
+
+  // Until the verifier restarts its V check after a split (the sidecar's sub_rounds), the jump at the
+  // split is the only thing it may report: the rest of the round — contacts, regions, Defs. 3 and 5,
+  // V within the first segment — passes.
+  const verify::Report report = verify::verify(s, trajectory, s.rounds, verify::Options{});
+  for (const verify::Violation& v : report.violations) {
+    EXPECT_EQ(v.quantity, "V decrease") << verify::report_summary(report);
+    EXPECT_GT(v.t_first, split.t);
+    EXPECT_LE(v.t_first, split.t + s.simulation.sample_period + 1e-9);
+  }
+  EXPECT_TRUE(report.unproven.empty()) << verify::report_summary(report);
+
+  ExecutorOptions unsplit;
+  unsplit.split_rounds = false;
+  EXPECT_EQ(run_rounds(s, s.rounds, unsplit).rounds[0].status, RoundStatus::kTimeout);
+}
+
 TEST(RoundExecutor, ContactIsACollisionStatusNamingThePair) {
   const scenario::Scenario s = fig2();
   dynamics::Plant plant(s);

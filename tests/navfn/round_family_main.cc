@@ -39,6 +39,7 @@ struct Result {
   double round_time = 0;  // simulated s
   double wall_time = 0;   // s
   int escapes = 0;  // stall escapes used
+  int replans = 0;  // splits into sub-rounds (docs/control.md, round splitting)
   long saturated_steps = 0;
 };
 
@@ -65,6 +66,7 @@ Result run_case(const navfn::family::Case& spec, const std::string& out_dir) {
     result.wall_time += record.wall_time;
     result.saturated_steps += record.saturated_steps;
     result.escapes += static_cast<int>(record.escapes.size());
+    result.replans += static_cast<int>(record.sub_rounds.size());
   }
   verify::Options options;
   options.strict = true;
@@ -100,9 +102,9 @@ int main(int argc, char** argv) {
     if (spec.name().find(only) == std::string::npos) continue;
     results.push_back(run_case(spec, out_dir));
     const Result& r = results.back();
-    std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  saturated %ld\n",
+    std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  replans %d  saturated %ld\n",
                 spec.name().c_str(), status_name(r.status), r.verified ? "pass" : "FAIL", r.round_time, r.wall_time,
-                r.escapes, r.saturated_steps);
+                r.escapes, r.replans, r.saturated_steps);
     std::fflush(stdout);
   }
 
@@ -112,15 +114,15 @@ int main(int argc, char** argv) {
     const std::string kind = r.spec.name().substr(0, r.spec.name().find("-n"));
     groups[{kind, r.spec.agents}].push_back(&r);
   }
-  std::printf("\n| layout | N | K | objects | rounds | reached + strict pass | timeout / stuck / collision | escapes | "
+  std::printf("\n| layout | N | K | objects | rounds | reached + strict pass | timeout / stuck / collision | escapes | replans | "
               "rounds with a clamped torque | median / worst round time (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   int good = 0;
   const auto range = [](int low, int high) {
     return low == high ? std::to_string(low) : std::to_string(low) + "–" + std::to_string(high);
   };
   for (const auto& [key, members] : groups) {
-    int reached = 0, escapes = 0, clamped = 0, timeouts = 0, stuck = 0, collisions = 0;
+    int reached = 0, escapes = 0, replans = 0, clamped = 0, timeouts = 0, stuck = 0, collisions = 0;
     int k_min = 1 << 30, k_max = 0, o_min = 1 << 30, o_max = 0;
     std::vector<double> times;
     for (const Result* r : members) {
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
       stuck += r->status == RoundStatus::kStuck;
       collisions += r->status == RoundStatus::kCollision;
       escapes += r->escapes;
+      replans += r->replans;
       clamped += r->saturated_steps > 0;
       times.push_back(r->round_time);
       k_min = std::min(k_min, r->spec.regions);
@@ -137,9 +140,9 @@ int main(int argc, char** argv) {
       o_max = std::max(o_max, r->objects);
     }
     good += reached;
-    std::printf("| %s | %d | %s | %s | %zu | %d | %d / %d / %d | %d | %d | %.1f / %.1f |\n", key.first.c_str(),
+    std::printf("| %s | %d | %s | %s | %zu | %d | %d / %d / %d | %d | %d | %d | %.1f / %.1f |\n", key.first.c_str(),
                 key.second, range(k_min, k_max).c_str(), range(o_min, o_max).c_str(), members.size(), reached, timeouts,
-                stuck, collisions, escapes, clamped, median(times), *std::max_element(times.begin(), times.end()));
+                stuck, collisions, escapes, replans, clamped, median(times), *std::max_element(times.begin(), times.end()));
   }
   std::printf("\n%d of %zu rounds reached and verified (strict)\n", good, results.size());
   return good == static_cast<int>(results.size()) ? 0 : 1;
