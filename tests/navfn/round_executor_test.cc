@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <limits>
 
 #include "common/errors.h"
@@ -219,6 +220,18 @@ TEST(RoundExecutor, TimeoutWithSomeAgentsArrivedSplitsTheRoundAndTheRestReach) {
     EXPECT_LE(v.t_first, split.t + s.simulation.sample_period + 1e-9);
   }
   EXPECT_TRUE(report.unproven.empty()) << verify::report_summary(report);
+
+  // The split survives the sidecar (docs/formats.md `sub_rounds`).
+  const std::filesystem::path csv = std::filesystem::path(testing::TempDir()) / "split_round_trajectory.csv";
+  scenario::write_trajectory(csv, s, trajectory);
+  const scenario::Trajectory read = scenario::read_trajectory(csv, s);
+  ASSERT_EQ(read.rounds.size(), 1u);
+  ASSERT_EQ(read.rounds[0].sub_rounds.size(), 1u);
+  EXPECT_EQ(read.rounds[0].sub_rounds[0].t, split.t);
+  EXPECT_EQ(read.rounds[0].sub_rounds[0].agents, split.agents);
+  EXPECT_EQ(read.rounds[0].sub_rounds[0].why, split.why);
+  std::filesystem::remove(csv);
+  std::filesystem::remove(csv.string() + ".json");
 
   ExecutorOptions unsplit;
   unsplit.split_rounds = false;
