@@ -943,6 +943,14 @@ Report Checker::run() {
       lyapunov_samples_ = lyapunov_missing_ = 0;
       V_min_ = std::numeric_limits<double>::infinity();
     }
+    // A round split into sub-rounds (sidecar `sub_rounds`, docs/formats.md): the navigation function
+    // is renormalized at each split, so Lemma 1's V restarts at the first sample after a split time.
+    if (!round_start) {
+      for (const scenario::RoundRecord& record : trajectory_.rounds)
+        for (const scenario::SubRoundRecord& split : record.sub_rounds)
+          if (record.index == r && samples_[k - 1].t <= split.t && split.t < sample.t)
+            V_min_ = std::numeric_limits<double>::infinity();
+    }
     round_report.t_end = sample.t;
     ++round_report.samples;
     if (items_stale_) {

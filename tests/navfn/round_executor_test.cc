@@ -210,16 +210,12 @@ TEST(RoundExecutor, TimeoutWithSomeAgentsArrivedSplitsTheRoundAndTheRestReach) {
   }
   EXPECT_TRUE(restarted);
 
-  // Until the verifier restarts its V check after a split (the sidecar's sub_rounds), the jump at the
-  // split is the only thing it may report: the rest of the round — contacts, regions, Defs. 3 and 5,
-  // V within the first segment — passes.
-  const verify::Report report = verify::verify(s, trajectory, s.rounds, verify::Options{});
-  for (const verify::Violation& v : report.violations) {
-    EXPECT_EQ(v.quantity, "V decrease") << verify::report_summary(report);
-    EXPECT_GT(v.t_first, split.t);
-    EXPECT_LE(v.t_first, split.t + s.simulation.sample_period + 1e-9);
-  }
-  EXPECT_TRUE(report.unproven.empty()) << verify::report_summary(report);
+  // The strict verifier restarts its V check after the split (the sidecar's sub_rounds), so the whole
+  // round passes: contacts, regions, Defs. 3 and 5, V within each sub-round.
+  verify::Options strict;
+  strict.strict = true;
+  const verify::Report report = verify::verify(s, trajectory, s.rounds, strict);
+  EXPECT_TRUE(report.pass) << verify::report_summary(report);
 
   // The split survives the sidecar (docs/formats.md `sub_rounds`).
   const std::filesystem::path csv = std::filesystem::path(testing::TempDir()) / "split_round_trajectory.csv";
