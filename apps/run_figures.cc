@@ -164,8 +164,8 @@ class VizFigures : public pipeline::FigureDrawer {
       const viz::TsGraphSummary graph = viz::render_transition_system_text(ts_dot, out.file("ts.dot").string(),
                                                                            marked ? out.file("plan.json") : std::filesystem::path(),
                                                                            out.file("fig3.png"));
-      figures.files.push_back({"fig3.png", "The transition system (Fig. 3): " + std::to_string(graph.states) + " reachable states, " +
-                                               std::to_string(graph.transitions) + " transitions; initial state green" +
+      figures.files.push_back({"fig3.png", "The transition system (Fig. 3): " + pipeline::grouped(graph.states) + " reachable states, " +
+                                               pipeline::grouped(graph.transitions) + " transitions; initial state green" +
                                                (marked ? ", plan in blue" : "")});
     });
   }

@@ -1,8 +1,10 @@
 #include "pipeline/number_text.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace ferry::pipeline {
 
@@ -19,18 +21,39 @@ std::string short_number(double value) {
   return buffer;
 }
 
-std::string grouped(std::uint64_t count) {
-  std::string digits = std::to_string(count);
-  for (int at = static_cast<int>(digits.size()) - 3; at > 0; at -= 3) digits.insert(static_cast<std::size_t>(at), ",");
-  return digits;
+std::string readable_numbers(const std::string& text) {
+  const auto in_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto digit = [&](std::size_t at) { return at < text.size() && std::isdigit(static_cast<unsigned char>(text[at])); };
+  std::string out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const bool starts = digit(at) || (text[at] == '-' && digit(at + 1));
+    // Within a name or a dotted word ("pi2", "v1.2", "1.2.3") a digit is not a number.
+    if (!starts || (at > 0 && (in_name(text[at - 1]) || text[at - 1] == '.'))) {
+      out += text[at++];
+      continue;
+    }
+    const char* begin = text.c_str() + at;
+    char* end = nullptr;
+    const double value = std::strtod(begin, &end);
+    const std::string token(begin, static_cast<std::size_t>(end - begin));
+    const std::size_t next = at + token.size();
+    const bool decimal = token.find_first_of(".eE") != std::string::npos && token.find_first_of("xX") == std::string::npos;  // not hex
+    const bool whole = next == text.size() || (!in_name(text[next]) && !(text[next] == '.' && digit(next + 1)));
+    out += decimal && whole ? short_number(value) : token;
+    at = next;
+  }
+  return out;
 }
 
 std::string plural(std::size_t n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
-std::string eta_text(double seconds) {
-  const long whole = std::lround(std::max(0.0, seconds));
-  if (whole < 60) return "ETA " + std::to_string(whole) + " s";
-  return "ETA " + std::to_string(whole / 60) + " min " + std::to_string(whole % 60) + " s";
+std::string duration_text(double seconds) {
+  const long whole = std::lround(std::max(0.0, std::min(seconds, 1e9)));
+  if (whole < 60) return std::to_string(whole) + " s";
+  return std::to_string(whole / 60) + " min " + std::to_string(whole % 60) + " s";
 }
+
+std::string eta_text(double seconds) { return "ETA " + duration_text(seconds); }
 
 }  // namespace ferry::pipeline

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/count_text.h"
+
 namespace ferry::pipeline {
 
 /// `value` with `digits` decimals ("%.*f"); "–" when it is not finite (a clearance of a kind without pairs).
@@ -12,11 +14,19 @@ std::string fixed(double value, int digits);
 /// A parameter or measured value in 4 significant digits ("%.4g"): 7, 0.001, 7.211, 1.324e-05.
 std::string short_number(double value);
 
-/// A count with thousands separated: 215880 → "215,880".
-std::string grouped(std::uint64_t count);
+/// A count with thousands separated: 215880 → "215,880" (common/count_text.h).
+using ferry::grouped;
+
+/// `text` (a sentence from another module, e.g. the verifier's bounds) with every decimal number in it
+/// (one with a point or an exponent) as short_number prints it; integers and digits within names
+/// (pi2, a1, v1.2) are kept: "gravity [0, 0, -9.8100000000000005]" → "gravity [0, 0, -9.81]".
+std::string readable_numbers(const std::string& text);
 
 /// "1 round", "7 rounds".
 std::string plural(std::size_t count, const std::string& word);
+
+/// A duration in whole seconds for progress lines: "12 s", "3 min 5 s".
+std::string duration_text(double seconds);
 
 /// A remaining time for progress lines: "ETA 12 s", "ETA 3 min 5 s".
 std::string eta_text(double seconds);

@@ -33,6 +33,13 @@ struct Options {
   /// the files written, each figure and the video's frames (with ETAs), and the figures' total;
   /// empty = silent.
   std::function<void(const std::string&)> progress;
+  /// Counter lines within the planning and verification stages ("plan: exploring the transition
+  /// system, …", "verify: 1,200 of 9,000 samples checked, ETA 12 s"), each of which the stage's next
+  /// line supersedes: a terminal can show them in place. Empty = they go to `progress` as plain lines.
+  std::function<void(const std::string&)> progress_update;
+  /// At most one counter line per this many seconds of a stage, the first after that long (a stage
+  /// quicker than this shows none); 0 = at every report of the planner or verifier (tests).
+  double counter_interval = 2.0;
 };
 
 /// Stage 1: the rounds to execute and where they come from.
@@ -104,9 +111,9 @@ struct RunResult {
 PlannedRounds plan_rounds(const scenario::Scenario& scenario, const Options& options);
 /// Stage 2: the rounds in the physics plant; stops after the first round neither reached nor done.
 scenario::Trajectory simulate(const scenario::Scenario& scenario, const PlannedRounds& planned, const Options& options);
-/// Stage 3: strict verification of the rounds that were attempted.
+/// Stage 3: strict verification of the rounds that were attempted; `progress` as in verify::verify.
 verify::Report verify_rounds(const scenario::Scenario& scenario, const PlannedRounds& planned,
-                             const scenario::Trajectory& trajectory);
+                             const scenario::Trajectory& trajectory, const verify::SampleProgress& progress = {});
 
 /// Stages 1–3 in memory; no file is written. Throws ferry::InputError on bad input (cycles out of
 /// range, see plan_rounds).

@@ -61,7 +61,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
   if (summary.status == RunStatus::kPass)
     md << "every round reached its goals and passed strict verification.\n\n";
   else
-    md << summary.failure << "\n\n";
+    md << readable_numbers(summary.failure) << "\n\n";
   if (const std::string advice = what_to_try(planned, trajectory, summary); !advice.empty()) md << "**What to try:** " << advice << "\n\n";
   md << "Scenario `" << s.source.filename().string() << "` (seed " << s.simulation.seed << "): " << plural(s.agents.size(), "agent") << ", "
      << plural(s.objects.size(), "object") << ", " << plural(s.regions.size(), "region") << "; kappa " << short_number(s.control.kappa) << ", k "
@@ -76,7 +76,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     const ltl::Plan& p = planned.plan;
     if (!p.automaton_source.empty())
       md << "Specification: the automaton `" << p.automaton_source << "` (`--automaton`); the tasks above are not used.\n\n";
-    md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + p.message) << ".\n\n";
+    md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + readable_numbers(p.message)) << ".\n\n";
     md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region "
        << grouped(p.ts.occupancy) << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions)
        << ". Büchi automaton: " << plural(p.automaton_states, "state") << ", " << plural(p.acceptance_sets, "acceptance set") << "; product states explored "
@@ -102,7 +102,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     md << "| " << k << " | " << planned.part[k] << " | " << scenario::describe_round(s, planned.rounds[k]) << " | ";
     if (k < trajectory.rounds.size()) {
       const scenario::RoundRecord& r = trajectory.rounds[k];
-      md << status_name(r.status) << (r.detail.empty() ? "" : " (" + r.detail + ")") << " | " << fixed(r.t_start, 3) << " | " << fixed(r.t_end, 3) << " | ";
+      md << status_name(r.status) << (r.detail.empty() ? "" : " (" + readable_numbers(r.detail) + ")") << " | " << fixed(r.t_start, 3) << " | " << fixed(r.t_end, 3) << " | ";
       if (verdict && k < verdict->rounds.size()) {
         const verify::RoundReport& v = verdict->rounds[k];
         md << fixed(v.min_clearance.agent_agent, 4) << " | " << fixed(v.min_clearance.agent_object, 4) << " | "
@@ -124,27 +124,33 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
        << ", " << verdict->unproven.size() << " unproven.\n\n";
     if (!verdict->bounds.empty()) {
       md << "The strict verdict relies on these physical bounds:\n\n";
-      for (const std::string& bound : verdict->bounds) md << "- " << bound << "\n";
+      for (const std::string& bound : verdict->bounds) md << "- " << readable_numbers(bound) << "\n";
       md << "\n";
     }
     const std::size_t shown = std::min<std::size_t>(verdict->violations.size(), 10);
     for (std::size_t v = 0; v < shown; ++v) {
       const verify::Violation& x = verdict->violations[v];
       md << "- " << x.clause << " in round " << x.round << " at t = " << fixed(x.t_worst, 3) << " s: " << x.quantity << " "
-         << short_number(x.value) << " (needs >= " << short_number(x.threshold) << ") " << x.detail << "\n";
+         << short_number(x.value) << " (needs >= " << short_number(x.threshold) << ") " << readable_numbers(x.detail) << "\n";
     }
     if (shown < verdict->violations.size()) md << "- … see verify.json for all\n";
-    md << "\n";
+    if (shown > 0) md << "\n";
   }
   if (!figures.files.empty() || !figures.notes.empty()) md << "## Figures\n\n";
+  // Images are paragraphs; the video and the notes are list items, a list ending in a blank line.
+  bool in_list = false;
   for (const auto& [file, caption] : figures.files) {
-    if (file.size() > 4 && file.substr(file.size() - 4) == ".mp4")
+    const bool video = file.size() > 4 && file.substr(file.size() - 4) == ".mp4";
+    if (in_list && !video) md << "\n";
+    if (video)
       md << "- [" << file << "](" << file << "): " << caption << "\n";
     else
       md << "![" << caption << "](" << file << ")\n\n" << caption << "\n\n";
+    in_list = video;
   }
-  for (const std::string& note : figures.notes) md << "- " << note << "\n";
-  md << "\n## Files\n\n";
+  for (const std::string& note : figures.notes) md << "- " << readable_numbers(note) << "\n";
+  if (in_list || !figures.notes.empty()) md << "\n";
+  md << "## Files\n\n";
   for (const std::string& file : files) md << "`" << file << "`, ";
   md << "this report and `timing.json` (wall-clock times: they vary run to run, so they are kept out of this report, which is "
         "byte-identical for the same scenario and seed).\n\n";

@@ -29,11 +29,13 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
   return problem;
 }
 
-ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path) {
+ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path,
+                   const ltl::PlanningProgressCallback& progress) {
   const std::string source = automaton_path.string();
   ltl::Plan plan = automaton_path.empty()
-                       ? ltl::plan(problem)
-                       : ltl::plan_with_automaton(problem, ltl::read_hoa(read_input_file(automaton_path, "--automaton", kMaxTextInputBytes), source), source);
+                       ? ltl::plan(problem, progress)
+                       : ltl::plan_with_automaton(problem, ltl::read_hoa(read_input_file(automaton_path, "--automaton", kMaxTextInputBytes), source),
+                                                  source, progress);
   // A proposition no label set provides is bad input: exit 2 before any output (the status stays a
   // value in ltl/, whose callers need not be command lines).
   require_input(plan.status != ltl::PlanStatus::kUnknownProposition, plan.message);

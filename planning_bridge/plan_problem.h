@@ -29,8 +29,9 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 /// automaton in that file (ltl::plan_with_automaton; a file that does not read or parse throws
 /// InputError naming it). A task or automaton proposition that no label set provides
 /// (ltl::PlanStatus::kUnknownProposition) throws InputError with the planner's message. Shared by
-/// `ferry plan` and `ferry run`.
-ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path);
+/// `ferry plan` and `ferry run`. `progress` goes to the planner (ltl::plan).
+ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path,
+                   const ltl::PlanningProgressCallback& progress = {});
 
 /// Checks that a plan read from `plan_path` was made for `scenario` (same region, agent and object
 /// names in the same order) and that it starts in the scenario's initial state; throws InputError.

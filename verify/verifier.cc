@@ -112,7 +112,7 @@ class Checker {
         tolerances_{options.clearance_slack, options.containment_tolerance},
         potential_scale_(s.control.k * s.workspace.radius) {}
 
-  Report run();
+  Report run(const SampleProgress& progress);
 
  private:
   struct Key {
@@ -904,7 +904,7 @@ void Checker::state_bounds() {
                            "rigidly with the grasper's end-effector");
 }
 
-Report Checker::run() {
+Report Checker::run(const SampleProgress& progress) {
   report_.mode = options_.strict ? Mode::kStrict : Mode::kSample;
   report_.scenario = s_.name;
   report_.epsilon = epsilon_;
@@ -964,6 +964,7 @@ Report Checker::run() {
     value_prev_.swap(value_);
     exact_prev_.swap(exact_);
     values_prev_valid_ = true;
+    if (progress) progress(static_cast<int>(k) + 1, static_cast<int>(samples_.size()));
   }
   if (options_.strict) state_bounds();
   for (const Violation& v : report_.unproven)
@@ -989,7 +990,7 @@ Report Checker::run() {
 }  // namespace
 
 Report verify(const Scenario& scenario, const Trajectory& trajectory, const std::vector<scenario::Round>& expected_rounds,
-              const Options& options) {
+              const Options& options, const SampleProgress& progress) {
   validate_input(scenario, trajectory);
   const auto require_option = [](bool holds, const char* name, const char* rule, double value) {
     require_input(holds, std::string("verify options: ") + name + " must be " + rule + " (got " + full_precision(value) + ")");
@@ -1002,7 +1003,7 @@ Report verify(const Scenario& scenario, const Trajectory& trajectory, const std:
   for (int axis = 0; axis < 3; ++axis)
     require_option(std::isfinite(options.gravity[axis]), "gravity", "finite", options.gravity[axis]);
   Checker checker(scenario, trajectory, expected_rounds, options);
-  return checker.run();
+  return checker.run(progress);
 }
 
 }  // namespace ferry::verify

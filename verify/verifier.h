@@ -4,6 +4,7 @@
 // code with the controller it judges: it reads the URDFs and poses bodies with its own forward
 // kinematics, measures every body–body distance with FCL, and reads only the recorded trajectory.
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -151,8 +152,11 @@ struct Report {
 /// Checks `trajectory` against the scenario and the rounds it should execute (from a plan, the
 /// scenario's explicit rounds or the sidecar). Throws ferry::InputError when the trajectory does not
 /// fit the scenario (sizes, round indices, non-finite or decreasing times, grasp indices).
+/// `progress` (may be empty) is called after each sample with the samples checked so far and the
+/// total, for a progress display; it does not change the report.
+using SampleProgress = std::function<void(int checked, int total)>;
 Report verify(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
-              const std::vector<scenario::Round>& expected_rounds, const Options& options);
+              const std::vector<scenario::Round>& expected_rounds, const Options& options, const SampleProgress& progress = {});
 
 /// The report as JSON text (docs/verification.md §5); numbers round-trip exactly.
 std::string report_json(const Report& report);

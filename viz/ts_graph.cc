@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/count_text.h"
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/planning/plan_io.h"
@@ -370,9 +371,9 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
   }
   dot << "}\n";
   std::ostringstream title;
-  title << "Plan neighbourhood of a transition system of " << summary.reachable << " states and " << summary.transitions
+  title << "Plan neighbourhood of a transition system of " << grouped(summary.reachable) << " states and " << grouped(summary.transitions)
         << " transitions, too large to draw whole\\nplan states (blue prefix, orange cycle, green initial) and up to "
-        << kNeighbourhoodSuccessors << " direct successors of each; " << summary.successors_left_out << " further rounds from plan states not drawn";
+        << kNeighbourhoodSuccessors << " direct successors of each; " << grouped(summary.successors_left_out) << " further rounds from plan states not drawn";
   render_dot(dot.str(), "the plan's neighbourhood", "", output, title.str(), true);
   return summary;
 }

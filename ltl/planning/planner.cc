@@ -447,7 +447,7 @@ struct FoundLasso {
 // lasso fast. Nodes whose admissible estimate g + h reaches `bound` are never created, since they
 // cannot beat a lasso already known to cost `bound`. Counts into `stats` (product states, nodes).
 FoundLasso search_lasso(Product& product, LapRelations& laps, LassoBounds& bounds, double beta, double weight, double bound,
-                        Lasso& stats) {
+                        Lasso& stats, const PlanningProgressCallback& progress) {
   TransitionSystem& ts = product.ts();
   // A node and its slot in the table's index (at most half full: two slots of a key pair and id).
   constexpr std::uint64_t kBytesPerNode = sizeof(Node) + 2 * (2 * sizeof(std::uint64_t) + sizeof(std::uint32_t));
@@ -483,8 +483,10 @@ FoundLasso search_lasso(Product& product, LapRelations& laps, LassoBounds& bound
     queue.pop();
     Node& node = nodes[top.node];
     if (top.g > node.g) continue;  // a stale entry
-    if ((++stats.search_nodes & 1023) == 0)
+    if ((++stats.search_nodes & 1023) == 0) {
       ts.check_budget(laps.bytes() + nodes.size() * kBytesPerNode + queue.size() * sizeof(QueueEntry));
+      if (progress) progress({PlanningProgress::Phase::kSearch, stats.search_nodes, stats.product_states});
+    }
     const double g = node.g;
     const std::uint64_t key_a = node.key_a, key_b = node.key_b;  // `node` may move while relaxing
 
@@ -545,7 +547,7 @@ FoundLasso search_lasso(Product& product, LapRelations& laps, LassoBounds& bound
 
 }  // namespace
 
-Lasso find_cheapest_lasso(Product& product, double beta) {
+Lasso find_cheapest_lasso(Product& product, double beta, const PlanningProgressCallback& progress) {
   TransitionSystem& ts = product.ts();
   ts.explore_all();
   Lasso result;
@@ -554,10 +556,10 @@ Lasso find_cheapest_lasso(Product& product, double beta) {
   // A quick weighted search gives an upper bound; the exact search then only creates nodes that
   // could beat it. If it finds nothing cheaper, the first lasso was optimal.
   constexpr double kQuickWeight = 1.5;
-  FoundLasso best = search_lasso(product, laps, bounds, beta, kQuickWeight, std::numeric_limits<double>::infinity(), result);
+  FoundLasso best = search_lasso(product, laps, bounds, beta, kQuickWeight, std::numeric_limits<double>::infinity(), result, progress);
   if (!best.cycle.empty()) {
     // Strictly cheaper by more than summation noise (1e-9 relative).
-    FoundLasso better = search_lasso(product, laps, bounds, beta, 1.0, best.cost - 1e-9 * (1 + best.cost), result);
+    FoundLasso better = search_lasso(product, laps, bounds, beta, 1.0, best.cost - 1e-9 * (1 + best.cost), result, progress);
     if (!better.cycle.empty()) best = std::move(better);
   }
   if (best.cycle.empty()) return result;
@@ -644,18 +646,18 @@ std::string missing_propositions(const std::vector<std::string>& propositions, c
 // The part shared by plan() and plan_with_automaton() once the automaton is known to accept some word:
 // the TS, the product and the cheapest lasso. `what` names the specification in a failure message.
 void search_product(const PlanningProblem& problem, const Automaton& automaton, const std::string& what,
-                    std::chrono::steady_clock::time_point start, Plan& result) {
+                    std::chrono::steady_clock::time_point start, const PlanningProgressCallback& progress, Plan& result) {
   auto clock = std::chrono::steady_clock::now();
   TransitionSystem ts(problem, automaton.propositions, start);
   Lasso lasso;
   bool explored = false;
   try {
-    result.ts = ts.counts();
+    result.ts = ts.counts(progress);
     explored = true;
     result.timing.explore = seconds_since(clock);
     clock = std::chrono::steady_clock::now();
     Product product(ts, automaton);
-    lasso = find_cheapest_lasso(product, problem.beta);
+    lasso = find_cheapest_lasso(product, problem.beta, progress);
   } catch (const BudgetExceeded& exceeded) {
     // The TS size reached says how far the problem is from fitting (Remark 2's bound: how far it can go).
     const std::string reached =
@@ -692,7 +694,7 @@ void record_automaton_size(const Automaton& automaton, Plan& result) {
 
 }  // namespace
 
-Plan plan(const PlanningProblem& problem) {
+Plan plan(const PlanningProblem& problem, const PlanningProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   validate(problem);
   Plan result;
@@ -731,13 +733,14 @@ Plan plan(const PlanningProblem& problem) {
       result.message = "the tasks contradict each other: no word satisfies the conjunction of " + all_tasks;
   } else {
     search_product(problem, automaton, "the conjunction of " + (all_tasks.empty() ? std::string("no tasks") : all_tasks),
-                   start, result);
+                   start, progress, result);
   }
   result.timing.total = seconds_since(start);
   return result;
 }
 
-Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automaton, const std::string& source) {
+Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automaton, const std::string& source,
+                         const PlanningProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   validate(problem);
   Plan result;
@@ -752,7 +755,7 @@ Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automa
     result.status = PlanStatus::kUnsatisfiable;
     result.message = "the automaton " + source + " accepts no word";
   } else {
-    search_product(problem, automaton, "the automaton " + source, start, result);
+    search_product(problem, automaton, "the automaton " + source, start, progress, result);
   }
   result.timing.total = seconds_since(start);
   return result;

@@ -56,14 +56,16 @@ struct Plan {
 /// agent or object and the location), checks that every proposition is provided by some label set,
 /// translates φ to a TGBA, explores the TS and searches the product. Expected failures come back
 /// as the status, never as an exception; problem.limits bounds memory and time (kBudgetExceeded,
-/// the message naming the limit and the TS size reached).
-Plan plan(const PlanningProblem& problem);
+/// the message naming the limit and the TS size reached). `progress` (may be empty) hears how far the
+/// TS exploration and the search have got (PlanningProgress); it does not change the plan.
+Plan plan(const PlanningProblem& problem, const PlanningProgressCallback& progress = {});
 
 /// Plans against a given automaton instead of the problem's tasks (which are ignored): for example
 /// one that Spot made, read with read_hoa. Its propositions are services of the label sets; one
 /// that no label set provides gives kUnknownProposition, an automaton without accepting runs
 /// kUnsatisfiable. `source` names it in messages and in the plan (automaton_source).
-Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automaton, const std::string& source);
+Plan plan_with_automaton(const PlanningProblem& problem, const Automaton& automaton, const std::string& source,
+                         const PlanningProgressCallback& progress = {});
 
 /// The TS the plan refers to, built with the propositions of the problem's tasks (the same one
 /// plan() searches; for DOT output and for checking a plan read from a file).

@@ -420,14 +420,17 @@ double TransitionSystem::cost(int from, int to) const {
   return total > 0 ? total : cost_model_.idle_round;
 }
 
-int TransitionSystem::explore_all() {
+int TransitionSystem::explore_all(const PlanningProgressCallback& progress) {
   if (explored_) return num_discovered();
   // Breadth first, interning successors in the order successors() lists them, so ids are the same
   // as if every state had been expanded; the lists themselves are not kept (they can be ~2,000 per
   // state), successors() regenerates those the search asks for.
   transitions_ = self_loops_ = 0;
   for (int s = 0; s < num_discovered(); ++s) {
-    if ((s & 255) == 0) check_budget();
+    if ((s & 255) == 0) {
+      check_budget();
+      if (progress) progress({PlanningProgress::Phase::kExplore, static_cast<std::uint64_t>(s), static_cast<std::uint64_t>(num_discovered())});
+    }
     enumerate_successors(s);
     for (std::uint64_t successor : rounds_) {
       if (successor == packed_[s])
@@ -449,11 +452,11 @@ std::uint64_t TransitionSystem::memory_bytes() const {
          bytes(slot_key_) + bytes(slot_id_) + edge_block_bytes_;
 }
 
-TsCounts TransitionSystem::counts() {
+TsCounts TransitionSystem::counts(const PlanningProgressCallback& progress) {
   TsCounts counts;
   counts.bound = state_bound(num_regions_, num_agents_, num_objects_);
   counts.occupancy = occupancy_state_count(capacity_, num_agents_, num_objects_);
-  counts.reachable = static_cast<std::uint64_t>(explore_all());
+  counts.reachable = static_cast<std::uint64_t>(explore_all(progress));
   counts.transitions = transitions_;
   counts.self_loops = self_loops_;
   return counts;

@@ -18,6 +18,7 @@
 // to one region (cooperative transport), which must have room for all n.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -58,6 +59,21 @@ std::uint64_t occupancy_state_count(const std::vector<int>& region_capacity, int
 /// consistency (c = regions holding both an agent and an object; each such agent may hold its
 /// object or not), saturating. All of them are reachable when N ≥ 1 and K > M (tested up to K = 5).
 std::uint64_t grasp_consistent_state_count(int K, int N, int M);
+
+/// How far a planning run has got, for a progress display (plan() reports it every few hundred states
+/// or thousand search nodes). Neither phase knows its end in advance: the TS's reachable size is
+/// known only once explored (Remark 2's state_bound() caps it), and the search stops at the first
+/// optimal lasso; planning's time limit (PlanningLimits) caps both.
+struct PlanningProgress {
+  enum class Phase {
+    kExplore,  ///< breadth-first generation of the reachable TS
+    kSearch,   ///< best-first search of the product for the cheapest lasso
+  };
+  Phase phase = Phase::kExplore;
+  std::uint64_t done = 0;   ///< kExplore: TS states expanded; kSearch: search nodes expanded
+  std::uint64_t known = 0;  ///< kExplore: TS states discovered so far (≥ done); kSearch: product states reached
+};
+using PlanningProgressCallback = std::function<void(const PlanningProgress&)>;
 
 /// Thrown when a planning run reaches one of its PlanningLimits; plan() turns it into the status
 /// budget_exceeded, the message naming the limit.
@@ -135,10 +151,10 @@ class TransitionSystem {
 
   /// Discovers every reachable state (breadth first, ids in the order successors() would give them)
   /// and counts the transitions. Successor lists are not kept: successors() makes them on demand.
-  /// Returns the reachable count.
-  int explore_all();
-  /// Explores everything and returns the counts of Remark 2.
-  TsCounts counts();
+  /// Returns the reachable count. `progress` (may be empty) hears of it every 256 states.
+  int explore_all(const PlanningProgressCallback& progress = {});
+  /// Explores everything (explore_all) and returns the counts of Remark 2.
+  TsCounts counts(const PlanningProgressCallback& progress = {});
   /// The smallest cost of any round that is not the all-idle self-loop (or idle_round if smaller):
   /// a lower bound for every transition.
   double min_transition_cost() const { return min_transition_cost_; }

@@ -175,6 +175,58 @@ TEST(Pipeline, WriteRunPutsEveryOutputAtTheEdgeAndCallsTheDrawer) {
   for (const char* key : {"plan", "planner", "simulate", "rounds", "verify", "figures", "total"}) EXPECT_TRUE(timing.contains(key)) << key;
 }
 
+// Counter lines within planning and verification: with counter_interval 0 every report of the planner
+// and the verifier becomes a line, on progress_update when given, else among the other lines; the run
+// itself is the same.
+TEST(Pipeline, PlanningAndVerificationReportCounterLinesWithoutChangingTheRun) {
+  const scenario::Scenario s = hurried();
+  Options options;
+  options.counter_interval = 0;
+  std::vector<std::string> lines, updates;
+  options.progress = [&](const std::string& line) { lines.push_back(line); };
+  options.progress_update = [&](const std::string& line) { updates.push_back(line); };
+  const RunResult counted = run(s, options);
+  EXPECT_EQ(lines.size(), 5u);  // the stages' own lines, as without counters
+  const std::size_t samples = counted.trajectory.samples.size();
+  ASSERT_GT(samples, 2u);
+  // The planner reports its breadth-first exploration from the first state on (the search of this
+  // small product stays below the 1,024 nodes between reports).
+  ASSERT_FALSE(updates.empty());
+  EXPECT_EQ(updates[0].rfind("plan: exploring the transition system, 1 state discovered (at most ", 0), 0u) << updates[0];
+  EXPECT_NE(updates[0].find("by Remark 2), 0 expanded, "), std::string::npos) << updates[0];
+  EXPECT_NE(updates[0].find(" left"), std::string::npos) << updates[0];
+  // Then the verifier after each sample but the last (the stage's verdict line follows it).
+  std::vector<std::string> verify_lines;
+  for (const std::string& line : updates)
+    if (line.rfind("verify: ", 0) == 0) verify_lines.push_back(line);
+  ASSERT_EQ(verify_lines.size(), samples - 1);
+  EXPECT_EQ(verify_lines[0].rfind("verify: 1 of " + grouped(samples) + " samples checked, ETA ", 0), 0u) << verify_lines[0];
+  EXPECT_EQ(verify_lines.back().rfind("verify: " + grouped(samples - 1) + " of " + grouped(samples) + " samples checked, ETA ", 0), 0u)
+      << verify_lines.back();
+
+  const RunResult silent = run(s, Options{});
+  const std::vector<std::string> files = {"plan.json"};
+  EXPECT_EQ(report_markdown(s, options, counted, files, {}), report_markdown(s, Options{}, silent, files, {}));
+  EXPECT_EQ(verify::report_json(*counted.verdict), verify::report_json(*silent.verdict));
+
+  // Without progress_update the counter lines are plain lines among the others.
+  options.progress_update = nullptr;
+  lines.clear();
+  run(s, options);
+  EXPECT_EQ(lines.size(), 5u + updates.size());
+}
+
+TEST(NumberText, ReadableNumbersShortensDecimalsAndKeepsNamesAndIntegers) {
+  EXPECT_EQ(readable_numbers("gravity [0, 0, -9.8100000000000005] m/s^2"), "gravity [0, 0, -9.81] m/s^2");
+  EXPECT_EQ(readable_numbers("bound [98.207027347239887, 2360.3233955653182] on 16384 grid points."), "bound [98.21, 2360] on 16384 grid points.");
+  EXPECT_EQ(readable_numbers("a1 transport o1 pi1->pi5 at 1.2345678e-05 s"), "a1 transport o1 pi1->pi5 at 1.235e-05 s");
+  EXPECT_EQ(readable_numbers("model rover_v1.25 and 1.2.3, 0x1e5"), "model rover_v1.25 and 1.2.3, 0x1e5");
+  EXPECT_EQ(readable_numbers("ended at 3.14159."), "ended at 3.142.");
+  EXPECT_EQ(readable_numbers(""), "");
+  EXPECT_EQ(duration_text(59.4), "59 s");
+  EXPECT_EQ(duration_text(185), "3 min 5 s");
+}
+
 TEST(Pipeline, WithoutADrawerThereAreNoFigures) {
   test::ScratchFolder scratch;
   const scenario::Scenario s = variant("paper_sec5_ltl.yaml", "task: \"G F (red & F blue)\"", "task: \"G red & F blue\"");

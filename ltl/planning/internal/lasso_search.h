@@ -28,8 +28,9 @@ struct Lasso {
 /// walk^ω accepted from q (planner.cc explains the relation and the lower bounds). A quick weighted
 /// pass supplies an upper bound for the exact pass. Explores the whole TS first (the bounds need
 /// TS distances). `cycle` is empty when no accepting lasso exists.
-/// Checks the TS's budget as the search grows (throws BudgetExceeded).
-Lasso find_cheapest_lasso(Product& product, double beta);
+/// Checks the TS's budget as the search grows (throws BudgetExceeded); `progress` (may be empty)
+/// hears of the search every 1,024 nodes.
+Lasso find_cheapest_lasso(Product& product, double beta, const PlanningProgressCallback& progress = {});
 
 /// Rewrites prefix · cycle^ω without changing the run: the cycle becomes its primitive period and the
 /// prefix is shortened while its last state equals the cycle's last state.
