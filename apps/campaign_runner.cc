@@ -19,7 +19,11 @@ campaign::InstanceResult RunPipelineInstanceRunner::run(const campaign::Instance
   const pipeline::Report report = pipeline::run_scenario_file(task.scenario, options, {task.output_dir, false}, figures.get(), written);
 
   campaign::InstanceResult r;
-  r.status = pipeline::status_name(report.status);
+  switch (report.status) {
+    case pipeline::RunStatus::kPass: r.status = campaign::InstanceStatus::kPass; break;
+    case pipeline::RunStatus::kFail: r.status = campaign::InstanceStatus::kFail; break;
+    case pipeline::RunStatus::kUnsatisfiable: r.status = campaign::InstanceStatus::kUnsatisfiable; break;
+  }
   r.failure = report.failure;
   r.plan_status = report.planned ? ltl::status_name(report.plan_status) : "explicit";
   if (report.planned && report.plan_status == ltl::PlanStatus::kSatisfied) r.plan_cost = report.plan_cost;

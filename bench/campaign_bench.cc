@@ -17,7 +17,7 @@ class NoWork : public ferry::campaign::InstanceRunner {
  public:
   ferry::campaign::InstanceResult run(const ferry::campaign::InstanceTask&) const override {
     ferry::campaign::InstanceResult r;
-    r.status = "pass";
+    r.status = ferry::campaign::InstanceStatus::kPass;
     return r;
   }
 };

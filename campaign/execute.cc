@@ -82,7 +82,7 @@ void record_instance(CampaignFolder& folder, const Spec& spec, const Instance& i
   result.agents = instance.agents;
   result.objects = instance.objects;
   result.regions = instance.regions;
-  const bool failed = result.status != "pass";
+  const bool failed = result.status != InstanceStatus::kPass;
   const fs::path work = folder.work_dir(instance);
   if (spec.keep == Keep::kSummaries || (!failed && spec.keep == Keep::kFailures)) {
     remove_instance_folder(work);
@@ -105,8 +105,13 @@ CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign,
     const auto it = folder.finished().find(instance->index);
     if (it == folder.finished().end()) continue;
     results.push_back(it->second);
-    const std::string& s = it->second.status;
-    ++(s == "pass" ? counts.pass : s == "fail" ? counts.fail : s == "unsatisfiable" ? counts.unsatisfiable : s == "invalid" ? counts.invalid : counts.error);
+    switch (it->second.status) {
+      case InstanceStatus::kPass: ++counts.pass; break;
+      case InstanceStatus::kFail: ++counts.fail; break;
+      case InstanceStatus::kUnsatisfiable: ++counts.unsatisfiable; break;
+      case InstanceStatus::kInvalid: ++counts.invalid; break;
+      case InstanceStatus::kError: ++counts.error; break;
+    }
   }
   write_reports(folder.root(), campaign, results, this_environment(options.ferry_version, shard_name(options), options.jobs));
   folder.set_complete(static_cast<int>(results.size()) == counts.total);
@@ -193,7 +198,7 @@ Progress::Progress(int total, int already_done, bool quiet)
 
 void Progress::instance_done(const InstanceResult& result) {
   ++done_;
-  ++(result.status == "pass" ? pass_ : other_);
+  ++(result.status == InstanceStatus::kPass ? pass_ : other_);
   if (quiet_) return;
   const double elapsed = now_seconds() - start_;
   const int ran = done_ - started_with_;
@@ -204,7 +209,7 @@ void Progress::instance_done(const InstanceResult& result) {
   } else {
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.2f", result.wall.total);
-    std::cout << "campaign: [" << done_ << "/" << total_ << "] " << result.id << " " << result.status << " (" << wall << " s)"
+    std::cout << "campaign: [" << done_ << "/" << total_ << "] " << result.id << " " << status_name(result.status) << " (" << wall << " s)"
               << (result.failure.empty() ? "" : ": " + result.failure) << std::endl;
   }
 }

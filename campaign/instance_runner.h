@@ -24,12 +24,21 @@ struct Clearances {
   double region_boundary = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The outcome of one instance. `status` is one of
-///   pass           every round reached its goals and strict verification passed,
-///   fail           a round ended stuck, in collision or by timeout, or verification failed,
-///   unsatisfiable  the planner found no plan for the tasks,
-///   invalid        the run refused its input (the message says why),
-///   error          the worker crashed, exceeded a limit or threw (stderr kept).
+/// How one instance ended, written by its name (status_name) in results.jsonl, campaign.csv,
+/// campaign.json and summary.md.
+enum class InstanceStatus {
+  kPass,           ///< "pass": every round reached its goals and strict verification passed
+  kFail,           ///< "fail": a round ended stuck, in collision or by timeout, or verification failed
+  kUnsatisfiable,  ///< "unsatisfiable": the planner found no plan for the tasks
+  kInvalid,        ///< "invalid": the run refused its input (the message says why)
+  kError,          ///< "error": the worker crashed, exceeded a limit or threw (stderr kept)
+};
+/// The status's name: "pass", "fail", "unsatisfiable", "invalid", "error".
+const char* status_name(InstanceStatus status);
+/// The status named `name`; throws ferry::InputError naming `where` and the name for any other text.
+InstanceStatus parse_status(const std::string& name, const std::string& where);
+
+/// The outcome of one instance.
 struct InstanceResult {
   // Filled by the campaign.
   std::string id;
@@ -38,7 +47,7 @@ struct InstanceResult {
   std::vector<std::string> values;  ///< one per sweep
   int agents = 0, objects = 0, regions = 0;
   // Filled by the runner (or the worker, for invalid and error).
-  std::string status;
+  InstanceStatus status = InstanceStatus::kError;
   std::string failure;      ///< why, when not pass
   std::string plan_status;  ///< the planner's status name; "explicit" for a scenario with rounds
   double plan_cost = std::numeric_limits<double>::quiet_NaN();

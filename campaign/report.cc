@@ -80,7 +80,7 @@ std::string rate_table(const std::string& heading, const std::vector<InstanceRes
   for (const InstanceResult& r : results) {
     const std::string k = key(r);
     if (!counts.count(k)) order.push_back(k);
-    counts[k].first += r.status == "pass";
+    counts[k].first += r.status == InstanceStatus::kPass;
     counts[k].second += 1;
   }
   std::string md = "| " + heading + " | instances | pass | success rate | 95 % Wilson interval |\n|---|---|---|---|---|\n";
@@ -102,7 +102,7 @@ std::string quantile_row(const std::string& label, const std::vector<double>& al
 }
 
 std::string failure_kind(const InstanceResult& r) {
-  if (r.status != "fail") return r.status;
+  if (r.status != InstanceStatus::kFail) return status_name(r.status);
   if (r.rounds_stuck > 0) return "fail: a round stuck";
   if (r.rounds_timeout > 0) return "fail: a round timed out";
   if (r.rounds_reached < r.rounds_planned) return "fail: a round not reached";
@@ -166,12 +166,12 @@ std::string summary_markdown(const Campaign& campaign, const std::vector<Instanc
 
   std::vector<const InstanceResult*> failures;
   for (const InstanceResult& r : results)
-    if (r.status != "pass") failures.push_back(&r);
+    if (r.status != InstanceStatus::kPass) failures.push_back(&r);
   if (!failures.empty()) {
     md << "## Instances that did not pass\n\n";
     if (spec.keep != Keep::kSummaries) md << "Each has its folder in `failures/ID/` with the command that reproduces it (`repro.txt`).\n\n";
     const std::size_t shown = std::min<std::size_t>(failures.size(), 50);
-    for (std::size_t i = 0; i < shown; ++i) md << "- " << failures[i]->id << " (" << failures[i]->status << "): " << failures[i]->failure << "\n";
+    for (std::size_t i = 0; i < shown; ++i) md << "- " << failures[i]->id << " (" << status_name(failures[i]->status) << "): " << failures[i]->failure << "\n";
     if (shown < failures.size()) md << "- … " << failures.size() - shown << " more in campaign.csv\n";
   }
   return md.str();
@@ -184,7 +184,7 @@ void write_reports(const fs::path& root, const Campaign& campaign, std::vector<I
   write_file_atomically(root / "campaign.csv", results_csv(campaign.spec, results));
 
   std::map<std::string, int> counts;
-  for (const InstanceResult& r : results) ++counts[r.status];
+  for (const InstanceResult& r : results) ++counts[status_name(r.status)];
   const json document = {{"format", "ferry-campaign-1"},
                          {"campaign", campaign.spec.name},
                          {"spec", {{"path", campaign.spec.source.string()}, {"text", campaign.spec.text}}},
@@ -210,7 +210,7 @@ void write_reports(const fs::path& root, const Campaign& campaign, std::vector<I
     // Success rate against the team size N, with Wilson intervals as error bars.
     std::map<int, std::pair<int, int>> by_n;
     for (const InstanceResult& r : results) {
-      by_n[r.agents].first += r.status == "pass";
+      by_n[r.agents].first += r.status == InstanceStatus::kPass;
       by_n[r.agents].second += 1;
     }
     Chart rate{"Success rate vs team size (95 % Wilson intervals)", "agents N", "success rate", {}, {}, {}, {}, true, true, 1.0};

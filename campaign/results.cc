@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "campaign/internal/generator.h"
+#include "common/echoed.h"
 #include "common/errors.h"
 
 namespace ferry::campaign {
@@ -45,6 +46,25 @@ std::string csv_number(double value) {
 
 }  // namespace
 
+const char* status_name(InstanceStatus status) {
+  switch (status) {
+    case InstanceStatus::kPass: return "pass";
+    case InstanceStatus::kFail: return "fail";
+    case InstanceStatus::kUnsatisfiable: return "unsatisfiable";
+    case InstanceStatus::kInvalid: return "invalid";
+    case InstanceStatus::kError: return "error";
+  }
+  return "error";
+}
+
+InstanceStatus parse_status(const std::string& name, const std::string& where) {
+  for (InstanceStatus status : {InstanceStatus::kPass, InstanceStatus::kFail, InstanceStatus::kUnsatisfiable, InstanceStatus::kInvalid,
+                                InstanceStatus::kError})
+    if (name == status_name(status)) return status;
+  throw InputError(where + ": not a campaign result record (status '" + echoed(name) +
+                   "' is none of pass, fail, unsatisfiable, invalid, error)");
+}
+
 std::string result_line(const InstanceResult& r) {
   const json line = {{"id", r.id},
                      {"index", r.index},
@@ -53,7 +73,7 @@ std::string result_line(const InstanceResult& r) {
                      {"agents", r.agents},
                      {"objects", r.objects},
                      {"regions", r.regions},
-                     {"status", r.status},
+                     {"status", status_name(r.status)},
                      {"failure", r.failure},
                      {"plan_status", r.plan_status},
                      {"plan_cost", number(r.plan_cost)},
@@ -83,7 +103,7 @@ InstanceResult parse_result_line(const std::string& line, const std::string& whe
     r.agents = j.at("agents").get<int>();
     r.objects = j.at("objects").get<int>();
     r.regions = j.at("regions").get<int>();
-    r.status = j.at("status").get<std::string>();
+    r.status = parse_status(j.at("status").get<std::string>(), where);
     r.failure = j.at("failure").get<std::string>();
     r.plan_status = j.at("plan_status").get<std::string>();
     r.plan_cost = read_number(j.at("plan_cost"));
@@ -122,7 +142,7 @@ std::string results_csv(const Spec& spec, const std::vector<InstanceResult>& res
     std::string clauses;
     for (const std::string& c : r.violated_clauses) clauses += (clauses.empty() ? "" : ";") + c;
     csv += "," + std::to_string(r.seed) + "," + std::to_string(r.agents) + "," + std::to_string(r.objects) + "," +
-           std::to_string(r.regions) + "," + r.status + "," + csv_field(r.plan_status) + "," + csv_number(r.plan_cost) + "," +
+           std::to_string(r.regions) + "," + status_name(r.status) + "," + csv_field(r.plan_status) + "," + csv_number(r.plan_cost) + "," +
            std::to_string(r.ts_states) + "," + std::to_string(r.ts_transitions) + "," + std::to_string(r.rounds_planned) + "," +
            std::to_string(r.rounds_run) + "," + std::to_string(r.rounds_reached) + "," + std::to_string(r.rounds_stuck) + "," +
            std::to_string(r.rounds_timeout) + "," + csv_field(r.verdict) + "," + csv_field(clauses) + "," +

@@ -58,13 +58,13 @@ void write_all(int fd, const std::string& text) {
   try {
     result = runner.run(task);
   } catch (const InputError& error) {
-    result.status = "invalid";
+    result.status = InstanceStatus::kInvalid;
     result.failure = error.what();
   } catch (const std::bad_alloc&) {
-    result.status = "error";
+    result.status = InstanceStatus::kError;
     result.failure = "out of memory (the limit is " + std::to_string(limits.memory) + " MiB of address space, limits.memory)";
   } catch (const std::exception& error) {
-    result.status = "error";
+    result.status = InstanceStatus::kError;
     result.failure = std::string("the run threw: ") + error.what();
   }
   write_all(result_fd, result_line(result) + "\n");
@@ -162,7 +162,7 @@ InstanceResult WorkerPool::finish(Worker& worker, int wait_status) const {
   }
   if (!parsed) {
     result = InstanceResult{};
-    result.status = "error";
+    result.status = InstanceStatus::kError;
     if (worker.timed_out)
       result.failure = "exceeded the time limit of " + internal::shortest_text(limits_.time) + " s (limits.time); killed";
     else if (WIFSIGNALED(wait_status))
@@ -172,7 +172,7 @@ InstanceResult WorkerPool::finish(Worker& worker, int wait_status) const {
     else
       result.failure = "the worker ended without a result";
   }
-  if (result.status == "error" || result.status == "invalid") result.stderr_tail = file_tail(worker.log);
+  if (result.status == InstanceStatus::kError || result.status == InstanceStatus::kInvalid) result.stderr_tail = file_tail(worker.log);
   if (result.wall.total == 0) result.wall.total = seconds;
   return result;
 }

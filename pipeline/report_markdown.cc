@@ -128,10 +128,13 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
       md << "\n";
     }
     const std::size_t shown = std::min<std::size_t>(verdict->violations.size(), 10);
+    if (shown > 0) md << (shown < verdict->violations.size() ? "The first violations:\n\n" : "Violations:\n\n");
     for (std::size_t v = 0; v < shown; ++v) {
       const verify::Violation& x = verdict->violations[v];
-      md << "- " << x.clause << " in round " << x.round << " at t = " << fixed(x.t_worst, 3) << " s: " << x.quantity << " "
-         << short_number(x.value) << " (needs >= " << short_number(x.threshold) << ") " << readable_numbers(x.detail) << "\n";
+      md << "- " << x.clause << " in round " << x.round << " at t = " << fixed(x.t_worst, 3) << " s: ";
+      // A discrete violation (a grasp column, a round's end) measures no quantity.
+      if (!x.quantity.empty()) md << x.quantity << " " << short_number(x.value) << " (needs >= " << short_number(x.threshold) << ") ";
+      md << readable_numbers(x.detail) << "\n";
     }
     if (shown < verdict->violations.size()) md << "- … see verify.json for all\n";
     if (shown > 0) md << "\n";
@@ -154,7 +157,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
   for (const std::string& file : files) md << "`" << file << "`, ";
   md << "this report and `timing.json` (wall-clock times: they vary run to run, so they are kept out of this report, which is "
         "byte-identical for the same scenario and seed).\n\n";
-  md << "Simulated time " << fixed(summary.simulated_time, 3) << " s over " << summary.rounds_run << " rounds.\n";
+  md << "Simulated time " << fixed(summary.simulated_time, 3) << " s over " << plural(static_cast<std::size_t>(summary.rounds_run), "round") << ".\n";
   return md.str();
 }
 

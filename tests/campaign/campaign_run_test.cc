@@ -108,12 +108,33 @@ TEST(CampaignRun, ACrashingHangingOrMemoryHungryInstanceIsAnErrorAndTheCampaignG
       const ferry::campaign::InstanceResult r = ferry::campaign::parse_result_line(line, "test");
       if (r.seed != 2) continue;
       ++errors;
-      EXPECT_EQ(r.status, "error");
+      EXPECT_EQ(r.status, ferry::campaign::InstanceStatus::kError);
       EXPECT_EQ(r.failure.rfind(expected, 0), 0u) << r.failure;
       EXPECT_NE(r.stderr_tail.find("stand-in: misbehaving now"), std::string::npos) << r.stderr_tail;
       EXPECT_TRUE(fs::exists(out / "failures" / r.id / "worker.log"));
     }
     EXPECT_EQ(errors, 2);
+  }
+}
+
+// Every status has one name, read back as itself; a record with any other is refused.
+TEST(CampaignRun, StatusNamesRoundTripThroughARecordAndUnknownOnesAreRefused) {
+  using ferry::campaign::InstanceStatus;
+  for (InstanceStatus status : {InstanceStatus::kPass, InstanceStatus::kFail, InstanceStatus::kUnsatisfiable, InstanceStatus::kInvalid,
+                                InstanceStatus::kError}) {
+    ferry::campaign::InstanceResult r;
+    r.status = status;
+    const std::string line = ferry::campaign::result_line(r);
+    EXPECT_NE(line.find(std::string("\"status\":\"") + ferry::campaign::status_name(status) + "\""), std::string::npos) << line;
+    EXPECT_EQ(ferry::campaign::parse_result_line(line, "test").status, status) << line;
+  }
+  std::string line = ferry::campaign::result_line({});
+  line.replace(line.find("\"error\""), 7, "\"passed\"");
+  try {
+    ferry::campaign::parse_result_line(line, "results.jsonl:3");
+    ADD_FAILURE() << "accepted " << line;
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "results.jsonl:3: not a campaign result record (status 'passed' is none of pass, fail, unsatisfiable, invalid, error)");
   }
 }
 

@@ -50,7 +50,7 @@ class StandInRunner : public campaign::InstanceRunner {
     }
     campaign::InstanceResult r;
     const bool pass = static_cast<int>(seed + kappa) % 3 != 0;
-    r.status = pass ? "pass" : "fail";
+    r.status = pass ? campaign::InstanceStatus::kPass : campaign::InstanceStatus::kFail;
     r.failure = pass ? "" : "stand-in failure";
     r.plan_status = "explicit";
     r.rounds_planned = r.rounds_run = 1;
