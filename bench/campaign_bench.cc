@@ -37,19 +37,20 @@ fs::path make_scratch_spec(benchmark::State& state, int instances) {
   return dir;
 }
 
-// The resident set of this process now (VmRSS), in bytes.
-double resident_bytes() {
+// A line of /proc/self/status in bytes: "VmRSS:" the resident set now, "VmHWM:" its peak so far.
+double status_bytes(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string key;
   double kib = 0;
   while (status >> key) {
-    if (key == "VmRSS:") {
+    if (key == field) {
       status >> kib;
       break;
     }
   }
   return kib * 1024.0;
 }
+double resident_bytes() { return status_bytes("VmRSS:"); }
 
 void BM_CampaignOverheadPerInstance(benchmark::State& state) {
   const fs::path dir = make_scratch_spec(state, 20);
@@ -91,6 +92,7 @@ void BM_CampaignMemoryPerInstance(benchmark::State& state) {
     growth = resident_bytes() - before;
   }
   state.counters["expansion_growth_MB"] = expansion / 1e6;
+  state.counters["peak_resident_MB"] = status_bytes("VmHWM:") / 1e6;  // of the whole process, expansion included
   state.counters["resident_growth_MB"] = growth / 1e6;
   state.counters["bytes_per_instance"] = growth / instances;
   fs::remove_all(dir);

@@ -1,5 +1,6 @@
 #include "campaign/spec.h"
 
+#include <malloc.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -307,8 +308,14 @@ Campaign load_campaign(const fs::path& spec_path) {
     }
     hash = fnv1a(hash, instance.id + "\n" + instance.scenario_yaml);
     campaign.instances.push_back(std::move(instance));
+    if (index % 100 == 99) malloc_trim(0);  // see below; also bounds what the expansion holds meanwhile
   }
   campaign.fingerprint = hex(hash);
+  // What the expansion keeps is the records (about 1.5 KB per instance, mostly the scenario text);
+  // validating each instance's scenario (URDFs, meshes) leaves freed memory that glibc's allocator
+  // keeps resident (about 8 KB per instance more). Giving it back to the system leaves the records
+  // as the campaign's resident memory (docs/campaigns.md, "Costs").
+  malloc_trim(0);
   return campaign;
 }
 
