@@ -368,38 +368,173 @@ Automaton with_transient_edges_fully_marked(const Automaton& a) {
 }
 }  // namespace
 
-std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton) {
-  const Automaton a = with_transient_edges_fully_marked(automaton);
-  const int n = a.num_states();
-  std::vector<std::vector<bool>> simulates(static_cast<size_t>(n), std::vector<bool>(static_cast<size_t>(n), true));
-  if (a.state_based_acceptance)
-    for (int p = 0; p < n; ++p)
-      for (int q = 0; q < n; ++q) simulates[p][q] = !a.accepting[p] || a.accepting[q];
-  // q keeps simulating p while every edge p -(g, M)-> p' is covered, letter by letter, by edges
-  // q -(h, N)-> q' with M ⊆ N and q' simulating p'. Greatest fixpoint: remove pairs until stable.
+namespace {
+// The greatest relation R within `relation` such that R[p][q] implies: every edge p -(g, M)-> p'
+// of `edges` is covered, letter by letter, by edges q -(h, N)-> q' with M ⊆ N and R[p'][q'].
+// Forward edges give direct simulation; reversed edges (from target to source) reverse simulation.
+std::vector<std::vector<bool>> greatest_simulation(const std::vector<std::vector<Transition>>& edges,
+                                                   std::vector<std::vector<bool>> relation) {
+  const int n = static_cast<int>(edges.size());
   auto covered = [&](int p, size_t edge, int q) {
-    const Transition& e = a.out[p][edge];
+    const Transition& e = edges[p][edge];
     Guard cover;
-    for (size_t k = 0; k < a.out[q].size(); ++k) {
-      const Transition& f = a.out[q][k];
-      if ((e.marks & ~f.marks) == 0 && simulates[e.target][f.target])  // implies() needs no simplified DNF
+    for (const Transition& f : edges[q])
+      if ((e.marks & ~f.marks) == 0 && relation[e.target][f.target])  // implies() needs no simplified DNF
         cover.cubes.insert(cover.cubes.end(), f.guard.cubes.begin(), f.guard.cubes.end());
-    }
     return implies(e.guard, cover);
   };
+  // Greatest fixpoint: remove pairs until stable.
   for (bool changed = true; changed;) {
     changed = false;
     for (int p = 0; p < n; ++p)
       for (int q = 0; q < n; ++q) {
-        if (p == q || !simulates[p][q]) continue;
-        for (size_t edge = 0; edge < a.out[p].size() && simulates[p][q]; ++edge)
+        if (p == q || !relation[p][q]) continue;
+        for (size_t edge = 0; edge < edges[p].size() && relation[p][q]; ++edge)
           if (!covered(p, edge, q)) {
-            simulates[p][q] = false;
+            relation[p][q] = false;
             changed = true;
           }
       }
   }
-  return simulates;
+  return relation;
+}
+
+// relation[p][q]: q may stand for p as far as state-based acceptance goes.
+std::vector<std::vector<bool>> acceptance_compatible_pairs(const Automaton& a) {
+  const int n = a.num_states();
+  std::vector<std::vector<bool>> relation(static_cast<size_t>(n), std::vector<bool>(static_cast<size_t>(n), true));
+  if (a.state_based_acceptance)
+    for (int p = 0; p < n; ++p)
+      for (int q = 0; q < n; ++q) relation[p][q] = !a.accepting[p] || a.accepting[q];
+  return relation;
+}
+
+// Merges the states of each class of class_of (0 … classes-1), with every member's edges retargeted
+// to classes and merged per (target, marks); representative[c] gives class c's acceptance.
+Automaton quotient(const Automaton& a, const std::vector<int>& class_of, const std::vector<int>& representative) {
+  const int classes = static_cast<int>(representative.size());
+  std::vector<std::map<std::pair<int, std::uint32_t>, Guard>> edges(static_cast<size_t>(classes));
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s]) {
+      Guard& guard = edges[class_of[s]][{class_of[e.target], e.marks}];
+      guard = disjoin(guard, e.guard);
+    }
+  Automaton result = a;
+  result.out.assign(static_cast<size_t>(classes), {});
+  if (a.state_based_acceptance) {
+    result.accepting.assign(static_cast<size_t>(classes), false);
+    for (int c = 0; c < classes; ++c) result.accepting[c] = a.accepting[representative[c]];
+  }
+  for (int c = 0; c < classes; ++c)
+    for (const auto& [key, guard] : edges[c]) result.out[c].push_back(Transition{key.first, guard, key.second});
+  result.initial_state = class_of[a.initial_state];
+  return result;
+}
+
+// Classes of states related both ways by `relation` (the first member names its class).
+std::pair<std::vector<int>, std::vector<int>> mutual_classes(const std::vector<std::vector<bool>>& relation) {
+  const int n = static_cast<int>(relation.size());
+  std::vector<int> class_of(static_cast<size_t>(n), -1);
+  std::vector<int> representative;
+  for (int s = 0; s < n; ++s) {
+    for (size_t c = 0; c < representative.size() && class_of[s] < 0; ++c) {
+      const int r = representative[c];
+      if (relation[s][r] && relation[r][s]) class_of[s] = static_cast<int>(c);
+    }
+    if (class_of[s] < 0) {
+      class_of[s] = static_cast<int>(representative.size());
+      representative.push_back(s);
+    }
+  }
+  return {class_of, representative};
+}
+}  // namespace
+
+std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton) {
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  return greatest_simulation(a.out, acceptance_compatible_pairs(a));
+}
+
+std::vector<std::vector<bool>> reverse_simulation(const Automaton& automaton) {
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  const int n = a.num_states();
+  std::vector<std::vector<Transition>> incoming(static_cast<size_t>(n));
+  for (int s = 0; s < n; ++s)
+    for (const Transition& e : a.out[s]) incoming[e.target].push_back(Transition{s, e.guard, e.marks});
+  std::vector<std::vector<bool>> relation = acceptance_compatible_pairs(a);
+  // A run starts only in the initial state: nothing else stands for it.
+  for (int q = 0; q < n; ++q) relation[a.initial_state][q] = q == a.initial_state;
+  return greatest_simulation(incoming, std::move(relation));
+}
+
+Automaton reduce_by_reverse_simulation(const Automaton& automaton) {
+  const int n = automaton.num_states();
+  if (n == 0 || n > kMaxSimulationStates) return automaton;
+  // As in reduce_by_simulation, the quotient keeps the marks the relation was computed with.
+  const Automaton a = with_transient_edges_fully_marked(automaton);
+  const auto [class_of, representative] = mutual_classes(reverse_simulation(a));
+  if (static_cast<int>(representative.size()) == n) return automaton;
+  return quotient(a, class_of, representative);
+}
+
+Automaton merge_transient_states(const Automaton& a) {
+  const int n = a.num_states();
+  const SccDecomposition scc = strongly_connected_components(a);
+  std::vector<int> component_size(static_cast<size_t>(scc.count), 0);
+  for (int s = 0; s < n; ++s)
+    if (scc.component[s] >= 0) ++component_size[scc.component[s]];
+  auto on_cycle = [&](int s) {
+    if (scc.component[s] < 0) return false;
+    if (component_size[scc.component[s]] > 1) return true;
+    for (const Transition& e : a.out[s])
+      if (e.target == s && !e.guard.cubes.empty()) return true;
+    return false;
+  };
+  // Per state: target → the letters it reads toward that target, whatever the marks.
+  std::vector<std::map<int, Guard>> letters_to(static_cast<size_t>(n));
+  std::map<std::vector<std::uint64_t>, std::vector<int>> cyclic_by_fingerprint;
+  auto fingerprint = [&](int s) {
+    std::vector<std::uint64_t> key;
+    for (const auto& [target, guard] : letters_to[s]) {
+      key.push_back(static_cast<std::uint64_t>(target));
+      key.push_back(guard_fingerprint(guard));
+    }
+    return key;
+  };
+  for (int s = 0; s < n; ++s) {
+    for (const Transition& e : a.out[s]) {
+      if (e.guard.cubes.empty()) continue;
+      Guard& guard = letters_to[s][e.target];
+      guard = disjoin(guard, e.guard);
+    }
+    if (on_cycle(s)) cyclic_by_fingerprint[fingerprint(s)].push_back(s);
+  }
+  auto same_letters = [&](int s, int t) {
+    if (letters_to[s].size() != letters_to[t].size()) return false;
+    for (auto is = letters_to[s].begin(), it = letters_to[t].begin(); is != letters_to[s].end(); ++is, ++it)
+      if (is->first != it->first || !equivalent(is->second, it->second)) return false;
+    return true;
+  };
+  std::vector<int> redirect(static_cast<size_t>(n));
+  bool changed = false;
+  for (int s = 0; s < n; ++s) {
+    redirect[s] = s;
+    if (scc.component[s] < 0 || on_cycle(s)) continue;
+    const auto found = cyclic_by_fingerprint.find(fingerprint(s));
+    if (found == cyclic_by_fingerprint.end()) continue;
+    for (int t : found->second)
+      if (same_letters(s, t)) {
+        redirect[s] = t;
+        changed = true;
+        break;
+      }
+  }
+  if (!changed) return a;
+  Automaton result = a;
+  for (auto& edges : result.out)
+    for (Transition& e : edges) e.target = redirect[e.target];
+  result.initial_state = redirect[a.initial_state];
+  return remove_useless_states(result);
 }
 
 Automaton reduce_by_simulation(const Automaton& automaton) {
@@ -409,53 +544,28 @@ Automaton reduce_by_simulation(const Automaton& automaton) {
   // transient edge on a cycle); simplify_edges clears those of edges still transient afterwards.
   const Automaton a = with_transient_edges_fully_marked(automaton);
   const std::vector<std::vector<bool>> simulates = direct_simulation(a);
-  // Quotient: states that simulate each other are one class (the first of them names it).
-  std::vector<int> class_of(static_cast<size_t>(n), -1);
-  std::vector<int> representative;
-  for (int s = 0; s < n; ++s) {
-    for (size_t c = 0; c < representative.size() && class_of[s] < 0; ++c) {
-      const int r = representative[c];
-      if (simulates[s][r] && simulates[r][s]) class_of[s] = static_cast<int>(c);
-    }
-    if (class_of[s] < 0) {
-      class_of[s] = static_cast<int>(representative.size());
-      representative.push_back(s);
-    }
-  }
-  const int classes = static_cast<int>(representative.size());
-  // Every member's edges, retargeted to classes and merged per (target, marks).
-  std::vector<std::map<std::pair<int, std::uint32_t>, Guard>> edges(static_cast<size_t>(classes));
-  for (int s = 0; s < n; ++s)
-    for (const Transition& e : a.out[s]) {
-      Guard& guard = edges[class_of[s]][{class_of[e.target], e.marks}];
-      guard = disjoin(guard, e.guard);
-    }
+  // Quotient: states that simulate each other are one class.
+  const auto [class_of, representative] = mutual_classes(simulates);
+  Automaton result = quotient(a, class_of, representative);
   // Pruning little brothers: letters of an edge that another edge of the same state reads too,
   // with at least its marks and a target that strictly simulates its target (or the same target
   // with strictly more marks), are never needed (direct simulation; Somenzi & Bloem 2000,
   // Bustan & Grumberg 2003). Strictness makes "dominated by" a strict order, so all of them can go
   // at once: a dominating edge is itself dominated only by edges that dominate the first.
   auto class_simulates = [&](int c, int d) { return simulates[representative[c]][representative[d]]; };
-  Automaton result = a;
-  result.out.assign(static_cast<size_t>(classes), {});
-  if (a.state_based_acceptance) {
-    result.accepting.assign(static_cast<size_t>(classes), false);
-    for (int c = 0; c < classes; ++c) result.accepting[c] = a.accepting[representative[c]];
-  }
-  for (int c = 0; c < classes; ++c) {
-    for (const auto& [key, guard] : edges[c]) {
-      const auto& [target, marks] = key;
-      Guard kept = guard;
-      for (const auto& [other_key, other_guard] : edges[c]) {
-        const auto& [other_target, other_marks] = other_key;
+  for (std::vector<Transition>& edges : result.out) {
+    std::vector<Transition> kept_edges;
+    for (const Transition& e : edges) {
+      Guard kept = e.guard;
+      for (const Transition& other : edges) {
         if (kept.cubes.empty()) break;
-        if (other_key == key || (marks & ~other_marks) != 0 || !class_simulates(target, other_target)) continue;
-        kept = subtract(kept, other_guard);
+        if (&other == &e || (e.marks & ~other.marks) != 0 || !class_simulates(e.target, other.target)) continue;
+        kept = subtract(kept, other.guard);
       }
-      if (!kept.cubes.empty()) result.out[c].push_back(Transition{target, simplify_guard(kept), marks});
+      if (!kept.cubes.empty()) kept_edges.push_back(Transition{e.target, simplify_guard(kept), e.marks});
     }
+    edges = std::move(kept_edges);
   }
-  result.initial_state = class_of[a.initial_state];
   return result;
 }
 
@@ -466,6 +576,8 @@ Automaton reduce(const Automaton& automaton) {
     a = remove_useless_states(simplify_edges(a));
     a = merge_bisimilar_states(a);
     a = remove_useless_states(reduce_by_simulation(a));  // renumbers breadth-first
+    a = remove_useless_states(reduce_by_reverse_simulation(a));
+    a = merge_transient_states(a);
     if (a.num_states() == states && a.num_edges() == edges) break;
   }
   return a;

@@ -51,6 +51,22 @@ inline constexpr int kMaxSimulationStates = 400;
 /// edge of its state reads toward a strictly simulating target with at least its marks.
 Automaton reduce_by_simulation(const Automaton& automaton);
 
+/// reverse_simulates[p][q]: q reverse-simulates p (every finite run from the initial state into p
+/// has a run into q over the same word, step by step, whose edges carry at least the same marks
+/// and, state-based, visit an accepting state wherever p's does; p initial only if q is). Marks on
+/// edges outside cycles count as all marks, as for direct_simulation.
+std::vector<std::vector<bool>> reverse_simulation(const Automaton& automaton);
+
+/// Merges states that reverse-simulate each other (Somenzi & Bloem 2000, Sec. 4; the quotient
+/// preserves the language: Clemente & Mayr, POPL 2013). Automata over kMaxSimulationStates are
+/// returned unchanged.
+Automaton reduce_by_reverse_simulation(const Automaton& automaton);
+
+/// Redirects the edges into a state s that lies on no cycle to a state on a cycle whose edges read,
+/// per target, the same letters as s's (marks ignored): a run passes s at most once, so the marks
+/// of s's edges never matter, and the redirected edges stay on no cycle.
+Automaton merge_transient_states(const Automaton& automaton);
+
 /// All of the above, to a fixpoint.
 Automaton reduce(const Automaton& automaton);
 

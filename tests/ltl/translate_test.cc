@@ -224,6 +224,52 @@ TEST(ReduceTest, SimulationPrunesEdgesTowardSimulatedStates) {
   EXPECT_FALSE(direct_simulation(a)[0][1]);
 }
 
+// Over {p}: 0 reads true to 1 and to 2; 1 reads p, 2 reads !p to 3, which loops on true in set 0.
+// 1 and 2 are reached the same way (reverse simulation both ways) though they read different
+// letters (no direct simulation): the quotient has 3 states and accepts every word, as before.
+TEST(ReduceTest, ReverseSimulationMergesStatesWithTheSamePast) {
+  Automaton a;
+  a.propositions = {"p"};
+  a.num_acceptance_sets = 1;
+  const Guard p{{Cube{1, 0}}}, not_p{{Cube{0, 1}}};
+  a.out = {{Transition{1, Guard::always(), 0}, Transition{2, Guard::always(), 0}},
+           {Transition{3, p, 0}},
+           {Transition{3, not_p, 0}},
+           {Transition{3, Guard::always(), 1U}}};
+  const std::vector<std::vector<bool>> reverse = reverse_simulation(a);
+  EXPECT_TRUE(reverse[1][2]);
+  EXPECT_TRUE(reverse[2][1]);
+  EXPECT_FALSE(reverse[0][1]);  // only the initial state stands for the initial state
+  EXPECT_FALSE(reverse[3][1]);  // 3 is reached after two letters, 1 after one
+  EXPECT_FALSE(direct_simulation(a)[1][2]);
+  const Automaton reduced = reduce_by_reverse_simulation(a);
+  EXPECT_EQ(reduced.num_states(), 3);
+  EXPECT_TRUE(testing::accepts(reduced, testing::Lasso{{{"p"}, {}}, {{}}}));
+  EXPECT_TRUE(testing::accepts(reduced, testing::Lasso{{{}, {}}, {{"p"}}}));
+}
+
+// Over {p}: the initial state 0 reads p to 1 and !p to 2; 1 loops on p (no mark) and reads !p to 2;
+// 2 loops on true in set 0 (the language F !p). 0 and 1 read the same letters toward the same
+// targets, 0 lies on no cycle: it goes, and 1 becomes initial. Direct simulation cannot merge them:
+// 0's edges are transient (fully marked), 1's loop is not marked.
+TEST(ReduceTest, TransientStatesMergeWithCyclicStatesOfTheSameEdges) {
+  Automaton a;
+  a.propositions = {"p"};
+  a.num_acceptance_sets = 1;
+  const Guard p{{Cube{1, 0}}}, not_p{{Cube{0, 1}}};
+  a.out = {{Transition{1, p, 0}, Transition{2, not_p, 0}},
+           {Transition{1, p, 0}, Transition{2, not_p, 0}},
+           {Transition{2, Guard::always(), 1U}}};
+  EXPECT_FALSE(direct_simulation(a)[0][1]);
+  const Automaton merged = merge_transient_states(a);
+  EXPECT_EQ(merged.num_states(), 2);
+  EXPECT_TRUE(testing::accepts(merged, testing::Lasso{{{"p"}, {}}, {{"p"}}}));
+  EXPECT_TRUE(testing::accepts(merged, testing::Lasso{{}, {{}}}));
+  EXPECT_FALSE(testing::accepts(merged, testing::Lasso{{}, {{"p"}}}));
+  // A state on a cycle is never redirected: 1 and 2 stay apart when 0 is gone.
+  EXPECT_EQ(merge_transient_states(merged).num_states(), 2);
+}
+
 // One state over {p, q}: p & q loops in sets 0 and 1, p & !q in set 0 only, !p in set 2 only.
 // Set 1 is never seen without set 0, so set 0 goes; sets 1 and 2 stay (renumbered 0 and 1).
 TEST(ReduceTest, RedundantAcceptanceSetsAreDropped) {
