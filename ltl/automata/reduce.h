@@ -47,9 +47,16 @@ std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton);
 /// Automata with more states are left to bisimulation (the simulation is quadratic in states).
 inline constexpr int kMaxSimulationStates = 400;
 
+/// The marks that edges lying on no cycle get before a simulation (they cannot change the language:
+/// a run takes such an edge at most once). All marks make them strong simulators, none makes them
+/// easy to simulate and prune; reduce() uses both in turn.
+enum class TransientEdgeMarks { kAll, kNone };
+
 /// Merges states that simulate each other and removes from each edge the letters that another
-/// edge of its state reads toward a strictly simulating target with at least its marks.
-Automaton reduce_by_simulation(const Automaton& automaton);
+/// edge of its state reads toward a strictly simulating target with at least its marks, in the
+/// automaton whose transient edges carry `transient_marks`.
+Automaton reduce_by_simulation(const Automaton& automaton,
+                               TransientEdgeMarks transient_marks = TransientEdgeMarks::kAll);
 
 /// reverse_simulates[p][q]: q reverse-simulates p (every finite run from the initial state into p
 /// has a run into q over the same word, step by step, whose edges carry at least the same marks
@@ -66,6 +73,9 @@ Automaton reduce_by_reverse_simulation(const Automaton& automaton);
 /// per target, the same letters as s's (marks ignored): a run passes s at most once, so the marks
 /// of s's edges never matter, and the redirected edges stay on no cycle.
 Automaton merge_transient_states(const Automaton& automaton);
+
+/// a has fewer states than b, or as many and fewer edges.
+bool smaller(const Automaton& a, const Automaton& b);
 
 /// All of the above, to a fixpoint.
 Automaton reduce(const Automaton& automaton);

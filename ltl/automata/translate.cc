@@ -317,11 +317,6 @@ Automaton as_transition_based(const Automaton& ba) {
   return tgba;
 }
 
-bool smaller(const Automaton& a, const Automaton& b) {
-  return a.num_states() != b.num_states() ? a.num_states() < b.num_states()
-                                          : a.num_edges() < b.num_edges();
-}
-
 // The degeneralized tableau or, when the formula's language is an obligation (syntactically, or
 // as checked against the negation), its minimized weak deterministic automaton when that is smaller.
 Automaton ba_of(const Tableau& t, const TranslateOptions& options) {

@@ -224,6 +224,28 @@ TEST(ReduceTest, SimulationPrunesEdgesTowardSimulatedStates) {
   EXPECT_FALSE(direct_simulation(a)[0][1]);
 }
 
+// Over {a, b}: 0 loops on a (no mark), reads a to 1 and !a to 2; 1 loops on a & b and reads !a to 2;
+// 2 loops on true in set 0 (the language a U !a). 0 strictly simulates 1, but its edge to 1 is
+// transient: fully marked it has more marks than 0's loop and stays, unmarked the loop dominates it
+// and 1 goes.
+TEST(ReduceTest, UnmarkedTransientEdgesArePrunedBySimulation) {
+  Automaton a;
+  a.propositions = {"a", "b"};
+  a.num_acceptance_sets = 1;
+  const Guard is_a{{Cube{1, 0}}}, not_a{{Cube{0, 1}}}, a_and_b{{Cube{3, 0}}};
+  a.out = {{Transition{0, is_a, 0}, Transition{1, is_a, 0}, Transition{2, not_a, 0}},
+           {Transition{1, a_and_b, 0}, Transition{2, not_a, 0}},
+           {Transition{2, Guard::always(), 1U}}};
+  const Automaton marked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kAll));
+  const Automaton unmarked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kNone));
+  EXPECT_EQ(marked.num_states(), 3);
+  EXPECT_EQ(unmarked.num_states(), 2);
+  for (const Automaton* reduced : {&marked, &unmarked}) {
+    EXPECT_TRUE(testing::accepts(*reduced, testing::Lasso{{{"a", "b"}, {"a"}}, {{}}}));
+    EXPECT_FALSE(testing::accepts(*reduced, testing::Lasso{{}, {{"a", "b"}}}));
+  }
+}
+
 // Over {p}: 0 reads true to 1 and to 2; 1 reads p, 2 reads !p to 3, which loops on true in set 0.
 // 1 and 2 are reached the same way (reverse simulation both ways) though they read different
 // letters (no direct simulation): the quotient has 3 states and accepts every word, as before.
