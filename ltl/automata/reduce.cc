@@ -371,6 +371,17 @@ Automaton with_transient_edge_marks(const Automaton& a, TransientEdgeMarks trans
 }  // namespace
 
 namespace {
+// Whether the two choices of TransientEdgeMarks differ: some edge on no cycle, and some set to mark
+// it with (a state-based automaton has none).
+bool has_marked_transient_edges(const Automaton& a) {
+  if (all_marks(a) == 0) return false;
+  const SccDecomposition scc = strongly_connected_components(a);
+  for (int s = 0; s < a.num_states(); ++s)
+    for (const Transition& e : a.out[s])
+      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target]) return true;
+  return false;
+}
+
 // The greatest relation R within `relation` such that R[p][q] implies: every edge p -(g, M)-> p'
 // of `edges` is covered, letter by letter, by edges q -(h, N)-> q' with M ⊆ N and R[p'][q'].
 // Forward edges give direct simulation; reversed edges (from target to source) reverse simulation.
@@ -586,8 +597,11 @@ Automaton reduce(const Automaton& automaton) {
     // always the smaller (measured: applying both in turn made 12 of the 999 randltl automata
     // larger, keeping the smaller made 4), so both are computed and the smaller kept.
     Automaton marked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kAll));  // renumbers breadth-first
-    Automaton unmarked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kNone));
-    a = smaller(unmarked, marked) ? std::move(unmarked) : std::move(marked);
+    if (has_marked_transient_edges(a)) {
+      Automaton unmarked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kNone));
+      if (smaller(unmarked, marked)) marked = std::move(unmarked);
+    }
+    a = std::move(marked);
     a = remove_useless_states(reduce_by_reverse_simulation(a));
     a = merge_transient_states(a);
     if (a.num_states() == states && a.num_edges() == edges) break;
