@@ -356,29 +356,35 @@ Automaton merge_bisimilar_states(const Automaton& a) {
 }
 
 namespace {
-// The same language with every edge that lies on no cycle in all acceptance sets, or in none: a run
-// takes such an edge at most once, so its marks cannot matter. All marks let the edge simulate
-// most; no marks let it be simulated (and pruned) most.
-Automaton with_transient_edge_marks(const Automaton& a, TransientEdgeMarks transient_marks) {
+// The same language with the free marks chosen (see FreeMarks): transient edges in all acceptance
+// sets or in none, and, for kNone, edges in components without an accepting cycle in none.
+Automaton with_free_marks(const Automaton& a, FreeMarks free_marks) {
   const SccDecomposition scc = strongly_connected_components(a);
-  const std::uint32_t marks = transient_marks == TransientEdgeMarks::kAll ? all_marks(a) : 0;
+  const std::uint32_t marks = free_marks == FreeMarks::kAll ? all_marks(a) : 0;
+  const std::vector<bool> accepting = accepting_components(a, scc);
   Automaton result = a;
   for (int s = 0; s < a.num_states(); ++s)
     for (Transition& e : result.out[s])
-      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target]) e.marks = marks;
+      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target]) {
+        e.marks = marks;
+      } else if (free_marks == FreeMarks::kNone && !accepting[scc.component[s]]) {
+        e.marks = 0;
+      }
   return result;
 }
 }  // namespace
 
 namespace {
-// Whether the two choices of TransientEdgeMarks differ: some edge on no cycle, and some set to mark
-// it with (a state-based automaton has none).
-bool has_marked_transient_edges(const Automaton& a) {
+// Whether the two choices of FreeMarks differ: some edge on no cycle or in a component
+// without an accepting cycle, and some set to mark it with (a state-based automaton has none).
+bool has_edges_with_free_marks(const Automaton& a) {
   if (all_marks(a) == 0) return false;
   const SccDecomposition scc = strongly_connected_components(a);
+  const std::vector<bool> accepting = accepting_components(a, scc);
   for (int s = 0; s < a.num_states(); ++s)
     for (const Transition& e : a.out[s])
-      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target]) return true;
+      if (scc.component[s] < 0 || scc.component[s] != scc.component[e.target] || !accepting[scc.component[s]])
+        return true;
   return false;
 }
 
@@ -464,12 +470,12 @@ std::pair<std::vector<int>, std::vector<int>> mutual_classes(const std::vector<s
 }  // namespace
 
 std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton) {
-  const Automaton a = with_transient_edge_marks(automaton, TransientEdgeMarks::kAll);
+  const Automaton a = with_free_marks(automaton, FreeMarks::kAll);
   return greatest_simulation(a.out, acceptance_compatible_pairs(a));
 }
 
 std::vector<std::vector<bool>> reverse_simulation(const Automaton& automaton) {
-  const Automaton a = with_transient_edge_marks(automaton, TransientEdgeMarks::kAll);
+  const Automaton a = with_free_marks(automaton, FreeMarks::kAll);
   const int n = a.num_states();
   std::vector<std::vector<Transition>> incoming(static_cast<size_t>(n));
   for (int s = 0; s < n; ++s)
@@ -484,7 +490,7 @@ Automaton reduce_by_reverse_simulation(const Automaton& automaton) {
   const int n = automaton.num_states();
   if (n == 0 || n > kMaxSimulationStates) return automaton;
   // As in reduce_by_simulation, the quotient keeps the marks the relation was computed with.
-  const Automaton a = with_transient_edge_marks(automaton, TransientEdgeMarks::kAll);
+  const Automaton a = with_free_marks(automaton, FreeMarks::kAll);
   const auto [class_of, representative] = mutual_classes(reverse_simulation(a));
   if (static_cast<int>(representative.size()) == n) return automaton;
   return quotient(a, class_of, representative);
@@ -550,12 +556,12 @@ Automaton merge_transient_states(const Automaton& a) {
   return remove_useless_states(result);
 }
 
-Automaton reduce_by_simulation(const Automaton& automaton, TransientEdgeMarks transient_marks) {
+Automaton reduce_by_simulation(const Automaton& automaton, FreeMarks free_marks) {
   const int n = automaton.num_states();
   if (n == 0 || n > kMaxSimulationStates) return automaton;
   // The quotient keeps the marks the simulation was computed with (merging states can put a
   // transient edge on a cycle); simplify_edges clears those of edges still transient afterwards.
-  const Automaton a = with_transient_edge_marks(automaton, transient_marks);
+  const Automaton a = with_free_marks(automaton, free_marks);
   const std::vector<std::vector<bool>> simulates = greatest_simulation(a.out, acceptance_compatible_pairs(a));
   // Quotient: states that simulate each other are one class.
   const auto [class_of, representative] = mutual_classes(simulates);
@@ -593,12 +599,12 @@ Automaton reduce(const Automaton& automaton) {
     const int states = a.num_states(), edges = a.num_edges();
     a = remove_useless_states(simplify_edges(a));
     a = merge_bisimilar_states(a);
-    // Transient edges fully marked simulate more, unmarked they are pruned more: neither result is
-    // always the smaller (measured: applying both in turn made 12 of the 999 randltl automata
-    // larger, keeping the smaller made 4), so both are computed and the smaller kept.
-    Automaton marked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kAll));  // renumbers breadth-first
-    if (has_marked_transient_edges(a)) {
-      Automaton unmarked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kNone));
+    // Free marks set simulate more, cleared they are dominated and pruned more: neither result is
+    // always the smaller (measured for transient edges: applying both in turn made 12 of the 999
+    // randltl automata larger, keeping the smaller 4), so both are computed and the smaller kept.
+    Automaton marked = remove_useless_states(reduce_by_simulation(a, FreeMarks::kAll));  // renumbers breadth-first
+    if (has_edges_with_free_marks(a)) {
+      Automaton unmarked = remove_useless_states(reduce_by_simulation(a, FreeMarks::kNone));
       if (smaller(unmarked, marked)) marked = std::move(unmarked);
     }
     a = std::move(marked);

@@ -47,16 +47,18 @@ std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton);
 /// Automata with more states are left to bisimulation (the simulation is quadratic in states).
 inline constexpr int kMaxSimulationStates = 400;
 
-/// The marks that edges lying on no cycle get before a simulation (they cannot change the language:
-/// a run takes such an edge at most once). All marks make them strong simulators, none makes them
-/// easy to simulate and prune; reduce() uses both in turn.
-enum class TransientEdgeMarks { kAll, kNone };
+/// The marks of edges that cannot change the language whatever they carry: edges on no cycle (a run
+/// takes them at most once) and edges in components without an accepting cycle (a run that stays
+/// there is rejected anyway). kAll puts all marks on the transient ones (strong simulators; a
+/// component's marks stay, as marking it fully would make it accepting), kNone clears them all
+/// (easy to simulate and to prune); reduce() tries both.
+enum class FreeMarks { kAll, kNone };
 
 /// Merges states that simulate each other and removes from each edge the letters that another
 /// edge of its state reads toward a strictly simulating target with at least its marks, in the
-/// automaton whose transient edges carry `transient_marks`.
+/// automaton whose free marks are chosen by `free_marks`.
 Automaton reduce_by_simulation(const Automaton& automaton,
-                               TransientEdgeMarks transient_marks = TransientEdgeMarks::kAll);
+                               FreeMarks free_marks = FreeMarks::kAll);
 
 /// reverse_simulates[p][q]: q reverse-simulates p (every finite run from the initial state into p
 /// has a run into q over the same word, step by step, whose edges carry at least the same marks

@@ -224,20 +224,22 @@ TEST(ReduceTest, SimulationPrunesEdgesTowardSimulatedStates) {
   EXPECT_FALSE(direct_simulation(a)[0][1]);
 }
 
-// Over {a, b}: 0 loops on a (no mark), reads a to 1 and !a to 2; 1 loops on a & b and reads !a to 2;
-// 2 loops on true in set 0 (the language a U !a). 0 strictly simulates 1, but its edge to 1 is
-// transient: fully marked it has more marks than 0's loop and stays, unmarked the loop dominates it
-// and 1 goes.
-TEST(ReduceTest, UnmarkedTransientEdgesArePrunedBySimulation) {
+// Over {a, b}, two sets: 0 loops on a (no mark), reads a to 1 and !a to 2; 1 loops on a & b in set 0
+// and reads !a to 2; 2 loops on true in both sets (the language a U !a). Neither 0 nor 1 is on an
+// accepting cycle, so the marks of their loops are free, as are those of the transient edge 0 -a-> 1.
+// With the loops unmarked, 0 strictly simulates 1 and its loop dominates the edge to 1: 1 goes. With
+// the transient edge fully marked (and the loops' marks kept), that edge is what lets 0 simulate 1,
+// and it stays.
+TEST(ReduceTest, FreeMarksClearedLetSimulationPruneMore) {
   Automaton a;
   a.propositions = {"a", "b"};
-  a.num_acceptance_sets = 1;
+  a.num_acceptance_sets = 2;
   const Guard is_a{{Cube{1, 0}}}, not_a{{Cube{0, 1}}}, a_and_b{{Cube{3, 0}}};
   a.out = {{Transition{0, is_a, 0}, Transition{1, is_a, 0}, Transition{2, not_a, 0}},
-           {Transition{1, a_and_b, 0}, Transition{2, not_a, 0}},
-           {Transition{2, Guard::always(), 1U}}};
-  const Automaton marked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kAll));
-  const Automaton unmarked = remove_useless_states(reduce_by_simulation(a, TransientEdgeMarks::kNone));
+           {Transition{1, a_and_b, 1U}, Transition{2, not_a, 0}},
+           {Transition{2, Guard::always(), 3U}}};
+  const Automaton marked = remove_useless_states(reduce_by_simulation(a, FreeMarks::kAll));
+  const Automaton unmarked = remove_useless_states(reduce_by_simulation(a, FreeMarks::kNone));
   EXPECT_EQ(marked.num_states(), 3);
   EXPECT_EQ(unmarked.num_states(), 2);
   for (const Automaton* reduced : {&marked, &unmarked}) {
