@@ -564,8 +564,10 @@ Automaton reduce_by_simulation(const Automaton& automaton, FreeMarks free_marks)
   const Automaton a = with_free_marks(automaton, free_marks);
   const std::vector<std::vector<bool>> simulates = greatest_simulation(a.out, acceptance_compatible_pairs(a));
   // Quotient: states that simulate each other are one class.
-  const auto [class_of, representative] = mutual_classes(simulates);
-  Automaton result = quotient(a, class_of, representative);
+  // (Named references, not a structured binding: C++17 lambdas cannot capture those.)
+  const std::pair<std::vector<int>, std::vector<int>> classes = mutual_classes(simulates);
+  const std::vector<int>& representative = classes.second;
+  Automaton result = quotient(a, classes.first, representative);
   // Pruning little brothers: letters of an edge that another edge of the same state reads too,
   // with at least its marks and a target that strictly simulates its target (or the same target
   // with strictly more marks), are never needed (direct simulation; Somenzi & Bloem 2000,
