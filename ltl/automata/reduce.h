@@ -47,9 +47,37 @@ std::vector<std::vector<bool>> direct_simulation(const Automaton& automaton);
 /// Automata with more states are left to bisimulation (the simulation is quadratic in states).
 inline constexpr int kMaxSimulationStates = 400;
 
+/// The marks of edges that cannot change the language whatever they carry: edges on no cycle (a run
+/// takes them at most once) and edges in components without an accepting cycle (a run that stays
+/// there is rejected anyway). kAll puts all marks on the transient ones (strong simulators; a
+/// component's marks stay, as marking it fully would make it accepting), kNone clears them all
+/// (easy to simulate and to prune); reduce() tries both.
+enum class FreeMarks { kAll, kNone };
+
 /// Merges states that simulate each other and removes from each edge the letters that another
-/// edge of its state reads toward a strictly simulating target with at least its marks.
-Automaton reduce_by_simulation(const Automaton& automaton);
+/// edge of its state reads toward a strictly simulating target with at least its marks, in the
+/// automaton whose free marks are chosen by `free_marks`.
+Automaton reduce_by_simulation(const Automaton& automaton,
+                               FreeMarks free_marks = FreeMarks::kAll);
+
+/// reverse_simulates[p][q]: q reverse-simulates p (every finite run from the initial state into p
+/// has a run into q over the same word, step by step, whose edges carry at least the same marks
+/// and, state-based, visit an accepting state wherever p's does; p initial only if q is). Marks on
+/// edges outside cycles count as all marks, as for direct_simulation.
+std::vector<std::vector<bool>> reverse_simulation(const Automaton& automaton);
+
+/// Merges states that reverse-simulate each other (Somenzi & Bloem 2000, Sec. 4; the quotient
+/// preserves the language: Clemente & Mayr, POPL 2013). Automata over kMaxSimulationStates are
+/// returned unchanged.
+Automaton reduce_by_reverse_simulation(const Automaton& automaton);
+
+/// Redirects the edges into a state s that lies on no cycle to a state on a cycle whose edges read,
+/// per target, the same letters as s's (marks ignored): a run passes s at most once, so the marks
+/// of s's edges never matter, and the redirected edges stay on no cycle.
+Automaton merge_transient_states(const Automaton& automaton);
+
+/// a has fewer states than b, or as many and fewer edges.
+bool smaller(const Automaton& a, const Automaton& b);
 
 /// All of the above, to a fixpoint.
 Automaton reduce(const Automaton& automaton);
