@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "common/atomic_file.h"
+#include "common/count_text.h"
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "ltl/planning/plan_io.h"
@@ -201,7 +202,7 @@ TEST_F(TsGraph, LargeSystemGetsThePlansNeighbourhood) {
   const int more_nodes = count(R"(more successors?</text>)");
   EXPECT_GT(more_nodes, 0);
   EXPECT_EQ(count(R"(class="node")"), summary.plan_states + summary.successors_drawn + more_nodes);
-  EXPECT_NE(svg.find(std::to_string(plan.ts.reachable) + " states"), std::string::npos);
+  EXPECT_NE(svg.find(grouped(plan.ts.reachable) + " states"), std::string::npos);  // the title groups thousands
   render_plan_neighbourhood(problem, plan, folder_ / "fig3_neighbourhood.png");
   testing::save_for_inspection(read_image(folder_ / "fig3_neighbourhood.png"), "fig3_neighbourhood");
 }
