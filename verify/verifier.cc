@@ -158,6 +158,10 @@ class Checker {
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
   void check_joint_limits(std::size_t k, RoundReport& round_report);
   void check_grasp_rigidity(std::size_t k);
+  void check_grasp_points(std::size_t k);
+  // The holder (its `link`, "" for none) and its object at `sample`, for grasp-rigidity and grasp-point entries.
+  PartsFn holder_parts(int agent, int object, const TrajectorySample& sample, const std::string& link) const;
+  bool holds_cooperative(const TrajectorySample& sample, int agent) const;
   void check_repeated_time(std::size_t k);
   void check_lyapunov(std::size_t k, const internal::RoundRules& rules, RoundReport& round_report);
   double kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const;
@@ -184,6 +188,7 @@ class Checker {
   std::vector<internal::RoundRules> rules_;
   std::vector<internal::PosedEllipsoid> E_, E_prev_;
   std::vector<int> owner_, owner_prev_;
+  std::vector<std::vector<int>> holders_;  // per object: the agents holding it at this sample, in agent order
   std::vector<Item> items_;
   bool items_stale_ = true;
   // Per item: best known value at the current and previous sample, and whether it is exact.
@@ -222,6 +227,9 @@ class Checker {
   std::vector<Eigen::VectorXd> acceleration_, largest_acceleration_;
   // Per agent: X_EO of its held object at the sample its grasp began (Def. 4: rigid from then on).
   std::vector<Pose> grasp_reference_;
+  // Per agent holding a cooperative object: the index of its grasp point (Object::grasps), chosen
+  // when its grasp began; -1 otherwise.
+  std::vector<int> grasp_point_;
 };
 
 void Checker::record(const Key& key, long step, int round, double t, double value, double threshold,
@@ -287,7 +295,8 @@ BodyPart Checker::part(int e, const Eigen::VectorXd* q, const Pose* X_WO, const 
     p.name = s_.objects[element.object].name;
     p.link = s_.objects[element.object].chain->links()[element.link].name;
     if (X_WO) p.X_WO = *X_WO;
-    if (owner_[element.object] >= 0) p.carried_by = s_.agents[owner_[element.object]].name;
+    for (int holder : holders_[element.object])
+      p.carried_by += (p.carried_by.empty() ? "" : ", ") + s_.agents[holder].name;
   }
   p.ellipsoid = element.index;
   p.ellipsoid_W = model_.ellipsoid(e, E);
@@ -363,17 +372,28 @@ void Checker::pose_sample(std::size_t k) {
 void Checker::update_owner(std::size_t k) {
   const TrajectorySample& sample = samples_[k];
   std::vector<int> owner(s_.objects.size(), -1);
+  std::vector<std::vector<int>> holders(s_.objects.size());
   for (std::size_t i = 0; i < s_.agents.size(); ++i) {
     const int j = sample.grasp[i];
     if (j < 0) continue;
-    if (owner[j] >= 0)
+    const int carriers = s_.objects[j].carriers;
+    holders[j].push_back(static_cast<int>(i));
+    // A cooperative object is held by up to its carriers at once (all of them outside a joint grasp
+    // or release round: check_grasp_columns); a one-carrier object by one agent (Def. 7).
+    if (carriers == 1 && owner[j] >= 0)
       record_discrete(static_cast<long>(k), sample.round, sample.t,
                       "object " + s_.objects[j].name + " is held by both " + s_.agents[owner[j]].name + " and " + s_.agents[i].name);
-    else
-      owner[j] = static_cast<int>(i);
+    else if (carriers > 1 && static_cast<int>(holders[j].size()) > carriers)
+      record_discrete(static_cast<long>(k), sample.round, sample.t,
+                      "object " + s_.objects[j].name + " is held by " + std::to_string(holders[j].size()) + " agents, it takes " +
+                          std::to_string(carriers) + " carriers");
+    if (owner[j] < 0) owner[j] = static_cast<int>(i);
   }
   if (owner != owner_) items_stale_ = true;
+  for (std::size_t j = 0; j < s_.objects.size(); ++j)
+    if (s_.objects[j].carriers > 1 && holders[j] != holders_[j]) items_stale_ = true;
   owner_ = owner;
+  holders_ = holders;
 }
 
 double Checker::body_margin(int first, int last, int region) const {
@@ -441,18 +461,24 @@ void Checker::check_boundary(std::size_t k, const internal::RoundRules& rules, b
       internal::add_containment_items(items, model_.object_first(static_cast<int>(j)), model_.object_last(static_cast<int>(j)),
                                       rules.before.object_region[j], epsilon_, options_.containment_tolerance, "start");
   } else {
-    // At t_f every moving agent and carried object is in its goal region (Def. 3, Def. 5).
+    // At t_f every moving agent and carried object is in its goal region (Def. 3, Def. 5); for a
+    // cooperative group every holder and the object (once).
+    std::vector<bool> object_added(s_.objects.size(), false);
     for (const scenario::Action& action : rules.actions) {
       if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
       internal::add_containment_items(items, model_.agent_first(action.agent), model_.agent_last(action.agent), action.to,
                                       epsilon_, options_.containment_tolerance, "end");
-      if (action.type == ActionType::kTransport)
+      if (action.type != ActionType::kTransport) continue;
+      const bool repeated = object_added[action.object] && s_.objects[action.object].carriers > 1;
+      object_added[action.object] = true;
+      if (!repeated)
         internal::add_containment_items(items, model_.object_first(action.object), model_.object_last(action.object),
                                         action.to, epsilon_, options_.containment_tolerance, "end");
     }
   }
   check_exact(items, k);
-  // At most one agent and one object per region at round boundaries (Def. 7), from the geometry.
+  // At most one object and `capacity` agents per region at round boundaries (Def. 7 (i) with the
+  // capacity rule), from the geometry.
   const double needed = epsilon_ - options_.containment_tolerance;
   for (std::size_t m = 0; m < s_.regions.size(); ++m) {
     std::vector<std::string> agents, objects;
@@ -463,7 +489,8 @@ void Checker::check_boundary(std::size_t k, const internal::RoundRules& rules, b
       if (body_margin(model_.object_first(static_cast<int>(j)), model_.object_last(static_cast<int>(j)), static_cast<int>(m)) >= needed)
         objects.push_back(s_.objects[j].name);
     for (const auto* names : {&agents, &objects}) {
-      if (names->size() < 2) continue;
+      const std::size_t allowed = names == &agents ? static_cast<std::size_t>(s_.regions[m].capacity) : 1;
+      if (names->size() <= allowed) continue;
       std::string list;
       for (const std::string& n : *names) list += (list.empty() ? "" : ", ") + n;
       record_discrete(static_cast<long>(k), sample.round, sample.t,
@@ -563,6 +590,21 @@ void Checker::record_joint_limit(int agent, int coordinate, std::size_t k, doubl
          -options_.joint_limit_tolerance, "joint limit margin", parts, detail);
 }
 
+Checker::PartsFn Checker::holder_parts(int i, int j, const TrajectorySample& sample, const std::string& link) const {
+  return [this, i, j, &sample, link]() {
+    BodyPart agent, object;
+    agent.kind = "agent";
+    agent.name = s_.agents[i].name;
+    agent.link = link;
+    agent.q = sample.q[i];
+    object.kind = "object";
+    object.name = s_.objects[j].name;
+    object.carried_by = s_.agents[i].name;
+    object.X_WO = sample.object_pose[j];
+    return std::vector<BodyPart>{agent, object};
+  };
+}
+
 void Checker::check_grasp_rigidity(std::size_t k) {
   const TrajectorySample& sample = samples_[k];
   for (std::size_t i = 0; i < s_.agents.size(); ++i) {
@@ -575,22 +617,52 @@ void Checker::check_grasp_rigidity(std::size_t k) {
     }
     const double drift = (X_EO.matrix() - grasp_reference_[i].matrix()).cwiseAbs().maxCoeff();
     if (drift > options_.grasp_tolerance) {
-      PartsFn parts = [this, i, j, &sample]() {
-        BodyPart agent, object;
-        agent.kind = "agent";
-        agent.name = s_.agents[i].name;
-        agent.q = sample.q[i];
-        object.kind = "object";
-        object.name = s_.objects[j].name;
-        object.carried_by = s_.agents[i].name;
-        object.X_WO = sample.object_pose[j];
-        return std::vector<BodyPart>{agent, object};
-      };
       record({"grasp-rigidity", static_cast<int>(i), j, -1, false, ""}, static_cast<long>(k), sample.round, sample.t, -drift,
-             -options_.grasp_tolerance, "grasp drift", parts,
+             -options_.grasp_tolerance, "grasp drift", holder_parts(static_cast<int>(i), j, sample, ""),
              "the held object moved relative to its carrier's end-effector since the grasp began (Def. 4: a rigid grasp)");
     }
   }
+}
+
+void Checker::check_grasp_points(std::size_t k) {
+  // Grasp integrity of a cooperative group (beyond the paper): every holder's end-effector frame
+  // origin stays at its own grasp point of the object (Object::grasps, the frames X_OG), within
+  // grasp_point_tolerance, while it holds. A holder's grasp point is chosen when its grasp begins: the
+  // nearest one no other holder has, in agent order. (The frame's orientation is the scenario's
+  // choice of wrist; that it stays constant is grasp-rigidity's check.)
+  const TrajectorySample& sample = samples_[k];
+  for (std::size_t i = 0; i < s_.agents.size(); ++i) {
+    const int j = sample.grasp[i];
+    if (j < 0 || s_.objects[j].carriers < 2) {
+      grasp_point_[i] = -1;
+      continue;
+    }
+    const std::vector<Pose>& grasps = s_.objects[j].grasps;
+    const geometry::Vec3 p_WE = model_.end_effector_pose(static_cast<int>(i), sample.q[i]).translation();
+    auto gap = [&](int g) { return (p_WE - sample.object_pose[j] * grasps[g].translation()).norm(); };
+    if (k == 0 || samples_[k - 1].grasp[i] != j) {
+      int best = -1;
+      for (int g = 0; g < static_cast<int>(grasps.size()); ++g) {
+        bool taken = false;
+        for (int holder : holders_[j]) taken = taken || (holder != static_cast<int>(i) && grasp_point_[holder] == g);
+        if (!taken && (best < 0 || gap(g) < gap(best))) best = g;
+      }
+      grasp_point_[i] = best;
+    }
+    const double distance = gap(grasp_point_[i]);
+    if (distance <= options_.grasp_point_tolerance) continue;
+    const geometry::KinematicChain& chain = *s_.agents[i].chain;
+    record({"grasp-point", static_cast<int>(i), j, -1, false, ""}, static_cast<long>(k), sample.round, sample.t, -distance,
+           -options_.grasp_point_tolerance, "grasp point distance",
+           holder_parts(static_cast<int>(i), j, sample, chain.links()[chain.end_effector_link()].name),
+           "the holder's end-effector is not at its grasp point " + std::to_string(grasp_point_[i]) + " of the object (grasps[" +
+               std::to_string(grasp_point_[i]) + "]): a cooperative grasp holds the object at its grasp frames");
+  }
+}
+
+bool Checker::holds_cooperative(const TrajectorySample& sample, int agent) const {
+  const int j = sample.grasp[agent];
+  return j >= 0 && s_.objects[j].carriers > 1;
 }
 
 void Checker::check_repeated_time(std::size_t k) {
@@ -652,10 +724,13 @@ void Checker::check_joint_limits_between(std::size_t k) {
 double Checker::kinetic_energy(const TrajectorySample& sample, const internal::RoundRules& rules) const {
   // ½ Σ q̇ᵀ B̄(q) q̇ over the agents the round's navigation function moves, with B̄ the coupled mass
   // matrix of an agent and the object its grasp column names (docs/control.md: V = Φ₀φ + Σ ½ q̇ᵀB̄q̇).
+  // A cooperative object's energy is counted once, with its first holder (owner_), like its carrier's.
   double kinetic = 0;
   for (const scenario::Action& action : rules.actions) {
     if (action.type != ActionType::kGoto && action.type != ActionType::kTransport) continue;
-    const int i = action.agent, held = sample.grasp[i];
+    const int i = action.agent;
+    const int j = sample.grasp[i];
+    const int held = j >= 0 && (s_.objects[j].carriers == 1 || owner_[j] == i) ? j : -1;
     kinetic += model_.kinetic_energy(i, sample.q[i], sample.qd[i], held, held >= 0 ? sample.object_pose[held] : Pose::Identity());
   }
   return kinetic;
@@ -729,6 +804,13 @@ const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
     a = Eigen::VectorXd::Constant(n, options_.max_joint_acceleration);
     return a;
   }
+  if (holds_cooperative(s0, i) || holds_cooperative(s1, i)) {
+    // §3.1 bounds q̈ for an agent on which only its own torques and its held load act; a holder of a
+    // cooperative object is also pushed by the other holders through it (a closed chain), which
+    // that bound does not cover: no derived bound (an assumed one, --max-acceleration, may be given).
+    a = Eigen::VectorXd::Constant(n, INFINITY);
+    return a;
+  }
   // Holding at either end: the larger of the two bounds (a grasp or release may happen in between).
   a = Eigen::VectorXd::Zero(n);
   const double h = s1.t - s0.t;
@@ -781,6 +863,10 @@ void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Un
                                 ? "recorded mean acceleration " + full_precision(agent.mean_acceleration) + " of joint " +
                                       joint + " exceeds the bound " + full_precision(agent.bound) +
                                       ": the data contradict the model, nothing between these samples is proven for this agent"
+                                : holds_cooperative(s0, agent.agent) || holds_cooperative(s1, agent.agent)
+                                      ? "no derived acceleration bound for a holder of a cooperative object: the other holders "
+                                        "push it through the object (a closed chain), which the bound of docs/verification.md "
+                                        "3.1 excludes; --max-acceleration gives an assumed one"
                                 : trajectory_.effort_limits.empty()
                                       ? "no acceleration bound: the trajectory's sidecar records no effort_limits (the "
                                         "torques the plant clamped to), and --max-acceleration was not given"
@@ -919,6 +1005,8 @@ Report Checker::run() {
   for (const scenario::Agent& agent : s_.agents)
     largest_acceleration_.push_back(Eigen::VectorXd::Zero(agent.chain->num_positions()));
   owner_.assign(s_.objects.size(), -1);
+  holders_.assign(s_.objects.size(), {});
+  grasp_point_.assign(s_.agents.size(), -1);
 
   report_.rounds.resize(rules_.size());
   for (std::size_t r = 0; r < rules_.size(); ++r) {
@@ -946,7 +1034,7 @@ Report Checker::run() {
     round_report.t_end = sample.t;
     ++round_report.samples;
     if (items_stale_) {
-      items_ = internal::round_items(s_, model_, rules, owner_, epsilon_, tolerances_);
+      items_ = internal::round_items(s_, model_, rules, holders_, epsilon_, tolerances_);
       reference_bound_.clear();
       items_stale_ = false;
       values_prev_valid_ = false;
@@ -954,6 +1042,7 @@ Report Checker::run() {
     if (round_start) check_boundary(k, rules, true);
     check_grasp_columns(k, rules);
     check_grasp_rigidity(k);
+    check_grasp_points(k);
     if (k > 0) check_repeated_time(k);
     check_joint_limits(k, round_report);
     evaluate_items(k, round_report);

@@ -35,6 +35,10 @@ struct Options {
   /// this (m, and per rotation-matrix entry) from the sample where the grasp began (recorded poses are
   /// exact to ~1e-15; the plant's rigid grasp has no sag).
   double grasp_tolerance = 1e-6;
+  /// Grasp integrity of a cooperative group (objects with carriers ≥ 2): every holder's end-effector
+  /// frame origin stays within this (m) of its grasp point on the object while it holds — the bound the
+  /// closed-chain plant is required to keep (docs/dynamics.md "Cooperative groups": measured 5e-9 m).
+  double grasp_point_tolerance = 1e-3;
   /// A coordinate may exceed its URDF limit (lower/upper of a prismatic or revolute joint) by this
   /// (m or rad): the plant's limit constraint is solved to Bullet's tolerance, not exactly.
   double joint_limit_tolerance = 1e-6;
@@ -85,7 +89,8 @@ struct Violation {
   double threshold = 0;  ///< the value had to be ≥ this (m; Lyapunov: see detail)
   /// What `value` measures: "distance" (signed, FCL), "boundary clearance" (to ∂π, signed),
   /// "containment margin" (r − farthest distance), "phi margin" (1 − φ), "V decrease" (V_min − V),
-  /// "joint limit margin" (min(q − lower, upper − q)), "centre depth" (continuity),
+  /// "joint limit margin" (min(q − lower, upper − q)), "centre depth" (continuity), "grasp drift",
+  /// "grasp point distance" (a cooperative holder's end-effector from its grasp point, negated),
   /// or "" for discrete violations.
   std::string quantity;
   std::string region;    ///< the region (or "workspace") involved, "" if none

@@ -9,3 +9,5 @@ ferry_add_test(acceleration_bound_test SOURCES acceleration_bound_test.cc LIBS f
 ferry_add_test(planted_test SOURCES planted/planted_test.cc LIBS ferry::verify ferry::navfn ferry::scenario ferry::common)
 # FCL's gap near a threshold against geometry/'s certified gap (300 pairs, well under a second).
 ferry_add_test(fcl_distance_test SOURCES fcl_distance_test.cc LIBS ferry::verify ferry::geometry)
+# Cooperative groups (issue 19): synthetic trajectories of two holders and a bar, 9 verifications.
+ferry_add_test(cooperative_test SOURCES cooperative_test.cc LIBS ferry::verify ferry::scenario ferry::geometry)

@@ -93,8 +93,9 @@ inline scenario::Trajectory make_trajectory(const scenario::Scenario& s, const S
   return trajectory;
 }
 
-/// ½ q̇ᵀB̄q̇ of the agents that move in `round` (goto, transport) and the objects they hold, from
-/// geometry's Jacobians (not the verifier's mass matrix): Σ ½ m |v_Cm|² + ½ ωᵀ I_W ω per body.
+/// ½ q̇ᵀB̄q̇ of the agents that move in `round` (goto, transport) and the objects they hold (a
+/// cooperative object once, moving with its first holder), from geometry's Jacobians (not the
+/// verifier's mass matrix): Σ ½ m |v_Cm|² + ½ ωᵀ I_W ω per body.
 inline double kinetic_energy(const scenario::Scenario& s, const scenario::Round& round, const scenario::TrajectorySample& sample) {
   double kinetic = 0;
   auto body = [&](const geometry::KinematicChain& chain, const Eigen::VectorXd& q, const std::vector<geometry::Pose>& X_WL,
@@ -104,6 +105,7 @@ inline double kinetic_energy(const scenario::Scenario& s, const scenario::Round&
     return 0.5 * inertial.mass * twist.head<3>().squaredNorm() +
            0.5 * twist.tail<3>().dot(R * inertial.I_Cm_L * R.transpose() * twist.tail<3>());
   };
+  std::vector<bool> counted(s.objects.size(), false);
   for (const scenario::Action& action : round) {
     if (action.type != scenario::ActionType::kGoto && action.type != scenario::ActionType::kTransport) continue;
     const int i = action.agent;
@@ -111,7 +113,10 @@ inline double kinetic_energy(const scenario::Scenario& s, const scenario::Round&
     const std::vector<geometry::Pose> X_WL = chain.link_poses(sample.q[i]);
     for (std::size_t l = 0; l < chain.links().size(); ++l)
       kinetic += body(chain, sample.q[i], X_WL, static_cast<int>(l), X_WL[l], chain.links()[l].inertial, sample.qd[i]);
-    if (sample.grasp[i] >= 0)
+    const int held = sample.grasp[i];
+    if (held >= 0 && counted[held] && s.objects[held].carriers > 1) continue;
+    if (held >= 0) counted[held] = true;
+    if (held >= 0)
       kinetic += body(chain, sample.q[i], X_WL, chain.end_effector_link(), sample.object_pose[sample.grasp[i]],
                       s.objects[sample.grasp[i]].chain->links()[0].inertial, sample.qd[i]);
   }

@@ -92,14 +92,24 @@ std::string contact_role(const Element& element, const RoundRules& rules, const 
 }  // namespace
 
 std::vector<Item> round_items(const scenario::Scenario& scenario, const BodyModel& model, const RoundRules& rules,
-                              const std::vector<int>& owner, double epsilon, const ItemTolerances& tolerances) {
+                              const std::vector<std::vector<int>>& holders, double epsilon, const ItemTolerances& tolerances) {
   const std::vector<Element>& elements = model.elements();
   const int num_agents = static_cast<int>(scenario.agents.size());
+  std::vector<int> owner(scenario.objects.size(), -1);
+  for (std::size_t j = 0; j < holders.size(); ++j)
+    if (!holders[j].empty()) owner[j] = holders[j].front();
   std::vector<Item> items;
 
   // Contacts. A body's group is its agent, or for a free object the object itself; a held object
   // joins its carrier's group (the holder–held pair is exempt).
   auto group = [&](const Element& e) { return e.agent >= 0 ? e.agent : (owner[e.object] >= 0 ? owner[e.object] : num_agents + e.object); };
+  // A cooperative group (beyond the paper): the object is rigid with every holder's end-effector, so
+  // each holder, not only its carrier, meets it under the self-contact rule.
+  auto cooperative_holder = [&](const Element& x, const Element& y) {
+    if (x.agent < 0 || y.object < 0 || scenario.objects[y.object].carriers < 2) return false;
+    const std::vector<int>& h = holders[y.object];
+    return std::find(h.begin(), h.end(), x.agent) != h.end();
+  };
   auto grasp_exempt = [&](const Element& x, const Element& y) {
     if (x.agent < 0 || y.object < 0) return false;
     const scenario::Action& action = rules.actions[x.agent];
@@ -113,7 +123,7 @@ std::vector<Item> round_items(const scenario::Scenario& scenario, const BodyMode
       item.a = a;
       item.b = b;
       item.threshold = tolerances.clearance_slack;
-      if (group(A) == group(B)) {
+      if (group(A) == group(B) || cooperative_holder(A, B)) {
         // One owner: an agent's own links, or an agent and the object it carries (agents come first).
         const bool checked = B.agent >= 0 ? model.self_pair_checked(a, b) : A.agent >= 0 && model.carried_pair_checked(a);
         if (!checked) continue;
@@ -139,7 +149,8 @@ std::vector<Item> round_items(const scenario::Scenario& scenario, const BodyMode
     std::vector<std::pair<int, int>> ranges = {{model.agent_first(i), model.agent_last(i)}};
     int object = action.object;
     if (action.type == ActionType::kIdle || action.type == ActionType::kGoto) object = rules.before.grasp[i];
-    if (object >= 0) {
+    // A cooperative object's items come with its first holder only (the others act alike, check_round).
+    if (object >= 0 && !(object_covered[object] && scenario.objects[object].carriers >= 2)) {
       ranges.push_back({model.object_first(object), model.object_last(object)});
       object_covered[object] = true;
     }

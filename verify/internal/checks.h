@@ -69,10 +69,12 @@ struct ItemTolerances {
 /// object belongs to its carrier; the grasper–target pair of a grasp or release is exempt), self-contact
 /// within an agent and between a carried object and its carrier (BodyModel's rules), region
 /// boundaries for moving bodies (Def. 3, Def. 5 (i)), containment for grasping, releasing and idle
-/// bodies (Def. 4, frame axioms), and the workspace for everything. `owner[j]` is the agent holding
-/// object j per the recorded grasp columns, or -1.
+/// bodies (Def. 4, frame axioms), and the workspace for everything. `holders[j]` are the agents holding
+/// object j per the recorded grasp columns, in agent order (empty: free); the first is its carrier.
+/// Every holder of a cooperative object (carriers ≥ 2) is exempt against it only at its grasp: the
+/// object meets each holder's links other than the end-effector's body under the self-contact rule.
 std::vector<Item> round_items(const scenario::Scenario& scenario, const BodyModel& model, const RoundRules& rules,
-                              const std::vector<int>& owner, double epsilon, const ItemTolerances& tolerances);
+                              const std::vector<std::vector<int>>& holders, double epsilon, const ItemTolerances& tolerances);
 
 /// Containment items of `first..last` elements in `region` (Defs. 1–2 with margin ε).
 void add_containment_items(std::vector<Item>& items, int first, int last, int region, double epsilon,
