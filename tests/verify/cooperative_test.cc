@@ -204,6 +204,21 @@ TEST(VerifierCooperative, HolderAtTheWrongPlaceOnTheObject) {
     }
 }
 
+TEST(VerifierCooperative, SecondHolderTouchingTheObjectAwayFromItsGrasp) {
+  // a2 (not the bar's carrier for the contact rules, a1 is) stands 0.3 m closer: its base meets the
+  // bar from its grasp on. Only its end-effector's body is exempt against the object it holds.
+  Fault fault;
+  fault.grasp_offset = 0.3;
+  const Report report = check(cooperative_run(fault), false);
+  EXPECT_EQ(report.verdict, Verdict::kFail);
+  bool base_contact = false;
+  for (const Violation& v : report.violations)
+    if (v.clause == "self-contact" && names(v, "a2") && names(v, "bar"))
+      base_contact = base_contact || v.bodies[0].link == "base";
+  EXPECT_TRUE(base_contact) << report_summary(report);
+  EXPECT_EQ(count(report, "self-contact", "a1"), 0) << report_summary(report);
+}
+
 TEST(VerifierCooperative, ObjectRotatingInTheGrasp) {
   Fault fault;
   fault.bar_spin = 0.01;  // rad/s about the bar's vertical axis
