@@ -295,8 +295,9 @@ BodyPart Checker::part(int e, const Eigen::VectorXd* q, const Pose* X_WO, const 
     p.name = s_.objects[element.object].name;
     p.link = s_.objects[element.object].chain->links()[element.link].name;
     if (X_WO) p.X_WO = *X_WO;
-    for (int holder : holders_[element.object])
-      p.carried_by += (p.carried_by.empty() ? "" : ", ") + s_.agents[holder].name;
+    if (owner_[element.object] >= 0) p.carried_by = s_.agents[owner_[element.object]].name;
+    if (s_.objects[element.object].carriers > 1)  // a group: every holder, in agent order
+      for (std::size_t h = 1; h < holders_[element.object].size(); ++h) p.carried_by += ", " + s_.agents[holders_[element.object][h]].name;
   }
   p.ellipsoid = element.index;
   p.ellipsoid_W = model_.ellipsoid(e, E);

@@ -253,10 +253,12 @@ TEST(VerifierCooperative, GroupEndingOutsideTheRegion) {
     }));
     EXPECT_GE(entries, 1) << body << "\n" << report_summary(report);
   }
-  // The bar's end entries: one per ellipsoid, one occurrence each (the group's object counted once).
+  // The bar's end entries: one per ellipsoid, one occurrence each (the group's object counted once),
+  // carried by the whole group.
   for (const Violation& v : report.violations)
     if (v.clause == "end" && names(v, "bar")) {
       EXPECT_EQ(v.occurrences, 1);
+      EXPECT_EQ(v.bodies[0].carried_by, "a1, a2");
     }
 }
 
