@@ -25,7 +25,7 @@ tests=(common/atomic_file_test common/output_folder_test common/echoed_test comm
        ltl/ltl_ts_counts_test ltl/ltl_ts_transitions_test ltl/ltl_planner_optimality_test
        ltl/ltl_planner_automata_test ltl/ltl_plan_io_test
        dynamics/plant_test dynamics/rigid_body_terms_test dynamics/manipulation_test dynamics/ellipsoid_shape_test
-       verify/verifier_test verify/body_model_test)
+       verify/verifier_test verify/body_model_test verify/cooperative_test)
 fuzzers=(fuzz_scenario_yaml fuzz_ltl_parser fuzz_hoa_reader fuzz_trajectory_csv fuzz_query_json fuzz_model_files
          fuzz_plan_json fuzz_trajectory_sidecar fuzz_command_line fuzz_dot_graph)
 declare -A test_arguments=([ltl/ltl_planner_optimality_test]="--gtest_filter=-*AgreeWithBruteForce")

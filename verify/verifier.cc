@@ -650,6 +650,7 @@ void Checker::check_grasp_points(std::size_t k) {
       }
       grasp_point_[i] = best;
     }
+    if (grasp_point_[i] < 0) continue;  // more holders than grasp points: a `discrete` violation already
     const double distance = gap(grasp_point_[i]);
     if (distance <= options_.grasp_point_tolerance) continue;
     const geometry::KinematicChain& chain = *s_.agents[i].chain;
