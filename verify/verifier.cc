@@ -187,7 +187,7 @@ class Checker {
   std::map<Key, Open> open_;
   std::vector<internal::RoundRules> rules_;
   std::vector<internal::PosedEllipsoid> E_, E_prev_;
-  std::vector<int> owner_, owner_prev_;
+  std::vector<int> owner_;
   std::vector<std::vector<int>> holders_;  // per object: the agents holding it at this sample, in agent order
   std::vector<Item> items_;
   bool items_stale_ = true;

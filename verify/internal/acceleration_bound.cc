@@ -38,7 +38,7 @@ double max_abs_position(const UrdfJoint& joint) { return std::max(std::abs(joint
 
 AccelerationBound::AccelerationBound(const UrdfModel& model, const std::vector<AttachedInertia>& attached,
                                      const Eigen::VectorXd& effort, const Eigen::Vector3d& gravity)
-    : model_(model), n_(model.num_positions()), effort_(effort) {
+    : n_(model.num_positions()), effort_(effort) {
   FERRY_CHECK(effort.size() == n_);
   std::vector<Body> bodies;
   for (std::size_t l = 0; l < model.links().size(); ++l) {

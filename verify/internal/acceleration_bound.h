@@ -31,7 +31,6 @@ class AccelerationBound {
   std::string basis() const;
 
  private:
-  const UrdfModel& model_;
   int n_ = 0;
   Eigen::VectorXd effort_, gravity_bound_;
   std::vector<int> shape_;             // coordinates B depends on

@@ -29,7 +29,7 @@ int model_link_of(const UrdfModel& model, const KinematicChain& chain, int link)
 
 }  // namespace
 
-BodyModel::BodyModel(const scenario::Scenario& scenario) : scenario_(scenario) {
+BodyModel::BodyModel(const scenario::Scenario& scenario) {
   std::map<std::filesystem::path, std::shared_ptr<const UrdfModel>> cache;
   for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
     agent_first_.push_back(num_elements());

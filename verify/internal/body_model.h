@@ -89,7 +89,6 @@ class BodyModel {
   std::vector<LeverTerm> levers_to_link(int agent, int model_link, double tail) const;
   void pose_elements(int first, int last, const std::vector<geometry::Pose>& X_WL, std::vector<PosedEllipsoid>& out) const;
 
-  const scenario::Scenario& scenario_;
   std::vector<std::shared_ptr<const UrdfModel>> agent_models_, object_models_;
   std::vector<int> end_effector_;
   std::vector<std::vector<char>> end_effector_body_;  // per agent, per model link: rigid with the end-effector
