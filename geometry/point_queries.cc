@@ -6,8 +6,11 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "geometry/internal/body_checks.h"
 
 namespace ferry::geometry {
+using internal::require_nonempty;
+
 namespace {
 
 // Both queries reduce to one scalar equation in the Lagrange multiplier x of the stationarity
@@ -136,10 +139,6 @@ LocalFarthest local_farthest(const Vec3& u, const Vec3& a) {
 Vec3 local_coordinates(const Ellipsoid& e, const Vec3& p) { return e.rotation().transpose() * (p - e.center()); }
 
 bool local_inside(const Vec3& u, const Vec3& a) { return u.cwiseQuotient(a).squaredNorm() <= 1.0; }
-
-void require_nonempty(const std::vector<Ellipsoid>& body, const char* query) {
-  require_input(!body.empty(), std::string(query) + ": the body has no ellipsoids");
-}
 
 }  // namespace
 

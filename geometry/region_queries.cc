@@ -5,19 +5,18 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "geometry/internal/body_checks.h"
 #include "geometry/point_queries.h"
 
 namespace ferry::geometry {
+using internal::require_nonempty;
+
 namespace {
 
 // The message is built only on failure: inside_ball runs at every sample of every round.
 void require_margin(double margin) {
   if (std::isfinite(margin) && margin >= 0) return;
   throw InputError("inside_ball: margin must be finite and >= 0 (got " + full_precision(margin) + ")");
-}
-
-void require_nonempty(const std::vector<Ellipsoid>& body, const char* query) {
-  require_input(!body.empty(), std::string(query) + ": the body has no ellipsoids");
 }
 
 double centre_distance(const Ellipsoid& e, const Ball& ball) { return (e.center() - ball.center).norm(); }
