@@ -20,6 +20,9 @@ ferry_set_warnings(ferry_full_program_commands)
 if(FERRY_WITH_RENDERING)
   target_compile_definitions(ferry_commands PUBLIC FERRY_WITH_RENDERING)
 endif()
+# Never a unity build (the asan preset's CMAKE_UNITY_BUILD): every cmd_*.cc has its own file-local
+# `registration` object, which one combined source would define twice.
+set_target_properties(ferry_commands ferry_full_program_commands PROPERTIES UNITY_BUILD OFF)
 
 add_executable(ferry main.cc forward_to_full_program.cc)
 # --as-needed: ferry::dynamics, for check's payload rule (the gravity torques of rigid_body_terms, no

@@ -4,15 +4,21 @@
 # runs those tests, then fuzzes each input format for a bounded, seeded time (scripts/fuzz.sh).
 # Usage: scripts/sanitize.sh [FUZZ_SECONDS_PER_TARGET]   (default 20)
 #
-# The subset, chosen to keep CI well under 30 minutes on 2 cores: every test of common/, geometry/,
-# scenario/, ltl/, dynamics/ and verify/ except three: the cross-check against spin and lbt (it spends
-# its time in those external programs) and the two accuracy characterization tests, whose tables
-# (docs/accuracy.md) are measured on the Release build with GCC and are meant to move with the code,
-# not with the compiler: clang's code generation shifts the last bits. Left out here (they run in the Release suite): navfn/
-# (whole simulated rounds, minutes under ASan), viz/ (Mesa's llvmpipe under ASan) and apps/ (the
-# end-to-end runs of the whole program). The planner's brute-force cross-checks (`*AgreeWithBruteForce`)
-# run in the Release suite only: they repeat the planner's code paths of the other optimality tests
-# thousands of times, and took 80 of the 89 s of that program under ASan.
+# The subset, chosen to keep CI under 30 minutes on 2 cores: the tests of common/, geometry/,
+# scenario/ and ltl/, and the plant, manipulation and verifier tests of dynamics/ and verify/. Left out
+# (they all run in the Release suite):
+# * the cross-check against spin and lbt (it spends its time in those external programs) and the two
+#   accuracy characterization tests, whose tables (docs/accuracy.md) are measured on the Release build
+#   with GCC and are meant to move with the code, not with the compiler: clang shifts the last bits;
+# * verify/'s acceleration-bound, FCL-distance and URDF-reader tests and dynamics/'s cooperative-group
+#   test, for time (the verifier's strict mode, URDF reader and FCL distances run here through
+#   verifier_test and body_model_test; the closed-chain grasp of dynamics/ does not);
+# * navfn/ (whole simulated rounds, minutes under ASan), viz/ (Mesa's llvmpipe under ASan) and apps/
+#   (the end-to-end runs of the whole program);
+# * the planner's brute-force cross-checks (`*AgreeWithBruteForce`): they repeat the planner's code
+#   paths of the other optimality tests thousands of times, and took 80 of the 89 s of that program.
+# The asan preset is a unity build (CMAKE_UNITY_BUILD): a cold build of this subset took about 11 min
+# instead of about 14 on the idle 2-core machine.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 fuzz_seconds="${1:-20}"

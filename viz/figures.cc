@@ -24,7 +24,7 @@ using scenario::TrajectorySample;
 
 namespace {
 
-const Color kText{0.1, 0.1, 0.1};
+using internal::kText;
 const Color kMarkerGrey{0.55, 0.55, 0.55};
 
 std::string format(const char* pattern, double value) {

@@ -16,7 +16,7 @@
 namespace ferry::viz {
 namespace {
 
-const Color kText{0.1, 0.1, 0.1};
+using internal::kText;
 const cv::Scalar kAxis(60, 60, 60);
 const cv::Scalar kGrid(225, 225, 225);
 const cv::Scalar kBand(244, 240, 236);

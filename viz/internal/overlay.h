@@ -10,6 +10,9 @@
 
 namespace ferry::viz::internal {
 
+/// The colour of text drawn over the plots and figures (near-black, readable on white and on the floor).
+inline const Color kText{0.1, 0.1, 0.1};
+
 /// Projects a world point to output pixels (x, y) and view depth (m); depth ≤ 0 is behind the camera.
 using Projector = std::function<Eigen::Vector3d(const geometry::Vec3&)>;
 
