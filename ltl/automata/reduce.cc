@@ -15,6 +15,18 @@ std::uint32_t all_marks(const Automaton& a) {
   return static_cast<std::uint32_t>((std::uint64_t{1} << a.num_acceptance_sets) - 1);
 }
 
+// The frame of a quotient of `a`: its header, one state per class without edges, and class c
+// accepting as its representative[c] (state-based acceptance).
+Automaton quotient_frame(const Automaton& a, const std::vector<int>& representative) {
+  Automaton result = a;
+  result.out.assign(representative.size(), {});
+  if (a.state_based_acceptance) {
+    result.accepting.assign(representative.size(), false);
+    for (size_t c = 0; c < representative.size(); ++c) result.accepting[c] = a.accepting[representative[c]];
+  }
+  return result;
+}
+
 // Copies `a` keeping the states with keep[s], renumbered breadth-first from the initial state.
 // The initial state must be kept.
 Automaton restrict_to(const Automaton& a, const std::vector<bool>& keep) {
@@ -340,12 +352,7 @@ Automaton merge_bisimilar_states(const Automaton& a) {
     if (stable) {
       class_signature.clear();
       for (int r : representative) class_signature.push_back(signature_of(r));
-      Automaton result = a;
-      result.out.assign(static_cast<size_t>(num_classes), {});
-      if (a.state_based_acceptance) {
-        result.accepting.assign(static_cast<size_t>(num_classes), false);
-        for (int c = 0; c < num_classes; ++c) result.accepting[c] = a.accepting[representative[c]];
-      }
+      Automaton result = quotient_frame(a, representative);
       for (int c = 0; c < num_classes; ++c)
         for (auto& [key, guard] : class_signature[c])
           result.out[c].push_back(Transition{key.second, guard, key.first});
@@ -438,12 +445,7 @@ Automaton quotient(const Automaton& a, const std::vector<int>& class_of, const s
       Guard& guard = edges[class_of[s]][{class_of[e.target], e.marks}];
       guard = disjoin(guard, e.guard);
     }
-  Automaton result = a;
-  result.out.assign(static_cast<size_t>(classes), {});
-  if (a.state_based_acceptance) {
-    result.accepting.assign(static_cast<size_t>(classes), false);
-    for (int c = 0; c < classes; ++c) result.accepting[c] = a.accepting[representative[c]];
-  }
+  Automaton result = quotient_frame(a, representative);
   for (int c = 0; c < classes; ++c)
     for (const auto& [key, guard] : edges[c]) result.out[c].push_back(Transition{key.first, guard, key.second});
   result.initial_state = class_of[a.initial_state];
