@@ -394,8 +394,11 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
     factors.add_joint_limits(a);
   }
-  // Naming the pair costs string work: done for contacts, or on request.
-  if (value.contact || scene.options.name_smallest_factor) value.min_factor_pair = describe(scene, factors.min_factor());
+  // Naming the pair costs string work: done for contacts, or on request (and only when some factor is
+  // below 1: with every factor saturated there is no smallest one to name).
+  if (value.contact || (scene.options.name_smallest_factor && value.min_factor < 1.0)) {
+    value.min_factor_pair = describe(scene, factors.min_factor());
+  }
 
   // γ: Σ over moving agents of |p − p_goal|²/r_0² plus the joint-space term, divided by gamma_scale.
   double gamma = 0.0;
@@ -584,9 +587,17 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
 }
 
 void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q) {
+  FERRY_CHECK(scene.options.plateau_floor > 0);
   scene.options.gamma_scale = 1.0;
-  const double gamma = evaluate_navigation(scene, q).gamma;
-  if (gamma > 0) scene.options.gamma_scale = gamma;
+  const NavigationValue value = evaluate_navigation(scene, q);
+  if (!(value.gamma > 0)) return;
+  scene.options.gamma_scale = value.gamma;
+  // At γ = 1 the plateau ratio β/γ^κ is β itself. Below the floor, γ is scaled down further, to
+  // (β/ρ)^{1/κ}: β scaled by the same constant, so φ keeps its NF property, and φ < 1 as before.
+  const double log_floor = std::log(scene.options.plateau_floor);
+  if (!value.contact && value.log_beta < log_floor) {
+    scene.options.gamma_scale *= std::exp((log_floor - value.log_beta) / scene.options.kappa);
+  }
 }
 
 geometry::Mat3 escape_goal_metric(const geometry::Vec3& heading_W, double anisotropy) {

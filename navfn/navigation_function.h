@@ -35,9 +35,15 @@ struct NavigationOptions {
   /// Weight of the joint-space goal term w·|Λ⁻¹(q − q_goal)|², Λ = r_0 for prismatic and 1 rad for
   /// revolute coordinates; it makes the goal a unique non-degenerate minimum (docs/math.md §7).
   double joint_goal_weight = 0.01;
-  /// γ is divided by this constant (dimensionless, > 0); the round executor sets it to γ(q̃(t_0)) so
-  /// that γ starts at 1 — equivalent to scaling β by gamma_scale^κ, which keeps the NF property.
+  /// γ is divided by this constant (dimensionless, > 0); the round executor sets it with
+  /// normalize_gamma_at so that γ starts at 1 (or below, see plateau_floor) — equivalent to scaling β
+  /// by gamma_scale^κ, which keeps the NF property.
   double gamma_scale = 1.0;
+  /// ρ: the smallest plateau ratio β/γ^κ that normalize_gamma_at leaves at the normalization point
+  /// (docs/control.md, "The plateau floor"). Where β/γ^κ ≪ 1, φ ≈ 1 − β/(κγ^κ) and the goal term's
+  /// pull is scaled down by that ratio: with three carried cubes (whose self pairs with their
+  /// carriers are active all round) β was 1.5e-3 at γ = 1 and 8 agents crept at 1 cm/s for 120 s.
+  double plateau_floor = 0.1;
   /// Name the smallest factor's pair in every evaluation (always named on contact).
   bool name_smallest_factor = false;
 };
@@ -155,7 +161,8 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
                                        const std::vector<geometry::Pose>& object_poses,
                                        const NavigationOptions& options);
 
-/// Sets options.gamma_scale so that γ(q) = 1 at the given configuration (the round's start): the
+/// Sets options.gamma_scale so that γ(q) = 1 at the given configuration (the round's start), or, if
+/// β(q) < options.plateau_floor there, so that β(q)/γ(q)^κ = plateau_floor (γ(q) < 1): the
 /// normalization the round executor uses (docs/control.md). Leaves the scale alone if γ(q) = 0.
 void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
 

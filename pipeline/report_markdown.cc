@@ -5,6 +5,7 @@
 
 #include "ltl/planning/plan_io.h"
 #include "ltl/planning/planner.h"
+#include "navfn/round_executor.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 #include "scenario/plan_actions.h"
@@ -44,6 +45,46 @@ std::string what_to_try(const PlannedRounds& planned, const scenario::Trajectory
   return "The verifier's violations are listed under Verification (all of them in verify.json); `ferry verify SCENARIO "
          "trajectory.csv` checks them again. A smaller simulation.sample_period gives denser samples, between which clearance "
          "is easier to prove.";
+}
+
+std::string agent_names(const scenario::Scenario& s, const std::vector<int>& agents) {
+  std::string names;
+  for (const int agent : agents) names += (names.empty() ? "" : ", ") + s.agents[agent].name;
+  return names;
+}
+
+// One row per executed round: its agents' times to goal (docs/control.md, "Time to goal"), the stall
+// escapes and the splits into sub-rounds the simulator recorded (which agents, when, what and why).
+void execution_section(const scenario::Scenario& s, const scenario::Trajectory& trajectory, std::ostringstream& md) {
+  md << "## Execution\n\n";
+  md << "Time to goal: from the round start until the agent was first in its goal region at rest. Escapes and "
+        "sub-rounds are the simulator's answers to a stall or a round it could not finish in one piece "
+        "(docs/control.md); the verifier checks V of Lemma 1 within each sub-round.\n\n";
+  md << "| # | time to goal, median / worst (s) | per agent (s) | stall escapes | sub-rounds |\n";
+  md << "|---|---|---|---|---|\n";
+  for (const scenario::RoundRecord& r : trajectory.rounds) {
+    std::vector<std::string> per_agent;
+    for (std::size_t i = 0; i < r.time_to_goal.size(); ++i) {
+      if (std::isfinite(r.time_to_goal[i])) per_agent.push_back(s.agents[i].name + " " + fixed(r.time_to_goal[i], 3));
+    }
+    const double median = navfn::median_time_to_goal(r.time_to_goal);
+    md << "| " << r.index << " | " << (std::isfinite(median) ? fixed(median, 3) + " / " + fixed(navfn::worst_time_to_goal(r.time_to_goal), 3) : "–")
+       << " | ";
+    for (std::size_t k = 0; k < per_agent.size(); ++k) md << (k ? ", " : "") << per_agent[k];
+    md << (per_agent.empty() ? "–" : "") << " | ";
+    for (std::size_t k = 0; k < r.escapes.size(); ++k) {
+      const scenario::EscapeRecord& e = r.escapes[k];
+      md << (k ? "; " : "") << "t = " << fixed(e.t, 3) << " s, " << agent_names(s, e.agents) << ": " << readable_numbers(e.what);
+    }
+    md << (r.escapes.empty() ? "none" : "") << " | ";
+    for (std::size_t k = 0; k < r.sub_rounds.size(); ++k) {
+      const scenario::SubRoundRecord& split = r.sub_rounds[k];
+      md << (k ? "; " : "") << "from t = " << fixed(split.t, 3) << " s " << agent_names(s, split.agents) << " ("
+         << readable_numbers(split.why) << ")";
+    }
+    md << (r.sub_rounds.empty() ? "one piece" : "") << " |\n";
+  }
+  md << "\n";
 }
 
 }  // namespace
@@ -115,6 +156,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     }
   }
   md << "\nClearances are the smallest over the round (from the verifier); a held object counts as part of its carrier.\n\n";
+  if (!trajectory.rounds.empty()) execution_section(s, trajectory, md);
   md << "## Verification\n\n";
   if (!verdict) {
     md << "Not run: nothing was simulated.\n\n";

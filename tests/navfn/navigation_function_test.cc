@@ -244,6 +244,30 @@ TEST_F(Fig2Scene, EscapeGoalMetricLeansLeftLowersPhiAndKeepsTheAnalyticGradient)
   EXPECT_EQ(checked, 100);
 }
 
+// The plateau floor of normalize_gamma_at (docs/control.md): at the Fig. 2 start β = 0.18, above the
+// default floor 0.1, so γ = 1 there; with a floor of 0.5 the normalization leaves β/γ^κ = 0.5 instead
+// (γ < 1): φ is lower (V starts lower, still below Φ₀) and its pull |∇φ| larger.
+TEST_F(Fig2Scene, PlateauFloorLowersGammaOnlyWhereBetaIsBelowIt) {
+  const std::vector<VectorXd> q = moving_configurations(scene_, q0_);
+  const NavigationValue plain = evaluate_navigation(scene_, q);
+  ASSERT_GT(std::exp(plain.log_beta), scene_.options.plateau_floor);
+  EXPECT_EQ(plain.gamma, 1.0);
+
+  NavigationScene floored = scene_;
+  floored.options.plateau_floor = 0.5;
+  normalize_gamma_at(floored, q);
+  const NavigationValue value = evaluate_navigation(floored, q);
+  EXPECT_LT(value.gamma, 1.0);
+  EXPECT_NEAR(std::exp(value.log_beta) / std::pow(value.gamma, floored.options.kappa), 0.5, 1e-12);
+  EXPECT_LT(value.phi, plain.phi);
+  double pull = 0, plain_pull = 0;
+  for (size_t a = 0; a < q.size(); ++a) {
+    pull += value.gradient[a].squaredNorm();
+    plain_pull += plain.gradient[a].squaredNorm();
+  }
+  EXPECT_GT(pull, plain_pull);
+}
+
 TEST_F(Fig2Scene, LogSpaceAgreesWithTheNaiveFormulaWhereItIsRepresentable) {
   std::mt19937_64 rng(23);
   const double kappa = scene_.options.kappa;

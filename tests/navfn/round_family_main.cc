@@ -11,6 +11,7 @@
 // and verified, 1 otherwise.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -37,6 +38,9 @@ struct Result {
   RoundStatus status = RoundStatus::kDone;  // of the last round run
   bool verified = false;
   double round_time = 0;  // simulated s
+  // The round's median and worst time to goal over its agents (docs/control.md, "Time to goal"); NaN
+  // when no agent arrived.
+  double median_time_to_goal = 0, worst_time_to_goal = 0;
   double wall_time = 0;   // s
   int escapes = 0;  // stall escapes used
   int replans = 0;  // splits into sub-rounds (docs/control.md, round splitting)
@@ -67,6 +71,8 @@ Result run_case(const navfn::family::Case& spec, const std::string& out_dir) {
     result.saturated_steps += record.saturated_steps;
     result.escapes += static_cast<int>(record.escapes.size());
     result.replans += static_cast<int>(record.sub_rounds.size());
+    result.median_time_to_goal = navfn::median_time_to_goal(record.time_to_goal);
+    result.worst_time_to_goal = navfn::worst_time_to_goal(record.time_to_goal);
   }
   verify::Options options;
   options.strict = true;
@@ -102,9 +108,10 @@ int main(int argc, char** argv) {
     if (spec.name().find(only) == std::string::npos) continue;
     results.push_back(run_case(spec, out_dir));
     const Result& r = results.back();
-    std::printf("%-34s %-9s verify %-4s round %7.2f s  wall %6.2f s  escapes %d  replans %d  saturated %ld\n",
-                spec.name().c_str(), status_name(r.status), r.verified ? "pass" : "FAIL", r.round_time, r.wall_time,
-                r.escapes, r.replans, r.saturated_steps);
+    std::printf("%-34s %-9s verify %-4s round %7.2f s  time to goal %6.2f / %6.2f s  wall %6.2f s  escapes %d  "
+                "replans %d  saturated %ld\n",
+                spec.name().c_str(), status_name(r.status), r.verified ? "pass" : "FAIL", r.round_time,
+                r.median_time_to_goal, r.worst_time_to_goal, r.wall_time, r.escapes, r.replans, r.saturated_steps);
     std::fflush(stdout);
   }
 
@@ -115,7 +122,7 @@ int main(int argc, char** argv) {
     groups[{kind, r.spec.agents}].push_back(&r);
   }
   std::printf("\n| layout | N | K | objects | rounds | reached + strict pass | timeout / stuck / collision | escapes | replans | "
-              "rounds with a clamped torque | median / worst round time (s) |\n");
+              "rounds with a clamped torque | time to goal: median of the rounds' medians / worst (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   int good = 0;
   const auto range = [](int low, int high) {
@@ -124,7 +131,8 @@ int main(int argc, char** argv) {
   for (const auto& [key, members] : groups) {
     int reached = 0, escapes = 0, replans = 0, clamped = 0, timeouts = 0, stuck = 0, collisions = 0;
     int k_min = 1 << 30, k_max = 0, o_min = 1 << 30, o_max = 0;
-    std::vector<double> times;
+    std::vector<double> medians;  // of the rounds' median times to goal
+    double worst = 0;             // the largest time to goal of any agent of the group
     for (const Result* r : members) {
       reached += r->status == RoundStatus::kReached && r->verified;
       timeouts += r->status == RoundStatus::kTimeout;
@@ -133,7 +141,8 @@ int main(int argc, char** argv) {
       escapes += r->escapes;
       replans += r->replans;
       clamped += r->saturated_steps > 0;
-      times.push_back(r->round_time);
+      if (std::isfinite(r->median_time_to_goal)) medians.push_back(r->median_time_to_goal);
+      if (std::isfinite(r->worst_time_to_goal)) worst = std::max(worst, r->worst_time_to_goal);
       k_min = std::min(k_min, r->spec.regions);
       k_max = std::max(k_max, r->spec.regions);
       o_min = std::min(o_min, r->objects);
@@ -142,7 +151,7 @@ int main(int argc, char** argv) {
     good += reached;
     std::printf("| %s | %d | %s | %s | %zu | %d | %d / %d / %d | %d | %d | %d | %.1f / %.1f |\n", key.first.c_str(),
                 key.second, range(k_min, k_max).c_str(), range(o_min, o_max).c_str(), members.size(), reached, timeouts,
-                stuck, collisions, escapes, replans, clamped, median(times), *std::max_element(times.begin(), times.end()));
+                stuck, collisions, escapes, replans, clamped, median(medians), worst);
   }
   std::printf("\n%d of %zu rounds reached and verified (strict)\n", good, results.size());
   return good == static_cast<int>(results.size()) ? 0 : 1;

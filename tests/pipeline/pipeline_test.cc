@@ -216,6 +216,31 @@ TEST(Pipeline, PlanningAndVerificationReportCounterLinesWithoutChangingTheRun) {
   EXPECT_EQ(lines.size(), 5u + updates.size());
 }
 
+// report.md's Execution table shows what the simulator recorded per round: the times to goal (median,
+// worst and per agent), the stall escapes (when, which agents, what) and the splits into sub-rounds.
+// The hurried round records none of them in its 0.2 s; the records of a longer run are put into it.
+TEST(Pipeline, ReportShowsEachRoundsTimesToGoalEscapesAndSubRounds) {
+  const scenario::Scenario s = hurried();
+  RunResult result = run(s, Options{});
+  ASSERT_EQ(result.trajectory.rounds.size(), 1u);
+  const std::vector<std::string> files = {"plan.json"};
+  EXPECT_NE(report_markdown(s, Options{}, result, files, {}).find("| 0 | – | – | none | one piece |"), std::string::npos);
+
+  scenario::RoundRecord& round = result.trajectory.rounds[0];
+  ASSERT_EQ(s.agents.size(), 2u);
+  round.time_to_goal = {21.5, 20.25};
+  round.escapes = {{3.5, {0, 1}, "escape 1: goal metric leaning 45 deg left, anisotropy 0.31250000000000001"},
+                   {9.25, {1}, "escape 2: goal metric leaning 45 deg left, anisotropy 0.4"}};
+  round.sub_rounds = {{12.0, {0}, "timeout after 12 s"}};
+  const std::string md = report_markdown(s, Options{}, result, files, {});
+  EXPECT_NE(md.find("## Execution"), std::string::npos);
+  EXPECT_NE(md.find("| 0 | 20.875 / 21.500 | a1 21.500, a2 20.250 | t = 3.500 s, a1, a2: escape 1: goal metric "
+                    "leaning 45 deg left, anisotropy 0.3125; t = 9.250 s, a2: escape 2: goal metric leaning 45 deg "
+                    "left, anisotropy 0.4 | from t = 12.000 s a1 (timeout after 12 s) |"),
+            std::string::npos)
+      << md;
+}
+
 TEST(NumberText, ReadableNumbersShortensDecimalsAndKeepsNamesAndIntegers) {
   EXPECT_EQ(readable_numbers("gravity [0, 0, -9.8100000000000005] m/s^2"), "gravity [0, 0, -9.81] m/s^2");
   EXPECT_EQ(readable_numbers("bound [98.207027347239887, 2360.3233955653182] on 16384 grid points."), "bound [98.21, 2360] on 16384 grid points.");
