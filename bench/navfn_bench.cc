@@ -121,4 +121,24 @@ void BM_EightAgentRoundRealTimeFactor(benchmark::State& state) {
 BENCHMARK(BM_EightAgentRoundRealTimeFactor)->Iterations(2)->Unit(benchmark::kSecond);
 #endif
 
+// The cooperative round of assets/scenarios/coop_transport.yaml (issue 19): after their joint grasp
+// (2 s of the ~57 s simulated), a1 and a2 carry the beam bay_a → bay_b as one closed chain on the
+// group's navigation function while a3 carries the cube cell_c → cell_d (target: ≥ 50× real time).
+void BM_CooperativeRoundRealTimeFactor(benchmark::State& state) {
+  static const scenario::Scenario s = [] {
+    scenario::Scenario c = scenario::load_scenario(FERRY_ASSETS_DIR "/scenarios/coop_transport.yaml");
+    const int bar = c.object_index("bar"), box = c.object_index("box");
+    const int bay_a = c.region_index("bay_a"), bay_b = c.region_index("bay_b");
+    const int cell_c = c.region_index("cell_c"), cell_d = c.region_index("cell_d");
+    using scenario::ActionType;
+    c.rounds = {{{ActionType::kGrasp, 0, bar, bay_a, bay_a}, {ActionType::kGrasp, 1, bar, bay_a, bay_a},
+                 {ActionType::kGrasp, 2, box, cell_c, cell_c}},
+                {{ActionType::kTransport, 0, bar, bay_a, bay_b}, {ActionType::kTransport, 1, bar, bay_a, bay_b},
+                 {ActionType::kTransport, 2, box, cell_c, cell_d}}};
+    return c;
+  }();
+  measure_rounds(state, s);
+}
+BENCHMARK(BM_CooperativeRoundRealTimeFactor)->Iterations(2)->Unit(benchmark::kSecond);
+
 }  // namespace

@@ -22,40 +22,42 @@ const geometry::KinematicChain& chain_of(const Plant& plant, int agent) { return
 
 }  // namespace
 
-CooperativeGroup::CooperativeGroup(Plant& plant, std::vector<int> holders, int object, const geometry::Vec3& gravity_W)
-    : plant_(plant), gravity_W_(gravity_W), holders_(std::move(holders)), object_(object) {
-  FERRY_CHECK(holders_.size() >= 2 && object_ >= 0 && object_ < plant_.num_objects());
-  std::vector<int> sorted = holders_;
+void form_group(Plant& plant, const std::vector<int>& holders, int object) {
+  FERRY_CHECK(holders.size() >= 2 && object >= 0 && object < plant.num_objects());
+  std::vector<int> sorted = holders;
   std::sort(sorted.begin(), sorted.end());
   FERRY_CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
-  const Pose X_WO = plant_.object_pose(object_);
-  for (int agent : holders_) {
-    const geometry::KinematicChain& chain = chain_of(plant_, agent);
-    X_OE_.push_back(X_WO.inverse() * chain.link_poses(plant_.q(agent))[chain.end_effector_link()]);
+  plant.attach(holders[0], object);
+  for (std::size_t k = 1; k < holders.size(); ++k) plant.close_grasp(holders[k], object);
+}
+
+void dissolve_group(Plant& plant, const std::vector<int>& holders) {
+  for (std::size_t k = 1; k < holders.size(); ++k) plant.open_grasp(holders[k]);
+  plant.detach(holders[0]);
+}
+
+std::vector<int> group_holders(const Plant& plant, int object) {
+  std::vector<int> holders;
+  for (int i = 0; i < plant.num_agents(); ++i) {
+    if (plant.grasped_object(i) == object) holders.insert(holders.begin(), i);
+    else if (plant.closed_grasp_object(i) == object) holders.push_back(i);
   }
-  plant_.attach(holders_[0], object_);
-  for (std::size_t k = 1; k < holders_.size(); ++k) plant_.close_grasp(holders_[k], object_);
+  return holders;
 }
 
-CooperativeGroup::~CooperativeGroup() {
-  for (std::size_t k = 1; k < holders_.size(); ++k) plant_.open_grasp(holders_[k]);
-  plant_.detach(holders_[0]);
-}
-
-std::vector<Vector6d> CooperativeGroup::load_shares() const {
-  const geometry::Inertial inertial = plant_.held_load(holders_[0])->inertial;
-  const Pose X_WO = plant_.object_pose(object_);
-  const Vec3 c = X_WO * inertial.p_LCm;
+std::vector<Vector6d> load_shares(const Plant& plant, int first_holder, int object,
+                                  const std::vector<geometry::Vec3>& grasp_points_W, const geometry::Vec3& gravity_W) {
+  const geometry::Inertial inertial = plant.held_load(first_holder)->inertial;
+  const Vec3 c = plant.object_pose(object) * inertial.p_LCm;
   // W: the wrench at the centre of mass that holds the object against gravity. G_k moves holder
   // k's wrench from its grasp point p_k to c: [f; m + (p_k − c) × f].
   Vector6d W;
-  W << -inertial.mass * gravity_W_, Vec3::Zero();
-  const int n = static_cast<int>(holders_.size());
+  W << -inertial.mass * gravity_W, Vec3::Zero();
+  const int n = static_cast<int>(grasp_points_W.size());
   Eigen::MatrixXd G(6, 6 * n);
   for (int k = 0; k < n; ++k) {
-    const Vec3 p = X_WO * Vec3(X_OE_[k].translation());
     G.block<6, 6>(0, 6 * k).setIdentity();
-    G.block<3, 3>(3, 6 * k) = cross_matrix(p - c);
+    G.block<3, 3>(3, 6 * k) = cross_matrix(grasp_points_W[k] - c);
   }
   // Least norm: w = Gᵀ (G Gᵀ)⁻¹ W, orthogonal to the null space of G (the internal wrenches).
   const Eigen::VectorXd w = G.transpose() * (G * G.transpose()).ldlt().solve(W);
@@ -64,21 +66,131 @@ std::vector<Vector6d> CooperativeGroup::load_shares() const {
   return shares;
 }
 
-std::vector<Eigen::VectorXd> CooperativeGroup::gravity_compensation() const {
+namespace {
+
+// g_k(q_k) + J_k(p_k)ᵀ w_k per holder, with p_k its end-effector origin and w_k its share for the
+// grasp points `grasp_points_W`.
+std::vector<Eigen::VectorXd> compensation_with_shares(const Plant& plant, const std::vector<int>& holders, int object,
+                                                      const std::vector<Vec3>& grasp_points_W, const Vec3& gravity_W) {
   // Holder 0's model contains the object (a fixed load link) and the others' closing constraints
   // act on it: ḡ_0 − Σ_{k≥1} J_0(p_k)ᵀ w_k, which equals g_0 + J_0(p_0)ᵀ w_0 because the shares
   // add up to the weight at c. So every holder gets the same form (docs/dynamics.md).
-  const std::vector<Vector6d> shares = load_shares();
+  const std::vector<Vector6d> shares = load_shares(plant, holders[0], object, grasp_points_W, gravity_W);
   std::vector<Eigen::VectorXd> tau;
-  for (std::size_t k = 0; k < holders_.size(); ++k) {
-    const geometry::KinematicChain& chain = chain_of(plant_, holders_[k]);
-    const Eigen::VectorXd q = plant_.q(holders_[k]);
+  for (std::size_t k = 0; k < holders.size(); ++k) {
+    const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
+    const Eigen::VectorXd q = plant.q(holders[k]);
     const std::vector<Pose> X_WL = chain.link_poses(q);
     const int ee = chain.end_effector_link();
-    tau.push_back(gravity_vector(chain, X_WL, gravity_W_, std::nullopt) +
+    tau.push_back(gravity_vector(chain, X_WL, gravity_W, std::nullopt) +
                   chain.jacobian(q, X_WL, ee, Vec3(X_WL[ee].translation())).transpose() * shares[k]);
   }
   return tau;
+}
+
+Vec3 end_effector_origin(const Plant& plant, int agent) {
+  const geometry::KinematicChain& chain = chain_of(plant, agent);
+  return chain.link_poses(plant.q(agent))[chain.end_effector_link()].translation();
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> group_gravity_compensation(const Plant& plant, const std::vector<int>& holders, int object,
+                                                        const geometry::Vec3& gravity_W) {
+  FERRY_CHECK(!holders.empty() && plant.grasped_object(holders[0]) == object);
+  std::vector<Vec3> grasp_points;
+  for (const int agent : holders) grasp_points.push_back(end_effector_origin(plant, agent));
+  return compensation_with_shares(plant, holders, object, grasp_points, gravity_W);
+}
+
+std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std::vector<int>& holders,
+                                                   const std::vector<Eigen::VectorXd>& tau) {
+  FERRY_CHECK(tau.size() == holders.size() && holders.size() >= 2);
+  std::vector<int> offset(holders.size() + 1, 0);
+  for (std::size_t k = 0; k < holders.size(); ++k) offset[k + 1] = offset[k] + static_cast<int>(tau[k].size());
+  const int n = offset.back();
+  Eigen::MatrixXd M_inverse = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd net(n);  // τ − ḡ: what accelerates each holder's own model
+  std::vector<Eigen::VectorXd> q(holders.size());
+  std::vector<std::vector<Pose>> X_WL(holders.size());
+  for (std::size_t k = 0; k < holders.size(); ++k) {
+    const int size = offset[k + 1] - offset[k];
+    M_inverse.block(offset[k], offset[k], size, size) = plant.mass_matrix(holders[k]).inverse();
+    net.segment(offset[k], size) = tau[k] - plant.gravity_compensation(holders[k]);
+    q[k] = plant.q(holders[k]);
+    X_WL[k] = chain_of(plant, holders[k]).link_poses(q[k]);
+  }
+  // A: per closing holder k, its end-effector's twist at its grasp point p_k minus that of the
+  // object (rigid with the first holder's end-effector) at p_k.
+  const geometry::KinematicChain& first = chain_of(plant, holders[0]);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * (holders.size() - 1), n);
+  for (std::size_t k = 1; k < holders.size(); ++k) {
+    const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
+    const Vec3 p = X_WL[k][chain.end_effector_link()].translation();
+    const int rows = 6 * static_cast<int>(k - 1);
+    A.block(rows, offset[k], 6, offset[k + 1] - offset[k]) = chain.jacobian(q[k], X_WL[k], chain.end_effector_link(), p);
+    A.block(rows, 0, 6, offset[1]) = -first.jacobian(q[0], X_WL[0], first.end_effector_link(), p);
+  }
+  // The chain's constraints are redundant (rank A < rows): a pseudo-inverse, tolerance relative to its size.
+  const Eigen::MatrixXd S = A * M_inverse * A.transpose();
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> decomposition(S);
+  decomposition.setThreshold(1e-9);
+  const Eigen::VectorXd correction = A.transpose() * decomposition.solve(A * M_inverse * net);
+  std::vector<Eigen::VectorXd> result;
+  for (std::size_t k = 0; k < holders.size(); ++k) {
+    result.push_back(tau[k] - correction.segment(offset[k], offset[k + 1] - offset[k]));
+  }
+  return result;
+}
+
+Eigen::VectorXd reach_point(const geometry::KinematicChain& chain, const Eigen::VectorXd& q_start,
+                            const geometry::Vec3& p_W) {
+  Eigen::VectorXd q = q_start;
+  const int ee = chain.end_effector_link();
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const std::vector<Pose> X_WL = chain.link_poses(q);
+    const Vec3 error = p_W - X_WL[ee].translation();
+    if (error.norm() <= 1e-9) break;
+    const Eigen::MatrixXd J = chain.jacobian(q, X_WL, ee, Vec3(X_WL[ee].translation())).topRows<3>();
+    // Damped least squares: the smallest step (Levenberg–Marquardt, λ = 1e-6) that removes the error.
+    const Eigen::MatrixXd JJt = J * J.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
+    q += J.transpose() * JJt.ldlt().solve(error);
+  }
+  const Vec3 residual = p_W - chain.link_poses(q)[ee].translation();
+  bool inside_limits = true;
+  for (int j = 0; j < chain.num_positions(); ++j) {
+    const geometry::Joint& joint = chain.joint_of_position(j);
+    inside_limits = inside_limits && q[j] >= joint.lower && q[j] <= joint.upper;
+  }
+  if (residual.norm() > 1e-9 || !inside_limits) return {};
+  return q;
+}
+
+CooperativeGroup::CooperativeGroup(Plant& plant, std::vector<int> holders, int object, const geometry::Vec3& gravity_W)
+    : plant_(plant), gravity_W_(gravity_W), holders_(std::move(holders)), object_(object) {
+  const Pose X_WO = plant_.object_pose(object_);
+  for (int agent : holders_) {
+    const geometry::KinematicChain& chain = chain_of(plant_, agent);
+    X_OE_.push_back(X_WO.inverse() * chain.link_poses(plant_.q(agent))[chain.end_effector_link()]);
+  }
+  form_group(plant_, holders_, object_);
+}
+
+CooperativeGroup::~CooperativeGroup() { dissolve_group(plant_, holders_); }
+
+std::vector<geometry::Vec3> CooperativeGroup::grasp_points_W() const {
+  const Pose X_WO = plant_.object_pose(object_);
+  std::vector<Vec3> points;
+  for (const Pose& X_OE : X_OE_) points.push_back(X_WO * Vec3(X_OE.translation()));
+  return points;
+}
+
+std::vector<Vector6d> CooperativeGroup::load_shares() const {
+  return dynamics::load_shares(plant_, holders_[0], object_, grasp_points_W(), gravity_W_);
+}
+
+std::vector<Eigen::VectorXd> CooperativeGroup::gravity_compensation() const {
+  return compensation_with_shares(plant_, holders_, object_, grasp_points_W(), gravity_W_);
 }
 
 std::vector<Eigen::VectorXd> CooperativeGroup::tracking_torques(const std::vector<Eigen::VectorXd>& q_ref,

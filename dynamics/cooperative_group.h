@@ -16,6 +16,43 @@
 
 namespace ferry::dynamics {
 
+/// Forms a group at the current state: holders[0] attaches the object (Plant::attach), every other
+/// holder closes its grasp on it (Plant::close_grasp) at its end-effector's current pose relative to
+/// it. Requires at least two distinct free holders and a free object.
+void form_group(Plant& plant, const std::vector<int>& holders, int object);
+/// Releases a group formed by form_group: the closing constraints first, then the first holder's grasp.
+void dissolve_group(Plant& plant, const std::vector<int>& holders);
+/// The holders of `object` in the plant's current state: the agent that attached it first, then the
+/// agents whose grasps are closed on it, in agent order. Empty when it is free; one agent for a
+/// single holder.
+std::vector<int> group_holders(const Plant& plant, int object);
+
+/// The least-norm shares of the wrench that holds `object` still against gravity (see the class),
+/// with the grasp points p_W (world frame, one per holder, in holder order); `first_holder` is the
+/// agent that attached it. [f; m] per holder (N, N·m).
+std::vector<Vector6d> load_shares(const Plant& plant, int first_holder, int object,
+                                  const std::vector<geometry::Vec3>& grasp_points_W, const geometry::Vec3& gravity_W);
+/// Gravity compensation of the group `holders` (group_holders order) holding `object`, each grasp
+/// point at its holder's end-effector origin: g_k(q_k) + J_k(p_k)ᵀ w_k per holder (N, N·m).
+std::vector<Eigen::VectorXd> group_gravity_compensation(const Plant& plant, const std::vector<int>& holders, int object,
+                                                        const geometry::Vec3& gravity_W = standard_gravity());
+
+/// The torques `tau` of a group's holders (group_holders order) without the part that only squeezes
+/// the object: τ − Aᵀ (A M⁻¹ Aᵀ)⁺ A M⁻¹ (τ − ḡ), with M the holders' mass matrices (the first
+/// one's B̄ with the object), ḡ their gravity compensation (Plant::gravity_compensation) and A the
+/// closing constraints' Jacobian (each closing holder's end-effector twist at its grasp point minus
+/// the object's there). The removed part lies in the range of Aᵀ, so it does no work on any motion
+/// the chain allows (A q̇ = 0), and what remains accelerates every holder consistently with the
+/// chain: at rest the closing constraints carry no force beyond the velocity terms.
+std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std::vector<int>& holders,
+                                                   const std::vector<Eigen::VectorXd>& tau);
+
+/// A configuration of `chain` near q_start (least change, by damped Newton steps on the position
+/// only) that puts the end-effector frame's origin at p_W (a holder's grasp configuration). Empty
+/// when none is found within 1e-9 m inside the joint limits.
+Eigen::VectorXd reach_point(const geometry::KinematicChain& chain, const Eigen::VectorXd& q_start,
+                            const geometry::Vec3& p_W);
+
 class CooperativeGroup {
  public:
   /// Forms the group at the current state: holders[0] attaches the object, the others close their
@@ -48,6 +85,8 @@ class CooperativeGroup {
   std::pair<double, double> grasp_error(int k) const;
 
  private:
+  std::vector<geometry::Vec3> grasp_points_W() const;  // per holder: X_WO · p_OE of the grasp as formed
+
   Plant& plant_;
   geometry::Vec3 gravity_W_;
   std::vector<int> holders_;

@@ -44,14 +44,24 @@ ManipulationController::ManipulationController(const ManipulationOptions& option
 }
 
 void ManipulationController::start_grasp(Plant& plant, int agent, int object, int region) {
-  start(plant, Kind::kGrasp, agent, object, region);
+  start(plant, Kind::kGrasp, agent, object, region, nullptr, false);
 }
 
 void ManipulationController::start_release(Plant& plant, int agent, int region) {
-  start(plant, Kind::kRelease, agent, plant.grasped_object(agent), region);
+  start(plant, Kind::kRelease, agent, plant.grasped_object(agent), region, nullptr, false);
 }
 
-void ManipulationController::start(Plant& plant, Kind kind, int agent, int object, int region) {
+void ManipulationController::start_cooperative_grasp(Plant& plant, int agent, int object, int region,
+                                                     const Eigen::VectorXd& q_grasp) {
+  start(plant, Kind::kGrasp, agent, object, region, &q_grasp, true);
+}
+
+void ManipulationController::start_cooperative_release(Plant& plant, int agent, int object, int region) {
+  start(plant, Kind::kRelease, agent, object, region, nullptr, true);
+}
+
+void ManipulationController::start(Plant& plant, Kind kind, int agent, int object, int region,
+                                   const Eigen::VectorXd* q_grasp, bool cooperative) {
   const scenario::Scenario& scenario = plant.scenario();
   FERRY_CHECK(agent >= 0 && agent < plant.num_agents());
   FERRY_CHECK(region >= 0 && region < static_cast<int>(scenario.regions.size()));
@@ -59,6 +69,7 @@ void ManipulationController::start(Plant& plant, Kind kind, int agent, int objec
   agent_ = agent;
   object_ = object;
   region_ = region;
+  cooperative_ = cooperative;
   start_time_ = plant.time();
   margin_ = options_.margin >= 0 ? options_.margin : scenario.simulation.epsilon;
   q_start_ = plant.q(agent);
@@ -77,14 +88,19 @@ void ManipulationController::start(Plant& plant, Kind kind, int agent, int objec
         return fail("grasp: " + scenario.objects[object].name + " is held by " + scenario.agents[other].name);
       }
     }
-    q_goal_ = scenario.agents[agent].carrying_configuration(scenario.regions[region]);
+    q_goal_ = q_grasp ? *q_grasp : scenario.agents[agent].carrying_configuration(scenario.regions[region]);
+  } else if (cooperative) {
+    FERRY_CHECK(object >= 0 && object < plant.num_objects());  // the executor dissolves the group before the first update
+    q_goal_ = scenario.agents[agent].parking_configuration(scenario.regions[region]);
   } else {
     if (object < 0) return fail("release: " + agent_name + " holds nothing");
     q_goal_ = scenario.agents[agent].parking_configuration(scenario.regions[region]);
   }
   // Refuse before touching the plant: an action that fails at its start leaves no trace.
   if (std::string problem = containment_problem(plant); !problem.empty()) return fail(problem);
-  if (kind == Kind::kRelease) plant.detach(agent);
+  // The detach waits for the first update: the sample taken at the action's start shows the state the
+  // previous round ended in (the verifier's one state per instant).
+  detach_pending_ = kind == Kind::kRelease && !cooperative;
   // The arm's collision volume overlaps the object near the grasp pose (see the header).
   plant.ignore_collisions(agent, object, true);
 }
@@ -139,8 +155,10 @@ void ManipulationController::finish(Plant& plant) {
           << " (tolerance " << options_.reach_tolerance << " m)" << at_time(plant);
       return fail(out.str());
     }
-    plant.attach(agent_, object_);
-    plant.ignore_collisions(agent_, object_, false);  // attached: the holder rule applies
+    if (!cooperative_) {  // a group's holders are attached together by form_group
+      plant.attach(agent_, object_);
+      plant.ignore_collisions(agent_, object_, false);  // attached: the holder rule applies
+    }
   } else {
     plant.ignore_collisions(agent_, object_, false);  // backed off: the arm is clear of the object
     const scenario::Region& region = scenario.regions[region_];
@@ -157,6 +175,10 @@ void ManipulationController::finish(Plant& plant) {
 
 Eigen::VectorXd ManipulationController::update(Plant& plant) {
   FERRY_CHECK(status_ != ManipulationStatus::kIdle);
+  if (detach_pending_) {
+    plant.detach(agent_);
+    detach_pending_ = false;
+  }
   const double t = plant.time() - start_time_;
   const Eigen::VectorXd q = plant.q(agent_);
   const Eigen::VectorXd qd = plant.qd(agent_);

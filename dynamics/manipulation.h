@@ -44,10 +44,18 @@ class ManipulationController {
   /// overlaps the object at the grasp pose; see Plant::ignore_collisions) — attached, the holder rule
   /// of the plant takes over. Fails at once if the agent is not free or the object is held.
   void start_grasp(Plant& plant, int agent, int object, int region);
-  /// Release: agent i detaches its object now and backs off to its parking configuration in
+  /// Release: agent i detaches its object (at the first update) and backs off to its parking configuration in
   /// `region`; then collisions with the object resume and the object must lie inside the region
   /// (Def. 2 with margin ε). Fails at once if the agent holds nothing.
   void start_release(Plant& plant, int agent, int region);
+  /// Cooperative grasp (a holder of an object with carriers ≥ 2, docs/dynamics.md "Cooperative
+  /// groups"): as start_grasp, but towards `q_grasp` (the configuration that puts this holder's
+  /// end-effector at its grasp point, reach_point), and without the attach: the round executor
+  /// forms the group (form_group) once every holder has succeeded.
+  void start_cooperative_grasp(Plant& plant, int agent, int object, int region, const Eigen::VectorXd& q_grasp);
+  /// Cooperative release: the group is dissolved (dissolve_group) before the first update; the holder backs off from
+  /// `object` to its parking configuration in `region`, then the object must lie inside it.
+  void start_cooperative_release(Plant& plant, int agent, int object, int region);
 
   /// Joint torques τ_i (N, N·m) for the plant's current state; call once before each Plant::step().
   /// Advances the action (settling checks, attach, final checks). After success or failure it keeps
@@ -64,7 +72,9 @@ class ManipulationController {
 
  private:
   enum class Kind { kGrasp, kRelease };
-  void start(Plant& plant, Kind kind, int agent, int object, int region);
+  /// `q_grasp`: the goal of a cooperative grasp (null otherwise); `cooperative`: a group's holder.
+  void start(Plant& plant, Kind kind, int agent, int object, int region, const Eigen::VectorXd* q_grasp,
+             bool cooperative);
   void fail(std::string reason);
   void finish(Plant& plant);
   /// "" when the agent (and what it holds) lies in the region with margin ε, else the reason.
@@ -77,6 +87,8 @@ class ManipulationController {
   std::string failure_;
   Kind kind_ = Kind::kGrasp;
   int agent_ = -1, object_ = -1, region_ = -1;
+  bool cooperative_ = false;  // a group's holder: no attach or detach of its own
+  bool detach_pending_ = false;  // a release detaches at its first update
   double start_time_ = 0;
   double margin_ = 0;
   Eigen::VectorXd q_start_, q_goal_;

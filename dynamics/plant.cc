@@ -886,12 +886,13 @@ namespace {
 
 // Bullet's fixed constraint is velocity-level; the drift it leaves (the solver's residual) is pulled
 // back by an error reduction term, which the world's contacts do not have (PlantOptions::contact_erp
-// is 0 after settling): this constraint uses its own, Bullet's default 0.2 (a 2 mm error without it
-// after 0.5 s of carrying half a 4 kg bar, docs/dynamics.md "Cooperative groups").
+// is 0 after settling): this constraint uses its own, 0.8 (a 2 mm error without it after 0.5 s of
+// carrying half a 4 kg bar; with Bullet's default 0.2 the group's navigation-function transport of
+// coop_transport.yaml drifted 4e-6 m in the grasp, with 0.8 1.8e-6 m: docs/dynamics.md "Cooperative groups").
 class ClosingConstraint : public btMultiBodyFixedConstraint {
  public:
   using btMultiBodyFixedConstraint::btMultiBodyFixedConstraint;
-  static constexpr double kErrorReduction = 0.2;
+  static constexpr double kErrorReduction = 0.8;
 
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override {

@@ -4,6 +4,7 @@ ferry_add_module(navfn
   SOURCES
     point_world.cc
     navigation_function.cc
+    cooperative_navigation.cc
     controller.cc
     round_executor.cc
   PUBLIC_DEPS

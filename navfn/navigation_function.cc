@@ -7,6 +7,7 @@
 #include <set>
 
 #include "common/errors.h"
+#include "navfn/cooperative_navigation.h"
 #include "navfn/point_world.h"
 
 namespace ferry::navfn {
@@ -382,6 +383,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
       for (int b : near_movers) {
         for (int j = 0; j < static_cast<int>(posed[b].bodies.size()); ++j) {
+          if (grasp_fixes_pair(agent, i, scene.agents[b], j)) continue;  // a cooperative group's rigid grasp
           factors.add_moving_pair(a, i, b, j, FactorId::Kind::kMovingPair);
         }
       }
@@ -459,8 +461,10 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   return NavigationEvaluator(scene).evaluate(q);
 }
 
-std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count) {
-  // Rigid groups: links joined by fixed joints move together.
+namespace {
+
+// Rigid groups: links joined by fixed joints move together. Per link, the representative of its group.
+std::vector<int> rigid_groups(const geometry::KinematicChain& chain) {
   const int num_links = static_cast<int>(chain.links().size());
   std::vector<int> group(num_links);
   for (int l = 0; l < num_links; ++l) group[l] = l;
@@ -471,6 +475,22 @@ std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicC
   for (const geometry::Joint& joint : chain.joints()) {
     if (joint.type == geometry::JointType::kFixed) group[root_of(joint.child_link)] = root_of(joint.parent_link);
   }
+  for (int l = 0; l < num_links; ++l) group[l] = root_of(l);
+  return group;
+}
+
+}  // namespace
+
+std::vector<bool> rigid_with_end_effector(const geometry::KinematicChain& chain) {
+  const std::vector<int> group = rigid_groups(chain);
+  std::vector<bool> rigid(group.size());
+  for (size_t l = 0; l < group.size(); ++l) rigid[l] = group[l] == group[chain.end_effector_link()];
+  return rigid;
+}
+
+std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count) {
+  const std::vector<int> group = rigid_groups(chain);
+  const auto root_of = [&](int l) { return group[l]; };
   std::set<std::pair<int, int>> adjacent;  // groups joined by one movable joint
   for (const geometry::Joint& joint : chain.joints()) {
     if (joint.type == geometry::JointType::kFixed) continue;
@@ -489,10 +509,10 @@ std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicC
     }
   }
   // A held object touches only the end-effector's rigid group; it must avoid the rest of its carrier.
-  const int ee_group = root_of(chain.end_effector_link());
+  const std::vector<bool> rigid = rigid_with_end_effector(chain);
   for (int c = 0; c < carried_count; ++c) {
     for (size_t i = 0; i < ids.size(); ++i) {
-      if (root_of(ids[i].link) != ee_group) pairs.push_back({static_cast<int>(i), static_cast<int>(ids.size()) + c});
+      if (!rigid[ids[i].link]) pairs.push_back({static_cast<int>(i), static_cast<int>(ids.size()) + c});
     }
   }
   return pairs;
@@ -520,9 +540,18 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
     if (action.object >= 0) object_taken[action.object] = true;
   }
 
+  const std::vector<TransportedGroup> groups = cooperative_transports(scenario, round);
   for (const scenario::Action& action : round) {
     const scenario::Agent& agent = scenario.agents[action.agent];
-    if (action.type == scenario::ActionType::kGoto || action.type == scenario::ActionType::kTransport) {
+    const auto group = std::find_if(groups.begin(), groups.end(), [&](const TransportedGroup& g) {
+      return std::find(g.holders.begin(), g.holders.end(), action.agent) != g.holders.end();
+    });
+    if (group != groups.end()) {  // a holder of a cooperative transport: the group enters once, at its first holder
+      if (group->holders.front() == action.agent) {
+        add_cooperative_group(scene, scenario, group->holders, group->object, object_poses[group->object], group->from,
+                              group->to, q, static_cast<int>(group - groups.begin()));
+      }
+    } else if (action.type == scenario::ActionType::kGoto || action.type == scenario::ActionType::kTransport) {
       MovingAgent moving;
       moving.agent = action.agent;
       moving.name = agent.name;
@@ -558,7 +587,7 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
             {agent.name + "/" + chain.links()[ids[k].link].name + "#" + std::to_string(ids[k].index), ellipsoids[k]});
       }
       const int held = state.grasp[action.agent];
-      if (held >= 0) {
+      if (held >= 0 && !object_taken[held]) {  // a cooperative object once, with its first idle holder
         object_taken[held] = true;
         const std::vector<Ellipsoid> object_O = object_ellipsoids_O(held);
         for (size_t k = 0; k < object_O.size(); ++k) {

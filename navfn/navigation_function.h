@@ -69,7 +69,18 @@ struct MovingAgent {
   /// Pairs (i, j) of this agent's own bodies (indices into its body list: the chain's ellipsoids in
   /// `ellipsoid_ids()` order, then the carried object's) that must stay apart.
   std::vector<std::pair<int, int>> self_pairs;
+  /// A holder of a cooperative group (navfn/cooperative_navigation.h): the group's index in the
+  /// scene, -1 for an agent on its own; and per body (same order as self_pairs), whether the grasp
+  /// holds it rigid with the group's object (the end-effector's rigid links, the carried object).
+  int group = -1;
+  std::vector<bool> grasp_fixed;
 };
+
+/// True when the rigid grasp of a cooperative group fixes the relative pose of body i of mover A and
+/// body j of mover B: both in one group and both rigid with its object. Such pair terms are left out of (5).
+inline bool grasp_fixes_pair(const MovingAgent& A, int i, const MovingAgent& B, int j) {
+  return A.group >= 0 && A.group == B.group && A.grasp_fixed[i] && B.grasp_fixed[j];
+}
 
 /// A body that does not move during the round: an idle agent's ellipsoid, a free object's.
 struct StaticBody {
@@ -143,6 +154,10 @@ class NavigationEvaluator {
 /// extra bodies attached to the end-effector (a held object), those are paired with every chain
 /// ellipsoid not rigidly attached to the end-effector.
 std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count);
+
+/// Per link of the chain: true when it is joined to the end-effector link by fixed joints only (it
+/// moves rigidly with the end-effector, and so with a held object).
+std::vector<bool> rigid_with_end_effector(const geometry::KinematicChain& chain);
 
 /// Builds the scene of one round (Sec. 4.1 obstacle lists with the fixes of docs/math.md §7): moving agents
 /// are the round's goto and transport actions; idle agents (with what they hold) and free objects are

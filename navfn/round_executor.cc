@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <sstream>
 
 #include "common/errors.h"
+#include "dynamics/cooperative_group.h"
 #include "dynamics/manipulation.h"
+#include "navfn/cooperative_navigation.h"
 #include "geometry/region_queries.h"
 
 namespace ferry::navfn {
@@ -68,10 +71,11 @@ class RoundRunner {
     start_step_ = plant_.step_count();
     for (int i = 0; i < plant_.num_agents(); ++i) saturated_at_start_.push_back(plant_.saturated_steps(i));
     outcome_.time_to_goal.assign(plant_.num_agents(), std::nan(""));
+    find_groups();
     if (has_motion_) prepare_navigation();
     start_manipulation();
 
-    bool finished = outcome_.status == RoundStatus::kCollision;  // contact at the start
+    bool finished = outcome_.status != RoundStatus::kDone;  // contact at the start, or an unreachable grasp
     while (!finished) {
       const long step = plant_.step_count() - start_step_;
       read_state();
@@ -129,6 +133,7 @@ class RoundRunner {
       return;
     }
     normalize_gamma_at(scene_, moving_q());
+    if (!cooperative_transports(scenario_, round_).empty()) balance_group_start();
     start_pull_ = largest_pull(evaluate_navigation(scene_, moving_q()));
     evaluator_ = std::make_unique<NavigationEvaluator>(scene_);
     // Arrival asks for margin ε plus half the spare margin of the goal configuration (at most
@@ -144,14 +149,117 @@ class RoundRunner {
     stuck_since_.assign(scene_.agents.size(), -1);  // no observation yet
   }
 
-  // Grasps and releases run the dynamics module's controllers (Def. 4 and its mirror) alongside the motion.
+  // The cooperative groups formed before this round (docs/control.md "Cooperative groups"): their
+  // holders get the group's gravity compensation.
+  void find_groups() {
+    for (int j = 0; j < plant_.num_objects(); ++j) {
+      std::vector<int> holders = dynamics::group_holders(plant_, j);
+      if (holders.size() >= 2) groups_.push_back({j, std::move(holders)});
+    }
+  }
+
+  // A cooperative group's own bodies contribute many factors to β that its motion hardly changes
+  // (a holder's base near the object, the holders' bases near each other, arms near their limits at
+  // the grasp): β(q̃₀) ≈ 6e-4 for coop_transport.yaml's bar, so that with γ(q̃₀) = 1 the group
+  // started with φ = 0.9999 and ∇φ ∝ β, and crept for 40 s. Scaling γ to γ(q̃₀) = β(q̃₀)^{1/κ}
+  // instead (another constant scale: the NF property and Lemma 1 hold as for any gamma_scale) starts
+  // φ at 2^{−1/κ} and the group moves off at once (docs/control.md "Cooperative groups").
+  void balance_group_start() {
+    const double log_beta = evaluate_navigation(scene_, moving_q()).log_beta;
+    if (log_beta < 0) scene_.options.gamma_scale *= std::exp(-log_beta / scene_.options.kappa);
+  }
+
+  // Grasps and releases run the dynamics module's controllers (Def. 4 and its mirror) alongside the
+  // motion; a cooperative object's holders grasp it each at its own grasp point and are joined into
+  // one group (dynamics::form_group) when all of them are there, and the group is dissolved at the
+  // first step of its joint release.
   void start_manipulation() {
     manipulation_.resize(round_.size());
     for (size_t i = 0; i < round_.size(); ++i) {
       const scenario::Action& action = round_[i];
-      if (action.type == ActionType::kGrasp) manipulation_[i].start_grasp(plant_, action.agent, action.object, action.from);
-      if (action.type == ActionType::kRelease) manipulation_[i].start_release(plant_, action.agent, action.from);
+      const bool cooperative = action.object >= 0 && scenario_.objects[action.object].carriers > 1;
+      if (action.type == ActionType::kGrasp && cooperative) {
+        start_cooperative_grasp(action.object, action.from);
+      } else if (action.type == ActionType::kGrasp) {
+        manipulation_[i].start_grasp(plant_, action.agent, action.object, action.from);
+      } else if (action.type == ActionType::kRelease && cooperative) {
+        if (std::find(dissolving_.begin(), dissolving_.end(), action.object) == dissolving_.end()) {
+          dissolving_.push_back(action.object);
+        }
+        manipulation_[i].start_cooperative_release(plant_, action.agent, action.object, action.from);
+      } else if (action.type == ActionType::kRelease) {
+        manipulation_[i].start_release(plant_, action.agent, action.from);
+      }
     }
+  }
+
+  // The joint grasp of `object` in `region` by the round's grasping agents, started once for all of
+  // them: in agent order, each takes the grasp point (Object::grasps) nearest to its end-effector
+  // that no earlier holder has (the verifier's grasp-point rule), and tracks to the configuration
+  // near its carrying one that puts its end-effector origin there (dynamics::reach_point).
+  void start_cooperative_grasp(int object, int region) {
+    if (std::any_of(pending_groups_.begin(), pending_groups_.end(), [&](const Group& g) { return g.object == object; })) return;
+    Group group{object, {}};
+    const scenario::Object& o = scenario_.objects[object];
+    const geometry::Pose X_WO = plant_.object_pose(object);
+    std::vector<bool> taken(o.grasps.size(), false);
+    for (size_t i = 0; i < round_.size(); ++i) {
+      if (round_[i].type != ActionType::kGrasp || round_[i].object != object) continue;
+      const int agent = static_cast<int>(i);
+      const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
+      const geometry::Vec3 p_WE = chain.link_poses(plant_.q(agent))[chain.end_effector_link()].translation();
+      int nearest = -1;
+      for (size_t g = 0; g < o.grasps.size(); ++g) {
+        const double distance = (X_WO * geometry::Vec3(o.grasps[g].translation()) - p_WE).norm();
+        if (!taken[g] && (nearest < 0 || distance < (X_WO * geometry::Vec3(o.grasps[nearest].translation()) - p_WE).norm())) {
+          nearest = static_cast<int>(g);
+        }
+      }
+      FERRY_CHECK(nearest >= 0);  // one grasp frame per carrier (scenario validation)
+      taken[nearest] = true;
+      const geometry::Vec3 target = X_WO * geometry::Vec3(o.grasps[nearest].translation());
+      const Eigen::VectorXd q_grasp =
+          dynamics::reach_point(chain, scenario_.agents[agent].carrying_configuration(scenario_.regions[region]), target);
+      if (q_grasp.size() == 0) {
+        finish(RoundStatus::kStuck, scenario_.agents[agent].name + " cannot reach its grasp point " + format_point(target) +
+                                        " of " + o.name + " within its joint limits");
+        return;
+      }
+      manipulation_[i].start_cooperative_grasp(plant_, agent, object, region, q_grasp);
+      group.holders.push_back(agent);
+    }
+    pending_groups_.push_back(std::move(group));
+  }
+
+  // Forms every pending group whose holders have all reached their grasp points.
+  void form_ready_groups() {
+    for (auto group = pending_groups_.begin(); group != pending_groups_.end();) {
+      const bool ready = std::all_of(group->holders.begin(), group->holders.end(), [&](int agent) {
+        return manipulation_[agent].status() == dynamics::ManipulationStatus::kSucceeded;
+      });
+      if (!ready) {
+        ++group;
+        continue;
+      }
+      dynamics::form_group(plant_, group->holders, group->object);
+      groups_.push_back(std::move(*group));
+      group = pending_groups_.erase(group);
+    }
+  }
+
+  // ḡ of agent i for its torque: the group's share for a holder of a cooperative group
+  // (dynamics::group_gravity_compensation), else the plant's g_i or ḡ_{i,j} of (6b). The groups'
+  // shares are computed once per step, by compute_group_gravity.
+  void compute_group_gravity() {
+    for (const Group& group : groups_) {
+      const std::vector<Eigen::VectorXd> shares = dynamics::group_gravity_compensation(plant_, group.holders, group.object);
+      for (size_t k = 0; k < group.holders.size(); ++k) group_gravity_[group.holders[k]] = shares[k];
+    }
+  }
+  bool in_group(int agent) const {
+    return std::any_of(groups_.begin(), groups_.end(), [&](const Group& g) {
+      return std::find(g.holders.begin(), g.holders.end(), agent) != g.holders.end();
+    });
   }
 
   void read_state() {  // in place: this runs every step
@@ -184,7 +292,9 @@ class RoundRunner {
     sample.round = index_;
     sample.q = q_;
     sample.qd = qd_;
-    for (int i = 0; i < plant_.num_agents(); ++i) sample.grasp.push_back(plant_.grasped_object(i));
+    for (int i = 0; i < plant_.num_agents(); ++i) {  // a group's closing holders hold its object too
+      sample.grasp.push_back(plant_.grasped_object(i) >= 0 ? plant_.grasped_object(i) : plant_.closed_grasp_object(i));
+    }
     sample.object_pose = object_poses_;
     if (has_motion_) {
       sample.phi = value.phi;
@@ -250,6 +360,7 @@ class RoundRunner {
       }
       manipulation_complete = manipulation_complete && status == dynamics::ManipulationStatus::kSucceeded;
     }
+    manipulation_complete = pending_groups_.empty() && manipulation_complete;
     if (all_arrived && manipulation_complete) {
       finish(has_motion_ ? RoundStatus::kReached : RoundStatus::kDone, sub_round_summary());
       return true;
@@ -417,10 +528,23 @@ class RoundRunner {
   void apply_torques(const NavigationValue& value) {
     std::vector<bool>& commanded = commanded_;
     commanded.assign(round_.size(), false);
+    // A joint release dissolves its group before the first step, after the round's first sample (which
+    // shows the state the previous round ended in, like a single release's detach).
+    for (const int object : dissolving_) {
+      const auto group = std::find_if(groups_.begin(), groups_.end(), [&](const Group& g) { return g.object == object; });
+      dynamics::dissolve_group(plant_, group->holders);
+      // Backing off, each arm passes through the object's volume as after a single release (its
+      // release controller turns collisions back on when it is clear).
+      for (const int agent : group->holders) plant_.ignore_collisions(agent, object, true);
+      groups_.erase(group);
+    }
+    dissolving_.clear();
+    if (!groups_.empty()) compute_group_gravity();
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const int i = scene_.agents[a].agent;
       // ḡ from the link poses φ was just evaluated at (this step's q): computed once, not twice.
-      const Eigen::VectorXd gravity = plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
+      const Eigen::VectorXd gravity = in_group(i) ? group_gravity_[i]
+                                                  : plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
       const double damping = proximity_damping(gains_, value.min_factor_of_agent[a], options_.proximity_gain);
       const Eigen::VectorXd damping_force =
           proximity_damping_force(gains_, damping, value.gradient_log_beta_external[a], qd_[i]);
@@ -431,11 +555,22 @@ class RoundRunner {
       if (commanded[i]) continue;
       const int agent = static_cast<int>(i);
       if (is_manipulation(round_[i].type)) {
-        plant_.set_torques(agent, manipulation_[i].update(plant_));
+        plant_.set_torques(agent, manipulation_[i].update(plant_));  // may attach (a grasp), as the next step shows
       } else {
-        plant_.set_torques(agent, holding_torque(gains_, plant_.gravity_compensation(agent), qd_[agent]));
+        const Eigen::VectorXd gravity = in_group(agent) ? group_gravity_[agent] : plant_.gravity_compensation(agent);
+        plant_.set_torques(agent, holding_torque(gains_, gravity, qd_[agent]));
       }
     }
+    // A group's torques without their squeezing part (dynamics::without_internal_load): it does no
+    // work on the chain's motions, so V keeps dV/dt = −Σ q̇ᵀf, and the closing constraints carry
+    // (almost) nothing, which keeps every grasp point where it is (the verifier's grasp-rigidity).
+    for (const Group& group : groups_) {
+      std::vector<Eigen::VectorXd> torques;
+      for (const int agent : group.holders) torques.push_back(plant_.torques(agent));
+      torques = dynamics::without_internal_load(plant_, group.holders, torques);
+      for (size_t k = 0; k < group.holders.size(); ++k) plant_.set_torques(group.holders[k], torques[k]);
+    }
+    if (!pending_groups_.empty()) form_ready_groups();  // like a single grasp's attach: before the step
   }
 
   dynamics::Plant& plant_;
@@ -466,6 +601,15 @@ class RoundRunner {
   std::vector<geometry::Vec3> stuck_anchor_;
   std::vector<long> stuck_since_;
   std::vector<dynamics::ManipulationController> manipulation_;
+  // Cooperative groups: an object and its holders (the first one attached it).
+  struct Group {
+    int object = -1;
+    std::vector<int> holders;
+  };
+  std::vector<Group> groups_;          // formed (in the plant)
+  std::vector<Group> pending_groups_;  // grasping this round, formed when every holder is at its grasp point
+  std::vector<int> dissolving_;        // objects whose groups release them this round, until dissolved
+  std::map<int, Eigen::VectorXd> group_gravity_;  // per group holder: its ḡ this step
   RoundOutcome outcome_;
 };
 

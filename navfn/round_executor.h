@@ -2,6 +2,9 @@
 // Runs synchronized rounds (Def. 7 (iii)) in the physical plant: the transitions and transports of a
 // round move under the control law (6) on the round's navigation function (5); grasps and releases
 // run the dynamics module's manipulation controllers (a failed one ends the round as `stuck`); idle agents are held still with gravity compensation and damping.
+// A cooperative object's holders grasp it jointly (each at its own grasp point, then one closed chain:
+// dynamics/cooperative_group.h), transport it as a group on the group's navigation function
+// (navfn/cooperative_navigation.h) and release it jointly (docs/control.md "Cooperative groups").
 // Every outcome is a status with a reason, never silence.
 #include <functional>
 #include <string>

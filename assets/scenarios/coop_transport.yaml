@@ -2,8 +2,8 @@
 # agents, a 1 m bar that takes two carriers and a 0.1 m cube that takes one, four regions. The bar
 # must shuttle between bay_a and bay_b forever, which only a1 and a2 together can do (the two bays
 # take two agents each), while a third agent shuttles the cube between cell_c and cell_d.
-# PLAN ONLY: `ferry plan` and `ferry check` accept it; `ferry run`, `simulate` and `verify` refuse it
-# (exit 2) until cooperative execution exists.
+# `ferry run` executes it (the group's navigation function, docs/control.md "Cooperative groups")
+# and `ferry demo` runs it after the two paper experiments.
 name: coop-transport
 workspace: {center: [0, 0, 0], radius: 11.0}
 regions:
@@ -25,14 +25,14 @@ agents:
   - name: a3
     model: ../models/paper_agent.urdf
     start: cell_c
-    park: [0.2, 0.95, 1.5707963267948966]
+    park: [-0.9, 0.0, 1.5707963267948966]
     carry: [-0.17, 0.0, -0.9038499822912326]
 objects:
   - name: bar
-    model: ../models/bar_1.0.urdf
+    model: ../models/bar_1.0_along_y.urdf
     start: bay_a
     carriers: 2
-    spot: [0.3, -0.95, 0.04]
+    spot: [0.3, 0.0, 0.08]
     labels: {bay_a: [bar_a], bay_b: [bar_b]}
     task: "G F (bar_a & F bar_b)"
   - name: box

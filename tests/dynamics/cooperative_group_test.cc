@@ -36,8 +36,7 @@ void place_group(Plant& plant, double theta) {
   const double x = q1[0], y = (q1[1] + q2[1]) / 2;
   plant.set_agent_state(kA1, Eigen::Vector3d(x, y + 0.5, theta), Eigen::Vector3d::Zero());
   plant.set_agent_state(kA2, Eigen::Vector3d(x, y - 0.5, theta), Eigen::Vector3d::Zero());
-  Pose X_WO = Pose::Identity();
-  X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  Pose X_WO = Pose::Identity();  // bar_1.0_along_y.urdf: its long axis is its frame's y axis
   X_WO.translation() = (end_effector_pose(plant, kA1).translation() + end_effector_pose(plant, kA2).translation()) / 2;
   plant.set_object_pose(kBar, X_WO);
 }
@@ -56,7 +55,7 @@ TEST(CooperativeGroupTest, LoadSharesHaveNoInternalWrenchAndHoldTheWeight) {
   place_group(plant, 0.0);
   CooperativeGroup group(plant, {kA1, kA2}, kBar);
   const std::vector<Vector6d> shares = group.load_shares();
-  const double weight = 4.0 * 9.81;  // bar_1.0.urdf: 4 kg
+  const double weight = 4.0 * 9.81;  // bar_1.0_along_y.urdf: 4 kg
   // Symmetric grasps: each end carries half the weight, straight up, and no moment.
   for (const Vector6d& w : shares) {
     EXPECT_NEAR(w[2], weight / 2, 1e-9);

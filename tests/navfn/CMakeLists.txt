@@ -16,3 +16,6 @@ target_compile_definitions(round_family PRIVATE FERRY_ASSETS_DIR="${FERRY_ASSETS
 ferry_set_warnings(round_family)
 ferry_add_test(round_family_test SOURCES round_family_test.cc
                LIBS ferry_round_family ferry::navfn ferry::scenario ferry::verify)
+ferry_add_test(cooperative_navigation_test SOURCES cooperative_navigation_test.cc LIBS ferry::navfn ferry::scenario)
+ferry_add_test(cooperative_round_test SOURCES cooperative_round_test.cc
+               LIBS ferry::navfn ferry::scenario ferry::dynamics ferry::verify)

@@ -45,11 +45,11 @@ TEST_F(Cooperative, BundledScenarioLoadsWithItsCapacitiesCarriersAndGrasps) {
   EXPECT_EQ(bar.carriers, 2);
   EXPECT_TRUE(bar.grasps_derived);
   ASSERT_EQ(bar.grasps.size(), 2u);
-  // Derived at the centres of the end faces of the 1 m bar, each frame's x axis into the bar.
-  EXPECT_LT((bar.grasps[0].translation() - geometry::Vec3(-0.5, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0.5, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[0].linear().col(0) - geometry::Vec3(1, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(-1, 0, 0)).norm(), 1e-12);
+  // Derived at the centres of the end faces of the 1 m bar (its long axis is y), each frame's x axis into the bar.
+  EXPECT_LT((bar.grasps[0].translation() - geometry::Vec3(0, -0.5, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0, 0.5, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[0].linear().col(0) - geometry::Vec3(0, 1, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(0, -1, 0)).norm(), 1e-12);
   EXPECT_EQ(s.objects[1].carriers, 1);
   EXPECT_TRUE(s.objects[1].grasps.empty());
   // The discrete rules carry them, so every check_round of the scenario applies the capacity rule.
@@ -81,13 +81,13 @@ TEST_F(Cooperative, ExecutionIsRefusedUntilItExists) {
 }
 
 TEST_F(Cooperative, GivenGraspFramesAreReadInTheObjectFrame) {
-  const Scenario s = load_scenario(write(edit("    carriers: 2\n", "    carriers: 2\n    grasps:\n      - {xyz: [-0.45, 0, 0]}\n"
-                                                                  "      - {xyz: [0.45, 0, 0.04], rpy: [0, 0, 3.141592653589793]}\n")));
+  const Scenario s = load_scenario(write(edit("    carriers: 2\n", "    carriers: 2\n    grasps:\n      - {xyz: [0, -0.45, 0]}\n"
+                                                                  "      - {xyz: [0, 0.45, 0.04], rpy: [0, 0, -1.5707963267948966]}\n")));
   const Object& bar = s.objects[0];
   EXPECT_FALSE(bar.grasps_derived);
   ASSERT_EQ(bar.grasps.size(), 2u);
-  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0.45, 0, 0.04)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(-1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0, 0.45, 0.04)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(0, -1, 0)).norm(), 1e-12);
 }
 
 TEST_F(Cooperative, BadValuesNameTheFieldAndTheValue) {
@@ -98,11 +98,11 @@ TEST_F(Cooperative, BadValuesNameTheFieldAndTheValue) {
   expect_rejected(edit("carriers: 2", "carriers: two"), {"objects[0].carriers", "two"});
   expect_rejected(edit("capacity: 2}", "capacity: 0}"), {"regions[0].capacity", "must be from 1 to 64 agents (got 0)"});
   expect_rejected(edit("capacity: 2}", "capacity: 65}"), {"regions[0].capacity", "must be from 1 to 64 agents (got 65)"});
-  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}]\n"),
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}]\n"),
                   {"objects[0].grasps", "has 1 grasp frames, expected one per carrier (carriers: 2)"});
-  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}, {xyz: [0.5, 0.3, 0]}]\n"),
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}, {xyz: [0.3, 0.5, 0]}]\n"),
                   {"objects[0].grasps[1].xyz", "from the object's collision volume; a grasp needs at most 0.02 m"});
-  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}, {at: [0.5, 0, 0]}]\n"),
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}, {at: [0, 0.5, 0]}]\n"),
                   {"objects[0].grasps[1]", "at"});
   expect_rejected(edit("    spot: [0.3465063509461096, 0.0, 0.05]\n", "    spot: [0.3465063509461096, 0.0, 0.05]\n    grasps: [{xyz: [0, 0, 0]}]\n"),
                   {"objects[1].grasps", "grasp points are for objects with carriers >= 2"});
