@@ -11,7 +11,9 @@
 #include "apps/option_checks.h"
 #include "planning_bridge/plan_problem.h"
 #include "common/atomic_file.h"
+#include "common/count_text.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "ltl/planning/plan_io.h"
 #include "ltl/planning/planner.h"
 #include "scenario/scenario.h"
@@ -29,6 +31,7 @@ struct PlanCommandOptions {
   double manipulation = 1.0;
   double idle_round = 1.0;
   bool no_timing = false;
+  bool quiet = false;
   ltl::PlanningLimits limits;
   double max_memory_mib = static_cast<double>(limits.max_memory_bytes >> 20);
 };
@@ -56,7 +59,10 @@ int run_plan(const PlanCommandOptions& options) {
                 "--max-seconds must be > 0 and at most 1e7 (got " + full_precision(options.limits.max_seconds) + ")");
   problem.limits = options.limits;
   problem.limits.max_memory_bytes = static_cast<std::uint64_t>(options.max_memory_mib * 1024 * 1024);
-  const ltl::Plan plan = planning_bridge::plan_for(problem, options.automaton_path);
+  ProgressDisplay display(progress_mode(options.quiet));
+  const ltl::Plan plan = planning_bridge::plan_for(
+      problem, options.automaton_path, planning_bridge::planning_progress(problem, kCounterInterval, display.counter_callback()));
+  display.clear();
 
   // Both outputs are checked, and the DOT text made (it may be too large), before either is written.
   const bool with_dot = !options.dot_path.empty() && plan.status != ltl::PlanStatus::kBudgetExceeded;
@@ -73,14 +79,14 @@ int run_plan(const PlanCommandOptions& options) {
                 plan.automaton_source.c_str());
   std::printf("status: %s\n", ltl::status_name(plan.status));
   if (plan.status == ltl::PlanStatus::kSatisfied || plan.ts.reachable > 0) {
-    std::printf("TS: %llu states by Remark 2's bound, %llu with one agent and one object per region, %llu reachable; "
-                "%llu transitions (+%llu idle self-loops)\n",
-                static_cast<unsigned long long>(plan.ts.bound), static_cast<unsigned long long>(plan.ts.occupancy),
-                static_cast<unsigned long long>(plan.ts.reachable), static_cast<unsigned long long>(plan.ts.transitions),
-                static_cast<unsigned long long>(plan.ts.self_loops));
-    std::printf("automaton: %d states, %d edges, %d acceptance sets; product: %llu states reached, %llu search nodes\n",
-                plan.automaton_states, plan.automaton_edges, plan.acceptance_sets,
-                static_cast<unsigned long long>(plan.product_states), static_cast<unsigned long long>(plan.search_nodes));
+    std::printf("TS: %s states by Remark 2's bound, %s with one agent and one object per region, %s reachable; "
+                "%s transitions (+%s idle self-loops)\n",
+                grouped(plan.ts.bound).c_str(), grouped(plan.ts.occupancy).c_str(), grouped(plan.ts.reachable).c_str(),
+                grouped(plan.ts.transitions).c_str(), grouped(plan.ts.self_loops).c_str());
+    std::printf("automaton: %s states, %s edges, %d acceptance sets; product: %s states reached, %s search nodes\n",
+                grouped(static_cast<std::uint64_t>(plan.automaton_states)).c_str(),
+                grouped(static_cast<std::uint64_t>(plan.automaton_edges)).c_str(), plan.acceptance_sets,
+                grouped(plan.product_states).c_str(), grouped(plan.search_nodes).c_str());
   }
   if (plan.status != ltl::PlanStatus::kSatisfied) {
     std::printf("%s\n", plan.message.c_str());
@@ -127,6 +133,7 @@ const CommandRegistration registration(
                          "memory the planner may use, in MiB (default 1024); beyond it: status budget_exceeded");
       command.add_option("--max-seconds", options->limits.max_seconds,
                          "wall-clock time the planner may use (default 300 s); beyond it: status budget_exceeded");
+      command.add_flag("--quiet", options->quiet, "no progress display (counter lines of a planning run longer than 2 s)");
       command.add_flag("--no-timing", options->no_timing,
                        "leave the measured times out of plan.json, making it byte-identical run to run");
       command.footer(

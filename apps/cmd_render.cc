@@ -10,6 +10,7 @@
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/option_checks.h"
+#include "common/count_text.h"
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/planning/transition_system.h"
@@ -88,9 +89,9 @@ void render_fig3(const RenderArguments& args) {
     return;
   }
   require_input(plan && plan->plan.status == ltl::PlanStatus::kSatisfied,
-                args.scenario_file + ": the transition system has " + std::to_string(counts.reachable) + " reachable states and " +
-                    std::to_string(counts.transitions) + " transitions, more than Graphviz draws readably (" +
-                    std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) +
+                args.scenario_file + ": the transition system has " + grouped(counts.reachable) + " reachable states and " +
+                    grouped(counts.transitions) + " transitions, more than Graphviz draws readably (" +
+                    grouped(viz::kMaxDrawnStates) + " states, " + grouped(viz::kMaxDrawnEdges) +
                     " transitions): give --plan PLAN.json (a satisfied plan from `ferry plan`) to draw the plan's neighbourhood");
   const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(problem, plan->plan, output);
   std::cout << "wrote " << output << ": the plan's neighbourhood, " << n.plan_states << " plan states and " << n.successors_drawn

@@ -1,14 +1,12 @@
 // `ferry run SCENARIO [--cycles C] [-o OUTDIR]`: the whole loop, plan → simulate → verify → figures.
 #include <CLI/CLI.hpp>
 
-#include <sys/ioctl.h>
-#include <unistd.h>
-
 #include <iostream>
 
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/run_figures.h"
+#include "common/progress.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 
@@ -58,26 +56,9 @@ const CommandRegistration registration{
       return [=]() {
         folder->output_dir = *output;
         options->automaton = *automaton;
-        if (*as_json) {
-          options->progress = [](const std::string& line) { std::cout << nlohmann::json{{"progress", line}}.dump() << std::endl; };
-        } else if (!*quiet && ::isatty(STDOUT_FILENO) == 1) {
-          // A counter line is rewritten in place ("\r", then erase to the end of the line) until the
-          // stage's next line replaces it.
-          auto pending = std::make_shared<bool>(false);
-          options->progress = [pending](const std::string& line) {
-            std::cout << (*pending ? "\r\x1b[K" : "") << line << std::endl;
-            *pending = false;
-          };
-          options->progress_update = [pending](const std::string& line) {
-            // Cut to the terminal's width: a wrapped line could not be rewritten in place.
-            winsize size{};
-            const bool known = ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1;
-            std::cout << "\r\x1b[K" << (known ? line.substr(0, size.ws_col - 1u) : line) << std::flush;
-            *pending = true;
-          };
-        } else if (!*quiet) {
-          options->progress = [](const std::string& line) { std::cout << line << std::endl; };
-        }
+        ProgressDisplay display(progress_mode(*quiet, *as_json));
+        options->progress = display.line_callback();
+        options->progress_update = display.counter_callback();
         const std::unique_ptr<pipeline::FigureDrawer> figures = *no_figures ? nullptr : run_figure_drawer(!*no_video);
         std::filesystem::path output_dir;
         const pipeline::Report report = pipeline::run_scenario_file(*scenario, *options, *folder, figures.get(), output_dir);

@@ -9,6 +9,7 @@
 #include "apps/option_checks.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "ltl/planning/plan_io.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
@@ -20,6 +21,7 @@ namespace {
 struct VerifyArguments {
   std::string scenario, trajectory, report, plan;
   bool strict = false;
+  bool quiet = false;
   verify::Options options;
 };
 
@@ -75,7 +77,10 @@ int run_verify(const VerifyArguments& args) {
                                        " has no `rounds` and the trajectory has no sidecar (" + args.trajectory + ".json)");
   verify::Options options = args.options;
   options.strict = args.strict;
-  const verify::Report report = verify::verify(s, trajectory, expected, options);
+  ProgressDisplay display(progress_mode(args.quiet));
+  const verify::Report report =
+      verify::verify(s, trajectory, expected, options, counted_progress("verify", "samples checked", kCounterInterval, display.counter_callback()));
+  display.clear();
   std::cout << "expected rounds from " << source << "\n" << verify::report_summary(report);
   if (!args.report.empty()) write_file_atomically(args.report, verify::report_json(report));
   switch (report.verdict) {
@@ -98,6 +103,7 @@ const CommandRegistration registration(
       command.add_flag("--strict", args->strict,
                        "also prove every clearance between samples (conservative advancement; slower)");
       command.add_option("-o,--output", args->report, "write the JSON report here (atomically)");
+      command.add_flag("--quiet", args->quiet, "no progress display (counter lines of a verification longer than 2 s)");
       command.add_option("--max-acceleration", args->options.max_joint_acceleration,
                          "strict mode: assume this bound on every joint acceleration between samples, m/s^2 or rad/s^2 "
                          "(default: derived from each agent's URDF efforts, masses and inertias)")

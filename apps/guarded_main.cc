@@ -7,6 +7,7 @@
 
 #include "apps/command_registry.h"
 #include "common/errors.h"
+#include "common/progress.h"
 
 namespace ferry::app {
 namespace {
@@ -22,6 +23,7 @@ bool needs_quotes(const std::string& word) {
 }
 
 void report_internal_error(const std::string& what, const std::vector<std::string>& command_line, std::ostream& err) {
+  end_counter_line();  // an error starts on a line of its own, not after a progress counter
   std::error_code ignored;
   const std::filesystem::path folder = std::filesystem::current_path(ignored);
   err << "ferry: internal error: " << what << "\n"
@@ -50,6 +52,7 @@ int run_guarded(const std::function<int()>& command, const std::vector<std::stri
   try {
     return command();
   } catch (const InputError& error) {
+    end_counter_line();
     err << "ferry: error: " << error.what() << "\n";
     return kBadInput;
   } catch (const std::bad_alloc&) {

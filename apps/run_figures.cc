@@ -48,7 +48,7 @@ class FigureProgress {
   void frame(int done, int frames) {
     if (!say_ || done == frames || done % std::max(1, frames / 10) != 0) return;
     const double elapsed = seconds_since(item_start_);
-    say_("video: frame " + std::to_string(done) + " of " + std::to_string(frames) + ", " +
+    say_("video: frame " + pipeline::grouped(static_cast<std::uint64_t>(done)) + " of " + pipeline::grouped(static_cast<std::uint64_t>(frames)) + ", " +
          pipeline::eta_text(elapsed / done * (frames - done)));
   }
 
@@ -119,7 +119,7 @@ class VizFigures : public pipeline::FigureDrawer {
         draw_figure(figures, progress, "video.mp4", [&] {
           viz::TrajectoryVideo writer(out.file("video.mp4"), s, trajectory, figure, video);
           const viz::VideoReport report = writer.write([&](int done, int frames) { progress.frame(done, frames); });
-          figures.files.push_back({"video.mp4", "Animation of the whole run (" + std::to_string(report.frames) + " frames, " + report.codec +
+          figures.files.push_back({"video.mp4", "Animation of the whole run (" + pipeline::grouped(static_cast<std::uint64_t>(report.frames)) + " frames, " + report.codec +
                                                     ", " + pipeline::fixed(video.speed, 1) + "x real time)"});
         });
       }
@@ -141,8 +141,8 @@ class VizFigures : public pipeline::FigureDrawer {
     if (!drawable_whole && satisfied) {
       draw_figure(figures, progress, "fig3.png", [&] {
         const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(planned.problem, planned.plan, out.file("fig3.png"));
-        figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + std::to_string(n.plan_states) +
-                                                 " states and " + std::to_string(n.successors_drawn) + " of their direct successors; the TS has " +
+        figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + pipeline::grouped(static_cast<std::uint64_t>(n.plan_states)) +
+                                                 " states and " + pipeline::grouped(static_cast<std::uint64_t>(n.successors_drawn)) + " of their direct successors; the TS has " +
                                                  pipeline::grouped(n.reachable) + " reachable states and " + pipeline::grouped(n.transitions) +
                                                  " transitions, too many to draw whole (" + pipeline::grouped(n.successors_left_out) +
                                                  " rounds from plan states not drawn)"});
@@ -155,7 +155,7 @@ class VizFigures : public pipeline::FigureDrawer {
       if (!ts_dot.empty())
         figures.notes.push_back("Fig. 3 skipped: the transition system has " + pipeline::grouped(ts.reachable) + " reachable states and " +
                                 pipeline::grouped(ts.transitions) + " transitions, more than Graphviz draws readably (" +
-                                std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
+                                pipeline::grouped(viz::kMaxDrawnStates) + " states, " + pipeline::grouped(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
       return;
     }
     draw_figure(figures, progress, "fig3.png", [&] {

@@ -1,5 +1,6 @@
 #include "common/discrete.h"
 
+#include <algorithm>
 #include <set>
 
 namespace ferry {
@@ -202,9 +203,17 @@ std::string describe_action(const DiscreteNames& names, const Action& a) {
 
 std::string describe_round(const DiscreteNames& names, const Round& round) {
   std::string text;
-  for (const Action& a : round) {
+  for (std::size_t i = 0; i < round.size(); ++i) {
+    const Action& a = round[i];
     if (a.type == ActionType::kIdle) continue;
-    text += (text.empty() ? "" : ", ") + name_of(names.agents, a.agent) + " " + describe_action(names, a);
+    // A joint action (the carriers of one object grasping, transporting or releasing it together) is
+    // one: "a1+a2 grasp bar in pi1", written at its first holder.
+    const auto joint = [&](const Action& other) { return a.object >= 0 && other.type == a.type && other.object == a.object && other.to == a.to; };
+    if (std::any_of(round.begin(), round.begin() + static_cast<std::ptrdiff_t>(i), joint)) continue;
+    std::string holders = name_of(names.agents, a.agent);
+    for (std::size_t k = i + 1; k < round.size(); ++k)
+      if (joint(round[k])) holders += "+" + name_of(names.agents, round[k].agent);
+    text += (text.empty() ? "" : ", ") + holders + " " + describe_action(names, a);
   }
   return text.empty() ? "(all idle)" : text;
 }

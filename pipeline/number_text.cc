@@ -48,12 +48,4 @@ std::string readable_numbers(const std::string& text) {
 
 std::string plural(std::size_t n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
-std::string duration_text(double seconds) {
-  const long whole = std::lround(std::max(0.0, std::min(seconds, 1e9)));
-  if (whole < 60) return std::to_string(whole) + " s";
-  return std::to_string(whole / 60) + " min " + std::to_string(whole % 60) + " s";
-}
-
-std::string eta_text(double seconds) { return "ETA " + duration_text(seconds); }
-
 }  // namespace ferry::pipeline

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/count_text.h"
+#include "common/progress.h"
 
 namespace ferry::pipeline {
 
@@ -25,10 +26,8 @@ std::string readable_numbers(const std::string& text);
 /// "1 round", "7 rounds".
 std::string plural(std::size_t count, const std::string& word);
 
-/// A duration in whole seconds for progress lines: "12 s", "3 min 5 s".
-std::string duration_text(double seconds);
-
-/// A remaining time for progress lines: "ETA 12 s", "ETA 3 min 5 s".
-std::string eta_text(double seconds);
+/// Durations and remaining times of progress lines: "3 min 5 s", "ETA 12 s" (common/progress.h).
+using ferry::duration_text;
+using ferry::eta_text;
 
 }  // namespace ferry::pipeline

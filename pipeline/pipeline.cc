@@ -116,47 +116,9 @@ Report summarize(const scenario::Scenario& s, const RunResult& run) {
   return report;
 }
 
-// Counter lines of a long stage (Options::progress_update), at most one per counter_interval seconds.
-class CounterLines {
- public:
-  explicit CounterLines(const Options& options)
-      : say_(options.progress_update ? options.progress_update : options.progress),
-        interval_(options.counter_interval),
-        start_(Clock::now()),
-        next_(interval_) {}
-  // Whether a line is due now (then the caller builds it and says it).
-  bool due() {
-    if (!say_) return false;
-    const double now = elapsed();
-    if (now < next_) return false;
-    next_ = now + interval_;
-    return true;
-  }
-  double elapsed() const { return seconds_since(start_); }
-  void say(const std::string& line) const { say_(line); }
-
- private:
-  std::function<void(const std::string&)> say_;
-  double interval_;
-  Clock::time_point start_;
-  double next_;
-};
-
-// A planning counter line. Neither phase knows its end, so the ETA is an upper bound: the time limit
-// left, and while exploring also the rate so far extrapolated to Remark 2's bound on the TS size.
-std::string planning_counter(const ltl::PlanningProgress& p, const ltl::PlanningProblem& problem, double elapsed) {
-  double at_most = std::max(0.0, problem.limits.max_seconds - elapsed);
-  std::string line;
-  if (p.phase == ltl::PlanningProgress::Phase::kExplore) {
-    const std::uint64_t bound = ltl::state_bound(static_cast<int>(problem.regions.size()), static_cast<int>(problem.agents.size()),
-                                                 static_cast<int>(problem.objects.size()));
-    if (p.done > 0 && bound > p.done) at_most = std::min(at_most, elapsed / static_cast<double>(p.done) * static_cast<double>(bound - p.done));
-    line = "plan: exploring the transition system, " + grouped(p.known) + (p.known == 1 ? " state" : " states") + " discovered (at most " + grouped(bound) +
-           " by Remark 2), " + grouped(p.done) + " expanded";
-  } else {
-    line = "plan: searching the product, " + grouped(p.done) + " nodes expanded, " + grouped(p.known) + " product states reached";
-  }
-  return line + ", " + duration_text(elapsed) + " so far, at most " + duration_text(at_most) + " left";
+// Where a stage's counter lines go: progress_update, else progress.
+const std::function<void(const std::string&)>& counter_lines(const Options& options) {
+  return options.progress_update ? options.progress_update : options.progress;
 }
 
 // The progress line after planning: what will run and how large the system was.
@@ -195,10 +157,8 @@ PlannedRounds plan_rounds(const scenario::Scenario& s, const Options& options) {
   }
   result.from_plan = true;
   result.problem = planning_bridge::planning_problem_from(s);
-  CounterLines counter(options);
-  result.plan = planning_bridge::plan_for(result.problem, options.automaton, [&](const ltl::PlanningProgress& progress) {
-    if (counter.due()) counter.say(planning_counter(progress, result.problem, counter.elapsed()));
-  });
+  result.plan = planning_bridge::plan_for(result.problem, options.automaton,
+                                          planning_bridge::planning_progress(result.problem, options.counter_interval, counter_lines(options)));
   if (result.plan.status != ltl::PlanStatus::kSatisfied) return result;
   std::vector<Round> prefix, suffix;
   ltl::plan_rounds(result.plan, prefix, suffix);
@@ -257,12 +217,8 @@ RunResult run(const scenario::Scenario& s, const Options& options) {
     say("verify: strict verification of " + plural(result.trajectory.rounds.size(), "round") + ", " +
         grouped(result.trajectory.samples.size()) + " samples");
     t0 = Clock::now();
-    CounterLines counter(options);
-    result.verdict = verify_rounds(s, result.planned, result.trajectory, [&](int checked, int total) {
-      if (checked < total && counter.due())
-        counter.say("verify: " + grouped(checked) + " of " + grouped(total) + " samples checked, " +
-                    eta_text(counter.elapsed() / checked * (total - checked)));
-    });
+    result.verdict = verify_rounds(s, result.planned, result.trajectory,
+                                   counted_progress("verify", "samples checked", options.counter_interval, counter_lines(options)));
     wall.verify = seconds_since(t0);
     const verify::Report& verdict = *result.verdict;
     say(std::string("verify: ") + verify::verdict_name(verdict.verdict) + ", " + plural(verdict.violations.size(), "violation") + ", " +

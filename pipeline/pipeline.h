@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/output_folder.h"
+#include "common/progress.h"
 #include "common/round_status.h"
 #include "ltl/planning/planner.h"
 #include "ltl/planning/planning_problem.h"
@@ -39,7 +40,7 @@ struct Options {
   std::function<void(const std::string&)> progress_update;
   /// At most one counter line per this many seconds of a stage, the first after that long (a stage
   /// quicker than this shows none); 0 = at every report of the planner or verifier (tests).
-  double counter_interval = 2.0;
+  double counter_interval = kCounterInterval;
 };
 
 /// Stage 1: the rounds to execute and where they come from.

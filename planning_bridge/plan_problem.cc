@@ -1,7 +1,11 @@
 #include "planning_bridge/plan_problem.h"
 
-#include "common/read_file.h"
+#include <algorithm>
+#include <memory>
+
+#include "common/count_text.h"
 #include "common/errors.h"
+#include "common/read_file.h"
 #include "ltl/automata/hoa.h"
 
 namespace ferry::planning_bridge {
@@ -40,6 +44,28 @@ ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::p
   // value in ltl/, whose callers need not be command lines).
   require_input(plan.status != ltl::PlanStatus::kUnknownProposition, plan.message);
   return plan;
+}
+
+ltl::PlanningProgressCallback planning_progress(const ltl::PlanningProblem& problem, double interval, const ProgressLine& say) {
+  if (!say) return {};
+  auto throttle = std::make_shared<CounterThrottle>(interval);
+  return [&problem, throttle, say](const ltl::PlanningProgress& p) {
+    if (!throttle->due()) return;
+    const double elapsed = throttle->elapsed();
+    double at_most = std::max(0.0, problem.limits.max_seconds - elapsed);
+    std::string line;
+    if (p.phase == ltl::PlanningProgress::Phase::kExplore) {
+      const std::uint64_t bound = ltl::state_bound(static_cast<int>(problem.regions.size()), static_cast<int>(problem.agents.size()),
+                                                   static_cast<int>(problem.objects.size()));
+      if (p.done > 0 && bound > p.done)
+        at_most = std::min(at_most, elapsed / static_cast<double>(p.done) * static_cast<double>(bound - p.done));
+      line = "plan: exploring the transition system, " + grouped(p.known) + (p.known == 1 ? " state" : " states") +
+             " discovered (at most " + grouped(bound) + " by Remark 2), " + grouped(p.done) + " expanded";
+    } else {
+      line = "plan: searching the product, " + grouped(p.done) + " nodes expanded, " + grouped(p.known) + " product states reached";
+    }
+    say(line + ", " + duration_text(elapsed) + " so far, at most " + duration_text(at_most) + " left");
+  };
 }
 
 void require_plan_matches(const scenario::Scenario& scenario, const ltl::PlanDocument& plan,

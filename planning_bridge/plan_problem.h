@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/progress.h"
 #include "ltl/planning/plan_io.h"
 #include "ltl/planning/planner.h"
 #include "ltl/planning/planning_problem.h"
@@ -32,6 +33,14 @@ ltl::PlanningProblem planning_problem_from(const scenario::Scenario& scenario, c
 /// `ferry plan` and `ferry run`. `progress` goes to the planner (ltl::plan).
 ltl::Plan plan_for(const ltl::PlanningProblem& problem, const std::filesystem::path& automaton_path,
                    const ltl::PlanningProgressCallback& progress = {});
+
+/// The planner's progress as throttled counter lines to `say` (common/progress.h: at most one per
+/// `interval` s): "plan: exploring the transition system, 1,234 states discovered (at most 5,000 by
+/// Remark 2), 800 expanded, 4 s so far, at most 5 min left", then the product search's counts. Neither
+/// phase knows its end, so the remaining time is an upper bound: the time limit left, and while
+/// exploring also the rate so far extrapolated to Remark 2's bound on the TS size. Empty when `say`
+/// is. Shared by `ferry plan` and `ferry run`; `problem` must outlive the callback.
+ltl::PlanningProgressCallback planning_progress(const ltl::PlanningProblem& problem, double interval, const ProgressLine& say);
 
 /// Checks that a plan read from `plan_path` was made for `scenario` (same region, agent and object
 /// names in the same order) and that it starts in the scenario's initial state; throws InputError.

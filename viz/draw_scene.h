@@ -48,6 +48,7 @@ struct Polyline {
   std::vector<geometry::Vec3> points_W;
   Color color;
   double width_px = 3;
+  bool keeps_labels_off = false;  ///< label blocks are never placed across it (the workspace outline)
 };
 
 enum class MarkerShape { kCircle, kSquare, kTriangle, kDiamond };
@@ -70,6 +71,18 @@ struct Label {
   bool centered = true;           ///< centre the text on the point (else start at it)
 };
 
+/// Lines of text about a ball of the world (a region: its name, then its services). The renderer
+/// places the block beside the ball's picture (below, above, right, left or at a corner), where it
+/// overlaps no other block, crosses no polyline that keeps labels off and stays inside the picture,
+/// and covers as little of the other blocks' balls as it can (internal::place_label_blocks).
+struct LabelBlock {
+  geometry::Vec3 centre_W = geometry::Vec3::Zero();
+  double radius_W = 0;             ///< m
+  std::vector<std::string> lines;  ///< printable ASCII; the first is drawn 15 % larger
+  Color color;
+  double height_px = 15;           ///< cap height of the lines after the first
+};
+
 /// One line of the legend: a line sample, a filled patch or a marker, and its text.
 struct LegendEntry {
   enum class Kind { kLine, kPatch, kMarker };
@@ -85,6 +98,7 @@ struct DrawScene {
   std::vector<Polyline> polylines;
   std::vector<Marker> markers;
   std::vector<Label> labels;
+  std::vector<LabelBlock> label_blocks;
   std::string title;                ///< drawn centred at the top, empty for none
   std::vector<LegendEntry> legend;  ///< drawn in a box at the top right, empty for none
 };

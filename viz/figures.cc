@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <future>
 
+#include "common/count_text.h"
 #include "common/errors.h"
 #include "scenario/plan_actions.h"
 #include "viz/camera.h"
@@ -114,9 +115,9 @@ std::vector<LegendEntry> path_legend(const scenario::Scenario& s, bool base_path
   return legend;
 }
 
-/// What Fig. 4 frames: the whole floor disc of the workspace (which the region labels, drawn below
-/// the regions' footprints, lie within), every region (its ball's rim and top) and everything that
-/// moves in the rounds.
+/// What Fig. 4 frames: the whole floor disc of the workspace, every region (its ball's rim and top)
+/// and everything that moves in the rounds. The region labels are placed where the picture has room
+/// (internal::place_label_blocks), inside it.
 std::vector<Vec3> snapshot_points(const scenario::Scenario& s, const PathPoints& paths) {
   std::vector<Vec3> points;
   const Vec3 floor_centre(s.workspace.center.x(), s.workspace.center.y(), 0);
@@ -216,25 +217,37 @@ Camera round_paths_camera(const scenario::Scenario& s, const FigureOptions& opti
   return clear_top_down(s, layout, options.width, options.height);
 }
 
-Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& trajectory, const std::vector<int>& rounds,
-                             const FigureOptions& options) {
+SnapshotLayout round_snapshots_layout(const scenario::Scenario& s, const Trajectory& trajectory, const std::vector<int>& rounds,
+                                     const FigureOptions& options) {
   require_input(!rounds.empty(), "fig4 needs at least one round");
-  const int rows = static_cast<int>(rounds.size()), columns = 3;
-  const int caption = std::max(24, options.height / (rows * 14));
-  const int panel_width = options.width / columns;
-  const int panel_height = options.height / rows - caption;
-  require_input(panel_width >= 64 && panel_height >= 64,
-                "fig4: " + std::to_string(rows) + " rounds do not fit in " + std::to_string(options.width) + "x" +
+  SnapshotLayout layout;
+  const int rows = static_cast<int>(rounds.size());
+  layout.caption = std::max(24, options.height / (rows * 14));
+  layout.panel_width = options.width / 3;
+  layout.panel_height = options.height / rows - layout.caption;
+  require_input(layout.panel_width >= 64 && layout.panel_height >= 64,
+                "fig4: " + grouped(static_cast<std::uint64_t>(rows)) + " rounds do not fit in " + std::to_string(options.width) + "x" +
                     std::to_string(options.height) + " pixels (use a larger --size)");
+  layout.label_height_px = std::max(10.0, layout.panel_height / 28.0);
   const ScenarioScene world(s);
-  Renderer renderer(panel_width, panel_height, options.supersample);
   std::vector<Vec3> framed;
   for (int round : rounds) {
     const auto [begin, end] = round_samples(trajectory, round);
     const std::vector<Vec3> points = snapshot_points(s, trace(world, trajectory, begin, end, true));
     framed.insert(framed.end(), points.begin(), points.end());
   }
-  const Camera camera = Camera::fit_points(framed, double(panel_width) / panel_height);
+  layout.camera = Camera::fit_points(framed, double(layout.panel_width) / layout.panel_height);
+  return layout;
+}
+
+Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& trajectory, const std::vector<int>& rounds,
+                             const FigureOptions& options) {
+  const SnapshotLayout layout = round_snapshots_layout(s, trajectory, rounds, options);
+  const int rows = static_cast<int>(rounds.size()), columns = 3;
+  const int caption = layout.caption, panel_width = layout.panel_width, panel_height = layout.panel_height;
+  const Camera& camera = layout.camera;
+  const ScenarioScene world(s);
+  Renderer renderer(panel_width, panel_height, options.supersample);
   cv::Mat canvas(options.height, options.width, CV_8UC3, cv::Scalar(255, 255, 255));
   const char* moments[] = {"start", "middle", "end"};
   for (int r = 0; r < rows; ++r) {
@@ -247,7 +260,7 @@ Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& traj
       DrawScene scene;
       SceneOptions look;
       look.ellipsoids = options.ellipsoids;
-      look.label_height_px = std::max(10.0, panel_height / 28.0);
+      look.label_height_px = layout.label_height_px;
       world.add_environment(scene, look);
       world.add_bodies(scene, trajectory.samples[k], look);
       add_paths(scene, trace(world, trajectory, begin, k + 1, options.base_paths), false, path_spacing(s, options));
@@ -310,8 +323,8 @@ TrajectoryAnimation::TrajectoryAnimation(const scenario::Scenario& s, const Traj
   const double frames = 1 + std::floor(duration / video.speed * video.fps + 1e-9);
   require_input(frames <= kMaxVideoFrames,
                 "animation: " + full_precision(duration) + " s of trajectory at speed " + full_precision(video.speed) +
-                    " and " + full_precision(video.fps) + " fps would take " + full_precision(frames) + " frames, at most " +
-                    std::to_string(kMaxVideoFrames) + " are made (raise --speed or lower --fps)");
+                    " and " + full_precision(video.fps) + " fps would take " + (frames < 1e15 ? grouped(static_cast<std::uint64_t>(frames)) : full_precision(frames)) +
+                    " frames, at most " + grouped(kMaxVideoFrames) + " are made (raise --speed or lower --fps)");
   impl_ = std::make_unique<Impl>(s, trajectory, options, video);
   Impl& a = *impl_;
   a.begin = begin;

@@ -48,6 +48,17 @@ Camera round_paths_camera(const scenario::Scenario& scenario, const FigureOption
 Image render_round_snapshots(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
                              const std::vector<int>& rounds, const FigureOptions& options);
 
+/// Fig. 4's layout: the size of its panels and of each row's caption above them (pixels), the region
+/// labels' cap height, and the camera all panels share (the whole workspace, every region and
+/// everything that moves in `rounds`). Throws ferry::InputError as render_round_snapshots does.
+struct SnapshotLayout {
+  int panel_width = 0, panel_height = 0, caption = 0;
+  double label_height_px = 0;
+  Camera camera;
+};
+SnapshotLayout round_snapshots_layout(const scenario::Scenario& scenario, const scenario::Trajectory& trajectory,
+                                     const std::vector<int>& rounds, const FigureOptions& options);
+
 /// φ(t), V(t) and the clearances (viz/clearance.h: the smallest gap between two bodies, and to the
 /// workspace boundary, with a red line at 0 for contact and a legend) over the whole trajectory,
 /// three stacked plots with axes, ticks and labels; rounds are marked by alternating bands.
@@ -56,7 +67,7 @@ Image render_timeseries(const scenario::Scenario& scenario, const scenario::Traj
                         const FigureOptions& options);
 /// The time series' caption for a report: what each plot and line shows.
 inline constexpr const char* kTimeseriesCaption =
-    "phi(t) and V(t) of each round (undefined, so not drawn, in grasp and release rounds), and the clearances: green the "
+    "phi(t) and V(t) of each round (undefined, so not drawn, in grasp and release rounds: the plots say so in those rounds' bands), and the clearances: green the "
     "smallest gap between two bodies (an agent and the object it holds count as one body), brown the smallest margin of "
     "any body inside the workspace, the red line at 0 contact (reached when a grasper touches its object); rounds as "
     "alternating bands";

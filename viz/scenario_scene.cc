@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "common/count_text.h"
 #include "common/errors.h"
 
 namespace ferry::viz {
@@ -126,7 +127,7 @@ void ScenarioScene::add_environment(DrawScene& scene, const SceneOptions& option
   X_WF.translate(floor_centre);
   X_WF.scale(Vec3(workspace.radius, workspace.radius, 1));
   scene.meshes.push_back({unit_disc(), X_WF, kFloor});
-  Polyline boundary{{}, kBoundary, 2.5};
+  Polyline boundary{{}, kBoundary, 2.5, true};
   constexpr int kSegments = 256;
   for (int s = 0; s <= kSegments; ++s) {
     const double angle = 2 * M_PI * s / kSegments;
@@ -141,14 +142,8 @@ void ScenarioScene::add_environment(DrawScene& scene, const SceneOptions& option
     X_WR.scale(ball.radius);
     scene.meshes.push_back({unit_sphere(), X_WR, region_color(static_cast<int>(k)).with_alpha(options.region_opacity)});
     if (!options.region_labels) continue;
-    // Below the region's footprint, so the text never covers what happens inside it.
-    const Vec3 anchor = ball.center - Vec3(0, ball.radius, 0);
-    const std::vector<std::string> lines = region_label_lines(static_cast<int>(k));
-    for (std::size_t line = 0; line < lines.size(); ++line) {
-      const double height = line == 0 ? options.label_height_px * 1.15 : options.label_height_px;
-      scene.labels.push_back({anchor, lines[line], Color{0.1, 0.1, 0.1}, height,
-                              Eigen::Vector2d(0, options.label_height_px * (1.4 + 1.6 * line)), true});
-    }
+    scene.label_blocks.push_back({ball.center, ball.radius, region_label_lines(static_cast<int>(k)), Color{0.1, 0.1, 0.1},
+                                  options.label_height_px});
   }
 }
 
@@ -175,9 +170,9 @@ void ScenarioScene::add_ellipsoids(DrawScene& scene, const geometry::KinematicCh
 void ScenarioScene::add_bodies(DrawScene& scene, const scenario::TrajectorySample& sample,
                                const SceneOptions& options) const {
   require_input(sample.q.size() == scenario_.agents.size() && sample.object_pose.size() == scenario_.objects.size(),
-                "trajectory sample at t = " + std::to_string(sample.t) + " has " + std::to_string(sample.q.size()) +
-                    " agents and " + std::to_string(sample.object_pose.size()) + " objects, the scenario " +
-                    std::to_string(scenario_.agents.size()) + " and " + std::to_string(scenario_.objects.size()));
+                "trajectory sample at t = " + std::to_string(sample.t) + " has " + grouped(sample.q.size()) + " agents and " +
+                    grouped(sample.object_pose.size()) + " objects, the scenario " + grouped(scenario_.agents.size()) + " and " +
+                    grouped(scenario_.objects.size()));
   for (std::size_t i = 0; i < scenario_.agents.size(); ++i) {
     const geometry::KinematicChain& chain = *scenario_.agents[i].chain;
     const std::vector<Pose> X_WL = chain.link_poses(sample.q[i]);
@@ -191,6 +186,45 @@ void ScenarioScene::add_bodies(DrawScene& scene, const scenario::TrajectorySampl
     const Color color = object_color(static_cast<int>(j));
     if (options.ellipsoids || object_parts_[j].empty()) add_ellipsoids(scene, chain, X_WL, color, options.body_opacity);
     else add_parts(scene, object_parts_[j], X_WL, color, options.body_opacity);
+  }
+  add_groups(scene, sample, options);
+}
+
+void ScenarioScene::add_groups(DrawScene& scene, const scenario::TrajectorySample& sample, const SceneOptions& options) const {
+  if (sample.grasp.size() != scenario_.agents.size()) return;  // a trajectory without grasp columns
+  for (std::size_t j = 0; j < scenario_.objects.size(); ++j) {
+    std::vector<int> holders;
+    for (std::size_t i = 0; i < sample.grasp.size(); ++i)
+      if (sample.grasp[i] == static_cast<int>(j)) holders.push_back(static_cast<int>(i));
+    if (holders.size() < 2) continue;
+    // The group's ellipsoids, on the floor: the ring's centre is their mean, its radius reaches past
+    // the farthest one's largest semi-axis.
+    const geometry::KinematicChain& object = *scenario_.objects[j].chain;
+    std::vector<geometry::Ellipsoid> bodies =
+        object.posed_ellipsoids(object.link_poses(Eigen::VectorXd::Zero(object.num_positions()), sample.object_pose[j]));
+    std::string members;
+    for (const int i : holders) {
+      const geometry::KinematicChain& chain = *scenario_.agents[i].chain;
+      const std::vector<geometry::Ellipsoid> agent = chain.posed_ellipsoids(chain.link_poses(sample.q[i]));
+      bodies.insert(bodies.end(), agent.begin(), agent.end());
+      members += (members.empty() ? "" : "+") + scenario_.agents[i].name;
+    }
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (const geometry::Ellipsoid& e : bodies) centre += e.center().head<2>();
+    centre /= static_cast<double>(bodies.size());
+    double radius = 0;
+    for (const geometry::Ellipsoid& e : bodies) radius = std::max(radius, (e.center().head<2>() - centre).norm() + e.semi_axes().maxCoeff());
+    const Color color = object_color(static_cast<int>(j)).with_alpha(options.body_opacity);
+    Polyline ring{{}, color, 3.0};
+    constexpr int kSegments = 96;
+    for (int k = 0; k <= kSegments; ++k) {
+      const double angle = 2 * M_PI * k / kSegments;
+      ring.points_W.push_back(Vec3(centre.x() + radius * std::cos(angle), centre.y() + radius * std::sin(angle), 0.004));
+    }
+    scene.polylines.push_back(ring);
+    if (options.body_opacity >= 1.0)
+      scene.labels.push_back({Vec3(centre.x(), centre.y() + radius, 0.004), members + " carry " + scenario_.objects[j].name,
+                              mix(object_color(static_cast<int>(j)), Color{0, 0, 0}, 0.4), options.label_height_px, Eigen::Vector2d(0, -0.8 * options.label_height_px), true});
   }
 }
 

@@ -40,8 +40,13 @@ class ScenarioScene {
 
   /// Floor disc, boundary circle, regions and (when options.region_labels) their labels.
   void add_environment(DrawScene& scene, const SceneOptions& options) const;
-  /// Every agent and object posed as in `sample`.
+  /// Every agent and object posed as in `sample`, and its cooperative groups (add_groups).
   void add_bodies(DrawScene& scene, const scenario::TrajectorySample& sample, const SceneOptions& options) const;
+  /// The cooperative groups of `sample` (an object its grasp column gives to several holders,
+  /// docs/formats.md): per group a ring on the floor in the object's colour around the holders and
+  /// the object (every ellipsoid of theirs inside it), labelled "a1+a2 carry bar" when the bodies are
+  /// opaque (not for the faint start poses of Fig. 2).
+  void add_groups(DrawScene& scene, const scenario::TrajectorySample& sample, const SceneOptions& options) const;
 
   /// Position of agent i's end-effector link origin (m).
   geometry::Vec3 end_effector_position(int agent, const Eigen::VectorXd& q) const;

@@ -23,6 +23,7 @@ const cv::Scalar kBand(244, 240, 236);
 constexpr int kShift = 4;  // sub-pixel precision of the curves (1/16 px)
 const Color kBoundaryColor{0.55, 0.42, 0.25};
 const Color kContactColor{0.82, 0.16, 0.16};
+const Color kNoteColor{0.45, 0.45, 0.45};  // texts in a plot that explain what is not drawn
 
 struct Range {
   double lo = 0, hi = 1;
@@ -189,8 +190,24 @@ Image render_timeseries(const scenario::Scenario& s, const scenario::Trajectory&
       }
     }
     const cv::Point2d label = axes[0].to_pixel((r0 + r1) / 2, axes[0].y.hi);
-    if (axes[0].to_pixel(r1, 0).x - axes[0].to_pixel(r0, 0).x > text_px * 2.2) {
+    const double band_width = axes[0].to_pixel(r1, 0).x - axes[0].to_pixel(r0, 0).x;
+    if (band_width > text_px * 2.2) {
       internal::draw_text(canvas, "r" + std::to_string(rounds[r]), {label.x, text_px * 3.6}, text_px * 0.85, kText, true);
+    }
+    // phi and V are undefined while nobody moves (grasp and release rounds): the empty stretch of their
+    // plots says so itself, in the longest of these texts that fits the round's band.
+    const bool moving = std::any_of(trajectory.samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                                    trajectory.samples.begin() + static_cast<std::ptrdiff_t>(end),
+                                    [](const scenario::TrajectorySample& sample) { return std::isfinite(sample.phi); });
+    if (!moving) {
+      for (const char* note : {"no motion in this round: grasp/release only", "grasp/release only", "no motion"}) {
+        if (internal::text_size(note, text_px * 0.85).width > band_width - 4) continue;
+        for (int p = 0; p < 2; ++p) {
+          const cv::Point2d middle = axes[p].to_pixel((r0 + r1) / 2, (axes[p].y.lo + axes[p].y.hi) / 2);
+          internal::draw_text(canvas, note, middle, text_px * 0.85, kNoteColor, true);
+        }
+        break;
+      }
     }
   }
   for (int p = 0; p < 3; ++p) draw_frame(canvas, axes[p], names[p], text_px, p == 2);

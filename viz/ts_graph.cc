@@ -121,6 +121,30 @@ const char* const kTransitionSystemTitle =
 const char* kPrefixColor = "#1f5fbf";
 const char* kCycleColor = "#e07b00";
 
+// "p2: a1+a2 grasp bar in pi1": a plan edge's round names (ltl::transition_system_dot's "p<i>" /
+// "s<i>", all rounds of one transition doing the same) and that transition's actions, a joint action
+// of several holders as one (describe_round).
+std::string plan_edge_label(const std::string& round_names, const DiscreteNames& names, const Round& round) {
+  return paper_notation(round_names + ": " + describe_round(names, round));
+}
+
+// Every plan edge of `g` labelled with its round's actions from `plan` (plan_edge_label).
+void label_plan_edges(Agraph_t* g, const ltl::PlanDocument& plan) {
+  const DiscreteNames names{plan.regions, plan.agents, plan.objects, plan.region_capacity, plan.object_carriers};
+  static const std::regex first_round(R"(^([ps])(\d+))");
+  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node)) {
+    for (Agedge_t* edge = agfstout(g, node); edge != nullptr; edge = agnxtout(g, edge)) {
+      const PlanRole role = plan_role(edge);
+      std::smatch match;
+      const std::string label = get(edge, "label");
+      if (!(role.prefix || role.cycle) || !std::regex_search(label, match, first_round)) continue;
+      const std::vector<Round>& rounds = match[1] == "p" ? plan.prefix_rounds : plan.suffix_rounds;
+      const std::size_t index = std::stoul(match[2]);
+      if (index < rounds.size()) set(edge, "label", plan_edge_label(label, names, rounds[index]));
+    }
+  }
+}
+
 // A parsed DOT graph of TS states, styled for Fig. 3 and ready for layout.
 struct StyledGraph {
   std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph;
@@ -135,9 +159,9 @@ StyledGraph style_dot(const std::string& text, const std::string& dot_name, cons
   Agraph_t* g = graph.get();
   // Graphviz's layout is superlinear and recursive: bound the graph before it runs.
   require_input(agnnodes(g) <= kMaxDrawnStates && agnedges(g) <= kMaxDrawnEdges,
-                dot_name + ": " + std::to_string(agnnodes(g)) + " states and " + std::to_string(agnedges(g)) +
-                    " edges are too many to draw (at most " + std::to_string(kMaxDrawnStates) + " states and " +
-                    std::to_string(kMaxDrawnEdges) + " edges)");
+                dot_name + ": " + grouped(static_cast<std::uint64_t>(agnnodes(g))) + " states and " + grouped(static_cast<std::uint64_t>(agnedges(g))) +
+                    " edges are too many to draw (at most " + grouped(kMaxDrawnStates) + " states and " +
+                    grouped(kMaxDrawnEdges) + " edges)");
 
   TsGraphSummary summary;
   set(g, "rankdir", "LR");
@@ -207,7 +231,7 @@ StyledGraph style_dot(const std::string& text, const std::string& dot_name, cons
     const ltl::PlanDocument plan = ltl::read_plan_json(plan_path);
     auto agree = [&](const char* what, long long in_dot, long long in_plan) {
       require_input(in_dot == in_plan, dot_name + " and " + plan_path.string() + " disagree: the DOT has " +
-                                           std::to_string(in_dot) + " " + what + ", the plan " + std::to_string(in_plan));
+                                           grouped(static_cast<std::uint64_t>(in_dot)) + " " + what + ", the plan " + grouped(static_cast<std::uint64_t>(in_plan)));
     };
     agree("reachable states", summary.states - summary.unreachable_states, static_cast<long long>(plan.plan.ts.reachable));
     agree("transitions between distinct states", summary.transitions, static_cast<long long>(plan.plan.ts.transitions));
@@ -223,6 +247,7 @@ StyledGraph style_dot(const std::string& text, const std::string& dot_name, cons
     };
     agree("prefix states", summary.prefix_states, distinct(plan.plan.prefix));
     agree("cycle states", summary.cycle_states, distinct(plan.plan.suffix));
+    label_plan_edges(g, plan);
   }
   // Every state has its all-idle self-loop; drawing them would only clutter the figure.
   for (Agedge_t* loop : idle_loops) agdelete(g, loop);
@@ -246,6 +271,16 @@ TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, 
   // figure. Large ones are unreadable in a circle and get the layered layout, as does a neighbourhood
   // (the plan read from left to right, successors fanning out).
   const char* engine = !layered && summary.states <= 40 ? "circo" : "dot";
+  if (std::string(engine) == "circo") {
+    // circo places nodes on circles without regard to edge labels, and may put two nodes of a chain of
+    // blocks on top of each other: overlaps are removed, with a margin around every node wide enough
+    // for half the longest edge label (about 0.55 em per character at the edges' 10 pt).
+    std::size_t longest = 0;
+    for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node))
+      for (Agedge_t* edge = agfstout(g, node); edge != nullptr; edge = agnxtout(g, edge)) longest = std::max(longest, get(edge, "label").size());
+    set(g, "overlap", "false");
+    set(g, "sep", "+" + std::to_string(10 + static_cast<int>(2.75 * static_cast<double>(longest))));
+  }
   require_input(gvLayout(context.get(), g, engine) == 0, dot_name + ": Graphviz layout failed");
   AtomicOutputPath file(output);
   const int rendered = gvRenderFilename(context.get(), g, format.c_str(), file.temporary().string().c_str());
@@ -292,6 +327,12 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
   require_input(plan.status == ltl::PlanStatus::kSatisfied && !plan.suffix.empty(),
                 output.string() + ": the plan's neighbourhood needs a satisfied plan (got status " + ltl::status_name(plan.status) + ")");
   ltl::TransitionSystem ts = ltl::transition_system_for(problem);
+  DiscreteNames names{problem.regions, {}, {}, problem.region_capacity, {}};
+  for (const ltl::AgentSpec& agent : problem.agents) names.agents.push_back(agent.name);
+  for (const ltl::ObjectSpec& object : problem.objects) {
+    names.objects.push_back(object.name);
+    names.object_carriers.push_back(object.carriers);
+  }
   ltl::TsCounts counts;
   try {
     counts = ts.counts();  // explores every state, so find() knows the plan's
@@ -299,9 +340,9 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
     throw InputError(output.string() + ": the transition system is too large to explore (" + exceeded.what() + ")");
   }
   require_input(plan.ts.reachable == counts.reachable && plan.ts.transitions == counts.transitions,
-                output.string() + ": the plan was made for a transition system of " + std::to_string(plan.ts.reachable) + " states and " +
-                    std::to_string(plan.ts.transitions) + " transitions, this one has " + std::to_string(counts.reachable) + " and " +
-                    std::to_string(counts.transitions));
+                output.string() + ": the plan was made for a transition system of " + grouped(plan.ts.reachable) + " states and " +
+                    grouped(plan.ts.transitions) + " transitions, this one has " + grouped(counts.reachable) + " and " +
+                    grouped(counts.transitions));
   NeighbourhoodSummary summary;
   summary.reachable = counts.reachable;
   summary.transitions = counts.transitions;
@@ -324,9 +365,9 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
   summary.plan_states = static_cast<int>(plan_states.size());
   // Every plan state may need its "+N more" node and edge: those are reserved first.
   require_input(2 * summary.plan_states <= kMaxDrawnStates && plan.prefix.size() + plan.suffix.size() + summary.plan_states <= kMaxDrawnEdges,
-                output.string() + ": the plan has " + std::to_string(summary.plan_states) + " states and " +
-                    std::to_string(plan.prefix.size() + plan.suffix.size()) + " rounds, too many to draw (at most " +
-                    std::to_string(kMaxDrawnStates / 2) + " states)");
+                output.string() + ": the plan has " + grouped(static_cast<std::uint64_t>(summary.plan_states)) + " states and " +
+                    grouped(plan.prefix.size() + plan.suffix.size()) + " rounds, too many to draw (at most " +
+                    grouped(kMaxDrawnStates / 2) + " states)");
   std::ostringstream dot;
   const auto node = [&](int id, const std::string& attributes) {
     dot << "  s" << id << " [label=\"" << state_label(problem, ts.state(id)) << "\"" << attributes << "];\n";
@@ -338,8 +379,9 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
   for (std::size_t r = 0; r + 1 < run.size(); ++r) {
     const bool cycle = r >= plan.prefix.size();
     if (!plan_edges.insert({run[r], run[r + 1]}).second) continue;
+    const std::string round_name = cycle ? "s" + std::to_string(r - plan.prefix.size()) : "p" + std::to_string(r);
     dot << "  s" << run[r] << " -> s" << run[r + 1] << " [plan=\"" << (cycle ? "cycle" : "prefix") << "\" label=\""
-        << (cycle ? "s" + std::to_string(r - plan.prefix.size()) : "p" + std::to_string(r)) << "\"];\n";
+        << plan_edge_label(round_name, names, round_between(ts.state(run[r]), ts.state(run[r + 1]))) << "\"];\n";
   }
   std::set<int> drawn(plan_states.begin(), plan_states.end());
   const std::size_t max_nodes = static_cast<std::size_t>(kMaxDrawnStates - summary.plan_states);
@@ -365,7 +407,7 @@ NeighbourhoodSummary render_plan_neighbourhood(const ltl::PlanningProblem& probl
     }
     summary.successors_left_out += left_out;
     if (left_out > 0) {
-      dot << "  more" << id << " [label=\"+" << left_out << " more successor" << (left_out == 1 ? "" : "s") << "\" left_out=\"true\" fontsize=10];\n";
+      dot << "  more" << id << " [label=\"+" << grouped(static_cast<std::uint64_t>(left_out)) << " more successor" << (left_out == 1 ? "" : "s") << "\" left_out=\"true\" fontsize=10];\n";
       dot << "  s" << id << " -> more" << id << " [style=dashed];\n";
     }
   }

@@ -9,6 +9,7 @@
 
 #include "apps/command_registry.h"
 #include "common/errors.h"
+#include "common/progress.h"
 
 namespace ferry::app {
 namespace {
@@ -25,6 +26,20 @@ TEST(GuardedMain, InputErrorIsBadInput) {
   std::ostringstream err;
   const int code = run_guarded([]() -> int { throw InputError("s.yaml: regions: missing"); }, kCommandLine, err);
   EXPECT_EQ(code, kBadInput);
+  EXPECT_EQ(err.str(), "ferry: error: s.yaml: regions: missing\n");
+}
+
+TEST(GuardedMain, AnErrorPrintedWhileAProgressCounterIsShownStartsOnANewLine) {
+  std::ostringstream out, err;
+  ProgressDisplay display(ProgressMode::kTerminal, out);
+  const int code = run_guarded(
+      [&]() -> int {
+        display.counter("plan: exploring the transition system, 10 states discovered");
+        throw InputError("s.yaml: regions: missing");
+      },
+      kCommandLine, err);
+  EXPECT_EQ(code, kBadInput);
+  EXPECT_EQ(out.str(), "\r\x1b[Kplan: exploring the transition system, 10 states discovered\n");
   EXPECT_EQ(err.str(), "ferry: error: s.yaml: regions: missing\n");
 }
 

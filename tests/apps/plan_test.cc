@@ -129,12 +129,12 @@ TEST(RenderFig3, LargeSystemDrawsThePlansNeighbourhood) {
   const ProcessResult drawn = run_ferry({"render", "three.yaml", "--plan", "plan.json", "--figure", "fig3", "-o", "fig3.svg"}, scratch.path());
   ASSERT_EQ(drawn.exit_code, 0) << drawn.out << drawn.err;
   EXPECT_NE(drawn.out.find("wrote fig3.svg: the plan's neighbourhood"), std::string::npos) << drawn.out;
-  EXPECT_NE(drawn.out.find("the TS has 168 reachable states and 4728 transitions"), std::string::npos) << drawn.out;
+  EXPECT_NE(drawn.out.find("the TS has 168 reachable states and 4,728 transitions"), std::string::npos) << drawn.out;
   EXPECT_NE(slurp(scratch.path() / "fig3.svg").find("more successors"), std::string::npos);
 
   const ProcessResult unplanned = run_ferry({"render", "three.yaml", "--figure", "fig3", "-o", "bare.svg"}, scratch.path());
   EXPECT_EQ(unplanned.exit_code, 2) << unplanned.out << unplanned.err;
-  EXPECT_NE(unplanned.err.find("three.yaml: the transition system has 168 reachable states and 4728 transitions, more than Graphviz "
+  EXPECT_NE(unplanned.err.find("three.yaml: the transition system has 168 reachable states and 4,728 transitions, more than Graphviz "
                                "draws readably (100 states, 150 transitions): give --plan PLAN.json"),
             std::string::npos)
       << unplanned.err;

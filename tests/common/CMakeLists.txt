@@ -4,3 +4,4 @@ ferry_add_test(output_folder_test SOURCES output_folder_test.cc LIBS ferry::comm
 ferry_add_test(read_file_test SOURCES read_file_test.cc LIBS ferry::common)
 ferry_add_test(echoed_test SOURCES echoed_test.cc LIBS ferry::common nlohmann_json::nlohmann_json)
 ferry_add_test(discrete_test SOURCES discrete_test.cc LIBS ferry::common)
+ferry_add_test(progress_test SOURCES progress_test.cc LIBS ferry::common)

@@ -143,6 +143,131 @@ TEST_F(Figures, TimeseriesOfASingleBodyShowsTheWorkspaceMargin) {
   EXPECT_GT(brown, 300) << "the clearance plot has no workspace-margin curve";
 }
 
+// Region labels (issue 16: a region's label set overlapped its neighbour's in Fig. 4): in Fig. 2's
+// top-down view and in Fig. 4's panels, for the paper's scenario and for five neighbouring regions
+// with long label sets, no two label blocks overlap, none crosses the workspace outline, all are
+// inside the picture, and the camera shows the whole workspace.
+void expect_labels_apart(const scenario::Scenario& s, const Camera& camera, int width, int height, double label_height_px,
+                         const std::string& view) {
+  SCOPED_TRACE(s.name + ", " + view);
+  const ScenarioScene world(s);
+  DrawScene scene;
+  SceneOptions look;
+  look.label_height_px = label_height_px;
+  world.add_environment(scene, look);
+  const internal::Projector project = [&](const Vec3& p) { return camera.project(p, width, height); };
+  const std::vector<cv::Rect2d> boxes = internal::place_label_blocks(scene, project, {width, height});
+  ASSERT_EQ(boxes.size(), s.regions.size());
+  const cv::Rect2d picture(0, 0, width, height);
+  for (std::size_t a = 0; a < boxes.size(); ++a) {
+    EXPECT_EQ((boxes[a] & picture).area(), boxes[a].area()) << s.regions[a].name << "'s labels leave the picture";
+    for (std::size_t b = a + 1; b < boxes.size(); ++b)
+      EXPECT_EQ((boxes[a] & boxes[b]).area(), 0.0) << s.regions[a].name << " and " << s.regions[b].name << " labels overlap";
+  }
+  // The outline, finely sampled: no point of it inside a label box, and all of it in the picture.
+  const geometry::Ball& w = s.workspace;
+  for (int k = 0; k < 4096; ++k) {
+    const double angle = 2 * M_PI * k / 4096;
+    const Eigen::Vector3d p = project(Vec3(w.center.x() + w.radius * std::cos(angle), w.center.y() + w.radius * std::sin(angle), 0.002));
+    ASSERT_TRUE(picture.contains({p.x(), p.y()})) << "the workspace outline leaves the picture at angle " << angle;
+    for (std::size_t a = 0; a < boxes.size(); ++a)
+      ASSERT_FALSE(boxes[a].contains({p.x(), p.y()})) << s.regions[a].name << "'s labels cross the workspace outline";
+  }
+}
+
+TEST(RegionLabels, NeverOverlapEachOtherOrTheWorkspaceOutline) {
+  const std::filesystem::path scenarios = std::filesystem::path(FERRY_ASSETS_DIR) / "scenarios";
+  for (const std::filesystem::path& path : {scenarios / "paper_sec5_transitions.yaml", scenarios / "paper_sec5_ltl.yaml",
+                                            std::filesystem::path(FERRY_SOURCE_DIR) / "tests/viz/data/five_regions.yaml"}) {
+    const scenario::Scenario s = scenario::load_scenario(path);
+    const scenario::Trajectory trajectory = testing::synthetic_trajectory(s, 2.0, 0.05);
+    FigureOptions options;
+    expect_labels_apart(s, round_paths_camera(s, options), options.width, options.height, SceneOptions{}.label_height_px, "Fig. 2");
+    std::vector<int> rounds = rounds_in(trajectory);
+    for (int rows = 1; rows <= std::min<int>(2, static_cast<int>(rounds.size())); ++rows) {
+      const SnapshotLayout layout =
+          round_snapshots_layout(s, trajectory, std::vector<int>(rounds.begin(), rounds.begin() + rows), options);
+      expect_labels_apart(s, layout.camera, layout.panel_width, layout.panel_height, layout.label_height_px,
+                          "Fig. 4 with " + std::to_string(rows) + " rows");
+    }
+  }
+}
+
+TEST_F(Figures, SnapshotsOfFiveRegionsForInspection) {
+  const scenario::Scenario s = scenario::load_scenario(std::filesystem::path(FERRY_SOURCE_DIR) / "tests/viz/data/five_regions.yaml");
+  const scenario::Trajectory trajectory = testing::synthetic_trajectory(s, 2.0, 0.05);
+  FigureOptions options;
+  testing::save_for_inspection(render_round_snapshots(s, trajectory, {0, 1}, options), "fig4_five_regions");
+  testing::save_for_inspection(render_round_paths(s, trajectory, 0, options), "fig2_five_regions");
+}
+
+// A cooperative group (issue 19: holders and their object highlighted together): while both agents
+// hold the bar, a ring in the bar's colour on the floor encloses every ellipsoid of the group, and is
+// labelled with it; before the joint grasp there is none. Drawn from a synthetic trajectory whose
+// grasp column gives the bar to both holders (docs/formats.md).
+TEST_F(Figures, CooperativeGroupsAreOutlinedTogether) {
+  const scenario::Scenario s = scenario::load_scenario(std::filesystem::path(FERRY_SOURCE_DIR) / "tests/verify/data/coop_pair.yaml");
+  const scenario::Trajectory trajectory = testing::synthetic_trajectory(s, 2.0, 0.05);
+  const ScenarioScene world(s);
+  const auto group_rings = [&](const scenario::TrajectorySample& sample, DrawScene& scene) {
+    world.add_bodies(scene, sample, SceneOptions{});
+    std::vector<const Polyline*> rings;
+    for (const Polyline& line : scene.polylines)
+      if (colour_distance(to_bytes(line.color), object_color(0)) == 0) rings.push_back(&line);
+    return rings;
+  };
+  DrawScene before;
+  EXPECT_TRUE(group_rings(trajectory.samples.front(), before).empty()) << "a ring before the joint grasp";
+  const auto [begin, end] = round_samples(trajectory, 1);  // the joint transport
+  const scenario::TrajectorySample& carrying = trajectory.samples[(begin + end) / 2];
+  ASSERT_EQ(carrying.grasp, (std::vector<int>{0, 0}));
+  DrawScene scene;
+  const std::vector<const Polyline*> rings = group_rings(carrying, scene);
+  ASSERT_EQ(rings.size(), 1u);
+  const Polyline& ring = *rings[0];
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Vec3& p : ring.points_W) centre += p.head<2>();
+  centre /= static_cast<double>(ring.points_W.size());
+  const double radius = (ring.points_W[0].head<2>() - centre).norm();
+  std::vector<geometry::Ellipsoid> group;
+  for (int i = 0; i < 2; ++i) {
+    const auto agent = s.agents[i].chain->posed_ellipsoids(s.agents[i].chain->link_poses(carrying.q[i]));
+    group.insert(group.end(), agent.begin(), agent.end());
+  }
+  for (const geometry::Ellipsoid& e : group) EXPECT_LE((e.center().head<2>() - centre).norm() + e.max_semi_axis(), radius * 1.001);
+  const bool labelled = std::any_of(scene.labels.begin(), scene.labels.end(), [](const Label& l) { return l.text == "a1+a2 carry bar"; });
+  EXPECT_TRUE(labelled);
+  FigureOptions options;
+  const Image image = render_round_paths(s, trajectory, 1, options);
+  testing::save_for_inspection(image, "fig2_coop_group");
+  testing::save_for_inspection(render_round_snapshots(s, trajectory, {1}, options), "fig4_coop_group");
+}
+
+// Grasp-only rounds: φ and V are undefined, and the empty stretch of their plots says why itself
+// (issue 16), in the note's grey, which no other part of the plot uses.
+TEST_F(Figures, TimeseriesSaysGraspOnlyRoundsHaveNoMotion) {
+  const scenario::Scenario s = scenario::load_scenario(std::filesystem::path(FERRY_SOURCE_DIR) / "tests/viz/data/five_regions.yaml");
+  scenario::Trajectory grasping = testing::synthetic_trajectory(s, 2.0, 0.05);
+  int grasp_round = -1;
+  for (const scenario::RoundRecord& record : grasping.rounds)
+    if (!has_motion(record.actions)) grasp_round = record.index;
+  ASSERT_GE(grasp_round, 0) << "the scenario's rounds have a grasp round";
+  FigureOptions options;
+  const Image without_note = render_timeseries(s, grasping, options);
+  for (scenario::TrajectorySample& sample : grasping.samples)
+    if (sample.round == grasp_round) sample.phi = sample.V = std::numeric_limits<double>::quiet_NaN();
+  const Image with_note = render_timeseries(s, grasping, options);
+  testing::save_for_inspection(with_note, "timeseries_grasp_round");
+  const Color note{0.45, 0.45, 0.45};  // timeseries.cc's colour of notes
+  const auto grey = [&](const Image& image) {
+    int count = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) count += colour_distance(image.pixel(x, y), note) <= 6;
+    return count;
+  };
+  EXPECT_GT(grey(with_note), grey(without_note) + 50);
+}
+
 TEST_F(Figures, EllipsoidSwitchChangesTheBodiesOnly) {
   FigureOptions options;
   options.width = 640;

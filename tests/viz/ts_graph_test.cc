@@ -179,6 +179,30 @@ TEST_F(TsGraph, SmallSystemIsNotAStrip) {
   EXPECT_LT(image.width, 3 * image.height) << image.width << "x" << image.height;
 }
 
+// Cooperative transportation (issue 19): two agents carry one bar between two bays of capacity 2.
+// Fig. 3 labels every plan edge with its round's actions, a joint grasp, transport or release as one
+// action naming both holders.
+TEST_F(TsGraph, JointActionsAreOneLabelledEdgeNamingAllHolders) {
+  ltl::PlanningProblem problem;
+  problem.regions = {"bay_a", "bay_b"};
+  problem.region_capacity = {2, 2};
+  problem.agents = {{"a1", 0, {{}, {}}, ""}, {"a2", 0, {{}, {}}, ""}};
+  problem.objects = {{"bar", 0, {{"bar_a"}, {"bar_b"}}, "G F (bar_a & F bar_b)", 2}};
+  const ltl::Plan plan = ltl::plan(problem);
+  ASSERT_EQ(plan.status, ltl::PlanStatus::kSatisfied) << plan.message;
+  write_file_atomically(folder_ / "coop.dot", ltl::transition_system_dot(problem, &plan));
+  ltl::write_plan_json(folder_ / "coop_plan.json", problem, plan, false);
+  render_transition_system(folder_ / "coop.dot", folder_ / "coop_plan.json", folder_ / "fig3.svg");
+  const std::string svg = read_input_file(folder_ / "fig3.svg", "test", kMaxTextInputBytes);
+  EXPECT_NE(svg.find("a1+a2 grasp bar in bay_a"), std::string::npos) << svg;
+  // The cheapest lasso carries the bar back and forth without releasing it.
+  EXPECT_NE(svg.find("a1+a2 transport bar bay_a-&gt;bay_b"), std::string::npos);
+  EXPECT_NE(svg.find("a1+a2 transport bar bay_b-&gt;bay_a"), std::string::npos);
+  EXPECT_EQ(svg.find("a1 grasp"), std::string::npos);  // never one holder's part alone
+  render_transition_system(folder_ / "coop.dot", folder_ / "coop_plan.json", folder_ / "fig3_coop.png");
+  testing::save_for_inspection(read_image(folder_ / "fig3_coop.png"), "fig3_coop");
+}
+
 // Beyond the drawing limits the plan's neighbourhood is drawn: the scaling family's 5 regions, 3
 // agents and 2 objects (the size issue 16 reports hanging Graphviz) give a bounded figure whose
 // nodes are the plan's states, the successors drawn and one "+N more" node per plan state with
@@ -203,6 +227,7 @@ TEST_F(TsGraph, LargeSystemGetsThePlansNeighbourhood) {
   EXPECT_GT(more_nodes, 0);
   EXPECT_EQ(count(R"(class="node")"), summary.plan_states + summary.successors_drawn + more_nodes);
   EXPECT_NE(svg.find(grouped(plan.ts.reachable) + " states"), std::string::npos);  // the title groups thousands
+  EXPECT_GE(count(R"(>p0: a\d)"), 1) << "the plan's first round is labelled with its actions";
   render_plan_neighbourhood(problem, plan, folder_ / "fig3_neighbourhood.png");
   testing::save_for_inspection(read_image(folder_ / "fig3_neighbourhood.png"), "fig3_neighbourhood");
 }

@@ -148,6 +148,103 @@ int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv:
   return size.width;
 }
 
+namespace {
+
+// The lines of a label block: the first 15 % larger, one pitch of 1.6 cap heights per line.
+double block_line_height(const LabelBlock& block, std::size_t line) { return line == 0 ? block.height_px * 1.15 : block.height_px; }
+double block_pitch(const LabelBlock& block) { return 1.6 * block.height_px; }
+
+cv::Size2d block_size(const LabelBlock& block) {
+  double width = 0;
+  for (std::size_t line = 0; line < block.lines.size(); ++line)
+    width = std::max(width, double(text_size(block.lines[line], block_line_height(block, line)).width));
+  return {width + block.height_px, block_pitch(block) * static_cast<double>(block.lines.size()) + 0.4 * block.height_px};
+}
+
+// The bounding box in pixels of a ball's picture (its horizontal rim, top and bottom); empty when a
+// point is behind the camera.
+cv::Rect2d ball_box(const geometry::Vec3& centre, double radius, const Projector& project) {
+  std::vector<geometry::Vec3> points = {centre + geometry::Vec3(0, 0, radius), centre - geometry::Vec3(0, 0, radius)};
+  for (int k = 0; k < 16; ++k) {
+    const double angle = 2 * M_PI * k / 16;
+    points.push_back(centre + radius * geometry::Vec3(std::cos(angle), std::sin(angle), 0));
+  }
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const geometry::Vec3& point : points) {
+    const Eigen::Vector3d p = project(point);
+    if (p.z() <= 0) return {};
+    x0 = std::min(x0, p.x()), y0 = std::min(y0, p.y()), x1 = std::max(x1, p.x()), y1 = std::max(y1, p.y());
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// Whether the segment a–b passes through `box`.
+bool crosses(const cv::Rect2d& box, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  if (a.z() <= 0 || b.z() <= 0) return false;
+  // Clip the parameter range of a + t (b − a) to the box's four sides (Liang–Barsky).
+  double t0 = 0, t1 = 1;
+  const double d[2] = {b.x() - a.x(), b.y() - a.y()};
+  const double low[2] = {box.x - a.x(), box.y - a.y()}, high[2] = {box.x + box.width - a.x(), box.y + box.height - a.y()};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (d[axis] == 0) {
+      if (low[axis] > 0 || high[axis] < 0) return false;
+      continue;
+    }
+    double enter = low[axis] / d[axis], leave = high[axis] / d[axis];
+    if (enter > leave) std::swap(enter, leave);
+    t0 = std::max(t0, enter), t1 = std::min(t1, leave);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<cv::Rect2d> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture) {
+  std::vector<cv::Rect2d> balls;
+  for (const LabelBlock& block : scene.label_blocks) balls.push_back(ball_box(block.centre_W, block.radius_W, project));
+  std::vector<std::vector<Eigen::Vector3d>> keep_off;
+  for (const Polyline& line : scene.polylines) {
+    if (!line.keeps_labels_off) continue;
+    keep_off.emplace_back();
+    for (const geometry::Vec3& point : line.points_W) keep_off.back().push_back(project(point));
+  }
+  const cv::Rect2d whole(0, 0, picture.width, picture.height);
+  std::vector<cv::Rect2d> placed;
+  for (std::size_t b = 0; b < scene.label_blocks.size(); ++b) {
+    const LabelBlock& block = scene.label_blocks[b];
+    const cv::Size2d size = block_size(block);
+    const cv::Rect2d& ball = balls[b];
+    const double gap = 0.4 * block.height_px;
+    const double left = ball.x - gap - size.width, right = ball.x + ball.width + gap;
+    const double above = ball.y - gap - size.height, below = ball.y + ball.height + gap;
+    const double centre_x = ball.x + ball.width / 2 - size.width / 2, centre_y = ball.y + ball.height / 2 - size.height / 2;
+    const cv::Point2d corners[] = {{centre_x, below}, {centre_x, above}, {right, centre_y}, {left, centre_y},
+                                   {right, below},    {left, below},     {right, above},    {left, above}};
+    cv::Rect2d best;
+    double best_cost = 1e300;
+    for (const cv::Point2d& corner : corners) {
+      const cv::Rect2d box(corner, size);
+      // A hard conflict (another block, an outline that keeps labels off, the picture's edge) weighs
+      // more than any covering of other balls, which weighs the fraction of the box it covers.
+      double cost = (box & whole).area() < box.area() ? 1e3 : 0;
+      for (const cv::Rect2d& other : placed) cost += (box & other).area() > 0 ? 1e3 : 0;
+      for (const std::vector<Eigen::Vector3d>& line : keep_off)
+        for (std::size_t k = 1; k < line.size(); ++k) {
+          if (crosses(box, line[k - 1], line[k])) {
+            cost += 1e3;
+            break;
+          }
+        }
+      for (std::size_t other = 0; other < balls.size(); ++other)
+        if (other != b) cost += (box & balls[other]).area() / box.area();
+      if (cost < best_cost) best_cost = cost, best = box;
+    }
+    placed.push_back(best);
+  }
+  return placed;
+}
+
 void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project) {
   for (const Marker& marker : scene.markers) {
     const Eigen::Vector3d p = project(marker.p_W);
@@ -158,6 +255,15 @@ void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project
     if (p.z() <= 0) continue;
     draw_text(bgr, label.text, {p.x() + label.offset_px.x(), p.y() + label.offset_px.y()}, label.height_px,
               label.color, label.centered);
+  }
+  const std::vector<cv::Rect2d> boxes = place_label_blocks(scene, project, bgr.size());
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    const LabelBlock& block = scene.label_blocks[b];
+    for (std::size_t line = 0; line < block.lines.size(); ++line) {
+      // Centred on the line's middle (draw_text's `centered`).
+      const double middle = boxes[b].y + 0.2 * block.height_px + block_pitch(block) * (static_cast<double>(line) + 0.5);
+      draw_text(bgr, block.lines[line], {boxes[b].x + boxes[b].width / 2, middle}, block_line_height(block, line), block.color, true);
+    }
   }
   const OverlayLayout layout = overlay_layout(scene, bgr.rows);
   const double text_height = layout.text_height;

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "viz/draw_scene.h"
 
@@ -18,6 +19,14 @@ using Projector = std::function<Eigen::Vector3d(const geometry::Vec3&)>;
 
 /// Draws the scene's markers, labels, legend and title onto `bgr`.
 void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project);
+
+/// Where draw_overlay draws each of the scene's label blocks in a picture of `picture` pixels: one
+/// box per block (pixels), in the scene's order. Greedy, block by block: of the candidate places
+/// beside the block's ball (below, above, right, left, then the four corners), the first that overlaps
+/// no box placed before, crosses no polyline that keeps labels off, lies inside the picture and
+/// covers the least of the other balls; when none is free of all three, the one with the fewest
+/// conflicts.
+std::vector<cv::Rect2d> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture);
 
 /// Draws a marker symbol centred at `centre` (pixels).
 void draw_marker(cv::Mat& bgr, const cv::Point2d& centre, MarkerShape shape, double size_px, const Color& color);
