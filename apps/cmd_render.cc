@@ -57,9 +57,10 @@ std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scen
 }
 
 void print_graph_summary(const std::string& output, const viz::TsGraphSummary& summary) {
-  std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
-            << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
-            << " and cycle " << summary.cycle_states << " states marked\n";
+  const auto count = [](int n) { return grouped(static_cast<std::uint64_t>(n)); };
+  std::cout << "wrote " << output << ": " << count(summary.states) << " states (" << count(summary.unreachable_states)
+            << " unreachable), " << count(summary.transitions) << " transitions, plan prefix " << count(summary.prefix_states)
+            << " and cycle " << count(summary.cycle_states) << " states marked\n";
 }
 
 // Fig. 3: the transition system from --dot, or else the scenario's reachable TS, with the plan marked;
@@ -94,9 +95,10 @@ void render_fig3(const RenderArguments& args) {
                     grouped(viz::kMaxDrawnStates) + " states, " + grouped(viz::kMaxDrawnEdges) +
                     " transitions): give --plan PLAN.json (a satisfied plan from `ferry plan`) to draw the plan's neighbourhood");
   const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(problem, plan->plan, output);
-  std::cout << "wrote " << output << ": the plan's neighbourhood, " << n.plan_states << " plan states and " << n.successors_drawn
-            << " of their direct successors (" << n.successors_left_out << " rounds from plan states not drawn); the TS has "
-            << n.reachable << " reachable states and " << n.transitions << " transitions, too many to draw whole\n";
+  std::cout << "wrote " << output << ": the plan's neighbourhood, " << grouped(static_cast<std::uint64_t>(n.plan_states)) << " plan states and "
+            << grouped(static_cast<std::uint64_t>(n.successors_drawn)) << " of their direct successors (" << grouped(n.successors_left_out)
+            << " rounds from plan states not drawn); the TS has " << grouped(n.reachable) << " reachable states and " << grouped(n.transitions)
+            << " transitions, too many to draw whole\n";
 }
 
 int run_render(const RenderArguments& args) {
@@ -147,7 +149,7 @@ int run_render(const RenderArguments& args) {
   }
   if (video) {
     const viz::VideoReport report = video->write();
-    std::cout << "wrote " << args.video << ": " << report.frames << " frames, " << report.duration << " s, codec "
+    std::cout << "wrote " << args.video << ": " << grouped(static_cast<std::uint64_t>(report.frames)) << " frames, " << report.duration << " s, codec "
               << report.codec << "\n";
   }
   return kSuccess;

@@ -228,7 +228,8 @@ SnapshotLayout round_snapshots_layout(const scenario::Scenario& s, const Traject
   require_input(layout.panel_width >= 64 && layout.panel_height >= 64,
                 "fig4: " + grouped(static_cast<std::uint64_t>(rows)) + " rounds do not fit in " + std::to_string(options.width) + "x" +
                     std::to_string(options.height) + " pixels (use a larger --size)");
-  layout.label_height_px = std::max(10.0, layout.panel_height / 28.0);
+  // Scaled with the panel's smaller side: a tall narrow panel (one row) has no room for larger text.
+  layout.label_height_px = std::max(9.0, std::min(layout.panel_width, layout.panel_height) / 30.0);
   const ScenarioScene world(s);
   std::vector<Vec3> framed;
   for (int round : rounds) {
@@ -261,6 +262,7 @@ Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& traj
       SceneOptions look;
       look.ellipsoids = options.ellipsoids;
       look.label_height_px = layout.label_height_px;
+      look.region_services = false;  // too many for its small panels: Fig. 2 and the scenario list them
       world.add_environment(scene, look);
       world.add_bodies(scene, trajectory.samples[k], look);
       add_paths(scene, trace(world, trajectory, begin, k + 1, options.base_paths), false, path_spacing(s, options));

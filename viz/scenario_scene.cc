@@ -111,11 +111,20 @@ std::vector<std::string> ScenarioScene::region_label_lines(int region) const {
   for (const scenario::Agent& agent : scenario_.agents) collect(agent.labels);
   for (const scenario::Object& object : scenario_.objects) collect(object.labels);
   std::vector<std::string> lines = {scenario_.regions[region].name};
-  if (!services.empty()) {
-    std::string text = "{";
-    for (std::size_t s = 0; s < services.size(); ++s) text += (s ? ", " : "") + services[s];
-    lines.push_back(text + "}");
+  if (services.empty()) return lines;
+  // Wrapped after kServicesPerLine characters, so that a long label set stays a compact block.
+  constexpr std::size_t kServicesPerLine = 24;
+  std::string line = "{";
+  for (std::size_t s = 0; s < services.size(); ++s) {
+    if (s > 0 && line.size() + services[s].size() + 2 > kServicesPerLine) {
+      lines.push_back(line + ",");
+      line.clear();
+    } else if (s > 0) {
+      line += ", ";
+    }
+    line += services[s];
   }
+  lines.push_back(line + "}");
   return lines;
 }
 
@@ -142,8 +151,9 @@ void ScenarioScene::add_environment(DrawScene& scene, const SceneOptions& option
     X_WR.scale(ball.radius);
     scene.meshes.push_back({unit_sphere(), X_WR, region_color(static_cast<int>(k)).with_alpha(options.region_opacity)});
     if (!options.region_labels) continue;
-    scene.label_blocks.push_back({ball.center, ball.radius, region_label_lines(static_cast<int>(k)), Color{0.1, 0.1, 0.1},
-                                  options.label_height_px});
+    std::vector<std::string> lines = region_label_lines(static_cast<int>(k));
+    if (!options.region_services) lines.resize(1);
+    scene.label_blocks.push_back({ball.center, ball.radius, lines, Color{0.1, 0.1, 0.1}, options.label_height_px});
   }
 }
 

@@ -21,7 +21,8 @@ Color region_color(int region);
 
 struct SceneOptions {
   bool ellipsoids = false;     ///< bodies as their ellipsoid unions (the paper's collision volumes)
-  bool region_labels = true;   ///< region names and services next to each region
+  bool region_labels = true;   ///< region names (and services) next to each region
+  bool region_services = true; ///< the services under each region's name (region_label_lines)
   double label_height_px = 15;
   double region_opacity = 0.30;
   double body_opacity = 1.0;   ///< < 1 draws the bodies translucent ("ghosts")
@@ -52,8 +53,9 @@ class ScenarioScene {
   geometry::Vec3 end_effector_position(int agent, const Eigen::VectorXd& q) const;
   /// Position of agent i's base (the link moved by its planar base joints) (m).
   geometry::Vec3 base_position(int agent, const Eigen::VectorXd& q) const;
-  /// The text next to region k: its name and, on a second line, the services any agent or object
-  /// has there (Sec. 3's labelling functions L_i, L_Oj), or "" when none.
+  /// The text next to region k: its name and, on the next lines (wrapped after about 24
+  /// characters), the services any agent or object has there (Sec. 3's labelling functions L_i,
+  /// L_Oj) in braces: "{a1_home, charging," / "a2_home}". Only the name when there are none.
   std::vector<std::string> region_label_lines(int region) const;
 
  private:

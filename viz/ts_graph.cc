@@ -4,6 +4,8 @@
 #include <graphviz/gvc.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -254,6 +256,19 @@ StyledGraph style_dot(const std::string& text, const std::string& dot_name, cons
   return {std::move(graph), summary};
 }
 
+// Whether two nodes' boxes overlap in the layout of `g` just made (positions in points, sizes in
+// inches).
+bool nodes_overlap(Agraph_t* g) {
+  std::vector<std::array<double, 4>> boxes;  // centre x, centre y, half width, half height
+  for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node))
+    boxes.push_back({ND_coord(node).x, ND_coord(node).y, ND_width(node) * 36, ND_height(node) * 36});
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size(); ++b)
+      if (std::abs(boxes[a][0] - boxes[b][0]) < boxes[a][2] + boxes[b][2] && std::abs(boxes[a][1] - boxes[b][1]) < boxes[a][3] + boxes[b][3])
+        return true;
+  return false;
+}
+
 // Styles and lays out a DOT graph of TS states under `title` (style_dot) and writes `output`.
 TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, const std::filesystem::path& plan_path,
                           const std::filesystem::path& output, const std::string& title, bool layered) {
@@ -271,17 +286,13 @@ TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, 
   // figure. Large ones are unreadable in a circle and get the layered layout, as does a neighbourhood
   // (the plan read from left to right, successors fanning out).
   const char* engine = !layered && summary.states <= 40 ? "circo" : "dot";
-  if (std::string(engine) == "circo") {
-    // circo places nodes on circles without regard to edge labels, and may put two nodes of a chain of
-    // blocks on top of each other: overlaps are removed, with a margin around every node wide enough
-    // for half the longest edge label (about 0.55 em per character at the edges' 10 pt).
-    std::size_t longest = 0;
-    for (Agnode_t* node = agfstnode(g); node != nullptr; node = agnxtnode(g, node))
-      for (Agedge_t* edge = agfstout(g, node); edge != nullptr; edge = agnxtout(g, edge)) longest = std::max(longest, get(edge, "label").size());
-    set(g, "overlap", "false");
-    set(g, "sep", "+" + std::to_string(10 + static_cast<int>(2.75 * static_cast<double>(longest))));
-  }
   require_input(gvLayout(context.get(), g, engine) == 0, dot_name + ": Graphviz layout failed");
+  // circo places nodes on circles without regard to their widths along a chain of blocks, and may
+  // stack two of them: such a graph is laid out in layers instead.
+  if (std::string(engine) == "circo" && nodes_overlap(g)) {
+    gvFreeLayout(context.get(), g);
+    require_input(gvLayout(context.get(), g, "dot") == 0, dot_name + ": Graphviz layout failed");
+  }
   AtomicOutputPath file(output);
   const int rendered = gvRenderFilename(context.get(), g, format.c_str(), file.temporary().string().c_str());
   gvFreeLayout(context.get(), g);

@@ -148,15 +148,21 @@ TEST_F(Figures, TimeseriesOfASingleBodyShowsTheWorkspaceMargin) {
 // with long label sets, no two label blocks overlap, none crosses the workspace outline, all are
 // inside the picture, and the camera shows the whole workspace.
 void expect_labels_apart(const scenario::Scenario& s, const Camera& camera, int width, int height, double label_height_px,
-                         const std::string& view) {
+                         bool services, const std::string& view) {
   SCOPED_TRACE(s.name + ", " + view);
   const ScenarioScene world(s);
   DrawScene scene;
+  scene.title = "Round 0: a title as long as Fig. 2's, a1 goto dock->shelf_west, a2 goto bench_se->shelf_east";
   SceneOptions look;
   look.label_height_px = label_height_px;
+  look.region_services = services;
   world.add_environment(scene, look);
   const internal::Projector project = [&](const Vec3& p) { return camera.project(p, width, height); };
-  const std::vector<cv::Rect2d> boxes = internal::place_label_blocks(scene, project, {width, height});
+  std::vector<cv::Rect2d> boxes;
+  for (const internal::PlacedLabelBlock& placed : internal::place_label_blocks(scene, project, {width, height})) {
+    boxes.push_back(placed.box);
+    EXPECT_GE(placed.height_px, std::min(8.0, label_height_px));
+  }
   ASSERT_EQ(boxes.size(), s.regions.size());
   const cv::Rect2d picture(0, 0, width, height);
   for (std::size_t a = 0; a < boxes.size(); ++a) {
@@ -182,12 +188,12 @@ TEST(RegionLabels, NeverOverlapEachOtherOrTheWorkspaceOutline) {
     const scenario::Scenario s = scenario::load_scenario(path);
     const scenario::Trajectory trajectory = testing::synthetic_trajectory(s, 2.0, 0.05);
     FigureOptions options;
-    expect_labels_apart(s, round_paths_camera(s, options), options.width, options.height, SceneOptions{}.label_height_px, "Fig. 2");
+    expect_labels_apart(s, round_paths_camera(s, options), options.width, options.height, SceneOptions{}.label_height_px, true, "Fig. 2");
     std::vector<int> rounds = rounds_in(trajectory);
     for (int rows = 1; rows <= std::min<int>(2, static_cast<int>(rounds.size())); ++rows) {
       const SnapshotLayout layout =
           round_snapshots_layout(s, trajectory, std::vector<int>(rounds.begin(), rounds.begin() + rows), options);
-      expect_labels_apart(s, layout.camera, layout.panel_width, layout.panel_height, layout.label_height_px,
+      expect_labels_apart(s, layout.camera, layout.panel_width, layout.panel_height, layout.label_height_px, false,
                           "Fig. 4 with " + std::to_string(rows) + " rows");
     }
   }
@@ -258,11 +264,15 @@ TEST_F(Figures, TimeseriesSaysGraspOnlyRoundsHaveNoMotion) {
     if (sample.round == grasp_round) sample.phi = sample.V = std::numeric_limits<double>::quiet_NaN();
   const Image with_note = render_timeseries(s, grasping, options);
   testing::save_for_inspection(with_note, "timeseries_grasp_round");
-  const Color note{0.45, 0.45, 0.45};  // timeseries.cc's colour of notes
+  // The note is mid grey, anti-aliased over the band: pixels of nearly equal channels between dark
+  // text and the light band, which the blue and purple curves it replaces are not.
   const auto grey = [&](const Image& image) {
     int count = 0;
     for (int y = 0; y < image.height; ++y)
-      for (int x = 0; x < image.width; ++x) count += colour_distance(image.pixel(x, y), note) <= 6;
+      for (int x = 0; x < image.width; ++x) {
+        const auto p = image.pixel(x, y);
+        count += std::abs(p[0] - p[1]) <= 10 && std::abs(p[1] - p[2]) <= 10 && p[0] >= 80 && p[0] <= 210;
+      }
     return count;
   };
   EXPECT_GT(grey(with_note), grey(without_note) + 50);

@@ -194,10 +194,10 @@ TEST_F(TsGraph, JointActionsAreOneLabelledEdgeNamingAllHolders) {
   ltl::write_plan_json(folder_ / "coop_plan.json", problem, plan, false);
   render_transition_system(folder_ / "coop.dot", folder_ / "coop_plan.json", folder_ / "fig3.svg");
   const std::string svg = read_input_file(folder_ / "fig3.svg", "test", kMaxTextInputBytes);
-  EXPECT_NE(svg.find("a1+a2 grasp bar in bay_a"), std::string::npos) << svg;
-  // The cheapest lasso carries the bar back and forth without releasing it.
-  EXPECT_NE(svg.find("a1+a2 transport bar bay_a-&gt;bay_b"), std::string::npos);
-  EXPECT_NE(svg.find("a1+a2 transport bar bay_b-&gt;bay_a"), std::string::npos);
+  EXPECT_NE(svg.find("p0: a1+a2 grasp bar in bay_a"), std::string::npos);
+  // The cheapest lasso carries the bar back and forth without releasing it ("->" as SVG escapes it).
+  EXPECT_NE(svg.find("s0: a1+a2 transport bar bay_a&#45;&gt;bay_b"), std::string::npos);
+  EXPECT_NE(svg.find("s1: a1+a2 transport bar bay_b&#45;&gt;bay_a"), std::string::npos);
   EXPECT_EQ(svg.find("a1 grasp"), std::string::npos);  // never one holder's part alone
   render_transition_system(folder_ / "coop.dot", folder_ / "coop_plan.json", folder_ / "fig3_coop.png");
   testing::save_for_inspection(read_image(folder_ / "fig3_coop.png"), "fig3_coop");

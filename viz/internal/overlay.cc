@@ -150,15 +150,16 @@ int draw_legend(cv::Mat& bgr, const std::vector<LegendEntry>& entries, const cv:
 
 namespace {
 
-// The lines of a label block: the first 15 % larger, one pitch of 1.6 cap heights per line.
-double block_line_height(const LabelBlock& block, std::size_t line) { return line == 0 ? block.height_px * 1.15 : block.height_px; }
-double block_pitch(const LabelBlock& block) { return 1.6 * block.height_px; }
+// The lines of a label block with cap height `height` (the block's own, or smaller where it has no
+// room): the first 15 % larger, one pitch of 1.6 cap heights per line.
+double block_line_height(double height, std::size_t line) { return line == 0 ? height * 1.15 : height; }
+double block_pitch(double height) { return 1.6 * height; }
 
-cv::Size2d block_size(const LabelBlock& block) {
+cv::Size2d block_size(const LabelBlock& block, double height) {
   double width = 0;
   for (std::size_t line = 0; line < block.lines.size(); ++line)
-    width = std::max(width, double(text_size(block.lines[line], block_line_height(block, line)).width));
-  return {width + block.height_px, block_pitch(block) * static_cast<double>(block.lines.size()) + 0.4 * block.height_px};
+    width = std::max(width, double(text_size(block.lines[line], block_line_height(height, line)).width));
+  return {width + height, block_pitch(height) * static_cast<double>(block.lines.size()) + 0.4 * height};
 }
 
 // The bounding box in pixels of a ball's picture (its horizontal rim, top and bottom); empty when a
@@ -200,7 +201,7 @@ bool crosses(const cv::Rect2d& box, const Eigen::Vector3d& a, const Eigen::Vecto
 
 }  // namespace
 
-std::vector<cv::Rect2d> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture) {
+std::vector<PlacedLabelBlock> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture) {
   std::vector<cv::Rect2d> balls;
   for (const LabelBlock& block : scene.label_blocks) balls.push_back(ball_box(block.centre_W, block.radius_W, project));
   std::vector<std::vector<Eigen::Vector3d>> keep_off;
@@ -210,38 +211,109 @@ std::vector<cv::Rect2d> place_label_blocks(const DrawScene& scene, const Project
     for (const geometry::Vec3& point : line.points_W) keep_off.back().push_back(project(point));
   }
   const cv::Rect2d whole(0, 0, picture.width, picture.height);
-  std::vector<cv::Rect2d> placed;
-  for (std::size_t b = 0; b < scene.label_blocks.size(); ++b) {
-    const LabelBlock& block = scene.label_blocks[b];
-    const cv::Size2d size = block_size(block);
-    const cv::Rect2d& ball = balls[b];
-    const double gap = 0.4 * block.height_px;
-    const double left = ball.x - gap - size.width, right = ball.x + ball.width + gap;
-    const double above = ball.y - gap - size.height, below = ball.y + ball.height + gap;
-    const double centre_x = ball.x + ball.width / 2 - size.width / 2, centre_y = ball.y + ball.height / 2 - size.height / 2;
-    const cv::Point2d corners[] = {{centre_x, below}, {centre_x, above}, {right, centre_y}, {left, centre_y},
-                                   {right, below},    {left, below},     {right, above},    {left, above}};
-    cv::Rect2d best;
-    double best_cost = 1e300;
-    for (const cv::Point2d& corner : corners) {
-      const cv::Rect2d box(corner, size);
-      // A hard conflict (another block, an outline that keeps labels off, the picture's edge) weighs
-      // more than any covering of other balls, which weighs the fraction of the box it covers.
-      double cost = (box & whole).area() < box.area() ? 1e3 : 0;
-      for (const cv::Rect2d& other : placed) cost += (box & other).area() > 0 ? 1e3 : 0;
-      for (const std::vector<Eigen::Vector3d>& line : keep_off)
-        for (std::size_t k = 1; k < line.size(); ++k) {
-          if (crosses(box, line[k - 1], line[k])) {
-            cost += 1e3;
-            break;
-          }
-        }
-      for (std::size_t other = 0; other < balls.size(); ++other)
-        if (other != b) cost += (box & balls[other]).area() / box.area();
-      if (cost < best_cost) best_cost = cost, best = box;
-    }
-    placed.push_back(best);
+  // The title and the legend (draw_overlay's layout) are in place before any label.
+  std::vector<PlacedLabelBlock> placed;
+  const OverlayLayout layout = overlay_layout(scene, picture.height);
+  if (layout.title_bottom > 0) {
+    const double title_width = text_size(scene.title, title_height(layout.text_height), true).width;
+    placed.push_back({cv::Rect2d(0, 0, std::min<double>(picture.width, title_width + 2.0 * layout.margin), layout.title_bottom), 0});
   }
+  if (layout.legend.width > 0)
+    placed.push_back({cv::Rect2d(picture.width - layout.margin - layout.legend.width, layout.margin, layout.legend.width, layout.legend.height), 0});
+  const std::size_t obstacles = placed.size();
+  // A hard conflict (another block, an outline that keeps labels off, the picture's edge) weighs more
+  // than any covering of other balls, which weighs ten times the fraction of the box it covers.
+  constexpr double kHard = 1e3;
+  const auto cost_of = [&](const cv::Rect2d& box, std::size_t own) {
+    double cost = (box & whole).area() < box.area() ? kHard : 0;
+    for (const PlacedLabelBlock& other : placed) cost += (box & other.box).area() > 0 ? kHard : 0;
+    for (const std::vector<Eigen::Vector3d>& line : keep_off)
+      for (std::size_t k = 1; k < line.size(); ++k) {
+        if (crosses(box, line[k - 1], line[k])) {
+          cost += kHard;
+          break;
+        }
+      }
+    for (std::size_t other = 0; other < balls.size(); ++other)
+      if (other != own) cost += 10 * (box & balls[other]).area() / box.area();
+    return cost;
+  };
+  // The best place of block b given the boxes in `placed`.
+  const auto centre_of = [](const cv::Rect2d& r) { return cv::Point2d(r.x + r.width / 2, r.y + r.height / 2); };
+  const auto best_place = [&](std::size_t b) {
+    const LabelBlock& block = scene.label_blocks[b];
+    const cv::Rect2d& ball = balls[b];
+    const cv::Point2d ball_centre = centre_of(ball);
+    PlacedLabelBlock best{{}, block.height_px};
+    double best_cost = 1e300;
+    // At the block's own text height, else smaller (down to 60 %, never below 8 px) while no place
+    // is free of hard conflicts and clear of the other balls; the best of all those sizes is kept.
+    for (const double scale : {1.0, 0.85, 0.72, 0.6}) {
+      const double height = block.height_px * scale;
+      if (scale < 1 && height < 8) break;
+      const cv::Size2d size = block_size(block, height);
+      const double gap = 0.4 * height;
+      // 16 directions from the ball, starting straight below and alternating sides; in each, the box
+      // just clear of the ball's picture, and once more half its height farther out.
+      for (int k = 0; k < 16; ++k) {
+        const double angle = M_PI / 2 + (k % 2 == 0 ? 1 : -1) * M_PI / 8 * ((k + 1) / 2);
+        const cv::Point2d u(std::cos(angle), std::sin(angle));
+        const double reach_x = std::abs(u.x) > 1e-9 ? (ball.width / 2 + size.width / 2 + gap) / std::abs(u.x) : 1e300;
+        const double reach_y = std::abs(u.y) > 1e-9 ? (ball.height / 2 + size.height / 2 + gap) / std::abs(u.y) : 1e300;
+        const double reach = std::min(reach_x, reach_y);
+        for (const double extra : {0.0, 0.5 * size.height}) {
+          const cv::Point2d centre = ball_centre + (reach + extra) * u;
+          const cv::Rect2d box(centre.x - size.width / 2, centre.y - size.height / 2, size.width, size.height);
+          // A label read as another region's (nearer that region's centre) costs as much as covering
+          // half of another region; the tiny last term prefers the nearer places, then the earlier ones.
+          double cost = cost_of(box, b);
+          const double own = cv::norm(centre - ball_centre);
+          for (std::size_t other = 0; other < balls.size(); ++other)
+            if (other != b && cv::norm(centre - centre_of(balls[other])) < own) cost += 5;
+          cost += 1e-4 * (reach + extra) / height + 1e-6 * k;
+          if (cost < best_cost) best_cost = cost, best = {box, height};
+        }
+      }
+      if (best_cost < 1) break;  // nothing hard, and at most a tenth of another ball covered
+    }
+    return best;
+  };
+  // How many of a block's places at its own height are free of hard conflicts with no label placed.
+  const auto cost_of_alone = [&](std::size_t b) {
+    const LabelBlock& block = scene.label_blocks[b];
+    const cv::Size2d size = block_size(block, block.height_px);
+    const cv::Point2d ball_centre = centre_of(balls[b]);
+    double free_places = 0;
+    for (int k = 0; k < 16; ++k) {
+      const double angle = 2 * M_PI * k / 16;
+      const cv::Point2d u(std::cos(angle), std::sin(angle));
+      const double reach = std::min(std::abs(u.x) > 1e-9 ? (balls[b].width / 2 + size.width / 2) / std::abs(u.x) : 1e300,
+                                    std::abs(u.y) > 1e-9 ? (balls[b].height / 2 + size.height / 2) / std::abs(u.y) : 1e300);
+      const cv::Point2d centre = ball_centre + reach * u;
+      free_places += cost_of(cv::Rect2d(centre.x - size.width / 2, centre.y - size.height / 2, size.width, size.height), b) < kHard;
+    }
+    return free_places;
+  };
+  // Greedy, the blocks with the least room first (the fewest places free of hard conflicts when no
+  // other label is there yet: near the outline or the picture's edge), then a few passes that move
+  // each block to its best place given all the others.
+  const std::size_t n = scene.label_blocks.size();
+  std::vector<std::size_t> order(n);
+  std::vector<double> room(n, 0);
+  for (std::size_t b = 0; b < n; ++b) {
+    order[b] = b;
+    room[b] = cost_of_alone(b);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return room[x] < room[y]; });
+  placed.resize(obstacles + n, PlacedLabelBlock{cv::Rect2d(-1e9, -1e9, 0, 0), 0});
+  for (const std::size_t b : order) placed[obstacles + b] = best_place(b);
+  for (int pass = 0; pass < 3; ++pass) {
+    for (const std::size_t b : order) {
+      placed[obstacles + b].box = cv::Rect2d(-1e9, -1e9, 0, 0);  // out of the way while its own place is chosen
+      placed[obstacles + b] = best_place(b);
+    }
+  }
+  placed.erase(placed.begin(), placed.begin() + static_cast<std::ptrdiff_t>(obstacles));
   return placed;
 }
 
@@ -256,13 +328,15 @@ void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project
     draw_text(bgr, label.text, {p.x() + label.offset_px.x(), p.y() + label.offset_px.y()}, label.height_px,
               label.color, label.centered);
   }
-  const std::vector<cv::Rect2d> boxes = place_label_blocks(scene, project, bgr.size());
-  for (std::size_t b = 0; b < boxes.size(); ++b) {
+  const std::vector<PlacedLabelBlock> placed = place_label_blocks(scene, project, bgr.size());
+  for (std::size_t b = 0; b < placed.size(); ++b) {
     const LabelBlock& block = scene.label_blocks[b];
+    const cv::Rect2d& box = placed[b].box;
+    const double height = placed[b].height_px;
     for (std::size_t line = 0; line < block.lines.size(); ++line) {
       // Centred on the line's middle (draw_text's `centered`).
-      const double middle = boxes[b].y + 0.2 * block.height_px + block_pitch(block) * (static_cast<double>(line) + 0.5);
-      draw_text(bgr, block.lines[line], {boxes[b].x + boxes[b].width / 2, middle}, block_line_height(block, line), block.color, true);
+      const double middle = box.y + 0.2 * height + block_pitch(height) * (static_cast<double>(line) + 0.5);
+      draw_text(bgr, block.lines[line], {box.x + box.width / 2, middle}, block_line_height(height, line), block.color, true);
     }
   }
   const OverlayLayout layout = overlay_layout(scene, bgr.rows);

@@ -20,13 +20,20 @@ using Projector = std::function<Eigen::Vector3d(const geometry::Vec3&)>;
 /// Draws the scene's markers, labels, legend and title onto `bgr`.
 void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project);
 
-/// Where draw_overlay draws each of the scene's label blocks in a picture of `picture` pixels: one
-/// box per block (pixels), in the scene's order. Greedy, block by block: of the candidate places
-/// beside the block's ball (below, above, right, left, then the four corners), the first that overlaps
-/// no box placed before, crosses no polyline that keeps labels off, lies inside the picture and
-/// covers the least of the other balls; when none is free of all three, the one with the fewest
-/// conflicts.
-std::vector<cv::Rect2d> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture);
+/// Where draw_overlay draws one of the scene's label blocks: its box (pixels) and cap height.
+struct PlacedLabelBlock {
+  cv::Rect2d box;
+  double height_px = 0;
+};
+/// Where draw_overlay draws each of the scene's label blocks in a picture of `picture` pixels, in the
+/// scene's order. Greedy, block by block, then three passes that move each block to its best place
+/// given all the others: of the candidate places beside the block's ball (in 16
+/// directions, from straight below, just clear of the ball's picture or a little farther), the one
+/// that overlaps no block placed before, crosses no polyline that keeps labels off, lies inside the
+/// picture, covers the least of the other balls, is nearer its own ball than any other, and is
+/// nearest; when no place is free of the first three conflicts and clear of the other balls, the same
+/// at 85 %, 72 % and 60 % of the text height (not below 8 px), keeping the best place of all.
+std::vector<PlacedLabelBlock> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture);
 
 /// Draws a marker symbol centred at `centre` (pixels).
 void draw_marker(cv::Mat& bgr, const cv::Point2d& centre, MarkerShape shape, double size_px, const Color& color);
