@@ -31,18 +31,22 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // The figure stage's progress lines: one per figure, "figure 3 of 9: fig2_round1.png in 1.2 s, ETA
-// 10 s" (the ETA from the mean time per figure so far), and the video's frames.
+// 10 s" (the still figures left at the mean time per still figure so far; the video, last, takes
+// longer and has its own ETA from its frames), and the video's frames.
 class FigureProgress {
  public:
-  FigureProgress(const Progress& say, int total) : say_(say), total_(total), start_(Clock::now()) {}
+  FigureProgress(const Progress& say, int total, bool video) : say_(say), total_(total), video_(video), start_(Clock::now()) {}
   void started() { item_start_ = Clock::now(); }
   void finished(const std::string& what) {
     ++done_;
     if (!say_) return;
     const double elapsed = seconds_since(start_);
+    const int stills_left = total_ - done_ - (video_ ? 1 : 0);
+    std::string eta;
+    if (stills_left > 0) eta = ", " + pipeline::eta_text(elapsed / done_ * stills_left) + (video_ ? " and then the video" : "");
+    else if (done_ < total_) eta = ", the video next";
     say_("figure " + std::to_string(done_) + " of " + std::to_string(total_) + ": " + what + " in " +
-         pipeline::fixed(seconds_since(item_start_), 1) + " s" +
-         (done_ < total_ ? ", " + pipeline::eta_text(elapsed / done_ * (total_ - done_)) : ""));
+         pipeline::fixed(seconds_since(item_start_), 1) + " s" + eta);
   }
   // About ten lines over a video: "video: frame 270 of 900, ETA 8 s".
   void frame(int done, int frames) {
@@ -55,6 +59,7 @@ class FigureProgress {
  private:
   const Progress& say_;
   int total_, done_ = 0;
+  bool video_;  ///< the last item is the video
   Clock::time_point start_, item_start_;
 };
 
@@ -85,7 +90,7 @@ class VizFigures : public pipeline::FigureDrawer {
     // Fig. 3, a Fig. 2 per motion round, Fig. 4, the time series and the video.
     const bool drawn_from_trajectory = !trajectory.samples.empty();
     const int total = run.planned.from_plan + (drawn_from_trajectory ? static_cast<int>(motion_rounds.size()) + !motion_rounds.empty() + 1 + video_ : 0);
-    FigureProgress progress(say, total);
+    FigureProgress progress(say, total, drawn_from_trajectory && video_);
     if (run.planned.from_plan) draw_transition_system(figures, progress, run.planned, ts_dot, out);
     if (!drawn_from_trajectory) return figures;
     try {
