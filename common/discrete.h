@@ -95,7 +95,8 @@ Round round_between(const DiscreteState& from, const DiscreteState& to);
 /// One action in words: "goto pi2->pi1", "transport o1 pi1->pi2", "grasp o1 in pi3", "idle in pi1".
 std::string describe_action(const DiscreteNames& names, const Action& action);
 /// A round in words: "a1 transport o1 pi1->pi2, a2 goto pi2->pi1" (idle agents left out; "(all
-/// idle)" when nobody acts).
+/// idle)" when nobody acts); a joint action of an object's carriers once, naming all its holders:
+/// "a1+a2 grasp bar in pi1".
 std::string describe_round(const DiscreteNames& names, const Round& round);
 
 }  // namespace ferry

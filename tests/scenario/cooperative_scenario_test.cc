@@ -124,7 +124,7 @@ TEST_F(Cooperative, ExplicitRoundsFollowTheJointRules) {
                                                              "  - {a1: {transport: bar, to: bay_b}, a2: {transport: bar, to: bay_b}}\n"
                                                              "  - {a1: {release: bar}, a2: {release: bar}}\n")));
   ASSERT_EQ(s.rounds.size(), 3u);
-  EXPECT_EQ(describe_round(s.names(), s.rounds[1]), "a1 transport bar bay_a->bay_b, a2 transport bar bay_a->bay_b");
+  EXPECT_EQ(describe_round(s.names(), s.rounds[1]), "a1+a2 transport bar bay_a->bay_b");
   expect_rejected(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}}\n"),
                   {"rounds[0]", "bar takes 2 carriers, 1 grasp it in this round"});
   expect_rejected(edit("grasped: {}", "grasped: {a1: bar, a2: bar}\nrounds:\n  - {a1: {transport: bar, to: bay_b}}\n"),
