@@ -66,14 +66,15 @@ void BM_CampaignOverheadPerInstance(benchmark::State& state) {
     ferry::campaign::run_local(campaign, options, runner);
   }
   // items_per_second: instances per second; its inverse is the overhead per instance.
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(campaign.instances.size()));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(campaign.instance_count));
   fs::remove_all(dir);
 }
 BENCHMARK(BM_CampaignOverheadPerInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The campaign process's memory against the campaign's size (issue: no growth with campaign size):
-// the resident set it gains by expanding the spec and running every instance (with a runner that
-// does no work, so the workers' own memory is not in it), per instance.
+// the resident set it gains by loading the spec (which makes, validates and drops every instance)
+// and running every instance (with a runner that does no work, so the workers' own memory is not in
+// it). Flat across 200, 2,000 and 20,000 instances when the campaign holds nothing per instance.
 void BM_CampaignMemoryPerInstance(benchmark::State& state) {
   const int instances = static_cast<int>(state.range(0));
   const fs::path dir = make_scratch_spec(state, instances);
@@ -97,6 +98,6 @@ void BM_CampaignMemoryPerInstance(benchmark::State& state) {
   state.counters["bytes_per_instance"] = growth / instances;
   fs::remove_all(dir);
 }
-BENCHMARK(BM_CampaignMemoryPerInstance)->Arg(200)->Arg(2000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_CampaignMemoryPerInstance)->Arg(200)->Arg(2000)->Arg(20000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <iostream>
 #include <map>
 
@@ -40,21 +39,27 @@ std::string repro_command(const Spec& spec, const Instance& instance, const fs::
 
 std::string shard_name(const ExecuteOptions& options) { return std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count); }
 
-std::vector<const Instance*> shard_instances(const Campaign& campaign, int shard_index, int shard_count) {
-  std::vector<const Instance*> mine;
-  for (const Instance& instance : campaign.instances)
-    if (instance.index % shard_count == shard_index - 1) mine.push_back(&instance);
-  return mine;
+int shard_size(const Campaign& campaign, int shard_index, int shard_count) {
+  const int first = shard_index - 1;
+  return first < campaign.instance_count ? (campaign.instance_count - 1 - first) / shard_count + 1 : 0;
 }
 
-PendingInstances pending_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options) {
-  PendingInstances pending;
-  const std::vector<const Instance*> shard = shard_instances(campaign, options.shard_index, options.shard_count);
-  for (const Instance* instance : shard)
-    if (!folder.finished().count(instance->index)) pending.queue.push_back(instance);
-  pending.mine = static_cast<int>(shard.size());
-  pending.skipped = pending.mine - static_cast<int>(pending.queue.size());
-  return pending;
+PendingInstances::PendingInstances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options)
+    : folder_(folder), campaign_(campaign), step_(options.shard_count), next_(options.shard_index - 1),
+      mine_(shard_size(campaign, options.shard_index, options.shard_count)) {
+  for (int index = next_; index < campaign.instance_count; index += step_) skipped_ += folder.finished(index);
+  skip_finished();
+}
+
+void PendingInstances::skip_finished() {
+  while (next_ < campaign_.instance_count && folder_.finished(next_)) next_ += step_;
+}
+
+Instance PendingInstances::pop() {
+  const int index = next_;
+  next_ += step_;
+  skip_finished();
+  return campaign_.instance(index);
 }
 
 InstanceTask prepare_instance(const CampaignFolder& folder, const Spec& spec, const Instance& instance) {
@@ -74,7 +79,7 @@ InstanceTask prepare_instance(const CampaignFolder& folder, const Spec& spec, co
   return {folder.scenario_file(instance), work / "run", spec.cycles, spec.figures};
 }
 
-void record_instance(CampaignFolder& folder, const Spec& spec, const Instance& instance, InstanceResult result) {
+InstanceResult record_instance(CampaignFolder& folder, const Spec& spec, const Instance& instance, InstanceResult result) {
   result.id = instance.id;
   result.index = instance.index;
   result.seed = instance.seed;
@@ -95,17 +100,21 @@ void record_instance(CampaignFolder& folder, const Spec& spec, const Instance& i
     require_input(!error, kept.string() + ": cannot keep the instance's folder (" + error.message() + ")");
   }
   folder.append(result);
+  return result;
 }
 
 CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options) {
+  // The records come back from results.jsonl (the folder keeps none in memory); an instance listed
+  // twice is reported by its last line.
+  std::map<int, InstanceResult> by_index;
+  for (InstanceResult& r : folder.results()) by_index[r.index] = std::move(r);
   std::vector<InstanceResult> results;
   CampaignCounts counts;
-  for (const Instance* instance : shard_instances(campaign, options.shard_index, options.shard_count)) {
-    ++counts.total;
-    const auto it = folder.finished().find(instance->index);
-    if (it == folder.finished().end()) continue;
-    results.push_back(it->second);
-    switch (it->second.status) {
+  counts.total = shard_size(campaign, options.shard_index, options.shard_count);
+  for (auto& [index, result] : by_index) {
+    if (index % options.shard_count != options.shard_index - 1) continue;
+    results.push_back(std::move(result));
+    switch (results.back().status) {
       case InstanceStatus::kPass: ++counts.pass; break;
       case InstanceStatus::kFail: ++counts.fail; break;
       case InstanceStatus::kUnsatisfiable: ++counts.unsatisfiable; break;
@@ -121,25 +130,26 @@ CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign,
 CampaignCounts run_local(const Campaign& campaign, const ExecuteOptions& options, const InstanceRunner& runner) {
   require_input(options.jobs >= 1 && options.jobs <= 1024, "-j: must be from 1 to 1024 (got " + std::to_string(options.jobs) + ")");
   CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
-  PendingInstances pending = pending_instances(folder, campaign, options);
+  PendingInstances pending(folder, campaign, options);
   {
-    Progress progress(pending.mine, pending.skipped, options.quiet);
+    Progress progress(pending.mine(), pending.skipped(), options.quiet);
     WorkerPool pool(runner, campaign.spec.limits);
-    while (!pending.queue.empty() || pool.running() > 0) {
-      while (!pending.queue.empty() && pool.running() < options.jobs) {
-        const Instance* instance = pending.queue.front();
-        pending.queue.pop_front();
-        const InstanceTask task = prepare_instance(folder, campaign.spec, *instance);
-        pool.start(instance->index, task, folder.work_dir(*instance) / "worker.log");
+    std::map<int, Instance> running;  // the instances the workers run, by index: at most -j of them
+    while (!pending.empty() || pool.running() > 0) {
+      while (!pending.empty() && pool.running() < options.jobs) {
+        Instance instance = pending.pop();
+        const InstanceTask task = prepare_instance(folder, campaign.spec, instance);
+        pool.start(instance.index, task, folder.work_dir(instance) / "worker.log");
+        running.emplace(instance.index, std::move(instance));
       }
       const auto [index, result] = pool.wait_one();
-      const Instance& instance = campaign.instances[static_cast<std::size_t>(index)];
-      record_instance(folder, campaign.spec, instance, result);
-      progress.instance_done(folder.finished().at(index));
+      const auto it = running.find(index);
+      progress.instance_done(record_instance(folder, campaign.spec, it->second, result));
+      running.erase(it);
     }
   }
   CampaignCounts counts = finish_campaign(folder, campaign, options);
-  counts.skipped = pending.skipped;
+  counts.skipped = pending.skipped();
   return counts;
 }
 
@@ -170,8 +180,8 @@ CampaignCounts merge_folders(const std::vector<fs::path>& folders, const Execute
   CampaignFolder out(options.output_dir, campaign, shard_name(whole), options.force);
   for (std::size_t f = 0; f < infos.size(); ++f) {
     for (const InstanceResult& r : infos[f].results) {
-      if (out.finished().count(r.index)) continue;
-      const Instance& instance = campaign.instances[static_cast<std::size_t>(r.index)];
+      if (out.finished(r.index)) continue;
+      const Instance instance = campaign.instance(r.index);
       write_file_atomically(out.scenario_file(instance), instance.scenario_yaml);
       // The instance's kept folder (a failure, or a pass with keep: everything) comes along.
       for (bool failed : {true, false}) {
@@ -185,8 +195,8 @@ CampaignCounts merge_folders(const std::vector<fs::path>& folders, const Execute
       out.append(r);
     }
   }
-  for (const Instance& instance : campaign.instances)
-    if (!out.finished().count(instance.index)) missing.push_back(instance.id);
+  for (int index = 0; index < campaign.instance_count; ++index)
+    if (!out.finished(index)) missing.push_back(campaign.instance_id(index));
   return finish_campaign(out, campaign, whole);
 }
 

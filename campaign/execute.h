@@ -2,7 +2,6 @@
 // Running a campaign's instances: locally with -j N worker processes, a deterministic shard of them
 // (--shard I/N), or handed out by MPI rank 0 (campaign/mpi.h). Whatever the way, each instance's
 // record depends only on the spec: results are stored in any order and reported by instance.
-#include <deque>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -31,8 +30,8 @@ struct CampaignCounts {
 
 /// "I/N" of the options.
 std::string shard_name(const ExecuteOptions& options);
-/// The instances of shard I of N, in index order.
-std::vector<const Instance*> shard_instances(const Campaign& campaign, int shard_index, int shard_count);
+/// How many instances shard I of N has (instances i with i mod N = I − 1).
+int shard_size(const Campaign& campaign, int shard_index, int shard_count);
 
 /// Runs what `folder` has not finished of this shard with `options.jobs` workers, then writes the
 /// reports. Throws InputError on bad input (before any instance runs).
@@ -47,19 +46,30 @@ CampaignCounts merge_folders(const std::vector<std::filesystem::path>& folders, 
 
 // The steps every way of running shares (local and MPI).
 
-/// The instances of this shard that `folder` has not finished (in order): the work of a run, which
-/// skips what an earlier run of the same campaign recorded.
-struct PendingInstances {
-  std::deque<const Instance*> queue;
-  int mine = 0;     ///< instances of this shard
-  int skipped = 0;  ///< of those, finished by an earlier run
+/// The instances of this shard that `folder` has not finished, in index order: the work of a run,
+/// which skips what an earlier run of the same campaign recorded. A cursor over the indices, so
+/// that nothing per instance is held.
+class PendingInstances {
+ public:
+  PendingInstances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options);
+  bool empty() const { return next_ >= campaign_.instance_count; }
+  /// The next unfinished instance, made from the spec; requires !empty().
+  Instance pop();
+  int mine() const { return mine_; }        ///< instances of this shard
+  int skipped() const { return skipped_; }  ///< of those, finished by an earlier run
+
+ private:
+  void skip_finished();
+  const CampaignFolder& folder_;
+  const Campaign& campaign_;
+  int step_, next_, mine_, skipped_ = 0;
 };
-PendingInstances pending_instances(const CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options);
 /// Writes the instance's scenario file, clears what an interrupted attempt left and returns the task.
 InstanceTask prepare_instance(const CampaignFolder& folder, const Spec& spec, const Instance& instance);
 /// Keeps, moves or removes the instance's working folder as the spec's `keep` says, then appends
-/// the record to the folder's results.
-void record_instance(CampaignFolder& folder, const Spec& spec, const Instance& instance, InstanceResult result);
+/// the record (the runner's fields completed with the instance's) to the folder's results and
+/// returns it.
+InstanceResult record_instance(CampaignFolder& folder, const Spec& spec, const Instance& instance, InstanceResult result);
 /// The reports of the folder (campaign.csv, campaign.json, summary.md, plots) and its counts.
 CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options);
 

@@ -62,7 +62,7 @@ std::vector<InstanceResult> read_results(const fs::path& path, std::uintmax_t& c
 
 CampaignFolder::CampaignFolder(fs::path target, const Campaign& campaign, const std::string& shard, bool force)
     : spec_path_(campaign.spec.source.string()), name_(campaign.spec.name), fingerprint_(campaign.fingerprint), shard_(shard),
-      instances_(static_cast<int>(campaign.instances.size())) {
+      instances_(campaign.instance_count), finished_(static_cast<std::size_t>(campaign.instance_count), false) {
   const std::string shown = target.string();
   target = fs::absolute(target).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
@@ -131,10 +131,11 @@ CampaignFolder::CampaignFolder(fs::path target, const Campaign& campaign, const 
 
     std::uintmax_t complete_bytes = 0;
     const fs::path results = root_ / kResultsName;
-    for (InstanceResult& r : read_results(results, complete_bytes)) {
-      require_input(r.index >= 0 && r.index < instances_ && campaign.instances[static_cast<std::size_t>(r.index)].id == r.id,
+    for (const InstanceResult& r : read_results(results, complete_bytes)) {
+      require_input(r.index >= 0 && r.index < instances_ && campaign.instance_id(r.index) == r.id,
                     results.string() + ": instance " + r.id + " is not one of this campaign's");
-      finished_[r.index] = std::move(r);
+      if (!finished_[static_cast<std::size_t>(r.index)]) ++finished_count_;
+      finished_[static_cast<std::size_t>(r.index)] = true;
     }
     if (fs::exists(results, error) && fs::file_size(results, error) != complete_bytes) fs::resize_file(results, complete_bytes, error);
     results_fd_ = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
@@ -161,7 +162,13 @@ void CampaignFolder::append(const InstanceResult& result) {
   const ssize_t written = ::write(results_fd_, line.data(), line.size());
   require_input(written == static_cast<ssize_t>(line.size()), (root_ / kResultsName).string() + ": cannot append (" + std::strerror(errno) + ")");
   ::fdatasync(results_fd_);
-  finished_[result.index] = result;
+  if (!finished_[static_cast<std::size_t>(result.index)]) ++finished_count_;
+  finished_[static_cast<std::size_t>(result.index)] = true;
+}
+
+std::vector<InstanceResult> CampaignFolder::results() const {
+  std::uintmax_t complete_bytes = 0;
+  return read_results(root_ / kResultsName, complete_bytes);
 }
 
 void CampaignFolder::set_complete(bool complete) { write_manifest(complete); }

@@ -6,7 +6,6 @@
 // same file name and format as a run's, command "campaign") names the spec's fingerprint and shard,
 // so that a folder is never resumed with another spec; Ferry removes only what it wrote.
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -30,10 +29,14 @@ class CampaignFolder {
   CampaignFolder& operator=(const CampaignFolder&) = delete;
 
   const std::filesystem::path& root() const { return root_; }
-  /// The instances results.jsonl lists, by index (read when the folder was claimed).
-  const std::map<int, InstanceResult>& finished() const { return finished_; }
+  /// Whether results.jsonl lists instance `index` (read when the folder was claimed, or appended
+  /// since). The records themselves stay on disk: results() reads them back.
+  bool finished(int index) const { return finished_[static_cast<std::size_t>(index)]; }
+  int finished_count() const { return finished_count_; }
   /// Appends one result line in one write and syncs it.
   void append(const InstanceResult& result);
+  /// The records of results.jsonl, in file order.
+  std::vector<InstanceResult> results() const;
   /// Records the folder as complete (every instance of the shard finished) or not.
   void set_complete(bool complete);
 
@@ -48,7 +51,8 @@ class CampaignFolder {
   std::filesystem::path root_;
   std::string spec_path_, name_, fingerprint_, shard_;
   int instances_ = 0;
-  std::map<int, InstanceResult> finished_;
+  std::vector<bool> finished_;  // by instance index: one bit per instance, the campaign's only per-instance state
+  int finished_count_ = 0;
   int lock_fd_ = -1, results_fd_ = -1;
   std::filesystem::path lock_path_;
 };

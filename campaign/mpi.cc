@@ -2,7 +2,7 @@
 
 #include <mpi.h>
 
-#include <deque>
+#include <map>
 #include <exception>
 #include <iostream>
 
@@ -34,9 +34,10 @@ std::string receive_text(int from, int tag, MPI_Status& status) {
 // each result as it arrives, and stops each worker when nothing is left.
 CampaignCounts coordinate(const Campaign& campaign, const ExecuteOptions& options, int ranks) {
   CampaignFolder folder(options.output_dir, campaign, shard_name(options), options.force);
-  PendingInstances pending = pending_instances(folder, campaign, options);
+  PendingInstances pending(folder, campaign, options);
   {
-    Progress progress(pending.mine, pending.skipped, options.quiet);
+    Progress progress(pending.mine(), pending.skipped(), options.quiet);
+    std::map<int, Instance> handed_out;  // by index: at most one per worker rank
     int working = ranks - 1;
     while (working > 0) {
       MPI_Status status;
@@ -46,25 +47,26 @@ CampaignCounts coordinate(const Campaign& campaign, const ExecuteOptions& option
       if (status.MPI_TAG == kResult) {
         const std::size_t space = message.find(' ');
         const int index = std::stoi(message.substr(0, space));
-        const Instance& instance = campaign.instances[static_cast<std::size_t>(index)];
-        record_instance(folder, campaign.spec, instance, parse_result_line(message.substr(space + 1), "rank " + std::to_string(from)));
-        progress.instance_done(folder.finished().at(index));
+        const auto it = handed_out.find(index);
+        require_input(it != handed_out.end(), "rank " + std::to_string(from) + ": sent a result for instance " + std::to_string(index) + ", which it was not given");
+        progress.instance_done(record_instance(folder, campaign.spec, it->second, parse_result_line(message.substr(space + 1), "rank " + std::to_string(from))));
+        handed_out.erase(it);
       }
-      if (pending.queue.empty()) {
+      if (pending.empty()) {
         send_text("", from, kStop);
         --working;
         continue;
       }
-      const Instance* next = pending.queue.front();
-      pending.queue.pop_front();
-      prepare_instance(folder, campaign.spec, *next);
-      send_text(std::to_string(next->index), from, kTask);
+      Instance next = pending.pop();
+      prepare_instance(folder, campaign.spec, next);
+      send_text(std::to_string(next.index), from, kTask);
+      handed_out.emplace(next.index, std::move(next));
     }
   }
   ExecuteOptions reported = options;
   reported.jobs = ranks - 1;
   CampaignCounts counts = finish_campaign(folder, campaign, reported);
-  counts.skipped = pending.skipped;
+  counts.skipped = pending.skipped();
   return counts;
 }
 
@@ -78,13 +80,14 @@ void work(const Campaign& campaign, const InstanceRunner& runner, const ExecuteO
     MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
     const std::string message = receive_text(0, status.MPI_TAG, status);
     if (status.MPI_TAG == kStop) return;
-    const Instance& instance = campaign.instances[static_cast<std::size_t>(std::stoi(message))];
+    const int index = std::stoi(message);
+    const std::string id = campaign.instance_id(index);
     // The same paths as CampaignFolder's (scenarios/ID.yaml, work/ID), which rank 0 prepared.
-    const std::filesystem::path work_dir = root / "work" / instance.id;
-    const InstanceTask task{root / "scenarios" / (instance.id + ".yaml"), work_dir / "run", campaign.spec.cycles, campaign.spec.figures};
-    pool.start(instance.index, task, work_dir / "worker.log");
+    const std::filesystem::path work_dir = root / "work" / id;
+    const InstanceTask task{root / "scenarios" / (id + ".yaml"), work_dir / "run", campaign.spec.cycles, campaign.spec.figures};
+    pool.start(index, task, work_dir / "worker.log");
     const InstanceResult result = pool.wait_one().second;
-    send_text(std::to_string(instance.index) + " " + result_line(result), 0, kResult);
+    send_text(std::to_string(index) + " " + result_line(result), 0, kResult);
   }
 }
 

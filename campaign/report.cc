@@ -115,7 +115,7 @@ std::string summary_markdown(const Campaign& campaign, const std::vector<Instanc
   std::ostringstream md;
   md << "# Campaign " << spec.name << "\n\n";
   md << "Spec `" << spec.source.filename().string() << "` (fingerprint " << campaign.fingerprint << "), shard " << environment.shard << ": "
-     << results.size() << " instances reported of " << campaign.instances.size() << "; " << spec.seeds.size() << " seeds, cycles "
+     << results.size() << " instances reported of " << campaign.instance_count << "; " << spec.seeds.size() << " seeds, cycles "
      << spec.cycles << ", keep " << keep_name(spec.keep) << ".\n\n";
   md << "## Success rate\n\nAn instance succeeds when every round reached its goals and strict verification passed. Intervals are "
         "Wilson score intervals at 95 %.\n\n";
@@ -189,7 +189,7 @@ void write_reports(const fs::path& root, const Campaign& campaign, std::vector<I
                          {"campaign", campaign.spec.name},
                          {"spec", {{"path", campaign.spec.source.string()}, {"text", campaign.spec.text}}},
                          {"fingerprint", campaign.fingerprint},
-                         {"instances", campaign.instances.size()},
+                         {"instances", campaign.instance_count},
                          {"reported", results.size()},
                          {"counts", counts},
                          {"environment",

@@ -3,9 +3,11 @@
 #include <malloc.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -143,6 +145,100 @@ std::string without_location(const std::string& message, const std::string& file
 
 }  // namespace
 
+namespace internal {
+// The parsed spec: what making an instance needs besides the Spec.
+struct Expansion {
+  SpecReader reader;
+  YAML::Node root;
+  std::vector<Parameter> fixed, swept;
+  YAML::Node base;  // the base scenario, model paths absolute; undefined for a generator
+
+  std::vector<const Parameter*> generator_parameters() const {
+    std::vector<const Parameter*> found;
+    for (const std::vector<Parameter>* list : {&fixed, &swept})
+      for (const Parameter& p : *list)
+        if (p.path.rfind("generator.", 0) == 0) found.push_back(&p);
+    return found;
+  }
+};
+}  // namespace internal
+
+namespace {
+
+// "PATH = VALUE, " for each sweep of an instance, for its header and messages.
+std::string settings_text(const Spec& spec, const Instance& instance) {
+  std::string text;
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s) text += spec.sweeps[s].path + " = " + instance.values[s] + ", ";
+  return text;
+}
+
+// Instance `index`: mixed radix over the sweeps (the first varies slowest) and the seeds (fastest).
+// The generator fields it reads are added to `generator_fields_read`.
+Instance expand(const Campaign& campaign, const internal::Expansion& e, int index, std::set<std::string>& generator_fields_read) {
+  const Spec& spec = campaign.spec;
+  Instance instance;
+  instance.index = index;
+  instance.id = campaign.instance_id(index);
+  int rest = index;
+  instance.seed = spec.seeds[static_cast<std::size_t>(rest % static_cast<int>(spec.seeds.size()))];
+  rest /= static_cast<int>(spec.seeds.size());
+  std::vector<const Value*> chosen(e.swept.size());
+  for (std::size_t s = e.swept.size(); s-- > 0;) {
+    const int n = static_cast<int>(e.swept[s].values.size());
+    chosen[s] = &e.swept[s].values[static_cast<std::size_t>(rest % n)];
+    rest /= n;
+  }
+  std::vector<std::pair<const Parameter*, const Value*>> settings;
+  for (const Parameter& p : e.fixed) settings.push_back({&p, &p.values[0]});
+  for (std::size_t s = 0; s < e.swept.size(); ++s) {
+    settings.push_back({&e.swept[s], chosen[s]});
+    instance.values.push_back(chosen[s]->text);
+  }
+
+  YAML::Node scenario;
+  if (e.root["generator"]) {
+    internal::Overrides overrides;
+    for (const auto& [parameter, value] : settings)
+      if (parameter->path.rfind("generator.", 0) == 0) overrides[parameter->path] = value->node.IsScalar() ? value->node : YAML::Node(value->text);
+    scenario = internal::generate_scenario(e.reader, e.root["generator"], overrides, spec.source.parent_path(), instance.seed, generator_fields_read);
+  } else {
+    scenario = YAML::Clone(e.base);
+  }
+  for (const auto& [parameter, value] : settings) {
+    if (parameter->path.rfind("generator.", 0) == 0) continue;
+    YAML::Node target = scalar_at(scenario, parameter->path);
+    if (!target.IsDefined())
+      e.reader.fail(parameter->key, parameter->field,
+                    "the scenario has no single value at this path (paths look like control.kappa, simulation.dt, regions[0].radius)");
+    target = value->text;
+  }
+  scenario["name"] = spec.name + "-" + instance.id;
+  instance.agents = static_cast<int>(scenario["agents"].size());
+  instance.objects = scenario["objects"] ? static_cast<int>(scenario["objects"].size()) : 0;
+  instance.regions = static_cast<int>(scenario["regions"].size());
+  scenario["seed"] = std::to_string(instance.seed);
+
+  YAML::Emitter out;
+  out << scenario;
+  instance.scenario_yaml = "# Instance " + instance.id + " of campaign " + spec.name + ": " + settings_text(spec, instance) + "seed " +
+                           std::to_string(instance.seed) + ".\n# Runs alone: ferry run THIS_FILE --cycles " + std::to_string(spec.cycles) +
+                           "\n" + out.c_str() + "\n";
+  return instance;
+}
+
+}  // namespace
+
+Instance Campaign::instance(int index) const {
+  require_input(index >= 0 && index < instance_count, "campaign " + spec.name + ": no instance " + std::to_string(index));
+  std::set<std::string> generator_fields_read;
+  return expand(*this, *expansion, index, generator_fields_read);
+}
+
+std::string Campaign::instance_id(int index) const {
+  const std::string digits = std::to_string(index);
+  return std::string(static_cast<std::size_t>(id_width) - std::min<std::size_t>(digits.size(), id_width), '0') + digits;
+}
+
 Campaign load_campaign(const fs::path& spec_path) {
   const std::string text = read_input_file(spec_path, "campaign spec", kMaxScenarioBytes);
   const SpecReader r(spec_path.string());
@@ -236,85 +332,35 @@ Campaign load_campaign(const fs::path& spec_path) {
     absolute_models(base, base_path.parent_path());
   }
 
-  const int count = static_cast<int>(total);
-  const int width = std::max<int>(4, static_cast<int>(std::to_string(count - 1).size()));
+  campaign.instance_count = static_cast<int>(total);
+  campaign.id_width = std::max<int>(4, static_cast<int>(std::to_string(campaign.instance_count - 1).size()));
+  auto expansion = std::make_shared<internal::Expansion>(internal::Expansion{r, root, fixed, swept, base});
+  campaign.expansion = expansion;
+
+  // Every instance made once: validated, hashed into the fingerprint, dropped.
   std::uint64_t hash = 14695981039346656037ull;
   hash = fnv1a(hash, std::to_string(spec.cycles) + "|" + (spec.figures ? "figures" : "") + "|" + shortest_text(spec.limits.time) + "|" +
                          std::to_string(spec.limits.memory));
   std::set<std::string> generator_fields_read;
-  for (int index = 0; index < count; ++index) {
-    // Mixed radix: the first sweep varies slowest, the seed fastest.
-    Instance instance;
-    instance.index = index;
-    const std::string digits = std::to_string(index);
-    instance.id = std::string(static_cast<std::size_t>(width) - std::min<std::size_t>(digits.size(), width), '0') + digits;
-    int rest = index;
-    instance.seed = spec.seeds[static_cast<std::size_t>(rest % static_cast<int>(spec.seeds.size()))];
-    rest /= static_cast<int>(spec.seeds.size());
-    std::vector<const Value*> chosen(swept.size());
-    for (std::size_t s = swept.size(); s-- > 0;) {
-      const int n = static_cast<int>(swept[s].values.size());
-      chosen[s] = &swept[s].values[static_cast<std::size_t>(rest % n)];
-      rest /= n;
-    }
-    std::vector<std::pair<const Parameter*, const Value*>> settings;
-    for (const Parameter& p : fixed) settings.push_back({&p, &p.values[0]});
-    for (std::size_t s = 0; s < swept.size(); ++s) {
-      settings.push_back({&swept[s], chosen[s]});
-      instance.values.push_back(chosen[s]->text);
-    }
-
-    YAML::Node scenario;
-    if (root["generator"]) {
-      internal::Overrides overrides;
-      for (const auto& [parameter, value] : settings)
-        if (parameter->path.rfind("generator.", 0) == 0) overrides[parameter->path] = value->node.IsScalar() ? value->node : YAML::Node(value->text);
-      scenario = internal::generate_scenario(r, root["generator"], overrides, spec.source.parent_path(), instance.seed, generator_fields_read);
-    } else {
-      scenario = YAML::Clone(base);
-    }
-    for (const auto& [parameter, value] : settings) {
-      if (parameter->path.rfind("generator.", 0) == 0) {
-        if (!generator_fields_read.count(parameter->path))
-          r.fail(parameter->key, parameter->field, "the generator has no such field (docs/campaigns.md lists them)");
-        continue;
-      }
-      YAML::Node target = scalar_at(scenario, parameter->path);
-      if (!target.IsDefined())
-        r.fail(parameter->key, parameter->field,
-               "the scenario has no single value at this path (paths look like control.kappa, simulation.dt, regions[0].radius)");
-      target = value->text;
-    }
-    scenario["name"] = spec.name + "-" + instance.id;
-    instance.agents = static_cast<int>(scenario["agents"].size());
-    instance.objects = scenario["objects"] ? static_cast<int>(scenario["objects"].size()) : 0;
-    instance.regions = static_cast<int>(scenario["regions"].size());
-    scenario["seed"] = std::to_string(instance.seed);
-
-    std::string settings_text;
-    for (std::size_t s = 0; s < swept.size(); ++s) settings_text += swept[s].path + " = " + chosen[s]->text + ", ";
-    YAML::Emitter out;
-    out << scenario;
-    instance.scenario_yaml = "# Instance " + instance.id + " of campaign " + spec.name + ": " + settings_text + "seed " +
-                             std::to_string(instance.seed) + ".\n# Runs alone: ferry run THIS_FILE --cycles " + std::to_string(spec.cycles) +
-                             "\n" + out.c_str() + "\n";
+  for (int index = 0; index < campaign.instance_count; ++index) {
+    const Instance instance = expand(campaign, *expansion, index, generator_fields_read);
+    for (const Parameter* p : expansion->generator_parameters())
+      if (!generator_fields_read.count(p->path)) r.fail(p->key, p->field, "the generator has no such field (docs/campaigns.md lists them)");
     const fs::path as_path = spec.source.parent_path() / (spec.name + "-" + instance.id + ".yaml");
     try {
       scenario::load_scenario_text(instance.scenario_yaml, as_path);
     } catch (const InputError& error) {
       const YAML::Node blame = root["sweep"] ? root["sweep"] : root["set"] ? root["set"] : root["generator"] ? root["generator"] : root["base"];
-      r.fail(blame, "instances", "instance " + instance.id + " (" + settings_text + "seed " + std::to_string(instance.seed) +
+      r.fail(blame, "instances", "instance " + instance.id + " (" + settings_text(spec, instance) + "seed " + std::to_string(instance.seed) +
                                      ") is not a valid scenario: " + without_location(error.what(), as_path.string()));
     }
     hash = fnv1a(hash, instance.id + "\n" + instance.scenario_yaml);
-    campaign.instances.push_back(std::move(instance));
-    if (index % 100 == 99) malloc_trim(0);  // see below; also bounds what the expansion holds meanwhile
+    if (index % 100 == 99) malloc_trim(0);  // see below
   }
   campaign.fingerprint = hex(hash);
-  // What the expansion keeps is the records (about 1.5 KB per instance, mostly the scenario text);
-  // validating each instance's scenario (URDFs, meshes) leaves freed memory that glibc's allocator
-  // keeps resident (about 8 KB per instance more). Giving it back to the system leaves the records
-  // as the campaign's resident memory (docs/campaigns.md, "Costs").
+  // Validating each instance's scenario (URDFs, meshes) leaves freed memory that glibc's allocator
+  // keeps resident (about 8 KB per instance); giving it back keeps the campaign's resident memory
+  // that of the parsed spec (docs/campaigns.md, "Costs").
   malloc_trim(0);
   return campaign;
 }

@@ -1,9 +1,12 @@
 #pragma once
 // A campaign: many instances of one experiment (docs/campaigns.md documents the YAML field by
 // field). The spec names a base scenario or a generator, parameter sweeps and seeds; expanding it
-// gives the instances, each a complete scenario text that `ferry run` accepts on its own.
+// gives the instances, each a complete scenario text that `ferry run` accepts on its own. A loaded
+// campaign holds no instance: each is made again from the spec, its index and its seed when it is
+// needed (the same text every time), so that the campaign's memory does not grow with its size.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -48,21 +51,33 @@ struct Instance {
   std::string scenario_yaml;       ///< the complete scenario (model paths absolute)
 };
 
-/// A loaded spec and its expansion.
+namespace internal {
+struct Expansion;  // the parsed spec that instance() expands (campaign/spec.cc)
+}
+
+/// A loaded spec and the way to expand it.
 struct Campaign {
   Spec spec;
-  std::vector<Instance> instances;
+  int instance_count = 0;
+  int id_width = 4;  ///< digits of every instance id
   /// FNV-1a hash of everything that determines the results (every instance's scenario, cycles,
   /// figures, limits): a resumed or merged folder must carry the same one.
   std::string fingerprint;
+  std::shared_ptr<const internal::Expansion> expansion;
+
+  /// Instance `index` (0 ≤ index < instance_count), scenario included: made from the spec each call,
+  /// the same every time (load_campaign validated them all).
+  Instance instance(int index) const;
+  /// Its id ("0007") alone, without making the scenario.
+  std::string instance_id(int index) const;
 };
 
 /// The most instances one spec may expand to (a spec is a few lines; a typo in a range must not
 /// make millions of scenarios).
 inline constexpr int kMaxInstances = 100000;
 
-/// Loads a campaign spec, validates every field and expands it; every instance's scenario is
-/// validated as `ferry check` would. Throws ferry::InputError "FILE:LINE:COL: field: problem" on any
+/// Loads a campaign spec, validates every field and expands it once; every instance's scenario is
+/// validated as `ferry check` would and hashed into the fingerprint, then dropped. Throws ferry::InputError "FILE:LINE:COL: field: problem" on any
 /// problem (nothing is written).
 Campaign load_campaign(const std::filesystem::path& spec_path);
 

@@ -42,16 +42,16 @@ std::string error_of(const fs::path& spec) {
 TEST(CampaignSpec, SweepsAndSeedsExpandInOrderWithTheFirstSweepSlowest) {
   ferry::test::ScratchFolder dir;
   const Campaign c = load_campaign(write(dir, ring_spec("sweep:\n  control.kappa: [5, 7]\n  control.k: {from: 10, to: 30, step: 10}\nseeds: {from: 1, to: 2}\n")));
-  ASSERT_EQ(c.instances.size(), 12u);
-  EXPECT_EQ(c.instances[0].id, "0000");
-  EXPECT_EQ(c.instances[11].id, "0011");
-  EXPECT_EQ(c.instances[0].values, (std::vector<std::string>{"5", "10"}));
-  EXPECT_EQ(c.instances[1].values, (std::vector<std::string>{"5", "10"}));
-  EXPECT_EQ(c.instances[1].seed, 2u);
-  EXPECT_EQ(c.instances[2].values, (std::vector<std::string>{"5", "20"}));
-  EXPECT_EQ(c.instances[6].values, (std::vector<std::string>{"7", "10"}));
+  ASSERT_EQ(c.instance_count, 12);
+  EXPECT_EQ(c.instance(0).id, "0000");
+  EXPECT_EQ(c.instance(11).id, "0011");
+  EXPECT_EQ(c.instance(0).values, (std::vector<std::string>{"5", "10"}));
+  EXPECT_EQ(c.instance(1).values, (std::vector<std::string>{"5", "10"}));
+  EXPECT_EQ(c.instance(1).seed, 2u);
+  EXPECT_EQ(c.instance(2).values, (std::vector<std::string>{"5", "20"}));
+  EXPECT_EQ(c.instance(6).values, (std::vector<std::string>{"7", "10"}));
   // The swept values land in the scenario, which is a valid scenario on its own.
-  const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instances[11].scenario_yaml, dir / "i.yaml");
+  const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instance(11).scenario_yaml, dir / "i.yaml");
   EXPECT_EQ(s.control.kappa, 7);
   EXPECT_EQ(s.control.k, 30);
   EXPECT_EQ(s.simulation.seed, 2u);
@@ -64,9 +64,11 @@ TEST(CampaignSpec, ExpansionIsDeterministicAndSeedsChangeTheDraws) {
   const Campaign a = load_campaign(spec), b = load_campaign(spec);
   EXPECT_EQ(a.fingerprint, b.fingerprint);
   std::set<std::string> rounds;
-  for (std::size_t i = 0; i < a.instances.size(); ++i) {
-    EXPECT_EQ(a.instances[i].scenario_yaml, b.instances[i].scenario_yaml);
-    const std::string& text = a.instances[i].scenario_yaml;
+  for (int i = 0; i < a.instance_count; ++i) {
+    // Made again on each call, from the spec alone: the same text from one load and from another.
+    const std::string text = a.instance(i).scenario_yaml;
+    EXPECT_EQ(text, a.instance(i).scenario_yaml);
+    EXPECT_EQ(text, b.instance(i).scenario_yaml);
     rounds.insert(text.substr(text.find("start:")));
   }
   EXPECT_GT(rounds.size(), 1u) << "eight seeds gave one start and goal";
@@ -78,7 +80,7 @@ TEST(CampaignSpec, RingAndGridLayoutsMeetThePartitionConditions) {
                                     std::string("{shape: grid, rows: 2, columns: 3}")}) {
     const Campaign c = load_campaign(write(dir, "name: t\ngenerator:\n  layout: " + layout + "\n  agents: " + kAgent +
                                                     "\n  objects: " + kObjects + "\n  grasped: 1\n  goals: rotate\n"));
-    const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instances[0].scenario_yaml, dir / "i.yaml");
+    const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instance(0).scenario_yaml, dir / "i.yaml");
     double nearest = 1e9, farthest = 0;
     for (std::size_t k = 0; k < s.regions.size(); ++k) {
       farthest = std::max(farthest, (s.regions[k].ball.center - s.workspace.center).norm() + 3 * s.regions[k].ball.radius);
@@ -99,7 +101,7 @@ TEST(CampaignSpec, TaskTemplatesGiveEachAgentATaskOverItsOwnServices) {
     const Campaign c = load_campaign(write(dir, "name: t\ngenerator:\n  layout: {shape: ring, regions: 4}\n  agents: " +
                                                     std::string("{count: 2, model: ") + FERRY_ASSETS_DIR +
                                                     "/models/paper_agent.urdf, park: [-0.17, 0.0, 1.5707963267948966]}\n  tasks: " + kind + "\n"));
-    const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instances[0].scenario_yaml, dir / "i.yaml");
+    const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instance(0).scenario_yaml, dir / "i.yaml");
     EXPECT_TRUE(s.rounds.empty());
     EXPECT_NE(s.agents[0].task.find("a1r"), std::string::npos) << kind << ": " << s.agents[0].task;
     EXPECT_NE(s.agents[1].task.find("a2r"), std::string::npos) << kind << ": " << s.agents[1].task;
@@ -109,18 +111,18 @@ TEST(CampaignSpec, TaskTemplatesGiveEachAgentATaskOverItsOwnServices) {
 TEST(CampaignSpec, GeneratorSweepsChangeTheTeam) {
   ferry::test::ScratchFolder dir;
   const Campaign c = load_campaign(write(dir, ring_spec("sweep:\n  generator.agents.count: [1, 2, 3]\n")));
-  ASSERT_EQ(c.instances.size(), 3u);
-  EXPECT_EQ(c.instances[0].agents, 1);
-  EXPECT_EQ(c.instances[2].agents, 3);
+  ASSERT_EQ(c.instance_count, 3);
+  EXPECT_EQ(c.instance(0).agents, 1);
+  EXPECT_EQ(c.instance(2).agents, 3);
 }
 
 TEST(CampaignSpec, BaseScenarioInstancesRunFromAnyFolder) {
   ferry::test::ScratchFolder dir;
   const Campaign c = load_campaign(write(dir, std::string("name: b\nbase: ") + FERRY_ASSETS_DIR +
                                                   "/scenarios/paper_sec5_transitions.yaml\nsweep:\n  simulation.dt: [0.001, 0.002]\n"));
-  ASSERT_EQ(c.instances.size(), 2u);
+  ASSERT_EQ(c.instance_count, 2);
   // Model paths are absolute, so the scenario loads from a folder the base never saw.
-  const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instances[1].scenario_yaml, dir / "elsewhere" / "i.yaml");
+  const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(c.instance(1).scenario_yaml, dir / "elsewhere" / "i.yaml");
   EXPECT_EQ(s.simulation.dt, 0.002);
 }
 
