@@ -92,17 +92,20 @@ class Fields {
 struct Layout {
   std::vector<std::array<double, 3>> centres;
   double radius = 1, workspace_radius = 0;
+  int capacity = 1;  // agents per region at once (docs/scenario.md, "Regions")
 };
 
 Layout read_layout(const Fields& f, const YAML::Node& generator) {
   const SpecReader& r = f.reader();
   const YAML::Node node = f.at(generator, "generator", "layout");
-  r.keys(node, "generator.layout", {"shape", "regions", "rows", "columns", "radius", "height", "spacing"}, {"shape"});
+  r.keys(node, "generator.layout", {"shape", "regions", "rows", "columns", "radius", "height", "spacing", "capacity"}, {"shape"});
   const std::string shape = r.choice(f.at(node, "generator.layout", "shape"), "generator.layout.shape", {"ring", "grid"});
   Layout layout;
   const YAML::Node radius = f.at(node, "generator.layout", "radius"), height = f.at(node, "generator.layout", "height"),
                    spacing_node = f.at(node, "generator.layout", "spacing");
   layout.radius = radius ? r.positive(radius, "generator.layout.radius") : 1.0;
+  if (const YAML::Node capacity = f.at(node, "generator.layout", "capacity"))
+    layout.capacity = static_cast<int>(r.integer(capacity, "generator.layout.capacity", 1, 64));
   const double z = height ? r.number(height, "generator.layout.height") : 0.2;
   const double spacing = spacing_node ? r.number(spacing_node, "generator.layout.spacing") : 1.5;
   if (!(spacing > 1 && spacing <= 100)) r.fail(spacing_node, "generator.layout.spacing", "must be > 1 and at most 100 (got " + SpecReader::show(spacing_node) + ")");
@@ -138,7 +141,10 @@ Layout read_layout(const Fields& f, const YAML::Node& generator) {
 struct Bodies {
   int count = 0;
   std::string model;
-  std::vector<double> park, carry, spot;
+  std::vector<std::vector<double>> parks;  // one for all agents, or agent i's at i
+  std::vector<double> carry, spot;
+  int carriers = 1;  // objects: agents that carry each one together
+  const std::vector<double>& park(int i) const { return parks[parks.size() == 1 ? 0 : static_cast<std::size_t>(i)]; }
 };
 
 Bodies read_bodies(const Fields& f, const YAML::Node& generator, const std::string& kind, int most,
@@ -149,7 +155,7 @@ Bodies read_bodies(const Fields& f, const YAML::Node& generator, const std::stri
   Bodies bodies;
   if (!node && kind == "objects") return bodies;
   const bool agents = kind == "agents";
-  r.keys(node, path, agents ? std::set<std::string>{"count", "model", "park", "carry"} : std::set<std::string>{"count", "model", "spot"},
+  r.keys(node, path, agents ? std::set<std::string>{"count", "model", "park", "carry"} : std::set<std::string>{"count", "model", "spot", "carriers"},
          agents ? std::set<std::string>{"count", "model", "park"} : std::set<std::string>{"count", "model", "spot"});
   const YAML::Node count = f.at(node, path, "count");
   bodies.count = static_cast<int>(r.integer(count, path + ".count", agents ? 1 : 0, kMaxRegions));
@@ -158,19 +164,32 @@ Bodies read_bodies(const Fields& f, const YAML::Node& generator, const std::stri
   const fs::path model = r.text(f.at(node, path, "model"), path + ".model");
   bodies.model = (model.is_absolute() ? model : spec_folder / model).lexically_normal().string();
   if (agents) {
-    bodies.park = f.numbers(f.at(node, path, "park"), path + ".park");
+    // One configuration for every agent, or a list of them, agent i parking in the i-th: agents
+    // that may share a region of capacity ≥ 2 need parks that do not touch.
+    const YAML::Node park = f.at(node, path, "park");
+    if (park.IsSequence() && park.size() > 0 && park[0].IsSequence()) {
+      for (std::size_t i = 0; i < park.size(); ++i) bodies.parks.push_back(f.numbers(park[i], path + ".park[" + std::to_string(i) + "]"));
+      if (static_cast<int>(bodies.parks.size()) < bodies.count)
+        r.fail(park, path + ".park", "gives " + std::to_string(bodies.parks.size()) + " configurations for " + std::to_string(bodies.count) +
+                                         " agents (one configuration for all, or one per agent)");
+    } else {
+      bodies.parks.push_back(f.numbers(park, path + ".park"));
+    }
     const YAML::Node carry = f.at(node, path, "carry");
     if (carry) bodies.carry = f.numbers(carry, path + ".carry");
   } else {
     bodies.spot = f.numbers(f.at(node, path, "spot"), path + ".spot");
+    if (const YAML::Node carriers = f.at(node, path, "carriers"))
+      bodies.carriers = static_cast<int>(r.integer(carriers, path + ".carriers", 1, kMaxRegions));
   }
   return bodies;
 }
 
 std::string region_name(int k) { return "r" + std::to_string(k + 1); }
 
-// LTL tasks from a template over agent i's own services: one service per region ("a1r3": agent a1
-// in region r3), so that the services of different agents stay disjoint (the paper's Ψ_i are).
+// LTL tasks from a template over one body's own services: one service per region ("a1r3": agent a1
+// in region r3, "o1r3": object o1 there), so that the services of different bodies stay disjoint
+// (the paper's Ψ_i are).
 std::string task_from_template(const std::string& kind, const std::string& x, const std::string& y) {
   if (kind == "recurrence") return "G F (" + x + " & F " + y + ")";
   if (kind == "sequence") return "F (" + x + " & F " + y + ")";
@@ -178,24 +197,46 @@ std::string task_from_template(const std::string& kind, const std::string& x, co
   return "!" + y + " U " + x;  // until: reach x without passing y first
 }
 
+// Gives `body` (an agent or an object named `name`, starting in region `start`) one service per
+// region and a task of template `kind` over two regions drawn at random among the others.
+void add_task(std::mt19937_64& rng, YAML::Node body, const std::string& name, int start, int regions, const std::string& kind) {
+  for (int k = 0; k < regions; ++k) body["labels"][region_name(k)] = flow(YAML::Node(std::vector<std::string>{name + region_name(k)}));
+  body["labels"].SetStyle(YAML::EmitterStyle::Flow);
+  std::vector<int> others;
+  for (int k : shuffled(rng, regions))
+    if (k != start) others.push_back(k);
+  body["task"] = task_from_template(kind, name + region_name(others[0]), name + region_name(others[1]));
+}
+
 }  // namespace
 
 YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generator, const Overrides& overrides,
                              const fs::path& spec_folder, std::uint64_t seed, std::set<std::string>& read) {
   const Fields f(reader, overrides, read);
-  reader.keys(generator, "generator", {"layout", "agents", "objects", "grasped", "goals", "tasks"}, {"layout", "agents"});
+  reader.keys(generator, "generator", {"layout", "agents", "objects", "grasped", "goals", "tasks", "object_tasks"}, {"layout", "agents"});
   const Layout layout = read_layout(f, generator);
   const int regions = static_cast<int>(layout.centres.size());
   const Bodies agents = read_bodies(f, generator, "agents", regions, spec_folder);
   const Bodies objects = read_bodies(f, generator, "objects", regions, spec_folder);
   const YAML::Node grasped_node = f.at(generator, "generator", "grasped");
   const int grasped = grasped_node ? static_cast<int>(reader.integer(grasped_node, "generator.grasped", 0, std::min(agents.count, objects.count))) : 0;
-  const YAML::Node goals = f.at(generator, "generator", "goals"), tasks = f.at(generator, "generator", "tasks");
-  if (static_cast<bool>(goals) == static_cast<bool>(tasks))
-    reader.fail(generator, "generator", "needs exactly one of goals (one round of random goals) and tasks (LTL tasks from a template)");
+  if (grasped > 0 && objects.carriers > 1)
+    reader.fail(grasped_node, "generator.grasped", "is for objects with one carrier (these take " + std::to_string(objects.carriers) + ")");
+  if (objects.carriers > std::min(agents.count, layout.capacity))
+    reader.fail(f.at(f.at(generator, "generator", "objects"), "generator.objects", "carriers"), "generator.objects.carriers",
+                "needs that many agents and a layout.capacity of at least that many (" + std::to_string(agents.count) + " agents, capacity " +
+                    std::to_string(layout.capacity) + ")");
+  const YAML::Node goals = f.at(generator, "generator", "goals"), tasks = f.at(generator, "generator", "tasks"),
+                   object_tasks = f.at(generator, "generator", "object_tasks");
+  if (static_cast<bool>(goals) == (tasks || object_tasks))
+    reader.fail(generator, "generator", "needs exactly one of goals (one round of random goals) and tasks or object_tasks (LTL tasks from a template)");
+  const std::set<std::string> templates = {"recurrence", "sequence", "safety", "until"};
   const std::string goal_kind = goals ? reader.choice(goals, "generator.goals", {"permutation", "rotate"}) : "";
-  const std::string task_kind = tasks ? reader.choice(tasks, "generator.tasks", {"recurrence", "sequence", "safety", "until"}) : "";
-  if (tasks && regions < 3) reader.fail(tasks, "generator.tasks", "needs at least 3 regions (a task names two regions other than the start)");
+  const std::string task_kind = tasks ? reader.choice(tasks, "generator.tasks", templates) : "";
+  const std::string object_task_kind = object_tasks ? reader.choice(object_tasks, "generator.object_tasks", templates) : "";
+  if (object_tasks && objects.count == 0) reader.fail(object_tasks, "generator.object_tasks", "needs objects");
+  for (const auto& [node, field] : {std::pair{tasks, "generator.tasks"}, std::pair{object_tasks, "generator.object_tasks"}})
+    if (node && regions < 3) reader.fail(node, field, "needs at least 3 regions (a task names two regions other than the start)");
 
   // Random distinct starts; a grasped object starts in its holder's region (Def. 4).
   std::mt19937_64 rng(seed);
@@ -219,6 +260,7 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
     const auto& c = layout.centres[static_cast<std::size_t>(k)];
     region["center"] = number_list({c[0], c[1], c[2]});
     region["radius"] = shortest_text(layout.radius);
+    if (layout.capacity > 1) region["capacity"] = std::to_string(layout.capacity);
     s["regions"].push_back(flow(region));
   }
   for (int i = 0; i < agents.count; ++i) {
@@ -227,16 +269,9 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
     agent["name"] = name;
     agent["model"] = agents.model;
     agent["start"] = region_name(agent_start[static_cast<std::size_t>(i)]);
-    agent["park"] = number_list(agents.park);
+    agent["park"] = number_list(agents.park(i));
     if (!agents.carry.empty()) agent["carry"] = number_list(agents.carry);
-    if (tasks) {
-      for (int k = 0; k < regions; ++k) agent["labels"][region_name(k)] = flow(YAML::Node(std::vector<std::string>{name + region_name(k)}));
-      agent["labels"].SetStyle(YAML::EmitterStyle::Flow);
-      std::vector<int> others;
-      for (int k : shuffled(rng, regions))
-        if (k != agent_start[static_cast<std::size_t>(i)]) others.push_back(k);
-      agent["task"] = task_from_template(task_kind, name + region_name(others[0]), name + region_name(others[1]));
-    }
+    if (tasks) add_task(rng, agent, name, agent_start[static_cast<std::size_t>(i)], regions, task_kind);
     s["agents"].push_back(agent);
   }
   for (int j = 0; j < objects.count; ++j) {
@@ -245,6 +280,8 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
     object["model"] = objects.model;
     object["start"] = region_name(object_start[static_cast<std::size_t>(j)]);
     object["spot"] = number_list(objects.spot);
+    if (objects.carriers > 1) object["carriers"] = std::to_string(objects.carriers);
+    if (object_tasks) add_task(rng, object, object["name"].Scalar(), object_start[static_cast<std::size_t>(j)], regions, object_task_kind);
     s["objects"].push_back(object);
   }
   for (int j = 0; j < grasped; ++j) s["grasped"]["a" + std::to_string(j + 1)] = "o" + std::to_string(j + 1);

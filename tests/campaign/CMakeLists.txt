@@ -1,6 +1,7 @@
 # The campaign library with stand-in runners (no simulation: each test takes well under a second),
 # and the `ferry campaign` program end to end on a tiny explicit-round campaign.
-ferry_add_test(campaign_test SOURCES campaign_spec_test.cc campaign_run_test.cc LIBS ferry::campaign ferry::scenario)
+ferry_add_test(campaign_test SOURCES campaign_spec_test.cc campaign_run_test.cc campaign_coop_test.cc
+               LIBS ferry::campaign ferry::scenario ferry::planning_bridge)
 target_include_directories(campaign_test PRIVATE "${PROJECT_SOURCE_DIR}")
 
 # `mpirun -n 3 ferry campaign --mpi` gives the same campaign.csv as `-j 1` (wall-time columns aside).
