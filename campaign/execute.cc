@@ -1,5 +1,6 @@
 #include "campaign/execute.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -124,6 +125,10 @@ CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign,
   }
   write_reports(folder.root(), campaign, results, this_environment(options.ferry_version, shard_name(options), options.jobs));
   folder.set_complete(static_cast<int>(results.size()) == counts.total);
+  results.clear();
+  results.shrink_to_fit();
+  by_index.clear();
+  malloc_trim(0);  // the records read back are many small blocks that glibc would keep resident
   return counts;
 }
 

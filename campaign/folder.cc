@@ -12,7 +12,6 @@
 #include <cstring>
 #include <fstream>
 #include <set>
-#include <sstream>
 
 #include "campaign/results.h"
 #include "common/atomic_file.h"
@@ -44,16 +43,11 @@ std::vector<InstanceResult> read_results(const fs::path& path, std::uintmax_t& c
   std::vector<InstanceResult> results;
   complete_bytes = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return results;
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  std::size_t start = 0;
-  int line = 0;
-  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
-    ++line;
-    results.push_back(parse_result_line(text.substr(start, end - start), path.string() + ":" + std::to_string(line)));
-    complete_bytes = end + 1;
+  int number = 0;
+  // Line by line, so that reading back a large campaign's records holds no copy of the file.
+  for (std::string line; std::getline(in, line) && !in.eof();) {
+    results.push_back(parse_result_line(line, path.string() + ":" + std::to_string(++number)));
+    complete_bytes += line.size() + 1;
   }
   return results;
 }
