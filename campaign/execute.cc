@@ -3,6 +3,7 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -105,17 +106,22 @@ InstanceResult record_instance(CampaignFolder& folder, const Spec& spec, const I
 }
 
 CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign, const ExecuteOptions& options) {
-  // The records come back from results.jsonl (the folder keeps none in memory); an instance listed
-  // twice is reported by its last line.
-  std::map<int, InstanceResult> by_index;
-  for (InstanceResult& r : folder.results()) by_index[r.index] = std::move(r);
-  std::vector<InstanceResult> results;
+  // The records come back from results.jsonl (the folder keeps none in memory), one copy of them:
+  // in index order, an instance listed twice reported by its last line, this shard's only.
+  std::vector<InstanceResult> results = folder.results();
+  std::stable_sort(results.begin(), results.end(), [](const InstanceResult& a, const InstanceResult& b) { return a.index < b.index; });
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const bool superseded = i + 1 < results.size() && results[i + 1].index == results[i].index;
+    if (superseded || results[i].index % options.shard_count != options.shard_index - 1) continue;
+    if (kept != i) results[kept] = std::move(results[i]);
+    ++kept;
+  }
+  results.resize(kept);
   CampaignCounts counts;
   counts.total = shard_size(campaign, options.shard_index, options.shard_count);
-  for (auto& [index, result] : by_index) {
-    if (index % options.shard_count != options.shard_index - 1) continue;
-    results.push_back(std::move(result));
-    switch (results.back().status) {
+  for (const InstanceResult& r : results) {
+    switch (r.status) {
       case InstanceStatus::kPass: ++counts.pass; break;
       case InstanceStatus::kFail: ++counts.fail; break;
       case InstanceStatus::kUnsatisfiable: ++counts.unsatisfiable; break;
@@ -123,11 +129,9 @@ CampaignCounts finish_campaign(CampaignFolder& folder, const Campaign& campaign,
       case InstanceStatus::kError: ++counts.error; break;
     }
   }
-  write_reports(folder.root(), campaign, results, this_environment(options.ferry_version, shard_name(options), options.jobs));
-  folder.set_complete(static_cast<int>(results.size()) == counts.total);
-  results.clear();
-  results.shrink_to_fit();
-  by_index.clear();
+  const bool complete = static_cast<int>(results.size()) == counts.total;
+  write_reports(folder.root(), campaign, std::move(results), this_environment(options.ferry_version, shard_name(options), options.jobs));
+  folder.set_complete(complete);
   malloc_trim(0);  // the records read back are many small blocks that glibc would keep resident
   return counts;
 }
