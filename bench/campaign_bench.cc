@@ -75,6 +75,7 @@ BENCHMARK(BM_CampaignOverheadPerInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMill
 // the resident set it gains by loading the spec (which makes, validates and drops every instance)
 // and running every instance (with a runner that does no work, so the workers' own memory is not in
 // it). Flat across 200, 2,000 and 20,000 instances when the campaign holds nothing per instance.
+// 20,000 takes about 15 minutes (every instance is validated at load and forks a worker).
 void BM_CampaignMemoryPerInstance(benchmark::State& state) {
   const int instances = static_cast<int>(state.range(0));
   const fs::path dir = make_scratch_spec(state, instances);
