@@ -725,7 +725,10 @@ void Loader::load_parameters(const YAML::Node& root) {
     reader_.require_keys(sim, "simulation", {"dt", "max_round_time", "sample_period", "epsilon"}, {});
     if (sim["dt"]) s_.simulation.dt = reader_.positive(sim["dt"], "simulation.dt");
     if (sim["max_round_time"]) s_.simulation.max_round_time = reader_.positive(sim["max_round_time"], "simulation.max_round_time");
-    if (sim["sample_period"]) s_.simulation.sample_period = reader_.positive(sim["sample_period"], "simulation.sample_period");
+    if (sim["sample_period"])
+      s_.simulation.sample_period = reader_.positive(sim["sample_period"], "simulation.sample_period");
+    else  // the largest whole multiple of dt up to kStrictSamplePeriod, and at least one step
+      s_.simulation.sample_period = s_.simulation.dt * std::max(1.0, std::floor(kStrictSamplePeriod / s_.simulation.dt + 1e-9));
     if (sim["epsilon"]) s_.simulation.epsilon = reader_.positive(sim["epsilon"], "simulation.epsilon");
     if (s_.simulation.dt > 0.1) reader_.fail(sim["dt"], "simulation.dt", "must be at most 0.1 s (got " + full_precision(s_.simulation.dt) + ")");
     const double steps = s_.simulation.sample_period / s_.simulation.dt;

@@ -29,10 +29,16 @@ struct ControlParams {
   double d = 10.0;     ///< damping gain K_i = d·I (N·s/m or N·m·s/rad)
 };
 
+/// The sample period strict verification needs with the bundled agents' effort limits (s).
+inline constexpr double kStrictSamplePeriod = 0.002;
+
 struct SimulationParams {
   double dt = 0.001;             ///< fixed integration step (s)
   double max_round_time = 60.0;  ///< a round not finished by then ends as `timeout` (s)
-  double sample_period = 0.01;   ///< trajectory output period (s); a multiple of dt
+  /// Trajectory output period (s), a whole multiple of dt. When a scenario does not give it, every
+  /// step up to the strict verifier's 2 ms (kStrictSamplePeriod): sparser samples leave strict mode's
+  /// intervals unproven (docs/verification.md, "Sampling").
+  double sample_period = kStrictSamplePeriod;
   double epsilon = 0.01;         ///< the margin ε of Defs. 1–2 (m)
   std::uint64_t seed = 1;        ///< seed of every random choice of a run
 };

@@ -174,6 +174,21 @@ TEST_F(Rejection, RoundGraspOfDistantObject) {
 TEST_F(Rejection, SamplePeriodNotAMultipleOfDt) {
   expect_rejected(edit("sample_period: 0.01", "sample_period: 0.0105"), {"simulation.sample_period", "multiple of dt"});
 }
+// Without simulation.sample_period the trajectory is sampled as densely as strict verification needs
+// (every step up to 2 ms, docs/verification.md "Sampling"), whatever dt is.
+TEST_F(Rejection, OmittedSamplePeriodIsTheStrictOneForTheGivenDt) {
+  const auto period_for = [&](const std::string& simulation) {
+    return load_scenario(write(edit("simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.01, epsilon: 0.01}",
+                                    simulation)))
+        .simulation.sample_period;
+  };
+  EXPECT_DOUBLE_EQ(period_for(""), 0.002);
+  EXPECT_DOUBLE_EQ(period_for("simulation: {dt: 0.001}"), 0.002);
+  EXPECT_DOUBLE_EQ(period_for("simulation: {dt: 0.0005}"), 0.002);
+  EXPECT_DOUBLE_EQ(period_for("simulation: {dt: 0.0003}"), 0.0018);
+  EXPECT_DOUBLE_EQ(period_for("simulation: {dt: 0.005}"), 0.005);
+  EXPECT_DOUBLE_EQ(period_for("simulation: {dt: 0.001, sample_period: 0.01}"), 0.01);
+}
 TEST_F(Rejection, ServiceNameNotAProposition) {
   expect_rejected(edit("pi2: [blue]", "pi2: [Blue]"), {"agents[0].labels.pi2[0]", "lowercase", "Blue"});
 }
