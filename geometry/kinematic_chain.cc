@@ -553,8 +553,14 @@ std::vector<double> KinematicChain::subtree_masses() const {
 }
 
 std::vector<Pose> KinematicChain::link_poses(const Eigen::VectorXd& q, const Pose& X_WR) const {
+  std::vector<Pose> X_WL;
+  link_poses(q, X_WR, X_WL);
+  return X_WL;
+}
+
+void KinematicChain::link_poses(const Eigen::VectorXd& q, const Pose& X_WR, std::vector<Pose>& X_WL) const {
   if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
-  std::vector<Pose> X_WL(links_.size(), X_WR);
+  X_WL.assign(links_.size(), X_WR);
   for (const Joint& joint : joints_) {
     Pose X_JC = Pose::Identity();  // the joint's motion: child frame in the joint frame
     if (joint.type == JointType::kRevolute) {
@@ -564,7 +570,6 @@ std::vector<Pose> KinematicChain::link_poses(const Eigen::VectorXd& q, const Pos
     }
     X_WL[joint.child_link] = X_WL[joint.parent_link] * joint.X_PJ * X_JC;
   }
-  return X_WL;
 }
 
 std::vector<Ellipsoid> KinematicChain::posed_ellipsoids(const std::vector<Pose>& X_WL) const {
@@ -588,10 +593,17 @@ std::vector<EllipsoidId> KinematicChain::ellipsoid_ids() const {
 Eigen::Matrix<double, 6, Eigen::Dynamic> KinematicChain::jacobian(const Eigen::VectorXd& q,
                                                                   const std::vector<Pose>& X_WL, int link,
                                                                   const Vec3& p_W) const {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  jacobian(q, X_WL, link, p_W, J);
+  return J;
+}
+
+void KinematicChain::jacobian(const Eigen::VectorXd& q, const std::vector<Pose>& X_WL, int link, const Vec3& p_W,
+                              Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const {
   if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
   FERRY_CHECK(X_WL.size() == links_.size());
   FERRY_CHECK(link >= 0 && link < static_cast<int>(links_.size()));
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, num_positions_);
+  J.setZero(6, num_positions_);
   // Walk from the link to the root; each moving joint contributes its column. The child frame of a joint
   // has the joint's origin and axis (URDF: the child link frame is the joint frame after the motion).
   for (int joint_index = links_[link].parent_joint; joint_index >= 0;
@@ -607,7 +619,6 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> KinematicChain::jacobian(const Eigen::V
       J.block<3, 1>(3, joint.q_index) = axis_W;
     }
   }
-  return J;
 }
 
 }  // namespace ferry::geometry

@@ -93,6 +93,8 @@ class KinematicChain {
 
   /// X_WL for every link, with the root at X_WR (identity for agents: their prismatic joints move them).
   std::vector<Pose> link_poses(const Eigen::VectorXd& q, const Pose& X_WR = Pose::Identity()) const;
+  /// The same into X_WL, reusing its memory (for per-step callers).
+  void link_poses(const Eigen::VectorXd& q, const Pose& X_WR, std::vector<Pose>& X_WL) const;
   /// Every ellipsoid posed in the world frame, in the order of `ellipsoid_ids()`.
   std::vector<Ellipsoid> posed_ellipsoids(const std::vector<Pose>& X_WL) const;
   /// (link, index) of each ellipsoid, links in order, ellipsoids in link order.
@@ -101,6 +103,9 @@ class KinematicChain {
   /// point's linear velocity, rows 3–5 to the link's angular velocity, both in the world frame.
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Eigen::VectorXd& q, const std::vector<Pose>& X_WL,
                                                     int link, const Vec3& p_W) const;
+  /// The same into J, reusing its memory (for per-step callers).
+  void jacobian(const Eigen::VectorXd& q, const std::vector<Pose>& X_WL, int link, const Vec3& p_W,
+                Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const;
 
  private:
   [[noreturn]] void throw_position_count_mismatch(Eigen::Index given) const;

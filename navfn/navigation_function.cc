@@ -50,7 +50,7 @@ struct PosedAgent {
 
   const Jacobian& jacobian(int body) {
     if (!have_jacobian[body]) {
-      jacobians[body] = agent->chain->jacobian(*q, X_WL, bodies[body].link, bodies[body].center);
+      agent->chain->jacobian(*q, X_WL, bodies[body].link, bodies[body].center, jacobians[body]);
       have_jacobian[body] = true;
     }
     return jacobians[body];
@@ -73,7 +73,7 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   const geometry::KinematicChain& chain = *agent.chain;
   posed.agent = &agent;
   posed.q = &q;
-  posed.X_WL = chain.link_poses(q);
+  chain.link_poses(q, Pose::Identity(), posed.X_WL);
   posed.bodies.clear();
   int label = 0;
   for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
@@ -311,6 +311,7 @@ struct NavigationEvaluator::Workspace {
   std::vector<PosedBody> region_bodies, static_bodies;
   std::vector<int> near_movers, near_statics, near_regions;
   Eigen::VectorXd scratch;
+  Jacobian tracked_jacobian;  // of the goal term's point, per agent in turn
   NavigationValue value;
 };
 
@@ -406,8 +407,8 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   for (size_t a = 0; a < scene.agents.size(); ++a) {
     const MovingAgent& agent = scene.agents[a];
     const Vec3 error = posed[a].tracked - agent.goal_point_W;
-    const Jacobian J_tracked =
-        agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked);
+    Jacobian& J_tracked = w.tracked_jacobian;
+    agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked, J_tracked);
     Eigen::VectorXd& grad = value.gradient_gamma[a];
     const Vec3 metric_error = agent.goal_metric ? Vec3(*agent.goal_metric * error) : error;  // M e (M symmetric)
     grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * metric_error / (r0 * r0);
