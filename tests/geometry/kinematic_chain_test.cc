@@ -194,6 +194,29 @@ TEST(KinematicChain, JacobianMatchesCentralDifferences) {
   EXPECT_TRUE(J_slider.rightCols(2).isZero());
 }
 
+// The in-place overloads (per-step callers reuse their buffers): a buffer left over from another
+// configuration or another size must give what an empty one gives, bit for bit.
+TEST(KinematicChain, InPlaceOverloadsIgnoreWhatTheBuffersHeld) {
+  const KinematicChain chain = load_arm();
+  const Eigen::Vector3d q_before(0.7, -1.1, 0.4), q(0.1, 0.2, 0.3);
+  std::vector<Pose> X_WL(chain.links().size() + 3, Pose(Eigen::Translation3d(5, 5, 5)));  // wrong size, junk
+  chain.link_poses(q, Pose::Identity(), X_WL);
+  std::vector<Pose> fresh_X_WL;
+  chain.link_poses(q, Pose::Identity(), fresh_X_WL);
+  ASSERT_EQ(X_WL.size(), chain.links().size());
+  for (size_t l = 0; l < X_WL.size(); ++l) EXPECT_EQ(X_WL[l].matrix(), fresh_X_WL[l].matrix()) << "link " << l;
+
+  // The tool's Jacobian fills every column; the slider's, written over it, must leave only column 0.
+  const int tool = chain.link_index("tool"), slider = chain.link_index("slider");
+  const std::vector<Pose> X_WL_before = chain.link_poses(q_before);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  chain.jacobian(q_before, X_WL_before, tool, X_WL_before[tool].translation(), J);
+  ASSERT_FALSE(J.rightCols(2).isZero());
+  chain.jacobian(q, X_WL, slider, X_WL[slider].translation(), J);
+  EXPECT_EQ(J.col(0), (Eigen::Matrix<double, 6, 1>() << 1, 0, 0, 0, 0, 0).finished());
+  EXPECT_TRUE(J.rightCols(2).isZero());
+}
+
 // Every rejected URDF names the file and the offending element.
 void expect_rejected(const std::string& name, const std::string& urdf, const std::string& element,
                      const std::string& problem) {
