@@ -7,6 +7,7 @@
 #include "apps/full_program.h"
 #include "apps/run_figures.h"
 #include "common/progress.h"
+#include "ltl/planning/planner.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 
@@ -65,7 +66,10 @@ const CommandRegistration registration{
         if (*as_json) {
           std::cout << pipeline::summary_json(report, output_dir) << std::endl;
         } else {
-          std::cout << report.scenario << ": " << pipeline::status_name(report.status) << (report.failure.empty() ? "" : " — " + report.failure) << "\n"
+          // Without a plan, the planner's status says why: unsatisfiable, or its budget reached before it could decide.
+          const bool planned = report.status != pipeline::RunStatus::kUnsatisfiable;
+          std::cout << report.scenario << ": " << (planned ? pipeline::status_name(report.status) : ltl::status_name(report.plan_status))
+                    << (report.failure.empty() ? "" : " — " + report.failure) << "\n"
                     << "  " << report.rounds_reached << " of " << report.rounds_planned << " rounds reached, verification "
                     << (!report.verification_run ? "not run" : report.verified ? "passed" : "failed") << ", wall "
                     << pipeline::fixed(report.wall.total, 1) << " s\n"

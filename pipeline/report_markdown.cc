@@ -118,10 +118,17 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     if (!p.automaton_source.empty())
       md << "Specification: the automaton `" << p.automaton_source << "` (`--automaton`); the tasks above are not used.\n\n";
     md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + readable_numbers(p.message)) << ".\n\n";
-    md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region "
-       << grouped(p.ts.occupancy) << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions)
-       << ". Büchi automaton: " << plural(p.automaton_states, "state") << ", " << plural(p.acceptance_sets, "acceptance set") << "; product states explored "
-       << grouped(p.product_states) << ".\n\n";
+    // With budget_exceeded the TS counts are 0 (docs/planning.md): the status message says how far it got.
+    const bool counted = p.status != ltl::PlanStatus::kBudgetExceeded;
+    md << "Transition system (Def. 7): ";
+    if (counted)
+      md << "bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region " << grouped(p.ts.occupancy)
+         << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions);
+    else
+      md << "not counted to the end (the status above says how far the exploration got)";
+    md << ". Büchi automaton: " << plural(p.automaton_states, "state") << ", " << plural(p.acceptance_sets, "acceptance set");
+    if (counted) md << "; product states explored " << grouped(p.product_states);
+    md << ".\n\n";
     if (p.status == ltl::PlanStatus::kSatisfied) {
       md << "Cost: prefix " << short_number(p.prefix_cost) << " + beta " << short_number(p.beta) << " x suffix " << short_number(p.suffix_cost)
          << " = " << short_number(p.total_cost) << ".\n\n";

@@ -77,6 +77,25 @@ TEST(Pipeline, UnsatisfiableTasksStopAfterPlanning) {
   EXPECT_FALSE(result.verdict.has_value());
 }
 
+// A planning budget reached is not "unsatisfiable": report.md's Plan section shows the planner's
+// status and message, and no TS counts (plan.json has zeros there, docs/planning.md).
+TEST(Pipeline, ReportOfABudgetStopShowsNoTransitionSystemCounts) {
+  const scenario::Scenario s = variant("paper_sec5_ltl.yaml", "task: \"G F (red & F blue)\"", "task: \"G red & F blue\"");
+  RunResult result = run(s, Options{});
+  ltl::Plan& plan = result.planned.plan;
+  plan.status = ltl::PlanStatus::kBudgetExceeded;
+  plan.message = "planning stopped: the memory budget of 1 MiB reached, with the TS at all 8 reachable states";
+  plan.ts = ltl::TsCounts{};
+  const std::string md = report_markdown(s, Options{}, result, {"plan.json"}, {});
+  EXPECT_NE(md.find("Status **budget_exceeded**: planning stopped: the memory budget"), std::string::npos) << md;
+  EXPECT_NE(md.find("Transition system (Def. 7): not counted to the end (the status above says how far the exploration got). "
+                    "Büchi automaton: "),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("reachable 0"), std::string::npos) << md;
+  EXPECT_NE(md.find("stopped at its time or memory budget"), std::string::npos) << md;
+}
+
 TEST(Pipeline, TimedOutRoundIsRecordedPerStageInMemory) {
   const scenario::Scenario s = hurried();
   const RunResult result = run(s, Options{});
