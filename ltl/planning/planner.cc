@@ -643,6 +643,27 @@ std::string missing_propositions(const std::vector<std::string>& propositions, c
   return missing;
 }
 
+// The automaton without the edges that no reachable TS state can take. A product edge reads the label
+// of the TS state it enters (product.h), so an edge whose guard holds on no reachable label never
+// appears in the product; state ids are kept. Tasks that ask for a combination the TS never shows
+// (e.g. F (a1_r1 & a1_r2): one agent in two regions) then have an empty language, decided without the
+// product search, which explores the whole product before it can say so (a budget stop, for 3 agents
+// and 2 objects in 5 regions).
+Automaton restricted_to_reachable_labels(const Automaton& automaton, const TransitionSystem& ts) {
+  std::vector<PropSet> labels;
+  for (int s = 0; s < ts.num_discovered(); ++s) labels.push_back(ts.label(s));
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  Automaton restricted = automaton;
+  for (std::vector<Transition>& edges : restricted.out)
+    edges.erase(std::remove_if(edges.begin(), edges.end(),
+                               [&](const Transition& t) {
+                                 return std::none_of(labels.begin(), labels.end(), [&](PropSet l) { return t.guard.matches(l); });
+                               }),
+                edges.end());
+  return restricted;
+}
+
 // The part shared by plan() and plan_with_automaton() once the automaton is known to accept some word:
 // the TS, the product and the cheapest lasso. `what` names the specification in a failure message.
 void search_product(const PlanningProblem& problem, const Automaton& automaton, const std::string& what,
@@ -656,8 +677,11 @@ void search_product(const PlanningProblem& problem, const Automaton& automaton, 
     explored = true;
     result.timing.explore = seconds_since(clock);
     clock = std::chrono::steady_clock::now();
-    Product product(ts, automaton);
-    lasso = find_cheapest_lasso(product, problem.beta, progress);
+    // The search runs on the automaton itself, so that a plan does not depend on this shortcut.
+    if (!language_empty(restricted_to_reachable_labels(automaton, ts))) {
+      Product product(ts, automaton);
+      lasso = find_cheapest_lasso(product, problem.beta, progress);
+    }
   } catch (const BudgetExceeded& exceeded) {
     // The TS size reached says how far the problem is from fitting (Remark 2's bound: how far it can go).
     const std::string reached =

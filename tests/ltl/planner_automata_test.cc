@@ -91,6 +91,19 @@ TEST(PlannerAutomata, LabelOfTheEnteredStateAndInitialStates) {
   EXPECT_EQ(plan(problem).status, PlanStatus::kUnsatisfiable);
 }
 
+// red is a1's service in π1 and blue in π2: no TS state has both, so F (red & blue) is decided from
+// the TS's labels alone (no product state explored), with the other tasks kept as they are.
+TEST(PlannerAutomata, CombinationNoStateShowsIsUnsatisfiableWithoutASearch) {
+  PlanningProblem problem = testing::fig3_problem();
+  problem.agents[0].task = "F (red & blue)";
+  const Plan result = plan(problem);
+  EXPECT_EQ(result.status, PlanStatus::kUnsatisfiable);
+  EXPECT_NE(result.message.find("no run of the transition system"), std::string::npos) << result.message;
+  EXPECT_GT(result.ts.reachable, 0u);
+  EXPECT_EQ(result.product_states, 0u);
+  EXPECT_EQ(result.search_nodes, 0u);
+}
+
 TEST(PlannerAutomata, FailureStatusesNameTheFormulas) {
   PlanningProblem problem = testing::fig3_problem();
   problem.agents[0].task = "G F purple";
