@@ -126,6 +126,14 @@ class RoundRunner {
     NavigationOptions nav = options_.navigation;
     nav.kappa = scenario_.control.kappa;
     nav.gamma_scale = 1.0;
+    // A cooperative group's own bodies contribute many factors to β that its motion hardly changes
+    // (a holder's base near the object, the holders' bases near each other, arms near their limits at
+    // the grasp): β(q̃₀) ≈ 6e-4 for coop_transport.yaml's bar, so that with γ(q̃₀) = 1 the group
+    // started with φ = 0.9999 and ∇φ ∝ β, and crept for 40 s. A plateau floor of 1 scales γ to
+    // γ(q̃₀) = β(q̃₀)^{1/κ} instead (another constant scale: the NF property and Lemma 1 hold as for
+    // any gamma_scale), which starts φ at 2^{−1/κ}: the group moves off at once (docs/control.md
+    // "Cooperative groups").
+    if (!cooperative_transports(scenario_, round_).empty()) nav.plateau_floor = std::max(nav.plateau_floor, 1.0);
     scene_ = build_navigation_scene(scenario_, state_, round_, q_, object_poses_, nav);
     const NavigationValue start = evaluate_navigation(scene_, moving_q());
     if (start.contact) {
@@ -133,7 +141,6 @@ class RoundRunner {
       return;
     }
     normalize_gamma_at(scene_, moving_q());
-    if (!cooperative_transports(scenario_, round_).empty()) balance_group_start();
     start_pull_ = largest_pull(evaluate_navigation(scene_, moving_q()));
     evaluator_ = std::make_unique<NavigationEvaluator>(scene_);
     // Arrival asks for margin ε plus half the spare margin of the goal configuration (at most
@@ -156,17 +163,6 @@ class RoundRunner {
       std::vector<int> holders = dynamics::group_holders(plant_, j);
       if (holders.size() >= 2) groups_.push_back({j, std::move(holders)});
     }
-  }
-
-  // A cooperative group's own bodies contribute many factors to β that its motion hardly changes
-  // (a holder's base near the object, the holders' bases near each other, arms near their limits at
-  // the grasp): β(q̃₀) ≈ 6e-4 for coop_transport.yaml's bar, so that with γ(q̃₀) = 1 the group
-  // started with φ = 0.9999 and ∇φ ∝ β, and crept for 40 s. Scaling γ to γ(q̃₀) = β(q̃₀)^{1/κ}
-  // instead (another constant scale: the NF property and Lemma 1 hold as for any gamma_scale) starts
-  // φ at 2^{−1/κ} and the group moves off at once (docs/control.md "Cooperative groups").
-  void balance_group_start() {
-    const double log_beta = evaluate_navigation(scene_, moving_q()).log_beta;
-    if (log_beta < 0) scene_.options.gamma_scale *= std::exp(-log_beta / scene_.options.kappa);
   }
 
   // Grasps and releases run the dynamics module's controllers (Def. 4 and its mirror) alongside the
