@@ -185,7 +185,7 @@ const CommandRegistration registration{
             }
           }
           const std::string cooperative = scenario::cooperative_feature(s);
-          std::cout << (cooperative.empty() ? "  OK\n" : "  OK (plan only: " + cooperative + ", cooperative execution is not yet supported)\n");
+          std::cout << (cooperative.empty() ? "  OK\n" : "  OK (cooperative: " + cooperative + ")\n");
         }
         return static_cast<int>(kSuccess);
       };

@@ -42,7 +42,6 @@ std::vector<scenario::Round> rounds_to_run(const scenario::Scenario& s, const st
 
 int run_simulate(const std::string& scenario_path, const std::string& plan_path, const std::string& output_path) {
   const scenario::Scenario s = scenario::load_scenario(scenario_path);
-  scenario::require_single_carrier_execution(s, "ferry simulate");
   const std::vector<scenario::Round> rounds = rounds_to_run(s, scenario_path, plan_path);
   const scenario::Trajectory trajectory = navfn::run_rounds(s, rounds);
   scenario::write_trajectory(output_path, s, trajectory);

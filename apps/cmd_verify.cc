@@ -58,8 +58,6 @@ std::vector<scenario::Round> plan_rounds(const std::string& path, const scenario
 
 int run_verify(const VerifyArguments& args) {
   const scenario::Scenario s = scenario::load_scenario(args.scenario);
-  // The verifier's clauses are those of one holder per object and one agent per region.
-  scenario::require_single_carrier_execution(s, "ferry verify");
   const scenario::Trajectory trajectory = scenario::read_trajectory(args.trajectory, s);
   // The rounds to judge against: the plan, else the scenario's explicit rounds, else the sidecar's.
   std::vector<scenario::Round> expected = s.rounds;

@@ -239,7 +239,6 @@ verify::Report verify_rounds(const scenario::Scenario& s, const PlannedRounds& p
 
 RunResult run(const scenario::Scenario& s, const Options& options) {
   require_valid(options);
-  scenario::require_single_carrier_execution(s, "the pipeline (plan, simulate, verify)");
   const auto say = [&](const std::string& line) {
     if (options.progress) options.progress(line);
   };
@@ -337,7 +336,6 @@ Report run_scenario_file(const fs::path& scenario_path, const Options& options, 
   const auto start = Clock::now();
   require_valid(options);
   const scenario::Scenario s = scenario::load_scenario(scenario_path);
-  scenario::require_single_carrier_execution(s, "ferry run");  // before any output exists
   output_dir = folder.output_dir.empty() ? fs::path("out") / s.name : folder.output_dir;
   OutputFolder out(output_dir, {"run", fs::absolute(scenario_path).lexically_normal().string()}, folder.force);
   const double before_run = seconds_since(start);

@@ -599,9 +599,8 @@ void Loader::check_assumption_1(const YAML::Node& root) const {
     }
     // A grasp needs the end-effector at the object (kGraspReach), and the held object may touch
     // only the end-effector's links (self-contact, Sec. 3). Both translate with the region centre,
-    // so the first region decides them. A cooperative object is held at its grasp points, by
-    // carrying configurations of the cooperative execution, which does not exist yet
-    // (require_single_carrier_execution): its own checks come with it.
+    // so the first region decides them. A cooperative object is held at its grasp points, which the
+    // executor reaches by its own configurations (docs/control.md "Cooperative groups"), not `carry`.
     for (std::size_t i = 0; i < s_.agents.size() && object.carriers == 1; ++i) {
       const Agent& agent = s_.agents[i];
       const Region& region = s_.regions.front();
@@ -861,13 +860,6 @@ std::string cooperative_feature(const Scenario& s) {
   for (std::size_t k = 0; k < s.regions.size(); ++k)
     if (s.regions[k].capacity > 1) return "regions[" + std::to_string(k) + "].capacity is " + std::to_string(s.regions[k].capacity);
   return "";
-}
-
-void require_single_carrier_execution(const Scenario& s, const std::string& what) {
-  const std::string feature = cooperative_feature(s);
-  require_input(feature.empty(), s.source.string() + ": " + feature + ": cooperative execution is not yet supported: " + what +
-                                     " supports only scenarios in which every object has one carrier and every region capacity 1; "
-                                     "`ferry plan` plans this one");
 }
 
 Scenario load_scenario(const fs::path& path) { return Loader(path, read_input_file(path, "scenario", kMaxScenarioBytes)).load(); }

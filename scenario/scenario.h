@@ -134,9 +134,5 @@ std::string check_round(const Scenario& scenario, const DiscreteState& state, co
 /// The first cooperative feature of the scenario, as "objects[1].carriers is 2" or
 /// "regions[0].capacity is 3", or "" when every object has one carrier and every region capacity 1.
 std::string cooperative_feature(const Scenario& scenario);
-/// Refuses (ferry::InputError, exit 2) a scenario with a cooperative feature for `what` (e.g.
-/// "ferry run"): the plant and the navigation function execute single-carrier rounds with one agent
-/// per region only; such scenarios can be planned, not yet executed.
-void require_single_carrier_execution(const Scenario& scenario, const std::string& what);
 
 }  // namespace ferry::scenario

@@ -86,6 +86,7 @@ std::string report_json(const Report& report) {
                     {"lyapunov_relative", o.lyapunov_relative},
                     {"joint_limit_tolerance", o.joint_limit_tolerance},
                     {"grasp_tolerance", o.grasp_tolerance},
+                    {"closed_grasp_tolerance", o.closed_grasp_tolerance},
                     {"grasp_point_tolerance", o.grasp_point_tolerance},
                     {"max_joint_acceleration", o.max_joint_acceleration},
                     {"min_subinterval", o.min_subinterval},

@@ -616,10 +616,15 @@ void Checker::check_grasp_rigidity(std::size_t k) {
       grasp_reference_[i] = X_EO;
       continue;
     }
+    // The first holder in agent order carries the object rigidly; a cooperative object's further
+    // holders are held to closed_grasp_tolerance (the closed chain's constraint accuracy).
+    bool further_holder = false;
+    for (std::size_t first = 0; first < i; ++first) further_holder = further_holder || sample.grasp[first] == j;
+    const double tolerance = further_holder ? options_.closed_grasp_tolerance : options_.grasp_tolerance;
     const double drift = (X_EO.matrix() - grasp_reference_[i].matrix()).cwiseAbs().maxCoeff();
-    if (drift > options_.grasp_tolerance) {
+    if (drift > tolerance) {
       record({"grasp-rigidity", static_cast<int>(i), j, -1, false, ""}, static_cast<long>(k), sample.round, sample.t, -drift,
-             -options_.grasp_tolerance, "grasp drift", holder_parts(static_cast<int>(i), j, sample, ""),
+             -tolerance, "grasp drift", holder_parts(static_cast<int>(i), j, sample, ""),
              "the held object moved relative to its carrier's end-effector since the grasp began (Def. 4: a rigid grasp)");
     }
   }

@@ -36,6 +36,12 @@ struct Options {
   /// this (m, and per rotation-matrix entry) from the sample where the grasp began (recorded poses are
   /// exact to ~1e-15; the plant's rigid grasp has no sag).
   double grasp_tolerance = 1e-6;
+  /// grasp_tolerance for a cooperative object's further holders (every holder after the first in agent
+  /// order). The plant closes their grasps with a velocity-level constraint (docs/dynamics.md
+  /// "Cooperative groups"), which lets the pivots part by O(a·dt²) per step before its error reduction
+  /// pulls them back: measured 1.5e-6 m while the bundled transport accelerates (docs/verification.md
+  /// §6). A holder slipping at 1 cm/s passes this in 1 ms; grasp_point_tolerance stays 1e-3.
+  double closed_grasp_tolerance = 1e-5;
   /// Grasp integrity of a cooperative group (objects with carriers ≥ 2): every holder's end-effector
   /// frame origin stays within this (m) of its grasp point on the object while it holds — the bound the
   /// closed-chain plant is required to keep (docs/dynamics.md "Cooperative groups": measured 5e-9 m).

@@ -142,10 +142,10 @@ TEST(RenderFig3, LargeSystemDrawsThePlansNeighbourhood) {
 }
 #endif
 
-// The bundled cooperative scenario is plan-only (docs/scenario.md, "Cooperative objects"): `ferry
-// plan` writes a ferry-plan-2 file whose rounds move the bar with both carriers, and `ferry simulate`
-// refuses that plan (exit 2, nothing written) until cooperative execution exists.
-TEST(PlanCooperative, TheBundledScenarioPlansJointRoundsAndIsNotExecuted) {
+// The bundled cooperative scenario (docs/scenario.md, "Cooperative objects"): `ferry plan` writes a
+// ferry-plan-2 file whose rounds move the bar with both carriers. (Its execution is
+// tests/navfn/cooperative_round_test.cc.)
+TEST(PlanCooperative, TheBundledScenarioPlansJointRounds) {
   const ScratchFolder scratch("plan_cooperative");
   const std::string scenario = (fs::path(FERRY_ASSETS_DIR) / "scenarios" / "coop_transport.yaml").string();
   const ProcessResult planned = run_ferry({"plan", scenario, "--no-timing", "-o", "plan.json"}, scratch.path());
@@ -165,10 +165,6 @@ TEST(PlanCooperative, TheBundledScenarioPlansJointRoundsAndIsNotExecuted) {
     }
   }
   EXPECT_TRUE(joint_transport);
-  const ProcessResult simulated = run_ferry({"simulate", scenario, "--plan", "plan.json", "-o", "t.csv"}, scratch.path());
-  EXPECT_EQ(simulated.exit_code, 2) << simulated.out << simulated.err;
-  EXPECT_NE(simulated.err.find("cooperative execution is not yet supported"), std::string::npos) << simulated.err;
-  EXPECT_FALSE(fs::exists(scratch.path() / "t.csv"));
 }
 
 }  // namespace

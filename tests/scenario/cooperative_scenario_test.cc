@@ -59,25 +59,17 @@ TEST_F(Cooperative, BundledScenarioLoadsWithItsCapacitiesCarriersAndGrasps) {
   EXPECT_EQ(s.initial_state().agent_region, (std::vector<int>{0, 0, 2}));
 }
 
-TEST_F(Cooperative, ExecutionIsRefusedUntilItExists) {
+// cooperative_feature names the first cooperative feature (`ferry check` reports it).
+TEST_F(Cooperative, TheFirstCooperativeFeatureIsNamed) {
   const Scenario s = load_scenario(kBundled);
   EXPECT_EQ(cooperative_feature(s), "objects[0].carriers is 2");
-  try {
-    require_single_carrier_execution(s, "ferry run");
-    FAIL() << "a cooperative scenario was accepted for execution";
-  } catch (const InputError& error) {
-    EXPECT_EQ(std::string(error.what()),
-              kBundled.string() + ": objects[0].carriers is 2: cooperative execution is not yet supported: ferry run supports only "
-                                  "scenarios in which every object has one carrier and every region capacity 1; `ferry plan` plans this one");
-  }
-  // A capacity alone is a cooperative feature too: two agents in one region are not executed.
+  // A capacity alone is a cooperative feature too.
   std::string without_bar = bundled_yaml();
   without_bar.erase(without_bar.find("  - name: bar"), without_bar.find("  - name: box") - without_bar.find("  - name: bar"));
   const Scenario capacity_only = load_scenario(write(without_bar));
   EXPECT_EQ(cooperative_feature(capacity_only), "regions[0].capacity is 2");
   const Scenario paper = load_scenario(fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_ltl.yaml");
   EXPECT_EQ(cooperative_feature(paper), "");
-  EXPECT_NO_THROW(require_single_carrier_execution(paper, "ferry run"));
 }
 
 TEST_F(Cooperative, GivenGraspFramesAreReadInTheObjectFrame) {
