@@ -14,20 +14,31 @@ mkdir -p "$artifacts"
 export ASAN_OPTIONS="detect_leaks=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-for corpus in tests/fuzz/corpus/*/; do
-  target=$(basename "$corpus")
+# One target: its corpus and regressions copied to a scratch folder, fuzzed, and its report shown in
+# one piece (one write), so that the targets running at once do not interleave their lines.
+fuzz_one() {
+  local target=$1 work log status=0
   work=$(mktemp -d)
-  cp "$corpus"/* "$work"/
+  cp "tests/fuzz/corpus/$target"/* "$work"/
   [ -d "tests/fuzz/regressions/$target" ] && cp "tests/fuzz/regressions/$target"/* "$work"/ 2>/dev/null || true
-  echo "fuzz: $target for ${seconds}s"
   log="$work.log"
-  if ! "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
-      -max_len=65536 -artifact_prefix="$artifacts/$target-" -print_final_stats=1 > "$log" 2>&1; then
-    tail -n 60 "$log"  # the sanitizer's or libFuzzer's report
-    echo "fuzz: $target failed; the input is in $artifacts/ (add it to tests/fuzz/regressions/$target/)"
-    exit 1
+  "$build/$target" "$work" -seed=1 -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
+      -max_len=65536 -artifact_prefix="$artifacts/$target-" -print_final_stats=1 > "$log" 2>&1 || status=$?
+  if [ "$status" = 0 ]; then
+    { echo "fuzz: $target for ${seconds}s"; tail -n 4 "$log"; } > "$work.report"
+  else
+    { tail -n 60 "$log"  # the sanitizer's or libFuzzer's report
+      echo "fuzz: $target failed; the input is in $artifacts/ (add it to tests/fuzz/regressions/$target/)"; } > "$work.report"
   fi
-  tail -n 4 "$log"
-  rm -rf "$work" "$log"
-done
+  cat "$work.report"
+  rm -rf "$work" "$log" "$work.report"
+  return "$status"
+}
+export -f fuzz_one
+export build artifacts seconds
+# One target per core at a time (each is single-threaded); xargs runs them all and fails if any failed.
+if ! ls tests/fuzz/corpus | xargs -P "$(nproc)" -I{} bash -c 'fuzz_one "$1"' _ {}; then
+  echo "fuzz: some target failed (its report is above)"
+  exit 1
+fi
 echo "fuzz: all targets ran without a crash"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer job: the asan preset (clang, AddressSanitizer + UndefinedBehaviorSanitizer,
 # LeakSanitizer on) builds a representative subset of the test suite and every libFuzzer target,
-# runs those tests, then fuzzes each input format for a bounded, seeded time (scripts/fuzz.sh).
+# runs those tests, one program per core at a time, then fuzzes each input format for a bounded,
+# seeded time, one target per core at a time (scripts/fuzz.sh).
 # Usage: scripts/sanitize.sh [FUZZ_SECONDS_PER_TARGET]   (default 20)
 #
 # The subset, chosen to keep CI under 30 minutes on 2 cores: the tests of common/, geometry/,
@@ -42,11 +43,21 @@ cmake --build build/asan -j2 --target "${targets[@]}" "${fuzzers[@]}"
 export ASAN_OPTIONS="detect_leaks=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-passed=0
-for t in "${tests[@]}"; do
-  echo "sanitize: $t"
-  build/asan/tests/"$t" --gtest_brief=1 ${test_arguments[$t]:-}
-  passed=$((passed + 1))
-done
-echo "sanitize: ${passed} test programs passed under ASan+UBSan"
+# One test program; its output is shown in one piece (one write) when it ends, one per core at a time.
+run_sanitized_test() {
+  local name=$1 log status=0
+  log=$(mktemp)
+  build/asan/tests/"$name" --gtest_brief=1 "${@:2}" > "$log.run" 2>&1 || status=$?
+  { if [ "$status" = 0 ]; then echo "sanitize: $name"; else echo "sanitize: $name FAILED (exit $status)"; fi
+    cat "$log.run"; } > "$log"
+  cat "$log"
+  rm -f "$log" "$log.run"
+  return "$status"
+}
+export -f run_sanitized_test
+# One line per program, no trailing blank (xargs -L would join the next line to it).
+for t in "${tests[@]}"; do echo "$t${test_arguments[$t]:+ ${test_arguments[$t]}}"; done |
+  xargs -P "$(nproc)" -L 1 bash -c 'run_sanitized_test "$@"' _ ||
+  { echo "sanitize: some test program failed under ASan+UBSan (its output is above)"; exit 1; }
+echo "sanitize: ${#tests[@]} test programs passed under ASan+UBSan"
 bash scripts/fuzz.sh "$fuzz_seconds"
