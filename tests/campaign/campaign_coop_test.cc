@@ -63,8 +63,10 @@ TEST(CampaignCoop, GeneratorRefusesCarriersBeyondTheTeamOrTheCapacity) {
     return std::string("(no error)");
   };
   const std::string f = (dir / "spec.yaml").string();
+  // The column of carriers' value on line 5 depends on where the checkout is (FERRY_ASSETS_DIR).
+  const std::string carriers_column = std::to_string(bar.find("carriers: ") + std::string("carriers: ").size() + 1);
   EXPECT_EQ(error_of("{shape: ring, regions: 4, radius: 1.6}", "  object_tasks: recurrence\n"),
-            f + ":5:112: generator.objects.carriers: needs that many agents and a layout.capacity of at least that many (2 agents, capacity 1)");
+            f + ":5:" + carriers_column + ": generator.objects.carriers: needs that many agents and a layout.capacity of at least that many (2 agents, capacity 1)");
   EXPECT_EQ(error_of("{shape: ring, regions: 4, radius: 1.6, capacity: 2}", "  grasped: 1\n  object_tasks: recurrence\n"),
             f + ":6:12: generator.grasped: is for objects with one carrier (these take 2)");
   EXPECT_EQ(error_of("{shape: ring, regions: 4, radius: 1.6, capacity: 2}", "  object_tasks: always\n"),
