@@ -12,7 +12,7 @@ generator:
     model: ../models/paper_agent.urdf
     park: [[-0.9, 0.7, 1.5707963267948966], [-0.9, -0.7, 1.5707963267948966]]
     carry: [-0.17, 0.0, -0.9038499822912326]
-  objects: {count: 1, model: ../models/bar_1.0.urdf, spot: [0.3, -0.95, 0.04], carriers: 2}
+  objects: {count: 1, model: ../models/bar_1.0_along_y.urdf, spot: [0.3, 0.0, 0.08], carriers: 2}
   object_tasks: recurrence
 sweep:
   generator.layout.regions: [4, 5]
