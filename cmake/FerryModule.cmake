@@ -4,6 +4,12 @@
 function(ferry_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            $<$<BOOL:${FERRY_WERROR}>:-Werror>)
+  # In a unity build every .cc is #included into one file, and GCC then reports each class of a .cc
+  # that uses that file's anonymous namespace, as it would in a header (-Wsubobject-linkage). Each
+  # .cc is still its own unit of meaning: the warning says nothing about the code there.
+  if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
 endfunction()
 
 # ferry_add_module(NAME SOURCES a.cc b.cc PUBLIC_DEPS ... PRIVATE_DEPS ...)

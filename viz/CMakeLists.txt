@@ -32,3 +32,6 @@ ferry_add_module(viz
     PkgConfig::LIBAV
     assimp::assimp
 )
+# Graphviz's C headers declare global names such as `path` and `box`: its one user stays out of the
+# unity build's combined files, so that they do not shadow the names of viz's other sources.
+set_source_files_properties(ts_graph.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
