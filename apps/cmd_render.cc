@@ -10,6 +10,7 @@
 #include "apps/command_registry.h"
 #include "apps/full_program.h"
 #include "apps/option_checks.h"
+#include "common/count_text.h"
 #include "common/echoed.h"
 #include "common/errors.h"
 #include "ltl/planning/transition_system.h"
@@ -56,9 +57,10 @@ std::vector<int> default_snapshot_rounds(const scenario::Scenario& s, const scen
 }
 
 void print_graph_summary(const std::string& output, const viz::TsGraphSummary& summary) {
-  std::cout << "wrote " << output << ": " << summary.states << " states (" << summary.unreachable_states
-            << " unreachable), " << summary.transitions << " transitions, plan prefix " << summary.prefix_states
-            << " and cycle " << summary.cycle_states << " states marked\n";
+  const auto count = [](int n) { return grouped(static_cast<std::uint64_t>(n)); };
+  std::cout << "wrote " << output << ": " << count(summary.states) << " states (" << count(summary.unreachable_states)
+            << " unreachable), " << count(summary.transitions) << " transitions, plan prefix " << count(summary.prefix_states)
+            << " and cycle " << count(summary.cycle_states) << " states marked\n";
 }
 
 // Fig. 3: the transition system from --dot, or else the scenario's reachable TS, with the plan marked;
@@ -88,14 +90,15 @@ void render_fig3(const RenderArguments& args) {
     return;
   }
   require_input(plan && plan->plan.status == ltl::PlanStatus::kSatisfied,
-                args.scenario_file + ": the transition system has " + std::to_string(counts.reachable) + " reachable states and " +
-                    std::to_string(counts.transitions) + " transitions, more than Graphviz draws readably (" +
-                    std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) +
+                args.scenario_file + ": the transition system has " + grouped(counts.reachable) + " reachable states and " +
+                    grouped(counts.transitions) + " transitions, more than Graphviz draws readably (" +
+                    grouped(viz::kMaxDrawnStates) + " states, " + grouped(viz::kMaxDrawnEdges) +
                     " transitions): give --plan PLAN.json (a satisfied plan from `ferry plan`) to draw the plan's neighbourhood");
   const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(problem, plan->plan, output);
-  std::cout << "wrote " << output << ": the plan's neighbourhood, " << n.plan_states << " plan states and " << n.successors_drawn
-            << " of their direct successors (" << n.successors_left_out << " rounds from plan states not drawn); the TS has "
-            << n.reachable << " reachable states and " << n.transitions << " transitions, too many to draw whole\n";
+  std::cout << "wrote " << output << ": the plan's neighbourhood, " << grouped(static_cast<std::uint64_t>(n.plan_states)) << " plan states and "
+            << grouped(static_cast<std::uint64_t>(n.successors_drawn)) << " of their direct successors (" << grouped(n.successors_left_out)
+            << " rounds from plan states not drawn); the TS has " << grouped(n.reachable) << " reachable states and " << grouped(n.transitions)
+            << " transitions, too many to draw whole\n";
 }
 
 int run_render(const RenderArguments& args) {
@@ -146,7 +149,7 @@ int run_render(const RenderArguments& args) {
   }
   if (video) {
     const viz::VideoReport report = video->write();
-    std::cout << "wrote " << args.video << ": " << report.frames << " frames, " << report.duration << " s, codec "
+    std::cout << "wrote " << args.video << ": " << grouped(static_cast<std::uint64_t>(report.frames)) << " frames, " << report.duration << " s, codec "
               << report.codec << "\n";
   }
   return kSuccess;

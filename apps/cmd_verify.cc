@@ -9,6 +9,7 @@
 #include "apps/option_checks.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "ltl/planning/plan_io.h"
 #include "scenario/scenario.h"
 #include "scenario/trajectory.h"
@@ -20,6 +21,7 @@ namespace {
 struct VerifyArguments {
   std::string scenario, trajectory, report, plan;
   bool strict = false;
+  bool quiet = false;
   verify::Options options;
 };
 
@@ -58,8 +60,6 @@ std::vector<scenario::Round> plan_rounds(const std::string& path, const scenario
 
 int run_verify(const VerifyArguments& args) {
   const scenario::Scenario s = scenario::load_scenario(args.scenario);
-  // The verifier's clauses are those of one holder per object and one agent per region.
-  scenario::require_single_carrier_execution(s, "ferry verify");
   const scenario::Trajectory trajectory = scenario::read_trajectory(args.trajectory, s);
   // The rounds to judge against: the plan, else the scenario's explicit rounds, else the sidecar's.
   std::vector<scenario::Round> expected = s.rounds;
@@ -75,7 +75,10 @@ int run_verify(const VerifyArguments& args) {
                                        " has no `rounds` and the trajectory has no sidecar (" + args.trajectory + ".json)");
   verify::Options options = args.options;
   options.strict = args.strict;
-  const verify::Report report = verify::verify(s, trajectory, expected, options);
+  ProgressDisplay display(progress_mode(args.quiet));
+  const verify::Report report =
+      verify::verify(s, trajectory, expected, options, counted_progress("verify", "samples checked", kCounterInterval, display.counter_callback()));
+  display.clear();
   std::cout << "expected rounds from " << source << "\n" << verify::report_summary(report);
   if (!args.report.empty()) write_file_atomically(args.report, verify::report_json(report));
   switch (report.verdict) {
@@ -98,6 +101,7 @@ const CommandRegistration registration(
       command.add_flag("--strict", args->strict,
                        "also prove every clearance between samples (conservative advancement; slower)");
       command.add_option("-o,--output", args->report, "write the JSON report here (atomically)");
+      command.add_flag("--quiet", args->quiet, "no progress display (counter lines of a verification longer than 2 s)");
       command.add_option("--max-acceleration", args->options.max_joint_acceleration,
                          "strict mode: assume this bound on every joint acceleration between samples, m/s^2 or rad/s^2 "
                          "(default: derived from each agent's URDF efforts, masses and inertias)")

@@ -31,30 +31,35 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // The figure stage's progress lines: one per figure, "figure 3 of 9: fig2_round1.png in 1.2 s, ETA
-// 10 s" (the ETA from the mean time per figure so far), and the video's frames.
+// 10 s" (the still figures left at the mean time per still figure so far; the video, last, takes
+// longer and has its own ETA from its frames), and the video's frames.
 class FigureProgress {
  public:
-  FigureProgress(const Progress& say, int total) : say_(say), total_(total), start_(Clock::now()) {}
+  FigureProgress(const Progress& say, int total, bool video) : say_(say), total_(total), video_(video), start_(Clock::now()) {}
   void started() { item_start_ = Clock::now(); }
   void finished(const std::string& what) {
     ++done_;
     if (!say_) return;
     const double elapsed = seconds_since(start_);
+    const int stills_left = total_ - done_ - (video_ ? 1 : 0);
+    std::string eta;
+    if (stills_left > 0) eta = ", " + pipeline::eta_text(elapsed / done_ * stills_left) + (video_ ? " and then the video" : "");
+    else if (done_ < total_) eta = ", the video next";
     say_("figure " + std::to_string(done_) + " of " + std::to_string(total_) + ": " + what + " in " +
-         pipeline::fixed(seconds_since(item_start_), 1) + " s" +
-         (done_ < total_ ? ", " + pipeline::eta_text(elapsed / done_ * (total_ - done_)) : ""));
+         pipeline::fixed(seconds_since(item_start_), 1) + " s" + eta);
   }
   // About ten lines over a video: "video: frame 270 of 900, ETA 8 s".
   void frame(int done, int frames) {
     if (!say_ || done == frames || done % std::max(1, frames / 10) != 0) return;
     const double elapsed = seconds_since(item_start_);
-    say_("video: frame " + std::to_string(done) + " of " + std::to_string(frames) + ", " +
+    say_("video: frame " + pipeline::grouped(static_cast<std::uint64_t>(done)) + " of " + pipeline::grouped(static_cast<std::uint64_t>(frames)) + ", " +
          pipeline::eta_text(elapsed / done * (frames - done)));
   }
 
  private:
   const Progress& say_;
   int total_, done_ = 0;
+  bool video_;  ///< the last item is the video
   Clock::time_point start_, item_start_;
 };
 
@@ -85,7 +90,7 @@ class VizFigures : public pipeline::FigureDrawer {
     // Fig. 3, a Fig. 2 per motion round, Fig. 4, the time series and the video.
     const bool drawn_from_trajectory = !trajectory.samples.empty();
     const int total = run.planned.from_plan + (drawn_from_trajectory ? static_cast<int>(motion_rounds.size()) + !motion_rounds.empty() + 1 + video_ : 0);
-    FigureProgress progress(say, total);
+    FigureProgress progress(say, total, drawn_from_trajectory && video_);
     if (run.planned.from_plan) draw_transition_system(figures, progress, run.planned, ts_dot, out);
     if (!drawn_from_trajectory) return figures;
     try {
@@ -119,7 +124,7 @@ class VizFigures : public pipeline::FigureDrawer {
         draw_figure(figures, progress, "video.mp4", [&] {
           viz::TrajectoryVideo writer(out.file("video.mp4"), s, trajectory, figure, video);
           const viz::VideoReport report = writer.write([&](int done, int frames) { progress.frame(done, frames); });
-          figures.files.push_back({"video.mp4", "Animation of the whole run (" + std::to_string(report.frames) + " frames, " + report.codec +
+          figures.files.push_back({"video.mp4", "Animation of the whole run (" + pipeline::grouped(static_cast<std::uint64_t>(report.frames)) + " frames, " + report.codec +
                                                     ", " + pipeline::fixed(video.speed, 1) + "x real time)"});
         });
       }
@@ -141,8 +146,8 @@ class VizFigures : public pipeline::FigureDrawer {
     if (!drawable_whole && satisfied) {
       draw_figure(figures, progress, "fig3.png", [&] {
         const viz::NeighbourhoodSummary n = viz::render_plan_neighbourhood(planned.problem, planned.plan, out.file("fig3.png"));
-        figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + std::to_string(n.plan_states) +
-                                                 " states and " + std::to_string(n.successors_drawn) + " of their direct successors; the TS has " +
+        figures.files.push_back({"fig3.png", "The plan's neighbourhood in the transition system (Fig. 3): its " + pipeline::grouped(static_cast<std::uint64_t>(n.plan_states)) +
+                                                 " states and " + pipeline::grouped(static_cast<std::uint64_t>(n.successors_drawn)) + " of their direct successors; the TS has " +
                                                  pipeline::grouped(n.reachable) + " reachable states and " + pipeline::grouped(n.transitions) +
                                                  " transitions, too many to draw whole (" + pipeline::grouped(n.successors_left_out) +
                                                  " rounds from plan states not drawn)"});
@@ -155,7 +160,7 @@ class VizFigures : public pipeline::FigureDrawer {
       if (!ts_dot.empty())
         figures.notes.push_back("Fig. 3 skipped: the transition system has " + pipeline::grouped(ts.reachable) + " reachable states and " +
                                 pipeline::grouped(ts.transitions) + " transitions, more than Graphviz draws readably (" +
-                                std::to_string(viz::kMaxDrawnStates) + " states, " + std::to_string(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
+                                pipeline::grouped(viz::kMaxDrawnStates) + " states, " + pipeline::grouped(viz::kMaxDrawnEdges) + " edges); ts.dot has it all");
       return;
     }
     draw_figure(figures, progress, "fig3.png", [&] {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "common/errors.h"
+#include "navfn/cooperative_navigation.h"
 #include "navfn/point_world.h"
 
 namespace ferry::navfn {
@@ -50,7 +51,7 @@ struct PosedAgent {
 
   const Jacobian& jacobian(int body) {
     if (!have_jacobian[body]) {
-      jacobians[body] = agent->chain->jacobian(*q, X_WL, bodies[body].link, bodies[body].center);
+      agent->chain->jacobian(*q, X_WL, bodies[body].link, bodies[body].center, jacobians[body]);
       have_jacobian[body] = true;
     }
     return jacobians[body];
@@ -73,7 +74,7 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   const geometry::KinematicChain& chain = *agent.chain;
   posed.agent = &agent;
   posed.q = &q;
-  posed.X_WL = chain.link_poses(q);
+  chain.link_poses(q, Pose::Identity(), posed.X_WL);
   posed.bodies.clear();
   int label = 0;
   for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
@@ -311,6 +312,7 @@ struct NavigationEvaluator::Workspace {
   std::vector<PosedBody> region_bodies, static_bodies;
   std::vector<int> near_movers, near_statics, near_regions;
   Eigen::VectorXd scratch;
+  Jacobian tracked_jacobian;  // of the goal term's point, per agent in turn
   NavigationValue value;
 };
 
@@ -382,6 +384,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
       for (int b : near_movers) {
         for (int j = 0; j < static_cast<int>(posed[b].bodies.size()); ++j) {
+          if (grasp_fixes_pair(agent, i, scene.agents[b], j)) continue;  // a cooperative group's rigid grasp
           factors.add_moving_pair(a, i, b, j, FactorId::Kind::kMovingPair);
         }
       }
@@ -394,8 +397,11 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
     factors.add_joint_limits(a);
   }
-  // Naming the pair costs string work: done for contacts, or on request.
-  if (value.contact || scene.options.name_smallest_factor) value.min_factor_pair = describe(scene, factors.min_factor());
+  // Naming the pair costs string work: done for contacts, or on request (and only when some factor is
+  // below 1: with every factor saturated there is no smallest one to name).
+  if (value.contact || (scene.options.name_smallest_factor && value.min_factor < 1.0)) {
+    value.min_factor_pair = describe(scene, factors.min_factor());
+  }
 
   // γ: Σ over moving agents of |p − p_goal|²/r_0² plus the joint-space term, divided by gamma_scale.
   double gamma = 0.0;
@@ -403,8 +409,8 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   for (size_t a = 0; a < scene.agents.size(); ++a) {
     const MovingAgent& agent = scene.agents[a];
     const Vec3 error = posed[a].tracked - agent.goal_point_W;
-    const Jacobian J_tracked =
-        agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked);
+    Jacobian& J_tracked = w.tracked_jacobian;
+    agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked, J_tracked);
     Eigen::VectorXd& grad = value.gradient_gamma[a];
     const Vec3 metric_error = agent.goal_metric ? Vec3(*agent.goal_metric * error) : error;  // M e (M symmetric)
     grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * metric_error / (r0 * r0);
@@ -459,8 +465,10 @@ NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vec
   return NavigationEvaluator(scene).evaluate(q);
 }
 
-std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count) {
-  // Rigid groups: links joined by fixed joints move together.
+namespace {
+
+// Rigid groups: links joined by fixed joints move together. Per link, the representative of its group.
+std::vector<int> rigid_groups(const geometry::KinematicChain& chain) {
   const int num_links = static_cast<int>(chain.links().size());
   std::vector<int> group(num_links);
   for (int l = 0; l < num_links; ++l) group[l] = l;
@@ -471,6 +479,22 @@ std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicC
   for (const geometry::Joint& joint : chain.joints()) {
     if (joint.type == geometry::JointType::kFixed) group[root_of(joint.child_link)] = root_of(joint.parent_link);
   }
+  for (int l = 0; l < num_links; ++l) group[l] = root_of(l);
+  return group;
+}
+
+}  // namespace
+
+std::vector<bool> rigid_with_end_effector(const geometry::KinematicChain& chain) {
+  const std::vector<int> group = rigid_groups(chain);
+  std::vector<bool> rigid(group.size());
+  for (size_t l = 0; l < group.size(); ++l) rigid[l] = group[l] == group[chain.end_effector_link()];
+  return rigid;
+}
+
+std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count) {
+  const std::vector<int> group = rigid_groups(chain);
+  const auto root_of = [&](int l) { return group[l]; };
   std::set<std::pair<int, int>> adjacent;  // groups joined by one movable joint
   for (const geometry::Joint& joint : chain.joints()) {
     if (joint.type == geometry::JointType::kFixed) continue;
@@ -489,10 +513,10 @@ std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicC
     }
   }
   // A held object touches only the end-effector's rigid group; it must avoid the rest of its carrier.
-  const int ee_group = root_of(chain.end_effector_link());
+  const std::vector<bool> rigid = rigid_with_end_effector(chain);
   for (int c = 0; c < carried_count; ++c) {
     for (size_t i = 0; i < ids.size(); ++i) {
-      if (root_of(ids[i].link) != ee_group) pairs.push_back({static_cast<int>(i), static_cast<int>(ids.size()) + c});
+      if (!rigid[ids[i].link]) pairs.push_back({static_cast<int>(i), static_cast<int>(ids.size()) + c});
     }
   }
   return pairs;
@@ -520,9 +544,18 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
     if (action.object >= 0) object_taken[action.object] = true;
   }
 
+  const std::vector<TransportedGroup> groups = cooperative_transports(scenario, round);
   for (const scenario::Action& action : round) {
     const scenario::Agent& agent = scenario.agents[action.agent];
-    if (action.type == scenario::ActionType::kGoto || action.type == scenario::ActionType::kTransport) {
+    const auto group = std::find_if(groups.begin(), groups.end(), [&](const TransportedGroup& g) {
+      return std::find(g.holders.begin(), g.holders.end(), action.agent) != g.holders.end();
+    });
+    if (group != groups.end()) {  // a holder of a cooperative transport: the group enters once, at its first holder
+      if (group->holders.front() == action.agent) {
+        add_cooperative_group(scene, scenario, group->holders, group->object, object_poses[group->object], group->from,
+                              group->to, q, static_cast<int>(group - groups.begin()));
+      }
+    } else if (action.type == scenario::ActionType::kGoto || action.type == scenario::ActionType::kTransport) {
       MovingAgent moving;
       moving.agent = action.agent;
       moving.name = agent.name;
@@ -558,7 +591,7 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
             {agent.name + "/" + chain.links()[ids[k].link].name + "#" + std::to_string(ids[k].index), ellipsoids[k]});
       }
       const int held = state.grasp[action.agent];
-      if (held >= 0) {
+      if (held >= 0 && !object_taken[held]) {  // a cooperative object once, with its first idle holder
         object_taken[held] = true;
         const std::vector<Ellipsoid> object_O = object_ellipsoids_O(held);
         for (size_t k = 0; k < object_O.size(); ++k) {
@@ -584,9 +617,17 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
 }
 
 void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q) {
+  FERRY_CHECK(scene.options.plateau_floor > 0);
   scene.options.gamma_scale = 1.0;
-  const double gamma = evaluate_navigation(scene, q).gamma;
-  if (gamma > 0) scene.options.gamma_scale = gamma;
+  const NavigationValue value = evaluate_navigation(scene, q);
+  if (!(value.gamma > 0)) return;
+  scene.options.gamma_scale = value.gamma;
+  // At γ = 1 the plateau ratio β/γ^κ is β itself. Below the floor, γ is scaled down further, to
+  // (β/ρ)^{1/κ}: β scaled by the same constant, so φ keeps its NF property, and φ < 1 as before.
+  const double log_floor = std::log(scene.options.plateau_floor);
+  if (!value.contact && value.log_beta < log_floor) {
+    scene.options.gamma_scale *= std::exp((log_floor - value.log_beta) / scene.options.kappa);
+  }
 }
 
 geometry::Mat3 escape_goal_metric(const geometry::Vec3& heading_W, double anisotropy) {

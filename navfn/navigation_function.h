@@ -35,9 +35,15 @@ struct NavigationOptions {
   /// Weight of the joint-space goal term w·|Λ⁻¹(q − q_goal)|², Λ = r_0 for prismatic and 1 rad for
   /// revolute coordinates; it makes the goal a unique non-degenerate minimum (docs/math.md §7).
   double joint_goal_weight = 0.01;
-  /// γ is divided by this constant (dimensionless, > 0); the round executor sets it to γ(q̃(t_0)) so
-  /// that γ starts at 1 — equivalent to scaling β by gamma_scale^κ, which keeps the NF property.
+  /// γ is divided by this constant (dimensionless, > 0); the round executor sets it with
+  /// normalize_gamma_at so that γ starts at 1 (or below, see plateau_floor) — equivalent to scaling β
+  /// by gamma_scale^κ, which keeps the NF property.
   double gamma_scale = 1.0;
+  /// ρ: the smallest plateau ratio β/γ^κ that normalize_gamma_at leaves at the normalization point
+  /// (docs/control.md, "The plateau floor"). Where β/γ^κ ≪ 1, φ ≈ 1 − β/(κγ^κ) and the goal term's
+  /// pull is scaled down by that ratio: with three carried cubes (whose self pairs with their
+  /// carriers are active all round) β was 1.5e-3 at γ = 1 and 8 agents crept at 1 cm/s for 120 s.
+  double plateau_floor = 0.1;
   /// Name the smallest factor's pair in every evaluation (always named on contact).
   bool name_smallest_factor = false;
 };
@@ -69,7 +75,18 @@ struct MovingAgent {
   /// Pairs (i, j) of this agent's own bodies (indices into its body list: the chain's ellipsoids in
   /// `ellipsoid_ids()` order, then the carried object's) that must stay apart.
   std::vector<std::pair<int, int>> self_pairs;
+  /// A holder of a cooperative group (navfn/cooperative_navigation.h): the group's index in the
+  /// scene, -1 for an agent on its own; and per body (same order as self_pairs), whether the grasp
+  /// holds it rigid with the group's object (the end-effector's rigid links, the carried object).
+  int group = -1;
+  std::vector<bool> grasp_fixed;
 };
+
+/// True when the rigid grasp of a cooperative group fixes the relative pose of body i of mover A and
+/// body j of mover B: both in one group and both rigid with its object. Such pair terms are left out of (5).
+inline bool grasp_fixes_pair(const MovingAgent& A, int i, const MovingAgent& B, int j) {
+  return A.group >= 0 && A.group == B.group && A.grasp_fixed[i] && B.grasp_fixed[j];
+}
 
 /// A body that does not move during the round: an idle agent's ellipsoid, a free object's.
 struct StaticBody {
@@ -144,6 +161,10 @@ class NavigationEvaluator {
 /// ellipsoid not rigidly attached to the end-effector.
 std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count);
 
+/// Per link of the chain: true when it is joined to the end-effector link by fixed joints only (it
+/// moves rigidly with the end-effector, and so with a held object).
+std::vector<bool> rigid_with_end_effector(const geometry::KinematicChain& chain);
+
 /// Builds the scene of one round (Sec. 4.1 obstacle lists with the fixes of docs/math.md §7): moving agents
 /// are the round's goto and transport actions; idle agents (with what they hold) and free objects are
 /// static obstacles; agents grasping or releasing, and their objects, are left out because their
@@ -155,7 +176,8 @@ NavigationScene build_navigation_scene(const scenario::Scenario& scenario, const
                                        const std::vector<geometry::Pose>& object_poses,
                                        const NavigationOptions& options);
 
-/// Sets options.gamma_scale so that γ(q) = 1 at the given configuration (the round's start): the
+/// Sets options.gamma_scale so that γ(q) = 1 at the given configuration (the round's start), or, if
+/// β(q) < options.plateau_floor there, so that β(q)/γ(q)^κ = plateau_floor (γ(q) < 1): the
 /// normalization the round executor uses (docs/control.md). Leaves the scale alone if γ(q) = 0.
 void normalize_gamma_at(NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
 

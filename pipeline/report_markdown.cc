@@ -5,6 +5,7 @@
 
 #include "ltl/planning/plan_io.h"
 #include "ltl/planning/planner.h"
+#include "navfn/round_executor.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 #include "scenario/plan_actions.h"
@@ -46,6 +47,46 @@ std::string what_to_try(const PlannedRounds& planned, const scenario::Trajectory
          "is easier to prove.";
 }
 
+std::string agent_names(const scenario::Scenario& s, const std::vector<int>& agents) {
+  std::string names;
+  for (const int agent : agents) names += (names.empty() ? "" : ", ") + s.agents[agent].name;
+  return names;
+}
+
+// One row per executed round: its agents' times to goal (docs/control.md, "Time to goal"), the stall
+// escapes and the splits into sub-rounds the simulator recorded (which agents, when, what and why).
+void execution_section(const scenario::Scenario& s, const scenario::Trajectory& trajectory, std::ostringstream& md) {
+  md << "## Execution\n\n";
+  md << "Time to goal: from the round start until the agent was first in its goal region at rest. Escapes and "
+        "sub-rounds are the simulator's answers to a stall or a round it could not finish in one piece "
+        "(docs/control.md); the verifier checks V of Lemma 1 within each sub-round.\n\n";
+  md << "| # | time to goal, median / worst (s) | per agent (s) | stall escapes | sub-rounds |\n";
+  md << "|---|---|---|---|---|\n";
+  for (const scenario::RoundRecord& r : trajectory.rounds) {
+    std::vector<std::string> per_agent;
+    for (std::size_t i = 0; i < r.time_to_goal.size(); ++i) {
+      if (std::isfinite(r.time_to_goal[i])) per_agent.push_back(s.agents[i].name + " " + fixed(r.time_to_goal[i], 3));
+    }
+    const double median = navfn::median_time_to_goal(r.time_to_goal);
+    md << "| " << r.index << " | " << (std::isfinite(median) ? fixed(median, 3) + " / " + fixed(navfn::worst_time_to_goal(r.time_to_goal), 3) : "–")
+       << " | ";
+    for (std::size_t k = 0; k < per_agent.size(); ++k) md << (k ? ", " : "") << per_agent[k];
+    md << (per_agent.empty() ? "–" : "") << " | ";
+    for (std::size_t k = 0; k < r.escapes.size(); ++k) {
+      const scenario::EscapeRecord& e = r.escapes[k];
+      md << (k ? "; " : "") << "t = " << fixed(e.t, 3) << " s, " << agent_names(s, e.agents) << ": " << readable_numbers(e.what);
+    }
+    md << (r.escapes.empty() ? "none" : "") << " | ";
+    for (std::size_t k = 0; k < r.sub_rounds.size(); ++k) {
+      const scenario::SubRoundRecord& split = r.sub_rounds[k];
+      md << (k ? "; " : "") << "from t = " << fixed(split.t, 3) << " s " << agent_names(s, split.agents) << " ("
+         << readable_numbers(split.why) << ")";
+    }
+    md << (r.sub_rounds.empty() ? "one piece" : "") << " |\n";
+  }
+  md << "\n";
+}
+
 }  // namespace
 
 std::string report_markdown(const scenario::Scenario& s, const Options& options, const RunResult& run, const std::vector<std::string>& files,
@@ -77,10 +118,17 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     if (!p.automaton_source.empty())
       md << "Specification: the automaton `" << p.automaton_source << "` (`--automaton`); the tasks above are not used.\n\n";
     md << "Status **" << ltl::status_name(p.status) << "**" << (p.message.empty() ? "" : ": " + readable_numbers(p.message)) << ".\n\n";
-    md << "Transition system (Def. 7): bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region "
-       << grouped(p.ts.occupancy) << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions)
-       << ". Büchi automaton: " << plural(p.automaton_states, "state") << ", " << plural(p.acceptance_sets, "acceptance set") << "; product states explored "
-       << grouped(p.product_states) << ".\n\n";
+    // With budget_exceeded the TS counts are 0 (docs/planning.md): the status message says how far it got.
+    const bool counted = p.status != ltl::PlanStatus::kBudgetExceeded;
+    md << "Transition system (Def. 7): ";
+    if (counted)
+      md << "bound K^(N+M)(M+1)^N = " << grouped(p.ts.bound) << ", one agent and one object per region " << grouped(p.ts.occupancy)
+         << ", reachable " << grouped(p.ts.reachable) << ", transitions " << grouped(p.ts.transitions);
+    else
+      md << "not counted to the end (the status above says how far the exploration got)";
+    md << ". Büchi automaton: " << plural(p.automaton_states, "state") << ", " << plural(p.acceptance_sets, "acceptance set");
+    if (counted) md << "; product states explored " << grouped(p.product_states);
+    md << ".\n\n";
     if (p.status == ltl::PlanStatus::kSatisfied) {
       md << "Cost: prefix " << short_number(p.prefix_cost) << " + beta " << short_number(p.beta) << " x suffix " << short_number(p.suffix_cost)
          << " = " << short_number(p.total_cost) << ".\n\n";
@@ -115,6 +163,7 @@ std::string report_markdown(const scenario::Scenario& s, const Options& options,
     }
   }
   md << "\nClearances are the smallest over the round (from the verifier); a held object counts as part of its carrier.\n\n";
+  if (!trajectory.rounds.empty()) execution_section(s, trajectory, md);
   md << "## Verification\n\n";
   if (!verdict) {
     md << "Not run: nothing was simulated.\n\n";

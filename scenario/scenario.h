@@ -29,10 +29,16 @@ struct ControlParams {
   double d = 10.0;     ///< damping gain K_i = d·I (N·s/m or N·m·s/rad)
 };
 
+/// The sample period strict verification needs with the bundled agents' effort limits (s).
+inline constexpr double kStrictSamplePeriod = 0.002;
+
 struct SimulationParams {
   double dt = 0.001;             ///< fixed integration step (s)
   double max_round_time = 60.0;  ///< a round not finished by then ends as `timeout` (s)
-  double sample_period = 0.01;   ///< trajectory output period (s); a multiple of dt
+  /// Trajectory output period (s), a whole multiple of dt. When a scenario does not give it, every
+  /// step up to the strict verifier's 2 ms (kStrictSamplePeriod): sparser samples leave strict mode's
+  /// intervals unproven (docs/verification.md, "Sampling").
+  double sample_period = kStrictSamplePeriod;
   double epsilon = 0.01;         ///< the margin ε of Defs. 1–2 (m)
   std::uint64_t seed = 1;        ///< seed of every random choice of a run
 };
@@ -134,9 +140,5 @@ std::string check_round(const Scenario& scenario, const DiscreteState& state, co
 /// The first cooperative feature of the scenario, as "objects[1].carriers is 2" or
 /// "regions[0].capacity is 3", or "" when every object has one carrier and every region capacity 1.
 std::string cooperative_feature(const Scenario& scenario);
-/// Refuses (ferry::InputError, exit 2) a scenario with a cooperative feature for `what` (e.g.
-/// "ferry run"): the plant and the navigation function execute single-carrier rounds with one agent
-/// per region only; such scenarios can be planned, not yet executed.
-void require_single_carrier_execution(const Scenario& scenario, const std::string& what);
 
 }  // namespace ferry::scenario

@@ -21,7 +21,8 @@ Color region_color(int region);
 
 struct SceneOptions {
   bool ellipsoids = false;     ///< bodies as their ellipsoid unions (the paper's collision volumes)
-  bool region_labels = true;   ///< region names and services next to each region
+  bool region_labels = true;   ///< region names (and services) next to each region
+  bool region_services = true; ///< the services under each region's name (region_label_lines)
   double label_height_px = 15;
   double region_opacity = 0.30;
   double body_opacity = 1.0;   ///< < 1 draws the bodies translucent ("ghosts")
@@ -40,15 +41,21 @@ class ScenarioScene {
 
   /// Floor disc, boundary circle, regions and (when options.region_labels) their labels.
   void add_environment(DrawScene& scene, const SceneOptions& options) const;
-  /// Every agent and object posed as in `sample`.
+  /// Every agent and object posed as in `sample`, and its cooperative groups (add_groups).
   void add_bodies(DrawScene& scene, const scenario::TrajectorySample& sample, const SceneOptions& options) const;
+  /// The cooperative groups of `sample` (an object its grasp column gives to several holders,
+  /// docs/formats.md): per group a ring on the floor in the object's colour around the holders and
+  /// the object (every ellipsoid of theirs inside it), labelled "a1+a2 carry bar" when the bodies are
+  /// opaque (not for the faint start poses of Fig. 2).
+  void add_groups(DrawScene& scene, const scenario::TrajectorySample& sample, const SceneOptions& options) const;
 
   /// Position of agent i's end-effector link origin (m).
   geometry::Vec3 end_effector_position(int agent, const Eigen::VectorXd& q) const;
   /// Position of agent i's base (the link moved by its planar base joints) (m).
   geometry::Vec3 base_position(int agent, const Eigen::VectorXd& q) const;
-  /// The text next to region k: its name and, on a second line, the services any agent or object
-  /// has there (Sec. 3's labelling functions L_i, L_Oj), or "" when none.
+  /// The text next to region k: its name and, on the next lines (wrapped after about 24
+  /// characters), the services any agent or object has there (Sec. 3's labelling functions L_i,
+  /// L_Oj) in braces: "{a1_home, charging," / "a2_home}". Only the name when there are none.
   std::vector<std::string> region_label_lines(int region) const;
 
  private:

@@ -77,6 +77,25 @@ TEST(Pipeline, UnsatisfiableTasksStopAfterPlanning) {
   EXPECT_FALSE(result.verdict.has_value());
 }
 
+// A planning budget reached is not "unsatisfiable": report.md's Plan section shows the planner's
+// status and message, and no TS counts (plan.json has zeros there, docs/planning.md).
+TEST(Pipeline, ReportOfABudgetStopShowsNoTransitionSystemCounts) {
+  const scenario::Scenario s = variant("paper_sec5_ltl.yaml", "task: \"G F (red & F blue)\"", "task: \"G red & F blue\"");
+  RunResult result = run(s, Options{});
+  ltl::Plan& plan = result.planned.plan;
+  plan.status = ltl::PlanStatus::kBudgetExceeded;
+  plan.message = "planning stopped: the memory budget of 1 MiB reached, with the TS at all 8 reachable states";
+  plan.ts = ltl::TsCounts{};
+  const std::string md = report_markdown(s, Options{}, result, {"plan.json"}, {});
+  EXPECT_NE(md.find("Status **budget_exceeded**: planning stopped: the memory budget"), std::string::npos) << md;
+  EXPECT_NE(md.find("Transition system (Def. 7): not counted to the end (the status above says how far the exploration got). "
+                    "Büchi automaton: "),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("reachable 0"), std::string::npos) << md;
+  EXPECT_NE(md.find("stopped at its time or memory budget"), std::string::npos) << md;
+}
+
 TEST(Pipeline, TimedOutRoundIsRecordedPerStageInMemory) {
   const scenario::Scenario s = hurried();
   const RunResult result = run(s, Options{});
@@ -214,6 +233,31 @@ TEST(Pipeline, PlanningAndVerificationReportCounterLinesWithoutChangingTheRun) {
   lines.clear();
   run(s, options);
   EXPECT_EQ(lines.size(), 5u + updates.size());
+}
+
+// report.md's Execution table shows what the simulator recorded per round: the times to goal (median,
+// worst and per agent), the stall escapes (when, which agents, what) and the splits into sub-rounds.
+// The hurried round records none of them in its 0.2 s; the records of a longer run are put into it.
+TEST(Pipeline, ReportShowsEachRoundsTimesToGoalEscapesAndSubRounds) {
+  const scenario::Scenario s = hurried();
+  RunResult result = run(s, Options{});
+  ASSERT_EQ(result.trajectory.rounds.size(), 1u);
+  const std::vector<std::string> files = {"plan.json"};
+  EXPECT_NE(report_markdown(s, Options{}, result, files, {}).find("| 0 | – | – | none | one piece |"), std::string::npos);
+
+  scenario::RoundRecord& round = result.trajectory.rounds[0];
+  ASSERT_EQ(s.agents.size(), 2u);
+  round.time_to_goal = {21.5, 20.25};
+  round.escapes = {{3.5, {0, 1}, "escape 1: goal metric leaning 45 deg left, anisotropy 0.31250000000000001"},
+                   {9.25, {1}, "escape 2: goal metric leaning 45 deg left, anisotropy 0.4"}};
+  round.sub_rounds = {{12.0, {0}, "timeout after 12 s"}};
+  const std::string md = report_markdown(s, Options{}, result, files, {});
+  EXPECT_NE(md.find("## Execution"), std::string::npos);
+  EXPECT_NE(md.find("| 0 | 20.875 / 21.500 | a1 21.500, a2 20.250 | t = 3.500 s, a1, a2: escape 1: goal metric "
+                    "leaning 45 deg left, anisotropy 0.3125; t = 9.250 s, a2: escape 2: goal metric leaning 45 deg "
+                    "left, anisotropy 0.4 | from t = 12.000 s a1 (timeout after 12 s) |"),
+            std::string::npos)
+      << md;
 }
 
 TEST(NumberText, ReadableNumbersShortensDecimalsAndKeepsNamesAndIntegers) {

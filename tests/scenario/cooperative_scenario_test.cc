@@ -45,11 +45,11 @@ TEST_F(Cooperative, BundledScenarioLoadsWithItsCapacitiesCarriersAndGrasps) {
   EXPECT_EQ(bar.carriers, 2);
   EXPECT_TRUE(bar.grasps_derived);
   ASSERT_EQ(bar.grasps.size(), 2u);
-  // Derived at the centres of the end faces of the 1 m bar, each frame's x axis into the bar.
-  EXPECT_LT((bar.grasps[0].translation() - geometry::Vec3(-0.5, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0.5, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[0].linear().col(0) - geometry::Vec3(1, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(-1, 0, 0)).norm(), 1e-12);
+  // Derived at the centres of the end faces of the 1 m bar (its long axis is y), each frame's x axis into the bar.
+  EXPECT_LT((bar.grasps[0].translation() - geometry::Vec3(0, -0.5, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0, 0.5, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[0].linear().col(0) - geometry::Vec3(0, 1, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(0, -1, 0)).norm(), 1e-12);
   EXPECT_EQ(s.objects[1].carriers, 1);
   EXPECT_TRUE(s.objects[1].grasps.empty());
   // The discrete rules carry them, so every check_round of the scenario applies the capacity rule.
@@ -59,35 +59,27 @@ TEST_F(Cooperative, BundledScenarioLoadsWithItsCapacitiesCarriersAndGrasps) {
   EXPECT_EQ(s.initial_state().agent_region, (std::vector<int>{0, 0, 2}));
 }
 
-TEST_F(Cooperative, ExecutionIsRefusedUntilItExists) {
+// cooperative_feature names the first cooperative feature (`ferry check` reports it).
+TEST_F(Cooperative, TheFirstCooperativeFeatureIsNamed) {
   const Scenario s = load_scenario(kBundled);
   EXPECT_EQ(cooperative_feature(s), "objects[0].carriers is 2");
-  try {
-    require_single_carrier_execution(s, "ferry run");
-    FAIL() << "a cooperative scenario was accepted for execution";
-  } catch (const InputError& error) {
-    EXPECT_EQ(std::string(error.what()),
-              kBundled.string() + ": objects[0].carriers is 2: cooperative execution is not yet supported: ferry run supports only "
-                                  "scenarios in which every object has one carrier and every region capacity 1; `ferry plan` plans this one");
-  }
-  // A capacity alone is a cooperative feature too: two agents in one region are not executed.
+  // A capacity alone is a cooperative feature too.
   std::string without_bar = bundled_yaml();
   without_bar.erase(without_bar.find("  - name: bar"), without_bar.find("  - name: box") - without_bar.find("  - name: bar"));
   const Scenario capacity_only = load_scenario(write(without_bar));
   EXPECT_EQ(cooperative_feature(capacity_only), "regions[0].capacity is 2");
   const Scenario paper = load_scenario(fs::path(FERRY_ASSETS_DIR) / "scenarios" / "paper_sec5_ltl.yaml");
   EXPECT_EQ(cooperative_feature(paper), "");
-  EXPECT_NO_THROW(require_single_carrier_execution(paper, "ferry run"));
 }
 
 TEST_F(Cooperative, GivenGraspFramesAreReadInTheObjectFrame) {
-  const Scenario s = load_scenario(write(edit("    carriers: 2\n", "    carriers: 2\n    grasps:\n      - {xyz: [-0.45, 0, 0]}\n"
-                                                                  "      - {xyz: [0.45, 0, 0.04], rpy: [0, 0, 3.141592653589793]}\n")));
+  const Scenario s = load_scenario(write(edit("    carriers: 2\n", "    carriers: 2\n    grasps:\n      - {xyz: [0, -0.45, 0]}\n"
+                                                                  "      - {xyz: [0, 0.45, 0.04], rpy: [0, 0, -1.5707963267948966]}\n")));
   const Object& bar = s.objects[0];
   EXPECT_FALSE(bar.grasps_derived);
   ASSERT_EQ(bar.grasps.size(), 2u);
-  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0.45, 0, 0.04)).norm(), 1e-12);
-  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(-1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].translation() - geometry::Vec3(0, 0.45, 0.04)).norm(), 1e-12);
+  EXPECT_LT((bar.grasps[1].linear().col(0) - geometry::Vec3(0, -1, 0)).norm(), 1e-12);
 }
 
 TEST_F(Cooperative, BadValuesNameTheFieldAndTheValue) {
@@ -98,11 +90,11 @@ TEST_F(Cooperative, BadValuesNameTheFieldAndTheValue) {
   expect_rejected(edit("carriers: 2", "carriers: two"), {"objects[0].carriers", "two"});
   expect_rejected(edit("capacity: 2}", "capacity: 0}"), {"regions[0].capacity", "must be from 1 to 64 agents (got 0)"});
   expect_rejected(edit("capacity: 2}", "capacity: 65}"), {"regions[0].capacity", "must be from 1 to 64 agents (got 65)"});
-  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}]\n"),
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}]\n"),
                   {"objects[0].grasps", "has 1 grasp frames, expected one per carrier (carriers: 2)"});
-  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}, {xyz: [0.5, 0.3, 0]}]\n"),
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}, {xyz: [0.3, 0.5, 0]}]\n"),
                   {"objects[0].grasps[1].xyz", "from the object's collision volume; a grasp needs at most 0.02 m"});
-  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [-0.5, 0, 0]}, {at: [0.5, 0, 0]}]\n"),
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}, {at: [0, 0.5, 0]}]\n"),
                   {"objects[0].grasps[1]", "at"});
   expect_rejected(edit("    spot: [0.3465063509461096, 0.0, 0.05]\n", "    spot: [0.3465063509461096, 0.0, 0.05]\n    grasps: [{xyz: [0, 0, 0]}]\n"),
                   {"objects[1].grasps", "grasp points are for objects with carriers >= 2"});
@@ -124,7 +116,7 @@ TEST_F(Cooperative, ExplicitRoundsFollowTheJointRules) {
                                                              "  - {a1: {transport: bar, to: bay_b}, a2: {transport: bar, to: bay_b}}\n"
                                                              "  - {a1: {release: bar}, a2: {release: bar}}\n")));
   ASSERT_EQ(s.rounds.size(), 3u);
-  EXPECT_EQ(describe_round(s.names(), s.rounds[1]), "a1 transport bar bay_a->bay_b, a2 transport bar bay_a->bay_b");
+  EXPECT_EQ(describe_round(s.names(), s.rounds[1]), "a1+a2 transport bar bay_a->bay_b");
   expect_rejected(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}}\n"),
                   {"rounds[0]", "bar takes 2 carriers, 1 grasp it in this round"});
   expect_rejected(edit("grasped: {}", "grasped: {a1: bar, a2: bar}\nrounds:\n  - {a1: {transport: bar, to: bay_b}}\n"),
