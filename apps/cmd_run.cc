@@ -10,6 +10,7 @@
 #include "ltl/planning/planner.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
+#include "verify/verifier.h"
 
 #include <nlohmann/json.hpp>
 
@@ -70,8 +71,8 @@ const CommandRegistration registration{
           const bool planned = report.status != pipeline::RunStatus::kUnsatisfiable;
           std::cout << report.scenario << ": " << (planned ? pipeline::status_name(report.status) : ltl::status_name(report.plan_status))
                     << (report.failure.empty() ? "" : " — " + report.failure) << "\n"
-                    << "  " << report.rounds_reached << " of " << report.rounds_planned << " rounds reached, verification "
-                    << (!report.verification_run ? "not run" : report.verified ? "passed" : "failed") << ", wall "
+                    << "  " << report.rounds_reached << " of " << report.rounds_planned << " rounds reached, verification: "
+                    << (report.verification_run ? verify::verdict_name(report.verdict) : "not run") << ", wall "
                     << pipeline::fixed(report.wall.total, 1) << " s\n"
                     << "  report: " << (output_dir / "report.md").string() << "\n";
         }
