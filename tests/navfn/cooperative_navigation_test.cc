@@ -12,6 +12,7 @@
 #include <random>
 
 #include "common/errors.h"
+#include "gradient_check.h"
 #include "scenario/scenario.h"
 
 namespace ferry::navfn {
@@ -152,16 +153,8 @@ TEST_F(GroupScene, GradientMatchesCentralDifferences) {
     const NavigationValue value = evaluate_navigation(s, q);
     if (value.contact) continue;
     ++checked;
-    constexpr double h = 1e-6;
-    for (size_t a = 0; a < q.size(); ++a) {
-      for (int j = 0; j < q[a].size(); ++j) {
-        std::vector<VectorXd> plus = q, minus = q;
-        plus[a][j] += h;
-        minus[a][j] -= h;
-        const double fd = (evaluate_navigation(s, plus).phi - evaluate_navigation(s, minus).phi) / (2 * h);
-        EXPECT_NEAR(value.gradient[a][j], fd, 1e-7 + 1e-5 * std::abs(fd)) << "trial " << trial << " mover " << a << " q" << j;
-      }
-    }
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    test::expect_gradient_matches_central_differences(s, q, value, 1e-6, 1e-7, 1e-5);
     EXPECT_LT(value.min_factor, 1.0);  // some pair term is active
     largest = std::max(largest, value.gradient[1].cwiseAbs().maxCoeff());
   }

@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include "gradient_check.h"
 #include "navfn/point_world.h"
 #include "scenario/scenario.h"
 
@@ -48,20 +49,7 @@ class Fig2Scene : public ::testing::Test {
   NavigationScene scene_;
 };
 
-// ∇φ against central differences of φ with step h in every coordinate of every moving agent, within
-// `absolute` + 1e-6 relative.
-void expect_gradient_matches_central_differences(const NavigationScene& scene, const std::vector<VectorXd>& q,
-                                                 const NavigationValue& value, double h, double absolute) {
-  for (size_t a = 0; a < q.size(); ++a) {
-    for (int j = 0; j < q[a].size(); ++j) {
-      std::vector<VectorXd> plus = q, minus = q;
-      plus[a][j] += h;
-      minus[a][j] -= h;
-      const double fd = (evaluate_navigation(scene, plus).phi - evaluate_navigation(scene, minus).phi) / (2 * h);
-      EXPECT_NEAR(value.gradient[a][j], fd, absolute + 1e-6 * std::abs(fd)) << "agent " << a << " coordinate " << j;
-    }
-  }
-}
+using test::expect_gradient_matches_central_differences;
 
 TEST_F(Fig2Scene, ObstacleListsFollowSection41) {
   ASSERT_EQ(scene_.agents.size(), 3u);
