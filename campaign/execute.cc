@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -14,6 +13,7 @@
 #include "campaign/worker.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/progress.h"
 
 namespace ferry::campaign {
 namespace fs = std::filesystem;
@@ -21,15 +21,6 @@ namespace fs = std::filesystem;
 namespace {
 
 double now_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-std::string duration_text(double seconds) {
-  char buffer[32];
-  const long s = std::lround(seconds);
-  if (s >= 3600) std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else if (s >= 60) std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(buffer, sizeof buffer, "%lds", s);
-  return buffer;
-}
 
 // The one-line command that reruns an instance from its kept folder.
 std::string repro_command(const Spec& spec, const Instance& instance, const fs::path& kept) {
@@ -223,8 +214,8 @@ void Progress::instance_done(const InstanceResult& result) {
   const int ran = done_ - started_with_;
   const double eta = ran > 0 ? elapsed / ran * (total_ - done_) : 0;
   if (terminal_) {
-    std::cerr << "\rcampaign: " << done_ << "/" << total_ << " done, " << pass_ << " pass, " << other_ << " not, ETA "
-              << duration_text(eta) << "   " << std::flush;
+    std::cerr << "\rcampaign: " << done_ << "/" << total_ << " done, " << pass_ << " pass, " << other_ << " not, "
+              << eta_text(eta) << "   " << std::flush;
   } else {
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.2f", result.wall.total);
