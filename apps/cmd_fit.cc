@@ -8,6 +8,7 @@
 #include "apps/command_registry.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/output_ownership.h"
 #include "geometry/fit.h"
 #include "geometry/mesh.h"
 
@@ -78,7 +79,7 @@ void print_report(const std::string& mesh_file, const geometry::MeshFit& fit, co
 std::string yaml_report(const std::string& mesh_file, const geometry::MeshFit& fit,
                         const geometry::FitOptions& options) {
   std::ostringstream out;
-  out << "# ferry fit: enclosing ellipsoids of a mesh (lengths in m, volumes in m^3)\n"
+  out << "# " << kWrittenByFerry << " (ferry fit): enclosing ellipsoids of a mesh (lengths in m, volumes in m^3)\n"
       << "mesh: \"" << mesh_file << "\"\n"
       << "requested_ellipsoids: " << fit.requested << "\n"
       << "ellipsoids:\n";

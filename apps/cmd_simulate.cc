@@ -41,6 +41,7 @@ std::vector<scenario::Round> rounds_to_run(const scenario::Scenario& s, const st
 }
 
 int run_simulate(const std::string& scenario_path, const std::string& plan_path, const std::string& output_path) {
+  scenario::require_trajectory_outputs(output_path);  // before a simulation that could not be saved
   const scenario::Scenario s = scenario::load_scenario(scenario_path);
   const std::vector<scenario::Round> rounds = rounds_to_run(s, scenario_path, plan_path);
   const scenario::Trajectory trajectory = navfn::run_rounds(s, rounds);

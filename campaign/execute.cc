@@ -56,7 +56,7 @@ Instance PendingInstances::pop() {
 }
 
 InstanceTask prepare_instance(const CampaignFolder& folder, const Spec& spec, const Instance& instance) {
-  write_file_atomically(folder.scenario_file(instance), instance.scenario_yaml);
+  write_file_atomically(folder.scenario_file(instance), instance.scenario_yaml, Replace::kFileOfOwnedFolder);
   // A process killed after keeping an instance's folder but before recording it left the folder
   // kept: it is Ferry's, and the instance runs again from its working folder.
   std::error_code ignored;
@@ -86,8 +86,8 @@ InstanceResult record_instance(CampaignFolder& folder, const Spec& spec, const I
     remove_instance_folder(work);
   } else {
     const fs::path kept = folder.kept_dir(instance, failed);
-    write_file_atomically(work / "scenario.yaml", instance.scenario_yaml);
-    write_file_atomically(work / "repro.txt", repro_command(spec, instance, kept));
+    write_file_atomically(work / "scenario.yaml", instance.scenario_yaml, Replace::kFileOfOwnedFolder);
+    write_file_atomically(work / "repro.txt", repro_command(spec, instance, kept), Replace::kFileOfOwnedFolder);
     std::error_code error;
     fs::rename(work, kept, error);
     require_input(!error, kept.string() + ": cannot keep the instance's folder (" + error.message() + ")");
@@ -182,7 +182,7 @@ CampaignCounts merge_folders(const std::vector<fs::path>& folders, const Execute
     for (const InstanceResult& r : infos[f].results) {
       if (out.finished(r.index)) continue;
       const Instance instance = campaign.instance(r.index);
-      write_file_atomically(out.scenario_file(instance), instance.scenario_yaml);
+      write_file_atomically(out.scenario_file(instance), instance.scenario_yaml, Replace::kFileOfOwnedFolder);
       // The instance's kept folder (a failure, or a pass with keep: everything) comes along.
       for (bool failed : {true, false}) {
         const fs::path from = folders[f] / (failed ? "failures" : "instances") / instance.id;
@@ -190,7 +190,7 @@ CampaignCounts merge_folders(const std::vector<fs::path>& folders, const Execute
         if (!fs::exists(from, error) || fs::exists(out.kept_dir(instance, failed), error)) continue;
         fs::copy(from, out.kept_dir(instance, failed), fs::copy_options::recursive, error);
         require_input(!error, from.string() + ": cannot copy into " + out.kept_dir(instance, failed).string() + " (" + error.message() + ")");
-        write_file_atomically(out.kept_dir(instance, failed) / "repro.txt", repro_command(campaign.spec, instance, out.kept_dir(instance, failed)));
+        write_file_atomically(out.kept_dir(instance, failed) / "repro.txt", repro_command(campaign.spec, instance, out.kept_dir(instance, failed)), Replace::kFileOfOwnedFolder);
       }
       out.append(r);
     }

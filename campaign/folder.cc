@@ -180,7 +180,7 @@ void CampaignFolder::write_manifest(bool complete) const {
                          {"campaign", name_},        {"fingerprint", fingerprint_}, {"shard", shard_},
                          {"instances", instances_},  {"created_utc", utc_now()}, {"pid", ::getpid()},
                          {"complete", complete},     {"files", files},          {"folders", kFolders}};
-  write_file_atomically(root_ / kOutputManifestName, manifest.dump(2) + "\n");
+  write_file_atomically(root_ / kOutputManifestName, manifest.dump(2) + "\n", Replace::kFileOfOwnedFolder);
 }
 
 CampaignFolderInfo read_campaign_folder(const fs::path& folder) {

@@ -94,7 +94,7 @@ void write(const std::filesystem::path& path, const cv::Mat& bgr) {
       const std::size_t at = 3 * (static_cast<std::size_t>(y) * bgr.cols + x);
       image.rgb[at] = p[2], image.rgb[at + 1] = p[1], image.rgb[at + 2] = p[0];
     }
-  viz::write_image(path, image);
+  viz::write_image(path, image, Replace::kFileOfOwnedFolder);  // the campaign folder's own plot
 }
 
 }  // namespace

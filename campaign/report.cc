@@ -181,7 +181,7 @@ std::string summary_markdown(const Campaign& campaign, const std::vector<Instanc
 
 void write_reports(const fs::path& root, const Campaign& campaign, std::vector<InstanceResult> results, const Environment& environment) {
   std::sort(results.begin(), results.end(), [](const InstanceResult& a, const InstanceResult& b) { return a.index < b.index; });
-  write_file_atomically(root / "campaign.csv", results_csv(campaign.spec, results));
+  write_file_atomically(root / "campaign.csv", results_csv(campaign.spec, results), Replace::kFileOfOwnedFolder);
 
   std::map<std::string, int> counts;
   for (const InstanceResult& r : results) ++counts[status_name(r.status)];
@@ -199,7 +199,7 @@ void write_reports(const fs::path& root, const Campaign& campaign, std::vector<I
                            {"jobs", environment.jobs},
                            {"shard", environment.shard},
                            {"date_utc", environment.date_utc}}}};
-  write_file_atomically(root / "campaign.json", document.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  write_file_atomically(root / "campaign.json", document.dump(2, ' ', false, json::error_handler_t::replace) + "\n", Replace::kFileOfOwnedFolder);
 
   std::vector<std::string> plots;
   std::string note;
@@ -239,7 +239,7 @@ void write_reports(const fs::path& root, const Campaign& campaign, std::vector<I
     plots.push_back("wall_time_vs_ts.png");
   }
 #endif
-  write_file_atomically(root / "summary.md", summary_markdown(campaign, results, environment, plots, note));
+  write_file_atomically(root / "summary.md", summary_markdown(campaign, results, environment, plots, note), Replace::kFileOfOwnedFolder);
 }
 
 }  // namespace ferry::campaign

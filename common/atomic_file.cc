@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "common/input_files.h"
+#include "common/output_ownership.h"
 
 namespace ferry {
 namespace fs = std::filesystem;
@@ -30,9 +31,9 @@ void require_writable_folder(const fs::path& target) {
 }
 }  // namespace
 
-void write_file_atomically(const fs::path& path, const std::string& content) {
+void write_file_atomically(const fs::path& path, const std::string& content, Replace replace) {
   require_writable_folder(path);
-  AtomicOutputPath output(path);
+  AtomicOutputPath output(path, replace);
   {
     std::ofstream stream(output.temporary(), std::ios::binary | std::ios::trunc);
     require_input(static_cast<bool>(stream), path.string() + ": cannot write (permission denied?)");
@@ -43,14 +44,15 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
   output.commit();
 }
 
-void require_output_path(const fs::path& path) {
+void require_output_path(const fs::path& path, Replace replace) {
   require_writable_folder(path);
   require_not_an_input(path);
+  if (replace == Replace::kOnlyFerryOutputs) require_replaceable(path);
 }
 
-AtomicOutputPath::AtomicOutputPath(fs::path target)
+AtomicOutputPath::AtomicOutputPath(fs::path target, Replace replace)
     : target_(std::move(target)), temporary_(temporary_beside(target_)) {
-  require_output_path(target_);
+  require_output_path(target_, replace);
 }
 
 AtomicOutputPath::~AtomicOutputPath() {

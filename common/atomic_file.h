@@ -6,20 +6,28 @@
 
 namespace ferry {
 
-/// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
-/// Throws InputError naming the path when the folder is missing or not writable.
-void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+/// What an atomic write may replace. A single-file output replaces only a file Ferry wrote
+/// (common/output_ownership.h). Inside a folder whose manifest makes it Ferry's (a campaign folder,
+/// docs/campaigns.md), every file the folder's writer names is its own and is replaced.
+enum class Replace { kOnlyFerryOutputs, kFileOfOwnedFolder };
 
-/// The checks every atomic write makes before it writes anything: `path`'s folder exists and `path` is
-/// not an input of this command (common/input_files.h). For commands that write several outputs:
-/// checking them all first means a bad later one leaves no earlier one behind.
-void require_output_path(const std::filesystem::path& path);
+/// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
+/// Throws InputError naming the path when the folder is missing or not writable, or when `path` is
+/// a file `replace` does not allow to replace.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content,
+                           Replace replace = Replace::kOnlyFerryOutputs);
+
+/// The checks every atomic write makes before it writes anything: `path`'s folder exists, `path` is
+/// not an input of this command (common/input_files.h), and `replace` allows replacing what is there.
+/// For commands that write several outputs: checking them all first means a bad later one leaves no
+/// earlier one behind.
+void require_output_path(const std::filesystem::path& path, Replace replace = Replace::kOnlyFerryOutputs);
 
 /// A temporary path beside `target` for writers that insist on a file name (OpenCV, Graphviz).
 /// commit() renames it over the target; if the object dies uncommitted, the temporary is removed.
 class AtomicOutputPath {
  public:
-  explicit AtomicOutputPath(std::filesystem::path target);
+  explicit AtomicOutputPath(std::filesystem::path target, Replace replace = Replace::kOnlyFerryOutputs);
   ~AtomicOutputPath();
   AtomicOutputPath(const AtomicOutputPath&) = delete;
   AtomicOutputPath& operator=(const AtomicOutputPath&) = delete;

@@ -250,7 +250,7 @@ void OutputFolder::write_manifest(bool complete) const {
                          {"pid", ::getpid()},
                          {"complete", complete},
                          {"files", files_}};
-  write_file_atomically(staging_ / kOutputManifestName, manifest.dump(2) + "\n");
+  write_file_atomically(staging_ / kOutputManifestName, manifest.dump(2) + "\n", Replace::kFileOfOwnedFolder);
 }
 
 void OutputFolder::commit() {

@@ -85,9 +85,17 @@ std::string csv_text(const Scenario& s, const Trajectory& trajectory) {
   }
   return out;
 }
+
+fs::path sidecar_path(const fs::path& path) { return fs::path(path.string() + ".json"); }
 }  // namespace
 
+void require_trajectory_outputs(const fs::path& path) {
+  require_output_path(path);
+  require_output_path(sidecar_path(path));
+}
+
 void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory& trajectory, bool with_sidecar) {
+  if (with_sidecar) require_output_path(sidecar_path(path));  // refused sidecar: no CSV written either
   write_file_atomically(path, csv_text(s, trajectory));
   if (!with_sidecar) return;
   json sidecar;
@@ -138,7 +146,7 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
                       {"actions", internal::round_json(s, record.actions)}});
   }
   sidecar["rounds"] = rounds;
-  write_file_atomically(fs::path(path.string() + ".json"), sidecar.dump(2) + "\n");
+  write_file_atomically(sidecar_path(path), sidecar.dump(2) + "\n");
 }
 
 Trajectory parse_trajectory_csv(const std::string& text, const std::string& source, const Scenario& s) {
@@ -353,10 +361,10 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
 
 Trajectory read_trajectory(const fs::path& path, const Scenario& s) {
   Trajectory trajectory = parse_trajectory_csv(read_input_file(path, "trajectory", kMaxTrajectoryBytes), path.string(), s);
-  const fs::path sidecar_path(path.string() + ".json");
+  const fs::path sidecar = sidecar_path(path);
   std::error_code error;
-  if (fs::exists(sidecar_path, error))
-    parse_trajectory_sidecar(read_input_file(sidecar_path, "trajectory sidecar", kMaxTextInputBytes), sidecar_path.string(), s, trajectory);
+  if (fs::exists(sidecar, error))
+    parse_trajectory_sidecar(read_input_file(sidecar, "trajectory sidecar", kMaxTextInputBytes), sidecar.string(), s, trajectory);
   return trajectory;
 }
 

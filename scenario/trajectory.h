@@ -74,6 +74,9 @@ struct Trajectory {
 
 /// The CSV header row for a scenario, column by column.
 std::vector<std::string> trajectory_columns(const Scenario& scenario);
+/// Throws InputError unless the CSV `path` and its sidecar `<path>.json` may both be written
+/// (common/atomic_file.h's require_output_path): a command checks before it simulates.
+void require_trajectory_outputs(const std::filesystem::path& path);
 /// Writes the CSV (atomically) and, when `with_sidecar`, `<path>.json` describing rounds and settings.
 void write_trajectory(const std::filesystem::path& path, const Scenario& scenario, const Trajectory& trajectory,
                       bool with_sidecar = true);

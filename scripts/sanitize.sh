@@ -23,7 +23,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 fuzz_seconds="${1:-20}"
-tests=(common/atomic_file_test common/output_folder_test common/echoed_test common/read_file_test
+tests=(common/atomic_file_test common/output_ownership_test common/output_folder_test common/echoed_test common/read_file_test
        geometry/point_queries_test geometry/region_queries_test geometry/pair_queries_test
        geometry/pair_property_test geometry/pair_query_io_test
        geometry/kinematic_chain_test geometry/fit_test

@@ -15,6 +15,7 @@ ferry_add_module(viz
     internal/cv_image.cc
     internal/egl_context.cc
     internal/overlay.cc
+    internal/signature.cc
   PUBLIC_DEPS
     ferry::common
     ferry::geometry

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "viz/internal/cv_image.h"
+#include "viz/internal/signature.h"
 
 namespace ferry::viz {
 
@@ -29,22 +31,24 @@ std::array<std::uint8_t, 3> to_bytes(const Color& color) {
   return {byte(color.r), byte(color.g), byte(color.b)};
 }
 
-void write_image(const std::filesystem::path& path, const Image& image) {
+void write_image(const std::filesystem::path& path, const Image& image, Replace replace) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   require_input(extension == ".png" || extension == ".jpg" || extension == ".jpeg",
                 path.string() + ": image output must end in .png or .jpg (got '" + extension + "')");
   require_input(image.width > 0 && image.height > 0, path.string() + ": refusing to write an empty image");
-  AtomicOutputPath output(path);
+  require_output_path(path, replace);  // before the encoding work
   const cv::Mat bgr = internal::to_bgr(image);
-  bool written = false;
+  std::vector<uchar> encoded;
+  bool ok = false;
   try {
-    written = cv::imwrite(output.temporary().string(), bgr);
+    ok = cv::imencode(extension, bgr, encoded);
   } catch (const cv::Exception& error) {
     throw InputError(path.string() + ": image encoder failed (" + error.what() + ")");
   }
-  require_input(written, path.string() + ": image encoder failed");
-  output.commit();
+  require_input(ok, path.string() + ": image encoder failed");
+  const std::string format = extension == ".png" ? "png" : "jpg";
+  write_file_atomically(path, internal::with_ferry_signature(std::string(encoded.begin(), encoded.end()), format), replace);
 }
 
 Image read_image(const std::filesystem::path& path) {

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "common/atomic_file.h"
+
 namespace ferry::viz {
 
 /// A colour with components in [0, 1] (sRGB, as written to the image) and an opacity `a`.
@@ -27,9 +29,10 @@ struct Image {
 /// Converts a [0, 1] colour to 8-bit components (rounded, clamped).
 std::array<std::uint8_t, 3> to_bytes(const Color& color);
 
-/// Writes a PNG (or JPEG, by the extension `.jpg`) atomically. Throws ferry::InputError naming the path
-/// when the folder is missing, the extension unknown or the encoder fails.
-void write_image(const std::filesystem::path& path, const Image& image);
+/// Writes a PNG (or JPEG, by the extension `.jpg`) atomically, marked as Ferry's (viz/internal/signature.h).
+/// Throws ferry::InputError naming the path when the folder is missing, the extension unknown, the
+/// encoder fails, or `replace` does not allow replacing the file there (common/atomic_file.h).
+void write_image(const std::filesystem::path& path, const Image& image, Replace replace = Replace::kOnlyFerryOutputs);
 /// Reads an image file as RGB. Throws ferry::InputError naming the path when it cannot be decoded.
 Image read_image(const std::filesystem::path& path);
 

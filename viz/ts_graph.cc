@@ -22,6 +22,7 @@
 #include "common/errors.h"
 #include "ltl/planning/plan_io.h"
 #include "ltl/planning/transition_system.h"
+#include "viz/internal/signature.h"
 
 namespace ferry::viz {
 namespace {
@@ -277,6 +278,7 @@ TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, 
   std::transform(format.begin(), format.end(), format.begin(), ::tolower);
   require_input(format == "png" || format == "svg" || format == "pdf",
                 output.string() + ": fig3 output must end in .png, .svg or .pdf");
+  require_output_path(output);  // before the layout work
   const StyledGraph styled = style_dot(text, dot_name, plan_path, title);
   Agraph_t* g = styled.graph.get();
   const TsGraphSummary& summary = styled.summary;
@@ -293,11 +295,14 @@ TsGraphSummary render_dot(const std::string& text, const std::string& dot_name, 
     gvFreeLayout(context.get(), g);
     require_input(gvLayout(context.get(), g, "dot") == 0, dot_name + ": Graphviz layout failed");
   }
-  AtomicOutputPath file(output);
-  const int rendered = gvRenderFilename(context.get(), g, format.c_str(), file.temporary().string().c_str());
+  char* data = nullptr;
+  unsigned int length = 0;
+  const int rendered = gvRenderData(context.get(), g, format.c_str(), &data, &length);
+  const std::string encoded = rendered == 0 && data != nullptr ? std::string(data, length) : std::string();
+  gvFreeRenderData(data);
   gvFreeLayout(context.get(), g);
-  require_input(rendered == 0, output.string() + ": Graphviz could not render " + format);
-  file.commit();
+  require_input(rendered == 0 && !encoded.empty(), output.string() + ": Graphviz could not render " + format);
+  write_file_atomically(output, internal::with_ferry_signature(encoded, format));
   return summary;
 }
 

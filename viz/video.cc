@@ -12,6 +12,7 @@ extern "C" {
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/output_ownership.h"
 
 namespace ferry::viz {
 namespace {
@@ -168,6 +169,8 @@ struct VideoFile::Impl {
       close();
       return false;
     }
+    // The mark that lets a later run replace this file (common/output_ownership.h).
+    av_dict_set(&format->metadata, "comment", kWrittenByFerry, 0);
     // The index at the front, so that browsers can start playing before the whole file has arrived.
     AVDictionary* muxer_options = nullptr;
     av_dict_set(&muxer_options, "movflags", "+faststart", 0);

@@ -9,6 +9,7 @@
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "common/json_fields.h"
+#include "common/output_ownership.h"
 
 namespace ferry::ltl {
 namespace {
@@ -377,7 +378,7 @@ std::string transition_system_dot(const PlanningProblem& problem, const Plan* pl
   }
 
   std::ostringstream dot;
-  dot << "// The transition system of Def. 7 (reachable part; all-idle self-loops omitted unless planned).\n"
+  dot << "// " << kWrittenByFerry << ": the transition system of Def. 7 (reachable part; all-idle self-loops omitted unless planned).\n"
       << "// Thick blue: the plan; edge labels p<i> / s<i> are prefix / suffix rounds.\n"
       << "digraph ts {\n  node [shape=box, fontname=\"Helvetica\"];\n";
   for (int s = 0; s < n; ++s) {

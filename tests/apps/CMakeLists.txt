@@ -1,5 +1,5 @@
 # End-to-end tests of the `ferry` program (run as a subprocess).
-foreach(test bad_inputs_test run_test plan_test two_programs_test)
+foreach(test bad_inputs_test run_test plan_test single_file_outputs_test two_programs_test)
   ferry_add_test(${test} SOURCES ${test}.cc support.cc LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
   target_compile_definitions(${test} PRIVATE FERRY_BINARY="$<TARGET_FILE:ferry>")
   add_dependencies(${test} ferry ferry-full)

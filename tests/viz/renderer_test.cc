@@ -4,11 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "common/errors.h"
+#include "common/output_ownership.h"
+#include "support/scratch_folder.h"
 #include "viz/camera.h"
 #include "viz/draw_scene.h"
+#include "viz/image.h"
 #include "viz_test_support.h"
 
 namespace ferry::viz {
@@ -195,6 +200,34 @@ TEST(Renderer, RedrawingChangedPixelsEqualsFreshRenderPerspective) {
 TEST(Renderer, RejectsBadSizes) {
   EXPECT_THROW(Renderer(8, 480), InputError);
   EXPECT_THROW(Renderer(640, 480, 7), InputError);
+}
+
+}  // namespace
+}  // namespace ferry::viz
+
+namespace ferry::viz {
+namespace {
+
+// The mark that lets a later run replace the file (common/output_ownership.h) is metadata only: the
+// PNG decodes to the same pixels, the JPEG still decodes, and both are recognised as Ferry's.
+TEST(ImageFile, CarriesFerrysMarkWithoutChangingPixels) {
+  const test::ScratchFolder scratch("image_mark");
+  Image image(16, 8, Color{0.2, 0.4, 0.6, 1.0});
+  image.rgb[0] = 255;
+  for (const std::string name : {"a.png", "a.jpg"}) {
+    const std::filesystem::path path = scratch.path() / name;
+    write_image(path, image);
+    EXPECT_TRUE(replaceable_by_ferry(path)) << name;
+    const Image back = read_image(path);
+    ASSERT_EQ(back.width, 16);
+    ASSERT_EQ(back.height, 8);
+    if (name == "a.png") {
+      EXPECT_EQ(back.rgb, image.rgb);
+    }
+    write_image(path, image);  // its own file: replaced
+  }
+  std::ofstream(scratch.path() / "photo.png") << "the user's photo";
+  EXPECT_THROW(write_image(scratch.path() / "photo.png", image), InputError);
 }
 
 }  // namespace
