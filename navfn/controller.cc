@@ -1,6 +1,7 @@
 #include "navfn/controller.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ferry::navfn {
 
@@ -25,6 +26,13 @@ Eigen::VectorXd proximity_damping_force(const ControlGains& gains, double dampin
   if (!(norm > 0)) return damping * qd;
   const Eigen::VectorXd n = away / norm;
   return gains.damping * qd + extra * n.dot(qd) * n;
+}
+
+double approach_braking_damping(double min_factor, double cutoff_length, double approach_speed, double inertia) {
+  if (!(approach_speed > 0) || !(min_factor < 1.0)) return 0.0;
+  // s from ψ = 1 − (1 − s/L)³; at least 1e-6 L, so the damping stays finite at contact.
+  const double separation = cutoff_length * std::max(1.0 - std::cbrt(1.0 - std::max(min_factor, 0.0)), 1e-6);
+  return 2.0 * inertia * approach_speed / separation;
 }
 
 Eigen::VectorXd damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,

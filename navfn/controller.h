@@ -42,6 +42,16 @@ double proximity_damping(const ControlGains& gains, double min_factor, double pr
 Eigen::VectorXd proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
                                         const Eigen::VectorXd& qd);
 
+/// The braking damping of a mover approaching something at speed v (> 0, along the unit vector n of
+/// proximity_damping_force, towards what is near): D_b = 2 m_n v / s, m_n = nᵀ B n the mover's inertia
+/// along n (kg) and s ≥ 0 its separation (m) recovered from the smallest factor ψ (the cubic of
+/// point_world.h `saturate`, cutoff length L = u_c r₀): s = L (1 − (1 − ψ)^{1/3}). Alone it brakes a
+/// free approach like v ∝ s², with the braking force 2 m_n v²/s falling as the gap closes, so the
+/// agent stops before contact with a force that is largest (2 m_n v₀²/L) where braking starts, at the
+/// cutoff — not in the last millimetres, where the barrier of (5) alone needs more than the effort
+/// limits give (docs/control.md, "Approach braking"). 0 for v ≤ 0 (moving away) or ψ ≥ 1.
+double approach_braking_damping(double min_factor, double cutoff_length, double approach_speed, double inertia);
+
 /// Eq. (6) with the damping force f given: τ = ḡ − Φ₀ ∇φ − f.
 Eigen::VectorXd damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
                                          const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& damping_force);

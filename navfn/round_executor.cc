@@ -521,6 +521,22 @@ class RoundRunner {
     return true;
   }
 
+  // The approach braking of scene agent a (navfn/controller.h approach_braking_damping), 0 when it
+  // does not approach anything. Not for a cooperative group's holders: their mutual pairs are within
+  // the cutoff at a constant separation, so a holder's speed along its n is no approach.
+  double approach_braking(size_t a, const NavigationValue& value) const {
+    const double psi = value.min_factor_of_agent[a];
+    if (!options_.approach_braking || scene_.agents[a].group >= 0 || !(psi < 1.0)) return 0.0;
+    const Eigen::VectorXd& away = value.gradient_log_beta_external[a];
+    const double norm = away.norm();
+    if (!(norm > 0)) return 0.0;
+    const int i = scene_.agents[a].agent;
+    const double approach = -away.dot(qd_[i]) / norm;
+    if (!(approach > 0)) return 0.0;
+    const double inertia = away.dot(plant_.mass_matrix(i) * away) / (norm * norm);
+    return approach_braking_damping(psi, scene_.options.cutoff * scene_.workspace.radius, approach, inertia);
+  }
+
   void apply_torques(const NavigationValue& value) {
     std::vector<bool>& commanded = commanded_;
     commanded.assign(round_.size(), false);
@@ -541,7 +557,8 @@ class RoundRunner {
       // ḡ from the link poses φ was just evaluated at (this step's q): computed once, not twice.
       const Eigen::VectorXd gravity = in_group(i) ? group_gravity_[i]
                                                   : plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
-      const double damping = proximity_damping(gains_, value.min_factor_of_agent[a], options_.proximity_gain);
+      const double damping = std::max(proximity_damping(gains_, value.min_factor_of_agent[a], options_.proximity_gain),
+                                      approach_braking(a, value));
       const Eigen::VectorXd damping_force =
           proximity_damping_force(gains_, damping, value.gradient_log_beta_external[a], qd_[i]);
       plant_.set_torques(i, damped_navigation_torque(gains_, gravity, value.gradient[a], damping_force));

@@ -44,6 +44,10 @@ struct ExecutorOptions {
   /// c of the proximity damping d·(1 + c·(1 − ψ_i)/ψ_i) applied to each mover (navfn/controller.h);
   /// 0 gives the plain damping d of (6).
   double proximity_gain = 2.0;
+  /// The approach braking (navfn/controller.h approach_braking_damping): a mover's damping is at
+  /// least 2 m_n v/s while it approaches something at speed v with separation s. false: the proximity
+  /// damping alone.
+  bool approach_braking = true;
   /// Called by run_rounds after each round with its record (progress displays); may be empty.
   std::function<void(const scenario::RoundRecord&)> on_round_end;
 };

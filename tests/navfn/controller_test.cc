@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ferry::navfn {
@@ -51,6 +52,31 @@ TEST(Controller, ProximityDampingBrakesOnlyTheMotionTowardsWhatIsNearAndNeverAdd
     const Eigen::Vector3d n = Eigen::Vector3d::Random(), v = Eigen::Vector3d::Random();
     EXPECT_GE(v.dot(proximity_damping_force(gains, 190.0, n, v)), 10.0 * v.squaredNorm() - 1e-12);
   }
+}
+
+TEST(Controller, ApproachBrakingIsTwiceTheInertiaTimesSpeedOverTheSeparation) {
+  // ψ = 1 − (1 − s/L)³ with L = 1.25 m: s = 0.25 m gives ψ = 1 − 0.8³.
+  const double L = 1.25, psi = 1.0 - 0.8 * 0.8 * 0.8;
+  EXPECT_NEAR(approach_braking_damping(psi, L, 3.0, 18.0), 2.0 * 18.0 * 3.0 / 0.25, 1e-9);
+  EXPECT_EQ(approach_braking_damping(psi, L, -3.0, 18.0), 0.0);  // moving away: no braking
+  EXPECT_EQ(approach_braking_damping(1.0, L, 3.0, 18.0), 0.0);   // nothing within the cutoff
+  EXPECT_TRUE(std::isfinite(approach_braking_damping(0.0, L, 3.0, 18.0)));  // at contact: large, finite
+  // A free approach under this damping alone, m v̇ = −D_b v: v falls like s² (d ln v = 2 d ln s), so
+  // the gap never closes, and the braking force 2 m v²/s ∝ s³ is largest where braking starts.
+  const double m = 18.0, dt = 1e-4, v0 = 3.0;
+  double s = L, v = v0, largest_force = 0.0, worst_excess = 0.0;
+  for (int k = 0; k < 100000; ++k) {  // 10 s
+    const double remaining = 1.0 - s / L;
+    const double force = approach_braking_damping(1.0 - remaining * remaining * remaining, L, v, m) * v;
+    largest_force = std::max(largest_force, force);
+    v -= dt * force / m;
+    s -= dt * v;
+    ASSERT_GT(s, 0.0) << "contact at step " << k;
+    worst_excess = std::max(worst_excess, v / (v0 * (s / L) * (s / L)) - 1.0);
+  }
+  EXPECT_LT(worst_excess, 0.01);
+  EXPECT_LT(v, 0.01 * v0);
+  EXPECT_NEAR(largest_force, 2.0 * m * v0 * v0 / L, 1.0);
 }
 
 // Lemma 1 for a unit mass driven by (6) in the potential φ(q) = 1 − exp(−|q|²) (values in [0, 1)),

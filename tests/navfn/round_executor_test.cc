@@ -249,6 +249,54 @@ TEST(RoundExecutor, ContactIsACollisionStatusNamingThePair) {
   EXPECT_NE(outcome.detail.find("a2/"), std::string::npos) << outcome.detail;
 }
 
+// Instance 0001 of assets/campaigns/coop_ring.yaml, round 0: a2 crosses the ring from r2 at ~3.8 m/s
+// to park in r3 behind the free 1 m bar, whose end lies across its path near the goal (γ small).
+// With the proximity damping alone the barrier of (5) acted only in the last centimetres, the base
+// torques hit their 1 kN limit and a2's base drove into the bar (`collision` at t = 2.37 s); the
+// approach braking (navfn/controller.h) spends that speed from the cutoff on.
+TEST(RoundExecutor, FastApproachTowardsAFreeBarBrakesInTime) {
+  const std::string yaml = std::string(R"(name: coop_ring-0001
+workspace: {center: [0, 0, 0], radius: 12.460388679233963}
+regions:
+  - {name: r1, center: [5.656854249492381, 0, 0.2], radius: 1.6, capacity: 2}
+  - {name: r2, center: [0, 5.656854249492381, 0.2], radius: 1.6, capacity: 2}
+  - {name: r3, center: [-5.656854249492381, 0, 0.2], radius: 1.6, capacity: 2}
+  - {name: r4, center: [0, -5.656854249492381, 0.2], radius: 1.6, capacity: 2}
+agents:
+  - {name: a1, model: )") + FERRY_ASSETS_DIR + R"(/models/paper_agent.urdf, start: r3,
+     park: [-0.9, 0.7, 1.5707963267948966], carry: [-0.17, 0, -0.9038499822912326]}
+  - {name: a2, model: )" + FERRY_ASSETS_DIR + R"(/models/paper_agent.urdf, start: r2,
+     park: [-0.9, -0.7, 1.5707963267948966], carry: [-0.17, 0, -0.9038499822912326]}
+objects:
+  - {name: o1, model: )" + FERRY_ASSETS_DIR + R"(/models/bar_1.0_along_y.urdf, start: r3, spot: [0.3, 0, 0.08],
+     carriers: 2, labels: {r3: [o1r3]}, task: F o1r3}
+control: {kappa: 7, k: 30, d: 10}
+simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.002, epsilon: 0.01}
+seed: 2
+)";
+  const scenario::Scenario s = scenario::load_scenario_text(yaml, "coop_ring-0001.yaml");
+  const int a1 = s.agent_index("a1"), a2 = s.agent_index("a2");
+  scenario::Round round(2);
+  round[a1] = action(scenario::ActionType::kIdle, a1, s.region_index("r3"));
+  round[a2] = action(scenario::ActionType::kGoto, a2, s.region_index("r2"));
+  round[a2].to = s.region_index("r3");
+  for (const bool braking : {true, false}) {
+    dynamics::Plant plant(s);
+    ExecutorOptions options;
+    options.approach_braking = braking;
+    std::vector<scenario::TrajectorySample> samples;
+    const RoundOutcome outcome = execute_round(plant, s.initial_state(), round, 0, options, samples);
+    if (braking) {
+      EXPECT_EQ(outcome.status, RoundStatus::kReached) << outcome.detail;
+      EXPECT_EQ(outcome.saturated_steps, 0);
+      EXPECT_LE(outcome.max_V_increase, 1e-9 + 1e-6 * outcome.V_start);
+    } else {  // the failure this test guards against
+      EXPECT_EQ(outcome.status, RoundStatus::kCollision);
+      EXPECT_NE(outcome.detail.find("a2/base#0 – o1#0"), std::string::npos) << outcome.detail;
+    }
+  }
+}
+
 TEST(RoundExecutor, InvalidRoundIsBadInput) {
   const scenario::Scenario s = fig2();
   dynamics::Plant plant(s);
