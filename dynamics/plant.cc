@@ -225,6 +225,7 @@ struct Plant::World {
   std::vector<ObjectBody> objects;
   btAlignedObjectArray<btQuaternion> scratch_rotations;
   btAlignedObjectArray<btVector3> scratch_positions;
+  Eigen::VectorXd scratch_q, scratch_qd;  // kinetic_energy's joint state, read at every sample
   // Cooperative groups (close_grasp): per agent, the constraint that fixes its end-effector to an
   // object another agent holds, and that object (−1: none).
   std::vector<std::unique_ptr<btMultiBodyFixedConstraint>> closing;
@@ -710,7 +711,13 @@ Eigen::VectorXd Plant::gravity_compensation(int agent) const {
 }
 
 Eigen::VectorXd Plant::gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL) const {
-  return gravity_vector(*scenario_.agents.at(agent).chain, X_WL, from_bt(world_->world.getGravity()), held_load(agent));
+  Eigen::VectorXd g;
+  gravity_compensation(agent, X_WL, g);
+  return g;
+}
+
+void Plant::gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL, Eigen::VectorXd& g) const {
+  gravity_vector(*scenario_.agents.at(agent).chain, X_WL, from_bt(world_->world.getGravity()), held_load(agent), g);
 }
 
 Eigen::MatrixXd Plant::mass_matrix(int agent) const {
@@ -718,7 +725,9 @@ Eigen::MatrixXd Plant::mass_matrix(int agent) const {
 }
 
 double Plant::kinetic_energy(int agent, const std::vector<geometry::Pose>& X_WL) const {
-  return dynamics::kinetic_energy(*scenario_.agents.at(agent).chain, q(agent), X_WL, qd(agent), held_load(agent));
+  World& w = *world_;
+  joint_state(agent, w.scratch_q, w.scratch_qd);
+  return dynamics::kinetic_energy(*scenario_.agents.at(agent).chain, w.scratch_q, X_WL, w.scratch_qd, held_load(agent));
 }
 
 void Plant::set_torques(int agent, const Eigen::VectorXd& tau) {

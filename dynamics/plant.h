@@ -114,6 +114,8 @@ class Plant {
   /// The same from agent i's link poses at its current q (X_WL = chain.link_poses(q(i))), for a
   /// controller that has computed them already.
   Eigen::VectorXd gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL) const;
+  /// The same into `g`, reusing its memory (the round executor's per-step path allocates nothing).
+  void gravity_compensation(int agent, const std::vector<geometry::Pose>& X_WL, Eigen::VectorXd& g) const;
   /// B_i(q_i), or B̄_{i,j} of eq. (6b) when holding object j, at the current state.
   Eigen::MatrixXd mass_matrix(int agent) const;
   /// ½ q̇ᵀ B q̇ (J) at the current state, B as in mass_matrix, from agent i's link poses at its

@@ -36,6 +36,18 @@ void for_each_massive_body(const geometry::KinematicChain& chain, const Eigen::V
   }
 }
 
+// Per-link working memory of gravity_vector and kinetic_energy, kept from call to call (both run
+// every step for every agent, and a heap allocation per call was a measurable part of a step); one
+// per thread, so that the functions stay safe to call concurrently.
+struct PerLinkScratch {
+  std::vector<double> mass;
+  std::vector<Vec3> first, second;
+};
+PerLinkScratch& per_link_scratch() {
+  thread_local PerLinkScratch scratch;
+  return scratch;
+}
+
 }  // namespace
 
 Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
@@ -46,13 +58,22 @@ Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eige
 
 Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std::vector<Pose>& X_WL,
                                const Vec3& gravity_W, const std::optional<HeldLoad>& load) {
+  Eigen::VectorXd g;
+  gravity_vector(chain, X_WL, gravity_W, load, g);
+  return g;
+}
+
+void gravity_vector(const geometry::KinematicChain& chain, const std::vector<Pose>& X_WL, const Vec3& gravity_W,
+                    const std::optional<HeldLoad>& load, Eigen::VectorXd& g) {
   FERRY_CHECK(X_WL.size() == chain.links().size());
   // g_k = −Σ_b m_b J_v,b,kᵀ g over the bodies b moved by joint k, summed per subtree in O(n) instead of
   // one Jacobian per body: with the subtree's mass M and first mass moment h = Σ m_b p_b, a prismatic
   // column contributes −a·(M g) and a revolute one −a·((h − M o) × g) (axis a through o).
   const auto& links = chain.links();
-  std::vector<double> mass(links.size());
-  std::vector<Vec3> moment(links.size());
+  std::vector<double>& mass = per_link_scratch().mass;
+  std::vector<Vec3>& moment = per_link_scratch().first;
+  mass.resize(links.size());
+  moment.resize(links.size());
   for (size_t l = 0; l < links.size(); ++l) {
     mass[l] = links[l].inertial.mass;
     moment[l] = mass[l] * (X_WL[l] * links[l].inertial.p_LCm);
@@ -67,7 +88,7 @@ Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std:
     mass[joint->parent_link] += mass[joint->child_link];
     moment[joint->parent_link] += moment[joint->child_link];
   }
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(chain.num_positions());
+  g.setZero(chain.num_positions());
   for (const geometry::Joint& joint : joints) {
     if (joint.type == geometry::JointType::kFixed) continue;
     const Pose& X_WC = X_WL[joint.child_link];  // the joint's origin and axis (see KinematicChain::jacobian)
@@ -79,7 +100,6 @@ Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std:
       g[joint.q_index] = -axis_W.dot((moment[joint.child_link] - M * X_WC.translation()).cross(gravity_W));
     }
   }
-  return g;
 }
 
 Eigen::MatrixXd mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
@@ -105,7 +125,10 @@ double kinetic_energy(const geometry::KinematicChain& chain, const Eigen::Vector
   // joint) instead of one Jacobian per body and B's n² entries. A joint's child frame has the joint's
   // origin and axis, as in KinematicChain::jacobian.
   const auto& links = chain.links();
-  std::vector<Vec3> v_origin(links.size(), Vec3::Zero()), omega(links.size(), Vec3::Zero());  // per link frame
+  std::vector<Vec3>& v_origin = per_link_scratch().first;  // per link frame
+  std::vector<Vec3>& omega = per_link_scratch().second;
+  v_origin.assign(links.size(), Vec3::Zero());
+  omega.assign(links.size(), Vec3::Zero());
   for (const geometry::Joint& joint : chain.joints()) {  // parents before children
     const int p = joint.parent_link, c = joint.child_link;
     omega[c] = omega[p];

@@ -30,6 +30,9 @@ Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const Eige
 /// The same from the link poses X_WL = chain.link_poses(q), for a caller that has them already.
 Eigen::VectorXd gravity_vector(const geometry::KinematicChain& chain, const std::vector<geometry::Pose>& X_WL,
                                const geometry::Vec3& gravity_W, const std::optional<HeldLoad>& load);
+/// The same into `g`, reusing its memory (the round executor's per-step path allocates nothing).
+void gravity_vector(const geometry::KinematicChain& chain, const std::vector<geometry::Pose>& X_WL,
+                    const geometry::Vec3& gravity_W, const std::optional<HeldLoad>& load, Eigen::VectorXd& g);
 
 /// The joint-space inertia matrix B_i(q) = Σ_links (J_vᵀ m J_v + J_ωᵀ R I Rᵀ J_ω) (kg, kg·m, kg·m²),
 /// J_v the Jacobian of each link's centre of mass. With a load it is the coupled

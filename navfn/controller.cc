@@ -20,20 +20,45 @@ double proximity_damping(const ControlGains& gains, double min_factor, double pr
 
 Eigen::VectorXd proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
                                         const Eigen::VectorXd& qd) {
+  Eigen::VectorXd force;
+  proximity_damping_force(gains, damping, away, qd, force);
+  return force;
+}
+
+void proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
+                             const Eigen::VectorXd& qd, Eigen::VectorXd& force) {
   const double extra = damping - gains.damping;
   const double norm = away.norm();
-  if (!(norm > 0)) return damping * qd;
-  const Eigen::VectorXd n = away / norm;
-  return gains.damping * qd + extra * n.dot(qd) * n;
+  if (!(norm > 0)) {
+    force = damping * qd;
+    return;
+  }
+  force = away / norm;  // n, held in `force` until the force replaces it
+  const double along = extra * force.dot(qd);
+  force = gains.damping * qd + along * force;
 }
 
 Eigen::VectorXd damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
                                          const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& damping_force) {
-  return gravity - gains.potential_scale * grad_phi - damping_force;
+  Eigen::VectorXd tau;
+  damped_navigation_torque(gains, gravity, grad_phi, damping_force, tau);
+  return tau;
+}
+
+void damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& grad_phi,
+                              const Eigen::VectorXd& damping_force, Eigen::VectorXd& tau) {
+  tau = gravity - gains.potential_scale * grad_phi - damping_force;
 }
 
 Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd) {
-  return gravity - gains.damping * qd;
+  Eigen::VectorXd tau;
+  holding_torque(gains, gravity, qd, tau);
+  return tau;
+}
+
+void holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd,
+                    Eigen::VectorXd& tau) {
+  tau = gravity - gains.damping * qd;
 }
 
 double kinetic_energy(const Eigen::MatrixXd& mass_matrix, const Eigen::VectorXd& qd) {

@@ -41,13 +41,22 @@ double proximity_damping(const ControlGains& gains, double min_factor, double pr
 /// ≥ 0, so Lemma 1 holds (dV/dt = −q̇ᵀf). With `away` = 0 the extra damping acts on all of q̇.
 Eigen::VectorXd proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
                                         const Eigen::VectorXd& qd);
+/// The same into `force`, reusing its memory (the executor's per-step path allocates nothing).
+void proximity_damping_force(const ControlGains& gains, double damping, const Eigen::VectorXd& away,
+                             const Eigen::VectorXd& qd, Eigen::VectorXd& force);
 
 /// Eq. (6) with the damping force f given: τ = ḡ − Φ₀ ∇φ − f.
 Eigen::VectorXd damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity,
                                          const Eigen::VectorXd& grad_phi, const Eigen::VectorXd& damping_force);
+/// The same into `tau`, reusing its memory.
+void damped_navigation_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& grad_phi,
+                              const Eigen::VectorXd& damping_force, Eigen::VectorXd& tau);
 
 /// Holding still (idle agents, and agents between actions): τ = ḡ − d q̇.
 Eigen::VectorXd holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd);
+/// The same into `tau`, reusing its memory.
+void holding_torque(const ControlGains& gains, const Eigen::VectorXd& gravity, const Eigen::VectorXd& qd,
+                    Eigen::VectorXd& tau);
 
 /// Kinetic energy ½ q̇ᵀ B q̇ (J) with B = B_i or B̄_{i,j}.
 double kinetic_energy(const Eigen::MatrixXd& mass_matrix, const Eigen::VectorXd& qd);

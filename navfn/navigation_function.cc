@@ -413,7 +413,9 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked, J_tracked);
     Eigen::VectorXd& grad = value.gradient_gamma[a];
     const Vec3 metric_error = agent.goal_metric ? Vec3(*agent.goal_metric * error) : error;  // M e (M symmetric)
-    grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * metric_error / (r0 * r0);
+    grad.noalias() = J_tracked.topRows<3>().transpose() * metric_error;  // no temporary: a product inside
+    grad *= 2.0;                                                          // an expression needs one
+    grad /= r0 * r0;
     gamma += (agent.goal_metric ? error.dot(metric_error) : error.squaredNorm()) / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const double scale = coordinate_scale(*agent.chain, j, r0);

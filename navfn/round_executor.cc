@@ -288,6 +288,7 @@ class RoundRunner {
     sample.round = index_;
     sample.q = q_;
     sample.qd = qd_;
+    sample.grasp.reserve(plant_.num_agents());
     for (int i = 0; i < plant_.num_agents(); ++i) {  // a group's closing holders hold its object too
       sample.grasp.push_back(plant_.grasped_object(i) >= 0 ? plant_.grasped_object(i) : plant_.closed_grasp_object(i));
     }
@@ -393,7 +394,8 @@ class RoundRunner {
     const long now = plant_.step_count();
     bool all_stuck = true;
     bool any_unfinished = false;
-    std::vector<bool> unfinished(scene_.agents.size(), false);
+    std::vector<bool>& unfinished = unfinished_;
+    unfinished.assign(scene_.agents.size(), false);
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const MovingAgent& agent = scene_.agents[a];
       if (arrived_[a]) continue;
@@ -536,15 +538,16 @@ class RoundRunner {
     }
     dissolving_.clear();
     if (!groups_.empty()) compute_group_gravity();
+    // Into reused vectors (gravity_, damping_force_, torque_): this runs every step.
     for (size_t a = 0; a < scene_.agents.size(); ++a) {
       const int i = scene_.agents[a].agent;
       // ḡ from the link poses φ was just evaluated at (this step's q): computed once, not twice.
-      const Eigen::VectorXd gravity = in_group(i) ? group_gravity_[i]
-                                                  : plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)));
+      if (!in_group(i)) plant_.gravity_compensation(i, evaluator_->link_poses(static_cast<int>(a)), gravity_);
+      const Eigen::VectorXd& gravity = in_group(i) ? group_gravity_[i] : gravity_;
       const double damping = proximity_damping(gains_, value.min_factor_of_agent[a], options_.proximity_gain);
-      const Eigen::VectorXd damping_force =
-          proximity_damping_force(gains_, damping, value.gradient_log_beta_external[a], qd_[i]);
-      plant_.set_torques(i, damped_navigation_torque(gains_, gravity, value.gradient[a], damping_force));
+      proximity_damping_force(gains_, damping, value.gradient_log_beta_external[a], qd_[i], damping_force_);
+      damped_navigation_torque(gains_, gravity, value.gradient[a], damping_force_, torque_);
+      plant_.set_torques(i, torque_);
       commanded[i] = true;
     }
     for (size_t i = 0; i < round_.size(); ++i) {
@@ -553,8 +556,13 @@ class RoundRunner {
       if (is_manipulation(round_[i].type)) {
         plant_.set_torques(agent, manipulation_[i].update(plant_));  // may attach (a grasp), as the next step shows
       } else {
-        const Eigen::VectorXd gravity = in_group(agent) ? group_gravity_[agent] : plant_.gravity_compensation(agent);
-        plant_.set_torques(agent, holding_torque(gains_, gravity, qd_[agent]));
+        if (!in_group(agent)) {
+          scenario_.agents[agent].chain->link_poses(q_[agent], geometry::Pose::Identity(), link_poses_);
+          plant_.gravity_compensation(agent, link_poses_, gravity_);
+        }
+        const Eigen::VectorXd& gravity = in_group(agent) ? group_gravity_[agent] : gravity_;
+        holding_torque(gains_, gravity, qd_[agent], torque_);
+        plant_.set_torques(agent, torque_);
       }
     }
     // A group's torques without their squeezing part (dynamics::without_internal_load): it does no
@@ -584,6 +592,9 @@ class RoundRunner {
   std::unique_ptr<NavigationEvaluator> evaluator_;  // of scene_, once built
   std::vector<Eigen::VectorXd> moving_q_;
   std::vector<bool> commanded_;  // apply_torques: agents already given a torque this step
+  Eigen::VectorXd gravity_, damping_force_, torque_;  // apply_torques: one agent's terms at a time
+  std::vector<geometry::Pose> link_poses_;             // apply_torques: a holding agent's X_WL
+  std::vector<bool> unfinished_;                       // check_stuck: per scene agent
   std::vector<Eigen::VectorXd> q_, qd_;
   std::vector<geometry::Pose> object_poses_;
   std::vector<double> arrival_margin_;  // per scene agent: the containment margin `arrived` asks for (m)
