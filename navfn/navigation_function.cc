@@ -20,20 +20,30 @@ using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 // A body at the current configuration. Kept as plain data (not geometry::Ellipsoid, whose validating
 // constructor is too slow for a per-step loop): an Ellipsoid is made only for a non-sphere pair that
-// survives the bounding-sphere test. The geometric Jacobian of its centre is computed on first use.
+// survives the bounding-sphere test. Its rotation, which only such a pair needs, is computed then from
+// the frame's pose (which must outlive the body: the agent's link or carried-object pose of this
+// evaluation); the geometric Jacobian of its centre is computed on first use (PosedAgent::jacobian).
 struct PosedBody {
   Vec3 center;
-  geometry::Mat3 rotation;
   Vec3 semi_axes;
+  double radius = 0;  // the largest semi-axis
   bool sphere = true;
   int link = -1;  // chain link carrying the body (-1 for static bodies)
   int label = -1;  // index into the owner's label list
-  double radius() const { return semi_axes.maxCoeff(); }
-  Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation, semi_axes); }
+  const Pose* X_WF = nullptr;              // the frame the body is given in (null: the world, axes aligned)
+  const geometry::Mat3* R_F = nullptr;     // the body's principal axes in that frame
+  geometry::Mat3 rotation() const { return X_WF ? geometry::Mat3(X_WF->linear() * *R_F) : *R_F; }
+  Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation(), semi_axes); }
 };
 
 PosedBody posed_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label) {
-  return {X_WF * e_F.center(), X_WF.linear() * e_F.rotation(), e_F.semi_axes(), e_F.is_sphere(), link, label};
+  return {X_WF * e_F.center(), e_F.semi_axes(), e_F.max_semi_axis(), e_F.is_sphere(), link, label, &X_WF, &e_F.rotation()};
+}
+
+// A ball of the scene as a posed body (its rotation, the identity, is never needed for a sphere pair).
+PosedBody ball_body(const geometry::Ball& ball) {
+  static const geometry::Mat3 kAxes = geometry::Mat3::Identity();
+  return {ball.center, Vec3::Constant(ball.radius), ball.radius, true, -1, -1, nullptr, &kAxes};
 }
 
 struct PosedAgent {
@@ -43,6 +53,7 @@ struct PosedAgent {
   std::vector<PosedBody> bodies;
   std::vector<Jacobian> jacobians;  // per body, computed on first use
   std::vector<bool> have_jacobian;
+  Pose X_WO = Pose::Identity();  // the carried object's frame (its bodies point to it)
   Vec3 tracked = Vec3::Zero();
   // A ball B(bound_center, bound_radius) containing every body: pairs of far-apart agents are culled
   // with one test instead of one per pair of bodies (see FactorSum::far_apart).
@@ -81,7 +92,8 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
     for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) posed.bodies.push_back(posed_body(e_L, posed.X_WL[l], l, label++));
   }
   const int ee = chain.end_effector_link();
-  const Pose X_WO = posed.X_WL[ee] * agent.X_EO;
+  posed.X_WO = posed.X_WL[ee] * agent.X_EO;
+  const Pose& X_WO = posed.X_WO;
   for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) posed.bodies.push_back(posed_body(e_O, X_WO, ee, label++));
   posed.jacobians.resize(posed.bodies.size());
   posed.have_jacobian.assign(posed.bodies.size(), false);
@@ -89,15 +101,9 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   posed.bound_radius = 0.0;
   for (const PosedBody& body : posed.bodies) posed.bound_center += body.center / static_cast<double>(posed.bodies.size());
   for (const PosedBody& body : posed.bodies) {
-    posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius());
+    posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius);
   }
   posed.tracked = agent.carried_object >= 0 ? Vec3(X_WO.translation()) : Vec3(posed.X_WL[ee].translation());
-}
-
-PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
-  PosedAgent posed;
-  pose_agent(agent, q, posed);
-  return posed;
 }
 
 // Which factor is the smallest, kept as indices; its text is made once, at the end.
@@ -161,7 +167,7 @@ class FactorSum {
   // that it approximates the gap to the boundary near it, then saturated like a pair term.
   void add_boundary(int a, int i) {
     const PosedBody& A = posed_[a].bodies[i];
-    const double a_hat = A.radius() / r0_;
+    const double a_hat = A.radius / r0_;
     const Vec3 c_hat = (A.center - scene_.workspace.center) / r0_;
     const double scale = 2.0 * (1.0 - a_hat);
     const double delta = ((1.0 - a_hat) * (1.0 - a_hat) - c_hat.squaredNorm()) / scale;
@@ -211,9 +217,9 @@ class FactorSum {
   // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
   // bounding spheres are farther apart than the cutoff has a factor of exactly 1: returns false.
   bool evaluate_pair(const PosedBody& A, const PosedBody& B, PointWorldPair& pair) const {
-    const double bound = (B.center - A.center).norm() - A.radius() - B.radius();
+    const double bound = (B.center - A.center).norm() - A.radius - B.radius;
     if (bound >= cutoff_ * r0_) return false;
-    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius(), B.center, B.radius())
+    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius, B.center, B.radius)
                                   : point_world_pair(A.ellipsoid(), B.ellipsoid());
     return true;
   }
@@ -249,7 +255,7 @@ class FactorSum {
       value_.contact = true;
       return false;
     }
-    value_.log_beta += std::log(factor);
+    if (factor != 1.0) value_.log_beta += std::log(factor);  // log 1 = 0 (most factors are saturated)
     return true;
   }
 
@@ -302,7 +308,9 @@ geometry::Vec3 tracked_point(const MovingAgent& agent, const std::vector<geometr
 
 std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const Eigen::VectorXd& q) {
   std::vector<Ellipsoid> bodies;
-  for (const PosedBody& body : pose_agent(agent, q).bodies) bodies.push_back(body.ellipsoid());
+  PosedAgent posed;  // in place: its bodies point into it
+  pose_agent(agent, q, posed);
+  for (const PosedBody& body : posed.bodies) bodies.push_back(body.ellipsoid());
   return bodies;
 }
 
@@ -352,10 +360,11 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   region_bodies.clear();
   static_bodies.clear();
   for (const scenario::Region& region : scene.regions) {
-    region_bodies.push_back({region.ball.center, geometry::Mat3::Identity(), Vec3::Constant(region.ball.radius)});
+    region_bodies.push_back(ball_body(region.ball));
   }
+  static const Pose kWorld = Pose::Identity();  // static bodies are given in the world frame
   for (const StaticBody& body : scene.obstacles) {
-    static_bodies.push_back(posed_body(body.ellipsoid, Pose::Identity(), -1, -1));
+    static_bodies.push_back(posed_body(body.ellipsoid, kWorld, -1, -1));
   }
 
   // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1), and
@@ -374,10 +383,10 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
       if (!factors.far_apart(a, posed[b].bound_center, posed[b].bound_radius)) near_movers.push_back(b);
     }
     for (int k = 0; k < static_cast<int>(static_bodies.size()); ++k) {
-      if (!factors.far_apart(a, static_bodies[k].center, static_bodies[k].radius())) near_statics.push_back(k);
+      if (!factors.far_apart(a, static_bodies[k].center, static_bodies[k].radius)) near_statics.push_back(k);
     }
     for (int region : agent.avoided_regions) {
-      if (!factors.far_apart(a, region_bodies[region].center, region_bodies[region].radius())) {
+      if (!factors.far_apart(a, region_bodies[region].center, region_bodies[region].radius)) {
         near_regions.push_back(region);
       }
     }
