@@ -562,13 +562,17 @@ void KinematicChain::link_poses(const Eigen::VectorXd& q, const Pose& X_WR, std:
   if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
   X_WL.assign(links_.size(), X_WR);
   for (const Joint& joint : joints_) {
-    Pose X_JC = Pose::Identity();  // the joint's motion: child frame in the joint frame
+    // X_WC = X_WP X_PJ X_JC with X_JC the joint's motion (child frame in the joint frame): a rotation
+    // about the axis, a translation along it, or (fixed) the identity, whose product is not formed.
+    Pose& X_WC = X_WL[joint.child_link];
+    X_WC = X_WL[joint.parent_link] * joint.X_PJ;
     if (joint.type == JointType::kRevolute) {
+      Pose X_JC = Pose::Identity();
       X_JC.linear() = Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
+      X_WC = X_WC * X_JC;
     } else if (joint.type == JointType::kPrismatic) {
-      X_JC.translation() = q[joint.q_index] * joint.axis_J;
+      X_WC.translation() += X_WC.linear() * (q[joint.q_index] * joint.axis_J);
     }
-    X_WL[joint.child_link] = X_WL[joint.parent_link] * joint.X_PJ * X_JC;
   }
 }
 
