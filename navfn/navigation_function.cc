@@ -36,8 +36,17 @@ struct PosedBody {
   Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation(), semi_axes); }
 };
 
-PosedBody posed_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label) {
-  return {X_WF * e_F.center(), e_F.semi_axes(), e_F.max_semi_axis(), e_F.is_sphere(), link, label, &X_WF, &e_F.rotation()};
+// Poses e_F (given in frame F) into `body`, in place: a per-step loop, where building a PosedBody and
+// copying it into the vector was a measurable part of posing an agent.
+void pose_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label, PosedBody& body) {
+  body.center = X_WF * e_F.center();
+  body.semi_axes = e_F.semi_axes();
+  body.radius = e_F.max_semi_axis();
+  body.sphere = e_F.is_sphere();
+  body.link = link;
+  body.label = label;
+  body.X_WF = &X_WF;
+  body.R_F = &e_F.rotation();
 }
 
 // A ball of the scene as a posed body (its rotation, the identity, is never needed for a sphere pair).
@@ -86,15 +95,21 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   posed.agent = &agent;
   posed.q = &q;
   chain.link_poses(q, Pose::Identity(), posed.X_WL);
-  posed.bodies.clear();
-  int label = 0;
+  posed.bodies.resize(chain.num_ellipsoids() + agent.carried_ellipsoids_O.size());
+  int label = 0;  // also the body's index
   for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
-    for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) posed.bodies.push_back(posed_body(e_L, posed.X_WL[l], l, label++));
+    for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) {
+      pose_body(e_L, posed.X_WL[l], l, label, posed.bodies[label]);
+      ++label;
+    }
   }
   const int ee = chain.end_effector_link();
   posed.X_WO = posed.X_WL[ee] * agent.X_EO;
   const Pose& X_WO = posed.X_WO;
-  for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) posed.bodies.push_back(posed_body(e_O, X_WO, ee, label++));
+  for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) {
+    pose_body(e_O, X_WO, ee, label, posed.bodies[label]);
+    ++label;
+  }
   posed.jacobians.resize(posed.bodies.size());
   posed.have_jacobian.assign(posed.bodies.size(), false);
   posed.bound_center.setZero();
@@ -358,14 +373,12 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   std::vector<PosedBody>& region_bodies = w.region_bodies;
   std::vector<PosedBody>& static_bodies = w.static_bodies;
   region_bodies.clear();
-  static_bodies.clear();
   for (const scenario::Region& region : scene.regions) {
     region_bodies.push_back(ball_body(region.ball));
   }
   static const Pose kWorld = Pose::Identity();  // static bodies are given in the world frame
-  for (const StaticBody& body : scene.obstacles) {
-    static_bodies.push_back(posed_body(body.ellipsoid, kWorld, -1, -1));
-  }
+  static_bodies.resize(scene.obstacles.size());
+  for (size_t k = 0; k < scene.obstacles.size(); ++k) pose_body(scene.obstacles[k].ellipsoid, kWorld, -1, -1, static_bodies[k]);
 
   // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1), and
   // every moving agent's joint-limit factors.
