@@ -137,6 +137,10 @@ double coordinate_scale(const geometry::KinematicChain& chain, int index, double
 // A URDF limit is finite when given (geometry::Joint stores ±1e300 otherwise).
 bool finite_limit(double limit) { return std::abs(limit) < 1e299; }
 
+// Margin (in units of r_0) beyond the cutoff by which a conservative bound must clear it for what it
+// bounds to be skipped as factors of exactly 1 (FactorSum::far_apart, FactorSum::add_boundary).
+constexpr double kCullMargin = 1e-9;
+
 // Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (docs/math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
 class FactorSum {
@@ -182,6 +186,15 @@ class FactorSum {
   // that it approximates the gap to the boundary near it, then saturated like a pair term.
   void add_boundary(int a, int i) {
     const PosedBody& A = posed_[a].bodies[i];
+    // Far from the boundary δ ≥ cutoff and the factor is exactly 1, which record would only count:
+    // tested without δ's divisions, in metres, δ·2(r_0 − a)·r_0 = (r_0 − a)² − |c − p_0|², with the
+    // culling margin for the round-off.
+    const double inner = r0_ - A.radius;
+    if (inner > 0 && inner * inner - (A.center - scene_.workspace.center).squaredNorm() >=
+                         (cutoff_ + kCullMargin) * 2.0 * inner * r0_) {
+      ++value_.num_factors;
+      return;
+    }
     const double a_hat = A.radius / r0_;
     const Vec3 c_hat = (A.center - scene_.workspace.center) / r0_;
     const double scale = 2.0 * (1.0 - a_hat);
@@ -221,11 +234,13 @@ class FactorSum {
 
   // True when no body of agent a can be within the cutoff of the ball B(c, ρ) (another agent's bound or
   // a fixed body's bounding sphere), so that evaluate_pair would reject every one of its pairs: by the
-  // triangle inequality each pair's bound is ≥ |c − c_a| − ρ_a − ρ. The margin of 1e-9 r_0 keeps the
-  // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact.
+  // triangle inequality each pair's bound is ≥ |c − c_a| − ρ_a − ρ. The margin kCullMargin keeps the
+  // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact. Compared
+  // squared (no square root: this runs for every pair of movers and every region, every step).
   bool far_apart(int a, const Vec3& c, double rho) const {
     const PosedAgent& A = posed_[a];
-    return (c - A.bound_center).norm() - A.bound_radius - rho >= (cutoff_ + 1e-9) * r0_;
+    const double reach = A.bound_radius + rho + (cutoff_ + kCullMargin) * r0_;
+    return (c - A.bound_center).squaredNorm() >= reach * reach;
   }
 
  private:
