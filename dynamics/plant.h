@@ -119,7 +119,8 @@ class Plant {
   /// B_i(q_i), or B̄_{i,j} of eq. (6b) when holding object j, at the current state.
   Eigen::MatrixXd mass_matrix(int agent) const;
   /// ½ q̇ᵀ B q̇ (J) at the current state, B as in mass_matrix, from agent i's link poses at its
-  /// current q (X_WL = chain.link_poses(q(i))).
+  /// current q (X_WL = chain.link_poses(q(i))). Reads the joint state into the plant's scratch
+  /// memory: not to be called from two threads on one plant at once.
   double kinetic_energy(int agent, const std::vector<geometry::Pose>& X_WL) const;
 
   /// Joint torques τ_i (N, N·m) applied during every following step until set again.
