@@ -20,20 +20,39 @@ using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 // A body at the current configuration. Kept as plain data (not geometry::Ellipsoid, whose validating
 // constructor is too slow for a per-step loop): an Ellipsoid is made only for a non-sphere pair that
-// survives the bounding-sphere test. The geometric Jacobian of its centre is computed on first use.
+// survives the bounding-sphere test. Its rotation, which only such a pair needs, is computed then from
+// the frame's pose (which must outlive the body: the agent's link or carried-object pose of this
+// evaluation); the geometric Jacobian of its centre is computed on first use (PosedAgent::jacobian).
 struct PosedBody {
   Vec3 center;
-  geometry::Mat3 rotation;
   Vec3 semi_axes;
+  double radius = 0;  // the largest semi-axis
   bool sphere = true;
   int link = -1;  // chain link carrying the body (-1 for static bodies)
   int label = -1;  // index into the owner's label list
-  double radius() const { return semi_axes.maxCoeff(); }
-  Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation, semi_axes); }
+  const Pose* X_WF = nullptr;              // the frame the body is given in (null: the world, axes aligned)
+  const geometry::Mat3* R_F = nullptr;     // the body's principal axes in that frame
+  geometry::Mat3 rotation() const { return X_WF ? geometry::Mat3(X_WF->linear() * *R_F) : *R_F; }
+  Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation(), semi_axes); }
 };
 
-PosedBody posed_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label) {
-  return {X_WF * e_F.center(), X_WF.linear() * e_F.rotation(), e_F.semi_axes(), e_F.is_sphere(), link, label};
+// Poses e_F (given in frame F) into `body`, in place: a per-step loop, where building a PosedBody and
+// copying it into the vector was a measurable part of posing an agent.
+void pose_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label, PosedBody& body) {
+  body.center = X_WF * e_F.center();
+  body.semi_axes = e_F.semi_axes();
+  body.radius = e_F.max_semi_axis();
+  body.sphere = e_F.is_sphere();
+  body.link = link;
+  body.label = label;
+  body.X_WF = &X_WF;
+  body.R_F = &e_F.rotation();
+}
+
+// A ball of the scene as a posed body (its rotation, the identity, is never needed for a sphere pair).
+PosedBody ball_body(const geometry::Ball& ball) {
+  static const geometry::Mat3 kAxes = geometry::Mat3::Identity();
+  return {ball.center, Vec3::Constant(ball.radius), ball.radius, true, -1, -1, nullptr, &kAxes};
 }
 
 struct PosedAgent {
@@ -43,6 +62,7 @@ struct PosedAgent {
   std::vector<PosedBody> bodies;
   std::vector<Jacobian> jacobians;  // per body, computed on first use
   std::vector<bool> have_jacobian;
+  Pose X_WO = Pose::Identity();  // the carried object's frame (its bodies point to it)
   Vec3 tracked = Vec3::Zero();
   // A ball B(bound_center, bound_radius) containing every body: pairs of far-apart agents are culled
   // with one test instead of one per pair of bodies (see FactorSum::far_apart).
@@ -75,29 +95,30 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   posed.agent = &agent;
   posed.q = &q;
   chain.link_poses(q, Pose::Identity(), posed.X_WL);
-  posed.bodies.clear();
-  int label = 0;
+  posed.bodies.resize(chain.num_ellipsoids() + agent.carried_ellipsoids_O.size());
+  int label = 0;  // also the body's index
   for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
-    for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) posed.bodies.push_back(posed_body(e_L, posed.X_WL[l], l, label++));
+    for (const Ellipsoid& e_L : chain.links()[l].ellipsoids_L) {
+      pose_body(e_L, posed.X_WL[l], l, label, posed.bodies[label]);
+      ++label;
+    }
   }
   const int ee = chain.end_effector_link();
-  const Pose X_WO = posed.X_WL[ee] * agent.X_EO;
-  for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) posed.bodies.push_back(posed_body(e_O, X_WO, ee, label++));
+  posed.X_WO = posed.X_WL[ee] * agent.X_EO;
+  const Pose& X_WO = posed.X_WO;
+  for (const Ellipsoid& e_O : agent.carried_ellipsoids_O) {
+    pose_body(e_O, X_WO, ee, label, posed.bodies[label]);
+    ++label;
+  }
   posed.jacobians.resize(posed.bodies.size());
   posed.have_jacobian.assign(posed.bodies.size(), false);
   posed.bound_center.setZero();
   posed.bound_radius = 0.0;
   for (const PosedBody& body : posed.bodies) posed.bound_center += body.center / static_cast<double>(posed.bodies.size());
   for (const PosedBody& body : posed.bodies) {
-    posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius());
+    posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius);
   }
   posed.tracked = agent.carried_object >= 0 ? Vec3(X_WO.translation()) : Vec3(posed.X_WL[ee].translation());
-}
-
-PosedAgent pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q) {
-  PosedAgent posed;
-  pose_agent(agent, q, posed);
-  return posed;
 }
 
 // Which factor is the smallest, kept as indices; its text is made once, at the end.
@@ -115,6 +136,10 @@ double coordinate_scale(const geometry::KinematicChain& chain, int index, double
 
 // A URDF limit is finite when given (geometry::Joint stores ±1e300 otherwise).
 bool finite_limit(double limit) { return std::abs(limit) < 1e299; }
+
+// Margin (in units of r_0) beyond the cutoff by which a conservative bound must clear it for what it
+// bounds to be skipped as factors of exactly 1 (FactorSum::far_apart, FactorSum::add_boundary).
+constexpr double kCullMargin = 1e-9;
 
 // Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (docs/math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
@@ -161,7 +186,16 @@ class FactorSum {
   // that it approximates the gap to the boundary near it, then saturated like a pair term.
   void add_boundary(int a, int i) {
     const PosedBody& A = posed_[a].bodies[i];
-    const double a_hat = A.radius() / r0_;
+    // Far from the boundary δ ≥ cutoff and the factor is exactly 1, which record would only count:
+    // tested without δ's divisions, in metres, δ·2(r_0 − a)·r_0 = (r_0 − a)² − |c − p_0|², with the
+    // culling margin for the round-off.
+    const double inner = r0_ - A.radius;
+    if (inner > 0 && inner * inner - (A.center - scene_.workspace.center).squaredNorm() >=
+                         (cutoff_ + kCullMargin) * 2.0 * inner * r0_) {
+      ++value_.num_factors;
+      return;
+    }
+    const double a_hat = A.radius / r0_;
     const Vec3 c_hat = (A.center - scene_.workspace.center) / r0_;
     const double scale = 2.0 * (1.0 - a_hat);
     const double delta = ((1.0 - a_hat) * (1.0 - a_hat) - c_hat.squaredNorm()) / scale;
@@ -200,20 +234,22 @@ class FactorSum {
 
   // True when no body of agent a can be within the cutoff of the ball B(c, ρ) (another agent's bound or
   // a fixed body's bounding sphere), so that evaluate_pair would reject every one of its pairs: by the
-  // triangle inequality each pair's bound is ≥ |c − c_a| − ρ_a − ρ. The margin of 1e-9 r_0 keeps the
-  // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact.
+  // triangle inequality each pair's bound is ≥ |c − c_a| − ρ_a − ρ. The margin kCullMargin keeps the
+  // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact. Compared
+  // squared (no square root: this runs for every pair of movers and every region, every step).
   bool far_apart(int a, const Vec3& c, double rho) const {
     const PosedAgent& A = posed_[a];
-    return (c - A.bound_center).norm() - A.bound_radius - rho >= (cutoff_ + 1e-9) * r0_;
+    const double reach = A.bound_radius + rho + (cutoff_ + kCullMargin) * r0_;
+    return (c - A.bound_center).squaredNorm() >= reach * reach;
   }
 
  private:
   // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
   // bounding spheres are farther apart than the cutoff has a factor of exactly 1: returns false.
   bool evaluate_pair(const PosedBody& A, const PosedBody& B, PointWorldPair& pair) const {
-    const double bound = (B.center - A.center).norm() - A.radius() - B.radius();
+    const double bound = (B.center - A.center).norm() - A.radius - B.radius;
     if (bound >= cutoff_ * r0_) return false;
-    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius(), B.center, B.radius())
+    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius, B.center, B.radius)
                                   : point_world_pair(A.ellipsoid(), B.ellipsoid());
     return true;
   }
@@ -249,7 +285,7 @@ class FactorSum {
       value_.contact = true;
       return false;
     }
-    value_.log_beta += std::log(factor);
+    if (factor != 1.0) value_.log_beta += std::log(factor);  // log 1 = 0 (most factors are saturated)
     return true;
   }
 
@@ -302,7 +338,9 @@ geometry::Vec3 tracked_point(const MovingAgent& agent, const std::vector<geometr
 
 std::vector<geometry::Ellipsoid> moving_bodies(const MovingAgent& agent, const Eigen::VectorXd& q) {
   std::vector<Ellipsoid> bodies;
-  for (const PosedBody& body : pose_agent(agent, q).bodies) bodies.push_back(body.ellipsoid());
+  PosedAgent posed;  // in place: its bodies point into it
+  pose_agent(agent, q, posed);
+  for (const PosedBody& body : posed.bodies) bodies.push_back(body.ellipsoid());
   return bodies;
 }
 
@@ -350,13 +388,12 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   std::vector<PosedBody>& region_bodies = w.region_bodies;
   std::vector<PosedBody>& static_bodies = w.static_bodies;
   region_bodies.clear();
-  static_bodies.clear();
   for (const scenario::Region& region : scene.regions) {
-    region_bodies.push_back({region.ball.center, geometry::Mat3::Identity(), Vec3::Constant(region.ball.radius)});
+    region_bodies.push_back(ball_body(region.ball));
   }
-  for (const StaticBody& body : scene.obstacles) {
-    static_bodies.push_back(posed_body(body.ellipsoid, Pose::Identity(), -1, -1));
-  }
+  static const Pose kWorld = Pose::Identity();  // static bodies are given in the world frame
+  static_bodies.resize(scene.obstacles.size());
+  for (size_t k = 0; k < scene.obstacles.size(); ++k) pose_body(scene.obstacles[k].ellipsoid, kWorld, -1, -1, static_bodies[k]);
 
   // β_obs · Π δ^i: every protected body of every moving agent against its obstacles (Sec. 4.1), and
   // every moving agent's joint-limit factors.
@@ -374,10 +411,10 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
       if (!factors.far_apart(a, posed[b].bound_center, posed[b].bound_radius)) near_movers.push_back(b);
     }
     for (int k = 0; k < static_cast<int>(static_bodies.size()); ++k) {
-      if (!factors.far_apart(a, static_bodies[k].center, static_bodies[k].radius())) near_statics.push_back(k);
+      if (!factors.far_apart(a, static_bodies[k].center, static_bodies[k].radius)) near_statics.push_back(k);
     }
     for (int region : agent.avoided_regions) {
-      if (!factors.far_apart(a, region_bodies[region].center, region_bodies[region].radius())) {
+      if (!factors.far_apart(a, region_bodies[region].center, region_bodies[region].radius)) {
         near_regions.push_back(region);
       }
     }
@@ -413,7 +450,9 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked, J_tracked);
     Eigen::VectorXd& grad = value.gradient_gamma[a];
     const Vec3 metric_error = agent.goal_metric ? Vec3(*agent.goal_metric * error) : error;  // M e (M symmetric)
-    grad.noalias() = 2.0 * J_tracked.topRows<3>().transpose() * metric_error / (r0 * r0);
+    grad.noalias() = J_tracked.topRows<3>().transpose() * metric_error;  // no temporary: a product inside
+    grad *= 2.0;                                                          // an expression needs one
+    grad /= r0 * r0;
     gamma += (agent.goal_metric ? error.dot(metric_error) : error.squaredNorm()) / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
       const double scale = coordinate_scale(*agent.chain, j, r0);
