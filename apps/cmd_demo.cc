@@ -1,4 +1,5 @@
-// `ferry demo`: both of the paper's Sec. 5 experiments, end to end, with a summary table.
+// `ferry demo`: both of the paper's Sec. 5 experiments, then the cooperative transport beyond the paper,
+// end to end, with a summary table.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -20,20 +21,22 @@ const CommandRegistration registration{
       auto output = std::make_shared<std::string>("out");
       auto quiet = std::make_shared<bool>(false);
       auto force = std::make_shared<bool>(false);
-      command.add_option("-o,--output", *output, "folder for the two runs (default out/)");
+      command.add_option("-o,--output", *output, "folder for the three runs (default out/)");
       command.add_flag("--force", *force, "as in `ferry run`: also write run folders holding other files (they are kept)");
       command.add_flag("--quiet", *quiet, "no progress display");
       command.footer(
           "Runs assets/scenarios/paper_sec5_transitions.yaml (a1 transports o1 pi1->pi2 while a2 goes pi2->pi1\n"
           "and a3 pi3->pi4: Fig. 2) and assets/scenarios/paper_sec5_ltl.yaml (the LTL tasks of Figs. 3-4,\n"
-          "two cycles of the plan's suffix) with `ferry run`, each into <output>/<scenario name>/, then prints\n"
-          "a table: plan size, rounds, all verified?, minimum clearance, wall time.\n"
-          "Exit status 0 only if every round of both reached its goals and passed strict verification.");
+          "two cycles of the plan's suffix), then assets/scenarios/coop_transport.yaml (beyond the paper: a1\n"
+          "and a2 carry a bar together between two bays while a3 shuttles a cube, two cycles) with `ferry run`,\n"
+          "each into <output>/<scenario name>/, then prints a table: plan size, rounds, all verified?, minimum\n"
+          "clearance, wall time.\n"
+          "Exit status 0 only if every round of all three reached its goals and passed strict verification.");
       return [=]() {
         const fs::path scenarios = fs::path(FERRY_ASSETS_DIR) / "scenarios";
         const std::unique_ptr<pipeline::FigureDrawer> figures = run_figure_drawer(true);
         std::vector<pipeline::Report> reports;
-        for (const char* file : {"paper_sec5_transitions.yaml", "paper_sec5_ltl.yaml"}) {
+        for (const char* file : {"paper_sec5_transitions.yaml", "paper_sec5_ltl.yaml", "coop_transport.yaml"}) {
           pipeline::Options options;
           options.cycles = 2;
           const std::string name = fs::path(file).stem().string();

@@ -229,6 +229,8 @@ struct Plant::World {
   // object another agent holds, and that object (−1: none).
   std::vector<std::unique_ptr<btMultiBodyFixedConstraint>> closing;
   std::vector<int> closed_object;
+  double closing_force_limit = 0;                                        // Plant::closing_force_limit
+  double closing_pivot_reach = 0;                                        // Plant::closing_pivot_reach
 
   ~World() {
     // Bullet's world destructor walks its bodies: take them out while they still exist.
@@ -386,6 +388,29 @@ Eigen::VectorXd effort_limits_of(const geometry::KinematicChain& chain, bool sat
     limits[k] = saturate && effort > 0 ? effort : std::numeric_limits<double>::infinity();
   }
   return limits;
+}
+
+// A rigid body Bullet simulates from now on: awake, and never put to sleep unless sleeping is allowed
+// (PlantOptions::allow_sleeping).
+void wake(btRigidBody& body, bool allow_sleeping) {
+  body.forceActivationState(allow_sleeping ? ACTIVE_TAG : DISABLE_DEACTIVATION);
+  body.activate(true);
+}
+
+// Plant::closing_force_limit: twice the heaviest cooperative object's weight. The holders' torques
+// carry their shares of the weight themselves and leave out the part that only squeezes the object
+// (docs/control.md "Cooperative groups"), so a closing constraint transmits only what the controller
+// leaves unbalanced: at most 12 N on a row over coop_transport.yaml's run (0.3 of the 4 kg bar's
+// weight), 1.6–6 N in tests/dynamics/cooperative_group_test. Twice the weight leaves room for the
+// whole weight on one row twice over; a row that needed more would let the grasp slip, which the
+// verifier's grasp-rigidity clause reports. The clamp is what bounds the constraint's wrench on the
+// holders (docs/verification.md §3.1), so a far larger one would loosen the acceleration bound (at
+// 2 ms sampling, 4× the weight no longer gives a bound for every interval of that run).
+double closing_force_limit_of(const scenario::Scenario& scenario, const Vec3& gravity) {
+  double weight = 0;
+  for (const scenario::Object& object : scenario.objects)
+    if (object.carriers > 1) weight = std::max(weight, object.chain->total_mass() * gravity.norm());
+  return 2 * weight;
 }
 
 }  // namespace
@@ -549,7 +574,7 @@ void Plant::World::add_object(int index, const geometry::KinematicChain& chain, 
   info.m_angularDamping = options.link_damping;
   shapes.push_back(std::move(compound));
   object.body = std::make_unique<btRigidBody>(info);
-  if (!options.allow_sleeping) object.body->setActivationState(DISABLE_DEACTIVATION);
+  wake(*object.body, options.allow_sleeping);
   object.body->setCenterOfMassTransform(to_bt(Pose(X_WO * object.X_OB)));
   tag(*object.body, BodyRef{BodyRef::Kind::kObject, index, -1});
   world.addRigidBody(object.body.get());
@@ -585,6 +610,17 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   // few nm and lift it back over ~0.05 s. That transient happens here, before the agents exist, so a
   // run starts with every free object settled and still (its motion before a grasp is none at all).
   for (long step = 0; step < std::lround(kObjectSettleTime / dt_); ++step) w.world.stepSimulation(dt_, 0, dt_);
+  // Settled objects then rest exactly: Bullet's sleeping state (no gravity, no integration) until a
+  // contact with a moving body wakes them, a grasp takes them out of the world or set_object_pose
+  // moves them. Under the velocity-level contacts below they would not stay still: coop_transport.yaml's
+  // 1 m bar tipped about its bottom edge at 1.3e-5 rad/s (its centre 1e-6 m/s) through its whole grasp
+  // round, a solver residual of its contact manifold that zeroing its twist after settling does not
+  // remove — while a box resting flat on flat ground under gravity alone is in equilibrium.
+  for (ObjectBody& object : w.objects) {
+    object.body->setLinearVelocity(btVector3(0, 0, 0));
+    object.body->setAngularVelocity(btVector3(0, 0, 0));
+    object.body->forceActivationState(ISLAND_SLEEPING);
+  }
   // From here on contacts are velocity-level only (PlantOptions::contact_erp): no push-out energy.
   w.world.getSolverInfo().m_erp = options.contact_erp;
   w.world.getSolverInfo().m_erp2 = options.contact_erp;
@@ -594,6 +630,7 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
 
   w.closing.resize(w.agents.size());
   w.closed_object.assign(w.agents.size(), -1);
+  w.closing_force_limit = closing_force_limit_of(scenario_, options.gravity);
   for (size_t i = 0; i < w.agents.size(); ++i) {
     const Eigen::VectorXd q0 = scenario_.initial_configuration(static_cast<int>(i));
     set_agent_state(static_cast<int>(i), q0, Eigen::VectorXd::Zero(q0.size()));
@@ -702,6 +739,7 @@ void Plant::set_object_pose(int object, const geometry::Pose& X_WO) {
   o.body->setCenterOfMassTransform(to_bt(Pose(X_WO * o.X_OB)));
   o.body->setLinearVelocity(btVector3(0, 0, 0));
   o.body->setAngularVelocity(btVector3(0, 0, 0));
+  wake(*o.body, world_->options.allow_sleeping);
 }
 
 Eigen::VectorXd Plant::gravity_compensation(int agent) const {
@@ -733,6 +771,9 @@ const Eigen::VectorXd& Plant::torques(int agent) const {
   FERRY_CHECK(agent >= 0 && agent < num_agents());
   return world_->agents[agent].tau;
 }
+
+double Plant::closing_force_limit() const { return world_->closing_force_limit; }
+double Plant::closing_pivot_reach() const { return world_->closing_pivot_reach; }
 
 const Eigen::VectorXd& Plant::effort_limits(int agent) const {
   FERRY_CHECK(agent >= 0 && agent < num_agents());
@@ -816,6 +857,7 @@ void Plant::detach(int agent) {
   a.held_object = -1;
   a.X_EO = Pose::Identity();
   w.world.addRigidBody(o.body.get());
+  wake(*o.body, w.options.allow_sleeping);  // it may have slept before its grasp
 }
 
 void Plant::ignore_collisions(int agent, int object, bool ignore) {
@@ -922,7 +964,12 @@ void Plant::close_grasp(int agent, int object) {
   auto constraint = std::make_unique<ClosingConstraint>(
       a.multibody.get(), ee_bullet, h.multibody.get(), h.load_link, to_bt(Vec3(X_WBe.inverse() * p_W)),
       to_bt(Vec3(X_WBl.inverse() * p_W)), to_bt(Mat3(X_WBe.linear().transpose())), to_bt(Mat3(X_WBl.linear().transpose())));
-  constraint->setMaxAppliedImpulse(std::numeric_limits<double>::max());  // Bullet's default caps at 100 N·s
+  // Bullet clamps every row's accumulated impulse in a step to ±this (its default is 100 N·s).
+  constraint->setMaxAppliedImpulse(w.closing_force_limit * dt_);
+  // How far the pivot on the object is from the first holder's end-effector frame origin.
+  const int holder_ee = scenario_.agents[holder].chain->end_effector_link();
+  const Vec3 p_WH = w.bullet_frame(h, h.bullet_link_of_link[holder_ee]) * Vec3(h.X_LB[holder_ee].inverse().translation());
+  w.closing_pivot_reach = std::max(w.closing_pivot_reach, (p_W - p_WH).norm());
   w.world.addMultiBodyConstraint(constraint.get());
   w.closing[agent] = std::move(constraint);
   w.closed_object[agent] = object;

@@ -156,6 +156,14 @@ class Plant {
   int closed_grasp_object(int agent) const;
   /// The load on agent i's closing constraint in the last step (zero without one).
   ClosingLoad closing_load(int agent) const;
+  /// The bound F on each of a closing constraint's six rows: Bullet clamps each row's impulse in a step
+  /// to ±F·dt, so its force components (world axes) are at most F (N) and its moment components (axes
+  /// of the end-effector frame) at most F (N·m). Twice the heaviest cooperative object's weight (0
+  /// when the scenario has none).
+  double closing_force_limit() const;
+  /// The largest distance so far from a first holder's end-effector frame origin to the pivot of a
+  /// grasp closed on its object (m; 0 before any): where a closing constraint's wrench acts on it.
+  double closing_pivot_reach() const;
 
   /// Penetrating contacts between distinct bodies, excluding object–ground, holder–held-object and
   /// ignored pairs (agents never touch the ground: they do not collide with it). Sorted by (a, b)

@@ -664,6 +664,8 @@ scenario::Trajectory run_rounds(const scenario::Scenario& scenario, const std::v
     if (!round_succeeded(outcome.status)) break;
     state = scenario.apply(state, rounds[k]);
   }
+  trajectory.closing_force_limit = plant.closing_force_limit();  // the verifier's closed-chain bound
+  trajectory.closing_pivot_reach = plant.closing_pivot_reach();
   return trajectory;
 }
 

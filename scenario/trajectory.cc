@@ -107,6 +107,9 @@ void write_trajectory(const fs::path& path, const Scenario& s, const Trajectory&
     }
     sidecar["effort_limits"] = limits;
   }
+  if (trajectory.closing_force_limit > 0 && std::isfinite(trajectory.closing_force_limit) &&
+      std::isfinite(trajectory.closing_pivot_reach))
+    sidecar["closing"] = {{"force_limit", trajectory.closing_force_limit}, {"pivot_reach", trajectory.closing_pivot_reach}};
   json rounds = json::array();
   for (const RoundRecord& record : trajectory.rounds) {
     json arrivals = json::object();  // only the agents that arrived
@@ -259,7 +262,7 @@ std::vector<Eigen::VectorXd> read_effort_limits(const JsonFields<json>& in, cons
 void parse_trajectory_sidecar(const std::string& text, const std::string& source, const Scenario& s, Trajectory& trajectory) {
   const JsonFields<json> in(source);
   const json sidecar = in.parse(text);
-  in.require_known_keys(sidecar, "(top level)", {"format", "scenario", "scenario_file", "seed", "dt", "sample_period", "effort_limits", "rounds"});
+  in.require_known_keys(sidecar, "(top level)", {"format", "scenario", "scenario_file", "seed", "dt", "sample_period", "effort_limits", "closing", "rounds"});
   const std::string format = in.string(in.member(sidecar, "format", "(top level)"), "format");
   if (format != kFormat) in.fail("format", "expected '" + std::string(kFormat) + "', got '" + echoed(format) + "'");
   const std::string name = in.string(in.member(sidecar, "scenario", "(top level)"), "scenario");
@@ -276,6 +279,17 @@ void parse_trajectory_sidecar(const std::string& text, const std::string& source
     if (!(period > 0)) in.fail("sample_period", "must be > 0 s (got " + full_precision(period) + ")");
   }
   if (sidecar.contains("effort_limits")) trajectory.effort_limits = read_effort_limits(in, sidecar["effort_limits"], s);
+  if (sidecar.contains("closing")) {
+    const json& closing = sidecar["closing"];
+    in.object(closing, "closing");
+    in.require_known_keys(closing, "closing", {"force_limit", "pivot_reach"});
+    trajectory.closing_force_limit = in.number(in.member(closing, "force_limit", "closing"), "closing.force_limit");
+    trajectory.closing_pivot_reach = in.number(in.member(closing, "pivot_reach", "closing"), "closing.pivot_reach");
+    if (!(trajectory.closing_force_limit > 0))
+      in.fail("closing.force_limit", "must be > 0 (got " + full_precision(trajectory.closing_force_limit) + ")");
+    if (!(trajectory.closing_pivot_reach >= 0))
+      in.fail("closing.pivot_reach", "must be >= 0 m (got " + full_precision(trajectory.closing_pivot_reach) + ")");
+  }
   const json& rounds = in.array(in.member(sidecar, "rounds", "(top level)"), "rounds");
   // The `agents` list of an escape or a sub-round entry: names of the scenario's agents.
   const auto agent_list = [&](const json& entry_node, const std::string& entry) {

@@ -70,6 +70,12 @@ struct Trajectory {
   /// coordinate it never clamped). From the sidecar's `effort_limits`; empty if unknown (sidecars
   /// written before it was recorded, foreign trajectories).
   std::vector<Eigen::VectorXd> effort_limits;
+  /// Cooperative grasps (docs/dynamics.md "Cooperative groups"): the bound the simulator clamped each
+  /// row of a closing constraint to (N for its forces, N·m for its moments), and the largest distance
+  /// from a first holder's end-effector frame origin to a closing pivot on its object (m). From the
+  /// sidecar's `closing`; +∞ if unknown (sidecars written before it was recorded, foreign trajectories).
+  double closing_force_limit = std::numeric_limits<double>::infinity();
+  double closing_pivot_reach = std::numeric_limits<double>::infinity();
 };
 
 /// The CSV header row for a scenario, column by column.

@@ -153,6 +153,11 @@ class Checker {
   void check_interval(std::size_t k, RoundReport& round_report);
   const Eigen::VectorXd& acceleration_bound(int agent, std::size_t k);
   Eigen::VectorXd effort_limits(int agent) const;
+  // In a cooperative group at `sample`: the number of further holders when `agent` is the first holder
+  // (in agent order, the one whose multibody carries the object), −1 for a further holder, 0 otherwise.
+  int closing_role(const TrajectorySample& sample, int agent) const;
+  // The closing constraints' wrenches on agent i in that role (none for 0).
+  std::vector<internal::BoundedWrench> closing_wrenches(int agent, int closing) const;
   void report_untrusted(std::size_t k, const internal::IntervalProver::Untrusted& untrusted);
   void state_bounds();
   void check_continuity(const Item& item, std::size_t k, bool meets_boundary);
@@ -223,7 +228,8 @@ class Checker {
     Eigen::VectorXd v, a;  // a certified fixed point: A(v + a h/2) ≤ a
     double h = 0;
   };
-  std::map<std::tuple<int, int, const internal::UrdfModel*>, BoundEntry> bounds_;  // (agent or −1, held, model)
+  // (agent or −1, held, closing_role, model)
+  std::map<std::tuple<int, int, int, const internal::UrdfModel*>, BoundEntry> bounds_;
   std::vector<Eigen::VectorXd> acceleration_, largest_acceleration_;
   // Per agent: X_EO of its held object at the sample its grasp began (Def. 4: rigid from then on).
   std::vector<Pose> grasp_reference_;
@@ -811,25 +817,23 @@ const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
     a = Eigen::VectorXd::Constant(n, options_.max_joint_acceleration);
     return a;
   }
-  if (holds_cooperative(s0, i) || holds_cooperative(s1, i)) {
-    // §3.1 bounds q̈ for an agent on which only its own torques and its held load act; a holder of a
-    // cooperative object is also pushed by the other holders through it (a closed chain), which
-    // that bound does not cover: no derived bound (an assumed one, --max-acceleration, may be given).
-    a = Eigen::VectorXd::Constant(n, INFINITY);
-    return a;
-  }
   // Holding at either end: the larger of the two bounds (a grasp or release may happen in between).
   a = Eigen::VectorXd::Zero(n);
   const double h = s1.t - s0.t;
   const Eigen::VectorXd v_end = s0.qd[i].cwiseAbs().cwiseMax(s1.qd[i].cwiseAbs());
   for (const TrajectorySample* sample : {&s0, &s1}) {
     const int held = sample->grasp[i];
+    const int closing = closing_role(*sample, i);
+    // The first holder's multibody carries the object's inertia; a further holder's does not (the
+    // object acts on it only through its closing constraint's wrench).
+    const int carried = closing < 0 ? -1 : held;
     // Agents with one model and nothing held share one bound.
-    BoundEntry& entry = bounds_[{held < 0 ? -1 : i, held, &model_.agent_model(i)}];
+    BoundEntry& entry = bounds_[{held < 0 ? -1 : i, held, closing, &model_.agent_model(i)}];
     if (!entry.bound)
       entry.bound = std::make_unique<internal::AccelerationBound>(
-          model_.agent_model(i), model_.held_inertia(i, sample->q[i], held, held >= 0 ? sample->object_pose[held] : Pose::Identity()),
-          effort_limits(i), options_.gravity);
+          model_.agent_model(i),
+          model_.held_inertia(i, sample->q[i], carried, carried >= 0 ? sample->object_pose[carried] : Pose::Identity()),
+          effort_limits(i), options_.gravity, closing_wrenches(i, closing));
     // A(v + a h/2) grows with v and h: a fixed point found for (v_cert, h_cert) also holds for every
     // smaller speed and interval. Reuse it; when exceeded, certify a 25 % wider range.
     if (entry.a.size() != n || !(v_end.array() <= entry.v.array()).all() || h > entry.h) {
@@ -853,6 +857,28 @@ const Eigen::VectorXd& Checker::acceleration_bound(int i, std::size_t k) {
   return a;
 }
 
+int Checker::closing_role(const TrajectorySample& sample, int agent) const {
+  if (!holds_cooperative(sample, agent)) return 0;
+  int earlier = 0, later = 0;
+  for (int h = 0; h < static_cast<int>(s_.agents.size()); ++h)
+    if (h != agent && sample.grasp[h] == sample.grasp[agent]) ++(h < agent ? earlier : later);
+  return earlier > 0 ? -1 : later;
+}
+
+std::vector<internal::BoundedWrench> Checker::closing_wrenches(int i, int closing) const {
+  // §3.1, closed chains: the plant clamps each of a closing constraint's six rows to ±F per step
+  // (the sidecar's closing.force_limit), three force rows along orthonormal axes and three moment
+  // rows along orthonormal axes, so its force and its moment each have norm ≤ √3 F. A further
+  // holder receives it at its end-effector frame origin (the pivot); the first holder receives the
+  // opposite wrench of each further holder at that holder's pivot on the object, within the
+  // sidecar's closing.pivot_reach of its own end-effector frame origin.
+  if (closing == 0) return {};
+  const double wrench = std::sqrt(3.0) * trajectory_.closing_force_limit;
+  const int ee = model_.end_effector_model_link(i);
+  if (closing < 0) return {{ee, 0.0, wrench, wrench}};
+  return std::vector<internal::BoundedWrench>(closing, {ee, trajectory_.closing_pivot_reach, wrench, wrench});
+}
+
 Eigen::VectorXd Checker::effort_limits(int i) const {
   // The torque bound is what the plant clamped to (the sidecar's effort_limits), not what the URDF
   // says: unknown (+inf, so no finite acceleration bound) when the sidecar does not record it.
@@ -870,10 +896,12 @@ void Checker::report_untrusted(std::size_t k, const internal::IntervalProver::Un
                                 ? "recorded mean acceleration " + full_precision(agent.mean_acceleration) + " of joint " +
                                       joint + " exceeds the bound " + full_precision(agent.bound) +
                                       ": the data contradict the model, nothing between these samples is proven for this agent"
-                                : holds_cooperative(s0, agent.agent) || holds_cooperative(s1, agent.agent)
-                                      ? "no derived acceleration bound for a holder of a cooperative object: the other holders "
-                                        "push it through the object (a closed chain), which the bound of docs/verification.md "
-                                        "3.1 excludes; --max-acceleration gives an assumed one"
+                                : (holds_cooperative(s0, agent.agent) || holds_cooperative(s1, agent.agent)) &&
+                                          !std::isfinite(trajectory_.closing_force_limit * trajectory_.closing_pivot_reach)
+                                      ? "no acceleration bound for a holder of a cooperative object: the other holders push it "
+                                        "through the object (a closed chain), and the trajectory's sidecar records no bound on "
+                                        "the closing constraints (closing.force_limit, closing.pivot_reach); --max-acceleration "
+                                        "gives an assumed one"
                                 : trajectory_.effort_limits.empty()
                                       ? "no acceleration bound: the trajectory's sidecar records no effort_limits (the "
                                         "torques the plant clamped to), and --max-acceleration was not given"
@@ -982,11 +1010,17 @@ void Checker::state_bounds() {
     report_.bounds.push_back("assumed (--max-acceleration): |qdd_j| <= " + full_precision(options_.max_joint_acceleration) +
                              " m/s^2 or rad/s^2 for every joint");
   } else {
-    for (const auto& [key, entry] : bounds_)
-      report_.bounds.push_back((std::get<0>(key) >= 0 ? s_.agents[std::get<0>(key)].name + " holding " + s_.objects[std::get<1>(key)].name
-                                                      : "every agent of model " + std::get<2>(key)->name() + " holding nothing") +
-                               ": |qdd| <= A(|qd|) from its URDF (" + entry.bound->basis() + "), assuming its joint torques within " +
-                               "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and no contact force on it");
+    for (const auto& [key, entry] : bounds_) {
+      const int agent = std::get<0>(key), held = std::get<1>(key), closing = std::get<2>(key);
+      const std::string who = agent >= 0 ? s_.agents[agent].name + " holding " + s_.objects[held].name
+                                         : "every agent of model " + std::get<3>(key)->name() + " holding nothing";
+      const std::string others =
+          closing == 0 ? "no contact force on it"
+                       : "no contact force on it but the closing constraints' wrenches (each row within the sidecar's "
+                         "closing.force_limit " + full_precision(trajectory_.closing_force_limit) + (closing > 0 ? ", at most " + full_precision(trajectory_.closing_pivot_reach) + " m from its end-effector" : "") + ")";
+      report_.bounds.push_back(who + ": |qdd| <= A(|qd|) from its URDF (" + entry.bound->basis() + "), assuming its joint torques within " +
+                               "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and " + others);
+    }
     for (std::size_t i = 0; i < s_.agents.size(); ++i)
       report_.bounds.push_back(s_.agents[i].name + ": largest acceleration bound used over an interval " +
                                list(largest_acceleration_[i]) + " (m/s^2, rad/s^2)");

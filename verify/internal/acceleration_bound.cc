@@ -34,12 +34,56 @@ constexpr int kGridBudget = 16384;
 
 double max_abs_position(const UrdfJoint& joint) { return std::max(std::abs(joint.lower), std::abs(joint.upper)); }
 
+// Column bounds of the Jacobian of any point of `link` within `reach` of its frame origin, over every
+// configuration inside the joint limits: |J_v col j| ≤ lever[j] (revolute j: the distance from its axis
+// to the point, at most `reach` plus the lengths along the chain below it; prismatic: 1) and
+// |J_ω col j| ≤ angular[j] (1 for revolute j, 0 otherwise); depth[j] is joint j's position on the path
+// from the root (root first; −1 for a coordinate not above the link, whose columns are 0).
+struct ColumnBounds {
+  Eigen::VectorXd lever, angular;
+  Eigen::VectorXi depth;
+};
+
+ColumnBounds column_bounds(const UrdfModel& model, int link, double reach) {
+  const int n = model.num_positions();
+  ColumnBounds c{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXi::Constant(n, -1)};
+  const std::vector<int> path = path_to(model, link);
+  for (std::size_t a = 0; a < path.size(); ++a) {
+    const UrdfJoint& joint = model.joints()[path[a]];
+    if (joint.q_index < 0) continue;
+    c.depth[joint.q_index] = static_cast<int>(a);
+    if (joint.type == Type::kPrismatic) {
+      c.lever[joint.q_index] = 1.0;
+      continue;
+    }
+    double length = reach;
+    for (std::size_t b = a + 1; b < path.size(); ++b) {
+      const UrdfJoint& below = model.joints()[path[b]];
+      length += below.X_PJ.translation().norm();
+      if (below.type == Type::kPrismatic) length += max_abs_position(below);
+    }
+    c.lever[joint.q_index] = length;
+    c.angular[joint.q_index] = 1.0;
+  }
+  return c;
+}
+
 }  // namespace
 
 AccelerationBound::AccelerationBound(const UrdfModel& model, const std::vector<AttachedInertia>& attached,
-                                     const Eigen::VectorXd& effort, const Eigen::Vector3d& gravity)
-    : n_(model.num_positions()), effort_(effort) {
+                                     const Eigen::VectorXd& effort, const Eigen::Vector3d& gravity,
+                                     const std::vector<BoundedWrench>& wrenches)
+    : n_(model.num_positions()), effort_(effort), wrench_bound_(Eigen::VectorXd::Zero(n_)) {
   FERRY_CHECK(effort.size() == n_);
+  // |(J(p)ᵀ w)_k| ≤ |J_v col k| |f| + |J_ω col k| |m| for a wrench w = [f; m] at p.
+  for (const BoundedWrench& w : wrenches) {
+    const ColumnBounds columns = column_bounds(model, w.link, w.reach);
+    for (int k = 0; k < n_; ++k) {
+      if (columns.depth[k] < 0) continue;
+      const double term = columns.lever[k] * w.force + columns.angular[k] * w.moment;
+      wrench_bound_[k] += std::isnan(term) ? INFINITY : term;  // ∞ · 0 where a bound is unknown
+    }
+  }
   std::vector<Body> bodies;
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     const UrdfLink& link = model.links()[l];
@@ -59,35 +103,18 @@ AccelerationBound::AccelerationBound(const UrdfModel& model, const std::vector<A
     if (joint.type == Type::kRevolute || below_revolute[joint.q_index]) shape_.push_back(joint.q_index);
   }
 
-  // Per body: column bounds of its CoM Jacobian, |J_v col j| ≤ ℓ_j (revolute: the distance from the
-  // joint's axis to the CoM, bounded by the lengths along the chain; prismatic: 1), |J_ω col j| ≤ 1
-  // for revolute j. From them the Lipschitz bound of B and the gravity bound.
+  // Per body: column bounds of its CoM Jacobian (column_bounds). From them the Lipschitz bound of B
+  // and the gravity bound.
   lipschitz_ = Eigen::VectorXd::Zero(n_);
   gravity_bound_ = Eigen::VectorXd::Zero(n_);
   std::vector<Pose> X_WL0;
   model.link_poses(Eigen::VectorXd::Zero(n_), X_WL0);
   for (const Body& body : bodies) {
     if (body.mass == 0 && body.inertia_norm == 0) continue;
-    const std::vector<int> path = path_to(model, body.link);
-    Eigen::VectorXd lever = Eigen::VectorXd::Zero(n_), angular = Eigen::VectorXd::Zero(n_);
-    Eigen::VectorXi depth = Eigen::VectorXi::Constant(n_, -1);  // position on the path, root first
-    for (std::size_t a = 0; a < path.size(); ++a) {
-      const UrdfJoint& joint = model.joints()[path[a]];
-      if (joint.q_index < 0) continue;
-      depth[joint.q_index] = static_cast<int>(a);
-      if (joint.type == Type::kPrismatic) {
-        lever[joint.q_index] = 1.0;
-        continue;
-      }
-      double length = body.p_LCm.norm();
-      for (std::size_t b = a + 1; b < path.size(); ++b) {
-        const UrdfJoint& below = model.joints()[path[b]];
-        length += below.X_PJ.translation().norm();
-        if (below.type == Type::kPrismatic) length += max_abs_position(below);
-      }
-      lever[joint.q_index] = length;
-      angular[joint.q_index] = 1.0;
-    }
+    const ColumnBounds columns = column_bounds(model, body.link, body.p_LCm.norm());
+    const Eigen::VectorXd& lever = columns.lever;
+    const Eigen::VectorXd& angular = columns.angular;
+    const Eigen::VectorXi& depth = columns.depth;
     const double Jv = lever.norm(), Jw = angular.norm();
     for (int r : shape_) {
       if (depth[r] < 0) continue;  // joint r is not above this body
@@ -172,7 +199,7 @@ Eigen::VectorXd AccelerationBound::bound(const Eigen::VectorXd& speed) const {
   FERRY_CHECK(speed.size() == n_);
   // Per coordinate, (C q̇)_k = Σ_r q̇_r (∂_r B q̇)_k − ½ q̇ᵀ ∂_k B q̇, and |(∂_r B q̇)_k| ≤ L_r |q̇|.
   const double v = speed.norm();
-  const Eigen::VectorXd force = effort_ + gravity_bound_ +
+  const Eigen::VectorXd force = effort_ + gravity_bound_ + wrench_bound_ +
                                 (Eigen::VectorXd::Constant(n_, v * speed.dot(lipschitz_)) + 0.5 * v * v * lipschitz_);
   Eigen::VectorXd a(n_);
   for (int j = 0; j < n_; ++j) {
@@ -191,6 +218,10 @@ std::string AccelerationBound::basis() const {
   for (int k = 0; k < n_; ++k) out << (k ? ", " : "") << gravity_bound_[k];
   out << "], |dB/dq| <= [";
   for (int k = 0; k < n_; ++k) out << (k ? ", " : "") << lipschitz_[k];
+  if (wrench_bound_.any()) {
+    out << "], external wrench terms <= [";
+    for (int k = 0; k < n_; ++k) out << (k ? ", " : "") << wrench_bound_[k];
+  }
   out << "], B^-1 bounded on " << grid_points_ << " grid points over the joint limits";
   return out.str();
 }
