@@ -120,6 +120,35 @@ TEST_F(TrajectoryFile, MalformedEffortLimitsAreRejectedNamingTheAgent) {
   }
 }
 
+// The closing constraints' clamp of a cooperative run (docs/formats.md `closing`): written when known,
+// read back exactly, absent (+inf, unknown) for older sidecars, and a bad value named.
+TEST_F(TrajectoryFile, ClosingLimitsRoundTripOlderSidecarsHaveNoneAndBadOnesAreNamed) {
+  Trajectory written = two_samples();
+  write_trajectory(dir_ / "old.csv", scenario(), written);
+  EXPECT_EQ(slurp(dir_ / "old.csv.json").find("closing"), std::string::npos);
+  const Trajectory old = read_trajectory(dir_ / "old.csv", scenario());
+  EXPECT_TRUE(std::isinf(old.closing_force_limit));
+  EXPECT_TRUE(std::isinf(old.closing_pivot_reach));
+
+  written.closing_force_limit = 78.48;
+  written.closing_pivot_reach = 1.0000366009968957;
+  write_trajectory(dir_ / "t.csv", scenario(), written);
+  const Trajectory read = read_trajectory(dir_ / "t.csv", scenario());
+  EXPECT_EQ(read.closing_force_limit, written.closing_force_limit);
+  EXPECT_EQ(read.closing_pivot_reach, written.closing_pivot_reach);
+
+  write_trajectory(dir_ / "bad.csv", scenario(), written);  // t.csv is now an input: not rewritten
+  std::string negative = slurp(dir_ / "bad.csv.json");
+  negative.replace(negative.find("78.48"), 5, "-2");
+  write_file_atomically(dir_ / "bad.csv.json", negative);
+  try {
+    read_trajectory(dir_ / "bad.csv", scenario());
+    ADD_FAILURE() << "accepted a negative closing force limit";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("closing.force_limit: must be > 0 (got -2)"), std::string::npos) << error.what();
+  }
+}
+
 // Edits the CSV text of two_samples() and expects a located rejection.
 void expect_rejected(const std::function<void(std::string&)>& edit, const std::vector<std::string>& fragments) {
   const test::ScratchFolder dir;

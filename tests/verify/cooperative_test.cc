@@ -175,6 +175,43 @@ TEST(VerifierCooperative, DerivedAccelerationBoundDoesNotCoverAClosedChain) {
   EXPECT_TRUE(cooperative_reason) << report_summary(strict);
 }
 
+// With the closing constraints' clamp recorded (as Ferry's plant writes it for this bar: twice its
+// weight on each row, the pivots 1 m apart), the derived bound covers both holders
+// (docs/verification.md §3.1, closed chains): the clean run passes strict mode without an assumed bound.
+void record_closing_limits(Trajectory& trajectory) {
+  for (std::size_t i = 0; i < pair().agents.size(); ++i) trajectory.effort_limits.push_back(Eigen::Vector3d(1000, 1000, 100));
+  trajectory.closing_force_limit = 2 * pair().objects[kBar].chain->total_mass() * 9.81;
+  trajectory.closing_pivot_reach = 1.0;
+}
+
+TEST(VerifierCooperative, DerivedBoundWithTheClosingClampProvesTheClosedChain) {
+  GroupRun run = cooperative_run();
+  record_closing_limits(run.trajectory);
+  const Report strict = check(run, true, 0.0);
+  EXPECT_TRUE(strict.pass) << report_summary(strict);
+  for (const RoundReport& round : strict.rounds) EXPECT_EQ(round.intervals_failed, 0);
+  bool closing_basis = false;
+  for (const std::string& bound : strict.bounds) closing_basis = closing_basis || bound.find("closing constraints' wrenches") != std::string::npos;
+  EXPECT_TRUE(closing_basis) << report_summary(strict);
+}
+
+// The closed-chain bound still rejects what the model cannot do: a2's base speed jumps by 2 m/s
+// between two samples 2 ms apart in the transport (1000 m/s², above its bound of a few hundred).
+TEST(VerifierCooperative, HolderAccelerationAboveTheClosedChainBoundContradictsTheModel) {
+  GroupRun run = cooperative_run();
+  record_closing_limits(run.trajectory);
+  for (TrajectorySample& sample : run.trajectory.samples)
+    if (sample.t > 6.0 - 1e-9) sample.qd[kA2][0] += 2.0;  // from 6 s on; the position is not changed
+  const Report strict = check(run, true, 0.0);
+  EXPECT_FALSE(strict.pass) << report_summary(strict);
+  bool contradiction = false;
+  for (const Violation& v : strict.unproven)
+    contradiction = contradiction || (v.clause == "acceleration-bound" && names(v, "a2") &&
+                                      v.detail.find("contradict the model") != std::string::npos && v.t_first < 6.0 + 1e-9 &&
+                                      v.t_last > 6.0 - 0.003);
+  EXPECT_TRUE(contradiction) << report_summary(strict);
+}
+
 TEST(VerifierCooperative, HolderSlippingOffItsGraspPoint) {
   Fault fault;
   fault.slip_speed = 0.01;  // 1 cm/s: 1 mm off after 0.1 s
