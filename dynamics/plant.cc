@@ -397,20 +397,21 @@ void wake(btRigidBody& body, bool allow_sleeping) {
   body.activate(true);
 }
 
-// Plant::closing_force_limit: twice the heaviest cooperative object's weight. The holders' torques
-// carry their shares of the weight themselves and leave out the part that only squeezes the object
+// Plant::closing_force_limit: the heaviest cooperative object's weight. The holders' torques carry
+// their shares of the weight themselves and leave out the part that only squeezes the object
 // (docs/control.md "Cooperative groups"), so a closing constraint transmits only what the controller
 // leaves unbalanced: at most 12 N on a row over coop_transport.yaml's run (0.3 of the 4 kg bar's
-// weight), 1.6–6 N in tests/dynamics/cooperative_group_test. Twice the weight leaves room for the
-// whole weight on one row twice over; a row that needed more would let the grasp slip, which the
+// weight), 25 N in the coop_ring campaign's instances that pass, 1.6–6 N in
+// tests/dynamics/cooperative_group_test. A row that needs more lets the grasp slip, which the
 // verifier's grasp-rigidity clause reports. The clamp is what bounds the constraint's wrench on the
-// holders (docs/verification.md §3.1), so a far larger one would loosen the acceleration bound (at
-// 2 ms sampling, 4× the weight no longer gives a bound for every interval of that run).
+// holders (docs/verification.md §3.1): a larger one loosens the acceleration bound, and at 2 ms
+// sampling 2× the weight left the first holder without a bound where the group swings the bar at
+// ~2.9 rad/s (16 of the 50 coop_ring instances), 4× already in coop_transport.yaml.
 double closing_force_limit_of(const scenario::Scenario& scenario, const Vec3& gravity) {
   double weight = 0;
   for (const scenario::Object& object : scenario.objects)
     if (object.carriers > 1) weight = std::max(weight, object.chain->total_mass() * gravity.norm());
-  return 2 * weight;
+  return weight;
 }
 
 }  // namespace

@@ -158,7 +158,7 @@ class Plant {
   ClosingLoad closing_load(int agent) const;
   /// The bound F on each of a closing constraint's six rows: Bullet clamps each row's impulse in a step
   /// to ±F·dt, so its force components (world axes) are at most F (N) and its moment components (axes
-  /// of the end-effector frame) at most F (N·m). Twice the heaviest cooperative object's weight (0
+  /// of the end-effector frame) at most F (N·m). The heaviest cooperative object's weight (0
   /// when the scenario has none).
   double closing_force_limit() const;
   /// The largest distance so far from a first holder's end-effector frame origin to the pivot of a

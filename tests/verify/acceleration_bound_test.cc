@@ -153,7 +153,7 @@ TEST(AccelerationBound, HoldsForBothHoldersOfAClosedChainInBullet) {
   plant.set_agent_state(kA2, q2, Eigen::Vector3d::Zero());
   dynamics::form_group(plant, {kA1, kA2}, kBar);
   const double F = plant.closing_force_limit(), reach = plant.closing_pivot_reach();
-  EXPECT_NEAR(F, 2 * s.objects[kBar].chain->total_mass() * 9.81, 1e-9);  // twice the bar's weight
+  EXPECT_NEAR(F, s.objects[kBar].chain->total_mass() * 9.81, 1e-9);  // the bar's weight
   EXPECT_NEAR(reach, 1.0, 1e-6);                                           // the bar's two grasp points
   Eigen::VectorXd effort(3);
   for (int k = 0; k < 3; ++k) effort[k] = model.agent_model(kA1).joint_of_position(k).effort;

@@ -175,12 +175,12 @@ TEST(VerifierCooperative, DerivedAccelerationBoundDoesNotCoverAClosedChain) {
   EXPECT_TRUE(cooperative_reason) << report_summary(strict);
 }
 
-// With the closing constraints' clamp recorded (as Ferry's plant writes it for this bar: twice its
-// weight on each row, the pivots 1 m apart), the derived bound covers both holders
+// With the closing constraints' clamp recorded (as Ferry's plant writes it for this bar: its weight
+// on each row, the pivots 1 m apart), the derived bound covers both holders
 // (docs/verification.md §3.1, closed chains): the clean run passes strict mode without an assumed bound.
 void record_closing_limits(Trajectory& trajectory) {
   for (std::size_t i = 0; i < pair().agents.size(); ++i) trajectory.effort_limits.push_back(Eigen::Vector3d(1000, 1000, 100));
-  trajectory.closing_force_limit = 2 * pair().objects[kBar].chain->total_mass() * 9.81;
+  trajectory.closing_force_limit = pair().objects[kBar].chain->total_mass() * 9.81;
   trajectory.closing_pivot_reach = 1.0;
 }
 
