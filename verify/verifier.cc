@@ -1014,10 +1014,12 @@ void Checker::state_bounds() {
       const int agent = std::get<0>(key), held = std::get<1>(key), closing = std::get<2>(key);
       const std::string who = agent >= 0 ? s_.agents[agent].name + " holding " + s_.objects[held].name
                                          : "every agent of model " + std::get<3>(key)->name() + " holding nothing";
-      const std::string others =
-          closing == 0 ? "no contact force on it"
-                       : "no contact force on it but the closing constraints' wrenches (each row within the sidecar's "
-                         "closing.force_limit " + full_precision(trajectory_.closing_force_limit) + (closing > 0 ? ", at most " + full_precision(trajectory_.closing_pivot_reach) + " m from its end-effector" : "") + ")";
+      const std::string where =
+          closing > 0 ? ", at most " + full_precision(trajectory_.closing_pivot_reach) + " m from its end-effector" : "";
+      const std::string others = closing == 0 ? "no contact force on it"
+                                              : "no contact force on it but the closing constraints' wrenches (each row within "
+                                                "the sidecar's closing.force_limit " +
+                                                    full_precision(trajectory_.closing_force_limit) + where + ")";
       report_.bounds.push_back(who + ": |qdd| <= A(|qd|) from its URDF (" + entry.bound->basis() + "), assuming its joint torques within " +
                                "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and " + others);
     }
