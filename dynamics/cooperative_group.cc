@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <optional>
 
 #include "common/errors.h"
 
@@ -93,6 +94,41 @@ Vec3 end_effector_origin(const Plant& plant, int agent) {
   return chain.link_poses(plant.q(agent))[chain.end_effector_link()].translation();
 }
 
+// Length of the virtual time step (s) of the central differences below: q moves by ±ε q̇ (at most
+// ~1e-5 rad at the holders' speeds), small enough for the O(ε²) error and far above round-off.
+constexpr double kDifferenceStep = 1e-6;
+
+// h = C(q, q̇) q̇ of eq. (1), the velocity-product torques of `chain` (holding `load`), from the
+// Lagrangian: h = Ḃ q̇ − ∂T/∂q with T = ½ q̇ᵀ B q̇, both derivatives by central differences.
+Eigen::VectorXd velocity_product_torques(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& qd, const std::optional<HeldLoad>& load) {
+  const double e = kDifferenceStep;
+  Eigen::VectorXd h = (mass_matrix(chain, q + e * qd, load) - mass_matrix(chain, q - e * qd, load)) * qd / (2 * e);
+  for (int i = 0; i < q.size(); ++i) {
+    Eigen::VectorXd q_plus = q, q_minus = q;
+    q_plus[i] += e;
+    q_minus[i] -= e;
+    h[i] -= (kinetic_energy(chain, q_plus, chain.link_poses(q_plus), qd, load) -
+             kinetic_energy(chain, q_minus, chain.link_poses(q_minus), qd, load)) / (2 * e);
+  }
+  return h;
+}
+
+// J̇ q̇ of the point of `link` at p_W (chain.jacobian's rows: its linear acceleration, then the
+// link's angular one) when q̈ = 0: the velocity-product part of that point's acceleration.
+Vector6d velocity_product_acceleration(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                                       const Eigen::VectorXd& qd, const std::vector<Pose>& X_WL, int link,
+                                       const Vec3& p_W) {
+  const Vec3 p_L = X_WL[link].inverse() * p_W;  // the material point, in the link frame
+  Vector6d twist[2];
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::VectorXd q_moved = q + (side == 0 ? kDifferenceStep : -kDifferenceStep) * qd;
+    const std::vector<Pose> X_moved = chain.link_poses(q_moved);
+    twist[side] = chain.jacobian(q_moved, X_moved, link, X_moved[link] * p_L) * qd;
+  }
+  return (twist[0] - twist[1]) / (2 * kDifferenceStep);
+}
+
 }  // namespace
 
 std::vector<Eigen::VectorXd> group_gravity_compensation(const Plant& plant, const std::vector<int>& holders, int object,
@@ -110,32 +146,42 @@ std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std
   for (std::size_t k = 0; k < holders.size(); ++k) offset[k + 1] = offset[k] + static_cast<int>(tau[k].size());
   const int n = offset.back();
   Eigen::MatrixXd M_inverse = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd net(n);  // τ − ḡ: what accelerates each holder's own model
-  std::vector<Eigen::VectorXd> q(holders.size());
+  Eigen::VectorXd net(n);  // τ − ḡ − C q̇: what accelerates each holder's own model
+  std::vector<Eigen::VectorXd> q(holders.size()), qd(holders.size());
   std::vector<std::vector<Pose>> X_WL(holders.size());
+  const std::optional<HeldLoad> object = plant.held_load(holders[0]);  // in the first holder's model
   for (std::size_t k = 0; k < holders.size(); ++k) {
     const int size = offset[k + 1] - offset[k];
+    const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
+    plant.joint_state(holders[k], q[k], qd[k]);
     M_inverse.block(offset[k], offset[k], size, size) = plant.mass_matrix(holders[k]).inverse();
-    net.segment(offset[k], size) = tau[k] - plant.gravity_compensation(holders[k]);
-    q[k] = plant.q(holders[k]);
-    X_WL[k] = chain_of(plant, holders[k]).link_poses(q[k]);
+    net.segment(offset[k], size) = tau[k] - plant.gravity_compensation(holders[k]) -
+                                   velocity_product_torques(chain, q[k], qd[k], k == 0 ? object : std::nullopt);
+    X_WL[k] = chain.link_poses(q[k]);
   }
   // A: per closing holder k, its end-effector's twist at its grasp point p_k minus that of the
-  // object (rigid with the first holder's end-effector) at p_k.
+  // object (rigid with the first holder's end-effector) at p_k; bias: the velocity-product part of
+  // the same difference of accelerations, Ȧ q̇, which the chain keeps at −A q̈.
   const geometry::KinematicChain& first = chain_of(plant, holders[0]);
+  const int first_ee = first.end_effector_link();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * (holders.size() - 1), n);
+  Eigen::VectorXd bias(A.rows());
   for (std::size_t k = 1; k < holders.size(); ++k) {
     const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
-    const Vec3 p = X_WL[k][chain.end_effector_link()].translation();
+    const int ee = chain.end_effector_link();
+    const Vec3 p = X_WL[k][ee].translation();
     const int rows = 6 * static_cast<int>(k - 1);
-    A.block(rows, offset[k], 6, offset[k + 1] - offset[k]) = chain.jacobian(q[k], X_WL[k], chain.end_effector_link(), p);
-    A.block(rows, 0, 6, offset[1]) = -first.jacobian(q[0], X_WL[0], first.end_effector_link(), p);
+    A.block(rows, offset[k], 6, offset[k + 1] - offset[k]) = chain.jacobian(q[k], X_WL[k], ee, p);
+    A.block(rows, 0, 6, offset[1]) = -first.jacobian(q[0], X_WL[0], first_ee, p);
+    bias.segment<6>(rows) = velocity_product_acceleration(chain, q[k], qd[k], X_WL[k], ee, p) -
+                            velocity_product_acceleration(first, q[0], qd[0], X_WL[0], first_ee, p);
   }
   // The chain's constraints are redundant (rank A < rows): a pseudo-inverse, tolerance relative to its size.
+  // The correction Aᵀν makes the holders' accelerations M⁻¹(τ − ḡ − C q̇) satisfy A q̈ + Ȧ q̇ = 0.
   const Eigen::MatrixXd S = A * M_inverse * A.transpose();
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> decomposition(S);
   decomposition.setThreshold(1e-9);
-  const Eigen::VectorXd correction = A.transpose() * decomposition.solve(A * M_inverse * net);
+  const Eigen::VectorXd correction = A.transpose() * decomposition.solve(A * M_inverse * net + bias);
   std::vector<Eigen::VectorXd> result;
   for (std::size_t k = 0; k < holders.size(); ++k) {
     result.push_back(tau[k] - correction.segment(offset[k], offset[k + 1] - offset[k]));

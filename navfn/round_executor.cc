@@ -227,11 +227,20 @@ class RoundRunner {
     pending_groups_.push_back(std::move(group));
   }
 
-  // Forms every pending group whose holders have all reached their grasp points.
+  // Forms every pending group whose holders have all settled onto their grasp configurations, to
+  // kGroupFormingTolerance rather than the grasp controller's settling tolerance: the chain closes at
+  // the holders' relative pose as it is, and one that does not fit the group's motions jams. Two
+  // paper_agents whose θ axes are δ apart cannot turn their arms together; each radian they turn
+  // bends the closing constraint by δ (docs/control.md "Cooperative groups": δ = 2.5e-5 m, from a
+  // holder settled 2.5e-5 m off its goal, gave 1.1–1.9e-5 m in the campaign, over the verifier's
+  // closed_grasp_tolerance of 1e-5 m).
   void form_ready_groups() {
+    constexpr double kGroupFormingTolerance = 1e-7;  // m, rad: every |q − q_grasp|
     for (auto group = pending_groups_.begin(); group != pending_groups_.end();) {
       const bool ready = std::all_of(group->holders.begin(), group->holders.end(), [&](int agent) {
-        return manipulation_[agent].status() == dynamics::ManipulationStatus::kSucceeded;
+        const dynamics::ManipulationController& grasp = manipulation_[agent];
+        return grasp.status() == dynamics::ManipulationStatus::kSucceeded &&
+               (plant_.q(agent) - grasp.goal()).cwiseAbs().maxCoeff() <= kGroupFormingTolerance;
       });
       if (!ready) {
         ++group;
