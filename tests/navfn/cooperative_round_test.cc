@@ -5,10 +5,12 @@
 // verifier's clauses hold (below).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <iostream>
 
+#include "dynamics/cooperative_group.h"
 #include "navfn/round_executor.h"
 #include "scenario/scenario.h"
 #include "verify/verifier.h"
@@ -90,6 +92,49 @@ TEST(CooperativeRound, VerifierPassesTheRun) {
   const verify::Report report = verify::verify(run.scenario, run.trajectory, run.rounds, verify::Options{});
   std::cout << verify::report_summary(report);
   EXPECT_EQ(report.verdict, verify::Verdict::kPass) << verify::report_summary(report);
+}
+
+// The group control's projection (dynamics::without_internal_load) in one step of the plant, with the
+// bar's holders a1, a2 side by side (θ axes one line) and moving together as the navigation function
+// lifts them at a transport's start (θ̇ = 2.6 rad/s, docs/control.md "Cooperative groups"), under
+// arbitrary torques on top of the group's gravity shares. The removed part does no work on the
+// chain's motion (Lemma 1 for the group), and what remains leaves the closing constraint nearly
+// nothing to carry (1.6e-8 N measured; 3.6 N without the projection).
+TEST(CooperativeRound, ProjectedTorquesLeaveTheClosingConstraintAlmostUnloaded) {
+  const scenario::Scenario scenario = scenario::load_scenario(FERRY_ASSETS_DIR "/scenarios/coop_transport.yaml");
+  const int a1 = scenario.agent_index("a1"), a2 = scenario.agent_index("a2"), bar = scenario.object_index("bar");
+  const auto closing_force = [&](bool project) {
+    dynamics::Plant plant(scenario);
+    const double x = plant.q(a1)[0], y = (plant.q(a1)[1] + plant.q(a2)[1]) / 2, theta = -0.5;
+    const Eigen::Vector3d qd(0.3, -0.2, 2.6);  // the same for both: a motion of the chain
+    plant.set_agent_state(a1, Eigen::Vector3d(x, y + 0.5, theta), qd);
+    plant.set_agent_state(a2, Eigen::Vector3d(x, y - 0.5, theta), qd);
+    const auto end_effector = [&](int agent) {
+      const geometry::KinematicChain& chain = *scenario.agents[agent].chain;
+      return geometry::Vec3(chain.link_poses(plant.q(agent))[chain.end_effector_link()].translation());
+    };
+    geometry::Pose X_WO = geometry::Pose::Identity();  // the bar's long axis is its frame's y axis
+    X_WO.translation() = (end_effector(a1) + end_effector(a2)) / 2;
+    plant.set_object_pose(bar, X_WO);
+    dynamics::CooperativeGroup group(plant, {a1, a2}, bar);
+    std::vector<Eigen::VectorXd> tau = group.gravity_compensation();
+    tau[0] += Eigen::Vector3d(6.0, -4.0, 25.0);
+    tau[1] += Eigen::Vector3d(-5.0, 3.0, -10.0);
+    if (project) {
+      const std::vector<Eigen::VectorXd> projected = dynamics::without_internal_load(plant, {a1, a2}, tau);
+      const double removed_power = qd.dot(tau[0] - projected[0]) + qd.dot(tau[1] - projected[1]);
+      EXPECT_NEAR(removed_power, 0.0, 1e-9);  // W: the removed torques are Aᵀν, A q̇ = 0
+      tau = projected;
+    }
+    plant.set_torques(a1, tau[0]);
+    plant.set_torques(a2, tau[1]);
+    plant.step();
+    return plant.closing_load(a2).force;
+  };
+  const double unprojected = closing_force(false), projected = closing_force(true);
+  std::cout << "closing force in one step: " << unprojected << " N without the projection, " << projected << " N with it\n";
+  EXPECT_GT(unprojected, 1.0);
+  EXPECT_LT(projected, 1e-3);
 }
 
 }  // namespace
