@@ -84,8 +84,9 @@ TEST(CooperativeRound, GroupLyapunovFunctionDecreases) {
   EXPECT_LE(worst_rise, 1e-9 + 1e-6 * std::abs(V_min));
 }
 
-// The verifier (sample mode) passes the run: the second holder's grasp drifts 1.5e-6 m in the
-// transport's first 50 ms, while the group accelerates, within closed_grasp_tolerance (1e-5 m, the
+// The verifier (sample mode) passes the run: the second holder's grasp drifts ≤ 1.75e-7 m (`ferry
+// run` of the scenario; 1.5e-6 m before the projection's velocity terms and the forming at 1e-7,
+// docs/control.md), within closed_grasp_tolerance (1e-5 m, the
 // closing constraint's accuracy: docs/verification.md §6); the first holder's within 1e-6 m.
 TEST(CooperativeRound, VerifierPassesTheRun) {
   const CooperativeRun& run = cooperative_run();
