@@ -38,12 +38,14 @@ std::vector<Eigen::VectorXd> group_gravity_compensation(const Plant& plant, cons
                                                         const geometry::Vec3& gravity_W = standard_gravity());
 
 /// The torques `tau` of a group's holders (group_holders order) without the part that only squeezes
-/// the object: τ − Aᵀ (A M⁻¹ Aᵀ)⁺ A M⁻¹ (τ − ḡ), with M the holders' mass matrices (the first
-/// one's B̄ with the object), ḡ their gravity compensation (Plant::gravity_compensation) and A the
-/// closing constraints' Jacobian (each closing holder's end-effector twist at its grasp point minus
-/// the object's there). The removed part lies in the range of Aᵀ, so it does no work on any motion
-/// the chain allows (A q̇ = 0), and what remains accelerates every holder consistently with the
-/// chain: at rest the closing constraints carry no force beyond the velocity terms.
+/// the object: τ − Aᵀ (A M⁻¹ Aᵀ)⁺ (A M⁻¹ (τ − ḡ − h) + Ȧ q̇), with M the holders' mass matrices (the
+/// first one's B̄ with the object), ḡ their gravity compensation (Plant::gravity_compensation), h
+/// their velocity-product torques C(q, q̇) q̇, A the closing constraints' Jacobian (each closing
+/// holder's end-effector twist at its grasp point minus the object's there) and Ȧ q̇ the
+/// velocity-product part of that relative acceleration. The removed part lies in the range of Aᵀ,
+/// so it does no work on any motion the chain allows (A q̇ = 0), and what remains accelerates every
+/// holder consistently with the chain (A q̈ + Ȧ q̇ = 0): the closing constraints carry (almost) no
+/// force, at rest and in motion (docs/control.md "Cooperative groups").
 std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std::vector<int>& holders,
                                                    const std::vector<Eigen::VectorXd>& tau);
 
