@@ -159,6 +159,7 @@ struct ObjectBody {
   Pose X_OB = Pose::Identity();       // object frame → Bullet's CoM frame
   Vec3 moments = Vec3::Zero();        // principal moments of inertia (kg·m²) in that frame
   geometry::Inertial inertial;
+  bool resting = false;  // part of the static scene until touched or moved (Plant::World::rest)
 };
 
 // Bullet's default pools hold 4096 contact manifolds and collision algorithms, and building their free
@@ -253,6 +254,11 @@ struct Plant::World {
     shapes.push_back(std::make_unique<Shape>(std::forward<Args>(args)...));
     return static_cast<Shape*>(shapes.back().get());
   }
+
+  // Free objects at rest (Plant::World::rest).
+  void rest(ObjectBody& object);
+  void end_rest(ObjectBody& object);
+  void end_touched_rests();
 
   // Re-inserting a body makes the broadphase rebuild its pairs under the current filter (a pair
   // cached before ignore_collisions would otherwise survive it). A held object is its holder's collider.
@@ -416,6 +422,57 @@ double closing_force_limit_of(const scenario::Scenario& scenario, const Vec3& gr
 }
 
 }  // namespace
+
+// A settled free object rests as a part of the static scene, like the ground: mass 0 for Bullet
+// (CF_STATIC_OBJECT), so it is neither integrated nor merged into a simulation island. Asleep as a
+// dynamic body it would not stay at rest: Bullet unites the islands of every pair of bodies whose
+// bounding boxes overlap, touching or not, so a base passing by woke coop_ring's bars, and awake the
+// velocity-level contacts let them creep again (Plant::Plant). The narrow phase still runs between a
+// resting object and every moving body; end_touched_rests ends the rest at the first real contact.
+void Plant::World::rest(ObjectBody& object) {
+  btRigidBody& body = *object.body;
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.setMassProps(0, btVector3(0, 0, 0));
+  body.updateInertiaTensor();
+  body.forceActivationState(ISLAND_SLEEPING);
+  object.resting = true;
+}
+
+// The object is again the free rigid body add_object made (callers wake it or take it out of the world).
+void Plant::World::end_rest(ObjectBody& object) {
+  if (!object.resting) return;
+  object.body->setMassProps(object.inertial.mass, to_bt(object.moments));
+  object.body->updateInertiaTensor();
+  object.resting = false;
+}
+
+// After a step: a resting object that a moving body (an agent's link, a held or a free awake object)
+// touched — the contact solver pushed on one of their contact points, or a point penetrates — is a free
+// body again from the next step on. In the step of the first contact it stood fixed like the ground:
+// the toucher was stopped and the object took none of its momentum (docs/dynamics.md, Known limits).
+void Plant::World::end_touched_rests() {
+  if (std::none_of(objects.begin(), objects.end(), [](const ObjectBody& o) { return o.resting; })) return;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    bool touching = false;
+    for (int p = 0; p < manifold->getNumContacts() && !touching; ++p) {
+      const btManifoldPoint& point = manifold->getContactPoint(p);
+      touching = point.getDistance() < 0 || point.m_appliedImpulse > 0;
+    }
+    if (!touching) continue;
+    auto end_rest_touched_by = [&](const btCollisionObject* body, const btCollisionObject* toucher) {
+      const BodyRef ref = body_of(body);
+      if (ref.kind != BodyRef::Kind::kObject || holder_of_object[ref.index] >= 0) return;
+      ObjectBody& object = objects[ref.index];
+      if (!object.resting || toucher->isStaticOrKinematicObject()) return;  // the ground, a resting object
+      end_rest(object);
+      wake(*object.body, options.allow_sleeping);
+    };
+    end_rest_touched_by(manifold->getBody0(), manifold->getBody1());
+    end_rest_touched_by(manifold->getBody1(), manifold->getBody0());
+  }
+}
 
 // One fixed-base multibody per agent: Bullet's base is the root's rigid group, Bullet link k the group
 // moved by the k-th moving joint, and, with_load_link, one more link, last, for a held object.
@@ -612,17 +669,13 @@ Plant::Plant(const scenario::Scenario& scenario, const PlantOptions& options)
   // few nm and lift it back over ~0.05 s. That transient happens here, before the agents exist, so a
   // run starts with every free object settled and still (its motion before a grasp is none at all).
   for (long step = 0; step < std::lround(kObjectSettleTime / dt_); ++step) w.world.stepSimulation(dt_, 0, dt_);
-  // Settled objects then rest exactly: Bullet's sleeping state (no gravity, no integration) until a
-  // contact with a moving body wakes them, a grasp takes them out of the world or set_object_pose
-  // moves them. Under the velocity-level contacts below they would not stay still: coop_transport.yaml's
+  // Settled objects then rest exactly, as static bodies (World::rest), until a moving body touches
+  // them, a grasp takes them out of the world or set_object_pose moves them. Under the velocity-level
+  // contacts below they would not stay still as free bodies: coop_transport.yaml's
   // 1 m bar tipped about its bottom edge at 1.3e-5 rad/s (its centre 1e-6 m/s) through its whole grasp
   // round, a solver residual of its contact manifold that zeroing its twist after settling does not
   // remove — while a box resting flat on flat ground under gravity alone is in equilibrium.
-  for (ObjectBody& object : w.objects) {
-    object.body->setLinearVelocity(btVector3(0, 0, 0));
-    object.body->setAngularVelocity(btVector3(0, 0, 0));
-    object.body->forceActivationState(ISLAND_SLEEPING);
-  }
+  for (ObjectBody& object : w.objects) w.rest(object);
   // From here on contacts are velocity-level only (PlantOptions::contact_erp): no push-out energy.
   w.world.getSolverInfo().m_erp = options.contact_erp;
   w.world.getSolverInfo().m_erp2 = options.contact_erp;
@@ -741,6 +794,7 @@ void Plant::set_object_pose(int object, const geometry::Pose& X_WO) {
   o.body->setCenterOfMassTransform(to_bt(Pose(X_WO * o.X_OB)));
   o.body->setLinearVelocity(btVector3(0, 0, 0));
   o.body->setAngularVelocity(btVector3(0, 0, 0));
+  world_->end_rest(o);
   wake(*o.body, world_->options.allow_sleeping);
 }
 
@@ -809,6 +863,7 @@ void Plant::step() {
   }
   // maxSubSteps = 0: exactly one step of dt (the default would use a fixed 1/60 s sub-step).
   world_->world.stepSimulation(dt_, 0, dt_);
+  world_->end_touched_rests();
   ++step_count_;
 }
 
@@ -828,6 +883,7 @@ void Plant::attach(int agent, int object) {
   // Def. 4's rigid grasp, exactly: the object becomes the agent's load link at its current pose
   // relative to the end-effector, and leaves the world as a free body. The grasp is instantaneous:
   // the object takes the end-effector's velocity (the grasp controller attaches at rest).
+  w.end_rest(o);  // detach puts it back as a free body
   w.world.removeRigidBody(o.body.get());
   w.add_load_link(a, chain);
   w.set_load(a, ee_bullet, &o, X_WBe.inverse() * X_WBo);

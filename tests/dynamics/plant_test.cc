@@ -359,6 +359,66 @@ TEST(PlantTest, TorquesAreClampedToTheUrdfEffortLimits) {
   EXPECT_GT(unclamped.qd(kA2)[0], 4 * commanded.qd(kA2)[0]);  // unclamped, 5 kN accelerates 5 times as fast
 }
 
+// coop_transport.yaml's bar lies free in bay_a: a 0.08 x 1 x 0.16 m box along y centred at
+// (-3.7, -4, 0.08); its corner edge nearest to (+x, +y) is at (-3.66, -3.5). a1 starts in bay_a too.
+constexpr int kBar = 0;
+const Eigen::Vector2d kBarCorner(-3.66, -3.5);
+
+scenario::Scenario coop_transport() {
+  return scenario::load_scenario(FERRY_ASSETS_DIR "/scenarios/coop_transport.yaml");
+}
+
+bool poses_identical(const Pose& a, const Pose& b) { return a.matrix() == b.matrix(); }
+
+// a1's base sphere (r = 0.26 m, centre 0.15 m above the ground) passes the bar's corner edge diagonally
+// at 0.30 m: its bounding box overlaps the bar's by ~5 cm on x and y, so Bullet pairs the two bodies,
+// but no contact point forms. A sleeping bar used to be woken by the pair alone and then tipped.
+TEST(PlantTest, RestingObjectKeepsItsPoseWhileABasePassesNextToIt) {
+  const scenario::Scenario scenario = coop_transport();
+  Plant plant(scenario);
+  const Pose X_WO_before = plant.object_pose(kBar);
+  const Eigen::Vector2d closest = kBarCorner + 0.3 * Eigen::Vector2d(1, 1).normalized();
+  const Eigen::Vector2d direction = Eigen::Vector2d(1, -1).normalized();
+  const double speed = 0.5;  // m/s along the pass
+  const long steps = std::lround(1.0 / plant.dt());
+  Eigen::VectorXd q = plant.q(kA1), qd = Eigen::VectorXd::Zero(q.size());
+  qd.head<2>() = speed * direction;
+  for (long s = 0; s < steps; ++s) {
+    q.head<2>() = closest + (s * plant.dt() - 0.5) * speed * direction;  // from 0.25 m before to 0.25 m after
+    plant.set_agent_state(kA1, q, qd);
+    for (int i = 0; i < plant.num_agents(); ++i) plant.set_torques(i, plant.gravity_compensation(i));
+    plant.step();
+    for (const Contact& c : plant.contacts()) ADD_FAILURE() << "contact " << c.name_a << " - " << c.name_b;
+  }
+  EXPECT_TRUE(poses_identical(plant.object_pose(kBar), X_WO_before));
+  EXPECT_EQ(plant.object_twist(kBar), Vector6d::Zero());
+}
+
+// a1's base, 1 cm from the bar's +x face, is pushed against it with 100 N along −x (more than the
+// bar's 31 N of ground friction): the contact is reported, and the bar, a free body again from the
+// step after the first contact, is pushed along.
+TEST(PlantTest, RestingObjectIsPushedByARealContact) {
+  const scenario::Scenario scenario = coop_transport();
+  Plant plant(scenario);
+  const Pose X_WO_before = plant.object_pose(kBar);
+  Eigen::VectorXd q = plant.q(kA1);
+  q.head<2>() = Eigen::Vector2d(kBarCorner.x() + 0.27, -4.0);
+  plant.set_agent_state(kA1, q, Eigen::VectorXd::Zero(q.size()));
+  bool reported = false;
+  for (long s = 0; s < std::lround(0.3 / plant.dt()); ++s) {
+    for (int i = 0; i < plant.num_agents(); ++i) plant.set_torques(i, plant.gravity_compensation(i));
+    Eigen::VectorXd push = plant.gravity_compensation(kA1);
+    push[0] -= 100;
+    plant.set_torques(kA1, push);
+    plant.step();
+    for (const Contact& c : plant.contacts()) reported = reported || (c.name_a == "a1/base" && c.name_b == "bar");
+  }
+  EXPECT_TRUE(reported);
+  const double pushed = X_WO_before.translation().x() - plant.object_pose(kBar).translation().x();
+  std::cout << "[ measured ] bar pushed " << pushed << " m along -x in 0.3 s\n";
+  EXPECT_GT(pushed, 1e-2);
+}
+
 TEST(PlantTest, IsDeterministic) {
   const scenario::Scenario scenario = sec5();
   auto run = [&] {
