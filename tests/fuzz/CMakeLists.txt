@@ -21,9 +21,10 @@ ferry_add_fuzzer(fuzz_plan_json SOURCES fuzz_plan_json.cc LIBS ferry::ltl)
 ferry_add_fuzzer(fuzz_trajectory_sidecar SOURCES fuzz_trajectory_sidecar.cc LIBS ferry::scenario)
 # The front program's command line (its commands' options and checks, not their actions).
 ferry_add_fuzzer(fuzz_command_line SOURCES fuzz_command_line.cc LIBS ferry_commands)
-# The DOT file of `ferry render --dot` (viz/ts_graph.cc). Only that source of viz/ is compiled in, so
-# that the sanitizer build does not build the renderer, OpenCV and EGL code for it.
+# The DOT file of `ferry render --dot` (viz/ts_graph.cc, with the mark it puts in what it writes,
+# viz/internal/signature.cc). Only those sources of viz/ are compiled in, so that the sanitizer build
+# does not build the renderer, OpenCV and EGL code for it.
 if(FERRY_WITH_RENDERING)
   ferry_add_fuzzer(fuzz_dot_graph SOURCES fuzz_dot_graph.cc ${PROJECT_SOURCE_DIR}/viz/ts_graph.cc
-                   LIBS ferry::ltl PkgConfig::GVC)
+                   ${PROJECT_SOURCE_DIR}/viz/internal/signature.cc LIBS ferry::ltl PkgConfig::GVC)
 endif()
