@@ -9,21 +9,22 @@ using geometry::Pose;
 using geometry::Vec3;
 
 // Calls visit(J, mass, I_W) for every massive body moved by the chain (its links, then the held
-// load): J the 6×n Jacobian of the body's centre of mass, I_W its rotational inertia about the CoM in
-// world axes. Both terms of eq. (6b) are sums over exactly these bodies.
+// load): J the 6×n Jacobian of the body's centre of mass (in `J`, reused), I_W its rotational inertia
+// about the CoM in world axes. Both terms of eq. (6b) are sums over exactly these bodies.
 template <typename Visit>
 void for_each_massive_body(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
-                           const std::optional<HeldLoad>& load, Visit visit) {
+                           const std::vector<Pose>& X_WL, const std::optional<HeldLoad>& load,
+                           Eigen::Matrix<double, 6, Eigen::Dynamic>& J, Visit visit) {
   FERRY_CHECK(q.size() == chain.num_positions());
-  const std::vector<Pose> X_WL = chain.link_poses(q);
+  FERRY_CHECK(X_WL.size() == chain.links().size());
   const auto& links = chain.links();
   for (size_t l = 0; l < links.size(); ++l) {
     const geometry::Inertial& inertial = links[l].inertial;
     if (inertial.mass <= 0) continue;
     const Vec3 p_WCm = X_WL[l] * inertial.p_LCm;
     const geometry::Mat3 R_WL = X_WL[l].linear();
-    visit(chain.jacobian(q, X_WL, static_cast<int>(l), p_WCm), inertial.mass,
-          geometry::Mat3(R_WL * inertial.I_Cm_L * R_WL.transpose()));
+    chain.jacobian(q, X_WL, static_cast<int>(l), p_WCm, J);
+    visit(J, inertial.mass, geometry::Mat3(R_WL * inertial.I_Cm_L * R_WL.transpose()));
   }
   if (load && load->inertial.mass > 0) {
     // Ḡ = Gᵀ J_i (eq. 6b) is the Jacobian of the object's CoM rigidly attached to the end-effector.
@@ -31,8 +32,8 @@ void for_each_massive_body(const geometry::KinematicChain& chain, const Eigen::V
     const Pose X_WO = X_WL[ee] * load->X_EO;
     const Vec3 p_WCm = X_WO * load->inertial.p_LCm;
     const geometry::Mat3 R_WO = X_WO.linear();
-    visit(chain.jacobian(q, X_WL, ee, p_WCm), load->inertial.mass,
-          geometry::Mat3(R_WO * load->inertial.I_Cm_L * R_WO.transpose()));
+    chain.jacobian(q, X_WL, ee, p_WCm, J);
+    visit(J, load->inertial.mass, geometry::Mat3(R_WO * load->inertial.I_Cm_L * R_WO.transpose()));
   }
 }
 
@@ -42,6 +43,7 @@ void for_each_massive_body(const geometry::KinematicChain& chain, const Eigen::V
 struct PerLinkScratch {
   std::vector<double> mass;
   std::vector<Vec3> first, second;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;  // mass_matrix: one body's at a time
 };
 PerLinkScratch& per_link_scratch() {
   thread_local PerLinkScratch scratch;
@@ -104,16 +106,22 @@ void gravity_vector(const geometry::KinematicChain& chain, const std::vector<Pos
 
 Eigen::MatrixXd mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                             const std::optional<HeldLoad>& load) {
+  Eigen::MatrixXd B;
+  mass_matrix(chain, q, chain.link_poses(q), load, B);
+  return B;
+}
+
+void mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q, const std::vector<Pose>& X_WL,
+                 const std::optional<HeldLoad>& load, Eigen::MatrixXd& B) {
   const int n = chain.num_positions();
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n);
-  for_each_massive_body(chain, q, load,
+  B.setZero(n, n);
+  for_each_massive_body(chain, q, X_WL, load, per_link_scratch().jacobian,
                         [&](const Eigen::Matrix<double, 6, Eigen::Dynamic>& J, double mass, const geometry::Mat3& I_W) {
                           const auto Jv = J.topRows<3>();
                           const auto Jw = J.bottomRows<3>();
                           B.noalias() += mass * Jv.transpose() * Jv;
                           B.noalias() += Jw.transpose() * I_W * Jw;
                         });
-  return B;
 }
 
 double kinetic_energy(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,

@@ -39,6 +39,10 @@ void gravity_vector(const geometry::KinematicChain& chain, const std::vector<geo
 /// B̄_{i,j} = B_i + Ḡᵀ M_oj Ḡ of eq. (6b) (the kinetic-energy metric of V in Lemma 1).
 Eigen::MatrixXd mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                             const std::optional<HeldLoad>& load = std::nullopt);
+/// The same from the link poses X_WL = chain.link_poses(q), into `B`, reusing its memory (the round
+/// executor's approach braking asks for it in many steps, from the link poses φ was evaluated at).
+void mass_matrix(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                 const std::vector<geometry::Pose>& X_WL, const std::optional<HeldLoad>& load, Eigen::MatrixXd& B);
 
 /// The kinetic energy ½ q̇ᵀ B q̇ (J) with B = B_i or B̄_{i,j} as in mass_matrix, from the link poses
 /// X_WL = chain.link_poses(q), summed over the bodies' twists (propagated from the root) without
