@@ -560,16 +560,20 @@ std::vector<Pose> KinematicChain::link_poses(const Eigen::VectorXd& q, const Pos
 
 void KinematicChain::link_poses(const Eigen::VectorXd& q, const Pose& X_WR, std::vector<Pose>& X_WL) const {
   if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
-  X_WL.assign(links_.size(), X_WR);
+  // Every link but a root is written by its parent joint below, so only the roots are set here (this
+  // runs for every moving agent in every step).
+  X_WL.resize(links_.size());
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    if (links_[l].parent_joint < 0) X_WL[l] = X_WR;
+  }
   for (const Joint& joint : joints_) {
     // X_WC = X_WP X_PJ X_JC with X_JC the joint's motion (child frame in the joint frame): a rotation
     // about the axis, a translation along it, or (fixed) the identity, whose product is not formed.
+    // A rotation moves no origin: only the rotation part of the product is formed.
     Pose& X_WC = X_WL[joint.child_link];
     X_WC = X_WL[joint.parent_link] * joint.X_PJ;
     if (joint.type == JointType::kRevolute) {
-      Pose X_JC = Pose::Identity();
-      X_JC.linear() = Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
-      X_WC = X_WC * X_JC;
+      X_WC.linear() = X_WC.linear() * Eigen::AngleAxisd(q[joint.q_index], joint.axis_J).toRotationMatrix();
     } else if (joint.type == JointType::kPrismatic) {
       X_WC.translation() += X_WC.linear() * (q[joint.q_index] * joint.axis_J);
     }
