@@ -606,12 +606,10 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> KinematicChain::jacobian(const Eigen::V
   return J;
 }
 
-void KinematicChain::jacobian(const Eigen::VectorXd& q, const std::vector<Pose>& X_WL, int link, const Vec3& p_W,
-                              Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const {
-  if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
+template <typename Visit>
+void KinematicChain::for_each_column(const std::vector<Pose>& X_WL, int link, const Vec3& p_W, Visit visit) const {
   FERRY_CHECK(X_WL.size() == links_.size());
   FERRY_CHECK(link >= 0 && link < static_cast<int>(links_.size()));
-  J.setZero(6, num_positions_);
   // Walk from the link to the root; each moving joint contributes its column. The child frame of a joint
   // has the joint's origin and axis (URDF: the child link frame is the joint frame after the motion).
   for (int joint_index = links_[link].parent_joint; joint_index >= 0;
@@ -621,12 +619,29 @@ void KinematicChain::jacobian(const Eigen::VectorXd& q, const std::vector<Pose>&
     const Pose& X_WC = X_WL[joint.child_link];
     const Vec3 axis_W = X_WC.linear() * joint.axis_J;
     if (joint.type == JointType::kPrismatic) {
-      J.block<3, 1>(0, joint.q_index) = axis_W;
+      visit(joint.q_index, axis_W, Vec3::Zero());
     } else {
-      J.block<3, 1>(0, joint.q_index) = axis_W.cross(p_W - X_WC.translation());
-      J.block<3, 1>(3, joint.q_index) = axis_W;
+      visit(joint.q_index, Vec3(axis_W.cross(p_W - X_WC.translation())), axis_W);
     }
   }
+}
+
+void KinematicChain::jacobian(const Eigen::VectorXd& q, const std::vector<Pose>& X_WL, int link, const Vec3& p_W,
+                              Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const {
+  if (q.size() != num_positions_) throw_position_count_mismatch(q.size());
+  J.setZero(6, num_positions_);
+  for_each_column(X_WL, link, p_W, [&](int index, const Vec3& linear, const Vec3& angular) {
+    J.block<3, 1>(0, index) = linear;
+    J.block<3, 1>(3, index) = angular;
+  });
+}
+
+void KinematicChain::linear_jacobian_transpose_times(const std::vector<Pose>& X_WL, int link, const Vec3& p_W,
+                                                     const Vec3& f_W, Eigen::VectorXd& tau) const {
+  // Column by column, as Jᵀ f of the formed J would be (a coordinate no joint on the path moves: 0·f).
+  tau.resize(num_positions_);
+  for (int k = 0; k < num_positions_; ++k) tau[k] = Vec3::Zero().dot(f_W);
+  for_each_column(X_WL, link, p_W, [&](int index, const Vec3& linear, const Vec3&) { tau[index] = linear.dot(f_W); });
 }
 
 }  // namespace ferry::geometry

@@ -106,9 +106,17 @@ class KinematicChain {
   /// The same into J, reusing its memory (for per-step callers).
   void jacobian(const Eigen::VectorXd& q, const std::vector<Pose>& X_WL, int link, const Vec3& p_W,
                 Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const;
+  /// J_vᵀ f_W into `tau` (n entries, reusing its memory): the generalized force of a force f_W applied at
+  /// p_W (rigidly attached to `link`), J_v the linear rows of `jacobian`, without forming J.
+  void linear_jacobian_transpose_times(const std::vector<Pose>& X_WL, int link, const Vec3& p_W, const Vec3& f_W,
+                                       Eigen::VectorXd& tau) const;
 
  private:
   [[noreturn]] void throw_position_count_mismatch(Eigen::Index given) const;
+  // Calls visit(q_index, linear, angular) for each moving joint between `link` and the root: its column
+  // of the Jacobian of p_W (angular 0 for a prismatic joint).
+  template <typename Visit>
+  void for_each_column(const std::vector<Pose>& X_WL, int link, const Vec3& p_W, Visit visit) const;
 
   std::string name_;
   std::filesystem::path source_;

@@ -350,7 +350,6 @@ struct NavigationEvaluator::Workspace {
   std::vector<PosedBody> region_bodies, static_bodies;
   std::vector<int> near_movers, near_statics, near_regions;
   Eigen::VectorXd scratch;
-  Jacobian tracked_jacobian;  // of the goal term's point, per agent in turn
   NavigationValue value;
 };
 
@@ -446,12 +445,12 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
   for (size_t a = 0; a < scene.agents.size(); ++a) {
     const MovingAgent& agent = scene.agents[a];
     const Vec3 error = posed[a].tracked - agent.goal_point_W;
-    Jacobian& J_tracked = w.tracked_jacobian;
-    agent.chain->jacobian(q[a], posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked, J_tracked);
     Eigen::VectorXd& grad = value.gradient_gamma[a];
     const Vec3 metric_error = agent.goal_metric ? Vec3(*agent.goal_metric * error) : error;  // M e (M symmetric)
-    grad.noalias() = J_tracked.topRows<3>().transpose() * metric_error;  // no temporary: a product inside
-    grad *= 2.0;                                                          // an expression needs one
+    // J_vᵀ M e of the tracked point, without forming its Jacobian (this runs for every mover every step).
+    agent.chain->linear_jacobian_transpose_times(posed[a].X_WL, agent.chain->end_effector_link(), posed[a].tracked,
+                                                 metric_error, grad);
+    grad *= 2.0;
     grad /= r0 * r0;
     gamma += (agent.goal_metric ? error.dot(metric_error) : error.squaredNorm()) / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {

@@ -215,6 +215,16 @@ TEST(KinematicChain, InPlaceOverloadsIgnoreWhatTheBuffersHeld) {
   chain.jacobian(q, X_WL, slider, X_WL[slider].translation(), J);
   EXPECT_EQ(J.col(0), (Eigen::Matrix<double, 6, 1>() << 1, 0, 0, 0, 0, 0).finished());
   EXPECT_TRUE(J.rightCols(2).isZero());
+
+  // J_vᵀ f without forming J: bit for bit the product of the formed J's linear rows, into a junk buffer.
+  const Eigen::Vector3d f(0.3, -1.7, 2.9);
+  Eigen::VectorXd tau = Eigen::VectorXd::Constant(7, 42.0);
+  for (const int link : {tool, slider}) {
+    chain.linear_jacobian_transpose_times(X_WL, link, X_WL[tool].translation(), f, tau);
+    chain.jacobian(q, X_WL, link, X_WL[tool].translation(), J);
+    const Eigen::VectorXd expected = J.topRows<3>().transpose() * f;
+    EXPECT_EQ(tau, expected) << "link " << link;
+  }
 }
 
 // Every rejected URDF names the file and the offending element.
