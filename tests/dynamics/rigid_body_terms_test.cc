@@ -48,6 +48,19 @@ TEST_F(RigidBodyTermsTest, GravityVectorFromLinkPosesEqualsTheOneFromQ) {
   }
 }
 
+TEST_F(RigidBodyTermsTest, MassMatrixFromLinkPosesEqualsTheOneFromQ) {
+  HeldLoad load{cube.links()[0].inertial, geometry::Pose::Identity()};
+  load.X_EO.translation() << 0.05, 0.0, -0.02;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Constant(5, 2, 42.0);  // the wrong size and junk: overwritten
+  for (double theta : {-0.9038, 0.4, 1.2}) {
+    const Eigen::Vector3d q(1.5, -2.0, theta);
+    mass_matrix(agent, q, agent.link_poses(q), load, B);
+    EXPECT_EQ(B, mass_matrix(agent, q, load));
+    mass_matrix(agent, q, agent.link_poses(q), std::nullopt, B);
+    EXPECT_EQ(B, mass_matrix(agent, q));
+  }
+}
+
 TEST_F(RigidBodyTermsTest, CoupledGravityAddsTheHeldObjectAtItsCentreOfMass) {
   HeldLoad load{cube.links()[0].inertial, geometry::Pose::Identity()};
   load.X_EO.translation() = geometry::Vec3(0.03, 0, -0.04);  // object centre 5 cm from the tip
