@@ -79,11 +79,14 @@ class RoundRunner {
     bool finished = outcome_.status != RoundStatus::kDone;  // contact at the start, or an unreachable grasp
     while (!finished) {
       const long step = plant_.step_count() - start_step_;
-      read_state();
+      // The objects' poses only where they are read: at a sample (its record, the arrival test) and
+      // at the round's end.
+      const bool sample_now = step % sample_steps_ == 0;
+      read_joint_states();
+      if (sample_now) read_object_poses();
       static const NavigationValue kNoMotion;
       const NavigationValue& value = has_motion_ ? evaluator_->evaluate(moving_q()) : kNoMotion;
       // V of Lemma 1 at every sample (the mass matrices are not needed for control).
-      const bool sample_now = step % sample_steps_ == 0;
       const double V = has_motion_ && sample_now ? lyapunov(value) : std::nan("");
       if (step == 0) outcome_.V_start = V;
       if (has_motion_ && sample_now) {
@@ -96,7 +99,10 @@ class RoundRunner {
       // Contacts are checked every step; arrival, stuck and timeout at the sample period.
       finished = check_contact(value) || (sample_now && check_termination(value, step));
       if (finished) {
-        if (!sample_now) record_sample(value, has_motion_ ? lyapunov(value) : std::nan(""));
+        if (!sample_now) {
+          read_object_poses();
+          record_sample(value, has_motion_ ? lyapunov(value) : std::nan(""));
+        }
         break;
       }
       apply_torques(value);
@@ -268,11 +274,17 @@ class RoundRunner {
     });
   }
 
-  void read_state() {  // in place: this runs every step
+  void read_state() {
+    read_joint_states();
+    read_object_poses();
+  }
+  void read_joint_states() {  // in place: this runs every step
     q_.resize(plant_.num_agents());
     qd_.resize(plant_.num_agents());
-    object_poses_.resize(plant_.num_objects());
     for (int i = 0; i < plant_.num_agents(); ++i) plant_.joint_state(i, q_[i], qd_[i]);
+  }
+  void read_object_poses() {
+    object_poses_.resize(plant_.num_objects());
     for (int j = 0; j < plant_.num_objects(); ++j) object_poses_[j] = plant_.object_pose(j);
   }
 
@@ -627,7 +639,7 @@ class RoundRunner {
   std::vector<geometry::Pose> link_poses_;             // apply_torques: a holding agent's X_WL
   std::vector<bool> unfinished_;                       // check_stuck: per scene agent
   std::vector<Eigen::VectorXd> q_, qd_;
-  std::vector<geometry::Pose> object_poses_;
+  std::vector<geometry::Pose> object_poses_;  // read at the samples only (run)
   std::vector<double> arrival_margin_;  // per scene agent: the containment margin `arrived` asks for (m)
   std::vector<bool> arrived_;           // per scene agent: `arrived` at the current sample
   double previous_V_ = 0;                // V at the previous sample of this sub-round
