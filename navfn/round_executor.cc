@@ -548,7 +548,7 @@ class RoundRunner {
   // The approach braking of scene agent a (navfn/controller.h approach_braking_damping), 0 when it
   // does not approach anything. Not for a cooperative group's holders: their mutual pairs are within
   // the cutoff at a constant separation, so a holder's speed along its n is no approach.
-  double approach_braking(size_t a, const NavigationValue& value) {
+  double approach_braking(size_t a, const NavigationValue& value) const {
     const double psi = value.min_factor_of_agent[a];
     if (!options_.approach_braking || scene_.agents[a].group >= 0 || !(psi < 1.0)) return 0.0;
     const Eigen::VectorXd& away = value.gradient_log_beta_external[a];
@@ -557,10 +557,12 @@ class RoundRunner {
     const int i = scene_.agents[a].agent;
     const double approach = -away.dot(qd_[i]) / norm;
     if (!(approach > 0)) return 0.0;
-    // B from the link poses φ was just evaluated at (this step's q), into reused memory.
-    dynamics::mass_matrix(*scene_.agents[a].chain, q_[i], evaluator_->link_poses(static_cast<int>(a)),
-                          plant_.held_load(i), mass_matrix_);
-    const double inertia = away.dot(mass_matrix_ * away) / (norm * norm);
+    // nᵀB n = 2 T(q̇ = n), the kinetic energy's body sum (dynamics::kinetic_energy), in O(n) from the
+    // link poses φ was just evaluated at, instead of forming B (2 % of a Fig. 2 step).
+    const double inertia = 2.0 * dynamics::kinetic_energy(*scene_.agents[a].chain, q_[i],
+                                                          evaluator_->link_poses(static_cast<int>(a)), away,
+                                                          plant_.held_load(i)) /
+                           (norm * norm);
     return approach_braking_damping(psi, scene_.options.cutoff * scene_.workspace.radius, approach, inertia);
   }
 
@@ -635,7 +637,6 @@ class RoundRunner {
   std::vector<Eigen::VectorXd> moving_q_;
   std::vector<bool> commanded_;  // apply_torques: agents already given a torque this step
   Eigen::VectorXd gravity_, damping_force_, torque_;  // apply_torques: one agent's terms at a time
-  Eigen::MatrixXd mass_matrix_;                        // approach_braking: one agent's B at a time
   std::vector<geometry::Pose> link_poses_;             // apply_torques: a holding agent's X_WL
   std::vector<bool> unfinished_;                       // check_stuck: per scene agent
   std::vector<Eigen::VectorXd> q_, qd_;
