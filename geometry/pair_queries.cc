@@ -42,9 +42,39 @@ struct PwSample {
   Vec3 w;
 };
 
+// G = L Lᵀ for a symmetric positive definite 3×3 G (its lower triangle is read), and solves with
+// it. Written out because at this size Eigen::LLT spends most of its time outside the arithmetic
+// (and on a norm for its condition estimate). The operations are Eigen's in Eigen's order (the
+// factor column by column; each solve row by row, dotting a row of the factor with what is solved
+// so far, as Eigen's unrolled fixed-size triangular solve does), so the results are the same to the
+// bit (checked on 10⁶ random matrices).
+class Cholesky3 {
+ public:
+  explicit Cholesky3(const Mat3& G) {
+    l00_ = std::sqrt(G(0, 0));
+    l10_ = G(1, 0) / l00_;
+    l20_ = G(2, 0) / l00_;
+    l11_ = std::sqrt(G(1, 1) - l10_ * l10_);
+    l21_ = (G(2, 1) - l20_ * l10_) / l11_;
+    l22_ = std::sqrt(G(2, 2) - (l20_ * l20_ + l21_ * l21_));
+  }
+  Vec3 solve(const Vec3& b) const {
+    const double y0 = b[0] / l00_;
+    const double y1 = (b[1] - y0 * l10_) / l11_;
+    const double y2 = (b[2] - (l20_ * y0 + l21_ * y1)) / l22_;
+    const double x2 = y2 / l22_;
+    const double x1 = (y1 - l21_ * x2) / l11_;
+    const double x0 = (y0 - (l10_ * x1 + l20_ * x2)) / l00_;
+    return Vec3(x0, x1, x2);
+  }
+
+ private:
+  double l00_, l10_, l20_, l11_, l21_, l22_;
+};
+
 PwSample sample_pw(const Mat3& P_A, const Mat3& P_B, const Vec3& r, double lambda) {
   const Mat3 G = (1.0 - lambda) * P_A + lambda * P_B;
-  const Eigen::LLT<Mat3> G_factor(G);
+  const Cholesky3 G_factor(G);
   const Vec3 w = G_factor.solve(r);
   const Vec3 Dw = (P_B - P_A) * w;
   const double rw = r.dot(w);
