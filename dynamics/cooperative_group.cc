@@ -21,6 +21,37 @@ Mat3 cross_matrix(const Vec3& v) {
 
 const geometry::KinematicChain& chain_of(const Plant& plant, int agent) { return *plant.scenario().agents[agent].chain; }
 
+// The group algebra below runs every step of a cooperative round: its intermediate vectors and
+// matrices live here, per thread, and keep their memory from step to step (the operations and their
+// results are those of plain temporaries).
+struct GroupScratch {
+  // load_shares
+  Eigen::MatrixXd G, GGt;
+  Eigen::LDLT<Eigen::MatrixXd> GGt_factor;
+  Eigen::VectorXd w;
+  std::vector<Vector6d> shares;
+  // per holder (compensation_with_shares, without_internal_load)
+  std::vector<Vec3> grasp_points;
+  std::vector<Eigen::VectorXd> q, qd;
+  std::vector<std::vector<Pose>> X_WL;
+  Eigen::VectorXd gravity;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  // velocity_product_torques, velocity_product_acceleration
+  Eigen::VectorXd q_plus, q_minus, qd_plus, h;
+  Eigen::MatrixXd B_plus, B_minus;
+  std::vector<Pose> X_plus, X_minus;
+  // without_internal_load
+  std::vector<int> offset;
+  Eigen::MatrixXd M_inverse, A, S;
+  Eigen::VectorXd net, bias, correction;
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> S_decomposition;
+};
+
+GroupScratch& group_scratch() {
+  thread_local GroupScratch scratch;
+  return scratch;
+}
+
 }  // namespace
 
 void form_group(Plant& plant, const std::vector<int>& holders, int object) {
@@ -46,8 +77,11 @@ std::vector<int> group_holders(const Plant& plant, int object) {
   return holders;
 }
 
-std::vector<Vector6d> load_shares(const Plant& plant, int first_holder, int object,
-                                  const std::vector<geometry::Vec3>& grasp_points_W, const geometry::Vec3& gravity_W) {
+namespace {
+
+// load_shares into `shares` (resized to one per grasp point).
+void compute_load_shares(const Plant& plant, int first_holder, int object, const std::vector<Vec3>& grasp_points_W,
+                         const Vec3& gravity_W, std::vector<Vector6d>& shares) {
   const geometry::Inertial inertial = plant.held_load(first_holder)->inertial;
   const Vec3 c = plant.object_pose(object) * inertial.p_LCm;
   // W: the wrench at the centre of mass that holds the object against gravity. G_k moves holder
@@ -55,15 +89,27 @@ std::vector<Vector6d> load_shares(const Plant& plant, int first_holder, int obje
   Vector6d W;
   W << -inertial.mass * gravity_W, Vec3::Zero();
   const int n = static_cast<int>(grasp_points_W.size());
-  Eigen::MatrixXd G(6, 6 * n);
+  GroupScratch& s = group_scratch();
+  Eigen::MatrixXd& G = s.G;
+  G.resize(6, 6 * n);
   for (int k = 0; k < n; ++k) {
     G.block<6, 6>(0, 6 * k).setIdentity();
     G.block<3, 3>(3, 6 * k) = cross_matrix(grasp_points_W[k] - c);
   }
   // Least norm: w = Gᵀ (G Gᵀ)⁻¹ W, orthogonal to the null space of G (the internal wrenches).
-  const Eigen::VectorXd w = G.transpose() * (G * G.transpose()).ldlt().solve(W);
-  std::vector<Vector6d> shares(n);
-  for (int k = 0; k < n; ++k) shares[k] = w.segment<6>(6 * k);
+  s.GGt = G * G.transpose();
+  s.GGt_factor.compute(s.GGt);
+  s.w = G.transpose() * s.GGt_factor.solve(W);
+  shares.resize(n);
+  for (int k = 0; k < n; ++k) shares[k] = s.w.segment<6>(6 * k);
+}
+
+}  // namespace
+
+std::vector<Vector6d> load_shares(const Plant& plant, int first_holder, int object,
+                                  const std::vector<geometry::Vec3>& grasp_points_W, const geometry::Vec3& gravity_W) {
+  std::vector<Vector6d> shares;
+  compute_load_shares(plant, first_holder, object, grasp_points_W, gravity_W, shares);
   return shares;
 }
 
@@ -76,22 +122,23 @@ std::vector<Eigen::VectorXd> compensation_with_shares(const Plant& plant, const 
   // Holder 0's model contains the object (a fixed load link) and the others' closing constraints
   // act on it: ḡ_0 − Σ_{k≥1} J_0(p_k)ᵀ w_k, which equals g_0 + J_0(p_0)ᵀ w_0 because the shares
   // add up to the weight at c. So every holder gets the same form (docs/dynamics.md).
-  const std::vector<Vector6d> shares = load_shares(plant, holders[0], object, grasp_points_W, gravity_W);
-  std::vector<Eigen::VectorXd> tau;
+  GroupScratch& s = group_scratch();
+  compute_load_shares(plant, holders[0], object, grasp_points_W, gravity_W, s.shares);
+  std::vector<Eigen::VectorXd> tau(holders.size());
+  s.q.resize(holders.size());
+  s.qd.resize(holders.size());
+  s.X_WL.resize(holders.size());
   for (std::size_t k = 0; k < holders.size(); ++k) {
     const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
-    const Eigen::VectorXd q = plant.q(holders[k]);
-    const std::vector<Pose> X_WL = chain.link_poses(q);
+    plant.joint_state(holders[k], s.q[k], s.qd[k]);
+    std::vector<Pose>& X_WL = s.X_WL[k];
+    chain.link_poses(s.q[k], Pose::Identity(), X_WL);
     const int ee = chain.end_effector_link();
-    tau.push_back(gravity_vector(chain, X_WL, gravity_W, std::nullopt) +
-                  chain.jacobian(q, X_WL, ee, Vec3(X_WL[ee].translation())).transpose() * shares[k]);
+    gravity_vector(chain, X_WL, gravity_W, std::nullopt, s.gravity);
+    chain.jacobian(s.q[k], X_WL, ee, Vec3(X_WL[ee].translation()), s.J);
+    tau[k] = s.gravity + s.J.transpose() * s.shares[k];
   }
   return tau;
-}
-
-Vec3 end_effector_origin(const Plant& plant, int agent) {
-  const geometry::KinematicChain& chain = chain_of(plant, agent);
-  return chain.link_poses(plant.q(agent))[chain.end_effector_link()].translation();
 }
 
 // Length of the virtual time step (s) of the central differences below: q moves by ±ε q̇ (at most
@@ -99,19 +146,27 @@ Vec3 end_effector_origin(const Plant& plant, int agent) {
 constexpr double kDifferenceStep = 1e-6;
 
 // h = C(q, q̇) q̇ of eq. (1), the velocity-product torques of `chain` (holding `load`), from the
-// Lagrangian: h = Ḃ q̇ − ∂T/∂q with T = ½ q̇ᵀ B q̇, both derivatives by central differences.
-Eigen::VectorXd velocity_product_torques(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
-                                         const Eigen::VectorXd& qd, const std::optional<HeldLoad>& load) {
+// Lagrangian: h = Ḃ q̇ − ∂T/∂q with T = ½ q̇ᵀ B q̇, both derivatives by central differences. Into
+// group_scratch().h.
+void velocity_product_torques(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& qd, const std::optional<HeldLoad>& load) {
   const double e = kDifferenceStep;
-  Eigen::VectorXd h = (mass_matrix(chain, q + e * qd, load) - mass_matrix(chain, q - e * qd, load)) * qd / (2 * e);
+  GroupScratch& s = group_scratch();
+  s.q_plus = q + e * qd;
+  s.q_minus = q - e * qd;
+  s.B_plus = mass_matrix(chain, s.q_plus, load);
+  s.B_minus = mass_matrix(chain, s.q_minus, load);
+  s.h = (s.B_plus - s.B_minus) * qd / (2 * e);
   for (int i = 0; i < q.size(); ++i) {
-    Eigen::VectorXd q_plus = q, q_minus = q;
-    q_plus[i] += e;
-    q_minus[i] -= e;
-    h[i] -= (kinetic_energy(chain, q_plus, chain.link_poses(q_plus), qd, load) -
-             kinetic_energy(chain, q_minus, chain.link_poses(q_minus), qd, load)) / (2 * e);
+    s.q_plus = q;
+    s.q_minus = q;
+    s.q_plus[i] += e;
+    s.q_minus[i] -= e;
+    chain.link_poses(s.q_plus, Pose::Identity(), s.X_plus);
+    chain.link_poses(s.q_minus, Pose::Identity(), s.X_minus);
+    s.h[i] -= (kinetic_energy(chain, s.q_plus, s.X_plus, qd, load) -
+               kinetic_energy(chain, s.q_minus, s.X_minus, qd, load)) / (2 * e);
   }
-  return h;
 }
 
 // J̇ q̇ of the point of `link` at p_W (chain.jacobian's rows: its linear acceleration, then the
@@ -119,12 +174,14 @@ Eigen::VectorXd velocity_product_torques(const geometry::KinematicChain& chain, 
 Vector6d velocity_product_acceleration(const geometry::KinematicChain& chain, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& qd, const std::vector<Pose>& X_WL, int link,
                                        const Vec3& p_W) {
+  GroupScratch& s = group_scratch();
   const Vec3 p_L = X_WL[link].inverse() * p_W;  // the material point, in the link frame
   Vector6d twist[2];
   for (int side = 0; side < 2; ++side) {
-    const Eigen::VectorXd q_moved = q + (side == 0 ? kDifferenceStep : -kDifferenceStep) * qd;
-    const std::vector<Pose> X_moved = chain.link_poses(q_moved);
-    twist[side] = chain.jacobian(q_moved, X_moved, link, X_moved[link] * p_L) * qd;
+    s.q_plus = q + (side == 0 ? kDifferenceStep : -kDifferenceStep) * qd;
+    chain.link_poses(s.q_plus, Pose::Identity(), s.X_plus);
+    chain.jacobian(s.q_plus, s.X_plus, link, s.X_plus[link] * p_L, s.J);
+    twist[side] = s.J * qd;
   }
   return (twist[0] - twist[1]) / (2 * kDifferenceStep);
 }
@@ -134,57 +191,75 @@ Vector6d velocity_product_acceleration(const geometry::KinematicChain& chain, co
 std::vector<Eigen::VectorXd> group_gravity_compensation(const Plant& plant, const std::vector<int>& holders, int object,
                                                         const geometry::Vec3& gravity_W) {
   FERRY_CHECK(!holders.empty() && plant.grasped_object(holders[0]) == object);
-  std::vector<Vec3> grasp_points;
-  for (const int agent : holders) grasp_points.push_back(end_effector_origin(plant, agent));
-  return compensation_with_shares(plant, holders, object, grasp_points, gravity_W);
+  GroupScratch& s = group_scratch();
+  s.grasp_points.clear();
+  for (const int agent : holders) {
+    const geometry::KinematicChain& chain = chain_of(plant, agent);
+    plant.joint_state(agent, s.q_plus, s.qd_plus);
+    chain.link_poses(s.q_plus, Pose::Identity(), s.X_plus);
+    s.grasp_points.push_back(s.X_plus[chain.end_effector_link()].translation());
+  }
+  return compensation_with_shares(plant, holders, object, s.grasp_points, gravity_W);
 }
 
 std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std::vector<int>& holders,
                                                    const std::vector<Eigen::VectorXd>& tau) {
   FERRY_CHECK(tau.size() == holders.size() && holders.size() >= 2);
-  std::vector<int> offset(holders.size() + 1, 0);
+  GroupScratch& s = group_scratch();
+  std::vector<int>& offset = s.offset;
+  offset.assign(holders.size() + 1, 0);
   for (std::size_t k = 0; k < holders.size(); ++k) offset[k + 1] = offset[k] + static_cast<int>(tau[k].size());
   const int n = offset.back();
-  Eigen::MatrixXd M_inverse = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd net(n);  // τ − ḡ − C q̇: what accelerates each holder's own model
-  std::vector<Eigen::VectorXd> q(holders.size()), qd(holders.size());
-  std::vector<std::vector<Pose>> X_WL(holders.size());
+  s.M_inverse.setZero(n, n);
+  s.net.resize(n);  // τ − ḡ − C q̇: what accelerates each holder's own model
+  s.q.resize(holders.size());
+  s.qd.resize(holders.size());
+  s.X_WL.resize(holders.size());
   const std::optional<HeldLoad> object = plant.held_load(holders[0]);  // in the first holder's model
   for (std::size_t k = 0; k < holders.size(); ++k) {
     const int size = offset[k + 1] - offset[k];
     const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
-    plant.joint_state(holders[k], q[k], qd[k]);
-    M_inverse.block(offset[k], offset[k], size, size) = plant.mass_matrix(holders[k]).inverse();
-    net.segment(offset[k], size) = tau[k] - plant.gravity_compensation(holders[k]) -
-                                   velocity_product_torques(chain, q[k], qd[k], k == 0 ? object : std::nullopt);
-    X_WL[k] = chain.link_poses(q[k]);
+    const std::optional<HeldLoad>& load = k == 0 ? object : std::nullopt;
+    plant.joint_state(holders[k], s.q[k], s.qd[k]);
+    chain.link_poses(s.q[k], Pose::Identity(), s.X_WL[k]);
+    s.M_inverse.block(offset[k], offset[k], size, size) = mass_matrix(chain, s.q[k], load).inverse();
+    plant.gravity_compensation(holders[k], s.X_WL[k], s.gravity);
+    velocity_product_torques(chain, s.q[k], s.qd[k], load);
+    s.net.segment(offset[k], size) = tau[k] - s.gravity - s.h;
   }
   // A: per closing holder k, its end-effector's twist at its grasp point p_k minus that of the
   // object (rigid with the first holder's end-effector) at p_k; bias: the velocity-product part of
   // the same difference of accelerations, Ȧ q̇, which the chain keeps at −A q̈.
   const geometry::KinematicChain& first = chain_of(plant, holders[0]);
   const int first_ee = first.end_effector_link();
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * (holders.size() - 1), n);
-  Eigen::VectorXd bias(A.rows());
+  Eigen::MatrixXd& A = s.A;
+  A.setZero(6 * (holders.size() - 1), n);
+  Eigen::VectorXd& bias = s.bias;
+  bias.resize(A.rows());
   for (std::size_t k = 1; k < holders.size(); ++k) {
     const geometry::KinematicChain& chain = chain_of(plant, holders[k]);
     const int ee = chain.end_effector_link();
-    const Vec3 p = X_WL[k][ee].translation();
+    const Vec3 p = s.X_WL[k][ee].translation();
     const int rows = 6 * static_cast<int>(k - 1);
-    A.block(rows, offset[k], 6, offset[k + 1] - offset[k]) = chain.jacobian(q[k], X_WL[k], ee, p);
-    A.block(rows, 0, 6, offset[1]) = -first.jacobian(q[0], X_WL[0], first_ee, p);
-    bias.segment<6>(rows) = velocity_product_acceleration(chain, q[k], qd[k], X_WL[k], ee, p) -
-                            velocity_product_acceleration(first, q[0], qd[0], X_WL[0], first_ee, p);
+    chain.jacobian(s.q[k], s.X_WL[k], ee, p, s.J);
+    A.block(rows, offset[k], 6, offset[k + 1] - offset[k]) = s.J;
+    first.jacobian(s.q[0], s.X_WL[0], first_ee, p, s.J);
+    A.block(rows, 0, 6, offset[1]) = -s.J;
+    const Vector6d closing = velocity_product_acceleration(chain, s.q[k], s.qd[k], s.X_WL[k], ee, p);
+    bias.segment<6>(rows) = closing - velocity_product_acceleration(first, s.q[0], s.qd[0], s.X_WL[0], first_ee, p);
   }
   // The chain's constraints are redundant (rank A < rows): a pseudo-inverse, tolerance relative to its size.
   // The correction Aᵀν makes the holders' accelerations M⁻¹(τ − ḡ − C q̇) satisfy A q̈ + Ȧ q̇ = 0.
-  const Eigen::MatrixXd S = A * M_inverse * A.transpose();
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> decomposition(S);
-  decomposition.setThreshold(1e-9);
-  const Eigen::VectorXd correction = A.transpose() * decomposition.solve(A * M_inverse * net + bias);
-  std::vector<Eigen::VectorXd> result;
+  s.S = A * s.M_inverse * A.transpose();
+  // Decomposed at Eigen's default rank threshold and solved at 1e-9, as a freshly constructed
+  // decomposition given its threshold after construction does (the reused one keeps the last one).
+  s.S_decomposition.setThreshold(Eigen::Default);
+  s.S_decomposition.compute(s.S);
+  s.S_decomposition.setThreshold(1e-9);
+  s.correction = A.transpose() * s.S_decomposition.solve(A * s.M_inverse * s.net + bias);
+  std::vector<Eigen::VectorXd> result(holders.size());
   for (std::size_t k = 0; k < holders.size(); ++k) {
-    result.push_back(tau[k] - correction.segment(offset[k], offset[k + 1] - offset[k]));
+    result[k] = tau[k] - s.correction.segment(offset[k], offset[k + 1] - offset[k]);
   }
   return result;
 }
