@@ -42,8 +42,8 @@ struct GroupScratch {
   std::vector<Pose> X_plus, X_minus;
   // without_internal_load
   std::vector<int> offset;
-  Eigen::MatrixXd M_inverse, A, S;
-  Eigen::VectorXd net, bias, correction;
+  Eigen::MatrixXd M_inverse, A, AM, S;  // AM = A M⁻¹
+  Eigen::VectorXd net, bias, rhs, nu, correction;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> S_decomposition;
 };
 
@@ -97,9 +97,10 @@ void compute_load_shares(const Plant& plant, int first_holder, int object, const
     G.block<3, 3>(3, 6 * k) = cross_matrix(grasp_points_W[k] - c);
   }
   // Least norm: w = Gᵀ (G Gᵀ)⁻¹ W, orthogonal to the null space of G (the internal wrenches).
-  s.GGt = G * G.transpose();
+  s.GGt.noalias() = G * G.transpose();
   s.GGt_factor.compute(s.GGt);
-  s.w = G.transpose() * s.GGt_factor.solve(W);
+  s.nu = s.GGt_factor.solve(W);
+  s.w.noalias() = G.transpose() * s.nu;
   shares.resize(n);
   for (int k = 0; k < n; ++k) shares[k] = s.w.segment<6>(6 * k);
 }
@@ -156,7 +157,9 @@ void velocity_product_torques(const geometry::KinematicChain& chain, const Eigen
   s.q_minus = q - e * qd;
   s.B_plus = mass_matrix(chain, s.q_plus, load);
   s.B_minus = mass_matrix(chain, s.q_minus, load);
-  s.h = (s.B_plus - s.B_minus) * qd / (2 * e);
+  s.B_plus -= s.B_minus;
+  s.h.noalias() = s.B_plus * qd;
+  s.h /= 2 * e;
   for (int i = 0; i < q.size(); ++i) {
     s.q_plus = q;
     s.q_minus = q;
@@ -250,13 +253,17 @@ std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std
   }
   // The chain's constraints are redundant (rank A < rows): a pseudo-inverse, tolerance relative to its size.
   // The correction Aᵀν makes the holders' accelerations M⁻¹(τ − ḡ − C q̇) satisfy A q̈ + Ȧ q̇ = 0.
-  s.S = A * s.M_inverse * A.transpose();
+  s.AM.noalias() = A * s.M_inverse;
+  s.S.noalias() = s.AM * A.transpose();
   // Decomposed at Eigen's default rank threshold and solved at 1e-9, as a freshly constructed
   // decomposition given its threshold after construction does (the reused one keeps the last one).
   s.S_decomposition.setThreshold(Eigen::Default);
   s.S_decomposition.compute(s.S);
   s.S_decomposition.setThreshold(1e-9);
-  s.correction = A.transpose() * s.S_decomposition.solve(A * s.M_inverse * s.net + bias);
+  s.rhs.noalias() = s.AM * s.net;
+  s.rhs += bias;
+  s.nu = s.S_decomposition.solve(s.rhs);
+  s.correction.noalias() = A.transpose() * s.nu;
   std::vector<Eigen::VectorXd> result(holders.size());
   for (std::size_t k = 0; k < holders.size(); ++k) {
     result[k] = tau[k] - s.correction.segment(offset[k], offset[k + 1] - offset[k]);
