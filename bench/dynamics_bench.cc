@@ -6,14 +6,15 @@
 // for the solver); "Lifted" raises a1's arm to θ = 0.15 rad, the carrying pose of the Fig. 2 transport,
 // where nothing touches. The argument is the solver's iteration count (the plant's default is 20; it
 // matters only while something touches). Rate = items_per_second.
-// "CooperativeGroup" is the closed chain of assets/scenarios/coop_transport.yaml (issue 19): a1 and a2
-// hold the 1 m bar as one group (a1 attaches it, a2's grasp closes the chain with a
-// btMultiBodyFixedConstraint) with their arms at θ = 0 (the bar in the air), each holder's torques the
-// group's gravity compensation (fixed: the group rests), a3 holding the box at θ = 0 with its own: Bullet's step
-// in the cooperative round's scene.
+// "CooperativeGroup" is the scene of the cooperative round of assets/scenarios/coop_transport.yaml
+// (issue 19): a1 and a2 hold the 1 m bar as one closed chain (a1 attaches it, a2's grasp closes the
+// chain with a btMultiBodyFixedConstraint) and a3 holds the box, every arm at θ = 0 (both objects in
+// the air), each holder's torques those of the held pose, fixed: Bullet's own step in that scene.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "dynamics/cooperative_group.h"
 #include "dynamics/plant.h"
@@ -75,11 +76,15 @@ void BM_EightAgents(benchmark::State& state) { run_steps(state, scene_with_agent
 void BM_EightAgents_StepOnly(benchmark::State& state) { run_steps(state, scene_with_agents(8), false); }
 
 // a1 and a2 1 m apart along y in bay_a with parallel arms at θ = 0 (their θ axes one line), the bar
-// across their end-effector origins, the group formed there; a3 holds the box.
+// across their end-effector origins, the group formed there (state.range(1) = 1), or (0) a1 holding
+// the bar alone with a2's arm where it would close the chain, its collisions with the bar ignored as
+// a closed grasp's are: the difference is the closing constraint's cost. a3 holds the box.
 void BM_CooperativeGroup(benchmark::State& state) {
   ferry::dynamics::PlantOptions options;
   options.solver_iterations = static_cast<int>(state.range(0));
+  const bool closed = state.range(1) != 0;
   Plant plant(ferry::scenario::load_scenario(FERRY_ASSETS_DIR "/scenarios/coop_transport.yaml"), options);
+  const int bar = plant.scenario().object_index("bar"), box = plant.scenario().object_index("box");
   const auto end_effector_origin = [&](int agent) {
     const ferry::geometry::KinematicChain& chain = *plant.scenario().agents[agent].chain;
     return ferry::geometry::Vec3(chain.link_poses(plant.q(agent))[chain.end_effector_link()].translation());
@@ -90,31 +95,37 @@ void BM_CooperativeGroup(benchmark::State& state) {
   plant.set_agent_state(1, Eigen::Vector3d(x, y - 0.5, 0), Eigen::Vector3d::Zero());
   ferry::geometry::Pose X_WO = ferry::geometry::Pose::Identity();  // the bar's long axis is its frame's y
   X_WO.translation() = (end_effector_origin(0) + end_effector_origin(1)) / 2;
-  plant.set_object_pose(plant.scenario().object_index("bar"), X_WO);
-  const ferry::dynamics::CooperativeGroup group(plant, {0, 1}, plant.scenario().object_index("bar"));
+  plant.set_object_pose(bar, X_WO);
+  std::optional<ferry::dynamics::CooperativeGroup> group;
+  if (closed) {
+    group.emplace(plant, std::vector<int>{0, 1}, bar);
+  } else {
+    plant.attach(0, bar);
+    plant.ignore_collisions(1, bar, true);
+  }
   // a3 holds the box at its end-effector origin, its arm at θ = 0 too.
   Eigen::VectorXd q3 = plant.q(2);
   q3[2] = 0;
   plant.set_agent_state(2, q3, Eigen::VectorXd::Zero(q3.size()));
   ferry::geometry::Pose X_WB = ferry::geometry::Pose::Identity();
   X_WB.translation() = end_effector_origin(2);
-  plant.set_object_pose(plant.scenario().object_index("box"), X_WB);
-  plant.attach(2, plant.scenario().object_index("box"));
-  // The torques of the held pose, fixed (the group stays at rest), so that only Bullet is timed.
-  const std::vector<Eigen::VectorXd> torques = group.gravity_compensation();
+  plant.set_object_pose(box, X_WB);
+  plant.attach(2, box);
+  // The torques of the held pose, fixed (everything stays at rest), so that only Bullet is timed.
+  const std::vector<Eigen::VectorXd> torques =
+      closed ? group->gravity_compensation() : std::vector<Eigen::VectorXd>{plant.gravity_compensation(0), plant.gravity_compensation(1)};
   plant.set_torques(0, torques[0]);
   plant.set_torques(1, torques[1]);
   plant.set_torques(2, plant.gravity_compensation(2));
   for (auto _ : state) plant.step();
   state.SetItemsProcessed(state.iterations());
-  state.counters["grasp_error_m"] = group.grasp_error(1).first;
-  state.counters["contacts"] = static_cast<double>(plant.contacts().size());
-  state.counters["bar_z"] = plant.object_pose(0).translation().z();
-  state.counters["box_z"] = plant.object_pose(1).translation().z();
+  if (closed) state.counters["grasp_error_m"] = group->grasp_error(1).first;
+  state.counters["contacts"] = static_cast<double>(plant.contacts().size());  // besides objects on the ground
+  state.counters["bar_z"] = plant.object_pose(bar).translation().z();  // 0.08 when it lies on the ground
 }
 
 BENCHMARK(BM_Fig2Scene)->Arg(20)->Arg(10);
-BENCHMARK(BM_CooperativeGroup)->Arg(20)->Arg(10)->Arg(5);
+BENCHMARK(BM_CooperativeGroup)->Args({20, 1})->Args({10, 1})->Args({5, 1})->Args({1, 1})->Args({20, 0});
 BENCHMARK(BM_Fig2Scene_StepOnly)->Arg(20);
 BENCHMARK(BM_Fig2Scene_Lifted)->Arg(20);
 BENCHMARK(BM_EightAgents)->Arg(20)->Arg(10);
