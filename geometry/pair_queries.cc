@@ -72,15 +72,18 @@ class Cholesky3 {
   double l00_, l10_, l20_, l11_, l21_, l22_;
 };
 
-PwSample sample_pw(const Mat3& P_A, const Mat3& P_B, const Vec3& r, double lambda) {
+// With D = P_B − P_A formed once per pair; `derivatives` false leaves df and d2f at 0 (the last
+// sample, at the maximiser, needs only f and w).
+PwSample sample_pw(const Mat3& P_A, const Mat3& P_B, const Mat3& D, const Vec3& r, double lambda, bool derivatives) {
   const Mat3 G = (1.0 - lambda) * P_A + lambda * P_B;
   const Cholesky3 G_factor(G);
   const Vec3 w = G_factor.solve(r);
-  const Vec3 Dw = (P_B - P_A) * w;
   const double rw = r.dot(w);
+  const double l1 = lambda * (1.0 - lambda);
+  if (!derivatives) return {l1 * rw, 0.0, 0.0, w};
+  const Vec3 Dw = D * w;
   const double wDw = w.dot(Dw);
   const double DwGDw = Dw.dot(G_factor.solve(Dw));
-  const double l1 = lambda * (1.0 - lambda);
   return {l1 * rw, (1.0 - 2.0 * lambda) * rw - l1 * wDw,
           -2.0 * rw - 2.0 * (1.0 - 2.0 * lambda) * wDw + 2.0 * l1 * DwGDw, w};
 }
@@ -91,6 +94,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   if (r.isZero(0.0)) return result;  // concentric: f ≡ 0 on [0,1], every gradient vanishes
   const Mat3 P_A = A.shape_matrix();
   const Mat3 P_B = B.shape_matrix();
+  const Mat3 D = P_B - P_A;
 
   // Start where the maximiser lies for two spheres, λ = ρ_A/(ρ_A+ρ_B), with ρ_X the radius of X
   // along r (ρ_X = |r| / √(rᵀP_X⁻¹r)).
@@ -107,7 +111,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   constexpr double kLambdaResolution = 4.0 * kEpsilon;
   for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
     result.iterations = iteration;
-    const PwSample s = sample_pw(P_A, P_B, r, lambda);
+    const PwSample s = sample_pw(P_A, P_B, D, r, lambda, true);
     if (s.df == 0.0) break;
     (s.df > 0.0 ? lo : hi) = lambda;
     double next = s.d2f < 0.0 ? lambda - s.df / s.d2f : 0.5 * (lo + hi);
@@ -117,7 +121,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
     if (step <= kLambdaResolution || hi - lo <= kLambdaResolution) break;
   }
 
-  const PwSample s = sample_pw(P_A, P_B, r, lambda);
+  const PwSample s = sample_pw(P_A, P_B, D, r, lambda, false);
   const double l1 = lambda * (1.0 - lambda);
   result.F = s.f;
   result.lambda = lambda;
