@@ -189,29 +189,6 @@ std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std
   return result;
 }
 
-Eigen::VectorXd reach_point(const geometry::KinematicChain& chain, const Eigen::VectorXd& q_start,
-                            const geometry::Vec3& p_W) {
-  Eigen::VectorXd q = q_start;
-  const int ee = chain.end_effector_link();
-  for (int iteration = 0; iteration < 100; ++iteration) {
-    const std::vector<Pose> X_WL = chain.link_poses(q);
-    const Vec3 error = p_W - X_WL[ee].translation();
-    if (error.norm() <= 1e-9) break;
-    const Eigen::MatrixXd J = chain.jacobian(q, X_WL, ee, Vec3(X_WL[ee].translation())).topRows<3>();
-    // Damped least squares: the smallest step (Levenberg–Marquardt, λ = 1e-6) that removes the error.
-    const Eigen::MatrixXd JJt = J * J.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
-    q += J.transpose() * JJt.ldlt().solve(error);
-  }
-  const Vec3 residual = p_W - chain.link_poses(q)[ee].translation();
-  bool inside_limits = true;
-  for (int j = 0; j < chain.num_positions(); ++j) {
-    const geometry::Joint& joint = chain.joint_of_position(j);
-    inside_limits = inside_limits && q[j] >= joint.lower && q[j] <= joint.upper;
-  }
-  if (residual.norm() > 1e-9 || !inside_limits) return {};
-  return q;
-}
-
 CooperativeGroup::CooperativeGroup(Plant& plant, std::vector<int> holders, int object, const geometry::Vec3& gravity_W)
     : plant_(plant), gravity_W_(gravity_W), holders_(std::move(holders)), object_(object) {
   const Pose X_WO = plant_.object_pose(object_);

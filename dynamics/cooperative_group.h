@@ -49,12 +49,6 @@ std::vector<Eigen::VectorXd> group_gravity_compensation(const Plant& plant, cons
 std::vector<Eigen::VectorXd> without_internal_load(const Plant& plant, const std::vector<int>& holders,
                                                    const std::vector<Eigen::VectorXd>& tau);
 
-/// A configuration of `chain` near q_start (least change, by damped Newton steps on the position
-/// only) that puts the end-effector frame's origin at p_W (a holder's grasp configuration). Empty
-/// when none is found within 1e-9 m inside the joint limits.
-Eigen::VectorXd reach_point(const geometry::KinematicChain& chain, const Eigen::VectorXd& q_start,
-                            const geometry::Vec3& p_W);
-
 class CooperativeGroup {
  public:
   /// Forms the group at the current state: holders[0] attaches the object, the others close their

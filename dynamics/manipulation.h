@@ -50,7 +50,7 @@ class ManipulationController {
   void start_release(Plant& plant, int agent, int region);
   /// Cooperative grasp (a holder of an object with carriers ≥ 2, docs/dynamics.md "Cooperative
   /// groups"): as start_grasp, but towards `q_grasp` (the configuration that puts this holder's
-  /// end-effector at its grasp point, reach_point), and without the attach: the round executor
+  /// end-effector at its grasp point, scenario::reach_point), and without the attach: the round executor
   /// forms the group (form_group) once every holder has succeeded.
   void start_cooperative_grasp(Plant& plant, int agent, int object, int region, const Eigen::VectorXd& q_grasp);
   /// Cooperative release: the group is dissolved (dissolve_group) before the first update; the holder backs off from

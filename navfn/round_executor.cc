@@ -12,6 +12,7 @@
 #include "dynamics/cooperative_group.h"
 #include "dynamics/manipulation.h"
 #include "navfn/cooperative_navigation.h"
+#include "scenario/cooperative_grasp.h"
 #include "geometry/region_queries.h"
 
 namespace ferry::navfn {
@@ -190,39 +191,28 @@ class RoundRunner {
   }
 
   // The joint grasp of `object` in `region` by the round's grasping agents, started once for all of
-  // them: in agent order, each takes the grasp point (Object::grasps) nearest to its end-effector
-  // that no earlier holder has (the verifier's grasp-point rule), and tracks to the configuration
-  // near its carrying one that puts its end-effector origin there (dynamics::reach_point).
+  // them at the grasp points and configurations of scenario::plan_joint_grasp.
   void start_cooperative_grasp(int object, int region) {
     if (std::any_of(pending_groups_.begin(), pending_groups_.end(), [&](const Group& g) { return g.object == object; })) return;
     Group group{object, {}};
-    const scenario::Object& o = scenario_.objects[object];
-    const geometry::Pose X_WO = plant_.object_pose(object);
-    std::vector<bool> taken(o.grasps.size(), false);
+    std::vector<Eigen::VectorXd> q_holders;
     for (size_t i = 0; i < round_.size(); ++i) {
       if (round_[i].type != ActionType::kGrasp || round_[i].object != object) continue;
-      const int agent = static_cast<int>(i);
-      const geometry::KinematicChain& chain = *scenario_.agents[agent].chain;
-      const geometry::Vec3 p_WE = chain.link_poses(plant_.q(agent))[chain.end_effector_link()].translation();
-      int nearest = -1;
-      for (size_t g = 0; g < o.grasps.size(); ++g) {
-        const double distance = (X_WO * geometry::Vec3(o.grasps[g].translation()) - p_WE).norm();
-        if (!taken[g] && (nearest < 0 || distance < (X_WO * geometry::Vec3(o.grasps[nearest].translation()) - p_WE).norm())) {
-          nearest = static_cast<int>(g);
-        }
-      }
-      FERRY_CHECK(nearest >= 0);  // one grasp frame per carrier (scenario validation)
-      taken[nearest] = true;
-      const geometry::Vec3 target = X_WO * geometry::Vec3(o.grasps[nearest].translation());
-      const Eigen::VectorXd q_grasp =
-          dynamics::reach_point(chain, scenario_.agents[agent].carrying_configuration(scenario_.regions[region]), target);
-      if (q_grasp.size() == 0) {
-        finish(RoundStatus::kStuck, scenario_.agents[agent].name + " cannot reach its grasp point " + format_point(target) +
-                                        " of " + o.name + " within its joint limits");
+      group.holders.push_back(static_cast<int>(i));
+      q_holders.push_back(plant_.q(static_cast<int>(i)));
+    }
+    const scenario::JointGrasp grasp =
+        scenario::plan_joint_grasp(scenario_, object, region, plant_.object_pose(object), group.holders, q_holders);
+    for (size_t k = 0; k < group.holders.size(); ++k) {
+      if (grasp.q[k].size() == 0) {
+        finish(RoundStatus::kStuck, scenario_.agents[group.holders[k]].name + " cannot reach its grasp point " +
+                                        format_point(grasp.p_W[k]) + " of " + scenario_.objects[object].name +
+                                        " within its joint limits");
         return;
       }
-      manipulation_[i].start_cooperative_grasp(plant_, agent, object, region, q_grasp);
-      group.holders.push_back(agent);
+    }
+    for (size_t k = 0; k < group.holders.size(); ++k) {
+      manipulation_[group.holders[k]].start_cooperative_grasp(plant_, group.holders[k], object, region, grasp.q[k]);
     }
     pending_groups_.push_back(std::move(group));
   }

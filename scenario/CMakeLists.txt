@@ -5,6 +5,7 @@ ferry_add_module(scenario
     scenario.cc
     plan_actions.cc
     self_contact.cc
+    cooperative_grasp.cc
     derived_configurations.cc
     trajectory.cc
     internal/yaml_reader.cc

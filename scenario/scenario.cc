@@ -13,6 +13,7 @@
 #include "geometry/pair_queries.h"
 #include "geometry/point_queries.h"
 #include "geometry/region_queries.h"
+#include "scenario/cooperative_grasp.h"
 #include "scenario/derived_configurations.h"
 #include "scenario/internal/yaml_reader.h"
 #include "scenario/self_contact.h"
@@ -83,6 +84,7 @@ class Loader {
   void compute_grasp_transforms();
   void check_assumption_1(const YAML::Node& root) const;
   void check_shared_regions(const YAML::Node& root) const;
+  void check_cooperative_groups(const YAML::Node& root) const;
   YAML::Node agent_key(const YAML::Node& root, std::size_t i, const char* key) const;
   void load_rounds(const YAML::Node& root);
   void load_parameters(const YAML::Node& root);
@@ -641,6 +643,99 @@ void Loader::check_shared_regions(const YAML::Node& root) const {
   }
 }
 
+// A cooperative object's group as the round executor forms it (plan_joint_grasp): any `carriers` of
+// the agents, parked in a region that takes them, grasp the object at its spot. Each needs its grasp
+// configuration; the group must be free of contact except where the grasp fixes it (bodies rigid
+// with an end-effector, against the object or another holder's such bodies: docs/control.md
+// "Cooperative groups") and of the agents that may be parked beside it (Problem 1 (i)), and it must
+// fit every region that takes it with margin epsilon (Defs. 1-2), for a transport translates it
+// rigidly. Parks and spots are offsets from the region centre, so the group is built in one region
+// and compared with the other regions' balls shifted by the difference of the centres.
+void Loader::check_cooperative_groups(const YAML::Node& root) const {
+  const int num_agents = static_cast<int>(s_.agents.size());
+  for (std::size_t j = 0; j < s_.objects.size(); ++j) {
+    const Object& object = s_.objects[j];
+    if (object.carriers < 2) continue;
+    const char* key = object.grasps_derived ? "carriers" : "grasps";
+    const YAML::Node node = root["objects"][j][key];
+    const std::string field = "objects[" + std::to_string(j) + "]." + key;
+    std::vector<const Region*> taking;
+    for (const Region& region : s_.regions)
+      if (region.capacity >= object.carriers) taking.push_back(&region);
+    const Region& home = *taking.front();  // load_objects refused carriers above every capacity
+    const bool others_beside =
+        std::any_of(taking.begin(), taking.end(), [&](const Region* r) { return r->capacity > object.carriers; });
+    const Pose X_WO = object.rest_pose(home);
+    const std::vector<geometry::Ellipsoid> object_body = object.chain->posed_ellipsoids(object.chain->link_poses(Eigen::VectorXd(0), X_WO));
+    // Every choice of holders, in agent order (the order the executor assigns grasp points in).
+    std::vector<int> holders(object.carriers);
+    for (int k = 0; k < object.carriers; ++k) holders[k] = k;
+    for (bool more = true; more;) {
+      std::vector<Eigen::VectorXd> q_parked;
+      std::string names;
+      for (std::size_t k = 0; k < holders.size(); ++k) {
+        q_parked.push_back(s_.agents[holders[k]].parking_configuration(home));
+        names += (k == 0 ? "" : k + 1 == holders.size() ? " and " : ", ") + s_.agents[holders[k]].name;
+      }
+      const std::string when = "when " + names + " grasp " + object.name + " together in region " + home.name;
+      const JointGrasp grasp = plan_joint_grasp(s_, static_cast<int>(j), static_cast<int>(&home - s_.regions.data()), X_WO, holders, q_parked);
+      struct Body {
+        geometry::Ellipsoid ellipsoid;
+        int owner;               // the holder's index in `holders`, -1 for the object
+        bool rigid_with_object;  // rigid with its holder's end-effector, or the object's own
+        std::string name;
+      };
+      std::vector<Body> group;
+      for (const geometry::Ellipsoid& e : object_body) group.push_back({e, -1, true, "object " + object.name});
+      for (std::size_t k = 0; k < holders.size(); ++k) {
+        const Agent& agent = s_.agents[holders[k]];
+        if (grasp.q[k].size() == 0)
+          reader_.fail(node, field, when + ", " + agent.name + " cannot reach its grasp point " + std::to_string(grasp.grasp_point[k]) +
+                                        " (at " + text(grasp.p_W[k]) + " in the world) from its carrying configuration within its joint limits");
+        const std::vector<bool> rigid = links_rigid_with_end_effector(*agent.chain);
+        const std::vector<geometry::EllipsoidId> ids = agent.chain->ellipsoid_ids();
+        const std::vector<geometry::Ellipsoid> bodies = agent.chain->posed_ellipsoids(agent.chain->link_poses(grasp.q[k]));
+        for (std::size_t e = 0; e < bodies.size(); ++e)
+          group.push_back({bodies[e], static_cast<int>(k), rigid[ids[e].link], "link '" + agent.chain->links()[ids[e].link].name + "' of " + agent.name});
+        const std::string contact = self_contact(*agent.chain, grasp.q[k]);
+        if (!contact.empty())
+          reader_.fail(node, field, when + ", in its grasp configuration " + agent.name + "'s " + contact + " (self-contact, Sec. 3)");
+      }
+      for (std::size_t a = 0; a < group.size(); ++a)
+        for (std::size_t b = 0; b < a; ++b)
+          if (group[a].owner != group[b].owner && !(group[a].rigid_with_object && group[b].rigid_with_object) &&
+              !geometry::separated(group[a].ellipsoid, group[b].ellipsoid))
+            reader_.fail(node, field, when + ", at their grasp configurations " + group[a].name + " touches " + group[b].name +
+                                          " (only bodies rigid with the grasps may touch the object and each other)");
+      for (int other = 0; other < num_agents && others_beside; ++other) {
+        if (std::find(holders.begin(), holders.end(), other) != holders.end()) continue;
+        const Agent& agent = s_.agents[other];
+        const auto parked = agent.chain->posed_ellipsoids(agent.chain->link_poses(agent.parking_configuration(home)));
+        for (const Body& body : group)
+          if (!bodies_disjoint(parked, {body.ellipsoid}))
+            reader_.fail(node, field, when + ", " + body.name + " touches agent " + agent.name +
+                                          " parked beside them (a region that takes more agents than carriers must fit both)");
+      }
+      for (const Region* region : taking) {
+        const Vec3 shifted(home.ball.center.x(), home.ball.center.y(), region->ball.center.z());
+        for (const Body& body : group)
+          if (!geometry::inside_ball(body.ellipsoid, geometry::Ball(shifted, region->ball.radius), s_.simulation.epsilon))
+            reader_.fail(node, field, when + " and carry it to region " + region->name + ", " + body.name +
+                                          " sticks out of that region (the group must fit it with margin epsilon = " +
+                                          full_precision(s_.simulation.epsilon) + " m, Defs. 1-2)");
+      }
+      // The next choice of holders in lexicographic order.
+      int k = object.carriers - 1;
+      while (k >= 0 && holders[k] == num_agents - object.carriers + k) --k;
+      more = k >= 0;
+      if (more) {
+        ++holders[k];
+        for (int m = k + 1; m < object.carriers; ++m) holders[m] = holders[m - 1] + 1;
+      }
+    }
+  }
+}
+
 Action parse_action(const YamlReader& reader, const Scenario& s, const YAML::Node& node, const std::string& field, int agent,
                     const DiscreteState& state) {
   Action action;
@@ -805,6 +900,7 @@ Scenario Loader::load() {
   compute_grasp_transforms();
   check_assumption_1(root);
   check_shared_regions(root);
+  check_cooperative_groups(root);
   load_rounds(root);
   return std::move(s_);
 }

@@ -4,6 +4,21 @@
 
 namespace ferry::scenario {
 
+std::vector<bool> links_rigid_with_end_effector(const geometry::KinematicChain& chain) {
+  // It, and every link joined to one of them by a fixed joint (grown until no link is added).
+  std::vector<bool> rigid(chain.links().size(), false);
+  rigid[chain.end_effector_link()] = true;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const geometry::Joint& joint : chain.joints()) {
+      if (joint.type != geometry::JointType::kFixed || rigid[joint.parent_link] == rigid[joint.child_link]) continue;
+      rigid[joint.parent_link] = rigid[joint.child_link] = true;
+      grew = true;
+    }
+  }
+  return rigid;
+}
+
 std::vector<std::pair<int, int>> self_contact_pairs(const geometry::KinematicChain& chain, int carried_count) {
   const std::vector<geometry::Link>& links = chain.links();
   const std::vector<geometry::Joint>& joints = chain.joints();
@@ -11,18 +26,7 @@ std::vector<std::pair<int, int>> self_contact_pairs(const geometry::KinematicCha
     const int j = links[child].parent_joint;
     return j >= 0 && joints[j].parent_link == parent;
   };
-  // Links rigid with the end-effector: it, and every link joined to one of them by a fixed joint
-  // (grown until no link is added).
-  std::vector<char> rigid_with_ee(links.size(), 0);
-  rigid_with_ee[chain.end_effector_link()] = 1;
-  for (bool grew = true; grew;) {
-    grew = false;
-    for (const geometry::Joint& joint : joints) {
-      if (joint.type != geometry::JointType::kFixed || rigid_with_ee[joint.parent_link] == rigid_with_ee[joint.child_link]) continue;
-      rigid_with_ee[joint.parent_link] = rigid_with_ee[joint.child_link] = 1;
-      grew = true;
-    }
-  }
+  const std::vector<bool> rigid_with_ee = links_rigid_with_end_effector(chain);
   const std::vector<geometry::EllipsoidId> ids = chain.ellipsoid_ids();
   std::vector<std::pair<int, int>> pairs;
   for (std::size_t a = 0; a < ids.size(); ++a)

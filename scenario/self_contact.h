@@ -12,6 +12,10 @@
 
 namespace ferry::scenario {
 
+/// Per link of `chain`: whether it is rigid with the end-effector link (the link itself and the links
+/// joined to it through fixed joints only), where a grasp holds an object.
+std::vector<bool> links_rigid_with_end_effector(const geometry::KinematicChain& chain);
+
 /// Pairs of ellipsoids of a chain (indices in `ellipsoid_ids()` order) that must not touch: on links
 /// that are neither the same nor parent and child across one joint (links that share a joint touch
 /// there by design). This is the verifier's rule (docs/verification.md, "Self-contact"), stricter

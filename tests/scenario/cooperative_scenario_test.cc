@@ -111,6 +111,45 @@ TEST_F(Cooperative, TheCapacityRuleHoldsAtTheStartAndInGrasped) {
                   {"agents[1].park", "parked in region bay_a (capacity 2) the agent touches agent a1 parked there"});
 }
 
+// Any `carriers` of the agents may grasp the object together (scenario/cooperative_grasp.h): the
+// loader builds every such group at its grasp configurations and refuses one that cannot be formed
+// or carried, naming the agents (docs/scenario.md, "Cooperative objects").
+TEST_F(Cooperative, EveryChoiceOfCarriersMustFormAGroupThatFits) {
+  const auto two_bays_of = [](std::string yaml, const std::string& capacity) {
+    yaml = edited(yaml, "capacity: 2}", "capacity: " + capacity + "}");
+    return edited(yaml, "capacity: 2}", "capacity: " + capacity + "}");
+  };
+  // Three carriers on the 1 m bar: the third holder, at the middle of its side, stands on the first.
+  expect_rejected(two_bays_of(edit("carriers: 2", "carriers: 3"), "3"),
+                  {"objects[0].carriers", "when a1, a2 and a3 grasp bar together in region bay_a",
+                   "at their grasp configurations link 'base' of a3 touches link 'base' of a1"});
+  // Grasp points 0.4 m apart put the two holders' bases into each other.
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.2, 0.04]}, {xyz: [0, 0.2, 0.04]}]\n"),
+                  {"objects[0].grasps", "when a1 and a2 grasp bar together in region bay_a",
+                   "link 'base' of a2 touches link 'base' of a1"});
+  // A grasp point 0.05 m above the floor is below what the arm reaches inside its joint limits.
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}, {xyz: [0, 0.5, -0.13]}]\n"),
+                  {"objects[0].grasps", "a1 cannot reach its grasp point 1 (at [-3.7000000000000002, -3.5, -0.05",
+                   "within its joint limits"});
+  // A bay that takes three agents: the third one, parked where a holder will stand, is in the way.
+  expect_rejected(two_bays_of(edit("park: [-0.9, 0.0, 1.5707963267948966]", "park: [-0.17, 0.0, 1.5707963267948966]"), "3"),
+                  {"objects[0].carriers", "when a1 and a2 grasp bar together in region bay_a",
+                   "link 'base' of a1 touches agent a3 parked beside them"});
+  // Two agents parked close to the bar fit a 0.9 m bay, the group they form around it does not.
+  std::string pair = edit("  - name: a3\n", "  - name: a3_removed\n");
+  pair = edited(pair, pair.substr(pair.find("  - name: a3_removed\n"), pair.find("objects:") - pair.find("  - name: a3_removed\n")), "");
+  pair = edited(pair, pair.substr(pair.find("  - name: box\n"), pair.find("grasped:") - pair.find("  - name: box\n")), "");
+  pair = edited(pair, "park: [-0.9, 0.7, 1.5707963267948966]", "park: [0.35, 0.3, 1.5707963267948966]");
+  pair = edited(pair, "park: [-0.9, -0.7, 1.5707963267948966]", "park: [0.35, -0.3, 1.5707963267948966]");
+  pair = edited(pair, "spot: [0.3, 0.0, 0.08]", "spot: [0.0, 0.0, 0.08]");
+  EXPECT_NO_THROW(load_scenario(write(pair)));
+  expect_rejected(edited(pair, "center: [4, 4, 0.2], radius: 1.6", "center: [4, 4, 0.2], radius: 0.9"),
+                  {"objects[0].carriers", "when a1 and a2 grasp bar together in region bay_a and carry it to region bay_b",
+                   "link 'base' of a1 sticks out of that region", "margin epsilon = 0.01 m"});
+  // Three agents parked clear of where any two of them stand as holders: accepted.
+  EXPECT_NO_THROW(load_scenario(write(two_bays_of(bundled_yaml(), "3"))));
+}
+
 TEST_F(Cooperative, ExplicitRoundsFollowTheJointRules) {
   const Scenario s = load_scenario(write(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}, a2: {grasp: bar}}\n"
                                                              "  - {a1: {transport: bar, to: bay_b}, a2: {transport: bar, to: bay_b}}\n"

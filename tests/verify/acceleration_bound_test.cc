@@ -12,6 +12,7 @@
 #include "dynamics/cooperative_group.h"
 #include "dynamics/plant.h"
 #include "dynamics/rigid_body_terms.h"
+#include "scenario/cooperative_grasp.h"
 #include "scenario/scenario.h"
 #include "verify/internal/body_model.h"
 
@@ -147,7 +148,7 @@ TEST(AccelerationBound, HoldsForBothHoldersOfAClosedChainInBullet) {
   geometry::Pose X_WO = geometry::Pose::Identity();
   X_WO.translation() = X_WE1.translation() - s.objects[kBar].grasps[1].translation();
   plant.set_object_pose(kBar, X_WO);
-  const Eigen::VectorXd q2 = dynamics::reach_point(*s.agents[kA2].chain, s.initial_configuration(kA2),
+  const Eigen::VectorXd q2 = scenario::reach_point(*s.agents[kA2].chain, s.initial_configuration(kA2),
                                                    X_WO * geometry::Vec3(s.objects[kBar].grasps[0].translation()));
   ASSERT_EQ(q2.size(), 3);
   plant.set_agent_state(kA2, q2, Eigen::Vector3d::Zero());
