@@ -53,11 +53,17 @@ Vec3 joint_axis_at_zero(const geometry::KinematicChain& chain, const geometry::J
   return (X_WL[joint.parent_link] * joint.X_PJ).linear() * joint.axis_J;
 }
 
+// True iff two ellipsoids share no point; the balls of their largest semi-axes decide most pairs of
+// a scenario's far-apart bodies without the exact test.
+bool ellipsoids_disjoint(const geometry::Ellipsoid& a, const geometry::Ellipsoid& b) {
+  return (a.center() - b.center()).norm() > a.max_semi_axis() + b.max_semi_axis() || geometry::separated(a, b);
+}
+
 // True iff two ellipsoid unions share no point.
 bool bodies_disjoint(const std::vector<geometry::Ellipsoid>& a, const std::vector<geometry::Ellipsoid>& b) {
   for (const geometry::Ellipsoid& ea : a)
     for (const geometry::Ellipsoid& eb : b)
-      if (!geometry::separated(ea, eb)) return false;
+      if (!ellipsoids_disjoint(ea, eb)) return false;
   return true;
 }
 
@@ -659,6 +665,15 @@ void Loader::check_cooperative_groups(const YAML::Node& root) const {
     const char* key = object.grasps_derived ? "carriers" : "grasps";
     const YAML::Node node = root["objects"][j][key];
     const std::string field = "objects[" + std::to_string(j) + "]." + key;
+    // The check is exhaustive, so its cost is bounded up front (a scenario with that many agents
+    // sharing regions would not plan in reasonable time either).
+    constexpr double kMaxChoices = 20000;
+    double choices = 1;
+    for (int k = 0; k < object.carriers; ++k) choices = choices * (num_agents - k) / (k + 1);
+    if (choices > kMaxChoices)
+      reader_.fail(node, field, std::to_string(num_agents) + " agents give " + full_precision(std::round(choices)) + " choices of " +
+                                    std::to_string(object.carriers) + " carriers; Ferry checks every choice when it reads the scenario and supports at most " +
+                                    full_precision(kMaxChoices));
     std::vector<const Region*> taking;
     for (const Region& region : s_.regions)
       if (region.capacity >= object.carriers) taking.push_back(&region);
@@ -704,7 +719,7 @@ void Loader::check_cooperative_groups(const YAML::Node& root) const {
       for (std::size_t a = 0; a < group.size(); ++a)
         for (std::size_t b = 0; b < a; ++b)
           if (group[a].owner != group[b].owner && !(group[a].rigid_with_object && group[b].rigid_with_object) &&
-              !geometry::separated(group[a].ellipsoid, group[b].ellipsoid))
+              !ellipsoids_disjoint(group[a].ellipsoid, group[b].ellipsoid))
             reader_.fail(node, field, when + ", at their grasp configurations " + group[a].name + " touches " + group[b].name +
                                           " (only bodies rigid with the grasps may touch the object and each other)");
       for (int other = 0; other < num_agents && others_beside; ++other) {

@@ -150,6 +150,32 @@ TEST_F(Cooperative, EveryChoiceOfCarriersMustFormAGroupThatFits) {
   EXPECT_NO_THROW(load_scenario(write(two_bays_of(bundled_yaml(), "3"))));
 }
 
+// The check of every choice of carriers is exhaustive, so its size is bounded before it starts: 32
+// agents in two large shared regions pass with 2 carriers (496 choices, each clear of the 30 agents
+// parked around it) and are refused with 5 (201,376 choices) before any is built.
+TEST_F(Cooperative, TheNumberOfChoicesOfCarriersIsBounded) {
+  const std::string models = (fs::path(FERRY_ASSETS_DIR) / "models").string() + "/";
+  const auto crowd = [&](int carriers) {
+    std::ostringstream yaml;
+    yaml << "name: crowd\nworkspace: {center: [0, 0, 0], radius: 30.0}\n"
+         << "checks: {region_workspace_clearance: false, region_separation: false}\nregions:\n"
+         << "  - {name: a, center: [-7, 0, 0.2], radius: 6, capacity: 64}\n"
+         << "  - {name: b, center: [7, 0, 0.2], radius: 6, capacity: 64}\nagents:\n";
+    for (int row = 0; row < 4; ++row)
+      for (int column = 0; column < 8; ++column)
+        yaml << "  - {name: r" << row << "c" << column << ", model: " << models << "paper_agent.urdf, start: a, park: ["
+             << -3.5 + column << ", " << (row < 2 ? -3.0 + 1.5 * row : 1.5 * (row - 1)) << ", 1.5707963267948966], "
+             << "carry: [-0.17, 0.0, -0.9038499822912326]}\n";
+    yaml << "objects:\n  - {name: bar, model: " << models << "bar_1.0_along_y.urdf, start: a, carriers: " << carriers
+         << ", grasps: [";
+    for (int g = 0; g < carriers; ++g) yaml << (g ? ", " : "") << "{xyz: [0, " << (g % 2 ? 0.5 : -0.5) << ", " << 0.02 * g << "]}";
+    yaml << "], spot: [0.3, 0.0, 0.08]}\n";
+    return yaml.str();
+  };
+  EXPECT_NO_THROW(load_scenario(write(crowd(2))));
+  expect_rejected(crowd(5), {"objects[0].grasps", "32 agents give 201376 choices of 5 carriers", "supports at most 20000"});
+}
+
 TEST_F(Cooperative, ExplicitRoundsFollowTheJointRules) {
   const Scenario s = load_scenario(write(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}, a2: {grasp: bar}}\n"
                                                              "  - {a1: {transport: bar, to: bay_b}, a2: {transport: bar, to: bay_b}}\n"
