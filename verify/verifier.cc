@@ -1016,10 +1016,15 @@ void Checker::state_bounds() {
                                          : "every agent of model " + std::get<3>(key)->name() + " holding nothing";
       const std::string where =
           closing > 0 ? ", at most " + full_precision(trajectory_.closing_pivot_reach) + " m from its end-effector" : "";
+      // Which holder's model carries a cooperative object is the simulator's convention (docs/formats.md,
+      // `closing`): the bound is sound only for a trajectory made by it, so the report says so.
+      const std::string role = closing > 0   ? ", its model carrying the object as the group's first holder in agent order"
+                               : closing < 0 ? ", its model not carrying the object as a further holder"
+                                             : "";
       const std::string others = closing == 0 ? "no contact force on it"
                                               : "no contact force on it but the closing constraints' wrenches (each row within "
                                                 "the sidecar's closing.force_limit " +
-                                                    full_precision(trajectory_.closing_force_limit) + where + ")";
+                                                    full_precision(trajectory_.closing_force_limit) + where + ")" + role;
       report_.bounds.push_back(who + ": |qdd| <= A(|qd|) from its URDF (" + entry.bound->basis() + "), assuming its joint torques within " +
                                "the sidecar's effort_limits, gravity " + list(options_.gravity) + " m/s^2 and " + others);
     }
