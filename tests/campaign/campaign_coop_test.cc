@@ -48,6 +48,24 @@ TEST(CampaignCoop, CoopRingInstancesAreCooperativeScenariosThatPlan) {
   EXPECT_GT(starts.size(), 10u) << "the seeds gave few distinct starts";
 }
 
+// The two-group family (docs/control.md, "Two groups at once"): its instances are valid scenarios
+// (every pair of the four agents can form a group around either bar, scenario/cooperative_grasp.h)
+// with two bars for two carriers each and the long round time the spec sets.
+TEST(CampaignCoop, TwoBarsInstancesAreValidScenariosWithTwoCooperativeObjects) {
+  ferry::test::ScratchFolder dir;
+  const Campaign c = load_campaign(fs::path(FERRY_ASSETS_DIR) / "campaigns" / "coop_two_bars.yaml");
+  ASSERT_EQ(c.instance_count, 4);
+  for (int i = 0; i < c.instance_count; ++i) {
+    const ferry::campaign::Instance instance = c.instance(i);
+    const ferry::scenario::Scenario s = ferry::scenario::load_scenario_text(instance.scenario_yaml, dir / "i.yaml");
+    ASSERT_EQ(s.agents.size(), 4u) << instance.id;
+    ASSERT_EQ(s.objects.size(), 2u) << instance.id;
+    for (const auto& object : s.objects) EXPECT_EQ(object.carriers, 2) << instance.id;
+    EXPECT_EQ(s.regions.size(), 6u) << instance.id;
+    EXPECT_EQ(s.simulation.max_round_time, 240) << instance.id;
+  }
+}
+
 TEST(CampaignCoop, GeneratorRefusesCarriersBeyondTheTeamOrTheCapacity) {
   ferry::test::ScratchFolder dir;
   const std::string agents = std::string("  agents: {count: 2, model: ") + FERRY_ASSETS_DIR +
