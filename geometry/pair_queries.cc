@@ -42,15 +42,48 @@ struct PwSample {
   Vec3 w;
 };
 
-PwSample sample_pw(const Mat3& P_A, const Mat3& P_B, const Vec3& r, double lambda) {
+// G = L Lᵀ for a symmetric positive definite 3×3 G (its lower triangle is read), and solves with
+// it. Written out because at this size Eigen::LLT spends most of its time outside the arithmetic
+// (and on a norm for its condition estimate). The operations are Eigen's in Eigen's order (the
+// factor column by column; each solve row by row, dotting a row of the factor with what is solved
+// so far, as Eigen's unrolled fixed-size triangular solve does), so the results are the same to the
+// bit (checked on 10⁶ random matrices).
+class Cholesky3 {
+ public:
+  explicit Cholesky3(const Mat3& G) {
+    l00_ = std::sqrt(G(0, 0));
+    l10_ = G(1, 0) / l00_;
+    l20_ = G(2, 0) / l00_;
+    l11_ = std::sqrt(G(1, 1) - l10_ * l10_);
+    l21_ = (G(2, 1) - l20_ * l10_) / l11_;
+    l22_ = std::sqrt(G(2, 2) - (l20_ * l20_ + l21_ * l21_));
+  }
+  Vec3 solve(const Vec3& b) const {
+    const double y0 = b[0] / l00_;
+    const double y1 = (b[1] - y0 * l10_) / l11_;
+    const double y2 = (b[2] - (l20_ * y0 + l21_ * y1)) / l22_;
+    const double x2 = y2 / l22_;
+    const double x1 = (y1 - l21_ * x2) / l11_;
+    const double x0 = (y0 - (l10_ * x1 + l20_ * x2)) / l00_;
+    return Vec3(x0, x1, x2);
+  }
+
+ private:
+  double l00_, l10_, l20_, l11_, l21_, l22_;
+};
+
+// With D = P_B − P_A formed once per pair; `derivatives` false leaves df and d2f at 0 (the last
+// sample, at the maximiser, needs only f and w).
+PwSample sample_pw(const Mat3& P_A, const Mat3& P_B, const Mat3& D, const Vec3& r, double lambda, bool derivatives) {
   const Mat3 G = (1.0 - lambda) * P_A + lambda * P_B;
-  const Eigen::LLT<Mat3> G_factor(G);
+  const Cholesky3 G_factor(G);
   const Vec3 w = G_factor.solve(r);
-  const Vec3 Dw = (P_B - P_A) * w;
   const double rw = r.dot(w);
+  const double l1 = lambda * (1.0 - lambda);
+  if (!derivatives) return {l1 * rw, 0.0, 0.0, w};
+  const Vec3 Dw = D * w;
   const double wDw = w.dot(Dw);
   const double DwGDw = Dw.dot(G_factor.solve(Dw));
-  const double l1 = lambda * (1.0 - lambda);
   return {l1 * rw, (1.0 - 2.0 * lambda) * rw - l1 * wDw,
           -2.0 * rw - 2.0 * (1.0 - 2.0 * lambda) * wDw + 2.0 * l1 * DwGDw, w};
 }
@@ -61,6 +94,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   if (r.isZero(0.0)) return result;  // concentric: f ≡ 0 on [0,1], every gradient vanishes
   const Mat3 P_A = A.shape_matrix();
   const Mat3 P_B = B.shape_matrix();
+  const Mat3 D = P_B - P_A;
 
   // Start where the maximiser lies for two spheres, λ = ρ_A/(ρ_A+ρ_B), with ρ_X the radius of X
   // along r (ρ_X = |r| / √(rᵀP_X⁻¹r)).
@@ -77,7 +111,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
   constexpr double kLambdaResolution = 4.0 * kEpsilon;
   for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
     result.iterations = iteration;
-    const PwSample s = sample_pw(P_A, P_B, r, lambda);
+    const PwSample s = sample_pw(P_A, P_B, D, r, lambda, true);
     if (s.df == 0.0) break;
     (s.df > 0.0 ? lo : hi) = lambda;
     double next = s.d2f < 0.0 ? lambda - s.df / s.d2f : 0.5 * (lo + hi);
@@ -87,7 +121,7 @@ PerramWertheim perram_wertheim_ordered(const Ellipsoid& A, const Ellipsoid& B) {
     if (step <= kLambdaResolution || hi - lo <= kLambdaResolution) break;
   }
 
-  const PwSample s = sample_pw(P_A, P_B, r, lambda);
+  const PwSample s = sample_pw(P_A, P_B, D, r, lambda, false);
   const double l1 = lambda * (1.0 - lambda);
   result.F = s.f;
   result.lambda = lambda;

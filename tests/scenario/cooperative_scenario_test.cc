@@ -111,6 +111,71 @@ TEST_F(Cooperative, TheCapacityRuleHoldsAtTheStartAndInGrasped) {
                   {"agents[1].park", "parked in region bay_a (capacity 2) the agent touches agent a1 parked there"});
 }
 
+// Any `carriers` of the agents may grasp the object together (scenario/cooperative_grasp.h): the
+// loader builds every such group at its grasp configurations and refuses one that cannot be formed
+// or carried, naming the agents (docs/scenario.md, "Cooperative objects").
+TEST_F(Cooperative, EveryChoiceOfCarriersMustFormAGroupThatFits) {
+  const auto two_bays_of = [](std::string yaml, const std::string& capacity) {
+    yaml = edited(yaml, "capacity: 2}", "capacity: " + capacity + "}");
+    return edited(yaml, "capacity: 2}", "capacity: " + capacity + "}");
+  };
+  // Three carriers on the 1 m bar: the third holder, at the middle of its side, stands on the first.
+  expect_rejected(two_bays_of(edit("carriers: 2", "carriers: 3"), "3"),
+                  {"objects[0].carriers", "when a1, a2 and a3 grasp bar together in region bay_a",
+                   "at their grasp configurations link 'base' of a3 touches link 'base' of a1"});
+  // Grasp points 0.4 m apart put the two holders' bases into each other.
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.2, 0.04]}, {xyz: [0, 0.2, 0.04]}]\n"),
+                  {"objects[0].grasps", "when a1 and a2 grasp bar together in region bay_a",
+                   "link 'base' of a2 touches link 'base' of a1"});
+  // A grasp point 0.05 m above the floor is below what the arm reaches inside its joint limits.
+  expect_rejected(edit("    carriers: 2\n", "    carriers: 2\n    grasps: [{xyz: [0, -0.5, 0]}, {xyz: [0, 0.5, -0.13]}]\n"),
+                  {"objects[0].grasps", "a1 cannot reach its grasp point 1 (at [-3.7000000000000002, -3.5, -0.05",
+                   "within its joint limits"});
+  // A bay that takes three agents: the third one, parked where a holder will stand, is in the way.
+  expect_rejected(two_bays_of(edit("park: [-0.9, 0.0, 1.5707963267948966]", "park: [-0.17, 0.0, 1.5707963267948966]"), "3"),
+                  {"objects[0].carriers", "when a1 and a2 grasp bar together in region bay_a",
+                   "link 'base' of a1 touches agent a3 parked beside them"});
+  // Two agents parked close to the bar fit a 0.9 m bay, the group they form around it does not.
+  std::string pair = edit("  - name: a3\n", "  - name: a3_removed\n");
+  pair = edited(pair, pair.substr(pair.find("  - name: a3_removed\n"), pair.find("objects:") - pair.find("  - name: a3_removed\n")), "");
+  pair = edited(pair, pair.substr(pair.find("  - name: box\n"), pair.find("grasped:") - pair.find("  - name: box\n")), "");
+  pair = edited(pair, "park: [-0.9, 0.7, 1.5707963267948966]", "park: [0.35, 0.3, 1.5707963267948966]");
+  pair = edited(pair, "park: [-0.9, -0.7, 1.5707963267948966]", "park: [0.35, -0.3, 1.5707963267948966]");
+  pair = edited(pair, "spot: [0.3, 0.0, 0.08]", "spot: [0.0, 0.0, 0.08]");
+  EXPECT_NO_THROW(load_scenario(write(pair)));
+  expect_rejected(edited(pair, "center: [4, 4, 0.2], radius: 1.6", "center: [4, 4, 0.2], radius: 0.9"),
+                  {"objects[0].carriers", "when a1 and a2 grasp bar together in region bay_a and carry it to region bay_b",
+                   "link 'base' of a1 sticks out of that region", "margin epsilon = 0.01 m"});
+  // Three agents parked clear of where any two of them stand as holders: accepted.
+  EXPECT_NO_THROW(load_scenario(write(two_bays_of(bundled_yaml(), "3"))));
+}
+
+// The check of every choice of carriers is exhaustive, so its size is bounded before it starts: 32
+// agents in two large shared regions pass with 2 carriers (496 choices, each clear of the 30 agents
+// parked around it) and are refused with 5 (201,376 choices) before any is built.
+TEST_F(Cooperative, TheNumberOfChoicesOfCarriersIsBounded) {
+  const std::string models = (fs::path(FERRY_ASSETS_DIR) / "models").string() + "/";
+  const auto crowd = [&](int carriers) {
+    std::ostringstream yaml;
+    yaml << "name: crowd\nworkspace: {center: [0, 0, 0], radius: 30.0}\n"
+         << "checks: {region_workspace_clearance: false, region_separation: false}\nregions:\n"
+         << "  - {name: a, center: [-7, 0, 0.2], radius: 6, capacity: 64}\n"
+         << "  - {name: b, center: [7, 0, 0.2], radius: 6, capacity: 64}\nagents:\n";
+    for (int row = 0; row < 4; ++row)
+      for (int column = 0; column < 8; ++column)
+        yaml << "  - {name: r" << row << "c" << column << ", model: " << models << "paper_agent.urdf, start: a, park: ["
+             << -3.5 + column << ", " << (row < 2 ? -3.0 + 1.5 * row : 1.5 * (row - 1)) << ", 1.5707963267948966], "
+             << "carry: [-0.17, 0.0, -0.9038499822912326]}\n";
+    yaml << "objects:\n  - {name: bar, model: " << models << "bar_1.0_along_y.urdf, start: a, carriers: " << carriers
+         << ", grasps: [";
+    for (int g = 0; g < carriers; ++g) yaml << (g ? ", " : "") << "{xyz: [0, " << (g % 2 ? 0.5 : -0.5) << ", " << 0.02 * g << "]}";
+    yaml << "], spot: [0.3, 0.0, 0.08]}\n";
+    return yaml.str();
+  };
+  EXPECT_NO_THROW(load_scenario(write(crowd(2))));
+  expect_rejected(crowd(5), {"objects[0].grasps", "32 agents give 201376 choices of 5 carriers", "supports at most 20000"});
+}
+
 TEST_F(Cooperative, ExplicitRoundsFollowTheJointRules) {
   const Scenario s = load_scenario(write(edit("grasped: {}", "grasped: {}\nrounds:\n  - {a1: {grasp: bar}, a2: {grasp: bar}}\n"
                                                              "  - {a1: {transport: bar, to: bay_b}, a2: {transport: bar, to: bay_b}}\n"
