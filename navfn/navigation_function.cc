@@ -9,6 +9,7 @@
 #include "common/errors.h"
 #include "navfn/cooperative_navigation.h"
 #include "navfn/point_world.h"
+#include "scenario/self_contact.h"
 
 namespace ferry::navfn {
 namespace {
@@ -524,10 +525,7 @@ std::vector<int> rigid_groups(const geometry::KinematicChain& chain) {
 }  // namespace
 
 std::vector<bool> rigid_with_end_effector(const geometry::KinematicChain& chain) {
-  const std::vector<int> group = rigid_groups(chain);
-  std::vector<bool> rigid(group.size());
-  for (size_t l = 0; l < group.size(); ++l) rigid[l] = group[l] == group[chain.end_effector_link()];
-  return rigid;
+  return scenario::links_rigid_with_end_effector(chain);  // the loader's rule, one definition
 }
 
 std::vector<std::pair<int, int>> self_collision_pairs(const geometry::KinematicChain& chain, int carried_count) {

@@ -678,6 +678,7 @@ void Loader::check_cooperative_groups(const YAML::Node& root) const {
     for (const Region& region : s_.regions)
       if (region.capacity >= object.carriers) taking.push_back(&region);
     const Region& home = *taking.front();  // load_objects refused carriers above every capacity
+    const int home_index = static_cast<int>(&home - s_.regions.data());
     const bool others_beside =
         std::any_of(taking.begin(), taking.end(), [&](const Region* r) { return r->capacity > object.carriers; });
     const Pose X_WO = object.rest_pose(home);
@@ -693,7 +694,7 @@ void Loader::check_cooperative_groups(const YAML::Node& root) const {
         names += (k == 0 ? "" : k + 1 == holders.size() ? " and " : ", ") + s_.agents[holders[k]].name;
       }
       const std::string when = "when " + names + " grasp " + object.name + " together in region " + home.name;
-      const JointGrasp grasp = plan_joint_grasp(s_, static_cast<int>(j), static_cast<int>(&home - s_.regions.data()), X_WO, holders, q_parked);
+      const JointGrasp grasp = plan_joint_grasp(s_, static_cast<int>(j), home_index, X_WO, holders, q_parked);
       struct Body {
         geometry::Ellipsoid ellipsoid;
         int owner;               // the holder's index in `holders`, -1 for the object
