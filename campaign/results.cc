@@ -41,7 +41,7 @@ std::string csv_field(const std::string& text) {
 std::string csv_number(double value) {
   if (std::isnan(value)) return "";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return internal::shortest_text(value);
+  return full_precision(value);
 }
 
 }  // namespace

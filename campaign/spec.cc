@@ -19,7 +19,6 @@
 
 namespace ferry::campaign {
 namespace fs = std::filesystem;
-using internal::shortest_text;
 using internal::SpecReader;
 
 const char* keep_name(Keep keep) {
@@ -339,7 +338,7 @@ Campaign load_campaign(const fs::path& spec_path) {
 
   // Every instance made once: validated, hashed into the fingerprint, dropped.
   std::uint64_t hash = 14695981039346656037ull;
-  hash = fnv1a(hash, std::to_string(spec.cycles) + "|" + (spec.figures ? "figures" : "") + "|" + shortest_text(spec.limits.time) + "|" +
+  hash = fnv1a(hash, std::to_string(spec.cycles) + "|" + (spec.figures ? "figures" : "") + "|" + full_precision(spec.limits.time) + "|" +
                          std::to_string(spec.limits.memory));
   std::set<std::string> generator_fields_read;
   for (int index = 0; index < campaign.instance_count; ++index) {

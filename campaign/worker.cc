@@ -164,7 +164,7 @@ InstanceResult WorkerPool::finish(Worker& worker, int wait_status) const {
     result = InstanceResult{};
     result.status = InstanceStatus::kError;
     if (worker.timed_out)
-      result.failure = "exceeded the time limit of " + internal::shortest_text(limits_.time) + " s (limits.time); killed";
+      result.failure = "exceeded the time limit of " + full_precision(limits_.time) + " s (limits.time); killed";
     else if (WIFSIGNALED(wait_status))
       result.failure = "the worker was " + signal_text(WTERMSIG(wait_status));
     else if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) != 0)

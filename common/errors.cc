@@ -1,9 +1,9 @@
 #include "common/errors.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
-#include <iomanip>
+#include <cstring>
 
 namespace ferry {
 
@@ -12,9 +12,15 @@ void require_input(bool condition, const std::string& message) {
 }
 
 std::string full_precision(double value) {
-  std::ostringstream out;
-  out << std::setprecision(17) << value;
-  return out.str();
+  // The fewest significant digits that read back to the same double (0.3, not 0.29999999999999999);
+  // plain decimals in the everyday range (10, not 1e+01), exponents only for very large or small values.
+  const bool plain = value == 0 || (std::abs(value) >= 1e-4 && std::abs(value) < 1e15);
+  char buffer[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    if (std::strtod(buffer, nullptr) == value && (!plain || !std::strchr(buffer, 'e'))) break;
+  }
+  return buffer;
 }
 
 namespace detail {

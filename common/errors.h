@@ -18,8 +18,8 @@ class InputError : public std::runtime_error {
 /// FERRY_CHECK.
 void require_input(bool condition, const std::string& message);
 
-/// Formats a double with full round-trip precision (17 significant digits), so that a reported value
-/// reproduces the failure it describes.
+/// Formats a double as the shortest decimal text that reads back to the same double, so that a
+/// reported value reproduces the failure it describes.
 std::string full_precision(double value);
 
 }  // namespace ferry

@@ -3,26 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <vector>
 
 #include "common/errors.h"
 
 namespace ferry::campaign::internal {
 namespace fs = std::filesystem;
-
-std::string shortest_text(double value) {
-  // Plain decimals in the everyday range (10, not 1e+01); exponents only for very large or small values.
-  const bool plain = value == 0 || (std::abs(value) >= 1e-4 && std::abs(value) < 1e15);
-  char buffer[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-    if (std::strtod(buffer, nullptr) == value && (!plain || !std::strchr(buffer, 'e'))) break;
-  }
-  return buffer;
-}
 
 namespace {
 
@@ -54,7 +41,7 @@ YAML::Node flow(YAML::Node node) {
 
 YAML::Node number_list(const std::vector<double>& values) {
   YAML::Node list;
-  for (double v : values) list.push_back(shortest_text(v));
+  for (double v : values) list.push_back(full_precision(v));
   return flow(list);
 }
 
@@ -252,14 +239,14 @@ YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generat
   YAML::Node s;
   s["name"] = "generated";
   s["workspace"]["center"] = number_list({0, 0, 0});
-  s["workspace"]["radius"] = shortest_text(layout.workspace_radius);
+  s["workspace"]["radius"] = full_precision(layout.workspace_radius);
   s["workspace"].SetStyle(YAML::EmitterStyle::Flow);
   for (int k = 0; k < regions; ++k) {
     YAML::Node region;
     region["name"] = region_name(k);
     const auto& c = layout.centres[static_cast<std::size_t>(k)];
     region["center"] = number_list({c[0], c[1], c[2]});
-    region["radius"] = shortest_text(layout.radius);
+    region["radius"] = full_precision(layout.radius);
     if (layout.capacity > 1) region["capacity"] = std::to_string(layout.capacity);
     s["regions"].push_back(flow(region));
   }

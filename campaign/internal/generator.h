@@ -24,7 +24,4 @@ using Overrides = std::map<std::string, YAML::Node>;
 YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generator, const Overrides& overrides,
                              const std::filesystem::path& spec_folder, std::uint64_t seed, std::set<std::string>& read);
 
-/// A number as the shortest decimal text that reads back to the same double.
-std::string shortest_text(double value);
-
 }  // namespace ferry::campaign::internal

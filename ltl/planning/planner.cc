@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <queue>
 #include <set>
 
@@ -664,6 +665,20 @@ Automaton restricted_to_reachable_labels(const Automaton& automaton, const Trans
   return restricted;
 }
 
+// Ends a run stopped by its memory or time limit: status budget_exceeded, with the TS size reached,
+// which says how far the problem is from fitting (Remark 2's bound: how far it can go).
+void stop_for_budget(const std::string& why, bool explored, const TransitionSystem& ts,
+                     std::chrono::steady_clock::time_point clock, Plan& result) {
+  const std::string reached =
+      explored ? "all " + std::to_string(result.ts.reachable) + " reachable states"
+               : std::to_string(ts.num_discovered()) + " states discovered (Remark 2's bound: " +
+                     std::to_string(state_bound(ts.num_regions(), ts.num_agents(), ts.num_objects())) + ")";
+  result.status = PlanStatus::kBudgetExceeded;
+  result.ts = TsCounts{};
+  result.message = "planning stopped: " + why + ", with the TS at " + reached;
+  result.timing.explore = seconds_since(clock);
+}
+
 // The part shared by plan() and plan_with_automaton() once the automaton is known to accept some word:
 // the TS, the product and the cheapest lasso. `what` names the specification in a failure message.
 void search_product(const PlanningProblem& problem, const Automaton& automaton, const std::string& what,
@@ -683,15 +698,16 @@ void search_product(const PlanningProblem& problem, const Automaton& automaton, 
       lasso = find_cheapest_lasso(product, problem.beta, progress);
     }
   } catch (const BudgetExceeded& exceeded) {
-    // The TS size reached says how far the problem is from fitting (Remark 2's bound: how far it can go).
-    const std::string reached =
-        explored ? "all " + std::to_string(result.ts.reachable) + " reachable states"
-                 : std::to_string(ts.num_discovered()) + " states discovered (Remark 2's bound: " +
-                       std::to_string(state_bound(ts.num_regions(), ts.num_agents(), ts.num_objects())) + ")";
-    result.status = PlanStatus::kBudgetExceeded;
-    result.ts = TsCounts{};
-    result.message = std::string("planning stopped: ") + exceeded.what() + ", with the TS at " + reached;
-    result.timing.explore = seconds_since(clock);
+    stop_for_budget(exceeded.what(), explored, ts, clock, result);
+    return;
+  } catch (const std::bad_alloc&) {
+    // The operating system's limit (ulimit -v, the machine's free memory) came before the run's own:
+    // the same outcome as reaching --max-memory, not a bug.
+    stop_for_budget("the system refused more memory before the memory limit of " +
+                        std::to_string(problem.limits.max_memory_bytes >> 20) + " MiB was reached (an estimated " +
+                        std::to_string(ts.memory_bytes() >> 20) +
+                        " MiB in use; the process's memory limit or the machine's free memory is lower)",
+                    explored, ts, clock, result);
     return;
   }
   result.timing.search = seconds_since(clock);

@@ -95,7 +95,7 @@ PlanningBudget::PlanningBudget(const PlanningLimits& limits, std::chrono::steady
 void PlanningBudget::check(std::uint64_t bytes) const {
   if (bytes > limits_.max_memory_bytes)
     throw BudgetExceeded("the memory limit of " + std::to_string(limits_.max_memory_bytes >> 20) +
-                         " MiB was reached (an estimated " + std::to_string(bytes >> 20) + " MiB in use)");
+                         " MiB was reached (an estimated " + std::to_string(bytes >> 20) + " MiB needed)");
   if (std::chrono::steady_clock::now() > deadline_)
     throw BudgetExceeded("the time limit of " + full_precision(limits_.max_seconds) + " s was reached");
 }
@@ -292,7 +292,13 @@ void TransitionSystem::enumerate_rounds(int actor, std::uint64_t next, std::uint
     // a branch per option, which mispredicts often here and was most of the enumeration's time).
     std::size_t count = scratch.rounds;
     const std::size_t before = count, most = count + static_cast<std::size_t>(end - first);
-    if (most > out.size()) out.resize(std::max(most, 2 * out.size()));  // `out` only grows: no refill per state
+    if (most > out.size()) {  // `out` only grows: no refill per state
+      const std::size_t grown = std::max(most, 2 * out.size());
+      // Checked before the new buffer exists: a growth of gigabytes would otherwise pass the memory
+      // limit, and its copy overrun the time limit by seconds.
+      check_budget(grown * sizeof(std::uint64_t));
+      out.resize(grown);
+    }
     std::uint64_t* rounds = out.data();
     for (int o = first; o < end; ++o) {
       const ActorOption& option = options_[o];

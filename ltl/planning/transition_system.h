@@ -87,8 +87,8 @@ class PlanningBudget {
  public:
   explicit PlanningBudget(const PlanningLimits& limits,
                           std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
-  /// Throws BudgetExceeded when `bytes` (an estimate of what the run holds, from its structures'
-  /// sizes) exceeds the memory limit or the time is up.
+  /// Throws BudgetExceeded when `bytes` (an estimate, from its structures' sizes, of what the run
+  /// holds and is about to allocate) exceeds the memory limit or the time is up.
   void check(std::uint64_t bytes) const;
   const PlanningLimits& limits() const { return limits_; }
 

@@ -129,7 +129,7 @@ TEST(QueryIoTest, LengthsBeyondTheBoundAreRejected) {
   EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, far_ball) + "]"),
               HasSubstr("b.ball.center[0]: must be within ±1e9 m (got 1e+308)"));
   const std::string tiny_ball = R"({"ball": {"center": [0, 0, 0], "radius": 1e-12}})";
-  EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, tiny_ball) + "]"), HasSubstr("must be >= 1e-9 m (got 9.9999999999999998e-13)"));
+  EXPECT_THAT(error_of("[" + query("distance", kEllipsoid, tiny_ball) + "]"), HasSubstr("must be >= 1e-9 m (got 1e-12)"));
 }
 
 // 200 KB of brackets: echoing the value used to recurse through it (SIGSEGV); now it is cut.

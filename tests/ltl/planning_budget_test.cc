@@ -4,6 +4,7 @@
 
 #include "ltl/automata/hoa.h"
 #include "ltl/planning/planner.h"
+#include "ltl/planning/transition_system.h"
 #include "planning_fixtures.h"
 
 namespace ferry::ltl {
@@ -30,6 +31,18 @@ TEST(PlanningBudget, ManyAgentsEndInBudgetExceededNamingMemoryAndTsSize) {
   EXPECT_NE(plan.message.find("memory limit of 64 MiB"), std::string::npos) << plan.message;
   EXPECT_NE(plan.message.find("states discovered"), std::string::npos) << plan.message;
   EXPECT_TRUE(plan.prefix.empty() && plan.suffix.empty());
+}
+
+// One state of 6 agents among 32 regions has ~10⁹ rounds: the buffer they are listed in doubles as
+// they come, and each doubling is checked against the limit before it is made, so what the TS holds
+// when it stops is within the limit (it used to double first and go past it by up to twice).
+TEST(PlanningBudget, TheRoundBufferGrowsOnlyWithinTheLimit) {
+  PlanningProblem problem = testing::bare_problem(32, 6, 0);
+  problem.limits.max_memory_bytes = std::uint64_t{100} << 20;
+  TransitionSystem ts(problem, {}, std::chrono::steady_clock::now());
+  EXPECT_THROW(ts.successors(0), BudgetExceeded);
+  EXPECT_LE(ts.memory_bytes(), problem.limits.max_memory_bytes);
+  EXPECT_GT(ts.memory_bytes(), problem.limits.max_memory_bytes / 4);  // it did grow up to near the limit
 }
 
 TEST(PlanningBudget, DeadlineEndsInBudgetExceededNamingTime) {

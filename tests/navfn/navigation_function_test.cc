@@ -195,7 +195,7 @@ TEST_F(Fig2Scene, JointLimitFactorsHaveAnalyticGradientsAndVanishAtTheLimits) {
   const NavigationValue past = evaluate_navigation(scene_, q);
   EXPECT_TRUE(past.contact);
   EXPECT_EQ(past.phi, 1.0);
-  EXPECT_EQ(past.min_factor_pair, "a2 joint theta – upper limit 1.8999999999999999");
+  EXPECT_EQ(past.min_factor_pair, "a2 joint theta – upper limit 1.9");
   EXPECT_NEAR(past.min_factor_separation, -1e-3, 1e-12);
 }
 
