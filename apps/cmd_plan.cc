@@ -91,7 +91,7 @@ int run_plan(const PlanCommandOptions& options) {
   if (plan.status != ltl::PlanStatus::kSatisfied) {
     std::printf("%s\n", plan.message.c_str());
     if (plan.status == ltl::PlanStatus::kBudgetExceeded)
-      std::printf("raise the limits with --max-memory MIB and --max-seconds S\n");
+      std::printf("raise the limits with --max-memory MIB (within the memory this process may use) and --max-seconds S\n");
     std::printf("wrote %s\n", options.output_path.c_str());
     return kCheckFailed;
   }

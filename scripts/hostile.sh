@@ -124,6 +124,7 @@ run_case hoa-ring-16384         1 "budget_exceeded"       plan "$paper" --automa
 run_case hoa-loops-65536        1 "budget_exceeded"       plan "$paper" --automaton "$inputs/loops65536.hoa"
 run_case plan-k16-n8            1 "budget_exceeded"       plan "$inputs/k16n8.yaml"
 run_case plan-k32-n6            1 "budget_exceeded"       plan "$inputs/k32n6.yaml"
+run_case plan-k32-n6-ulimit     1 "refused more memory"   plan "$inputs/k32n6.yaml" --max-memory 100000
 run_case plan-k32-n6-deadline   1 "time limit of 0.3 s"   plan "$inputs/k32n6.yaml" --max-memory 100000 --max-seconds 0.3
 run_case check-2000-regions     2 "at most 32 regions"    check "$inputs/k2000.yaml"
 run_case check-100000-regions   2 "is larger than 1 MiB"  check "$inputs/k100000.yaml"
