@@ -48,7 +48,7 @@ struct Polyline {
   std::vector<geometry::Vec3> points_W;
   Color color;
   double width_px = 3;
-  bool keeps_labels_off = false;  ///< label blocks are never placed across it (the workspace outline)
+  bool keeps_labels_off = false;  ///< label blocks are never placed across it (the workspace outline, a group's ring)
 };
 
 enum class MarkerShape { kCircle, kSquare, kTriangle, kDiamond };
@@ -73,7 +73,7 @@ struct Label {
 
 /// Lines of text about a ball of the world (a region: its name, then its services). The renderer
 /// places the block beside the ball's picture (below, above, right, left or at a corner), where it
-/// overlaps no other block, crosses no polyline that keeps labels off and stays inside the picture,
+/// overlaps no other block or free label, crosses no polyline that keeps labels off and stays inside the picture,
 /// and covers as little of the other blocks' balls as it can (internal::place_label_blocks).
 struct LabelBlock {
   geometry::Vec3 centre_W = geometry::Vec3::Zero();

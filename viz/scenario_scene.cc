@@ -225,7 +225,7 @@ void ScenarioScene::add_groups(DrawScene& scene, const scenario::TrajectorySampl
     double radius = 0;
     for (const geometry::Ellipsoid& e : bodies) radius = std::max(radius, (e.center().head<2>() - centre).norm() + e.semi_axes().maxCoeff());
     const Color color = object_color(static_cast<int>(j)).with_alpha(options.body_opacity);
-    Polyline ring{{}, color, 3.0};
+    Polyline ring{{}, color, 3.0, true};  // the regions' names are placed off it, so that it crosses none
     constexpr int kSegments = 96;
     for (int k = 0; k <= kSegments; ++k) {
       const double angle = 2 * M_PI * k / kSegments;

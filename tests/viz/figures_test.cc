@@ -244,6 +244,29 @@ TEST_F(Figures, CooperativeGroupsAreOutlinedTogether) {
   const bool labelled = std::any_of(scene.labels.begin(), scene.labels.end(), [](const Label& l) { return l.text == "a1+a2 carry bar"; });
   EXPECT_TRUE(labelled);
   FigureOptions options;
+  // At the transport's end the group stands in its goal region: that region's name is placed off the
+  // ring and off the group's label (it was drawn under both), in a Fig. 4 panel.
+  const SnapshotLayout layout = round_snapshots_layout(s, trajectory, {1}, options);
+  const internal::Projector project = [&](const Vec3& p) { return layout.camera.project(p, layout.panel_width, layout.panel_height); };
+  DrawScene arrived;
+  SceneOptions look;
+  look.label_height_px = layout.label_height_px;
+  world.add_environment(arrived, look);
+  world.add_bodies(arrived, trajectory.samples[end - 1], look);
+  ASSERT_EQ(arrived.labels.size(), 1u);
+  const cv::Rect2d group_label = internal::label_box(arrived.labels[0], project);
+  std::vector<Eigen::Vector3d> ring_pixels;
+  for (const Polyline& line : arrived.polylines)
+    if (colour_distance(to_bytes(line.color), object_color(0)) == 0)
+      for (const Vec3& p : line.points_W) ring_pixels.push_back(project(p));
+  ASSERT_FALSE(ring_pixels.empty());
+  const std::vector<internal::PlacedLabelBlock> placed = internal::place_label_blocks(arrived, project, {layout.panel_width, layout.panel_height});
+  ASSERT_EQ(placed.size(), s.regions.size());
+  for (std::size_t r = 0; r < placed.size(); ++r) {
+    EXPECT_EQ((placed[r].box & group_label).area(), 0.0) << s.regions[r].name << "'s name is under the group's label";
+    for (const Eigen::Vector3d& p : ring_pixels)
+      EXPECT_FALSE(placed[r].box.contains({p.x(), p.y()})) << s.regions[r].name << "'s name is under the group's ring";
+  }
   const Image image = render_round_paths(s, trajectory, 1, options);
   testing::save_for_inspection(image, "fig2_coop_group");
   testing::save_for_inspection(render_round_snapshots(s, trajectory, {1}, options), "fig4_coop_group");

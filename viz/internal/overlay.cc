@@ -201,6 +201,17 @@ bool crosses(const cv::Rect2d& box, const Eigen::Vector3d& a, const Eigen::Vecto
 
 }  // namespace
 
+cv::Rect2d label_box(const Label& label, const Projector& project) {
+  const Eigen::Vector3d p = project(label.p_W);
+  if (p.z() <= 0) return {};
+  const double height = label.height_px, width = text_size(label.text, height).width;
+  const double descent = height / 3;  // descenders reach about a third of the cap height below the baseline
+  const cv::Point2d anchor(p.x() + label.offset_px.x(), p.y() + label.offset_px.y());
+  // draw_text: a centred text has its middle at the anchor, the baseline half a cap height below it.
+  if (label.centered) return {anchor.x - width / 2, anchor.y - height / 2, width, height + descent};
+  return {anchor.x, anchor.y - height, width, height + descent};
+}
+
 std::vector<PlacedLabelBlock> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture) {
   std::vector<cv::Rect2d> balls;
   for (const LabelBlock& block : scene.label_blocks) balls.push_back(ball_box(block.centre_W, block.radius_W, project));
@@ -220,9 +231,12 @@ std::vector<PlacedLabelBlock> place_label_blocks(const DrawScene& scene, const P
   }
   if (layout.legend.width > 0)
     placed.push_back({cv::Rect2d(picture.width - layout.margin - layout.legend.width, layout.margin, layout.legend.width, layout.legend.height), 0});
+  // Free labels (a cooperative group's "a1+a2 carry bar") are drawn where their point puts them.
+  for (const Label& label : scene.labels) placed.push_back({label_box(label, project), 0});
   const std::size_t obstacles = placed.size();
-  // A hard conflict (another block, an outline that keeps labels off, the picture's edge) weighs more
-  // than any covering of other balls, which weighs ten times the fraction of the box it covers.
+  // A hard conflict (another block, a free label, an outline that keeps labels off, the picture's
+  // edge) weighs more than any covering of other balls, which weighs ten times the fraction of the
+  // box it covers.
   constexpr double kHard = 1e3;
   const auto cost_of = [&](const cv::Rect2d& box, std::size_t own) {
     double cost = (box & whole).area() < box.area() ? kHard : 0;

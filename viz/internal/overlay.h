@@ -25,11 +25,15 @@ struct PlacedLabelBlock {
   cv::Rect2d box;
   double height_px = 0;
 };
+/// The box (pixels) a free label covers as draw_overlay draws it, descenders included; empty when its
+/// point is behind the camera.
+cv::Rect2d label_box(const Label& label, const Projector& project);
+
 /// Where draw_overlay draws each of the scene's label blocks in a picture of `picture` pixels, in the
 /// scene's order. Greedy, block by block, then three passes that move each block to its best place
 /// given all the others: of the candidate places beside the block's ball (in 16
 /// directions, from straight below, just clear of the ball's picture or a little farther), the one
-/// that overlaps no block placed before, crosses no polyline that keeps labels off, lies inside the
+/// that overlaps no block placed before and no free label, crosses no polyline that keeps labels off, lies inside the
 /// picture, covers the least of the other balls, is nearer its own ball than any other, and is
 /// nearest; when no place is free of the first three conflicts and clear of the other balls, the same
 /// at 85 %, 72 % and 60 % of the text height (not below 8 px), keeping the best place of all.
