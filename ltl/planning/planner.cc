@@ -671,7 +671,8 @@ void stop_for_budget(const std::string& why, bool explored, const TransitionSyst
                      std::chrono::steady_clock::time_point clock, Plan& result) {
   const std::string reached =
       explored ? "all " + std::to_string(result.ts.reachable) + " reachable states"
-               : std::to_string(ts.num_discovered()) + " states discovered (Remark 2's bound: " +
+               : std::to_string(ts.num_discovered()) + (ts.num_discovered() == 1 ? " state" : " states") +
+                     " discovered (Remark 2's bound: " +
                      std::to_string(state_bound(ts.num_regions(), ts.num_agents(), ts.num_objects())) + ")";
   result.status = PlanStatus::kBudgetExceeded;
   result.ts = TsCounts{};
