@@ -29,7 +29,7 @@ TEST(PlanningBudget, ManyAgentsEndInBudgetExceededNamingMemoryAndTsSize) {
   EXPECT_EQ(plan.status, PlanStatus::kBudgetExceeded);
   EXPECT_STREQ(status_name(plan.status), "budget_exceeded");
   EXPECT_NE(plan.message.find("memory limit of 64 MiB"), std::string::npos) << plan.message;
-  EXPECT_NE(plan.message.find("states discovered"), std::string::npos) << plan.message;
+  EXPECT_NE(plan.message.find(" discovered (Remark 2's bound: "), std::string::npos) << plan.message;
   EXPECT_TRUE(plan.prefix.empty() && plan.suffix.empty());
 }
 
