@@ -207,11 +207,75 @@ struct BoxOnGroundCollision {
   }
 };
 
+// Skips the narrow phase of a box far above the ground plane, exactly where Bullet's would find
+// nothing. The plane's bounding box is infinite, so every object–ground pair stays in the broadphase,
+// and Bullet's box–plane algorithm (BoxOnGroundCollision) makes four support-point queries per box in
+// every step of a held or falling box: the first, and three perturbed ones because its manifold has
+// fewer than three points. Each query picks a corner of the box and adds a contact point only if that
+// corner's height above the plane is below the manifold's contact-breaking threshold. So when the pair's
+// manifolds are all empty and the lowest corner of every box is above that threshold by more than the
+// round-off of Bullet's computation of the height, Bullet's narrow phase would add no point and change
+// no state: skipping it leaves the simulation the same bit for bit (docs/dynamics.md, "Bullet's share
+// of a step").
+class ObjectGroundDispatcher : public btCollisionDispatcher {
+ public:
+  explicit ObjectGroundDispatcher(btCollisionConfiguration* configuration) : btCollisionDispatcher(configuration) {
+    setNearCallback(&near_callback);
+  }
+
+ private:
+  static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
+    if (static_cast<ObjectGroundDispatcher&>(dispatcher).box_clear_of_ground(pair)) return;
+    defaultNearCallback(pair, dispatcher, info);
+  }
+
+  bool box_clear_of_ground(const btBroadphasePair& pair) {
+    // Without an algorithm the pair is new: Bullet's first query creates it and its manifolds.
+    if (!pair.m_algorithm) return false;
+    const auto* ground = static_cast<const btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+    const auto* object = static_cast<const btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+    if (body_of(ground).kind != BodyRef::Kind::kGround) std::swap(ground, object);
+    if (body_of(ground).kind != BodyRef::Kind::kGround || body_of(object).kind != BodyRef::Kind::kObject) return false;
+    if (ground->getCollisionShape()->getShapeType() != STATIC_PLANE_PROXYTYPE ||
+        object->getCollisionShape()->getShapeType() != COMPOUND_SHAPE_PROXYTYPE) {
+      return false;
+    }
+    const auto& plane = static_cast<const btStaticPlaneShape&>(*ground->getCollisionShape());
+    const auto& compound = static_cast<const btCompoundShape&>(*object->getCollisionShape());
+    manifolds_.resize(0);
+    pair.m_algorithm->getAllContactManifolds(manifolds_);
+    if (manifolds_.size() != compound.getNumChildShapes()) return false;  // a box's algorithm is still to come
+    btScalar threshold = 0;
+    for (int m = 0; m < manifolds_.size(); ++m) {
+      if (manifolds_[m]->getNumContacts() > 0) return false;  // Bullet would refresh (or drop) its points
+      threshold = std::max(threshold, manifolds_[m]->getContactBreakingThreshold());
+    }
+    const btTransform X_PO = ground->getWorldTransform().inverseTimes(object->getWorldTransform());
+    const btVector3& n = plane.getPlaneNormal();
+    const btScalar d = plane.getPlaneConstant();
+    for (int c = 0; c < compound.getNumChildShapes(); ++c) {
+      const btCollisionShape* child = compound.getChildShape(c);
+      if (child->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
+      const btVector3 h = static_cast<const btBoxShape*>(child)->getHalfExtentsWithMargin();  // as Bullet's corners
+      const btTransform X_PB = X_PO * compound.getChildTransform(c);
+      // The lowest corner's height above the plane: n·p − d − Σ_k |n·R e_k| h_k (p, R: the box in the plane's frame).
+      const btVector3 n_B = X_PB.getBasis().transpose() * n;
+      const btScalar lowest = n.dot(X_PB.getOrigin()) - d - n_B.absolute().dot(h);
+      // Bullet's height of a corner differs from this one by a few ulps of these magnitudes.
+      const btScalar round_off = 1e-9 * (1 + X_PB.getOrigin().norm() + h.norm() + std::abs(d));
+      if (!(lowest > threshold + round_off)) return false;
+    }
+    return true;
+  }
+
+  btManifoldArray manifolds_;  // scratch, reused every step
+};
+
 }  // namespace
 
 struct Plant::World {
   btDefaultCollisionConfiguration configuration{small_pools()};
-  btCollisionDispatcher dispatcher{&configuration};
+  ObjectGroundDispatcher dispatcher{&configuration};
   BoxOnGroundCollision box_on_ground{dispatcher};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
@@ -951,7 +1015,7 @@ std::vector<Contact> Plant::contacts() const {
     return "";
   };
   std::vector<Contact> found;
-  btCollisionDispatcher& dispatcher = const_cast<btCollisionDispatcher&>(w.dispatcher);
+  btCollisionDispatcher& dispatcher = const_cast<ObjectGroundDispatcher&>(w.dispatcher);
   for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
     const BodyRef body0 = body_of(manifold->getBody0());

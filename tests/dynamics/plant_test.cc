@@ -203,6 +203,28 @@ TEST(PlantTest, DetachedObjectFallsAndRestsOnTheGround) {
   EXPECT_LT((X_WO.translation().head<2>() - scenario.initial_object_pose(kO1).translation().head<2>()).norm(), 0.12);
 }
 
+// While a held box is far above the ground the plant skips its narrow phase against the ground plane
+// (it would find nothing there); when the arm drops it back, the ground must still stop it.
+TEST(PlantTest, HeldBoxDroppedByTheArmIsStoppedByTheGround) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  plant.set_agent_state(kA1, with_theta(plant.q(kA1), 0.2), Eigen::VectorXd::Zero(3));
+  ASSERT_GT(plant.object_pose(kO1).translation().z(), 0.15);  // 0.1 m clear of the ground
+  double lowest = plant.object_pose(kO1).translation().z();
+  for (long s = 0; s < std::lround(1.0 / plant.dt()); ++s) {
+    for (int i : {kA2, kA3}) plant.set_torques(i, plant.gravity_compensation(i));
+    plant.set_torques(kA1, Eigen::VectorXd::Zero(3));  // the arm falls with the box
+    plant.step();
+    lowest = std::min(lowest, plant.object_pose(kO1).translation().z());
+  }
+  const double z = plant.object_pose(kO1).translation().z();
+  std::cout << "[ measured ] held cube dropped from 0.1 m: lowest centre z = " << lowest << " m, after 1 s " << z << " m\n";
+  // The 0.1 m cube rests with its centre at 0.05 m; velocity-level contacts leave the overshoot of the
+  // impact step (about a millimetre at ~1.4 m/s). Without the ground it would fall through.
+  EXPECT_GT(lowest, 0.05 - 5e-3);
+  EXPECT_LT(z, 0.05 + 5e-3);
+}
+
 TEST(PlantTest, ContactsReportPenetratingAgentsByName) {
   const scenario::Scenario scenario = sec5();
   Plant plant(scenario);
