@@ -145,8 +145,8 @@ struct AgentBody {
   Eigen::VectorXd effort_limit;  // per coordinate (N, N·m); +∞ where not saturated
   long saturated_steps = 0;
   // The held object is a link of the agent's multibody (see attach): `load_link`, the last Bullet
-  // link, fixed to the end-effector's; massless and without a collider while the agent is free, and
-  // absent (−1) until the agent first grasps (a link costs time in every step).
+  // link, fixed to the end-effector's, there (≥ 0) only while the agent holds (a link costs time in every
+  // step): attach and detach rebuild the multibody (World::rebuild_multibody).
   int load_link = -1;
   int held_object = -1;
   Pose X_EO = Pose::Identity();
@@ -354,7 +354,7 @@ struct Plant::World {
 
   void add_agent(int index, const geometry::KinematicChain& chain);
   void build_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link);
-  void add_load_link(AgentBody& agent, const geometry::KinematicChain& chain);
+  void rebuild_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link);
   void add_ellipsoids(btCompoundShape& compound, const geometry::Link& link, const Pose& X_LB);
   void add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO);
 
@@ -597,10 +597,12 @@ void Plant::World::build_multibody(AgentBody& agent, const geometry::KinematicCh
   mb.setHasSelfCollision(false);
 }
 
-// The first grasp of an agent rebuilds its multibody with a load link, in the same state: the new
-// link is massless until set_load, so the dynamics are unchanged.
-void Plant::World::add_load_link(AgentBody& agent, const geometry::KinematicChain& chain) {
-  if (agent.load_link >= 0) return;
+// An agent's multibody has its load link only while it holds an object (a massless link would cost
+// every step's articulated-body algorithm, integration and kinematics a link): attach rebuilds it with
+// the link, detach without, in the same joint state. The new link is massless until set_load, and a
+// massless fixed link adds exact zeros to Bullet's sums, so neither rebuild changes the dynamics
+// (PlantTest.GraspRebuildsKeepTheStateAndChangeNothing).
+void Plant::World::rebuild_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link) {
   std::vector<double> q, qd;
   for (int link : agent.bullet_link_of_q) {
     q.push_back(agent.multibody->getJointPos(link));
@@ -608,7 +610,7 @@ void Plant::World::add_load_link(AgentBody& agent, const geometry::KinematicChai
   }
   world.removeMultiBody(agent.multibody.get());
   const std::unique_ptr<btMultiBody> old = std::move(agent.multibody);  // the colliders' until re-pointed
-  build_multibody(agent, chain, /*with_load_link=*/true);
+  build_multibody(agent, chain, with_load_link);
   btMultiBody& mb = *agent.multibody;
   for (size_t k = 0; k < q.size(); ++k) {
     mb.setJointPos(agent.bullet_link_of_q[k], q[k]);
@@ -949,7 +951,7 @@ void Plant::attach(int agent, int object) {
   // the object takes the end-effector's velocity (the grasp controller attaches at rest).
   w.end_rest(o);  // detach puts it back as a free body
   w.world.removeRigidBody(o.body.get());
-  w.add_load_link(a, chain);
+  w.rebuild_multibody(a, chain, /*with_load_link=*/true);
   w.set_load(a, ee_bullet, &o, X_WBe.inverse() * X_WBo);
   a.load_collider = std::make_unique<btMultiBodyLinkCollider>(a.multibody.get(), a.load_link);
   a.load_collider->setCollisionShape(o.body->getCollisionShape());
@@ -979,7 +981,7 @@ void Plant::detach(int agent) {
   w.world.removeCollisionObject(a.load_collider.get());
   a.multibody->getLink(a.load_link).m_collider = nullptr;
   a.load_collider.reset();
-  w.set_load(a, a.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
+  w.rebuild_multibody(a, chain, /*with_load_link=*/false);
   o.body->setCenterOfMassTransform(to_bt(X_WB));
   o.body->setLinearVelocity(to_bt(Vec3(twist.head<3>())));
   o.body->setAngularVelocity(to_bt(Vec3(twist.tail<3>())));

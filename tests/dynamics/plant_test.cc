@@ -275,7 +275,7 @@ TEST(PlantTest, ContactsNameTheLinkInsideARigidGroup) {
 // An agent gets its load link at its first grasp: its multibody is rebuilt mid-motion. The rebuild
 // must keep the state exactly, and the massless load link left after a release must not change the
 // agent's dynamics.
-TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing) {
+TEST(PlantTest, GraspRebuildsKeepTheStateAndChangeNothing) {
   const scenario::Scenario scenario = sec5();
   Plant reference(scenario), rebuilt(scenario);
   Pose far = Pose::Identity();
@@ -295,10 +295,12 @@ TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing
   }
   const Eigen::VectorXd q = rebuilt.q(kA2), qd = rebuilt.qd(kA2);
   ASSERT_GT(qd.norm(), 0.1);  // moving
-  rebuilt.attach(kA2, kO1);  // a2's first grasp: rebuilt with a load link
+  rebuilt.attach(kA2, kO1);  // a2's grasp: rebuilt with a load link (o1's)
   EXPECT_EQ(rebuilt.q(kA2), q);  // exactly
   EXPECT_EQ(rebuilt.qd(kA2), qd);
-  rebuilt.detach(kA2);  // the load link stays, massless
+  rebuilt.detach(kA2);  // rebuilt without it
+  EXPECT_EQ(rebuilt.q(kA2), q);
+  EXPECT_EQ(rebuilt.qd(kA2), qd);
   double worst = 0;
   for (int s = 0; s < 1000; ++s) {
     drive(reference);
@@ -306,10 +308,10 @@ TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing
     worst = std::max(worst, (rebuilt.q(kA2) - reference.q(kA2)).cwiseAbs().maxCoeff());
     worst = std::max(worst, (rebuilt.qd(kA2) - reference.qd(kA2)).cwiseAbs().maxCoeff());
   }
-  std::cout << "[ measured ] a2 with vs without a massless load link, 1 s: max |Δq|, |Δq̇| = " << worst << "\n";
-  // A zero-mass fixed link adds exact zeros to Bullet's articulated-body sums (measured 0); the bound
-  // 1e-12 would still allow round-off from a different summation order.
-  EXPECT_LT(worst, 1e-12);
+  std::cout << "[ measured ] a2 after a grasp and release vs never grasping, 1 s: max |Δq|, |Δq̇| = " << worst << "\n";
+  // Exactly the same dynamics (the rebuilds keep the state bit for bit, and the link that was added
+  // massless is gone again).
+  EXPECT_EQ(worst, 0.0);
 }
 
 // A general serial chain (tests/dynamics/data/skew_arm.urdf: rotated joint and inertial frames,
