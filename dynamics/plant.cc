@@ -5,6 +5,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyInplaceSolverIslandCallback.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -175,9 +176,17 @@ btDefaultCollisionConstructionInfo small_pools() {
   return info;
 }
 
-// Bullet's multibody world predicts every link collider's pose at the end of the step before solving
-// (predictMultiBodyTransforms), for continuous collision detection and deformable bodies. Neither is
-// used here (discrete collision detection of rigid shapes): the rigid bodies' prediction is kept.
+// Bullet's multibody world, with the same arithmetic in fewer passes:
+// - It predicts every link collider's pose at the end of the step before solving
+//   (predictMultiBodyTransforms), for continuous collision detection and deformable bodies. Neither is
+//   used here (discrete collision detection of rigid shapes): the rigid bodies' prediction is kept.
+// - It poses every multibody's links twice per step from the same joint positions: after integrating
+//   (the colliders, for the next step's collision detection) and again before the articulated-body
+//   algorithm (btMultiBody::forwardKinematics: the links' cached world transforms, which the contact
+//   and constraint rows read). Here integrateTransforms poses them once, by forwardKinematics, and gives
+//   the colliders those transforms (Bullet's two passes compute them by the same formulas), so
+//   solveExternalForces skips its own pass. Every change of a joint state between steps ends with
+//   forwardKinematics as well (Plant::World::update_kinematics).
 class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
@@ -185,6 +194,80 @@ class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
  protected:
   void predictUnconstraintMotion(btScalar timeStep) override {
     btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);
+  }
+
+  // Bullet 3.24's solveExternalForces after its forward kinematics (gravity and the clearing of forces
+  // are elsewhere in this build: BT_USE_VIRTUAL_CLEARFORCES_AND_GRAVITY): the constraints sorted by
+  // island for the solver, then the articulated-body algorithm of every awake multibody.
+  void solveExternalForces(btContactSolverInfo& info) override {
+    clearMultiBodyConstraintForces();
+    m_sortedConstraints.resize(m_constraints.size());
+    for (int c = 0; c < m_constraints.size(); ++c) m_sortedConstraints[c] = m_constraints[c];
+    m_sortedConstraints.quickSort(btSortConstraintOnIslandPredicate2());
+    m_sortedMultiBodyConstraints.resize(m_multiBodyConstraints.size());
+    for (int c = 0; c < m_multiBodyConstraints.size(); ++c) m_sortedMultiBodyConstraints[c] = m_multiBodyConstraints[c];
+    m_sortedMultiBodyConstraints.quickSort(btSortMultiBodyConstraintOnIslandPredicate());
+    m_solverMultiBodyIslandCallback->setup(
+        &info, m_sortedConstraints.size() ? &m_sortedConstraints[0] : nullptr, m_sortedConstraints.size(),
+        m_sortedMultiBodyConstraints.size() ? &m_sortedMultiBodyConstraints[0] : nullptr,
+        m_sortedMultiBodyConstraints.size(), getDebugDrawer());
+    m_constraintSolver->prepareSolve(getNumCollisionObjects(), getDispatcher()->getNumManifolds());
+    for (int b = 0; b < m_multiBodies.size(); ++b) {
+      btMultiBody& body = *m_multiBodies[b];
+      if (asleep(body)) continue;
+      FERRY_CHECK(!body.isUsingRK4Integration());
+      // As Bullet does: the algorithm grows these again, zero-filling what it adds.
+      m_scratch_r.resize(body.getNumLinks() + 1);
+      m_scratch_v.resize(body.getNumLinks() + 1);
+      m_scratch_m.resize(body.getNumLinks() + 1);
+      body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(info.m_timeStep, m_scratch_r, m_scratch_v, m_scratch_m,
+                                                                /*isConstraintPass=*/false,
+                                                                getSolverInfo().m_jointFeedbackInWorldSpace,
+                                                                getSolverInfo().m_jointFeedbackInJointFrame);
+    }
+  }
+
+  // Bullet's integration, with one forward-kinematics pass per multibody for its colliders and its
+  // links' cached transforms.
+  void integrateTransforms(btScalar timeStep) override {
+    btDiscreteDynamicsWorld::integrateTransforms(timeStep);  // the rigid bodies
+    for (int b = 0; b < m_multiBodies.size(); ++b) {
+      btMultiBody& body = *m_multiBodies[b];
+      if (asleep(body)) {
+        body.clearVelocities();
+        continue;
+      }
+      FERRY_CHECK(!body.isPosUpdated());  // set only by Bullet's RK4 integration
+      body.addSplitV();
+      body.stepPositionsMultiDof(timeStep);
+      body.forwardKinematics(m_scratch_world_to_local, m_scratch_local_origin);
+      if (btMultiBodyLinkCollider* collider = body.getBaseCollider()) {
+        btTransform X_WB;
+        X_WB.setIdentity();
+        X_WB.setOrigin(body.getBasePos());
+        X_WB.setRotation(body.getWorldToBaseRot().inverse());
+        collider->setWorldTransform(X_WB);
+        collider->setInterpolationWorldTransform(X_WB);
+      }
+      for (int link = 0; link < body.getNumLinks(); ++link) {
+        if (btMultiBodyLinkCollider* collider = body.getLink(link).m_collider) {
+          collider->setWorldTransform(body.getLink(link).m_cachedWorldTransform);
+          collider->setInterpolationWorldTransform(body.getLink(link).m_cachedWorldTransform);
+        }
+      }
+      body.substractSplitV();
+    }
+  }
+
+ private:
+  // Bullet's test: a multibody sleeps when its base's or any link's collider does.
+  static bool asleep(const btMultiBody& body) {
+    if (body.getBaseCollider() && body.getBaseCollider()->getActivationState() == ISLAND_SLEEPING) return true;
+    for (int link = 0; link < body.getNumLinks(); ++link) {
+      const btMultiBodyLinkCollider* collider = body.getLink(link).m_collider;
+      if (collider && collider->getActivationState() == ISLAND_SLEEPING) return true;
+    }
+    return false;
   }
 };
 
