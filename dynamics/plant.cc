@@ -5,6 +5,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyInplaceSolverIslandCallback.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -145,8 +146,8 @@ struct AgentBody {
   Eigen::VectorXd effort_limit;  // per coordinate (N, N·m); +∞ where not saturated
   long saturated_steps = 0;
   // The held object is a link of the agent's multibody (see attach): `load_link`, the last Bullet
-  // link, fixed to the end-effector's; massless and without a collider while the agent is free, and
-  // absent (−1) until the agent first grasps (a link costs time in every step).
+  // link, fixed to the end-effector's, there (≥ 0) only while the agent holds (a link costs time in every
+  // step): attach and detach rebuild the multibody (World::rebuild_multibody).
   int load_link = -1;
   int held_object = -1;
   Pose X_EO = Pose::Identity();
@@ -175,9 +176,17 @@ btDefaultCollisionConstructionInfo small_pools() {
   return info;
 }
 
-// Bullet's multibody world predicts every link collider's pose at the end of the step before solving
-// (predictMultiBodyTransforms), for continuous collision detection and deformable bodies. Neither is
-// used here (discrete collision detection of rigid shapes): the rigid bodies' prediction is kept.
+// Bullet's multibody world, with the same arithmetic in fewer passes:
+// - It predicts every link collider's pose at the end of the step before solving
+//   (predictMultiBodyTransforms), for continuous collision detection and deformable bodies. Neither is
+//   used here (discrete collision detection of rigid shapes): the rigid bodies' prediction is kept.
+// - It poses every multibody's links twice per step from the same joint positions: after integrating
+//   (the colliders, for the next step's collision detection) and again before the articulated-body
+//   algorithm (btMultiBody::forwardKinematics: the links' cached world transforms, which the contact
+//   and constraint rows read). Here integrateTransforms poses them once, by forwardKinematics, and gives
+//   the colliders those transforms (Bullet's two passes compute them by the same formulas), so
+//   solveExternalForces skips its own pass. Every change of a joint state between steps ends with
+//   forwardKinematics as well (Plant::World::update_kinematics).
 class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
@@ -185,6 +194,80 @@ class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
  protected:
   void predictUnconstraintMotion(btScalar timeStep) override {
     btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);
+  }
+
+  // Bullet 3.24's solveExternalForces after its forward kinematics (gravity and the clearing of forces
+  // are elsewhere in this build: BT_USE_VIRTUAL_CLEARFORCES_AND_GRAVITY): the constraints sorted by
+  // island for the solver, then the articulated-body algorithm of every awake multibody.
+  void solveExternalForces(btContactSolverInfo& info) override {
+    clearMultiBodyConstraintForces();
+    m_sortedConstraints.resize(m_constraints.size());
+    for (int c = 0; c < m_constraints.size(); ++c) m_sortedConstraints[c] = m_constraints[c];
+    m_sortedConstraints.quickSort(btSortConstraintOnIslandPredicate2());
+    m_sortedMultiBodyConstraints.resize(m_multiBodyConstraints.size());
+    for (int c = 0; c < m_multiBodyConstraints.size(); ++c) m_sortedMultiBodyConstraints[c] = m_multiBodyConstraints[c];
+    m_sortedMultiBodyConstraints.quickSort(btSortMultiBodyConstraintOnIslandPredicate());
+    m_solverMultiBodyIslandCallback->setup(
+        &info, m_sortedConstraints.size() ? &m_sortedConstraints[0] : nullptr, m_sortedConstraints.size(),
+        m_sortedMultiBodyConstraints.size() ? &m_sortedMultiBodyConstraints[0] : nullptr,
+        m_sortedMultiBodyConstraints.size(), getDebugDrawer());
+    m_constraintSolver->prepareSolve(getNumCollisionObjects(), getDispatcher()->getNumManifolds());
+    for (int b = 0; b < m_multiBodies.size(); ++b) {
+      btMultiBody& body = *m_multiBodies[b];
+      if (asleep(body)) continue;
+      FERRY_CHECK(!body.isUsingRK4Integration());
+      // As Bullet does: the algorithm grows these again, zero-filling what it adds.
+      m_scratch_r.resize(body.getNumLinks() + 1);
+      m_scratch_v.resize(body.getNumLinks() + 1);
+      m_scratch_m.resize(body.getNumLinks() + 1);
+      body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(info.m_timeStep, m_scratch_r, m_scratch_v, m_scratch_m,
+                                                                /*isConstraintPass=*/false,
+                                                                getSolverInfo().m_jointFeedbackInWorldSpace,
+                                                                getSolverInfo().m_jointFeedbackInJointFrame);
+    }
+  }
+
+  // Bullet's integration, with one forward-kinematics pass per multibody for its colliders and its
+  // links' cached transforms.
+  void integrateTransforms(btScalar timeStep) override {
+    btDiscreteDynamicsWorld::integrateTransforms(timeStep);  // the rigid bodies
+    for (int b = 0; b < m_multiBodies.size(); ++b) {
+      btMultiBody& body = *m_multiBodies[b];
+      if (asleep(body)) {
+        body.clearVelocities();
+        continue;
+      }
+      FERRY_CHECK(!body.isPosUpdated());  // set only by Bullet's RK4 integration
+      body.addSplitV();
+      body.stepPositionsMultiDof(timeStep);
+      body.forwardKinematics(m_scratch_world_to_local, m_scratch_local_origin);
+      if (btMultiBodyLinkCollider* collider = body.getBaseCollider()) {
+        btTransform X_WB;
+        X_WB.setIdentity();
+        X_WB.setOrigin(body.getBasePos());
+        X_WB.setRotation(body.getWorldToBaseRot().inverse());
+        collider->setWorldTransform(X_WB);
+        collider->setInterpolationWorldTransform(X_WB);
+      }
+      for (int link = 0; link < body.getNumLinks(); ++link) {
+        if (btMultiBodyLinkCollider* collider = body.getLink(link).m_collider) {
+          collider->setWorldTransform(body.getLink(link).m_cachedWorldTransform);
+          collider->setInterpolationWorldTransform(body.getLink(link).m_cachedWorldTransform);
+        }
+      }
+      body.substractSplitV();
+    }
+  }
+
+ private:
+  // Bullet's test: a multibody sleeps when its base's or any link's collider does.
+  static bool asleep(const btMultiBody& body) {
+    if (body.getBaseCollider() && body.getBaseCollider()->getActivationState() == ISLAND_SLEEPING) return true;
+    for (int link = 0; link < body.getNumLinks(); ++link) {
+      const btMultiBodyLinkCollider* collider = body.getLink(link).m_collider;
+      if (collider && collider->getActivationState() == ISLAND_SLEEPING) return true;
+    }
+    return false;
   }
 };
 
@@ -207,11 +290,75 @@ struct BoxOnGroundCollision {
   }
 };
 
+// Skips the narrow phase of a box far above the ground plane, exactly where Bullet's would find
+// nothing. The plane's bounding box is infinite, so every object–ground pair stays in the broadphase,
+// and Bullet's box–plane algorithm (BoxOnGroundCollision) makes four support-point queries per box in
+// every step of a held or falling box: the first, and three perturbed ones because its manifold has
+// fewer than three points. Each query picks a corner of the box and adds a contact point only if that
+// corner's height above the plane is below the manifold's contact-breaking threshold. So when the pair's
+// manifolds are all empty and the lowest corner of every box is above that threshold by more than the
+// round-off of Bullet's computation of the height, Bullet's narrow phase would add no point and change
+// no state: skipping it leaves the simulation the same bit for bit (docs/dynamics.md, "Bullet's share
+// of a step").
+class ObjectGroundDispatcher : public btCollisionDispatcher {
+ public:
+  explicit ObjectGroundDispatcher(btCollisionConfiguration* configuration) : btCollisionDispatcher(configuration) {
+    setNearCallback(&near_callback);
+  }
+
+ private:
+  static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
+    if (static_cast<ObjectGroundDispatcher&>(dispatcher).box_clear_of_ground(pair)) return;
+    defaultNearCallback(pair, dispatcher, info);
+  }
+
+  bool box_clear_of_ground(const btBroadphasePair& pair) {
+    // Without an algorithm the pair is new: Bullet's first query creates it and its manifolds.
+    if (!pair.m_algorithm) return false;
+    const auto* ground = static_cast<const btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+    const auto* object = static_cast<const btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+    if (body_of(ground).kind != BodyRef::Kind::kGround) std::swap(ground, object);
+    if (body_of(ground).kind != BodyRef::Kind::kGround || body_of(object).kind != BodyRef::Kind::kObject) return false;
+    if (ground->getCollisionShape()->getShapeType() != STATIC_PLANE_PROXYTYPE ||
+        object->getCollisionShape()->getShapeType() != COMPOUND_SHAPE_PROXYTYPE) {
+      return false;
+    }
+    const auto& plane = static_cast<const btStaticPlaneShape&>(*ground->getCollisionShape());
+    const auto& compound = static_cast<const btCompoundShape&>(*object->getCollisionShape());
+    manifolds_.resize(0);
+    pair.m_algorithm->getAllContactManifolds(manifolds_);
+    if (manifolds_.size() != compound.getNumChildShapes()) return false;  // a box's algorithm is still to come
+    btScalar threshold = 0;
+    for (int m = 0; m < manifolds_.size(); ++m) {
+      if (manifolds_[m]->getNumContacts() > 0) return false;  // Bullet would refresh (or drop) its points
+      threshold = std::max(threshold, manifolds_[m]->getContactBreakingThreshold());
+    }
+    const btTransform X_PO = ground->getWorldTransform().inverseTimes(object->getWorldTransform());
+    const btVector3& n = plane.getPlaneNormal();
+    const btScalar d = plane.getPlaneConstant();
+    for (int c = 0; c < compound.getNumChildShapes(); ++c) {
+      const btCollisionShape* child = compound.getChildShape(c);
+      if (child->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
+      const btVector3 h = static_cast<const btBoxShape*>(child)->getHalfExtentsWithMargin();  // as Bullet's corners
+      const btTransform X_PB = X_PO * compound.getChildTransform(c);
+      // The lowest corner's height above the plane: n·p − d − Σ_k |n·R e_k| h_k (p, R: the box in the plane's frame).
+      const btVector3 n_B = X_PB.getBasis().transpose() * n;
+      const btScalar lowest = n.dot(X_PB.getOrigin()) - d - n_B.absolute().dot(h);
+      // Bullet's height of a corner differs from this one by a few ulps of these magnitudes.
+      const btScalar round_off = 1e-9 * (1 + X_PB.getOrigin().norm() + h.norm() + std::abs(d));
+      if (!(lowest > threshold + round_off)) return false;
+    }
+    return true;
+  }
+
+  btManifoldArray manifolds_;  // scratch, reused every step
+};
+
 }  // namespace
 
 struct Plant::World {
   btDefaultCollisionConfiguration configuration{small_pools()};
-  btCollisionDispatcher dispatcher{&configuration};
+  ObjectGroundDispatcher dispatcher{&configuration};
   BoxOnGroundCollision box_on_ground{dispatcher};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
@@ -290,7 +437,7 @@ struct Plant::World {
 
   void add_agent(int index, const geometry::KinematicChain& chain);
   void build_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link);
-  void add_load_link(AgentBody& agent, const geometry::KinematicChain& chain);
+  void rebuild_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link);
   void add_ellipsoids(btCompoundShape& compound, const geometry::Link& link, const Pose& X_LB);
   void add_object(int index, const geometry::KinematicChain& chain, const Pose& X_WO);
 
@@ -533,10 +680,12 @@ void Plant::World::build_multibody(AgentBody& agent, const geometry::KinematicCh
   mb.setHasSelfCollision(false);
 }
 
-// The first grasp of an agent rebuilds its multibody with a load link, in the same state: the new
-// link is massless until set_load, so the dynamics are unchanged.
-void Plant::World::add_load_link(AgentBody& agent, const geometry::KinematicChain& chain) {
-  if (agent.load_link >= 0) return;
+// An agent's multibody has its load link only while it holds an object (a massless link would cost
+// every step's articulated-body algorithm, integration and kinematics a link): attach rebuilds it with
+// the link, detach without, in the same joint state. The new link is massless until set_load, and a
+// massless fixed link adds exact zeros to Bullet's sums, so neither rebuild changes the dynamics
+// (PlantTest.GraspRebuildsKeepTheStateAndChangeNothing).
+void Plant::World::rebuild_multibody(AgentBody& agent, const geometry::KinematicChain& chain, bool with_load_link) {
   std::vector<double> q, qd;
   for (int link : agent.bullet_link_of_q) {
     q.push_back(agent.multibody->getJointPos(link));
@@ -544,7 +693,7 @@ void Plant::World::add_load_link(AgentBody& agent, const geometry::KinematicChai
   }
   world.removeMultiBody(agent.multibody.get());
   const std::unique_ptr<btMultiBody> old = std::move(agent.multibody);  // the colliders' until re-pointed
-  build_multibody(agent, chain, /*with_load_link=*/true);
+  build_multibody(agent, chain, with_load_link);
   btMultiBody& mb = *agent.multibody;
   for (size_t k = 0; k < q.size(); ++k) {
     mb.setJointPos(agent.bullet_link_of_q[k], q[k]);
@@ -885,7 +1034,7 @@ void Plant::attach(int agent, int object) {
   // the object takes the end-effector's velocity (the grasp controller attaches at rest).
   w.end_rest(o);  // detach puts it back as a free body
   w.world.removeRigidBody(o.body.get());
-  w.add_load_link(a, chain);
+  w.rebuild_multibody(a, chain, /*with_load_link=*/true);
   w.set_load(a, ee_bullet, &o, X_WBe.inverse() * X_WBo);
   a.load_collider = std::make_unique<btMultiBodyLinkCollider>(a.multibody.get(), a.load_link);
   a.load_collider->setCollisionShape(o.body->getCollisionShape());
@@ -915,7 +1064,7 @@ void Plant::detach(int agent) {
   w.world.removeCollisionObject(a.load_collider.get());
   a.multibody->getLink(a.load_link).m_collider = nullptr;
   a.load_collider.reset();
-  w.set_load(a, a.bullet_link_of_link[chain.end_effector_link()], nullptr, Pose::Identity());
+  w.rebuild_multibody(a, chain, /*with_load_link=*/false);
   o.body->setCenterOfMassTransform(to_bt(X_WB));
   o.body->setLinearVelocity(to_bt(Vec3(twist.head<3>())));
   o.body->setAngularVelocity(to_bt(Vec3(twist.tail<3>())));
@@ -951,7 +1100,7 @@ std::vector<Contact> Plant::contacts() const {
     return "";
   };
   std::vector<Contact> found;
-  btCollisionDispatcher& dispatcher = const_cast<btCollisionDispatcher&>(w.dispatcher);
+  btCollisionDispatcher& dispatcher = const_cast<ObjectGroundDispatcher&>(w.dispatcher);
   for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
     const BodyRef body0 = body_of(manifold->getBody0());

@@ -203,6 +203,28 @@ TEST(PlantTest, DetachedObjectFallsAndRestsOnTheGround) {
   EXPECT_LT((X_WO.translation().head<2>() - scenario.initial_object_pose(kO1).translation().head<2>()).norm(), 0.12);
 }
 
+// While a held box is far above the ground the plant skips its narrow phase against the ground plane
+// (it would find nothing there); when the arm drops it back, the ground must still stop it.
+TEST(PlantTest, HeldBoxDroppedByTheArmIsStoppedByTheGround) {
+  const scenario::Scenario scenario = sec5();
+  Plant plant(scenario);
+  plant.set_agent_state(kA1, with_theta(plant.q(kA1), 0.2), Eigen::VectorXd::Zero(3));
+  ASSERT_GT(plant.object_pose(kO1).translation().z(), 0.15);  // 0.1 m clear of the ground
+  double lowest = plant.object_pose(kO1).translation().z();
+  for (long s = 0; s < std::lround(1.0 / plant.dt()); ++s) {
+    for (int i : {kA2, kA3}) plant.set_torques(i, plant.gravity_compensation(i));
+    plant.set_torques(kA1, Eigen::VectorXd::Zero(3));  // the arm falls with the box
+    plant.step();
+    lowest = std::min(lowest, plant.object_pose(kO1).translation().z());
+  }
+  const double z = plant.object_pose(kO1).translation().z();
+  std::cout << "[ measured ] held cube dropped from 0.1 m: lowest centre z = " << lowest << " m, after 1 s " << z << " m\n";
+  // The 0.1 m cube rests with its centre at 0.05 m; velocity-level contacts leave the overshoot of the
+  // impact step (about a millimetre at ~1.4 m/s). Without the ground it would fall through.
+  EXPECT_GT(lowest, 0.05 - 5e-3);
+  EXPECT_LT(z, 0.05 + 5e-3);
+}
+
 TEST(PlantTest, ContactsReportPenetratingAgentsByName) {
   const scenario::Scenario scenario = sec5();
   Plant plant(scenario);
@@ -253,7 +275,7 @@ TEST(PlantTest, ContactsNameTheLinkInsideARigidGroup) {
 // An agent gets its load link at its first grasp: its multibody is rebuilt mid-motion. The rebuild
 // must keep the state exactly, and the massless load link left after a release must not change the
 // agent's dynamics.
-TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing) {
+TEST(PlantTest, GraspRebuildsKeepTheStateAndChangeNothing) {
   const scenario::Scenario scenario = sec5();
   Plant reference(scenario), rebuilt(scenario);
   Pose far = Pose::Identity();
@@ -273,10 +295,12 @@ TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing
   }
   const Eigen::VectorXd q = rebuilt.q(kA2), qd = rebuilt.qd(kA2);
   ASSERT_GT(qd.norm(), 0.1);  // moving
-  rebuilt.attach(kA2, kO1);  // a2's first grasp: rebuilt with a load link
+  rebuilt.attach(kA2, kO1);  // a2's grasp: rebuilt with a load link (o1's)
   EXPECT_EQ(rebuilt.q(kA2), q);  // exactly
   EXPECT_EQ(rebuilt.qd(kA2), qd);
-  rebuilt.detach(kA2);  // the load link stays, massless
+  rebuilt.detach(kA2);  // rebuilt without it
+  EXPECT_EQ(rebuilt.q(kA2), q);
+  EXPECT_EQ(rebuilt.qd(kA2), qd);
   double worst = 0;
   for (int s = 0; s < 1000; ++s) {
     drive(reference);
@@ -284,10 +308,10 @@ TEST(PlantTest, FirstGraspRebuildKeepsTheStateAndAMasslessLoadLinkChangesNothing
     worst = std::max(worst, (rebuilt.q(kA2) - reference.q(kA2)).cwiseAbs().maxCoeff());
     worst = std::max(worst, (rebuilt.qd(kA2) - reference.qd(kA2)).cwiseAbs().maxCoeff());
   }
-  std::cout << "[ measured ] a2 with vs without a massless load link, 1 s: max |Δq|, |Δq̇| = " << worst << "\n";
-  // A zero-mass fixed link adds exact zeros to Bullet's articulated-body sums (measured 0); the bound
-  // 1e-12 would still allow round-off from a different summation order.
-  EXPECT_LT(worst, 1e-12);
+  std::cout << "[ measured ] a2 after a grasp and release vs never grasping, 1 s: max |Δq|, |Δq̇| = " << worst << "\n";
+  // Exactly the same dynamics (the rebuilds keep the state bit for bit, and the link that was added
+  // massless is gone again).
+  EXPECT_EQ(worst, 0.0);
 }
 
 // A general serial chain (tests/dynamics/data/skew_arm.urdf: rotated joint and inertial frames,
