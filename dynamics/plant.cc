@@ -187,6 +187,9 @@ btDefaultCollisionConstructionInfo small_pools() {
 //   the colliders those transforms (Bullet's two passes compute them by the same formulas), so
 //   solveExternalForces skips its own pass. Every change of a joint state between steps ends with
 //   forwardKinematics as well (Plant::World::update_kinematics).
+static_assert(BT_BULLET_VERSION == 324,
+              "DiscreteMultiBodyWorld redoes Bullet 3.24's btMultiBodyDynamicsWorld::solveExternalForces and "
+              "integrateTransforms without their repeated pass: compare them with this Bullet's before building");
 class DiscreteMultiBodyWorld : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
