@@ -113,9 +113,12 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   }
   posed.jacobians.resize(posed.bodies.size());
   posed.have_jacobian.assign(posed.bodies.size(), false);
+  // Any ball containing every body culls exactly (FactorSum::far_apart), so its centre is the bodies'
+  // mean formed with one reciprocal, not a division per body.
   posed.bound_center.setZero();
   posed.bound_radius = 0.0;
-  for (const PosedBody& body : posed.bodies) posed.bound_center += body.center / static_cast<double>(posed.bodies.size());
+  for (const PosedBody& body : posed.bodies) posed.bound_center += body.center;
+  posed.bound_center *= 1.0 / static_cast<double>(posed.bodies.size());
   for (const PosedBody& body : posed.bodies) {
     posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius);
   }
@@ -141,6 +144,13 @@ bool finite_limit(double limit) { return std::abs(limit) < 1e299; }
 // Margin (in units of r_0) beyond the cutoff by which a conservative bound must clear it for what it
 // bounds to be skipped as factors of exactly 1 (FactorSum::far_apart, FactorSum::add_boundary).
 constexpr double kCullMargin = 1e-9;
+
+// True when the balls B(c_1, ρ_1) and B(c_2, ρ_2) are farther apart than `reach` (in m): compared
+// squared, without a square root (this runs for every pair of bodies, movers and regions, every step).
+bool beyond_reach(const Vec3& c_1, double rho_1, const Vec3& c_2, double rho_2, double reach) {
+  const double distance = rho_1 + rho_2 + reach;
+  return (c_2 - c_1).squaredNorm() >= distance * distance;
+}
 
 // Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (docs/math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
@@ -169,8 +179,9 @@ class FactorSum {
     if (!record(psi.value, pair.separation, {kind, a, i, b, j}) || psi.derivative == 0.0) return;
     const double weight = psi.derivative / (psi.value * r0_);
     const bool external = kind != FactorId::Kind::kSelfPair;
-    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A, external);
-    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B, external);
+    const bool turns = !(A.sphere && B.sphere);  // a sphere pair's s does not depend on the rotations
+    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A, turns, external);
+    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B, turns, external);
   }
 
   // Pair term of body i of moving agent a and a fixed body (a static obstacle or a region ball).
@@ -180,7 +191,8 @@ class FactorSum {
     if (!evaluate_pair(A, B, pair)) return;
     const Saturated psi = saturate(pair.separation / r0_, cutoff_);
     if (!record(psi.value, pair.separation, {kind, a, i, index, -1}) || psi.derivative == 0.0) return;
-    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A, true);
+    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A,
+               !(A.sphere && B.sphere), true);
   }
 
   // The paper's workspace term δ = (r_0 − a_max)² − |c − p_0|², normalized and divided by 2(1 − â) so
@@ -239,28 +251,36 @@ class FactorSum {
   // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact. Compared
   // squared (no square root: this runs for every pair of movers and every region, every step).
   bool far_apart(int a, const Vec3& c, double rho) const {
-    const PosedAgent& A = posed_[a];
-    const double reach = A.bound_radius + rho + (cutoff_ + kCullMargin) * r0_;
-    return (c - A.bound_center).squaredNorm() >= reach * reach;
+    return beyond_reach(posed_[a].bound_center, posed_[a].bound_radius, c, rho, (cutoff_ + kCullMargin) * r0_);
+  }
+  // The same for body i of agent a alone: no body inside B(c, ρ) is within the cutoff of it.
+  bool body_far_apart(int a, int i, const Vec3& c, double rho) const {
+    const PosedBody& A = posed_[a].bodies[i];
+    return beyond_reach(A.center, A.radius, c, rho, (cutoff_ + kCullMargin) * r0_);
   }
 
  private:
   // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
   // bounding spheres are farther apart than the cutoff has a factor of exactly 1: returns false.
+  // The squared test with the culling margin first: it rejects only pairs the exact test rejects, and
+  // most pairs without a square root.
   bool evaluate_pair(const PosedBody& A, const PosedBody& B, PointWorldPair& pair) const {
+    if (beyond_reach(A.center, A.radius, B.center, B.radius, (cutoff_ + kCullMargin) * r0_)) return false;
     const double bound = (B.center - A.center).norm() - A.radius - B.radius;
     if (bound >= cutoff_ * r0_) return false;
-    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius, B.center, B.radius)
+    pair = (A.sphere && B.sphere) ? point_world_spheres_separation(A.center, A.radius, B.center, B.radius)
                                   : point_world_pair(A.ellipsoid(), B.ellipsoid());
     return true;
   }
 
-  // `external`: a factor between agent a and something outside itself (see record).
-  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw, bool external) {
+  // `external`: a factor between agent a and something outside itself (see record). `turns`: ∂s/∂ω
+  // may be nonzero; for a sphere pair it is exactly zero, and adding J_ωᵀ·0 would leave the sums as
+  // they are (a gradient that starts at +0 never becomes −0), so it is skipped.
+  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw, bool turns, bool external) {
     const Jacobian& J = posed_[a].jacobian(i);
     Eigen::VectorXd& dq = scratch(a);  // Jᵀ [∂s/∂c; ∂s/∂ω], without a heap temporary per factor
     dq.noalias() = J.topRows<3>().transpose() * ds_dc;
-    dq.noalias() += J.bottomRows<3>().transpose() * ds_dw;
+    if (turns) dq.noalias() += J.bottomRows<3>().transpose() * ds_dw;
     value_.gradient_log_beta[a] += weight * dq;
     if (external) value_.gradient_log_beta_external[a] += weight * dq;
   }
@@ -420,6 +440,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     }
     for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
       for (int b : near_movers) {
+        if (factors.body_far_apart(a, i, posed[b].bound_center, posed[b].bound_radius)) continue;
         for (int j = 0; j < static_cast<int>(posed[b].bodies.size()); ++j) {
           if (grasp_fixes_pair(agent, i, scene.agents[b], j)) continue;  // a cooperative group's rigid grasp
           factors.add_moving_pair(a, i, b, j, FactorId::Kind::kMovingPair);

@@ -48,15 +48,21 @@ PointWorldPair coincident(const Vec3& c_A, const Vec3& c_B) {
 
 }  // namespace
 
-PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B) {
+PointWorldPair point_world_spheres_separation(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B) {
   const Vec3 r = c_B - c_A;
   if (r.isZero(0.0)) return coincident(c_A, c_B);
   // Closed form (docs/math.md §2.3c): G = ((1−λ)ρ_A² + λρ_B²) I, maximised at λ* = ρ_A/(ρ_A+ρ_B), where
   // F = |r|²/(ρ_A+ρ_B)²; a sphere's rotation changes nothing.
   const double rho = rho_A + rho_B;
-  const double lambda = rho_A / rho;
-  PointWorldPair pair =
-      from_contact_function(c_A, c_B, r.squaredNorm() / (rho * rho), 2.0 * r / (rho * rho), Vec3::Zero(), Vec3::Zero());
+  return from_contact_function(c_A, c_B, r.squaredNorm() / (rho * rho), 2.0 * r / (rho * rho), Vec3::Zero(),
+                               Vec3::Zero());
+}
+
+PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B) {
+  PointWorldPair pair = point_world_spheres_separation(c_A, rho_A, c_B, rho_B);
+  const Vec3 r = c_B - c_A;
+  if (r.isZero(0.0)) return pair;  // coincident: the points are the centres
+  const double lambda = rho_A / (rho_A + rho_B);
   const Vec3 w = r / ((1.0 - lambda) * rho_A * rho_A + lambda * rho_B * rho_B);
   set_points(pair, c_A, rho_A * rho_A * w, c_B, rho_B * rho_B * w, lambda);
   return pair;
@@ -77,10 +83,5 @@ PointWorldPair point_world_pair(const Ellipsoid& A, const Ellipsoid& B) {
   return pair;
 }
 
-Saturated saturate(double u, double cutoff) {
-  if (u >= cutoff) return {1.0, 0.0};
-  const double one_minus = 1.0 - u / cutoff;
-  return {1.0 - one_minus * one_minus * one_minus, 3.0 * one_minus * one_minus / cutoff};
-}
 
 }  // namespace ferry::navfn

@@ -38,6 +38,9 @@ PointWorldPair point_world_pair(const Ellipsoid& A, const Ellipsoid& B);
 /// The same for two balls B(c_A, ρ_A), B(c_B, ρ_B) given by centre and radius (m), without building
 /// Ellipsoid objects.
 PointWorldPair point_world_spheres(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B);
+/// The same without the points h_A, h_B (zero, or the centres when they coincide): the separation and
+/// its derivatives, all that (5) needs (the navigation function's per-step pair terms).
+PointWorldPair point_world_spheres_separation(const Vec3& c_A, double rho_A, const Vec3& c_B, double rho_B);
 
 /// The smooth saturation ψ that turns a normalized separation u = s / r_0 into an obstacle factor of
 /// eq. (5): ψ(u) = 1 − (1 − u/u_c)³ for 0 ≤ u < u_c, 1 for u ≥ u_c, and the same cubic (negative) below 0.
@@ -48,6 +51,10 @@ struct Saturated {
   double value = 1.0;       ///< ψ(u)
   double derivative = 0.0;  ///< ψ'(u)
 };
-Saturated saturate(double u, double cutoff);
+inline Saturated saturate(double u, double cutoff) {  // inline: it runs for every factor of every step
+  if (u >= cutoff) return {1.0, 0.0};
+  const double one_minus = 1.0 - u / cutoff;
+  return {1.0 - one_minus * one_minus * one_minus, 3.0 * one_minus * one_minus / cutoff};
+}
 
 }  // namespace ferry::navfn
