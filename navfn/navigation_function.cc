@@ -33,27 +33,32 @@ struct PosedBody {
   int label = -1;  // index into the owner's label list
   const Pose* X_WF = nullptr;              // the frame the body is given in (null: the world, axes aligned)
   const geometry::Mat3* R_F = nullptr;     // the body's principal axes in that frame
+  const Ellipsoid* source = nullptr;       // the scene's ellipsoid the shape was copied from (pose_body)
   geometry::Mat3 rotation() const { return X_WF ? geometry::Mat3(X_WF->linear() * *R_F) : *R_F; }
   Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation(), semi_axes); }
 };
 
 // Poses e_F (given in frame F) into `body`, in place: a per-step loop, where building a PosedBody and
-// copying it into the vector was a measurable part of posing an agent.
+// copying it into the vector was a measurable part of posing an agent. The shape (semi-axes, radius,
+// sphere or not) is copied only when the body was last posed from another ellipsoid: a scene's bodies
+// do not change during its evaluator's life (NavigationEvaluator).
 void pose_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label, PosedBody& body) {
   body.center = X_WF * e_F.center();
-  body.semi_axes = e_F.semi_axes();
-  body.radius = e_F.max_semi_axis();
-  body.sphere = e_F.is_sphere();
   body.link = link;
   body.label = label;
   body.X_WF = &X_WF;
+  if (body.source == &e_F) return;
+  body.source = &e_F;
+  body.semi_axes = e_F.semi_axes();
+  body.radius = e_F.max_semi_axis();
+  body.sphere = e_F.is_sphere();
   body.R_F = &e_F.rotation();
 }
 
 // A ball of the scene as a posed body (its rotation, the identity, is never needed for a sphere pair).
 PosedBody ball_body(const geometry::Ball& ball) {
   static const geometry::Mat3 kAxes = geometry::Mat3::Identity();
-  return {ball.center, Vec3::Constant(ball.radius), ball.radius, true, -1, -1, nullptr, &kAxes};
+  return {ball.center, Vec3::Constant(ball.radius), ball.radius, true, -1, -1, nullptr, &kAxes, nullptr};
 }
 
 struct PosedAgent {

@@ -137,7 +137,8 @@ struct NavigationValue {
 NavigationValue evaluate_navigation(const NavigationScene& scene, const std::vector<Eigen::VectorXd>& q);
 
 /// The same evaluation, repeated (once per simulation step) without reallocating its working memory.
-/// Keeps a reference to the scene, which may change between evaluations (e.g. its gamma_scale).
+/// Keeps a reference to the scene, whose options and goals may change between evaluations (e.g. its
+/// gamma_scale, a goal metric) but not its bodies: the ellipsoids' shapes are read at the first one.
 class NavigationEvaluator {
  public:
   explicit NavigationEvaluator(const NavigationScene& scene);
