@@ -248,6 +248,20 @@ class FactorSum {
     }
   }
 
+  // True when every body of agent a is so far inside the workspace that add_boundary's first test
+  // finds its factor exactly 1. With d = |c − p_0| and g = r_0 − d − ρ the gap of the agent's bounding
+  // ball B(c, ρ) to the boundary, a body of radius r_i ≤ ρ in it has (r_0 − r_i)² − |c_i − p_0|² ≥
+  // g (r_0 + d − ρ), so g (r_0 + d − ρ) ≥ 2(u_c + 2·margin) r_0² suffices (the doubled margin keeps
+  // add_boundary's round-off on the passing side). One square root per agent instead of a test per body.
+  bool clear_of_boundary(int a) const {
+    const PosedAgent& A = posed_[a];
+    const double d = (A.bound_center - scene_.workspace.center).norm();
+    const double gap = r0_ - d - A.bound_radius;
+    return gap > 0 && gap * (r0_ + d - A.bound_radius) >= 2.0 * (cutoff_ + 2.0 * kCullMargin) * r0_ * r0_;
+  }
+  // A boundary factor that clear_of_boundary showed to be exactly 1: counted, as add_boundary counts it.
+  void add_clear_boundary() { ++value_.num_factors; }
+
   const FactorId& min_factor() const { return min_id_; }
 
   // True when no body of agent a can be within the cutoff of the ball B(c, ρ) (another agent's bound or
@@ -443,6 +457,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
         near_regions.push_back(region);
       }
     }
+    const bool clear_of_boundary = factors.clear_of_boundary(a);
     for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
       for (int b : near_movers) {
         if (factors.body_far_apart(a, i, posed[b].bound_center, posed[b].bound_radius)) continue;
@@ -455,7 +470,11 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
       for (int region : near_regions) {
         factors.add_fixed_pair(a, i, region_bodies[region], FactorId::Kind::kRegion, region);
       }
-      factors.add_boundary(a, i);
+      if (clear_of_boundary) {
+        factors.add_clear_boundary();
+      } else {
+        factors.add_boundary(a, i);
+      }
     }
     for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
     factors.add_joint_limits(a);
