@@ -67,6 +67,7 @@ struct PosedAgent {
   std::vector<Pose> X_WL;
   std::vector<PosedBody> bodies;
   std::vector<Jacobian> jacobians;  // per body, computed on first use
+  std::vector<const geometry::Joint*> joint_of_q;  // per coordinate, looked up at the first pose
   std::vector<bool> have_jacobian;
   Pose X_WO = Pose::Identity();  // the carried object's frame (its bodies point to it)
   Vec3 tracked = Vec3::Zero();
@@ -98,6 +99,12 @@ std::vector<std::string> body_labels(const MovingAgent& agent) {
 // Poses the agent's bodies at q into `posed`, reusing its memory.
 void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& posed) {
   const geometry::KinematicChain& chain = *agent.chain;
+  // The chain does not change during the evaluator's life: its joints are looked up once, not three
+  // times per coordinate and step (the goal term and both joint limits).
+  if (posed.agent != &agent || static_cast<int>(posed.joint_of_q.size()) != chain.num_positions()) {
+    posed.joint_of_q.clear();
+    for (int j = 0; j < chain.num_positions(); ++j) posed.joint_of_q.push_back(&chain.joint_of_position(j));
+  }
   posed.agent = &agent;
   posed.q = &q;
   chain.link_poses(q, Pose::Identity(), posed.X_WL);
@@ -138,9 +145,9 @@ struct FactorId {
   int other = -1, other_body = -1;
 };
 
-// Length scale Λ of coordinate `index`: r_0 for a prismatic joint, 1 rad for a revolute one.
-double coordinate_scale(const geometry::KinematicChain& chain, int index, double r0) {
-  return chain.joint_of_position(index).type == geometry::JointType::kPrismatic ? r0 : 1.0;
+// Length scale Λ of a coordinate moved by `joint`: r_0 for a prismatic joint, 1 rad for a revolute one.
+double coordinate_scale(const geometry::Joint& joint, double r0) {
+  return joint.type == geometry::JointType::kPrismatic ? r0 : 1.0;
 }
 
 // A URDF limit is finite when given (geometry::Joint stores ±1e300 otherwise).
@@ -234,8 +241,8 @@ class FactorSum {
     const geometry::KinematicChain& chain = *scene_.agents[a].chain;
     const Eigen::VectorXd& q = *posed_[a].q;
     for (int j = 0; j < chain.num_positions(); ++j) {
-      const geometry::Joint& joint = chain.joint_of_position(j);
-      const double scale = coordinate_scale(chain, j, r0_);
+      const geometry::Joint& joint = *posed_[a].joint_of_q[j];
+      const double scale = coordinate_scale(joint, r0_);
       for (const int side : {0, 1}) {
         const double limit = side == 0 ? joint.lower : joint.upper;
         if (!finite_limit(limit)) continue;
@@ -500,7 +507,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     grad /= r0 * r0;
     gamma += (agent.goal_metric ? error.dot(metric_error) : error.squaredNorm()) / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
-      const double scale = coordinate_scale(*agent.chain, j, r0);
+      const double scale = coordinate_scale(*posed[a].joint_of_q[j], r0);
       const double dq = (q[a][j] - agent.q_goal[j]) / scale;
       gamma += scene.options.joint_goal_weight * dq * dq;
       grad[j] += 2.0 * scene.options.joint_goal_weight * dq / scale;
