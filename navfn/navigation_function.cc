@@ -33,27 +33,32 @@ struct PosedBody {
   int label = -1;  // index into the owner's label list
   const Pose* X_WF = nullptr;              // the frame the body is given in (null: the world, axes aligned)
   const geometry::Mat3* R_F = nullptr;     // the body's principal axes in that frame
+  const Ellipsoid* source = nullptr;       // the scene's ellipsoid the shape was copied from (pose_body)
   geometry::Mat3 rotation() const { return X_WF ? geometry::Mat3(X_WF->linear() * *R_F) : *R_F; }
   Ellipsoid ellipsoid() const { return Ellipsoid(center, rotation(), semi_axes); }
 };
 
 // Poses e_F (given in frame F) into `body`, in place: a per-step loop, where building a PosedBody and
-// copying it into the vector was a measurable part of posing an agent.
+// copying it into the vector was a measurable part of posing an agent. The shape (semi-axes, radius,
+// sphere or not) is copied only when the body was last posed from another ellipsoid: a scene's bodies
+// do not change during its evaluator's life (NavigationEvaluator).
 void pose_body(const Ellipsoid& e_F, const Pose& X_WF, int link, int label, PosedBody& body) {
   body.center = X_WF * e_F.center();
-  body.semi_axes = e_F.semi_axes();
-  body.radius = e_F.max_semi_axis();
-  body.sphere = e_F.is_sphere();
   body.link = link;
   body.label = label;
   body.X_WF = &X_WF;
+  if (body.source == &e_F) return;
+  body.source = &e_F;
+  body.semi_axes = e_F.semi_axes();
+  body.radius = e_F.max_semi_axis();
+  body.sphere = e_F.is_sphere();
   body.R_F = &e_F.rotation();
 }
 
 // A ball of the scene as a posed body (its rotation, the identity, is never needed for a sphere pair).
 PosedBody ball_body(const geometry::Ball& ball) {
   static const geometry::Mat3 kAxes = geometry::Mat3::Identity();
-  return {ball.center, Vec3::Constant(ball.radius), ball.radius, true, -1, -1, nullptr, &kAxes};
+  return {ball.center, Vec3::Constant(ball.radius), ball.radius, true, -1, -1, nullptr, &kAxes, nullptr};
 }
 
 struct PosedAgent {
@@ -62,6 +67,7 @@ struct PosedAgent {
   std::vector<Pose> X_WL;
   std::vector<PosedBody> bodies;
   std::vector<Jacobian> jacobians;  // per body, computed on first use
+  std::vector<const geometry::Joint*> joint_of_q;  // per coordinate, looked up at the first pose
   std::vector<bool> have_jacobian;
   Pose X_WO = Pose::Identity();  // the carried object's frame (its bodies point to it)
   Vec3 tracked = Vec3::Zero();
@@ -93,6 +99,12 @@ std::vector<std::string> body_labels(const MovingAgent& agent) {
 // Poses the agent's bodies at q into `posed`, reusing its memory.
 void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& posed) {
   const geometry::KinematicChain& chain = *agent.chain;
+  // The chain does not change during the evaluator's life: its joints are looked up once, not three
+  // times per coordinate and step (the goal term and both joint limits).
+  if (posed.agent != &agent || static_cast<int>(posed.joint_of_q.size()) != chain.num_positions()) {
+    posed.joint_of_q.clear();
+    for (int j = 0; j < chain.num_positions(); ++j) posed.joint_of_q.push_back(&chain.joint_of_position(j));
+  }
   posed.agent = &agent;
   posed.q = &q;
   chain.link_poses(q, Pose::Identity(), posed.X_WL);
@@ -113,9 +125,12 @@ void pose_agent(const MovingAgent& agent, const Eigen::VectorXd& q, PosedAgent& 
   }
   posed.jacobians.resize(posed.bodies.size());
   posed.have_jacobian.assign(posed.bodies.size(), false);
+  // Any ball containing every body culls exactly (FactorSum::far_apart), so its centre is the bodies'
+  // mean formed with one reciprocal, not a division per body.
   posed.bound_center.setZero();
   posed.bound_radius = 0.0;
-  for (const PosedBody& body : posed.bodies) posed.bound_center += body.center / static_cast<double>(posed.bodies.size());
+  for (const PosedBody& body : posed.bodies) posed.bound_center += body.center;
+  posed.bound_center *= 1.0 / static_cast<double>(posed.bodies.size());
   for (const PosedBody& body : posed.bodies) {
     posed.bound_radius = std::max(posed.bound_radius, (body.center - posed.bound_center).norm() + body.radius);
   }
@@ -130,9 +145,9 @@ struct FactorId {
   int other = -1, other_body = -1;
 };
 
-// Length scale Λ of coordinate `index`: r_0 for a prismatic joint, 1 rad for a revolute one.
-double coordinate_scale(const geometry::KinematicChain& chain, int index, double r0) {
-  return chain.joint_of_position(index).type == geometry::JointType::kPrismatic ? r0 : 1.0;
+// Length scale Λ of a coordinate moved by `joint`: r_0 for a prismatic joint, 1 rad for a revolute one.
+double coordinate_scale(const geometry::Joint& joint, double r0) {
+  return joint.type == geometry::JointType::kPrismatic ? r0 : 1.0;
 }
 
 // A URDF limit is finite when given (geometry::Joint stores ±1e300 otherwise).
@@ -141,6 +156,13 @@ bool finite_limit(double limit) { return std::abs(limit) < 1e299; }
 // Margin (in units of r_0) beyond the cutoff by which a conservative bound must clear it for what it
 // bounds to be skipped as factors of exactly 1 (FactorSum::far_apart, FactorSum::add_boundary).
 constexpr double kCullMargin = 1e-9;
+
+// True when the balls B(c_1, ρ_1) and B(c_2, ρ_2) are farther apart than `reach` (in m): compared
+// squared, without a square root (this runs for every pair of bodies, movers and regions, every step).
+bool beyond_reach(const Vec3& c_1, double rho_1, const Vec3& c_2, double rho_2, double reach) {
+  const double distance = rho_1 + rho_2 + reach;
+  return (c_2 - c_1).squaredNorm() >= distance * distance;
+}
 
 // Σ log of the factors of β_obs·Πδ and Σ ∇log factor per agent (docs/math.md §1.4), with the smallest
 // factor remembered for reporting. A factor ≤ 0 is a contact: it is recorded, never multiplied.
@@ -169,8 +191,9 @@ class FactorSum {
     if (!record(psi.value, pair.separation, {kind, a, i, b, j}) || psi.derivative == 0.0) return;
     const double weight = psi.derivative / (psi.value * r0_);
     const bool external = kind != FactorId::Kind::kSelfPair;
-    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A, external);
-    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B, external);
+    const bool turns = !(A.sphere && B.sphere);  // a sphere pair's s does not depend on the rotations
+    accumulate(a, i, weight, pair.ds_dcenter_A, pair.ds_drotation_A, turns, external);
+    accumulate(b, j, weight, pair.ds_dcenter_B, pair.ds_drotation_B, turns, external);
   }
 
   // Pair term of body i of moving agent a and a fixed body (a static obstacle or a region ball).
@@ -180,7 +203,8 @@ class FactorSum {
     if (!evaluate_pair(A, B, pair)) return;
     const Saturated psi = saturate(pair.separation / r0_, cutoff_);
     if (!record(psi.value, pair.separation, {kind, a, i, index, -1}) || psi.derivative == 0.0) return;
-    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A, true);
+    accumulate(a, i, psi.derivative / (psi.value * r0_), pair.ds_dcenter_A, pair.ds_drotation_A,
+               !(A.sphere && B.sphere), true);
   }
 
   // The paper's workspace term δ = (r_0 − a_max)² − |c − p_0|², normalized and divided by 2(1 − â) so
@@ -217,8 +241,8 @@ class FactorSum {
     const geometry::KinematicChain& chain = *scene_.agents[a].chain;
     const Eigen::VectorXd& q = *posed_[a].q;
     for (int j = 0; j < chain.num_positions(); ++j) {
-      const geometry::Joint& joint = chain.joint_of_position(j);
-      const double scale = coordinate_scale(chain, j, r0_);
+      const geometry::Joint& joint = *posed_[a].joint_of_q[j];
+      const double scale = coordinate_scale(joint, r0_);
       for (const int side : {0, 1}) {
         const double limit = side == 0 ? joint.lower : joint.upper;
         if (!finite_limit(limit)) continue;
@@ -231,6 +255,20 @@ class FactorSum {
     }
   }
 
+  // True when every body of agent a is so far inside the workspace that add_boundary's first test
+  // finds its factor exactly 1. With d = |c − p_0| and g = r_0 − d − ρ the gap of the agent's bounding
+  // ball B(c, ρ) to the boundary, a body of radius r_i ≤ ρ in it has (r_0 − r_i)² − |c_i − p_0|² ≥
+  // g (r_0 + d − ρ), so g (r_0 + d − ρ) ≥ 2(u_c + 2·margin) r_0² suffices (the doubled margin keeps
+  // add_boundary's round-off on the passing side). One square root per agent instead of a test per body.
+  bool clear_of_boundary(int a) const {
+    const PosedAgent& A = posed_[a];
+    const double d = (A.bound_center - scene_.workspace.center).norm();
+    const double gap = r0_ - d - A.bound_radius;
+    return gap > 0 && gap * (r0_ + d - A.bound_radius) >= 2.0 * (cutoff_ + 2.0 * kCullMargin) * r0_ * r0_;
+  }
+  // A boundary factor that clear_of_boundary showed to be exactly 1: counted, as add_boundary counts it.
+  void add_clear_boundary() { ++value_.num_factors; }
+
   const FactorId& min_factor() const { return min_id_; }
 
   // True when no body of agent a can be within the cutoff of the ball B(c, ρ) (another agent's bound or
@@ -239,28 +277,36 @@ class FactorSum {
   // per-pair test's round-off (~1e-15 r_0) on the rejecting side, so the culling is exact. Compared
   // squared (no square root: this runs for every pair of movers and every region, every step).
   bool far_apart(int a, const Vec3& c, double rho) const {
-    const PosedAgent& A = posed_[a];
-    const double reach = A.bound_radius + rho + (cutoff_ + kCullMargin) * r0_;
-    return (c - A.bound_center).squaredNorm() >= reach * reach;
+    return beyond_reach(posed_[a].bound_center, posed_[a].bound_radius, c, rho, (cutoff_ + kCullMargin) * r0_);
+  }
+  // The same for body i of agent a alone: no body inside B(c, ρ) is within the cutoff of it.
+  bool body_far_apart(int a, int i, const Vec3& c, double rho) const {
+    const PosedBody& A = posed_[a].bodies[i];
+    return beyond_reach(A.center, A.radius, c, rho, (cutoff_ + kCullMargin) * r0_);
   }
 
  private:
   // s ≥ Euclidean gap ≥ |r| − a_max(A) − a_max(B) (h_A, h_B lie on the surfaces), so a pair whose
   // bounding spheres are farther apart than the cutoff has a factor of exactly 1: returns false.
+  // The squared test with the culling margin first: it rejects only pairs the exact test rejects, and
+  // most pairs without a square root.
   bool evaluate_pair(const PosedBody& A, const PosedBody& B, PointWorldPair& pair) const {
+    if (beyond_reach(A.center, A.radius, B.center, B.radius, (cutoff_ + kCullMargin) * r0_)) return false;
     const double bound = (B.center - A.center).norm() - A.radius - B.radius;
     if (bound >= cutoff_ * r0_) return false;
-    pair = (A.sphere && B.sphere) ? point_world_spheres(A.center, A.radius, B.center, B.radius)
+    pair = (A.sphere && B.sphere) ? point_world_spheres_separation(A.center, A.radius, B.center, B.radius)
                                   : point_world_pair(A.ellipsoid(), B.ellipsoid());
     return true;
   }
 
-  // `external`: a factor between agent a and something outside itself (see record).
-  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw, bool external) {
+  // `external`: a factor between agent a and something outside itself (see record). `turns`: ∂s/∂ω
+  // may be nonzero; for a sphere pair it is exactly zero, and adding J_ωᵀ·0 would leave the sums as
+  // they are (a gradient that starts at +0 never becomes −0), so it is skipped.
+  void accumulate(int a, int i, double weight, const Vec3& ds_dc, const Vec3& ds_dw, bool turns, bool external) {
     const Jacobian& J = posed_[a].jacobian(i);
     Eigen::VectorXd& dq = scratch(a);  // Jᵀ [∂s/∂c; ∂s/∂ω], without a heap temporary per factor
     dq.noalias() = J.topRows<3>().transpose() * ds_dc;
-    dq.noalias() += J.bottomRows<3>().transpose() * ds_dw;
+    if (turns) dq.noalias() += J.bottomRows<3>().transpose() * ds_dw;
     value_.gradient_log_beta[a] += weight * dq;
     if (external) value_.gradient_log_beta_external[a] += weight * dq;
   }
@@ -418,8 +464,10 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
         near_regions.push_back(region);
       }
     }
+    const bool clear_of_boundary = factors.clear_of_boundary(a);
     for (int i = 0; i < static_cast<int>(posed[a].bodies.size()); ++i) {
       for (int b : near_movers) {
+        if (factors.body_far_apart(a, i, posed[b].bound_center, posed[b].bound_radius)) continue;
         for (int j = 0; j < static_cast<int>(posed[b].bodies.size()); ++j) {
           if (grasp_fixes_pair(agent, i, scene.agents[b], j)) continue;  // a cooperative group's rigid grasp
           factors.add_moving_pair(a, i, b, j, FactorId::Kind::kMovingPair);
@@ -429,7 +477,11 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
       for (int region : near_regions) {
         factors.add_fixed_pair(a, i, region_bodies[region], FactorId::Kind::kRegion, region);
       }
-      factors.add_boundary(a, i);
+      if (clear_of_boundary) {
+        factors.add_clear_boundary();
+      } else {
+        factors.add_boundary(a, i);
+      }
     }
     for (const auto& [i, j] : agent.self_pairs) factors.add_moving_pair(a, i, a, j, FactorId::Kind::kSelfPair);
     factors.add_joint_limits(a);
@@ -455,7 +507,7 @@ const NavigationValue& NavigationEvaluator::evaluate(const std::vector<Eigen::Ve
     grad /= r0 * r0;
     gamma += (agent.goal_metric ? error.dot(metric_error) : error.squaredNorm()) / (r0 * r0);
     for (int j = 0; j < agent.chain->num_positions(); ++j) {
-      const double scale = coordinate_scale(*agent.chain, j, r0);
+      const double scale = coordinate_scale(*posed[a].joint_of_q[j], r0);
       const double dq = (q[a][j] - agent.q_goal[j]) / scale;
       gamma += scene.options.joint_goal_weight * dq * dq;
       grad[j] += 2.0 * scene.options.joint_goal_weight * dq / scale;
