@@ -39,14 +39,28 @@ cv::Size text_size(const std::string& text, double height_px, bool bold) {
   return {size.width, static_cast<int>(std::lround(height_px))};
 }
 
+namespace {
+
+// The left end of the baseline of a text `width` wide drawn at `anchor` (draw_text): the anchor
+// itself, or for a centred text half a cap height below and half the width left of it.
+cv::Point2d baseline_origin(const cv::Point2d& anchor, double width, double height_px, bool centered) {
+  return centered ? anchor + cv::Point2d(-width / 2.0, height_px / 2.0) : anchor;
+}
+
+// Where a free label's text is anchored in the picture, from its projected point.
+cv::Point2d label_anchor(const Label& label, const Eigen::Vector3d& p) {
+  return {p.x() + label.offset_px.x(), p.y() + label.offset_px.y()};
+}
+
+}  // namespace
+
 int draw_text(cv::Mat& bgr, const std::string& text, const cv::Point2d& anchor, double height_px,
               const Color& color, bool centered, bool bold) {
   const int thickness = thickness_for(height_px, bold);
   const double scale = font_scale(height_px, thickness);
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, kFont, scale, thickness, &baseline);
-  cv::Point2d origin = anchor;
-  if (centered) origin += cv::Point2d(-size.width / 2.0, height_px / 2.0);
+  const cv::Point2d origin = baseline_origin(anchor, size.width, height_px, centered);
   cv::putText(bgr, text, cv::Point(static_cast<int>(std::lround(origin.x)), static_cast<int>(std::lround(origin.y))),
               kFont, scale, to_scalar(color), thickness, cv::LINE_AA);
   return size.width;
@@ -206,10 +220,8 @@ cv::Rect2d label_box(const Label& label, const Projector& project) {
   if (p.z() <= 0) return {};
   const double height = label.height_px, width = text_size(label.text, height).width;
   const double descent = height / 3;  // descenders reach about a third of the cap height below the baseline
-  const cv::Point2d anchor(p.x() + label.offset_px.x(), p.y() + label.offset_px.y());
-  // draw_text: a centred text has its middle at the anchor, the baseline half a cap height below it.
-  if (label.centered) return {anchor.x - width / 2, anchor.y - height / 2, width, height + descent};
-  return {anchor.x, anchor.y - height, width, height + descent};
+  const cv::Point2d origin = baseline_origin(label_anchor(label, p), width, height, label.centered);
+  return {origin.x, origin.y - height, width, height + descent};
 }
 
 std::vector<PlacedLabelBlock> place_label_blocks(const DrawScene& scene, const Projector& project, const cv::Size& picture) {
@@ -339,8 +351,7 @@ void draw_overlay(cv::Mat& bgr, const DrawScene& scene, const Projector& project
   for (const Label& label : scene.labels) {
     const Eigen::Vector3d p = project(label.p_W);
     if (p.z() <= 0) continue;
-    draw_text(bgr, label.text, {p.x() + label.offset_px.x(), p.y() + label.offset_px.y()}, label.height_px,
-              label.color, label.centered);
+    draw_text(bgr, label.text, label_anchor(label, p), label.height_px, label.color, label.centered);
   }
   const std::vector<PlacedLabelBlock> placed = place_label_blocks(scene, project, bgr.size());
   for (std::size_t b = 0; b < placed.size(); ++b) {
