@@ -1,6 +1,6 @@
-# Module campaign: specs, generators, worker processes, resumable folders, reports (yaml-cpp and
-# nlohmann_json private; OpenCV private, for the plots, only with FERRY_WITH_RENDERING; MPI only when
-# CMake's FindMPI found it). One source per line.
+# Module campaign: specs, generators, worker processes, resumable folders, reports (yaml-cpp, through
+# ferry::common_yaml, the YAML reader, and nlohmann_json private; OpenCV private, for the plots, only
+# with FERRY_WITH_RENDERING; MPI only when CMake's FindMPI found it). One source per line.
 ferry_add_module(campaign
   SOURCES
     spec.cc
@@ -9,13 +9,12 @@ ferry_add_module(campaign
     folder.cc
     execute.cc
     report.cc
-    internal/spec_reader.cc
     internal/generator.cc
   PUBLIC_DEPS
     ferry::common
   PRIVATE_DEPS
     ferry::scenario
-    yaml-cpp
+    ferry::common_yaml
     nlohmann_json::nlohmann_json
 )
 if(FERRY_WITH_RENDERING)

@@ -9,17 +9,15 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 
 #include "campaign/internal/generator.h"
-#include "campaign/internal/spec_reader.h"
 #include "common/errors.h"
+#include "common/internal/yaml_reader.h"
 #include "common/read_file.h"
 #include "scenario/scenario.h"
 
 namespace ferry::campaign {
 namespace fs = std::filesystem;
-using internal::SpecReader;
 
 const char* keep_name(Keep keep) {
   switch (keep) {
@@ -57,35 +55,19 @@ std::string hex(std::uint64_t value) {
   return buffer;
 }
 
-// The line (1-based) of a second YAML document in `text`, or 0: yaml-cpp's Load() would silently
-// read the first only. Markers stand at the start of a line (YAML 1.2, 9.1).
-int second_document_at(const std::string& text) {
-  std::istringstream lines(text);
-  bool content = false;
-  int number = 0;
-  for (std::string line; std::getline(lines, line);) {
-    ++number;
-    const bool marker = (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) && (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])));
-    if (marker && content) return number;
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    content = content || (!marker && first != std::string::npos && line[first] != '#' && line[first] != '%');
-  }
-  return 0;
-}
-
 // Values of a sweep: a list of scalars, or a range {from, to, step} of numbers.
-std::vector<Value> sweep_values(const SpecReader& r, const YAML::Node& node, const std::string& field) {
+std::vector<Value> sweep_values(const YamlReader& r, const YAML::Node& node, const std::string& field) {
   std::vector<Value> values;
   if (node.IsSequence()) {
     if (node.size() == 0) r.fail(node, field, "needs at least one value");
     for (std::size_t i = 0; i < node.size(); ++i) values.push_back({r.text(node[i], field + "[" + std::to_string(i) + "]"), node[i]});
     return values;
   }
-  if (!node.IsMap()) r.fail(node, field, "must be a list of values or a range {from, to, step} (got " + SpecReader::show(node) + ")");
-  r.keys(node, field, {"from", "to", "step"}, {"from", "to", "step"});
+  if (!node.IsMap()) r.fail(node, field, "must be a list of values or a range {from, to, step} (got " + YamlReader::show(node) + ")");
+  r.require_keys(node, field, {"from", "to", "step"}, {"from", "to", "step"});
   const double from = r.number(node["from"], field + ".from"), to = r.number(node["to"], field + ".to");
   const double step = r.positive(node["step"], field + ".step");
-  if (to < from) r.fail(node["to"], field + ".to", "must be at least from (got " + SpecReader::show(node["to"]) + ")");
+  if (to < from) r.fail(node["to"], field + ".to", "must be at least from (got " + YamlReader::show(node["to"]) + ")");
   const double count = std::floor((to - from) / step + 1e-9) + 1;
   if (count > kMaxInstances) r.fail(node["step"], field + ".step", "gives more than " + std::to_string(kMaxInstances) + " values");
   for (int i = 0; i < static_cast<int>(count); ++i) {
@@ -147,7 +129,7 @@ std::string without_location(const std::string& message, const std::string& file
 namespace internal {
 // The parsed spec: what making an instance needs besides the Spec.
 struct Expansion {
-  SpecReader reader;
+  YamlReader reader;
   YAML::Node root;
   std::vector<Parameter> fixed, swept;
   YAML::Node base;  // the base scenario, model paths absolute; undefined for a generator
@@ -240,18 +222,9 @@ std::string Campaign::instance_id(int index) const {
 
 Campaign load_campaign(const fs::path& spec_path) {
   const std::string text = read_input_file(spec_path, "campaign spec", kMaxScenarioBytes);
-  const SpecReader r(spec_path.string());
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw InputError(spec_path.string() + ":" + std::to_string(error.mark.line + 1) + ":" + std::to_string(error.mark.column + 1) +
-                     ": malformed YAML: " + error.msg);
-  }
-  if (const int line = second_document_at(text))
-    throw InputError(spec_path.string() + ":" + std::to_string(line) + ":1: a campaign spec holds one YAML document (a second one starts here)");
-  if (!root.IsMap()) throw InputError(spec_path.string() + ": a campaign spec must be a YAML map (got " + SpecReader::show(root) + ")");
-  r.keys(root, "", {"name", "description", "base", "generator", "set", "sweep", "seeds", "cycles", "keep", "figures", "limits"}, {"name"});
+  const YamlReader r(spec_path.string());
+  const YAML::Node root = r.load_map(text, "a campaign spec");
+  r.require_keys(root, "", {"name", "description", "base", "generator", "set", "sweep", "seeds", "cycles", "keep", "figures", "limits"}, {"name"});
 
   Campaign campaign;
   Spec& spec = campaign.spec;
@@ -268,10 +241,10 @@ Campaign load_campaign(const fs::path& spec_path) {
   }
   if (root["figures"]) spec.figures = r.boolean(root["figures"], "figures");
   if (const YAML::Node limits = root["limits"]) {
-    r.keys(limits, "limits", {"time", "memory"}, {});
+    r.require_keys(limits, "limits", {"time", "memory"}, {});
     if (limits["time"]) {
       spec.limits.time = r.positive(limits["time"], "limits.time");
-      if (spec.limits.time > 86400 * 7) r.fail(limits["time"], "limits.time", "must be at most a week, 604800 s (got " + SpecReader::show(limits["time"]) + ")");
+      if (spec.limits.time > 86400 * 7) r.fail(limits["time"], "limits.time", "must be at most a week, 604800 s (got " + YamlReader::show(limits["time"]) + ")");
     }
     if (limits["memory"]) spec.limits.memory = static_cast<std::uint64_t>(r.integer(limits["memory"], "limits.memory", 64, 1 << 20));
   }
@@ -281,7 +254,7 @@ Campaign load_campaign(const fs::path& spec_path) {
       for (std::size_t i = 0; i < seeds.size(); ++i)
         spec.seeds.push_back(static_cast<std::uint64_t>(r.integer(seeds[i], "seeds[" + std::to_string(i) + "]", 0, 999999999999999999)));
     } else {
-      r.keys(seeds, "seeds", {"from", "to"}, {"from", "to"});
+      r.require_keys(seeds, "seeds", {"from", "to"}, {"from", "to"});
       const std::int64_t from = r.integer(seeds["from"], "seeds.from", 0, 999999999999999999);
       const std::int64_t to = r.integer(seeds["to"], "seeds.to", from, from + kMaxInstances - 1);
       for (std::int64_t s = from; s <= to; ++s) spec.seeds.push_back(static_cast<std::uint64_t>(s));
@@ -293,7 +266,7 @@ Campaign load_campaign(const fs::path& spec_path) {
   // Fixed overrides (`set`) and swept parameters, each a scenario path or a generator path.
   std::vector<Parameter> fixed, swept;
   auto read_parameters = [&](const YAML::Node& map, const std::string& field, bool sweep) {
-    if (!map.IsMap()) r.fail(map, field, "must be a map of parameter paths (got " + SpecReader::show(map) + ")");
+    if (!map.IsMap()) r.fail(map, field, "must be a map of parameter paths (got " + YamlReader::show(map) + ")");
     std::set<std::string> seen;
     for (const auto& entry : map) {
       const std::string path = r.text(entry.first, field);

@@ -1,5 +1,6 @@
 # ferry::scenario: the YAML scenario (docs/scenario.md), its validation, rounds, and the trajectory
-# exchange format (docs/formats.md). yaml-cpp and nlohmann_json stay private.
+# exchange format (docs/formats.md). yaml-cpp (through ferry::common_yaml, the YAML reader) and
+# nlohmann_json stay private.
 ferry_add_module(scenario
   SOURCES
     scenario.cc
@@ -8,11 +9,10 @@ ferry_add_module(scenario
     cooperative_grasp.cc
     derived_configurations.cc
     trajectory.cc
-    internal/yaml_reader.cc
     internal/round_json.cc
   PUBLIC_DEPS
     ferry::geometry
   PRIVATE_DEPS
-    yaml-cpp
+    ferry::common_yaml
     nlohmann_json::nlohmann_json
 )

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/echoed.h"
+#include "common/internal/yaml_reader.h"
 #include "common/read_file.h"
 #include "common/errors.h"
 #include "geometry/pair_queries.h"
@@ -15,14 +16,12 @@
 #include "geometry/region_queries.h"
 #include "scenario/cooperative_grasp.h"
 #include "scenario/derived_configurations.h"
-#include "scenario/internal/yaml_reader.h"
 #include "scenario/self_contact.h"
 
 namespace ferry::scenario {
 namespace fs = std::filesystem;
 using geometry::Pose;
 using geometry::Vec3;
-using internal::YamlReader;
 
 namespace {
 
@@ -117,7 +116,7 @@ class Loader {
 };
 
 fs::path Loader::model_path(const YAML::Node& node, const std::string& field) const {
-  const std::string relative = reader_.string(node, field);
+  const std::string relative = reader_.text(node, field);
   const fs::path model = (path_.parent_path() / relative).lexically_normal();
   const std::string problem = input_file_problem(model, kMaxTextInputBytes);
   if (!problem.empty()) reader_.fail(node, field, "model " + model.string() + ": " + problem);
@@ -125,7 +124,7 @@ fs::path Loader::model_path(const YAML::Node& node, const std::string& field) co
 }
 
 int Loader::region(const YAML::Node& node, const std::string& field) const {
-  const std::string name = reader_.string(node, field);
+  const std::string name = reader_.text(node, field);
   const int k = s_.region_index(name);
   if (k < 0) reader_.fail(node, field, "unknown region '" + echoed(name) + "'");
   return k;
@@ -144,7 +143,7 @@ std::vector<std::vector<std::string>> Loader::labels(const YAML::Node& node, con
   if (!node.IsDefined() || node.IsNull()) return result;
   reader_.require_map(node, field);
   for (const auto& entry : node) {
-    const std::string region_name = reader_.string(entry.first, field);
+    const std::string region_name = reader_.text(entry.first, field);
     const std::string entry_field = field + "." + region_name;
     const int k = s_.region_index(region_name);
     if (k < 0) reader_.fail(entry.first, entry_field, "unknown region '" + echoed(region_name) + "'");
@@ -276,7 +275,7 @@ void Loader::load_agents(const YAML::Node& root) {
                    "the agent needs prismatic joints along world +x and +y (its mobile base in the plane)");
     agent.start_region = region(node["start"], field + ".start");
     agent.labels = labels(node["labels"], field + ".labels");
-    if (node["task"]) agent.task = reader_.string(node["task"], field + ".task");
+    if (node["task"]) agent.task = reader_.text(node["task"], field + ".task");
     const int n = agent.chain->num_positions();
     // Omitted configurations are derived once every body is known (derive_configurations()).
     const auto read_offset = [&](const char* key, Eigen::VectorXd& offset) {
@@ -392,7 +391,7 @@ void Loader::load_objects(const YAML::Node& root) {
       reader_.fail(node["model"], field + ".model", "the object has no collision volume");
     object.start_region = region(node["start"], field + ".start");
     object.labels = labels(node["labels"], field + ".labels");
-    if (node["task"]) object.task = reader_.string(node["task"], field + ".task");
+    if (node["task"]) object.task = reader_.text(node["task"], field + ".task");
     object.spot_derived = !node["spot"];
     if (node["spot"]) object.spot = reader_.vec3(node["spot"], field + ".spot");
     if (node["carriers"]) {
@@ -444,12 +443,12 @@ void Loader::load_grasps(const YAML::Node& root) {
   reader_.require_map(grasped, "grasped");
   std::vector<int> holders(s_.objects.size(), 0);
   for (const auto& entry : grasped) {
-    const std::string agent_name = reader_.string(entry.first, "grasped");
+    const std::string agent_name = reader_.text(entry.first, "grasped");
     const std::string field = "grasped." + agent_name;
     const int i = s_.agent_index(agent_name);
     if (i < 0) reader_.fail(entry.first, field, "unknown agent '" + echoed(agent_name) + "'");
     if (s_.initial_grasp[i] >= 0) reader_.fail(entry.first, field, "agent given twice");
-    const std::string object_name = reader_.string(entry.second, field);
+    const std::string object_name = reader_.text(entry.second, field);
     const int j = s_.object_index(object_name);
     if (j < 0) reader_.fail(entry.second, field, "unknown object '" + echoed(object_name) + "'");
     if (++holders[j] > s_.objects[j].carriers)
@@ -761,13 +760,13 @@ Action parse_action(const YamlReader& reader, const Scenario& s, const YAML::Nod
   if (node.IsScalar() && node.Scalar() == "idle") return action;
   reader.require_map(node, field);
   auto object_of = [&](const char* key) {
-    const std::string name = reader.string(node[key], field + "." + key);
+    const std::string name = reader.text(node[key], field + "." + key);
     const int j = s.object_index(name);
     if (j < 0) reader.fail(node[key], field + "." + key, "unknown object '" + echoed(name) + "'");
     return j;
   };
   auto region_of = [&](const char* key) {
-    const std::string name = reader.string(node[key], field + "." + key);
+    const std::string name = reader.text(node[key], field + "." + key);
     const int k = s.region_index(name);
     if (k < 0) reader.fail(node[key], field + "." + key, "unknown region '" + echoed(name) + "'");
     return k;
@@ -811,7 +810,7 @@ void Loader::load_rounds(const YAML::Node& root) {
     }
     std::set<int> given;
     for (const auto& entry : node) {
-      const std::string agent_name = reader_.string(entry.first, field);
+      const std::string agent_name = reader_.text(entry.first, field);
       const int i = s_.agent_index(agent_name);
       if (i < 0) reader_.fail(entry.first, field + "." + echoed(agent_name), "unknown agent '" + echoed(agent_name) + "'");
       if (!given.insert(i).second) reader_.fail(entry.first, field + "." + agent_name, "agent given twice");
@@ -852,53 +851,15 @@ void Loader::load_parameters(const YAML::Node& root) {
   if (root["seed"]) s_.simulation.seed = reader_.unsigned_integer(root["seed"], "seed");
 }
 
-// The line (1-based) at which a second YAML document starts in `text`, or 0. yaml-cpp's Load() reads
-// the first document only and would ignore a second without a word; its LoadAll() does not end on
-// some malformed inputs (found by fuzz_scenario_yaml), so the markers are found here: a "---" line
-// after content, or content after a "..." line (YAML 1.2, 9.1: markers stand at the start of a line).
-int second_document_line(const std::string& text) {
-  bool seen_content = false, ended = false;
-  int number = 0;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    ++number;
-    auto marker = [&](const char* m) { return line.rfind(m, 0) == 0 && (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3]))); };
-    if (marker("---")) {
-      if (seen_content || ended) return number;
-      seen_content = true;  // what follows the marker on its line belongs to the document
-      continue;
-    }
-    if (marker("...")) {
-      ended = true;
-      continue;
-    }
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    const bool content = first != std::string::npos && line[first] != '#' && !(first == 0 && line[0] == '%');
-    if (content && ended) return number;
-    seen_content = seen_content || content;
-  }
-  return 0;
-}
-
 Scenario Loader::load() {
-  YAML::Node root;
-  try {
-    root = YAML::Load(content_);
-  } catch (const YAML::Exception& error) {
-    std::ostringstream out;
-    out << path_.string() << ":" << error.mark.line + 1 << ":" << error.mark.column + 1 << ": malformed YAML: " << error.msg;
-    throw InputError(out.str());
-  }
-  if (const int line = second_document_line(content_))
-    throw InputError(path_.string() + ":" + std::to_string(line) + ":1: a scenario file holds one YAML document (a second one starts here)");
-  if (!root.IsMap()) reader_.fail_file("a scenario must be a YAML map (got " + YamlReader::show(root) + ")");
+  const YAML::Node root = reader_.load_map(content_, "a scenario");
   reader_.require_keys(root, "",
                        {"name", "description", "workspace", "regions", "agents", "objects", "grasped", "rounds", "control",
                         "simulation", "seed", "checks"},
                        {"name", "workspace", "regions", "agents"});
   s_.source = path_;
   s_.name = reader_.name(root["name"], "name");
-  if (root["description"]) reader_.string(root["description"], "description");  // free text, but text
+  if (root["description"]) reader_.text(root["description"], "description");  // free text, but text
   if (const YAML::Node checks = root["checks"]) {
     reader_.require_keys(checks, "checks", {"region_workspace_clearance", "region_separation"}, {});
     if (checks["region_workspace_clearance"])

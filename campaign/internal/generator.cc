@@ -48,7 +48,7 @@ YAML::Node number_list(const std::vector<double>& values) {
 // Field access with the sweep's overrides in front; records which generator fields were read.
 class Fields {
  public:
-  Fields(const SpecReader& reader, const Overrides& overrides, std::set<std::string>& read)
+  Fields(const YamlReader& reader, const Overrides& overrides, std::set<std::string>& read)
       : reader_(reader), overrides_(overrides), read_(read) {}
 
   YAML::Node at(const YAML::Node& parent, const std::string& parent_path, const std::string& key) const {
@@ -58,15 +58,15 @@ class Fields {
     return it != overrides_.end() ? it->second : parent[key];
   }
   std::vector<double> numbers(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsSequence() || node.size() == 0) reader_.fail(node, path, "must be a list of numbers (got " + SpecReader::show(node) + ")");
+    if (!node.IsSequence() || node.size() == 0) reader_.fail(node, path, "must be a list of numbers (got " + YamlReader::show(node) + ")");
     std::vector<double> values;
     for (std::size_t i = 0; i < node.size(); ++i) values.push_back(reader_.number(node[i], path + "[" + std::to_string(i) + "]"));
     return values;
   }
-  const SpecReader& reader() const { return reader_; }
+  const YamlReader& reader() const { return reader_; }
 
  private:
-  const SpecReader& reader_;
+  const YamlReader& reader_;
   const Overrides& overrides_;
   std::set<std::string>& read_;
 };
@@ -83,9 +83,9 @@ struct Layout {
 };
 
 Layout read_layout(const Fields& f, const YAML::Node& generator) {
-  const SpecReader& r = f.reader();
+  const YamlReader& r = f.reader();
   const YAML::Node node = f.at(generator, "generator", "layout");
-  r.keys(node, "generator.layout", {"shape", "regions", "rows", "columns", "radius", "height", "spacing", "capacity"}, {"shape"});
+  r.require_keys(node, "generator.layout", {"shape", "regions", "rows", "columns", "radius", "height", "spacing", "capacity"}, {"shape"});
   const std::string shape = r.choice(f.at(node, "generator.layout", "shape"), "generator.layout.shape", {"ring", "grid"});
   Layout layout;
   const YAML::Node radius = f.at(node, "generator.layout", "radius"), height = f.at(node, "generator.layout", "height"),
@@ -95,7 +95,7 @@ Layout read_layout(const Fields& f, const YAML::Node& generator) {
     layout.capacity = static_cast<int>(r.integer(capacity, "generator.layout.capacity", 1, 64));
   const double z = height ? r.number(height, "generator.layout.height") : 0.2;
   const double spacing = spacing_node ? r.number(spacing_node, "generator.layout.spacing") : 1.5;
-  if (!(spacing > 1 && spacing <= 100)) r.fail(spacing_node, "generator.layout.spacing", "must be > 1 and at most 100 (got " + SpecReader::show(spacing_node) + ")");
+  if (!(spacing > 1 && spacing <= 100)) r.fail(spacing_node, "generator.layout.spacing", "must be > 1 and at most 100 (got " + YamlReader::show(spacing_node) + ")");
   const double pitch = 4 * layout.radius * spacing;  // the nearest centres' distance
   if (shape == "ring") {
     for (const char* key : {"rows", "columns"})
@@ -136,18 +136,18 @@ struct Bodies {
 
 Bodies read_bodies(const Fields& f, const YAML::Node& generator, const std::string& kind, int most,
                    const fs::path& spec_folder) {
-  const SpecReader& r = f.reader();
+  const YamlReader& r = f.reader();
   const std::string path = "generator." + kind;
   const YAML::Node node = f.at(generator, "generator", kind);
   Bodies bodies;
   if (!node && kind == "objects") return bodies;
   const bool agents = kind == "agents";
-  r.keys(node, path, agents ? std::set<std::string>{"count", "model", "park", "carry"} : std::set<std::string>{"count", "model", "spot", "carriers"},
-         agents ? std::set<std::string>{"count", "model", "park"} : std::set<std::string>{"count", "model", "spot"});
+  r.require_keys(node, path, agents ? std::set<std::string>{"count", "model", "park", "carry"} : std::set<std::string>{"count", "model", "spot", "carriers"},
+                 agents ? std::set<std::string>{"count", "model", "park"} : std::set<std::string>{"count", "model", "spot"});
   const YAML::Node count = f.at(node, path, "count");
   bodies.count = static_cast<int>(r.integer(count, path + ".count", agents ? 1 : 0, kMaxRegions));
   if (bodies.count > most)
-    r.fail(count, path + ".count", "at most one per region: the layout has " + std::to_string(most) + " regions (got " + SpecReader::show(count) + ")");
+    r.fail(count, path + ".count", "at most one per region: the layout has " + std::to_string(most) + " regions (got " + YamlReader::show(count) + ")");
   const fs::path model = r.text(f.at(node, path, "model"), path + ".model");
   bodies.model = (model.is_absolute() ? model : spec_folder / model).lexically_normal().string();
   if (agents) {
@@ -197,10 +197,10 @@ void add_task(std::mt19937_64& rng, YAML::Node body, const std::string& name, in
 
 }  // namespace
 
-YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generator, const Overrides& overrides,
+YAML::Node generate_scenario(const YamlReader& reader, const YAML::Node& generator, const Overrides& overrides,
                              const fs::path& spec_folder, std::uint64_t seed, std::set<std::string>& read) {
   const Fields f(reader, overrides, read);
-  reader.keys(generator, "generator", {"layout", "agents", "objects", "grasped", "goals", "tasks", "object_tasks"}, {"layout", "agents"});
+  reader.require_keys(generator, "generator", {"layout", "agents", "objects", "grasped", "goals", "tasks", "object_tasks"}, {"layout", "agents"});
   const Layout layout = read_layout(f, generator);
   const int regions = static_cast<int>(layout.centres.size());
   const Bodies agents = read_bodies(f, generator, "agents", regions, spec_folder);

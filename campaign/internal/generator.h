@@ -11,7 +11,7 @@
 #include <set>
 #include <string>
 
-#include "campaign/internal/spec_reader.h"
+#include "common/internal/yaml_reader.h"
 
 namespace ferry::campaign::internal {
 
@@ -21,7 +21,7 @@ using Overrides = std::map<std::string, YAML::Node>;
 
 /// The scenario YAML the `generator` map describes for one seed. `spec_folder` resolves model
 /// paths; every field read is looked up in `overrides` first, and its path is added to `read`.
-YAML::Node generate_scenario(const SpecReader& reader, const YAML::Node& generator, const Overrides& overrides,
+YAML::Node generate_scenario(const YamlReader& reader, const YAML::Node& generator, const Overrides& overrides,
                              const std::filesystem::path& spec_folder, std::uint64_t seed, std::set<std::string>& read);
 
 }  // namespace ferry::campaign::internal

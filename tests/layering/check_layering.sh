@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The include graph against the layering of docs/architecture.md: each module includes only the
-# modules it may depend on, nobody includes another module's internal/ headers, and public headers
-# include only the standard library, Eigen and Ferry's own headers.
+# modules it may depend on, nobody includes another module's internal/ headers (but for the shared
+# common/internal/, and that from .cc files and internal/ headers only), and public headers include
+# only the standard library, Eigen and Ferry's own headers.
 # Usage: check_layering.sh SOURCE_DIR   (exit 1 and one line per violation when the graph breaks a rule)
 set -euo pipefail
 cd "$1"
@@ -31,7 +32,12 @@ for module in "${!allowed[@]}"; do
     if [ "$target" != "$module" ] && [[ " ${allowed[$module]} " != *" $target "* ]]; then
       report "$file:$line: $module/ must not include $include ($module depends on: ${allowed[$module]:-nothing})"
     fi
-    if [ "$target" != "$module" ] && [[ "$include" == */internal/* ]]; then
+    if [[ "$include" == common/internal/* ]]; then
+      # Shared by the modules above common, but it carries third-party types (the YAML reader's yaml-cpp).
+      if [[ "$file" == *.h && "$file" != */internal/* ]]; then
+        report "$file:$line: public header includes $include: its third-party types belong in .cc files or internal/"
+      fi
+    elif [ "$target" != "$module" ] && [[ "$include" == */internal/* ]]; then
       report "$file:$line: $include is internal to $target/"
     fi
   done < <(grep -rHnoE --include='*.h' --include='*.cc' '^#include "[a-z_]+/[^"]+"' "$module" |
