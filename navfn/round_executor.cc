@@ -80,10 +80,14 @@ class RoundRunner {
     bool finished = outcome_.status != RoundStatus::kDone;  // contact at the start, or an unreachable grasp
     while (!finished) {
       const long step = plant_.step_count() - start_step_;
+      read_joint_states();
+      // A sample every sample period and, while some agent moves fast, at every step (dense
+      // sampling: ExecutorOptions::dense_sampling_motion); the end conditions only at the period, so
+      // that the extra samples change nothing but the record.
+      const bool periodic = step % sample_steps_ == 0;
+      const bool sample_now = periodic || moving_fast();
       // The objects' poses only where they are read: at a sample (its record, the arrival test) and
       // at the round's end.
-      const bool sample_now = step % sample_steps_ == 0;
-      read_joint_states();
       if (sample_now) read_object_poses();
       static const NavigationValue kNoMotion;
       const NavigationValue& value = has_motion_ ? evaluator_->evaluate(moving_q()) : kNoMotion;
@@ -98,7 +102,7 @@ class RoundRunner {
       if (sample_now) record_sample(value, V);
 
       // Contacts are checked every step; arrival, stuck and timeout at the sample period.
-      finished = check_contact(value) || (sample_now && check_termination(value, step));
+      finished = check_contact(value) || (periodic && check_termination(value, step));
       if (finished) {
         if (!sample_now) {
           read_object_poses();
@@ -272,6 +276,13 @@ class RoundRunner {
     q_.resize(plant_.num_agents());
     qd_.resize(plant_.num_agents());
     for (int i = 0; i < plant_.num_agents(); ++i) plant_.joint_state(i, q_[i], qd_[i]);
+  }
+  // Dense sampling: some agent's |q̇| (mixed m/s and rad/s, as rest_speed) times the sample period
+  // exceeds dense_sampling_motion, at this step's q̇.
+  bool moving_fast() const {
+    if (sample_steps_ == 1) return false;  // every step is a sample anyway
+    const double fast_speed = options_.dense_sampling_motion / scenario_.simulation.sample_period;
+    return std::any_of(qd_.begin(), qd_.end(), [&](const Eigen::VectorXd& qd) { return qd.norm() > fast_speed; });
   }
   void read_object_poses() {
     object_poses_.resize(plant_.num_objects());

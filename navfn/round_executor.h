@@ -26,6 +26,13 @@ struct ExecutorOptions {
   NavigationOptions navigation;  ///< κ is taken from the scenario; the rest as documented
   /// An agent is "nearly at rest" when |q̇| (mixed m/s and rad/s) is below this.
   double rest_speed = 0.02;
+  /// Dense sampling (docs/control.md "Round execution"): while some agent's |q̇| (mixed, as
+  /// rest_speed) times the scenario's sample_period exceeds this (m, rad), a sample is recorded at
+  /// every step, not only every sample period. Strict verification's acceleration bound needs short
+  /// intervals where the motion is fast (docs/verification.md §3.1 "Speed range"): 5 mm (or mrad) per
+  /// 2 ms sample is 2.5 m/s (rad/s), below the 3.24 rad/s at which the first holder of a 1 m bar lost
+  /// its bound at 2 ms, and above every speed of the paper's runs. +inf: samples every period only.
+  double dense_sampling_motion = 0.005;
   /// Stuck: for this long (s), no unfinished moving agent's tracked point moved more than
   /// `stuck_distance` (m) while every one of them was nearly at rest.
   double stuck_time = 5.0;
@@ -81,7 +88,8 @@ double median_time_to_goal(const std::vector<double>& time_to_goal);
 double worst_time_to_goal(const std::vector<double>& time_to_goal);
 
 /// Runs one round from the plant's current state; `state` is the discrete state at the round start.
-/// Appends samples (every sample_period, the first at the round start) to `samples`. The round must
+/// Appends samples (every sample_period, the first at the round start, and at every step while
+/// motion is fast: ExecutorOptions::dense_sampling_motion) to `samples`. The round must
 /// be valid for `state` (scenario::check_round); throws ferry::InputError otherwise.
 RoundOutcome execute_round(dynamics::Plant& plant, const scenario::DiscreteState& state, const scenario::Round& round,
                            int round_index, const ExecutorOptions& options,
