@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 
 #include "common/errors.h"
@@ -249,12 +252,10 @@ TEST(RoundExecutor, ContactIsACollisionStatusNamingThePair) {
   EXPECT_NE(outcome.detail.find("a2/"), std::string::npos) << outcome.detail;
 }
 
-// Instance 0001 of assets/campaigns/coop_ring.yaml, round 0: a2 crosses the ring from r2 at ~3.8 m/s
-// to park in r3 behind the free 1 m bar, whose end lies across its path near the goal (γ small).
-// With the proximity damping alone the barrier of (5) acted only in the last centimetres, the base
-// torques hit their 1 kN limit and a2's base drove into the bar (`collision` at t = 2.37 s); the
-// approach braking (navfn/controller.h) spends that speed from the cutoff on.
-TEST(RoundExecutor, FastApproachTowardsAFreeBarBrakesInTime) {
+// Instance 0001 of assets/campaigns/coop_ring.yaml, sampled every `sample_period` s, and its round 0:
+// a2 crosses the ring from r2 at ~3.8 m/s to park in r3 behind the free 1 m bar, whose end lies
+// across its path near the goal (γ small).
+scenario::Scenario coop_ring_0001(const std::string& sample_period) {
   const std::string yaml = std::string(R"(name: coop_ring-0001
 workspace: {center: [0, 0, 0], radius: 12.460388679233963}
 regions:
@@ -271,15 +272,26 @@ objects:
   - {name: o1, model: )" + FERRY_ASSETS_DIR + R"(/models/bar_1.0_along_y.urdf, start: r3, spot: [0.3, 0, 0.08],
      carriers: 2, labels: {r3: [o1r3]}, task: F o1r3}
 control: {kappa: 7, k: 30, d: 10}
-simulation: {dt: 0.001, max_round_time: 60, sample_period: 0.002, epsilon: 0.01}
+simulation: {dt: 0.001, max_round_time: 60, sample_period: )" + sample_period + R"(, epsilon: 0.01}
 seed: 2
 )";
-  const scenario::Scenario s = scenario::load_scenario_text(yaml, "coop_ring-0001.yaml");
+  return scenario::load_scenario_text(yaml, "coop_ring-0001.yaml");
+}
+scenario::Round coop_ring_0001_goto(const scenario::Scenario& s) {
   const int a1 = s.agent_index("a1"), a2 = s.agent_index("a2");
   scenario::Round round(2);
   round[a1] = action(scenario::ActionType::kIdle, a1, s.region_index("r3"));
   round[a2] = action(scenario::ActionType::kGoto, a2, s.region_index("r2"));
   round[a2].to = s.region_index("r3");
+  return round;
+}
+
+// With the proximity damping alone the barrier of (5) acted only in the last centimetres, the base
+// torques hit their 1 kN limit and a2's base drove into the bar (`collision` at t = 2.37 s); the
+// approach braking (navfn/controller.h) spends that speed from the cutoff on.
+TEST(RoundExecutor, FastApproachTowardsAFreeBarBrakesInTime) {
+  const scenario::Scenario s = coop_ring_0001("0.002");
+  const scenario::Round round = coop_ring_0001_goto(s);
   for (const bool braking : {true, false}) {
     dynamics::Plant plant(s);
     ExecutorOptions options;
@@ -294,6 +306,87 @@ seed: 2
       EXPECT_EQ(outcome.status, RoundStatus::kCollision);
       EXPECT_NE(outcome.detail.find("a2/base#0 – o1#0"), std::string::npos) << outcome.detail;
     }
+  }
+}
+
+bool same_sample(const scenario::TrajectorySample& a, const scenario::TrajectorySample& b) {
+  const auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  bool equal = a.t == b.t && a.round == b.round && a.q == b.q && a.qd == b.qd && a.grasp == b.grasp &&
+               same(a.phi, b.phi) && same(a.V, b.V) && a.object_pose.size() == b.object_pose.size();
+  for (size_t j = 0; equal && j < a.object_pose.size(); ++j) equal = a.object_pose[j].matrix() == b.object_pose[j].matrix();
+  return equal;
+}
+
+// Dense sampling (ExecutorOptions::dense_sampling_motion, docs/control.md "Round execution") on
+// coop_ring 0001's fast goto, sampled every 4 ms: uniformly sampled, strict verification finds no
+// acceleration bound for a2 over [2.088, 2.092] s as it brakes (the speed range of the bound's
+// fixed point does not settle at h = 4 ms, docs/verification.md §3.1); with a sample at every step
+// while |q̇| times the 4 ms exceeds 5 mm, every interval is proven. (At the bundled 2 ms this round
+// passes either way; coop_two_bars' first holders needed the rule there, at ~50 s of CPU per run.)
+// The extra samples change nothing else.
+struct SamplingRuns {
+  scenario::Scenario scenario;
+  std::vector<scenario::Round> rounds;
+  scenario::Trajectory uniform, dense, dense_again;
+};
+const SamplingRuns& sampling_runs() {
+  static const SamplingRuns runs = [] {
+    SamplingRuns r{coop_ring_0001("0.004"), {}, {}, {}, {}};
+    r.rounds = {coop_ring_0001_goto(r.scenario)};
+    ExecutorOptions uniform;
+    uniform.dense_sampling_motion = std::numeric_limits<double>::infinity();
+    r.uniform = run_rounds(r.scenario, r.rounds, uniform);
+    r.dense = run_rounds(r.scenario, r.rounds);
+    r.dense_again = run_rounds(r.scenario, r.rounds);
+    return r;
+  }();
+  return runs;
+}
+
+int unproven_acceleration_bounds(const verify::Report& report) {
+  return static_cast<int>(std::count_if(report.unproven.begin(), report.unproven.end(),
+                                        [](const verify::Violation& v) { return v.clause == "acceleration-bound"; }));
+}
+
+TEST(RoundExecutor, DenseSamplingWhereMotionIsFastGivesStrictVerificationItsBounds) {
+  const SamplingRuns& runs = sampling_runs();
+  verify::Options strict;
+  strict.strict = true;
+  const verify::Report uniform = verify::verify(runs.scenario, runs.uniform, runs.rounds, strict);
+  const verify::Report dense = verify::verify(runs.scenario, runs.dense, runs.rounds, strict);
+  EXPECT_GT(unproven_acceleration_bounds(uniform), 0) << verify::report_summary(uniform);  // what the rule is for
+  EXPECT_EQ(dense.verdict, verify::Verdict::kPass) << verify::report_summary(dense);
+  // Not every sample: only the fast stretch is dense.
+  std::cout << runs.uniform.samples.size() << " samples uniformly, " << runs.dense.samples.size() << " with dense sampling\n";
+  EXPECT_GT(runs.dense.samples.size(), runs.uniform.samples.size());
+  EXPECT_LT(runs.dense.samples.size(), 2 * runs.uniform.samples.size());
+}
+
+// The rule changes only the record: the same round end, and the uniform run's samples are the dense
+// run's periodic ones, bit for bit; every sample in between is one step after the previous one.
+TEST(RoundExecutor, DenseSamplesOnlyAddToTheRecord) {
+  const SamplingRuns& runs = sampling_runs();
+  ASSERT_EQ(runs.dense.rounds.size(), 1u);
+  EXPECT_EQ(runs.dense.rounds[0].status, RoundStatus::kReached);
+  EXPECT_EQ(runs.dense.rounds[0].t_end, runs.uniform.rounds[0].t_end);
+  const std::vector<scenario::TrajectorySample>& dense = runs.dense.samples;
+  size_t k = 0;  // the uniform run's samples found so far
+  for (size_t m = 0; m < dense.size(); ++m) {
+    if (k < runs.uniform.samples.size() && same_sample(dense[m], runs.uniform.samples[k])) {
+      ++k;
+      continue;
+    }
+    ASSERT_GT(m, 0u);
+    EXPECT_NEAR(dense[m].t - dense[m - 1].t, runs.dense.dt, 1e-12) << "sample " << m;
+  }
+  EXPECT_EQ(k, runs.uniform.samples.size());
+}
+
+TEST(RoundExecutor, DenseSamplingIsDeterministic) {
+  const SamplingRuns& runs = sampling_runs();
+  ASSERT_EQ(runs.dense.samples.size(), runs.dense_again.samples.size());
+  for (size_t k = 0; k < runs.dense.samples.size(); ++k) {
+    ASSERT_TRUE(same_sample(runs.dense.samples[k], runs.dense_again.samples[k])) << "sample " << k;
   }
 }
 
