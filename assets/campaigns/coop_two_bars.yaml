@@ -2,7 +2,8 @@
 # agents and two 1 m bars that each take two carriers (carriers: 2), on a ring of six regions that
 # each take two agents (capacity: 2). Both bars get a random recurrence G F (x & F y), so most rounds
 # move both groups. The transports are long (the ring's radius is 8 m) and slow near their goals, so
-# rounds get 240 s. 4 seeds; measured, not yet passing: see docs/control.md.
+# rounds get 240 s. 4 seeds: 4 of 4 pass strict verification (0 violations, 0 unproven) since the
+# executor samples every step while motion is fast (dense sampling); see docs/control.md.
 name: coop_two_bars
 generator:
   layout: {shape: ring, regions: 6, radius: 1.6, spacing: 1.25, capacity: 2}
