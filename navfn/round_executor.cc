@@ -63,6 +63,10 @@ class RoundRunner {
     require_input(problem.empty(), "round " + std::to_string(index) + ": " + problem);
     const double sample_ratio = scenario_.simulation.sample_period / plant.dt();
     sample_steps_ = std::max(1L, std::lround(sample_ratio));
+    // Dense sampling's threshold on |q̇|² (moving_fast); none at one step per sample, where every
+    // step is a sample anyway.
+    const double fast_speed = options.dense_sampling_motion / scenario_.simulation.sample_period;
+    fast_speed_squared_ = sample_steps_ > 1 ? fast_speed * fast_speed : INFINITY;
     max_steps_ = std::lround(scenario_.simulation.max_round_time / plant.dt());
     for (const scenario::Action& action : round) has_motion_ = has_motion_ || is_motion(action.type);
   }
@@ -280,9 +284,7 @@ class RoundRunner {
   // Dense sampling: some agent's |q̇| (mixed m/s and rad/s, as rest_speed) times the sample period
   // exceeds dense_sampling_motion, at this step's q̇.
   bool moving_fast() const {
-    if (sample_steps_ == 1) return false;  // every step is a sample anyway
-    const double fast_speed = options_.dense_sampling_motion / scenario_.simulation.sample_period;
-    return std::any_of(qd_.begin(), qd_.end(), [&](const Eigen::VectorXd& qd) { return qd.norm() > fast_speed; });
+    return std::any_of(qd_.begin(), qd_.end(), [&](const Eigen::VectorXd& qd) { return qd.squaredNorm() > fast_speed_squared_; });
   }
   void read_object_poses() {
     object_poses_.resize(plant_.num_objects());
@@ -631,6 +633,7 @@ class RoundRunner {
   std::vector<scenario::TrajectorySample>& samples_;
   ControlGains gains_;
   long sample_steps_ = 1, max_steps_ = 0, start_step_ = 0;
+  double fast_speed_squared_ = INFINITY;  // dense sampling (moving_fast): |q̇|² above this
   std::vector<long> saturated_at_start_;  // per agent: Plant::saturated_steps at the round start
   bool has_motion_ = false;
   NavigationScene scene_;
