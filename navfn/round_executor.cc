@@ -284,7 +284,8 @@ class RoundRunner {
   // Dense sampling: some agent's |q̇| (mixed m/s and rad/s, as rest_speed) times the sample period
   // exceeds dense_sampling_motion, at this step's q̇.
   bool moving_fast() const {
-    return std::any_of(qd_.begin(), qd_.end(), [&](const Eigen::VectorXd& qd) { return qd.squaredNorm() > fast_speed_squared_; });
+    return std::any_of(qd_.begin(), qd_.end(),
+                       [&](const Eigen::VectorXd& qd) { return qd.squaredNorm() > fast_speed_squared_; });
   }
   void read_object_poses() {
     object_poses_.resize(plant_.num_objects());
