@@ -63,6 +63,10 @@ class RoundRunner {
     require_input(problem.empty(), "round " + std::to_string(index) + ": " + problem);
     const double sample_ratio = scenario_.simulation.sample_period / plant.dt();
     sample_steps_ = std::max(1L, std::lround(sample_ratio));
+    // Dense sampling's threshold on |q̇|² (moving_fast); none at one step per sample, where every
+    // step is a sample anyway.
+    const double fast_speed = options.dense_sampling_motion / scenario_.simulation.sample_period;
+    fast_speed_squared_ = sample_steps_ > 1 ? fast_speed * fast_speed : INFINITY;
     max_steps_ = std::lround(scenario_.simulation.max_round_time / plant.dt());
     for (const scenario::Action& action : round) has_motion_ = has_motion_ || is_motion(action.type);
   }
@@ -80,10 +84,14 @@ class RoundRunner {
     bool finished = outcome_.status != RoundStatus::kDone;  // contact at the start, or an unreachable grasp
     while (!finished) {
       const long step = plant_.step_count() - start_step_;
+      read_joint_states();
+      // A sample every sample period and, while some agent moves fast, at every step (dense
+      // sampling: ExecutorOptions::dense_sampling_motion); the end conditions only at the period, so
+      // that the extra samples change nothing but the record.
+      const bool periodic = step % sample_steps_ == 0;
+      const bool sample_now = periodic || moving_fast();
       // The objects' poses only where they are read: at a sample (its record, the arrival test) and
       // at the round's end.
-      const bool sample_now = step % sample_steps_ == 0;
-      read_joint_states();
       if (sample_now) read_object_poses();
       static const NavigationValue kNoMotion;
       const NavigationValue& value = has_motion_ ? evaluator_->evaluate(moving_q()) : kNoMotion;
@@ -98,7 +106,7 @@ class RoundRunner {
       if (sample_now) record_sample(value, V);
 
       // Contacts are checked every step; arrival, stuck and timeout at the sample period.
-      finished = check_contact(value) || (sample_now && check_termination(value, step));
+      finished = check_contact(value) || (periodic && check_termination(value, step));
       if (finished) {
         if (!sample_now) {
           read_object_poses();
@@ -272,6 +280,12 @@ class RoundRunner {
     q_.resize(plant_.num_agents());
     qd_.resize(plant_.num_agents());
     for (int i = 0; i < plant_.num_agents(); ++i) plant_.joint_state(i, q_[i], qd_[i]);
+  }
+  // Dense sampling: some agent's |q̇| (mixed m/s and rad/s, as rest_speed) times the sample period
+  // exceeds dense_sampling_motion, at this step's q̇.
+  bool moving_fast() const {
+    return std::any_of(qd_.begin(), qd_.end(),
+                       [&](const Eigen::VectorXd& qd) { return qd.squaredNorm() > fast_speed_squared_; });
   }
   void read_object_poses() {
     object_poses_.resize(plant_.num_objects());
@@ -620,6 +634,7 @@ class RoundRunner {
   std::vector<scenario::TrajectorySample>& samples_;
   ControlGains gains_;
   long sample_steps_ = 1, max_steps_ = 0, start_step_ = 0;
+  double fast_speed_squared_ = INFINITY;  // dense sampling (moving_fast): |q̇|² above this
   std::vector<long> saturated_at_start_;  // per agent: Plant::saturated_steps at the round start
   bool has_motion_ = false;
   NavigationScene scene_;
