@@ -155,6 +155,16 @@ std::string round_title(const scenario::Scenario& s, const Trajectory& trajector
   return "Round " + std::to_string(round) + (what.empty() ? "" : ": " + what);
 }
 
+// The last of samples[first, end) at or before t (samples[first] if none is): a moment shown by time,
+// not by index, since samples are not evenly spaced where the executor records every step
+// (docs/formats.md).
+std::size_t last_sample_at_or_before(const std::vector<TrajectorySample>& samples, std::size_t first, std::size_t end,
+                                     double t) {
+  const auto after = std::upper_bound(samples.begin() + first + 1, samples.begin() + end, t,
+                                      [](double time, const TrajectorySample& sample) { return time < sample.t; });
+  return static_cast<std::size_t>(after - samples.begin()) - 1;
+}
+
 }  // namespace
 
 std::pair<std::size_t, std::size_t> round_samples(const Trajectory& trajectory, int round) {
@@ -257,7 +267,10 @@ Image render_round_snapshots(const scenario::Scenario& s, const Trajectory& traj
     const std::string row_title = "(" + std::string(1, char('a' + r)) + ") " + round_title(s, trajectory, rounds[r]);
     internal::draw_text(canvas, row_title, {8.0, y0 + caption * 0.72}, caption * 0.5, kText, false, true);
     for (int c = 0; c < columns; ++c) {
-      const std::size_t k = begin + (end - 1 - begin) * c / 2;
+      // The middle by time (the 1 ns allowance keeps an exact middle sample against the rounding of
+      // the mean of two times).
+      const double t_middle = 0.5 * (trajectory.samples[begin].t + trajectory.samples[end - 1].t) + 1e-9;
+      const std::size_t k = c == 0 ? begin : c == 2 ? end - 1 : last_sample_at_or_before(trajectory.samples, begin, end, t_middle);
       DrawScene scene;
       SceneOptions look;
       look.ellipsoids = options.ellipsoids;
@@ -348,10 +361,7 @@ Image TrajectoryAnimation::frame(int index) {
   FERRY_CHECK(index >= 0 && index < a.frames);
   const auto& samples = a.trajectory.samples;
   const double t = samples[a.begin].t + index * a.video.speed / a.video.fps;
-  // The last sample at or before t (the first one of the range at least).
-  const auto after = std::upper_bound(samples.begin() + a.begin + 1, samples.begin() + a.end, t,
-                                      [](double time, const TrajectorySample& sample) { return time < sample.t; });
-  const std::size_t k = static_cast<std::size_t>(after - samples.begin()) - 1;
+  const std::size_t k = last_sample_at_or_before(samples, a.begin, a.end, t);
   const TrajectorySample& sample = samples[k];
   SceneOptions look;
   look.ellipsoids = a.options.ellipsoids;
