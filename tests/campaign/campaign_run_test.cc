@@ -2,7 +2,9 @@
 // isolation, resume after kill -9, merge of shards and the folder's refusals.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -167,6 +169,18 @@ TEST(CampaignRun, AKilledCampaignResumesAndSkipsWhatItFinished) {
   }
   ::kill(child, SIGKILL);
   ::waitpid(child, nullptr, 0);
+  // Its workers die with it (PR_SET_PDEATHSIG), but after it: one forked a moment before the kill
+  // may still hold its inherited copy of the folder's lock until it has closed it or died. Wait for
+  // that, as a user rerunning the campaign would (the refusal in between is the intended one).
+  const fs::path lock = dir / ".killed.lock";
+  bool free = false;
+  for (int wait = 0; wait < 500 && !free; ++wait) {
+    const int fd = ::open(lock.c_str(), O_RDWR | O_CLOEXEC);
+    free = fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    if (fd >= 0) ::close(fd);
+    if (!free) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(free) << lock << " still locked 5 s after the campaign was killed";
   // What a kill mid-append leaves: a cut line, dropped on resume.
   std::ofstream(dir / "killed" / "results.jsonl", std::ios::app) << "{\"id\": \"00";
   const auto resumed = run(c, dir / "killed", 2, slow);
