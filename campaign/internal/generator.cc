@@ -59,9 +59,8 @@ class Fields {
   }
   std::vector<double> numbers(const YAML::Node& node, const std::string& path) const {
     if (!node.IsSequence() || node.size() == 0) reader_.fail(node, path, "must be a list of numbers (got " + YamlReader::show(node) + ")");
-    std::vector<double> values;
-    for (std::size_t i = 0; i < node.size(); ++i) values.push_back(reader_.number(node[i], path + "[" + std::to_string(i) + "]"));
-    return values;
+    const Eigen::VectorXd values = reader_.vector(node, path);  // the shared reader's element checks
+    return {values.data(), values.data() + values.size()};
   }
   const YamlReader& reader() const { return reader_; }
 
